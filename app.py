@@ -1,0 +1,84 @@
+"""TransformLab: geometric transformations in 2D and 3D, for students of computer graphics.
+
+``python app.py`` opens the GUI; sub-commands work on the command line:
+
+    python app.py compose "T(3,2) R(90deg) T(-3,-2)" --points "(2,2) (4,2) (2,3)"
+    python app.py check-lessons [PATH ...]
+    python app.py lesson lessons/<file>.toml [--step N]
+    python app.py screenshot [LESSON ...] [--out DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+APP_NAME = "TransformLab"
+APP_VERSION = "0.1.0"
+
+# Sub-command name -> module with add_parser(subparsers) and run(args) -> int.
+# Imported only when used, so the GUI does not pay for the command line.
+SUBCOMMANDS = {
+    "compose": "cli.compose",
+    "check-lessons": "cli.check_lessons",
+    "lesson": "cli.lesson",
+    "screenshot": "cli.screenshot",
+}
+
+
+def _gui_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--stack", help='open the 2D workbench with this stack, e.g. "T(3,2) R(90deg)"'
+    )
+    parser.add_argument("--lang", choices=("cs", "en"), help="language of the UI and the lessons")
+    parser.add_argument("--open", metavar="FILE", help="open a saved workbench (.tlab)")
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="transformlab",
+        description="Geometric transformations in 2D and 3D: matrices, composition, "
+        "Euler angles, quaternions.",
+    )
+    parser.add_argument("--version", action="version", version=f"{APP_NAME} {APP_VERSION}")
+    _gui_arguments(parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name, module_name in SUBCOMMANDS.items():
+        if only is not None and name != only:
+            # Still list it in --help, without importing its module.
+            sub.add_parser(name, add_help=False)
+            continue
+        importlib.import_module(module_name).add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    first = next((a for a in argv if not a.startswith("-")), None)
+    command = first if first in SUBCOMMANDS else None
+    parser = build_parser(only=command or "")
+    args = parser.parse_args(argv)
+    if args.command:
+        module = importlib.import_module(SUBCOMMANDS[args.command])
+        try:
+            return int(module.run(args) or 0)
+        except KeyboardInterrupt:
+            print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
+            return 130
+    from widgets.application import run_gui
+
+    return run_gui(args)
+
+
+def build_main_window(argv: list[str] | None = None):
+    """The fully built main window, without starting the event loop (tests, automation)."""
+    parser = build_parser(only="")
+    args = parser.parse_args(list(argv or []))
+    from widgets.application import build_main_window as _build
+
+    return _build(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

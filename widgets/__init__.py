@@ -1,0 +1,1 @@
+"""Qt views and controls bound to state/. Nothing here computes mathematics."""
