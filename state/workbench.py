@@ -537,13 +537,4 @@ def _bare_number(text: str) -> bool:
 
 
 def _is_angle_param(block: Block, index: int) -> bool:
-    from state.notation import KINDS
-
-    spec = KINDS[block.kind]
-    names = spec.arities[block.dim] if isinstance(spec.arities[block.dim][0], str) else None
-    if names is None:
-        for option in spec.arities[block.dim]:
-            if len(option) == len(block.params):
-                names = option
-                break
-    return names is not None and names[index] in spec.angle_params
+    return block.names[index] in block.spec.angle_params

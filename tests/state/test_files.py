@@ -1,0 +1,103 @@
+"""Saving, opening, upgrading old files and the autosave record."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from state import files
+from state.workbench import Workbench
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def test_save_open_round_trip(tmp_path):
+    wb = Workbench()
+    wb.set_stack_text("T(3,2) R(90deg) T(-3,-2)")
+    wb.set_shape_name("letter_f")
+    wb.add_point(1, 2)
+    wb.add_point(1, 0, vector=True)
+    wb.update_settings(convention="row", decimals=2, reading="moving")
+    path = tmp_path / "work.tlab"
+    files.save_workbench(path, wb)
+    data = json.loads(path.read_text())
+    assert data["format"] == files.FORMAT and data["version"] == files.VERSION
+
+    other = Workbench()
+    files.open_workbench(path, other)
+    assert other.stack.equivalent(wb.stack)
+    assert other.shape == wb.shape
+    assert other.points == wb.points
+    assert other.settings == wb.settings
+    np.testing.assert_allclose(other.matrix, wb.matrix)
+    other.undo_stack.undo()  # opening is one undoable change set
+    assert other.undo_stack.can_redo
+
+
+def test_frozen_version_1_file_opens():
+    wb = Workbench()
+    files.open_workbench(DATA / "workbench_v1.tlab", wb)
+    np.testing.assert_allclose(wb.transformed_vertices(), [[3, 1], [3, 3], [2, 1]], atol=1e-12)
+    assert wb.settings.convention == "row"
+
+
+def test_frozen_version_0_file_is_upgraded():
+    wb = Workbench()
+    files.open_workbench(DATA / "workbench_v0.tlab", wb)
+    np.testing.assert_allclose(wb.transformed_vertices(), [[3, 1], [3, 3], [2, 1]], atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        ("{not json", "not valid JSON at line 1"),
+        ('{"format": "something-else"}', "not a TransformLab workbench"),
+        ('{"format": "transformlab-workbench", "version": 99}', "newer TransformLab"),
+        (
+            '{"format": "transformlab-workbench", "version": 1, "stack": "T(1,",'
+            ' "shape": {"vertices": [[0,0]]}}',
+            "'stack': column",
+        ),
+        (
+            '{"format": "transformlab-workbench", "version": 1, "stack": "",'
+            ' "shape": {"vertices": []}}',
+            "no vertices",
+        ),
+        (
+            '{"format": "transformlab-workbench", "version": 1, "stack": "",'
+            ' "shape": {"vertices": [[0,0]]}, "settings": {"colour": 1}}',
+            "unknown settings: colour",
+        ),
+    ],
+)
+def test_bad_files_give_a_message_and_change_nothing(tmp_path, content, message):
+    path = tmp_path / "bad.tlab"
+    path.write_text(content)
+    wb = Workbench()
+    wb.set_stack_text("R(30deg)")
+    before = (wb.stack, wb.shape, wb.settings)
+    with pytest.raises(files.FileFormatError) as info:
+        files.open_workbench(path, wb)
+    assert message in str(info.value)
+    assert (wb.stack, wb.shape, wb.settings) == before
+
+
+def test_missing_file_message(tmp_path):
+    with pytest.raises(files.FileFormatError, match="cannot read"):
+        files.open_workbench(tmp_path / "nope.tlab", Workbench())
+
+
+def test_autosave_round_trip(tmp_path):
+    wb = Workbench()
+    wb.set_stack_text("S(2, 1)")
+    files.write_autosave(tmp_path, {"workbench2d": files.workbench_to_dict(wb)})
+    data = files.read_autosave(tmp_path)
+    assert data["labs"]["workbench2d"]["stack"] == wb.stack.to_text()
+    files.clear_autosave(tmp_path)
+    assert files.read_autosave(tmp_path) is None
+
+
+def test_atomic_write_leaves_no_temporary_files(tmp_path):
+    files.write_json_atomic(tmp_path / "a.tlab", {"x": 1})
+    assert [p.name for p in tmp_path.iterdir()] == ["a.tlab"]

@@ -1,0 +1,90 @@
+"""transforms/ and state/ must import on a machine without Qt, pyqtgraph or OpenGL.
+
+Each check runs in a fresh interpreter whose import system refuses those packages, so a stray
+``import pyqtgraph`` anywhere in the lower layers (even one imported indirectly) fails here.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+BLOCKED = ("PySide6", "shiboken6", "pyqtgraph", "OpenGL")
+
+_SCRIPT = r"""
+import importlib, importlib.abc, json, pkgutil, sys, traceback
+
+BLOCKED = set(json.loads(sys.argv[1]))
+PACKAGES = json.loads(sys.argv[2])
+EXTRA = json.loads(sys.argv[3])
+
+class Refuse(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in BLOCKED:
+            raise ImportError(f"{name} is not available (the layer test blocks it)")
+        return None
+
+sys.meta_path.insert(0, Refuse())
+sys.path.insert(0, sys.argv[4])
+
+imported, failures = [], {}
+def load(name):
+    try:
+        importlib.import_module(name)
+        imported.append(name)
+    except BaseException:
+        failures[name] = traceback.format_exc(limit=-3)
+
+for pkg_name in PACKAGES:
+    load(pkg_name)
+    if pkg_name in failures:
+        continue
+    pkg = sys.modules[pkg_name]
+    for info in pkgutil.walk_packages(pkg.__path__, pkg_name + "."):
+        load(info.name)
+for name in EXTRA:
+    load(name)
+
+leaked = sorted(m for m in sys.modules if m.split(".")[0] in BLOCKED)
+print(json.dumps({"imported": imported, "failures": failures, "leaked": leaked}))
+"""
+
+
+def _run(packages, extra=()) -> dict:
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            _SCRIPT,
+            json.dumps(BLOCKED),
+            json.dumps(list(packages)),
+            json.dumps(list(extra)),
+            str(ROOT),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def test_the_blocker_really_blocks():
+    result = _run([], extra=["PySide6.QtCore", "pyqtgraph", "OpenGL.GL"])
+    assert set(result["failures"]) == {"PySide6.QtCore", "pyqtgraph", "OpenGL.GL"}
+    assert all("not available" in tb for tb in result["failures"].values())
+
+
+def test_transforms_and_state_import_without_qt():
+    result = _run(["transforms", "state"], extra=["cli.compose"])
+    problems = "\n".join(f"{name}:\n{tb}" for name, tb in result["failures"].items())
+    assert not result["failures"], problems
+    assert not result["leaked"]
+    # Not vacuous: the modules everything else stands on were really imported.
+    for name in ("transforms.matrices2d", "transforms.quaternion", "state.notation", "cli.compose"):
+        assert name in result["imported"]

@@ -1,0 +1,523 @@
+"""What a matrix does: determinant, inverse, classification and decomposition into T·R·Sh·S.
+
+Every function takes a 3x3 (2D) or 4x4 (3D) homogeneous matrix. A matrix whose last row is
+exactly (0, ..., 0, 1) up to 1e-12 is affine; any other last row makes it projective.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from transforms.errors import SingularMatrixError, TransformError, finite_matrix
+from transforms.matrices2d import _fmt, _fmt_deg, rotate2d, scale2d, shear2d, translate2d
+from transforms.matrices3d import scale3d, translate3d
+
+__all__ = [
+    "Analysis",
+    "Classification",
+    "Decomposition2D",
+    "Decomposition3D",
+    "analyze",
+    "classify",
+    "decompose2d",
+    "decompose3d",
+    "determinant",
+    "inverse",
+]
+
+# |det| below this fraction of the product of the row lengths (Hadamard's bound) counts as 0.
+# Measured against the rows, not absolutely, so that S(1e-6, 1e-6) is still invertible.
+SINGULAR_TOL = 1e-12
+# How far AᵀA may be from k²·I and still count as rigid or a similarity: loose enough for
+# angles typed in degrees, tight enough that a visible shear or stretch is never hidden.
+METRIC_TOL = 1e-9
+AFFINE_TOL = 1e-12
+
+_AXES = "xyz"
+
+
+# ---------------------------------------------------------------------------------------------
+# determinant and singularity
+
+
+def _det(A: np.ndarray) -> float:
+    # Cofactor formulas for small matrices give exact zeros for the integer and half-integer
+    # matrices of the lessons, where LU would leave 1e-17 behind.
+    n = A.shape[0]
+    if n == 1:
+        return float(A[0, 0])
+    if n == 2:
+        return float(A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0])
+    if n == 3:
+        return float(
+            A[0, 0] * (A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1])
+            - A[0, 1] * (A[1, 0] * A[2, 2] - A[1, 2] * A[2, 0])
+            + A[0, 2] * (A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0])
+        )
+    if _is_affine(A):
+        return _det(A[:-1, :-1])
+    return float(np.linalg.det(A))
+
+
+def _is_affine(M: np.ndarray) -> bool:
+    n = M.shape[0]
+    expected = np.zeros(n)
+    expected[-1] = 1.0
+    return bool(np.all(np.abs(M[-1] - expected) <= AFFINE_TOL))
+
+
+def _unit_rows(A: np.ndarray) -> np.ndarray | None:
+    """A with every row scaled to length 1 (None if a row is zero).
+
+    |det| of this is |det A| over Hadamard's bound (the product of the row lengths): 1 for
+    perpendicular rows, 0 for dependent ones, whatever the size of the entries.
+    """
+    big = np.max(np.abs(A), axis=1)
+    if np.any(big == 0.0):
+        return None
+    # Dividing by the largest entry first keeps tiny or huge rows from under/overflowing.
+    R = A / big[:, None]
+    return R / np.linalg.norm(R, axis=1)[:, None]
+
+
+def _is_singular(A: np.ndarray) -> bool:
+    """Singular up to rounding: |det A| is a negligible part of Hadamard's bound."""
+    R = _unit_rows(A)
+    return R is None or abs(_det(R)) <= SINGULAR_TOL
+
+
+def _orientation_sign(A: np.ndarray) -> float:
+    # Scaling rows by positive numbers keeps the sign of det and avoids its underflow.
+    R = _unit_rows(A)
+    return 0.0 if R is None else math.copysign(1.0, _det(R))
+
+
+def _combo(target: int, coeffs: dict[int, float]) -> str:
+    terms = []
+    for i, k in coeffs.items():
+        if abs(k) < 1e-12:
+            continue
+        kk = _fmt(abs(k))
+        term = f"row {i}" if kk == "1" else f"{kk}·row {i}"
+        sign = "−" if k < 0 else "+"
+        terms.append((sign, term))
+    if not terms:
+        return f"row {target} = 0"
+    first_sign, first = terms[0]
+    text = ("−" if first_sign == "−" else "") + first
+    for sign, term in terms[1:]:
+        text += f" {sign} {term}"
+    return f"row {target} = {text}"
+
+
+def _collapse(d: int, image_dim: int, projective: bool) -> str:
+    where = "the plane" if d == 2 else "space"
+    onto = {0: "a single point", 1: "a line", 2: "a plane"}[max(image_dim, 0)]
+    verb = "is projected onto" if projective else "collapses onto"
+    return f"{where} {verb} {onto}"
+
+
+def _singular_reason(A: np.ndarray, projective: bool = False) -> str:
+    """Why the square matrix A has no inverse, in words a student can check by hand.
+
+    A is the linear part of an affine matrix, or the whole matrix when it is projective.
+    """
+    n = A.shape[0]
+    d = n - 1 if projective else n
+    scale = float(np.max(np.abs(A)))
+    if scale == 0.0:
+        return f"det = 0: every entry is 0, so {_collapse(d, 0, projective)}"
+    # Relations between rows do not change with the overall size, which could underflow.
+    shear_form = A
+    A = A / scale
+    sv = np.linalg.svd(A, compute_uv=False)
+    rank = int(np.sum(sv > 1e-10 * sv[0])) if sv[0] > 0 else 0
+    rank = min(rank, n - 1)
+    collapse = _collapse(d, rank - 1 if projective else rank, projective)
+
+    off = A - np.diag(np.diag(A))
+    if not projective and np.all(np.abs(off) <= 1e-12):
+        zeros = [i for i in range(n) if abs(A[i, i]) <= 1e-12]
+        names = [f"s{_AXES[i]}" for i in zeros]
+        if len(names) == 1:
+            cause = f"the scale factor {names[0]} is 0"
+        else:
+            cause = f"the scale factors {', '.join(names[:-1])} and {names[-1]} are 0"
+        return f"det = 0: {cause}, so {collapse}"
+
+    S = shear_form
+    if not projective and n == 2 and abs(S[0, 0] - 1) <= 1e-12 and abs(S[1, 1] - 1) <= 1e-12:
+        shx, shy = float(S[0, 1]), float(S[1, 0])
+        return (
+            "det = 0: the shear factors satisfy shx*shy = 1 "
+            f"({_fmt(shx)} × {_fmt(shy)} = 1), so {collapse}"
+        )
+
+    row_norms = np.linalg.norm(A, axis=1)
+    zero_rows = [i for i in range(n) if row_norms[i] <= 1e-12]
+    if zero_rows:
+        i = zero_rows[0]
+        if projective and i == n - 1:
+            cause = "the last row is all zeros (every point gets w = 0)"
+        elif projective:
+            cause = f"row {i} is all zeros"
+        else:
+            cause = f"row {i} is all zeros (every point gets the same {_AXES[i]})"
+        return f"det = 0: {cause}, so {collapse}"
+
+    col_norms = np.linalg.norm(A, axis=0)
+    zero_cols = [j for j in range(n) if col_norms[j] <= 1e-12]
+    if zero_cols and not projective:
+        j = zero_cols[0]
+        return (
+            f"det = 0: column {j} is all zeros (the {_AXES[j]} direction is squashed to "
+            f"nothing), so {collapse}"
+        )
+
+    if rank <= 1:
+        # No row is zero here, so every row is a multiple of row 0.
+        r = 0
+        base = A[r]
+        parts = [_combo(i, {r: float(A[i] @ base / (base @ base))}) for i in range(n) if i != r]
+        rows = " and ".join(parts)
+        return f"det = 0: the rows are multiples of each other ({rows}), so {collapse}"
+
+    # Rank n - 1: a left null vector y (yᵀA = 0) says which rows depend on which.
+    u, _, _ = np.linalg.svd(A)
+    y = u[:, -1]
+    support = [k for k in range(n) if abs(y[k]) > 1e-9 * float(np.max(np.abs(y)))]
+    if len(support) == 2:
+        i, j = support
+        relation = _combo(j, {i: float(-y[i] / y[j])})
+    else:
+        t = max(support, key=lambda k: abs(y[k]))
+        relation = _combo(t, {i: float(-y[i] / y[t]) for i in support if i != t})
+    return f"det = 0: the rows are dependent ({relation}), so {collapse}"
+
+
+def _dim_of(M: np.ndarray) -> int:
+    return M.shape[0] - 1
+
+
+def determinant(M) -> float:
+    """det M; for an affine matrix this is the det of its linear part (the signed area or
+    volume factor)."""
+    return _det(finite_matrix(M))
+
+
+def inverse(M) -> np.ndarray:
+    """M⁻¹, or SingularMatrixError whose ``reason`` explains why there is none."""
+    M = finite_matrix(M)
+    d = _dim_of(M)
+    if _is_affine(M):
+        A, t = M[:d, :d], M[:d, d]
+        if _is_singular(A):
+            raise SingularMatrixError(_singular_reason(A))
+        # Built from the blocks so that the inverse's last row is exactly (0, ..., 0, 1).
+        Ai = np.linalg.inv(A)
+        out = np.eye(d + 1)
+        out[:d, :d] = Ai
+        out[:d, d] = -Ai @ t
+    else:
+        if _is_singular(M):
+            raise SingularMatrixError(_singular_reason(M, projective=True))
+        out = np.linalg.inv(M)
+    return _finite_inverse(out)
+
+
+def _finite_inverse(out: np.ndarray) -> np.ndarray:
+    if not np.all(np.isfinite(out)):
+        raise SingularMatrixError(
+            "the matrix is invertible in principle, but its entries are so tiny that the "
+            "inverse is too large for floating-point numbers"
+        )
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# classification
+
+
+@dataclass(frozen=True)
+class Classification:
+    """kind: "linear" | "affine" | "projective"; metric: "rigid" | "similarity" | "general";
+    orientation: "preserving" | "reversing" | "degenerate"; factor: how areas (2D) or volumes
+    (3D) scale, |det| of the linear part; dim: 2 or 3.
+
+    For a projective matrix the factor changes from point to point; ``factor`` is then the
+    factor at the origin, |det M| / |w|^(d+1) with w = M[d, d] (inf when the origin is sent to
+    infinity), and the metric is "general".
+    """
+
+    kind: str
+    metric: str
+    orientation: str
+    factor: float
+    dim: int
+
+    def describe(self) -> str:
+        what = "area" if self.dim == 2 else "volume"
+        return (
+            f"{self.kind}, {self.metric}, orientation {self.orientation}, "
+            f"{what} factor {_fmt(self.factor).replace(chr(0x2212), '-')}"
+        )
+
+
+def _metric(A: np.ndarray) -> str:
+    d = A.shape[0]
+    G = A.T @ A
+    k2 = float(np.trace(G)) / d
+    if k2 == 0.0:
+        return "general"
+    if np.max(np.abs(G - np.eye(d))) <= METRIC_TOL:
+        return "rigid"
+    if np.max(np.abs(G / k2 - np.eye(d))) <= METRIC_TOL:
+        return "similarity"
+    return "general"
+
+
+def classify(M) -> Classification:
+    """What kind of map M is: see :class:`Classification`."""
+    M = finite_matrix(M)
+    d = _dim_of(M)
+    if _is_affine(M):
+        A, t = M[:d, :d], M[:d, d]
+        scale = max(1.0, float(np.max(np.abs(A))))
+        kind = "linear" if np.all(np.abs(t) <= 1e-12 * scale) else "affine"
+        singular = _is_singular(A)
+        sign = _orientation_sign(A)
+        factor = 0.0 if singular else abs(_det(A))
+        metric = "general" if singular else _metric(A)
+    else:
+        kind, metric = "projective", "general"
+        singular = _is_singular(M)
+        sign = _orientation_sign(M)
+        w = float(M[d, d])
+        if singular:
+            factor = 0.0
+        else:
+            factor = math.inf if w == 0.0 else abs(_det(M)) / abs(w) ** (d + 1)
+    if singular:
+        orientation = "degenerate"
+    else:
+        orientation = "preserving" if sign > 0 else "reversing"
+    return Classification(kind, metric, orientation, float(factor), d)
+
+
+# ---------------------------------------------------------------------------------------------
+# decomposition
+
+
+def _check_decomposable(M: np.ndarray, d: int) -> None:
+    if not _is_affine(M):
+        last = ", ".join(_fmt(x) for x in M[-1])
+        want = ", ".join(["0"] * d + ["1"])
+        raise TransformError(
+            f"the last row is ({last}), not ({want}): a projective matrix has no "
+            "T·R·Sh·S decomposition"
+        )
+    A = M[:d, :d]
+    if _is_singular(A):
+        raise SingularMatrixError(
+            f"{_singular_reason(A)}; a collapsed map has no T·R·Sh·S decomposition "
+            "(one scale factor would be 0 and the rotation undefined)"
+        )
+
+
+@dataclass(frozen=True)
+class Decomposition2D:
+    """M = T(tx, ty) · R(angle) · Sh(shear, 0) · S(sx, sy), with sx >= 0.
+
+    A reflection is carried by sy < 0; ``angle`` is in radians, in (-π, π].
+    """
+
+    translation: tuple[float, float]
+    angle: float
+    shear: float
+    scale: tuple[float, float]
+
+    def factors(self) -> list[tuple[str, np.ndarray]]:
+        """(label, matrix) pairs in written order: T, R, Sh, S."""
+        tx, ty = self.translation
+        sx, sy = self.scale
+        return [
+            (f"T({_fmt(tx)}, {_fmt(ty)})", translate2d(tx, ty)),
+            (f"R({_fmt_deg(self.angle)})", rotate2d(self.angle)),
+            (f"Sh({_fmt(self.shear)}, 0)", shear2d(self.shear, 0.0)),
+            (f"S({_fmt(sx)}, {_fmt(sy)})", scale2d(sx, sy)),
+        ]
+
+    def recompose(self) -> np.ndarray:
+        out = np.eye(3)
+        for _, m in self.factors():
+            out = out @ m
+        return out
+
+
+def decompose2d(M) -> Decomposition2D:
+    """Split an invertible affine 3x3 matrix into T · R · Sh · S (QR of its linear part).
+
+    The linear part is A = R · U with U = Sh·S = [[sx, shear·sy], [0, sy]] upper triangular:
+    the first column of A fixes sx (its length) and the angle (its direction); the rest of U
+    is Rᵀ·A. Raises SingularMatrixError or TransformError with the reason when there is none.
+    """
+    M = finite_matrix(M, sizes=(3,))
+    _check_decomposable(M, 2)
+    A = M[:2, :2]
+    a0 = A[:, 0]
+    sx = math.hypot(a0[0], a0[1])
+    angle = math.atan2(a0[1], a0[0])
+    c, s = a0[0] / sx, a0[1] / sx
+    u01 = c * A[0, 1] + s * A[1, 1]
+    sy = -s * A[0, 1] + c * A[1, 1]
+    shear = u01 / sy
+    _check_finite_decomposition((shear,))
+    return Decomposition2D(
+        translation=(float(M[0, 2]), float(M[1, 2])),
+        angle=float(angle),
+        shear=float(shear),
+        scale=(float(sx), float(sy)),
+    )
+
+
+def _check_finite_decomposition(values) -> None:
+    if not all(math.isfinite(v) for v in values):
+        raise SingularMatrixError(
+            "the matrix is so close to singular that its shear factor is too large for "
+            "floating-point numbers; no T·R·Sh·S decomposition can be shown"
+        )
+
+
+def _axis_angle(R: np.ndarray) -> tuple[np.ndarray, float]:
+    """Axis and angle in [0, π] of a rotation matrix, stable near 0 and near π."""
+    skew = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    sin = float(np.linalg.norm(skew))
+    cos = (float(np.trace(R)) - 1.0) / 2.0
+    angle = math.atan2(sin, cos)
+    if angle < 1e-12:
+        return np.array([0.0, 0.0, 1.0]), 0.0
+    if cos > -0.9:
+        return skew / sin, angle
+    # Near 180° the skew part vanishes, but R + Rᵀ - 2·cos·I = 2·(1 - cos)·a·aᵀ still holds
+    # the axis a in every non-zero column.
+    B = R + R.T - 2.0 * cos * np.eye(3)
+    col = B[:, int(np.argmax(np.linalg.norm(B, axis=0)))]
+    axis = col / np.linalg.norm(col)
+    if float(axis @ skew) < 0:
+        axis = -axis
+    return axis, angle
+
+
+@dataclass(frozen=True, eq=False)
+class Decomposition3D:
+    """M = T · R · Sh · S with R a proper rotation (det +1) and
+    Sh = [[1, xy, xz], [0, 1, yz], [0, 0, 1]] unit upper triangular.
+
+    sx, sy >= 0; a reflection is carried by sz < 0. In the lecture's shears,
+    Sh = ShY(0, yz) · ShX(xy, xz).
+    """
+
+    translation: tuple[float, float, float]
+    rotation: np.ndarray
+    shear: tuple[float, float, float]
+    scale: tuple[float, float, float]
+
+    def _shear_matrix(self) -> np.ndarray:
+        xy, xz, yz = self.shear
+        m = np.eye(4)
+        m[0, 1], m[0, 2], m[1, 2] = xy, xz, yz
+        return m
+
+    def _rotation_label(self) -> str:
+        axis, angle = _axis_angle(self.rotation)
+        if angle == 0.0:
+            return "R(0°)"
+        ax = ", ".join(_fmt(c) for c in axis)
+        return f"R({_fmt_deg(angle)} about ({ax}))"
+
+    def factors(self) -> list[tuple[str, np.ndarray]]:
+        """(label, matrix) pairs in written order: T, R, Sh, S."""
+        r4 = np.eye(4)
+        r4[:3, :3] = self.rotation
+        t = ", ".join(_fmt(c) for c in self.translation)
+        sh = ", ".join(_fmt(c) for c in self.shear)
+        sc = ", ".join(_fmt(c) for c in self.scale)
+        return [
+            (f"T({t})", translate3d(*self.translation)),
+            (self._rotation_label(), r4),
+            (f"Sh({sh})", self._shear_matrix()),
+            (f"S({sc})", scale3d(*self.scale)),
+        ]
+
+    def recompose(self) -> np.ndarray:
+        out = np.eye(4)
+        for _, m in self.factors():
+            out = out @ m
+        return out
+
+
+def decompose3d(M) -> Decomposition3D:
+    """Split an invertible affine 4x4 matrix into T · R · Sh · S (QR of its linear part).
+
+    A = R · U with U = Sh·S upper triangular; Householder QR gives it up to signs, which are
+    fixed so that sx, sy > 0 and det R = +1 (a reflection then shows up as sz < 0).
+    """
+    M = finite_matrix(M, sizes=(4,))
+    _check_decomposable(M, 3)
+    A = M[:3, :3]
+    Q, U = np.linalg.qr(A)
+    signs = np.where(np.diag(U) < 0, -1.0, 1.0)
+    Q = Q * signs  # flips columns of Q
+    U = signs[:, None] * U  # and the matching rows of U, so Q·U is unchanged
+    if _det(Q) < 0:
+        Q[:, 2] = -Q[:, 2]
+        U[2, :] = -U[2, :]
+    sx, sy, sz = float(U[0, 0]), float(U[1, 1]), float(U[2, 2])
+    _check_finite_decomposition((U[0, 1] / sy, U[0, 2] / sz, U[1, 2] / sz))
+    return Decomposition3D(
+        translation=(float(M[0, 3]), float(M[1, 3]), float(M[2, 3])),
+        rotation=Q,
+        shear=(float(U[0, 1] / sy), float(U[0, 2] / sz), float(U[1, 2] / sz)),
+        scale=(sx, sy, sz),
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# everything at once
+
+
+@dataclass(frozen=True, eq=False)
+class Analysis:
+    """All of the above for one matrix, for the analysis panel and the command line."""
+
+    det: float
+    inverse: np.ndarray | None
+    inverse_reason: str | None
+    classification: Classification
+    decomposition: Decomposition2D | Decomposition3D | None
+    decomposition_reason: str | None
+
+
+def analyze(M) -> Analysis:
+    """Determinant, inverse (or why not), classification and decomposition (or why not)."""
+    M = finite_matrix(M)
+    try:
+        inv, inv_reason = inverse(M), None
+    except SingularMatrixError as e:
+        inv, inv_reason = None, e.reason
+    try:
+        dec = decompose2d(M) if M.shape[0] == 3 else decompose3d(M)
+        dec_reason = None
+    except TransformError as e:
+        dec, dec_reason = None, str(e)
+    return Analysis(
+        det=determinant(M),
+        inverse=inv,
+        inverse_reason=inv_reason,
+        classification=classify(M),
+        decomposition=dec,
+        decomposition_reason=dec_reason,
+    )
