@@ -332,9 +332,10 @@ class QtMainWindow(QMainWindow):
         name = self.document_path.name if self.document_path else None
         stack = getattr(self.current_lab, "undo_stack", None)
         dirty = stack is not None and not stack.is_clean
-        title = "TransformLab" if not name else f"{name} — TransformLab"
+        # Qt draws the "modified" mark where the [*] placeholder stands, as platforms expect.
+        title = "TransformLab[*]" if not name else f"{name}[*] — TransformLab"
+        self.setWindowTitle(title)
         self.setWindowModified(dirty)
-        self.setWindowTitle(("*" if dirty else "") + title)
 
     def _show_status(self, text: str, ms: int = 5000):
         self.statusBar().showMessage(text, ms)

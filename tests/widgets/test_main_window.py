@@ -1,0 +1,184 @@
+"""The main window as a user meets it: menus, labs, undo labels, files, autosave, settings."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtGui import QFontDatabase
+from PySide6.QtWidgets import QApplication
+
+import app
+from state import files
+from widgets import main_window as mw
+
+ROOT = Path(__file__).resolve().parents[2]
+REQUIRED_NAMES = [
+    "palette",
+    "stack",
+    "stackText",
+    "matrixPanel",
+    "analysisPanel",
+    "canvas2d",
+    "stepSlider",
+    "conventionSwitch",
+]
+
+
+@pytest.fixture
+def window(qtbot, tmp_path, monkeypatch):
+    monkeypatch.setenv("TRANSFORMLAB_DATA_DIR", str(tmp_path / "data"))
+    win = app.build_main_window([])
+    qtbot.addWidget(win)
+    yield win
+    win.lab("workbench2d").undo_stack.set_clean()
+
+
+def test_fonts_are_installed(qapp):
+    # Without fonts Qt draws empty boxes and says nothing (HEADLESS.md).
+    assert "DejaVu Sans" in QFontDatabase.families()
+
+
+def test_window_title_menus_and_labs(window):
+    assert "TransformLab" in window.windowTitle()
+    menus = [a.text().replace("&", "") for a in window.menuBar().actions()]
+    assert menus == ["File", "Edit", "View", "Lab", "Help"]
+    assert window.tabs.count() >= 1
+    assert window.current_lab.objectName() == "workbench2d"
+
+
+def test_every_required_control_has_its_object_name_and_accessible_name(window):
+    from PySide6.QtWidgets import QWidget
+
+    for name in REQUIRED_NAMES:
+        widget = window.findChild(QWidget, name)
+        assert widget is not None, name
+        assert widget.accessibleName(), name
+
+
+def test_stack_argument_opens_workbench(qtbot):
+    win = app.build_main_window(["--stack", "T(3,2) R(90deg) T(-3,-2)"])
+    qtbot.addWidget(win)
+    wb = win.lab("workbench2d").workbench
+    np.testing.assert_allclose(wb.transformed_vertices(), [[3, 1], [3, 3], [2, 1]], atol=1e-12)
+    win.lab("workbench2d").undo_stack.set_clean()
+
+
+def test_undo_menu_names_the_action(window):
+    from state.notation import parse_block
+
+    wb = window.lab("workbench2d").workbench
+    wb.add_block(parse_block("S(2, 1)"))
+    assert window.undo_action.text() == "Undo Add Scale"
+    window.undo_action.trigger()
+    assert not wb.stack.blocks
+    assert window.redo_action.text() == "Redo Add Scale"
+    window.redo_action.trigger()
+    assert len(wb.stack.blocks) == 1
+    keys = {s.toString() for s in window.redo_action.shortcuts()}
+    assert {"Ctrl+Shift+Z", "Ctrl+Y"} <= keys
+    assert window.undo_action.shortcut().toString() == "Ctrl+Z"
+
+
+def test_save_open_and_recent(window, tmp_path):
+    wb = window.lab("workbench2d").workbench
+    wb.set_stack_text("R(30deg) S(2, 1)")
+    path = tmp_path / "hw.tlab"
+    assert window.save_to(path)
+    assert window.lab("workbench2d").undo_stack.is_clean
+    assert "hw.tlab" in window.windowTitle()
+    wb.set_stack_text("T(1, 1)")
+    window.lab("workbench2d").undo_stack.set_clean()
+    assert window.open_file(path)
+    assert wb.stack.to_text() == "R(30deg) S(2, 1)"
+    assert str(path.resolve()) == window.recent_files()[0]
+
+
+def test_open_damaged_file_keeps_work(window, tmp_path, monkeypatch):
+    shown = []
+    monkeypatch.setattr(mw.QMessageBox, "warning", lambda *a: shown.append(a[2]))
+    wb = window.lab("workbench2d").workbench
+    wb.set_stack_text("R(30deg)")
+    bad = tmp_path / "bad.tlab"
+    bad.write_text("{broken")
+    assert not window.open_file(bad)
+    assert "not valid JSON" in shown[0]
+    assert wb.stack.to_text() == "R(30deg)"
+
+
+def test_settings_survive_a_restart(qtbot, tmp_path, monkeypatch):
+    monkeypatch.setenv("TRANSFORMLAB_CONFIG_DIR", str(tmp_path / "cfg"))
+    win = app.build_main_window([])
+    qtbot.addWidget(win)
+    win.lab("workbench2d").workbench.update_settings(convention="row", decimals=2, angle_unit="rad")
+    win.lab("workbench2d").undo_stack.set_clean()
+    win.close()
+    again = app.build_main_window([])
+    qtbot.addWidget(again)
+    s = again.lab("workbench2d").workbench.settings
+    assert (s.convention, s.decimals, s.angle_unit) == ("row", 2, "rad")
+
+
+def test_autosave_written_only_with_unsaved_work(window, tmp_path):
+    data = Path(os.environ["TRANSFORMLAB_DATA_DIR"])
+    assert not window.autosave()
+    window.lab("workbench2d").workbench.set_stack_text("S(3, 3)")
+    assert window.autosave()
+    saved = files.read_autosave(data)
+    assert saved["labs"]["workbench2d"]["stack"] == "S(3, 3)"
+
+
+def test_autosave_recovery_after_the_process_is_killed(qtbot, tmp_path, monkeypatch):
+    env = dict(os.environ)
+    env.update(
+        TRANSFORMLAB_DATA_DIR=str(tmp_path / "data"),
+        TRANSFORMLAB_CONFIG_DIR=str(tmp_path / "cfg"),
+        TRANSFORMLAB_AUTOSAVE_MS="200",
+    )
+    proc = subprocess.Popen(
+        [sys.executable, str(ROOT / "app.py"), "--stack", "T(3,2) R(90deg) T(-3,-2)"],
+        env=env,
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
+    autosave = tmp_path / "data" / files.AUTOSAVE_NAME
+    try:
+        deadline = time.monotonic() + 30
+        while not autosave.exists() and time.monotonic() < deadline:
+            assert proc.poll() is None, proc.stderr.read().decode()
+            time.sleep(0.1)
+        assert autosave.exists(), "no autosave within 30 s"
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(10)
+    monkeypatch.setenv("TRANSFORMLAB_DATA_DIR", str(tmp_path / "data"))
+    monkeypatch.setenv("TRANSFORMLAB_RESTORE", "yes")
+    win = app.build_main_window([])
+    qtbot.addWidget(win)
+    assert win.offer_recovery()
+    wb = win.lab("workbench2d").workbench
+    np.testing.assert_allclose(wb.transformed_vertices(), [[3, 1], [3, 3], [2, 1]], atol=1e-12)
+    assert not autosave.exists()
+
+
+def test_about_and_shortcuts_do_not_crash(window, monkeypatch):
+    seen = []
+    monkeypatch.setattr(mw.QMessageBox, "about", lambda *a: seen.append(a[2]))
+    monkeypatch.setattr(mw.QMessageBox, "information", lambda *a: seen.append(a[2]))
+    window.show_about()
+    window.show_shortcuts()
+    assert "TransformLab" in seen[0]
+    assert "Ctrl+Z" in seen[1]
+
+
+def test_czech_ui(qtbot):
+    win = app.build_main_window(["--lang", "cs"])
+    qtbot.addWidget(win)
+    menus = [a.text().replace("&", "") for a in win.menuBar().actions()]
+    assert menus == ["Soubor", "Úpravy", "Zobrazení", "Laboratoř", "Nápověda"]
+    QApplication.processEvents()
