@@ -1,0 +1,941 @@
+"""The matrix panel: each enabled block's matrix and their product M, drawn as in a textbook.
+
+The product is painted by one ``QtProductView`` (a QWidget with QPainter, inside a horizontal
+QScrollArea) rather than a grid of labels: a 100-block stack would otherwise mean thousands of
+child widgets to create and lay out on every edit. Long products are elided in the middle, so
+an edit formats and measures only the handful of factors a student can actually read.
+
+Column vectors (P' = M·P) show M = Bₙ···B₂·B₁; row vectors (P' = P·Mᵀ) show every matrix
+transposed and the product reversed, Mᵀ = B₁ᵀ·B₂ᵀ···Bₙᵀ, which reads left to right in the
+order the blocks are applied. Both are views of the same column-vector state (DESIGN.md).
+
+Copying: text and LaTeX follow the shown convention (Mᵀ for row vectors); NumPy and GLM code
+is always the column-vector M, because that is what ``M @ p`` and ``glm::mat * vec`` expect.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from PySide6.QtCore import QEasingCurve, QPointF, QRectF, QSize, Qt, QTimer, QVariantAnimation
+from PySide6.QtCore import Signal as QtSignal
+from PySide6.QtGui import (
+    QAction,
+    QColor,
+    QFont,
+    QFontMetricsF,
+    QGuiApplication,
+    QPainter,
+    QPalette,
+    QPen,
+)
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QFrame,
+    QHBoxLayout,
+    QLabel,
+    QMenu,
+    QPushButton,
+    QScrollArea,
+    QSizePolicy,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state.formatting import format_matrix, format_number
+from state.i18n import register, tr
+from widgets import style
+
+register(
+    {
+        "Matrix panel": "Panel matic",
+        "Convention": "Konvence",
+        "Convention:": "Konvence:",
+        "Column vectors: P' = M·P": "Sloupcové vektory: P' = M·P",
+        "Row vectors: P' = P·Mᵀ": "Řádkové vektory: P' = P·Mᵀ",
+        "GLM and OpenGL use column vectors; DirectX and some textbooks use row vectors — "
+        "the same transformation, transposed.": "GLM a OpenGL používají sloupcové vektory; "
+        "DirectX a některé učebnice řádkové vektory — je to stejná transformace, "
+        "jen transponovaná.",
+        "Copy M as": "Kopírovat M jako",
+        "Copy the composed matrix M to the clipboard": "Zkopírovat složenou matici M do schránky",
+        "Text": "Text",
+        "LaTeX (bmatrix)": "LaTeX (bmatrix)",
+        "NumPy": "NumPy",
+        "GLM (C++)": "GLM (C++)",
+        "Copy M as text": "Kopírovat M jako text",
+        "Copy M as LaTeX (bmatrix)": "Kopírovat M jako LaTeX (bmatrix)",
+        "Copy M as NumPy code": "Kopírovat M jako kód NumPy",
+        "Copy M as GLM (C++) code": "Kopírovat M jako kód GLM (C++)",
+        "Copied {what} as {fmt}": "Matice {what} zkopírována jako {fmt}",
+        "NumPy and GLM code is always the column-vector M; text and LaTeX follow the shown "
+        "convention.": "Kód NumPy a GLM je vždy matice M pro sloupcové vektory; text a LaTeX "
+        "odpovídají zobrazené konvenci.",
+        "Show all factors": "Zobrazit všechny činitele",
+        "Draw every block's matrix instead of eliding the middle of a long product": "Vykreslit "
+        "matici každého bloku místo vynechání středu dlouhého součinu",
+        "{n} more": "dalších {n}",
+        "The stack is empty, so M is the identity matrix.": "Zásobník je prázdný, takže M je "
+        "jednotková matice.",
+        "Not in the product (disabled): {labels}": "Není v součinu (vypnuto): {labels}",
+        "Step-through: {k} of {n} blocks applied; dimmed factors are not applied yet.": (
+            "Krokování: použito {k} z {n} bloků; ztlumení činitelé ještě nejsou použiti."
+        ),
+        "Matrix product": "Součin matic",
+        "The blocks' matrices and their product M": "Matice bloků a jejich součin M",
+        "applied so far": "dosud použito",
+        "Choose how points are written: as columns (GLM, OpenGL) or as rows (DirectX)": "Zvolte, "
+        "jak se zapisují body: jako sloupce (GLM, OpenGL), nebo jako řádky (DirectX)",
+        "Change convention": "Změnit konvenci",
+    }
+)
+
+FORMATS = ("text", "latex", "numpy", "glm")
+_FORMAT_TITLES = {
+    "text": "Text",
+    "latex": "LaTeX (bmatrix)",
+    "numpy": "NumPy",
+    "glm": "GLM (C++)",
+}
+_FORMAT_ACTIONS = {
+    "text": ("copyAsText", "Copy M as text"),
+    "latex": ("copyAsLatex", "Copy M as LaTeX (bmatrix)"),
+    "numpy": ("copyAsNumpy", "Copy M as NumPy code"),
+    "glm": ("copyAsGlm", "Copy M as GLM (C++) code"),
+}
+
+_SUBSCRIPTS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
+TRANSPOSE = "ᵀ"
+
+
+def subscript(n: int) -> str:
+    return str(n).translate(_SUBSCRIPTS)
+
+
+@functools.lru_cache(maxsize=8192)
+def _number(x: float, decimals: int, exact: bool) -> str:
+    # Stacks repeat the same few values (0, 1, cos 30°...) in every factor, and a drag
+    # re-formats them on every mouse move, so the formatter's answers are worth keeping.
+    return format_number(x, decimals=decimals, exact=exact)
+
+
+def format_entries(m: np.ndarray, decimals: int, exact: bool) -> list[list[str]]:
+    """The shown text of every entry of ``m`` (rows of strings), as format_number writes it."""
+    return [[_number(float(x), decimals, exact) for x in row] for row in np.asarray(m)]
+
+
+def typeset(text: str) -> str:
+    # format_number writes ASCII "-" (it must paste into code); on screen the typographic
+    # minus is as wide as "+" and lines columns up the way a printed matrix does.
+    return text.replace("-", "\u2212")
+
+
+def transposed_label(label: str) -> str:
+    # "T(3, 2)⁻¹ᵀ" would read as the inverse of a transpose sign; bracket anything compound.
+    if len(label) <= 2:
+        return label + TRANSPOSE
+    return f"({label}){TRANSPOSE}" if label.endswith("⁻¹") else label + TRANSPOSE
+
+
+# ---- the painted product -------------------------------------------------------------------
+
+
+@dataclass
+class MatrixFigure:
+    """One bracketed matrix with a label (and a smaller sub-label) underneath."""
+
+    texts: list[list[str]]
+    label: str = ""
+    sublabel: str = ""
+    tone: str = "normal"  # "normal" | "dim" (not applied yet) | "partial" (being applied)
+    bold: bool = False
+    highlight: frozenset = frozenset()  # (row, col) of the shown matrix
+
+
+@dataclass
+class Operator:
+    """A "·" or "=" between factors, or the "···" standing for an elided run of factors."""
+
+    text: str
+    label: str = ""
+    sublabel: str = ""
+    tone: str = "normal"
+
+
+class QtProductView(QWidget):
+    """Paints a row of matrices and operators: [B₃]·[B₂]·[B₁] = [M]."""
+
+    def __init__(
+        self, parent: QWidget | None = None, pad_left: bool = True, pad_right: bool = True
+    ) -> None:
+        super().__init__(parent)
+        self.setObjectName("productView")
+        self._pad_sides = (pad_left, pad_right)
+        self.setAutoFillBackground(True)
+        self.setBackgroundRole(QPalette.ColorRole.Base)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self._items: list[MatrixFigure | Operator] = []
+        self._layout: list[tuple[float, float, dict]] = []  # (x, width, geometry) per item
+        self._size = QSize(0, 0)
+        self._highlight_level = 0.0
+        self._metrics()
+
+    # -- content --
+
+    def set_items(self, items: list[MatrixFigure | Operator]) -> None:
+        self._items = list(items)
+        self._relayout()
+
+    def set_padding(self, left: bool, right: bool) -> None:
+        """Whether the product keeps its margin on each side (off where views sit side by side)."""
+        self._pad_sides = (left, right)
+
+    def items(self) -> list[MatrixFigure | Operator]:
+        return list(self._items)
+
+    def set_highlight_level(self, level: float) -> None:
+        self._highlight_level = max(0.0, min(1.0, float(level)))
+        self.update()
+
+    def item_rect(self, index: int) -> QRectF:
+        x, w, _ = self._layout[index]
+        return QRectF(x, 0, w, self._size.height())
+
+    # -- geometry --
+
+    def _metrics(self) -> None:
+        base = QFont(self.font())
+        size = base.pointSizeF() if base.pointSizeF() > 0 else 10.0
+        self._entry_font = QFont(base)
+        self._entry_font.setPointSizeF(size * 1.15)
+        self._label_font = QFont(base)
+        self._bold_font = QFont(base)
+        self._bold_font.setBold(True)
+        self._sub_font = QFont(base)
+        self._sub_font.setPointSizeF(size * 0.85)
+        self._op_font = QFont(base)
+        self._op_font.setPointSizeF(size * 1.6)
+        self._fm = QFontMetricsF(self._entry_font)
+        self._widths: dict[str, float] = {}
+        self._lfm = QFontMetricsF(self._bold_font)
+        self._sfm = QFontMetricsF(self._sub_font)
+        self._ofm = QFontMetricsF(self._op_font)
+        em = self._fm.horizontalAdvance("M")
+        self._em = em
+        self._pad = round(em * 0.6)
+        self._row_h = self._fm.height() * 1.3
+        self._col_gap = em * 1.0
+        self._bracket_w = max(5.0, em * 0.4)
+        self._inner = em * 0.45
+        self._vpad = em * 0.2
+        self._label_gap = em * 0.3
+
+    def _entry_width(self, text: str) -> float:
+        # A long product repeats the same few entries ("0", "1", "0.940"); measuring each
+        # text once keeps a 100-factor relayout cheap.
+        width = self._widths.get(text)
+        if width is None:
+            width = self._widths[text] = self._fm.horizontalAdvance(typeset(text))
+        return width
+
+    def _rows(self) -> int:
+        return max((len(it.texts) for it in self._items if isinstance(it, MatrixFigure)), default=3)
+
+    def _matrix_height(self) -> float:
+        return self._rows() * self._row_h + 2 * self._vpad
+
+    def _relayout(self) -> None:
+        x = float(self._pad if self._pad_sides[0] else 0)
+        self._layout = []
+        for item in self._items:
+            label_w = max(
+                self._lfm.horizontalAdvance(typeset(item.label)),
+                self._sfm.horizontalAdvance(item.sublabel),
+            )
+            if isinstance(item, MatrixFigure):
+                cols = max((len(r) for r in item.texts), default=0)
+                col_w = [
+                    max(self._entry_width(r[c]) for r in item.texts if c < len(r))
+                    for c in range(cols)
+                ]
+                body = sum(col_w) + self._col_gap * max(cols - 1, 0) + 2 * self._inner
+                mat_w = body + 2 * self._bracket_w * 0.25  # the bracket's stroke sits outside
+                w = max(mat_w, label_w) + self._em * 0.1
+                geo = {"col_w": col_w, "mat_w": mat_w}
+            else:
+                op_w = self._ofm.horizontalAdvance(item.text) + self._em * 0.7
+                w = max(op_w, label_w + self._em * 0.4)
+                geo = {}
+            self._layout.append((x, w, geo))
+            x += w
+        width = math.ceil(x + (self._pad if self._pad_sides[1] else 0))
+        has_sub = any(item.sublabel for item in self._items)
+        height = math.ceil(
+            2 * self._pad
+            + self._matrix_height()
+            + self._label_gap
+            + self._lfm.height()
+            + (self._sfm.height() if has_sub else 0)
+            + 2 * self._bracket_w * 0.2
+        )
+        self._size = QSize(width, height)
+        self.setMinimumSize(self._size)
+        self.updateGeometry()
+        self.update()
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        return self._size
+
+    def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        return self._size
+
+    def changeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        if event.type() == event.Type.FontChange:
+            self._metrics()
+            self._relayout()
+        super().changeEvent(event)
+
+    # -- painting --
+
+    def _tone_color(self, tone: str) -> QColor:
+        pal = self.palette()
+        color = QColor(pal.color(QPalette.ColorRole.Text))
+        if tone == "dim":
+            color.setAlphaF(0.35)
+        return color
+
+    def paintEvent(self, event) -> None:  # noqa: N802 - Qt override
+        painter = QPainter(self)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        painter.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
+        exposed = event.rect()
+        top = self._pad + self._bracket_w * 0.2
+        mat_h = self._matrix_height()
+        # Paint only what the scroll area exposes: a wide "show all" product costs no more.
+        for item, (x, w, geo) in zip(self._items, self._layout):
+            if x > exposed.right() + 1 or x + w < exposed.left() - 1:
+                continue
+            if isinstance(item, MatrixFigure):
+                self._paint_matrix(painter, item, x, w, geo, top, mat_h)
+            else:
+                self._paint_operator(painter, item, x, w, top, mat_h)
+        painter.end()
+
+    def _paint_labels(self, painter: QPainter, item, x: float, w: float, y: float) -> None:
+        color = self._tone_color(item.tone)
+        if item.tone == "partial":
+            color = QColor(style.COLORS["highlight"])
+        painter.setPen(color)
+        painter.setFont(self._bold_font if getattr(item, "bold", False) else self._label_font)
+        lh = self._lfm.height()
+        painter.drawText(QRectF(x, y, w, lh), Qt.AlignmentFlag.AlignCenter, typeset(item.label))
+        if item.sublabel:
+            sub = QColor(color)
+            sub.setAlphaF(color.alphaF() * 0.7)
+            painter.setPen(sub)
+            painter.setFont(self._sub_font)
+            painter.drawText(
+                QRectF(x, y + lh, w, self._sfm.height()),
+                Qt.AlignmentFlag.AlignCenter,
+                item.sublabel,
+            )
+
+    def _paint_matrix(self, painter, item: MatrixFigure, x, w, geo, top, mat_h) -> None:
+        col_w, mat_w = geo["col_w"], geo["mat_w"]
+        left = x + (w - mat_w) / 2
+        right = left + mat_w
+        bottom = top + mat_h
+        color = self._tone_color(item.tone)
+        ext = self._bracket_w * 0.2  # brackets reach a little past the first and last row
+
+        pen = QPen(color, max(1.4, self._em / 9))
+        pen.setCapStyle(Qt.PenCapStyle.FlatCap)
+        pen.setJoinStyle(Qt.PenJoinStyle.MiterJoin)
+        painter.setPen(pen)
+        bw = self._bracket_w
+        painter.drawPolyline(
+            [
+                QPointF(left + bw, top - ext),
+                QPointF(left, top - ext),
+                QPointF(left, bottom + ext),
+                QPointF(left + bw, bottom + ext),
+            ]
+        )
+        painter.drawPolyline(
+            [
+                QPointF(right - bw, top - ext),
+                QPointF(right, top - ext),
+                QPointF(right, bottom + ext),
+                QPointF(right - bw, bottom + ext),
+            ]
+        )
+
+        level = self._highlight_level
+        hl = QColor(style.COLORS["highlight"])
+        painter.setFont(self._entry_font)
+        cx = left + self._inner + self._bracket_w * 0.25
+        col_x = []
+        for cw in col_w:
+            col_x.append(cx)
+            cx += cw + self._col_gap
+        for r, row in enumerate(item.texts):
+            y = top + self._vpad + r * self._row_h
+            for c, text in enumerate(row):
+                cell = QRectF(col_x[c], y, col_w[c], self._row_h)
+                if level > 0 and (r, c) in item.highlight:
+                    back = QColor(hl)
+                    back.setAlphaF(0.55 * level)
+                    painter.setPen(Qt.PenStyle.NoPen)
+                    painter.setBrush(back)
+                    m = self._col_gap * 0.35
+                    painter.drawRoundedRect(cell.adjusted(-m, 1, m, -1), 3, 3)
+                    painter.setBrush(Qt.BrushStyle.NoBrush)
+                painter.setPen(color)
+                painter.drawText(cell, Qt.AlignmentFlag.AlignCenter, typeset(text))
+        self._paint_labels(painter, item, x, w, bottom + ext + self._label_gap)
+
+    def _paint_operator(self, painter, item: Operator, x, w, top, mat_h) -> None:
+        painter.setPen(self._tone_color(item.tone))
+        painter.setFont(self._op_font)
+        painter.drawText(QRectF(x, top, w, mat_h), Qt.AlignmentFlag.AlignCenter, item.text)
+        if item.label or item.sublabel:
+            ext = self._bracket_w * 0.2
+            self._paint_labels(painter, item, x, w, top + mat_h + ext + self._label_gap)
+
+
+class QtProductScroll(QScrollArea):
+    """A horizontal scroller exactly as tall as its product, plus the scroll bar when needed."""
+
+    def __init__(
+        self, view: QtProductView, parent: QWidget | None = None, snug: bool = False
+    ) -> None:
+        super().__init__(parent)
+        self._view = view
+        self._snug = snug  # no wider than the product, so what follows it sits right after it
+        self.setWidget(view)
+        self.setWidgetResizable(True)
+        self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+        self.viewport().setBackgroundRole(QPalette.ColorRole.Base)
+        self.viewport().setAutoFillBackground(True)
+
+    def fit(self) -> None:
+        frame = 2 * self.frameWidth()
+        # Reserving the scroll bar always would leave an empty strip under short products.
+        needed = self._view.minimumWidth() > self.width() - frame
+        bar = self.horizontalScrollBar().sizeHint().height() if needed else 0
+        height = self._view.minimumHeight() + frame + bar
+        if height != self.height() or self.minimumHeight() != height:
+            self.setFixedHeight(height)
+        if self._snug:
+            self.setMaximumWidth(self._view.minimumWidth() + frame)
+            self.updateGeometry()
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        if not self._snug:
+            return super().sizeHint()
+        frame = 2 * self.frameWidth()
+        return QSize(self._view.minimumWidth() + frame, self.height())
+
+    def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        return QSize(min(120, self._view.minimumWidth()), self.height())
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().resizeEvent(event)
+        self.fit()
+
+
+def product_items(
+    factors: list[MatrixFigure], result: MatrixFigure | None, eq: str = "="
+) -> list[MatrixFigure | Operator]:
+    """Factors separated by "·" (an Operator in the list is kept as it is), then "= result"."""
+    items: list[MatrixFigure | Operator] = []
+    for f in factors:
+        if items and isinstance(f, MatrixFigure) and isinstance(items[-1], MatrixFigure):
+            items.append(Operator("·"))
+        items.append(f)
+    if result is not None:
+        if items:
+            items.append(Operator(eq))
+        items.append(result)
+    return items
+
+
+# ---- the panel -----------------------------------------------------------------------------
+
+
+class QtMatrixPanel(QWidget):
+    """Each enabled block's matrix and the composed M, for 2D (3x3) and 3D (4x4) workbenches.
+
+    Public API: ``copy_matrix(fmt)`` / ``matrix_text(fmt)`` for fmt in FORMATS (the Edit menu
+    calls them), ``highlighted_entries()`` (entries of M, in column-vector indexing, that the
+    last edit changed and are still lit), ``result_texts()`` / ``factor_texts()`` /
+    ``factor_labels()`` (what is shown, for tests and automation), ``copy_actions()``.
+    """
+
+    MAX_FACTORS = 8  # more enabled blocks than this and the middle of the product is elided
+    KEEP_ENDS = 2  # factors kept at each end of an elided product
+    HIGHLIGHT_MS = 1000
+
+    copied = QtSignal(str)  # the format, after the clipboard was set
+
+    def __init__(self, workbench, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self._wb = workbench
+        self.setObjectName("matrixPanel")
+        self.setAccessibleName(tr("Matrix panel"))
+        self._result_m_texts: list[list[str]] | None = None
+        self._highlight: frozenset = frozenset()
+        self._show_all = False
+        self._build()
+        self._anim = QVariantAnimation(self)
+        self._anim.setStartValue(1.0)
+        self._anim.setEndValue(0.0)
+        self._anim.setDuration(self.HIGHLIGHT_MS)
+        # Stay bright for a moment, then fade: a quick edit is noticed, a slow drag stays lit.
+        self._anim.setEasingCurve(QEasingCurve.Type.InQuad)
+        self._anim.valueChanged.connect(self._result_view.set_highlight_level)
+        self._anim.finished.connect(self._on_highlight_end)
+        self._connect_state()
+        self._sync_convention()
+        self._refresh()
+
+    def _build(self) -> None:
+        self.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
+        self.customContextMenuRequested.connect(self._show_context_menu)
+
+        self._convention = QComboBox(self)
+        self._convention.setObjectName("conventionSwitch")
+        self._convention.setAccessibleName(tr("Convention"))
+        self._convention.setToolTip(
+            tr("Choose how points are written: as columns (GLM, OpenGL) or as rows (DirectX)")
+        )
+        self._convention.addItem(tr("Column vectors: P' = M·P"), "column")
+        self._convention.addItem(tr("Row vectors: P' = P·Mᵀ"), "row")
+        self._convention.currentIndexChanged.connect(self._on_convention_pick)
+        convention_label = QLabel(tr("Convention:"), self)
+        convention_label.setBuddy(self._convention)
+
+        self._actions: dict[str, QAction] = {}
+        self._copy_menu = QMenu(self)
+        self._copy_menu.setObjectName("copyMatrixMenu")
+        for fmt in FORMATS:
+            name, text = _FORMAT_ACTIONS[fmt]
+            action = QAction(tr(_FORMAT_TITLES[fmt]), self)
+            action.setObjectName(name)
+            action.setToolTip(tr(text))
+            action.setStatusTip(tr(text))
+            action.triggered.connect(functools.partial(self.copy_matrix, fmt))
+            self._actions[fmt] = action
+            self._copy_menu.addAction(action)
+        # A QPushButton draws its menu arrow beside the text; a QToolButton's overlaps it.
+        self._copy_button = QPushButton(self)
+        self._copy_button.setObjectName("copyMatrixButton")
+        self._copy_button.setText(tr("Copy M as"))
+        self._copy_button.setAccessibleName(tr("Copy M as"))
+        self._copy_button.setToolTip(
+            tr("Copy the composed matrix M to the clipboard")
+            + "\n"
+            + tr(
+                "NumPy and GLM code is always the column-vector M; text and LaTeX follow the "
+                "shown convention."
+            )
+        )
+        self._copy_button.setMenu(self._copy_menu)
+
+        self._show_all_box = QCheckBox(tr("Show all factors"), self)
+        self._show_all_box.setObjectName("showAllFactors")
+        self._show_all_box.setAccessibleName(tr("Show all factors"))
+        self._show_all_box.setToolTip(
+            tr("Draw every block's matrix instead of eliding the middle of a long product")
+        )
+        self._show_all_box.toggled.connect(self._on_show_all_toggle)
+
+        self._status = QLabel(self)
+        self._status.setObjectName("copyStatus")
+        self._status_timer = QTimer(self)
+        self._status_timer.setSingleShot(True)
+        self._status_timer.setInterval(2500)
+        self._status_timer.timeout.connect(self._status.clear)
+
+        top = QHBoxLayout()
+        top.addWidget(convention_label)
+        top.addWidget(self._convention)
+        top.addSpacing(12)
+        top.addWidget(self._copy_button)
+        top.addWidget(self._status)
+        top.addStretch(1)
+        top.addWidget(self._show_all_box)
+
+        self._note = QLabel(
+            tr(
+                "GLM and OpenGL use column vectors; DirectX and some textbooks use row "
+                "vectors — the same transformation, transposed."
+            ),
+            self,
+        )
+        self._note.setObjectName("conventionNote")
+        self._note.setWordWrap(True)
+        self._note.setForegroundRole(QPalette.ColorRole.PlaceholderText)
+
+        self._formula = QLabel(self)
+        self._formula.setObjectName("productFormula")
+        self._formula.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        formula_font = QFont(self._formula.font())
+        formula_font.setPointSizeF(max(formula_font.pointSizeF(), 9.0) * 1.1)
+        self._formula.setFont(formula_font)
+
+        self._step_note = QLabel(self)
+        self._step_note.setObjectName("stepNote")
+        self._step_note.setWordWrap(True)
+
+        # The factors scroll; "= M" is pinned beside them, so M stays in sight however long
+        # the product is and wherever the student scrolled to.
+        self._product_frame = QFrame(self)
+        self._product_frame.setObjectName("productFrame")
+        self._product_frame.setFrameShape(QFrame.Shape.StyledPanel)
+        self._product_frame.setBackgroundRole(QPalette.ColorRole.Base)
+        self._product_frame.setAutoFillBackground(True)
+        self._product_frame.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+        self._view = QtProductView(pad_right=False)
+        self._view.setAccessibleName(tr("Matrix product"))
+        self._view.setAccessibleDescription(tr("The blocks' matrices and their product M"))
+        self._view.setContextMenuPolicy(Qt.ContextMenuPolicy.NoContextMenu)
+        self._scroll = QtProductScroll(self._view, self._product_frame, snug=True)
+        self._scroll.setObjectName("matrixScroll")
+        self._scroll.setFrameShape(QFrame.Shape.NoFrame)
+        self._result_view = QtProductView(self._product_frame, pad_left=False)
+        self._result_view.setObjectName("resultView")
+        self._result_view.setAccessibleName("M")
+        self._result_view.setContextMenuPolicy(Qt.ContextMenuPolicy.NoContextMenu)
+        self._result_view.setSizePolicy(QSizePolicy.Policy.Fixed, QSizePolicy.Policy.Fixed)
+        frame_layout = QHBoxLayout(self._product_frame)
+        frame_layout.setContentsMargins(1, 1, 1, 1)
+        frame_layout.setSpacing(0)
+        frame_layout.addWidget(self._scroll, 1, Qt.AlignmentFlag.AlignTop)
+        frame_layout.addWidget(self._result_view, 0, Qt.AlignmentFlag.AlignTop)
+        frame_layout.addStretch(0)
+
+        self._disabled_note = QLabel(self)
+        self._disabled_note.setObjectName("disabledNote")
+        self._disabled_note.setWordWrap(True)
+        self._disabled_note.setForegroundRole(QPalette.ColorRole.PlaceholderText)
+
+        layout = QVBoxLayout(self)
+        layout.addLayout(top)
+        layout.addWidget(self._note)
+        layout.addWidget(self._formula)
+        layout.addWidget(self._step_note)
+        layout.addWidget(self._product_frame)
+        layout.addWidget(self._disabled_note)
+        layout.addStretch(1)
+
+    def _connect_state(self) -> None:
+        wb = self._wb
+        links = [
+            (wb.stack_changed, self._on_stack_change),
+            (wb.settings_changed, self._on_settings_change),
+            (wb.step_changed, self._on_step_change),
+        ]
+        for signal, handler in links:
+            signal.connect(handler)
+
+        # state/ signals hold plain Python callbacks; once Qt deleted this widget they must
+        # not reach it, or the next edit raises "Internal C++ object already deleted".
+        def disconnect(*_):
+            for signal, handler in links:
+                signal.disconnect(handler)
+
+        self.destroyed.connect(disconnect)
+
+    # -- state -> view --
+
+    def _on_stack_change(self, old=None, new=None) -> None:
+        self._refresh(highlight=True)
+
+    def _on_settings_change(self, old=None, new=None) -> None:
+        self._sync_convention()
+        self._refresh()
+
+    def _on_step_change(self) -> None:
+        self._refresh()
+
+    def _sync_convention(self) -> None:
+        index = self._convention.findData(self._wb.settings.convention)
+        if index >= 0 and index != self._convention.currentIndex():
+            self._convention.blockSignals(True)
+            self._convention.setCurrentIndex(index)
+            self._convention.blockSignals(False)
+
+    def _on_convention_pick(self, index: int) -> None:
+        convention = self._convention.itemData(index)
+        if convention and convention != self._wb.settings.convention:
+            self._wb.update_settings(label=tr("Change convention"), convention=convention)
+
+    def _on_show_all_toggle(self, checked: bool) -> None:
+        self._show_all = bool(checked)
+        self._refresh()
+
+    def _step_state(self, index: int, n: int) -> tuple[str, float]:
+        """("applied" | "partial" | "pending", fraction) of block ``index`` at the current step.
+
+        Mirrors Workbench.matrix_at: the fixed-axes reading applies blocks from the first in
+        application order, the moving-axes reading from the first in written order.
+        """
+        step = self._wb.step
+        if step is None or step >= n:
+            return "applied", 1.0
+        k = int(math.floor(step))
+        t = step - k
+        order = index if self._wb.settings.reading != "moving" else n - 1 - index
+        if order < k:
+            return "applied", 1.0
+        if order == k and t > 0:
+            return "partial", t
+        return "pending", 0.0
+
+    def _visible_positions(self, count: int, keep: set[int]) -> list[int]:
+        if self._show_all or count <= self.MAX_FACTORS:
+            return list(range(count))
+        ends = set(range(self.KEEP_ENDS)) | set(range(count - self.KEEP_ENDS, count))
+        return sorted(ends | {p for p in keep if 0 <= p < count})
+
+    def _refresh(self, highlight: bool = False) -> None:
+        wb = self._wb
+        settings = wb.settings
+        decimals, exact = settings.decimals, settings.exact
+        row = settings.convention == "row"
+        blocks = wb.stack.blocks
+        n = len(blocks)
+        # step == n (every block applied) is still a step-through: the note says "3 of 3".
+        stepping = wb.step is not None
+        enabled = [i for i, b in enumerate(blocks) if b.enabled]
+        # Displayed order: written order (Bₙ first) for column vectors, application order for rows.
+        order = enabled if row else enabled[::-1]
+
+        states = {i: self._step_state(i, n) for i in enabled}
+        keep: set[int] = set()
+        if stepping:
+            for pos, i in enumerate(order):
+                if states[i][0] == "partial":
+                    keep |= {pos - 1, pos, pos + 1}
+            # The frontier between applied and pending factors is what the student watches.
+            for pos in range(len(order) - 1):
+                if states[order[pos]][0] != states[order[pos + 1]][0]:
+                    keep |= {pos, pos + 1}
+        positions = self._visible_positions(len(order), keep)
+        self._show_all_box.setVisible(len(order) > self.MAX_FACTORS)
+
+        factors: list[MatrixFigure | Operator] = []
+        names: list[str] = []
+        previous = -1
+        for pos in positions:
+            if pos != previous + 1:
+                hidden = order[previous + 1 : pos]
+                a, b = hidden[0] + 1, hidden[-1] + 1
+                name = f"B{subscript(a)}{'ᵀ' if row else ''}···B{subscript(b)}{'ᵀ' if row else ''}"
+                tones = {states[i][0] for i in hidden}
+                factors.append(
+                    Operator(
+                        "···",
+                        label=name,
+                        sublabel=tr("{n} more", n=len(hidden)),
+                        tone="dim" if tones == {"pending"} else "normal",
+                    )
+                )
+                names.append("···")
+            previous = pos
+            i = order[pos]
+            block = blocks[i]
+            state, t = states[i]
+            m = block.matrix if state != "partial" else block.interpolated(t).matrix
+            if row:
+                m = m.T
+            label = transposed_label(block.label) if row else block.label
+            sub = f"B{subscript(i + 1)}{TRANSPOSE if row else ''}"
+            names.append(sub)
+            if state == "partial":
+                sub += f"  {round(t * 100)} %"
+            factors.append(
+                MatrixFigure(
+                    format_entries(m, decimals, exact),
+                    label=label,
+                    sublabel=sub,
+                    tone={"applied": "normal", "partial": "partial", "pending": "dim"}[state],
+                )
+            )
+
+        result_m = wb.shown_matrix() if stepping else wb.matrix
+        m_texts = format_entries(result_m, decimals, exact)
+        if highlight and self._result_m_texts is not None:
+            old = self._result_m_texts
+            if len(old) == len(m_texts):
+                changed = frozenset(
+                    (r, c)
+                    for r, line in enumerate(m_texts)
+                    for c, text in enumerate(line)
+                    if old[r][c] != text
+                )
+                if changed:
+                    self._start_highlight(changed)
+        self._result_m_texts = m_texts
+        shown = [list(col) for col in zip(*m_texts)] if row else m_texts
+        lit = frozenset((c, r) for r, c in self._highlight) if row else self._highlight
+        m_name = "M" + (TRANSPOSE if row else "")
+        result = MatrixFigure(
+            shown,
+            label=m_name,
+            sublabel=tr("applied so far") if stepping else "",
+            bold=True,
+            highlight=lit,
+        )
+        self._view.set_items(product_items(factors, None))
+        self._result_view.set_padding(not factors, True)
+        self._result_view.set_items([Operator("="), result] if factors else [result])
+        self._scroll.setVisible(bool(factors))
+        self._scroll.fit()
+        if stepping:
+            QTimer.singleShot(0, self._reveal_step)
+
+        vectors = "P' = P·Mᵀ" if row else "P' = M·P"
+        product = "I" if not enabled else " · ".join(names).replace(" · ··· · ", " ··· ")
+        self._formula.setText(f"{vectors}      {m_name} = {product}")
+        if not blocks:
+            self._step_note.setText(tr("The stack is empty, so M is the identity matrix."))
+        elif stepping:
+            k = wb.step
+            k_text = str(int(k)) if float(k).is_integer() else f"{k:.2f}".rstrip("0")
+            self._step_note.setText(
+                tr(
+                    "Step-through: {k} of {n} blocks applied; dimmed factors are not applied yet.",
+                    k=k_text,
+                    n=n,
+                )
+            )
+        else:
+            self._step_note.setText("")
+        self._step_note.setVisible(bool(self._step_note.text()))
+        disabled = [b.label for b in blocks if not b.enabled]
+        self._disabled_note.setText(
+            tr("Not in the product (disabled): {labels}", labels=", ".join(disabled))
+            if disabled
+            else ""
+        )
+        self._disabled_note.setVisible(bool(disabled))
+        self._result_view.setAccessibleDescription(
+            f"{m_name} = " + "; ".join(", ".join(line) for line in shown)
+        )
+
+    # -- highlight --
+
+    def _start_highlight(self, entries: frozenset) -> None:
+        self._highlight = entries
+        self._anim.stop()
+        self._result_view.set_highlight_level(1.0)
+        self._anim.start()
+
+    def _on_highlight_end(self) -> None:
+        self._highlight = frozenset()
+        self._result_view.set_highlight_level(0.0)
+        self._refresh_highlight_only()
+
+    def _refresh_highlight_only(self) -> None:
+        items = self._result_view.items()
+        if items and isinstance(items[-1], MatrixFigure):
+            items[-1].highlight = frozenset()
+            self._result_view.update()
+
+    def highlighted_entries(self) -> set[tuple[int, int]]:
+        """Entries (row, col) of the column-vector M that the last edit changed, while lit."""
+        if self._anim.state() != QVariantAnimation.State.Running:
+            return set()
+        return set(self._highlight)
+
+    # -- what is shown (for tests, automation and screen readers) --
+
+    def result_texts(self) -> list[list[str]]:
+        """The entries of the shown result (Mᵀ for row vectors), as displayed."""
+        items = self._result_view.items()
+        return [list(r) for r in items[-1].texts]
+
+    def factor_texts(self) -> list[list[list[str]]]:
+        """The entries of every drawn factor, left to right (elided ones are not drawn)."""
+        return [[list(r) for r in it.texts] for it in self._view.items() if _is_factor(it)]
+
+    def factor_labels(self) -> list[str]:
+        """Labels under the drawn factors left to right; "···" items give their B-range."""
+        return [
+            it.label
+            for it in self._view.items()
+            if _is_factor(it) or (isinstance(it, Operator) and it.text == "···")
+        ]
+
+    def factor_tones(self) -> list[str]:
+        return [it.tone for it in self._view.items() if _is_factor(it)]
+
+    def formula_text(self) -> str:
+        return self._formula.text()
+
+    def product_view(self) -> QtProductView:
+        """The painted factors (without "= M", which is ``result_view()``)."""
+        return self._view
+
+    def result_view(self) -> QtProductView:
+        return self._result_view
+
+    def _reveal_step(self) -> None:
+        # Keep the factor being applied in view while Play walks through a long product.
+        items = self._view.items()
+        factors = [i for i, it in enumerate(items) if isinstance(it, MatrixFigure)]
+        target = next((i for i in factors if items[i].tone == "partial"), None)
+        if target is None:
+            for a, b in zip(factors, factors[1:]):
+                if items[a].tone != items[b].tone:
+                    target = a if items[a].tone == "dim" else b
+                    break
+        if target is not None:
+            rect = self._view.item_rect(target)
+            self._scroll.ensureVisible(int(rect.center().x()), 0, int(rect.width()), 0)
+
+    # -- copying --
+
+    def copy_actions(self) -> list[QAction]:
+        """The four "Copy M as ..." actions, for the main window's Edit menu."""
+        return [self._actions[fmt] for fmt in FORMATS]
+
+    def matrix_text(self, fmt: str) -> str:
+        """M (the shown result) in ``fmt``: text/LaTeX in the shown convention, code as M."""
+        if fmt not in FORMATS:
+            raise ValueError(f"unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
+        wb = self._wb
+        settings = wb.settings
+        m = wb.shown_matrix() if wb.step is not None else wb.matrix
+        if fmt in ("text", "latex") and settings.convention == "row":
+            m = m.T
+        # NumPy code can say np.sqrt(2) / 2; GLM's exact literal would be the full double, where
+        # cos 90° shows up as 6.123e-17, so GLM gets the shown decimals instead.
+        exact = settings.exact and fmt != "glm"
+        return format_matrix(m, fmt, decimals=settings.decimals, exact=exact)
+
+    def copy_matrix(self, fmt: str) -> str:
+        """Put M on the clipboard in ``fmt`` (one of FORMATS) and return the text."""
+        text = self.matrix_text(fmt)
+        QGuiApplication.clipboard().setText(text)
+        what = "Mᵀ" if fmt in ("text", "latex") and self._wb.settings.convention == "row" else "M"
+        self._status.setText(tr("Copied {what} as {fmt}", what=what, fmt=tr(_FORMAT_TITLES[fmt])))
+        self._status_timer.start()
+        self.copied.emit(fmt)
+        return text
+
+    def _show_context_menu(self, pos) -> None:
+        self._copy_menu.exec(self.mapToGlobal(pos))
+
+
+def _is_factor(item) -> bool:
+    return isinstance(item, MatrixFigure)
