@@ -139,8 +139,8 @@ def _singular_reason(A: np.ndarray, projective: bool = False) -> str:
     collapse = _collapse(d, rank - 1 if projective else rank, projective)
 
     off = A - np.diag(np.diag(A))
-    if not projective and np.all(np.abs(off) <= 1e-12):
-        zeros = [i for i in range(n) if abs(A[i, i]) <= 1e-12]
+    zeros = [i for i in range(n) if abs(A[i, i]) <= 1e-12]
+    if not projective and zeros and np.all(np.abs(off) <= 1e-12):
         names = [f"s{_AXES[i]}" for i in zeros]
         if len(names) == 1:
             cause = f"the scale factor {names[0]} is 0"
@@ -220,7 +220,8 @@ def inverse(M) -> np.ndarray:
         Ai = np.linalg.inv(A)
         out = np.eye(d + 1)
         out[:d, :d] = Ai
-        out[:d, d] = -Ai @ t
+        with np.errstate(over="ignore", invalid="ignore"):
+            out[:d, d] = -Ai @ t
     else:
         if _is_singular(M):
             raise SingularMatrixError(_singular_reason(M, projective=True))
@@ -268,13 +269,13 @@ class Classification:
 
 def _metric(A: np.ndarray) -> str:
     d = A.shape[0]
-    G = A.T @ A
-    k2 = float(np.trace(G)) / d
-    if k2 == 0.0:
-        return "general"
-    if np.max(np.abs(G - np.eye(d))) <= METRIC_TOL:
+    I = np.eye(d)
+    if np.max(np.abs(A.T @ A - I)) <= METRIC_TOL:
         return "rigid"
-    if np.max(np.abs(G / k2 - np.eye(d))) <= METRIC_TOL:
+    # A similarity is k·(rotation or mirror); divide out the size so tiny k cannot underflow.
+    B = A / np.max(np.abs(A))
+    G = B.T @ B
+    if np.max(np.abs(G / (np.trace(G) / d) - I)) <= METRIC_TOL:
         return "similarity"
     return "general"
 
@@ -373,7 +374,8 @@ def decompose2d(M) -> Decomposition2D:
     c, s = a0[0] / sx, a0[1] / sx
     u01 = c * A[0, 1] + s * A[1, 1]
     sy = -s * A[0, 1] + c * A[1, 1]
-    shear = u01 / sy
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        shear = u01 / sy
     _check_finite_decomposition((shear,))
     return Decomposition2D(
         translation=(float(M[0, 2]), float(M[1, 2])),
@@ -476,7 +478,8 @@ def decompose3d(M) -> Decomposition3D:
         Q[:, 2] = -Q[:, 2]
         U[2, :] = -U[2, :]
     sx, sy, sz = float(U[0, 0]), float(U[1, 1]), float(U[2, 2])
-    _check_finite_decomposition((U[0, 1] / sy, U[0, 2] / sz, U[1, 2] / sz))
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        _check_finite_decomposition((U[0, 1] / sy, U[0, 2] / sz, U[1, 2] / sz))
     return Decomposition3D(
         translation=(float(M[0, 3]), float(M[1, 3]), float(M[2, 3])),
         rotation=Q,

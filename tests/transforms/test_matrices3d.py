@@ -172,6 +172,8 @@ def test_factors_of_an_axis_along_x_use_alpha_zero():
     assert f[5].angle == 0.0 and f[4].angle == pytest.approx(0.0, abs=0)
     f = m3.rotate_axis_factors(1.0, (-2, 0, 0))
     assert f[5].angle == 0.0 and abs(f[4].angle) == pytest.approx(math.pi)
+    # atan2(0, -0.0) would give π; the convention must not depend on the sign of a zero.
+    assert m3.rotate_axis_factors(1.0, (1, -0.0, -0.0))[5].angle == 0.0
 
 
 @FEW
