@@ -1,0 +1,609 @@
+"""Parameter editors for one block of the stack: a field per parameter, and a slider.
+
+Fields accept the notation's expressions (``pi/4``, ``30deg``, ``sqrt(2)/2``); the
+workbench re-parses the whole block, so a field can never put a value into the stack
+that the notation would refuse. Stepping: Up/Down or the mouse wheel change an angle
+by 5° and any other number by 0.1; with Shift the step is ten times finer (0.5°,
+0.01); Page Up/Page Down step ten times coarser (50°, 1).
+
+Undo: each visit of a field (focus in .. focus out or Enter) and each slider drag
+(press .. release) carries its own merge key, so it is one undo step however many
+live edits it made.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
+from PySide6.QtWidgets import (
+    QGridLayout,
+    QLabel,
+    QLineEdit,
+    QSizePolicy,
+    QSlider,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state.i18n import register, tr
+from widgets.style import COLORS
+
+ANGLE_STEP_DEG = 5.0
+NUMBER_STEP = 0.1
+FINE = 0.1  # Shift
+COARSE = 10.0  # Page Up / Page Down
+SESSION_IDLE_MS = 800  # a wheel or keyboard run on a slider ends after this pause
+
+# Display names as in the lecture; the notation's ASCII names stay the objectNames.
+_ANGLE_NAMES = {"a": "α", "alpha": "α", "angle": "α", "b": "β", "c": "γ"}
+
+_INVALID_CSS = f"QLineEdit {{ border: 2px solid {COLORS['error']}; border-radius: 3px; }}"
+
+register(
+    {
+        "Select a block in the stack to edit its parameters.": (
+            "Vyberte blok v zásobníku a upravte jeho parametry."
+        ),
+        "This block has no parameters.": "Tento blok nemá parametry.",
+        "Parameters": "Parametry",
+        "Parameter {name} of {block}": "Parametr {name} bloku {block}",
+        "Slider for {name} of {block} (one drag is one undo step)": (
+            "Posuvník pro {name} bloku {block} (jedno tažení je jeden krok zpět)"
+        ),
+        "sequence {seq}": "posloupnost {seq}",
+        "Accepts expressions: pi/4, 30deg, sqrt(2)/2.": "Přijímá výrazy: pi/4, 30deg, sqrt(2)/2.",
+        "Up/Down or the mouse wheel: ±{step}; with Shift ±{fine}; Page Up/Down: ±{coarse}.": (
+            "Šipky nahoru/dolů nebo kolečko myši: ±{step}; se Shiftem ±{fine}; "
+            "Page Up/Down: ±{coarse}."
+        ),
+        "Esc restores the value in force.": "Esc vrátí platnou hodnotu.",
+        "in force: {value}": "platí: {value}",
+    }
+)
+
+
+def display_name(name: str, is_angle: bool) -> str:
+    return _ANGLE_NAMES.get(name, name) if is_angle else name
+
+
+def param_names(block) -> list[str]:
+    """The lecture's names of ``block``'s parameters (from state.notation.KINDS)."""
+    from state.notation import KINDS
+
+    spec = KINDS.get(block.kind)
+    if spec is not None:
+        arity = spec.arities.get(block.dim) or []
+        options = [arity] if arity and isinstance(arity[0], str) else list(arity)
+        for option in options:
+            if len(option) == len(block.params):
+                return list(option)
+    return [f"p{i + 1}" for i in range(len(block.params))]
+
+
+def angle_params(block) -> set[str]:
+    from state.notation import KINDS
+
+    spec = KINDS.get(block.kind)
+    return set(getattr(spec, "angle_params", ()) or ()) if spec is not None else set()
+
+
+def slider_range(block, index: int, name: str, is_angle: bool) -> tuple[float, float, int] | None:
+    """(minimum, maximum, slider ticks per unit) where a range makes sense, else None."""
+    if is_angle:
+        return (-360.0, 360.0, 1)
+    if block.kind == "M":
+        row_length = block.dim + 1
+        return (-10.0, 10.0, 100) if index % row_length == block.dim else (-3.0, 3.0, 100)
+    if name in ("dx", "dy", "dz", "px", "py", "pz"):
+        return (-10.0, 10.0, 100)
+    if name in ("sx", "sy", "sz", "k", "shx", "shy", "hx", "hy", "hz"):
+        return (-3.0, 3.0, 100)
+    if block.kind == "Q" or name in ("ax", "ay", "az"):
+        return (-1.0, 1.0, 100)
+    return None
+
+
+def format_number(x: float) -> str:
+    """A short, exact-enough literal that parses back (no "-0", no 0.30000000000000004)."""
+    x = round(float(x), 9)
+    if x == 0:
+        x = 0.0
+    text = f"{x:.10g}"
+    return text
+
+
+class ParamField(QLineEdit):
+    """A line edit that also steps its value with the arrow keys and the mouse wheel."""
+
+    stepped = Signal(float)  # signed number of steps (fine steps are 0.1, coarse 10)
+    focus_entered = Signal()
+    focus_left = Signal()
+    escape_pressed = Signal()
+
+    def __init__(self, parent=None) -> None:
+        super().__init__(parent)
+        self._wheel_rest = 0
+
+    def keyPressEvent(self, event) -> None:
+        key = event.key()
+        fine = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        if key in (Qt.Key.Key_Up, Qt.Key.Key_Down):
+            sign = 1.0 if key == Qt.Key.Key_Up else -1.0
+            self.stepped.emit(sign * (FINE if fine else 1.0))
+            event.accept()
+            return
+        if key in (Qt.Key.Key_PageUp, Qt.Key.Key_PageDown):
+            sign = 1.0 if key == Qt.Key.Key_PageUp else -1.0
+            self.stepped.emit(sign * COARSE)
+            event.accept()
+            return
+        if key == Qt.Key.Key_Escape:
+            self.escape_pressed.emit()
+            event.accept()
+            return
+        super().keyPressEvent(event)
+
+    def wheelEvent(self, event) -> None:
+        delta = event.angleDelta()
+        # Some platforms turn Shift+wheel into a horizontal scroll.
+        amount = delta.y() or delta.x()
+        self._wheel_rest += amount
+        notches = int(self._wheel_rest / 120)
+        if notches:
+            self._wheel_rest -= notches * 120
+            fine = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+            self.stepped.emit(notches * (FINE if fine else 1.0))
+        event.accept()
+
+    def focusInEvent(self, event) -> None:
+        super().focusInEvent(event)
+        self.focus_entered.emit()
+
+    def focusOutEvent(self, event) -> None:
+        super().focusOutEvent(event)
+        self.focus_left.emit()
+
+
+class _ParamRow:
+    """The widgets and the undo session of one parameter."""
+
+    def __init__(self, index: int, name: str, is_angle: bool, rng) -> None:
+        self.index = index
+        self.name = name
+        self.is_angle = is_angle
+        self.range = rng
+        self.field: ParamField | None = None
+        self.slider: QSlider | None = None
+        self.error: QLabel | None = None
+        self.value: QLabel | None = None
+        self.label: QLabel | None = None
+        self.field_key = None
+        self.slider_key = None
+        self.wheel_key = None
+        self.invalid: str | None = None
+        self.help = ""
+        # Set when the row's widgets are being thrown away, so their last focus-out
+        # cannot write an old field's text into the block that replaced it.
+        self.dead = False
+
+
+class _SliderFocusWatcher(QObject):
+    def __init__(self, on_focus_out, parent=None) -> None:
+        super().__init__(parent)
+        self._on_focus_out = on_focus_out
+
+    def eventFilter(self, obj, event) -> bool:
+        if event.type() == QEvent.Type.FocusOut:
+            self._on_focus_out(obj)
+        return False
+
+
+class QtBlockEditor(QWidget):
+    """Fields and sliders for the parameters of block ``block_index`` of the stack."""
+
+    def __init__(self, workbench, parent=None) -> None:
+        super().__init__(parent)
+        self.setObjectName("blockEditor")
+        self.setAccessibleName(tr("Parameters"))
+        self._workbench = workbench
+        self._index = -1
+        self._signature = None
+        self._rows: list[_ParamRow] = []
+        self._writer: tuple[_ParamRow, str] | None = None
+        self._keys = itertools.count(1)
+        self._watcher = _SliderFocusWatcher(self._on_slider_focus_out, self)
+
+        self._title = QLabel(self)
+        self._title.setObjectName("blockTitle")
+        self._title.setWordWrap(True)
+        self._grid_host = QWidget(self)
+        self._grid = QGridLayout(self._grid_host)
+        self._grid.setContentsMargins(0, 0, 0, 0)
+        self._grid.setHorizontalSpacing(8)
+        self._grid.setVerticalSpacing(2)
+        self._grid.setColumnStretch(1, 3)
+        self._grid.setColumnStretch(2, 2)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self._title)
+        layout.addWidget(self._grid_host)
+
+        self._idle = QTimer(self)
+        self._idle.setSingleShot(True)
+        self._idle.setInterval(SESSION_IDLE_MS)
+        self._idle.timeout.connect(self._end_idle_sessions)
+
+        handler = self._on_stack_change
+        workbench.stack_changed.connect(handler)
+        self.destroyed.connect(lambda *_: workbench.stack_changed.disconnect(handler))
+        self._rebuild()
+
+    # -- public --
+
+    @property
+    def block_index(self) -> int:
+        return self._index
+
+    def set_block_index(self, index: int) -> None:
+        if index == self._index:
+            return
+        self._close_sessions()
+        self._index = index
+        self._rebuild()
+
+    def field(self, name: str) -> ParamField | None:
+        """The field of parameter ``name`` (the notation's name: "a", "dx", "px" ...)."""
+        row = self._row(name)
+        return row.field if row else None
+
+    def slider(self, name: str) -> QSlider | None:
+        row = self._row(name)
+        return row.slider if row else None
+
+    def error_text(self, name: str) -> str:
+        row = self._row(name)
+        return (row.invalid or "") if row else ""
+
+    def names(self) -> list[str]:
+        return [r.name for r in self._rows]
+
+    # -- building --
+
+    def _block(self):
+        blocks = self._workbench.stack.blocks
+        return blocks[self._index] if 0 <= self._index < len(blocks) else None
+
+    def _row(self, name: str) -> _ParamRow | None:
+        return next((r for r in self._rows if r.name == name), None)
+
+    def _rebuild(self) -> None:
+        from widgets.qt_stack_model import block_title, subscript
+
+        block = self._block()
+        self._signature = _signature(block)
+        for row in self._rows:
+            row.dead = True
+        while self._grid.count():
+            widget = self._grid.takeAt(0).widget()
+            if widget is not None:
+                # Deleted later (a focused field may be inside its own key handler); until
+                # then nameless, so findChild never returns a widget of the old block.
+                for child in (widget, *widget.findChildren(QWidget)):
+                    child.setObjectName("")
+                widget.hide()
+                widget.deleteLater()
+        self._rows = []
+        if block is None:
+            self._title.setText(tr("Select a block in the stack to edit its parameters."))
+            return
+        title = f"B{subscript(self._index + 1)} · {block_title(block)}"
+        seq = getattr(block, "seq", None)
+        if seq:
+            title += " · " + tr("sequence {seq}", seq=seq)
+        self._title.setText(f"<b>{title}</b>")
+        self._title.setAccessibleName(title)
+        if not block.params:
+            self._title.setText(f"<b>{title}</b> — {tr('This block has no parameters.')}")
+        angles = angle_params(block)
+        for i, name in enumerate(param_names(block)):
+            is_angle = name in angles
+            row = _ParamRow(i, name, is_angle, slider_range(block, i, name, is_angle))
+            self._build_row(row, block_title(block), 2 * i)
+            self._rows.append(row)
+        self._refresh(block)
+
+    def _build_row(self, row: _ParamRow, block_name: str, grid_row: int) -> None:
+        shown = display_name(row.name, row.is_angle)
+        host = self._grid_host
+        row.label = QLabel(shown, host)
+        row.label.setObjectName(f"paramLabel_{row.name}")
+        field = ParamField(host)
+        field.setObjectName(f"param_{row.name}")
+        field.setAccessibleName(tr("Parameter {name} of {block}", name=shown, block=block_name))
+        row.label.setBuddy(field)
+        step = f"{ANGLE_STEP_DEG:g}°" if row.is_angle else f"{NUMBER_STEP:g}"
+        fine = f"{ANGLE_STEP_DEG * FINE:g}°" if row.is_angle else f"{NUMBER_STEP * FINE:g}"
+        coarse = f"{ANGLE_STEP_DEG * COARSE:g}°" if row.is_angle else f"{NUMBER_STEP * COARSE:g}"
+        row.help = " ".join(
+            (
+                tr("Accepts expressions: pi/4, 30deg, sqrt(2)/2."),
+                tr(
+                    "Up/Down or the mouse wheel: ±{step}; with Shift ±{fine}; "
+                    "Page Up/Down: ±{coarse}.",
+                    step=step,
+                    fine=fine,
+                    coarse=coarse,
+                ),
+                tr("Esc restores the value in force."),
+            )
+        )
+        field.setToolTip(row.help)
+        field.setPlaceholderText(shown)
+        field.focus_entered.connect(lambda r=row: self._on_field_focus_in(r))
+        field.focus_left.connect(lambda r=row: self._on_field_focus_out(r))
+        field.textEdited.connect(lambda text, r=row: self._on_field_edited(r, text))
+        field.returnPressed.connect(lambda r=row: self._on_field_enter(r))
+        field.stepped.connect(lambda steps, r=row: self._on_field_step(r, steps))
+        field.escape_pressed.connect(lambda r=row: self._on_field_escape(r))
+        row.field = field
+
+        row.value = QLabel(host)
+        row.value.setObjectName(f"paramValue_{row.name}")
+        row.value.setEnabled(False)  # the disabled text colour: a quiet hint line
+        row.error = QLabel(host)
+        row.error.setObjectName(f"paramError_{row.name}")
+        row.error.setWordWrap(True)
+        row.error.setStyleSheet(f"color: {COLORS['error']};")
+        row.error.hide()
+        notes = QWidget(host)
+        notes_layout = QVBoxLayout(notes)
+        notes_layout.setContentsMargins(2, 0, 0, 4)
+        notes_layout.setSpacing(0)
+        notes_layout.addWidget(row.error)
+        notes_layout.addWidget(row.value)
+        small = row.value.font()
+        small.setPointSizeF(max(6.0, small.pointSizeF() * 0.85))
+        row.value.setFont(small)
+        row.error.setFont(small)
+
+        self._grid.addWidget(row.label, grid_row, 0, Qt.AlignmentFlag.AlignVCenter)
+        self._grid.addWidget(field, grid_row, 1)
+        self._grid.addWidget(notes, grid_row + 1, 1, 1, 2)
+        # Shown now rather than at the layout's next event, so a marked error is visible at once.
+        for widget in (row.label, field, notes):
+            widget.show()
+        if row.range is not None:
+            lo, hi, ticks = row.range
+            slider = QSlider(Qt.Orientation.Horizontal, host)
+            slider.setObjectName(f"slider_{row.name}")
+            slider.setAccessibleName(
+                tr(
+                    "Slider for {name} of {block} (one drag is one undo step)",
+                    name=shown,
+                    block=block_name,
+                )
+            )
+            slider.setRange(round(lo * ticks), round(hi * ticks))
+            slider.setSingleStep(round((ANGLE_STEP_DEG if row.is_angle else NUMBER_STEP) * ticks))
+            slider.setPageStep(slider.singleStep() * 10)
+            slider.setMinimumWidth(80)
+            slider.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+            slider.setToolTip(f"{lo:g} … {hi:g}" + ("°" if row.is_angle else ""))
+            slider.sliderPressed.connect(lambda r=row: self._on_slider_pressed(r))
+            slider.sliderReleased.connect(lambda r=row: self._on_slider_released(r))
+            slider.valueChanged.connect(lambda v, r=row: self._on_slider_value(r, v))
+            slider.installEventFilter(self._watcher)
+            row.slider = slider
+            self._grid.addWidget(slider, grid_row, 2)
+            slider.show()
+
+    # -- showing the state --
+
+    def _on_stack_change(self, old, new) -> None:
+        block = self._block()
+        if _signature(block) != self._signature:
+            self._rebuild()
+        else:
+            self._refresh(block)
+
+    def _refresh(self, block) -> None:
+        if block is None:
+            return
+        writer_row, source = self._writer if self._writer else (None, None)
+        for row in self._rows:
+            if row is not writer_row or source != "field":
+                row.field.setText(self._text_of(block, row))
+                self._mark(row, None)
+            if row.slider is not None and (row is not writer_row or source != "slider"):
+                self._show_on_slider(row, block.params[row.index])
+            row.value.setText(self._value_text(block, row))
+
+    def _text_of(self, block, row: _ParamRow) -> str:
+        exprs = getattr(block, "exprs", None)
+        if exprs and row.index < len(exprs) and exprs[row.index]:
+            return exprs[row.index]
+        value = block.params[row.index]
+        return f"{format_number(math.degrees(value))}deg" if row.is_angle else format_number(value)
+
+    def _value_text(self, block, row: _ParamRow) -> str:
+        value = block.params[row.index]
+        if row.is_angle:
+            return f"= {format_number(round(math.degrees(value), 4))}° = {value:.4g} rad"
+        text = self._text_of(block, row)
+        try:
+            literal = float(text) == value
+        except ValueError:
+            literal = False
+        return "" if literal else f"= {value:.6g}"
+
+    def _show_on_slider(self, row: _ParamRow, value: float) -> None:
+        lo, hi, ticks = row.range
+        shown = math.degrees(value) if row.is_angle else value
+        position = round(min(max(shown, lo), hi) * ticks)
+        row.slider.blockSignals(True)
+        row.slider.setValue(position)
+        row.slider.blockSignals(False)
+
+    def _mark(self, row: _ParamRow, reason: str | None) -> None:
+        row.invalid = reason
+        if reason:
+            block = self._block()
+            in_force = self._text_of(block, row) if block is not None else ""
+            shown = reason + (f" ({tr('in force: {value}', value=in_force)})" if in_force else "")
+            row.field.setStyleSheet(_INVALID_CSS)
+            row.field.setToolTip(reason)
+            row.field.setAccessibleDescription(reason)
+            row.error.setText(shown)
+            row.error.show()
+        else:
+            row.field.setStyleSheet("")
+            row.field.setToolTip(getattr(row, "help", ""))
+            row.field.setAccessibleDescription("")
+            row.error.clear()
+            row.error.hide()
+
+    # -- writing to the state --
+
+    def _new_key(self, kind: str, row: _ParamRow):
+        return ("block-param", kind, id(self), row.name, next(self._keys))
+
+    def _apply(self, row: _ParamRow, text: str, key, source: str) -> bool:
+        block = self._block()
+        if block is None:
+            return False
+        self._writer = (row, source)
+        try:
+            self._workbench.set_block_param(self._index, row.index, text, merge_key=key)
+        except (ValueError, ArithmeticError) as error:
+            self._mark(row, str(error))
+            return False
+        finally:
+            self._writer = None
+        self._mark(row, None)
+        block = self._block()
+        if block is not None:
+            row.value.setText(self._value_text(block, row))
+        return True
+
+    def _on_field_focus_in(self, row: _ParamRow) -> None:
+        if row.dead:
+            return
+        row.field_key = self._new_key("field", row)
+
+    def _on_field_edited(self, row: _ParamRow, text: str) -> None:
+        if row.dead:
+            return
+        if row.field_key is None:
+            row.field_key = self._new_key("field", row)
+        self._apply(row, text, row.field_key, "field")
+
+    def _on_field_enter(self, row: _ParamRow) -> None:
+        if row.dead:
+            return
+        ok = self._apply(row, row.field.text(), row.field_key, "field")
+        self._workbench.undo_stack.end_merge()
+        row.field_key = self._new_key("field", row)
+        if ok:
+            self._show_canonical(row)
+
+    def _on_field_focus_out(self, row: _ParamRow) -> None:
+        if row.dead:
+            return
+        block = self._block()
+        ok = row.invalid is None
+        if block is not None and row.field.text() != self._text_of(block, row):
+            ok = self._apply(row, row.field.text(), row.field_key, "field")
+        self._workbench.undo_stack.end_merge()
+        row.field_key = None
+        if ok:
+            self._show_canonical(row)
+
+    def _on_field_escape(self, row: _ParamRow) -> None:
+        if row.dead:
+            return
+        block = self._block()
+        if block is not None:
+            row.field.setText(self._text_of(block, row))
+        self._mark(row, None)
+
+    def _show_canonical(self, row: _ParamRow) -> None:
+        block = self._block()
+        if block is not None:
+            row.field.setText(self._text_of(block, row))
+
+    def _on_field_step(self, row: _ParamRow, steps: float) -> None:
+        if row.dead:
+            return
+        block = self._block()
+        if block is None:
+            return
+        value = block.params[row.index]
+        if row.is_angle:
+            text = f"{format_number(math.degrees(value) + steps * ANGLE_STEP_DEG)}deg"
+        else:
+            text = format_number(value + steps * NUMBER_STEP)
+        if row.field.hasFocus():
+            key = row.field_key or self._new_key("field", row)
+            row.field_key = key
+        else:
+            # A wheel over a field without focus: one run of notches is one undo step.
+            key = row.wheel_key or self._new_key("wheel", row)
+            row.wheel_key = key
+            self._idle.start()
+        row.field.setText(text)
+        self._apply(row, text, key, "field")
+
+    def _slider_text(self, row: _ParamRow, position: int) -> str:
+        ticks = row.range[2]
+        value = position / ticks
+        return f"{format_number(value)}deg" if row.is_angle else format_number(value)
+
+    def _on_slider_pressed(self, row: _ParamRow) -> None:
+        if row.dead:
+            return
+        row.slider_key = self._new_key("slider", row)
+
+    def _on_slider_released(self, row: _ParamRow) -> None:
+        if row.dead:
+            return
+        self._workbench.undo_stack.end_merge()
+        row.slider_key = None
+
+    def _on_slider_value(self, row: _ParamRow, position: int) -> None:
+        if row.dead:
+            return
+        if row.slider_key is None:
+            # Keyboard or wheel on the slider: the run ends after a pause or on focus-out.
+            row.slider_key = self._new_key("slider", row)
+        if not row.slider.isSliderDown():
+            self._idle.start()
+        text = self._slider_text(row, position)
+        row.field.setText(text)
+        self._apply(row, text, row.slider_key, "slider")
+
+    def _on_slider_focus_out(self, slider) -> None:
+        for row in self._rows:
+            if row.slider is slider and not slider.isSliderDown() and row.slider_key is not None:
+                self._workbench.undo_stack.end_merge()
+                row.slider_key = None
+
+    def _end_idle_sessions(self) -> None:
+        # A fresh merge key per run is what separates undo steps; dropping the key is enough.
+        for row in self._rows:
+            row.wheel_key = None
+            if row.slider is not None and not row.slider.isSliderDown():
+                row.slider_key = None
+
+    def _close_sessions(self) -> None:
+        if any(r.field_key or r.slider_key or r.wheel_key for r in self._rows):
+            self._workbench.undo_stack.end_merge()
+        for row in self._rows:
+            row.field_key = row.slider_key = row.wheel_key = None
+
+
+def _signature(block):
+    if block is None:
+        return None
+    return (block.kind, block.dim, len(block.params), getattr(block, "seq", None))
