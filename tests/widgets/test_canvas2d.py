@@ -1,0 +1,441 @@
+"""The 2D canvas draws what the mathematics says: pixel checks on grabs of the real widget.
+
+Positions are compared through the canvas's own data → pixel mapping (the ViewBox's), so a
+wrong matrix, a wrong order of blocks or a misplaced item all move pixels away from where
+M puts the shape.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QColor, QImage
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QVBoxLayout, QWidget
+
+from state.workbench import Workbench
+from transforms import homogeneous
+from widgets import style
+from widgets.canvas2d import QtCanvas2D, QtVertexTable, css_color
+
+ROTATE_ABOUT_P = "T(3,2) R(90deg) T(-3,-2)"
+SHOTS = Path("/tmp/shots")
+
+
+def grab_rgb(canvas: QtCanvas2D) -> np.ndarray:
+    """The plot as an (h, w, 3) uint8 array, in the coordinates of ``data_to_pixel``."""
+    image = canvas.plot.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+    assert image.devicePixelRatio() == 1.0
+    h, w = image.height(), image.width()
+    buf = np.frombuffer(image.constBits(), dtype=np.uint8, count=image.sizeInBytes())
+    bgra = buf.reshape(h, image.bytesPerLine() // 4, 4)[:, :w]
+    return bgra[:, :, [2, 1, 0]].astype(int)
+
+
+def composite(fg: QColor, bg: QColor) -> np.ndarray:
+    a = fg.alphaF()
+    return np.array(
+        [fg.red() * a + bg.red() * (1 - a), fg.green() * a + bg.green() * (1 - a),
+         fg.blue() * a + bg.blue() * (1 - a)]
+    )  # fmt: skip
+
+
+def mask_of(img: np.ndarray, rgb, tol: float) -> np.ndarray:
+    return np.abs(img - np.asarray(rgb, dtype=float)).max(axis=2) <= tol
+
+
+def centroid(mask: np.ndarray) -> tuple[float, float]:
+    ys, xs = np.nonzero(mask)
+    assert len(xs) > 0, "no pixels of that colour"
+    return xs.mean() + 0.5, ys.mean() + 0.5  # pixel i covers [i, i + 1)
+
+
+def px(canvas: QtCanvas2D, x: float, y: float) -> np.ndarray:
+    p = canvas.data_to_pixel(x, y)
+    return np.array([p.x(), p.y()])
+
+
+def polygon_area(verts: np.ndarray) -> float:
+    x, y = verts[:, 0], verts[:, 1]
+    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+@pytest.fixture
+def workbench():
+    return Workbench()
+
+
+@pytest.fixture
+def canvas(qtbot, workbench):
+    c = QtCanvas2D(workbench)
+    qtbot.addWidget(c)
+    c.resize(640, 560)
+    c.show()
+    qtbot.waitExposed(c)
+    return c
+
+
+def settle(qtbot, canvas):
+    canvas.fit_view()
+    qtbot.wait(10)
+
+
+def shape_pixels(canvas):
+    fill = composite(canvas.shape_fill_color(), canvas._bg)
+    return mask_of(grab_rgb(canvas), fill, 10)
+
+
+def assert_shape_where_m_says(canvas, workbench, near_only=False):
+    expected = homogeneous.transform_points(workbench.matrix, workbench.shape.array())
+    np.testing.assert_allclose(canvas.shape_layer.polygons[0], expected, atol=1e-12)
+    mask = shape_pixels(canvas)
+    if near_only:
+        # With intermediate shapes on a dark background, two overlapping translucent
+        # fills can blend to the shape's shade elsewhere; look only around the shape.
+        corners = np.array([px(canvas, *v) for v in expected])
+        lo, hi = corners.min(axis=0) - 6, corners.max(axis=0) + 6
+        ys, xs = np.mgrid[0 : mask.shape[0], 0 : mask.shape[1]]
+        mask &= (xs >= lo[0]) & (xs <= hi[0]) & (ys >= lo[1]) & (ys <= hi[1])
+    cx, cy = centroid(mask)
+    target = px(canvas, *expected.mean(axis=0))  # a triangle's centroid is its vertex mean
+    assert math.hypot(cx - target[0], cy - target[1]) <= 2.0, (cx, cy, target)
+    # The pixels found are the whole triangle, not a stray patch of the same colour.
+    scale = abs(px(canvas, 1, 0)[0] - px(canvas, 0, 0)[0])
+    area = polygon_area(expected) * scale**2
+    assert 0.8 * area <= mask.sum() <= 1.1 * area, (mask.sum(), area)
+
+
+@pytest.mark.parametrize("text", [ROTATE_ABOUT_P, "R(90deg, 3, 2)"])
+def test_rotate_about_p_is_drawn_where_m_puts_it(qtbot, canvas, workbench, text):
+    workbench.set_stack_text(text)
+    settle(qtbot, canvas)
+    np.testing.assert_allclose(
+        workbench.transformed_vertices(), [(3, 1), (3, 3), (2, 1)], atol=1e-12
+    )
+    assert_shape_where_m_says(canvas, workbench)
+
+
+def test_shear_is_drawn_where_m_puts_it(qtbot, canvas, workbench):
+    workbench.set_shape_name("triangle_shear")
+    workbench.set_stack_text("Sh(1.5, 0)")
+    settle(qtbot, canvas)
+    np.testing.assert_allclose(
+        workbench.transformed_vertices(), [(0, 0), (2, 0), (3, 2)], atol=1e-12
+    )
+    assert_shape_where_m_says(canvas, workbench)
+
+
+def test_ghost_stays_at_the_original(qtbot, canvas, workbench):
+    workbench.set_stack_text("T(5, -1)")
+    settle(qtbot, canvas)
+    img = grab_rgb(canvas)
+    grey = mask_of(img, QColor(style.COLORS["ghost"]).getRgb()[:3], 40)
+    original = workbench.shape.array()
+    np.testing.assert_allclose(canvas.ghost_layer.polygons[0], original)
+    ys, xs = np.nonzero(grey)
+    pts = np.column_stack([xs + 0.5, ys + 0.5])
+
+    def near(p, r):
+        return np.hypot(*(pts - p).T).min() <= r
+
+    for v in original:  # the hollow vertex markers of the ghost
+        assert near(px(canvas, *v), 4.0)
+    # Dashed edges: most sample points along each edge have ghost pixels next to them.
+    for a, b in zip(original, np.roll(original, -1, axis=0)):
+        samples = [px(canvas, *(a + (b - a) * t)) for t in np.linspace(0.1, 0.9, 17)]
+        assert sum(near(s, 2.5) for s in samples) >= 0.5 * len(samples)
+    # ... and nothing grey where the transformed shape went.
+    for v in workbench.transformed_vertices():
+        assert not near(px(canvas, *v), 3.0)
+
+
+def test_vector_ignores_translation(qtbot, canvas, workbench):
+    workbench.set_stack_text("T(3, 2) R(90deg)")
+    workbench.add_point(2, 0, vector=True)
+    settle(qtbot, canvas)
+    canvas.label_layer.setVisible(False)  # its name is drawn in the same colour past the tip
+    qtbot.wait(10)
+    tip = workbench.transformed_points()[0]
+    np.testing.assert_allclose(tip, [0, 2], atol=1e-12)  # R's linear part only
+    assert canvas.vector_layer.arrows[-1][:4] == pytest.approx((0, 0, 0, 2), abs=1e-12)
+
+    img = grab_rgb(canvas)
+    # Tight: antialiased edges of the red frame arrow blend into pink-like shades.
+    pink = mask_of(img, QColor(style.COLORS["vector"]).getRgb()[:3], 20)
+    ys, xs = np.nonzero(pink)
+    pts = np.column_stack([xs + 0.5, ys + 0.5])
+    origin = px(canvas, 0, 0)
+    far = pts[np.argmax(np.hypot(*(pts - origin).T))]
+    assert np.hypot(*(far - px(canvas, 0, 2))) <= 3.0
+    # A point (w = 1) would have gone to M·(2, 0, 1) = (3, 4); no arrow reaches there.
+    assert np.hypot(*(pts - px(canvas, 3, 4)).T).min() > 20
+
+
+def test_point_moves_with_translation(qtbot, canvas, workbench):
+    workbench.set_stack_text("T(3, 2) R(90deg)")
+    workbench.add_point(2, 0)
+    np.testing.assert_allclose(workbench.transformed_points()[0], [3, 4], atol=1e-12)
+    dots = [d for d in canvas.dot_layer.dots if d[2] == QColor(style.COLORS["point"])]
+    assert (dots[0][0], dots[0][1]) == pytest.approx((3, 4))
+
+
+def test_moved_frame_and_hover_text(qtbot, canvas, workbench):
+    workbench.set_stack_text(ROTATE_ABOUT_P)
+    settle(qtbot, canvas)
+    x_arrow, y_arrow = canvas.frame_layer.arrows[-2:]
+    # M·O = (5, -1); M·e_x − M·O = (0, 1); M·e_y − M·O = (−1, 0)
+    assert x_arrow[:4] == pytest.approx((5, -1, 5, 0), abs=1e-12)
+    assert y_arrow[:4] == pytest.approx((5, -1, 4, -1), abs=1e-12)
+    img = grab_rgb(canvas)
+    red = mask_of(img, QColor(style.COLORS["frame_x"]).getRgb()[:3], 40)
+    ys, xs = np.nonzero(red)
+    mid = px(canvas, 5, -0.5)
+    assert np.hypot(xs + 0.5 - mid[0], ys + 0.5 - mid[1]).min() <= 2.0
+    assert canvas.hover_text("shape", 0) == "A' = (3, 1)"
+    assert canvas.hover_text("ghost", 1) == "B = (4, 2)"
+
+
+def test_hover_label_follows_the_mouse(qtbot, canvas, workbench):
+    workbench.set_stack_text(ROTATE_ABOUT_P)
+    settle(qtbot, canvas)
+    canvas._on_mouse_moved(canvas.view_box.mapViewToScene(QPointF(3.0, 1.02)))
+    assert [lb[2] for lb in canvas.hover_layer.labels] == ["A' = (3, 1)"]
+    canvas._on_mouse_moved(canvas.view_box.mapViewToScene(QPointF(0.5, -3.0)))
+    assert canvas.hover_layer.labels == []
+
+
+def test_intermediate_shapes_in_fading_colours(qtbot, canvas, workbench):
+    workbench.set_stack_text(ROTATE_ABOUT_P)
+    settle(qtbot, canvas)
+    without = grab_rgb(canvas)
+    workbench.update_settings(show_intermediates=True)
+    qtbot.wait(10)
+    steps = workbench.intermediate_vertices()
+    layers = canvas.intermediate_layer.polygons
+    # After block 1 and after blocks 1–2; after all three it is the shape itself.
+    assert len(layers) == 2
+    for got, want in zip(layers, steps[:2]):
+        np.testing.assert_allclose(got, want)
+    changed = np.abs(grab_rgb(canvas) - without).max(axis=2) > 12
+    ys, xs = np.nonzero(changed)
+    pts = np.column_stack([xs + 0.5, ys + 0.5])
+    for verts in steps[:2]:
+        for a, b in zip(verts, np.roll(verts, -1, axis=0)):
+            samples = [px(canvas, *(a + (b - a) * t)) for t in np.linspace(0.1, 0.9, 9)]
+            hits = [np.hypot(*(pts - p).T).min() <= 1.5 for p in samples]
+            assert sum(hits) >= 7, (a, b)
+    colors = {layer_pen.color().rgba() for _, layer_pen, _ in canvas.intermediate_layer._entries}
+    assert len(colors) == 2  # each step its own colour
+
+    # Scrubbing back to step 1 shows the final shape as an intermediate instead.
+    workbench.set_step(1)
+    assert len(canvas.intermediate_layer.polygons) == 2
+    np.testing.assert_allclose(canvas.intermediate_layer.polygons[-1], steps[2])
+    workbench.update_settings(show_intermediates=False)
+    assert canvas.intermediate_layer.polygons == []
+
+
+def test_view_fits_and_resets(qtbot, canvas, workbench):
+    workbench.set_stack_text("T(30, 20)")
+    view = canvas.view_box.viewRect()
+    assert view.contains(canvas.content_rect()), "the content left the view, so it refits"
+    canvas.view_box.translateBy(x=100, y=100)
+    assert not canvas.view_box.viewRect().contains(canvas.content_rect())
+    canvas.activateWindow()  # shortcuts fire in the active window only (xcb is strict)
+    qtbot.waitUntil(canvas.isActiveWindow, timeout=2000)
+    canvas.plot.setFocus()
+    QTest.keyClick(canvas.plot, Qt.Key.Key_Home)
+    assert canvas.view_box.viewRect().contains(canvas.content_rect())
+    canvas.view_box.translateBy(x=100, y=100)
+    canvas.reset_button.click()
+    assert canvas.view_box.viewRect().contains(canvas.content_rect())
+    canvas.view_box.translateBy(x=100, y=100)
+    centre = canvas.plot.viewport().rect().center()
+    QTest.mouseDClick(canvas.plot.viewport(), Qt.MouseButton.LeftButton, pos=centre)
+    assert canvas.view_box.viewRect().contains(canvas.content_rect())
+
+
+def test_small_edits_do_not_move_the_view(qtbot, canvas, workbench):
+    workbench.set_stack_text("R(10deg)")
+    settle(qtbot, canvas)
+    before = canvas.view_box.viewRect()
+    workbench.set_block_param(0, 0, "11deg")
+    assert canvas.view_box.viewRect() == before
+
+
+def drag(qtbot, canvas, start: np.ndarray, end: np.ndarray):
+    """A real mouse drag on the plot's viewport, in small steps as a hand would."""
+    vp = canvas.plot.viewport()
+    s = QPoint(int(round(start[0])), int(round(start[1])))
+    QTest.mouseMove(vp, s)
+    QTest.mousePress(vp, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, s)
+    for t in np.linspace(0, 1, 12)[1:]:
+        # pyqtgraph drops mouse moves closer than 10 ms apart (its mouseRateLimit).
+        qtbot.wait(12)
+        p = start + (end - start) * t
+        QTest.mouseMove(vp, QPoint(int(round(p[0])), int(round(p[1]))))
+    qtbot.wait(12)
+    e = QPoint(int(round(end[0])), int(round(end[1])))
+    QTest.mouseRelease(vp, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, e)
+
+
+def test_drag_ghost_vertex_is_one_undo_step(qtbot, canvas, workbench):
+    workbench.set_stack_text(ROTATE_ABOUT_P)
+    settle(qtbot, canvas)
+    undo_depth = len(workbench.undo_stack)
+    view_before = canvas.view_box.viewRect()
+    drag(qtbot, canvas, px(canvas, 2, 2), px(canvas, 1, 1))
+    assert workbench.shape.vertices[0] == pytest.approx((1, 1), abs=0.051)
+    assert workbench.shape.vertices[1:] == ((4.0, 2.0), (2.0, 3.0))
+    assert len(workbench.undo_stack) == undo_depth + 1
+    assert canvas.view_box.viewRect().contains(canvas.content_rect())
+    assert workbench.undo_stack.undo()
+    assert workbench.shape.vertices[0] == (2.0, 2.0)
+    assert canvas.view_box.viewRect() == view_before
+
+
+def test_drag_elsewhere_pans(qtbot, canvas, workbench):
+    settle(qtbot, canvas)
+    before = canvas.view_box.viewRect()
+    drag(qtbot, canvas, px(canvas, -0.5, 0.6), px(canvas, 0.5, 1.2))
+    assert canvas.view_box.viewRect() != before
+    assert workbench.shape.vertices == ((2.0, 2.0), (4.0, 2.0), (2.0, 3.0))
+
+
+def test_drag_transformed_vertex_moves_the_original_through_the_inverse(canvas, workbench):
+    workbench.set_stack_text(ROTATE_ABOUT_P)
+    workbench.update_settings(show_ghost=False)
+    depth = len(workbench.undo_stack)
+    assert canvas.begin_vertex_drag("shape", 0)
+    for x in np.linspace(3, 4, 5):
+        canvas.drag_vertex_to(x, 1.0)
+    canvas.end_vertex_drag()
+    np.testing.assert_allclose(workbench.transformed_vertices()[0], [4, 1], atol=1e-12)
+    assert workbench.shape.vertices[0] == pytest.approx((2, 1), abs=1e-12)  # M⁻¹·(4, 1)
+    assert len(workbench.undo_stack) == depth + 1
+    workbench.undo_stack.undo()
+    assert workbench.shape.vertices[0] == (2.0, 2.0)
+
+
+def test_singular_matrix_refuses_transformed_drag(canvas, workbench):
+    workbench.set_stack_text("S(1, 0)")
+    assert not canvas.begin_vertex_drag("shape", 0)
+    assert "cannot be dragged" in canvas.hover_text("shape", 0)
+    assert canvas.begin_vertex_drag("ghost", 0)  # the original is still free to move
+    canvas.end_vertex_drag()
+
+
+def test_shape_chooser_and_palette_change(qtbot, canvas, workbench):
+    chooser = canvas.shape_chooser
+    assert chooser.objectName() == "shapeChooser"
+    chooser.setCurrentIndex(chooser.findData("letter_f"))
+    assert workbench.shape.name == "letter_f"
+    assert len(canvas.shape_layer.polygons[0]) == 10
+    workbench.move_vertex(0, 0.1, 0)
+    assert chooser.currentData() is None  # shown as "Edited shape"
+    workbench.undo_stack.undo()
+    assert chooser.currentData() == "letter_f"
+
+    canvas.setPalette(style.dark_palette())
+    qtbot.wait(10)
+    img = grab_rgb(canvas)
+    dark_bg = style.bg(style.dark_palette())
+    most = np.median(img.reshape(-1, 3), axis=0)  # the background covers most of the plot
+    assert np.abs(most - [dark_bg.red(), dark_bg.green(), dark_bg.blue()]).max() <= 3
+
+
+def test_toggles_follow_and_write_settings(canvas, workbench):
+    button = canvas.findChild(QWidget, "showIntermediatesButton")
+    button.click()
+    assert workbench.settings.show_intermediates
+    workbench.update_settings(show_ghost=False)
+    assert not canvas.findChild(QWidget, "showGhostButton").isChecked()
+    assert canvas.ghost_layer.polygons == []
+
+
+def test_vertex_table_marks_bad_input_and_keeps_the_last_value(qtbot, workbench):
+    table = QtVertexTable(workbench)
+    qtbot.addWidget(table)
+    assert table.objectName() == "vertexTable"
+    workbench.set_stack_text(ROTATE_ABOUT_P)
+    assert table.table.item(0, 2).text() == "3" and table.table.item(0, 3).text() == "1"
+    table.table.item(0, 0).setText("two")
+    assert table.is_marked(0, 0)
+    assert "last valid value" in table.table.item(0, 0).toolTip()
+    assert workbench.shape.vertices[0] == (2.0, 2.0)
+    table.table.item(0, 0).setText("sqrt(2)")
+    assert not table.is_marked(0, 0)
+    assert workbench.shape.vertices[0] == pytest.approx((math.sqrt(2), 2.0))
+    workbench.undo_stack.undo()
+    assert table.table.item(0, 0).text() == "2"
+
+    table.point_x.setText("2")
+    table.point_y.setText("0")
+    table.add_vector_button.click()
+    table.point_x.setText("1/0")
+    table.add_point_button.click()
+    assert table.point_x.property("invalid")
+    assert len(workbench.points) == 1 and workbench.points[0].is_vector
+    assert "v1'" in table.point_list.item(0).text()
+    table.point_x.setText("1")
+    table.add_point_button.click()
+    assert len(workbench.points) == 2 and not table.point_x.property("invalid")
+    table.point_list.setCurrentRow(0)
+    table.remove_point_button.click()
+    assert [p.is_vector for p in workbench.points] == [False]
+
+    table.add_vertex_button.click()
+    assert len(workbench.shape.vertices) == 4
+    table.remove_vertex_button.click()
+    assert len(workbench.shape.vertices) == 3
+
+
+def test_screenshots_light_and_dark(qtbot, workbench):
+    """Light and dark screenshots of the lecture's example with its intermediate shapes."""
+    from widgets.step_controls import QtStepControls
+
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    workbench.set_stack_text(ROTATE_ABOUT_P)
+    workbench.update_settings(show_intermediates=True)
+    workbench.add_point(2, 0, vector=True)
+    for theme in ("light", "dark"):
+        box = QWidget()
+        qtbot.addWidget(box)
+        if theme == "dark":
+            box.setPalette(style.dark_palette())
+        layout = QVBoxLayout(box)
+        canvas = QtCanvas2D(workbench)
+        layout.addWidget(canvas, 1)
+        layout.addWidget(QtStepControls(workbench))
+        box.resize(820, 660)
+        box.show()
+        qtbot.waitExposed(box)
+        canvas.fit_view()
+        qtbot.wait(20)
+        path = SHOTS / f"canvas_{theme}.png"
+        assert box.grab().save(str(path))
+        assert path.stat().st_size > 10_000
+        assert canvas._dark == (theme == "dark")
+        assert_shape_where_m_says(canvas, workbench, near_only=True)
+
+
+def test_colour_strings_in_web_order():
+    c = css_color("#1f77b440")
+    assert (c.red(), c.green(), c.blue(), c.alpha()) == (0x1F, 0x77, 0xB4, 0x40)
+    assert css_color("#8c8c8c").alpha() == 255
+
+
+def test_a_deleted_canvas_stops_listening(qtbot, workbench):
+    import shiboken6
+
+    box = QWidget()
+    canvas = QtCanvas2D(workbench, parent=box)
+    table = QtVertexTable(workbench, parent=box)
+    shiboken6.delete(box)
+    assert not shiboken6.isValid(canvas) and not shiboken6.isValid(table)
+    workbench.set_stack_text("R(30deg)")  # would raise "Internal C++ object already deleted"
+    workbench.move_vertex(0, 1, 1)

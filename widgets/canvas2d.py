@@ -1,0 +1,1330 @@
+"""The 2D canvas: the shape before and after the stack, the moved frame, points and vectors.
+
+Drawing is batched so that an edit repaints in about the time a hand-written QPainter
+widget needs (see ``bench/run.py``): every kind of thing (the intermediate shapes, the
+frames, the labels ...) is one scene item that paints all its pieces in one ``paint()``
+call, the grid and axes are cached as pixmaps, and the view range is changed only on an
+explicit reset, a new shape, or when the content would leave the view. Arrowheads, dots
+and labels are drawn in device pixels, so they keep their size when the student zooms.
+
+Vertex drag: a press near a vertex of the ghost (the original shape) moves that original
+vertex; a press near a vertex of the transformed shape moves the transformed vertex, and
+the original follows through M⁻¹ (only when M is invertible: a singular M has no way back,
+so those vertices are then not draggable). The ghost wins when both are under the cursor.
+Drags snap to a grid step of a few pixels, so integer coordinates are easy to hit. One
+drag is one undo step.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import weakref
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QPointF, QRectF, Qt
+from PySide6.QtGui import (
+    QBrush,
+    QColor,
+    QFont,
+    QFontMetricsF,
+    QKeySequence,
+    QPainter,
+    QPalette,
+    QPen,
+    QPolygonF,
+    QShortcut,
+)
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QGraphicsItem,
+    QGraphicsScene,
+    QGraphicsView,
+    QHBoxLayout,
+    QHeaderView,
+    QLabel,
+    QLineEdit,
+    QListWidget,
+    QPushButton,
+    QSizePolicy,
+    QTableWidget,
+    QTableWidgetItem,
+    QToolButton,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state import i18n
+from state.formatting import format_number
+from state.i18n import tr
+from state.shapes import SHAPES, vertex_name
+from transforms import homogeneous
+from transforms.analysis import inverse
+from transforms.errors import SingularMatrixError
+from widgets import style
+
+
+def _number(x: float, decimals: int, exact: bool) -> str:
+    """One coordinate for a label: exact forms where simple, no trailing zeros (2.5, not 2.500)."""
+    text = format_number(float(x), decimals, exact)
+    if "." in text and text.lstrip("-").replace(".", "").isdigit():
+        text = text.rstrip("0").rstrip(".")
+    return "0" if text == "-0" else text
+
+
+i18n.register(
+    {
+        "Canvas": "Plátno",
+        "2D canvas": "2D plátno",
+        "Shape:": "Tvar:",
+        "Shape": "Tvar",
+        "Edited shape": "Upravený tvar",
+        "Ghost": "Původní",
+        "Steps": "Mezikroky",
+        "Frame": "Soustava",
+        "Reset view": "Obnovit pohled",
+        "Fit the view to the shapes (Home, or double-click the canvas)": (
+            "Přizpůsobit pohled tvarům (Home nebo dvojklik na plátno)"
+        ),
+        "Show the original as a ghost": "Zobrazit původní tvar",
+        "Show intermediate shapes": "Zobrazit mezikroky",
+        "Show the moved coordinate frame": "Zobrazit posunutou soustavu souřadnic",
+        "Drag a vertex to move it; drag elsewhere to pan, wheel to zoom, "
+        "double-click or Home to fit": (
+            "Tažením vrcholu ho posunete; tažením jinde posunete pohled, kolečkem "
+            "přiblížíte, dvojklikem nebo klávesou Home přizpůsobíte"
+        ),
+        "Change settings": "Změna nastavení",
+        "Vertices": "Vrcholy",
+        "Vertex table": "Tabulka vrcholů",
+        "Add vertex": "Přidat vrchol",
+        "Remove vertex": "Odebrat vrchol",
+        "Add point": "Přidat bod",
+        "Add vector": "Přidat vektor",
+        "Remove": "Odebrat",
+        "Points and vectors": "Body a vektory",
+        "Point or vector x": "x bodu nebo vektoru",
+        "Point or vector y": "y bodu nebo vektoru",
+        "A point (w = 1) moves with every block; a vector (w = 0) ignores translation": (
+            "Bod (w = 1) se posouvá s každým blokem; vektor (w = 0) posunutí ignoruje"
+        ),
+        "not a number: {text}": "není číslo: {text}",
+        "{error} — the last valid value stays": "{error} — platí poslední platná hodnota",
+        "Edit vertices": "Úprava vrcholů",
+        "the transformed vertex cannot be dragged: {reason}": (
+            "transformovaný vrchol nelze táhnout: {reason}"
+        ),
+    }
+)
+
+_Z_INTERMEDIATE = 10
+_Z_GHOST = 20
+_Z_SHAPE = 30
+_Z_FRAME = 40
+_Z_POINTS = 50
+_Z_LABELS = 60
+_Z_HOVER = 70
+_HIT_RADIUS_PX = 9.0
+_FIT_MARGIN = 0.12
+
+
+def css_color(text: str) -> QColor:
+    """A colour from style.COLORS: ``#RRGGBBAA`` is the web's order, Qt reads ``#AARRGGBB``."""
+    if len(text) == 9 and text.startswith("#"):
+        color = QColor(text[:7])
+        color.setAlpha(int(text[7:], 16))
+        return color
+    return QColor(text)
+
+
+def _pen(color: QColor, width: float = 1.5, dash: bool = False) -> QPen:
+    pen = QPen(color, width)  # layers paint in device pixels, so the width is in pixels
+    pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
+    pen.setCapStyle(Qt.PenCapStyle.RoundCap)
+    if dash:
+        pen.setStyle(Qt.PenStyle.CustomDashLine)
+        pen.setDashPattern([4.0, 3.0])
+    return pen
+
+
+def _faded(color: QColor, alpha: int) -> QColor:
+    c = QColor(color)
+    c.setAlpha(max(0, min(255, alpha)))
+    return c
+
+
+def _qpolygon(verts: np.ndarray) -> QPolygonF:
+    """A QPolygonF filled through its memory: a hundred shapes cost microseconds, not a loop."""
+    poly = pg.functions.create_qpolygonf(len(verts))
+    if len(verts):
+        pg.functions.ndarray_from_qpolygonf(poly)[:] = verts
+    return poly
+
+
+def _rect_of(points: np.ndarray) -> QRectF | None:
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    pts = pts[np.all(np.isfinite(pts), axis=1)]
+    if len(pts) == 0:
+        return None
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    return QRectF(QPointF(lo[0], lo[1]), QPointF(hi[0], hi[1]))
+
+
+def _subscribe(widget: QWidget, pairs) -> None:
+    """Connect document signals to a widget's handlers, and drop them when the widget dies.
+
+    The document outlives its views (a test, or a tab that is rebuilt), and its plain-Python
+    signals would otherwise keep calling into a deleted C++ widget.
+    """
+    widget._subscriptions = list(pairs)
+    for signal, handler in widget._subscriptions:
+        signal.connect(handler)
+    # Weak: a strong reference from the C++ connection would keep the wrapper alive forever.
+    ref = weakref.ref(widget)
+
+    def drop(*_):
+        alive = ref()
+        for signal, handler in getattr(alive, "_subscriptions", ()):
+            signal.disconnect(handler)
+
+    widget.destroyed.connect(drop)
+
+
+# ---- scene items: one per kind of thing, each painting all its pieces at once -------------
+
+
+class _Layer(pg.GraphicsObject):
+    """Base of the batched items: a data-space rectangle grown by a margin in pixels."""
+
+    pad_px = 4.0
+
+    def __init__(self, z: float) -> None:
+        super().__init__()
+        self.setZValue(z)
+        self._data_rect = QRectF()
+        self._pixel = None  # (width, height) of one device pixel in data units, cached
+        self._empty = True
+
+    def _set_extent(self, points: np.ndarray | None) -> None:
+        self.prepareGeometryChange()
+        rect = None if points is None else _rect_of(points)
+        self._empty = rect is None
+        self._data_rect = rect if rect is not None else QRectF()
+        self.update()
+
+    def _pixel_size(self) -> tuple[float, float]:
+        if self._pixel is None:
+            w, h = self.pixelWidth(), self.pixelHeight()
+            if not (w > 0 and h > 0):
+                return 0.0, 0.0  # not shown yet: no cache, ask again next time
+            self._pixel = (w, h)
+        return self._pixel
+
+    def viewTransformChanged(self) -> None:
+        super().viewTransformChanged()
+        self._pixel = None
+        # The margin is in pixels, so a zoom changes the rectangle in data units.
+        self.prepareGeometryChange()
+
+    def boundingRect(self) -> QRectF:
+        if self._empty:
+            return QRectF()
+        pw, ph = self._pixel_size()
+        return self._data_rect.adjusted(
+            -self.pad_px * pw, -self.pad_px * ph, self.pad_px * pw, self.pad_px * ph
+        )
+
+
+class _PolygonLayer(_Layer):
+    """Polygons, each with its own pen and brush.
+
+    The corners are mapped to device pixels once per paint and drawn with an identity
+    transform: Qt's raster engine fills and strokes several times faster that way than
+    through a scaling world transform with cosmetic pens (measured: 2.9 ms against 7.2 ms
+    for the benchmark's scene).
+    """
+
+    def __init__(self, z: float, antialias: bool = True) -> None:
+        super().__init__(z)
+        self._entries: list[tuple[QPolygonF, QPen, QBrush]] = []
+        self.antialias = antialias
+        self.fill_antialias = antialias
+        self.polygons: list[np.ndarray] = []
+        self.tags: list[tuple[float, float, str, QColor]] = []
+        self._tag_font = QFont()
+        self._tag_font.setPointSizeF(max(7.0, self._tag_font.pointSizeF() * 0.85))
+
+    def set_tags(self, tags) -> None:
+        """Small texts at data points (the step number at each intermediate shape)."""
+        self.tags = list(tags)
+        self.update()
+
+    def set_polygons(self, polygons, pens, brushes) -> None:
+        self.polygons = [np.array(p, dtype=float).reshape(-1, 2) for p in polygons]
+        self._entries = [
+            (_qpolygon(p), pen, brush) for p, pen, brush in zip(self.polygons, pens, brushes)
+        ]
+        self._set_extent(np.vstack(self.polygons) if self.polygons else None)
+
+    def paint(self, painter: QPainter, option, widget=None) -> None:
+        t = painter.transform()
+        painter.save()
+        painter.resetTransform()
+        mapped = [t.map(poly) for poly, _, _ in self._entries]
+        if self.fill_antialias == self.antialias:
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, self.antialias)
+            for poly, (_, pen, brush) in zip(mapped, self._entries):
+                painter.setPen(pen)
+                painter.setBrush(brush)
+                painter.drawPolygon(poly)
+        else:
+            # Fills first without antialiasing (the costly part for many translucent
+            # polygons), then smooth outlines on top, which hide the jagged fill edges.
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, self.fill_antialias)
+            painter.setPen(Qt.PenStyle.NoPen)
+            for poly, (_, _, brush) in zip(mapped, self._entries):
+                painter.setBrush(brush)
+                painter.drawPolygon(poly)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, self.antialias)
+            painter.setBrush(Qt.BrushStyle.NoBrush)
+            for poly, (_, pen, _) in zip(mapped, self._entries):
+                painter.setPen(pen)
+                painter.drawPolygon(poly)
+        if self.tags:
+            painter.setFont(self._tag_font)
+            for x, y, text, color in self.tags:
+                p = t.map(QPointF(x, y))
+                painter.setPen(QPen(color))
+                painter.drawText(
+                    QRectF(p.x() - 30, p.y() - 9, 60, 18), Qt.AlignmentFlag.AlignCenter, text
+                )
+        painter.restore()
+
+
+class _ArrowLayer(_Layer):
+    """Arrows whose shafts end exactly at the data point; heads a fixed size in pixels."""
+
+    pad_px = 12.0
+    head_px = 11.0
+
+    def __init__(self, z: float) -> None:
+        super().__init__(z)
+        self.arrows: list[tuple[float, float, float, float, QColor, float, bool]] = []
+
+    def set_arrows(self, arrows) -> None:
+        self.arrows = list(arrows)
+        pts = [(a[0], a[1]) for a in self.arrows] + [(a[2], a[3]) for a in self.arrows]
+        self._set_extent(np.array(pts, dtype=float) if pts else None)
+
+    def paint(self, painter: QPainter, option, widget=None) -> None:
+        t = painter.transform()
+        painter.save()
+        painter.resetTransform()
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        for x0, y0, x1, y1, color, width, dash in self.arrows:
+            p0 = t.map(QPointF(x0, y0))
+            p1 = t.map(QPointF(x1, y1))
+            dx, dy = p1.x() - p0.x(), p1.y() - p0.y()
+            length = math.hypot(dx, dy)
+            pen = QPen(color, width)
+            pen.setCapStyle(Qt.PenCapStyle.FlatCap)
+            if dash:
+                pen.setStyle(Qt.PenStyle.DashLine)
+            painter.setPen(pen)
+            if length < 1.0:
+                continue
+            ux, uy = dx / length, dy / length
+            head = min(self.head_px, 0.45 * length)
+            # The shaft stops inside the head, so a thick line never pokes past the tip.
+            base = QPointF(p1.x() - ux * head * 0.8, p1.y() - uy * head * 0.8)
+            painter.drawLine(p0, base)
+            nx, ny = -uy, ux
+            half = head * 0.42
+            back = QPointF(p1.x() - ux * head, p1.y() - uy * head)
+            painter.setPen(Qt.PenStyle.NoPen)
+            painter.setBrush(QBrush(color))
+            painter.drawPolygon(
+                QPolygonF(
+                    [
+                        p1,
+                        QPointF(back.x() + nx * half, back.y() + ny * half),
+                        QPointF(back.x() - nx * half, back.y() - ny * half),
+                    ]
+                )
+            )
+            painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.restore()
+
+
+class _DotLayer(_Layer):
+    """Round markers of a fixed pixel size: vertices, points, origins."""
+
+    pad_px = 8.0
+
+    def __init__(self, z: float) -> None:
+        super().__init__(z)
+        self.dots: list[tuple[float, float, QColor, float, bool]] = []
+
+    def set_dots(self, dots) -> None:
+        self.dots = list(dots)
+        self._set_extent(np.array([(d[0], d[1]) for d in self.dots]) if self.dots else None)
+
+    def paint(self, painter: QPainter, option, widget=None) -> None:
+        t = painter.transform()
+        painter.save()
+        painter.resetTransform()
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        for x, y, color, radius, filled in self.dots:
+            p = t.map(QPointF(x, y))
+            painter.setPen(QPen(color, 1.5))
+            painter.setBrush(QBrush(color) if filled else Qt.BrushStyle.NoBrush)
+            painter.drawEllipse(p, radius, radius)
+        painter.restore()
+
+
+class _LabelLayer(_Layer):
+    """Text next to data points, pushed outwards along a direction given in data units."""
+
+    pad_px = 70.0
+
+    def __init__(self, z: float, boxed: bool = False) -> None:
+        super().__init__(z)
+        self.labels: list[tuple[float, float, str, QColor, float, float]] = []
+        self._boxed = boxed
+        self._font = QFont()
+        self._font.setPointSizeF(max(8.0, self._font.pointSizeF() * 0.95))
+        self._metrics = QFontMetricsF(self._font)
+        self.box_brush = QBrush(QColor(255, 255, 220))
+        self.box_pen = QPen(QColor(0, 0, 0, 120))
+
+    def set_labels(self, labels) -> None:
+        self.labels = list(labels)
+        self._set_extent(np.array([(lb[0], lb[1]) for lb in self.labels]) if self.labels else None)
+
+    def paint(self, painter: QPainter, option, widget=None) -> None:
+        t = painter.transform()
+        painter.save()
+        painter.resetTransform()
+        painter.setFont(self._font)
+        painter.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
+        fm = self._metrics
+        for x, y, text, color, dx, dy in self.labels:
+            p = t.map(QPointF(x, y))
+            q = t.map(QPointF(x + dx, y + dy))
+            ux, uy = q.x() - p.x(), q.y() - p.y()
+            n = math.hypot(ux, uy)
+            ux, uy = (ux / n, uy / n) if n > 1e-9 else (0.7, -0.7)
+            w, h = fm.horizontalAdvance(text), fm.height()
+            # Centre of the text box 10 px beyond the point, in the outward direction.
+            cx = p.x() + ux * (10 + w / 2)
+            cy = p.y() + uy * (8 + h / 2)
+            rect = QRectF(cx - w / 2, cy - h / 2, w, h)
+            if self._boxed:
+                painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+                painter.setPen(self.box_pen)
+                painter.setBrush(self.box_brush)
+                painter.drawRoundedRect(rect.adjusted(-4, -2, 4, 2), 3, 3)
+            painter.setPen(QPen(color))
+            painter.drawText(rect, Qt.AlignmentFlag.AlignCenter, text)
+        painter.restore()
+
+
+class _CanvasViewBox(pg.ViewBox):
+    """A ViewBox that offers drags to the canvas first (vertex drags), then pans."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.drag_handler = None
+
+    def mouseDragEvent(self, ev, axis=None) -> None:
+        if self.drag_handler is not None and self.drag_handler(ev):
+            return
+        super().mouseDragEvent(ev, axis)
+
+
+# ---- the canvas ---------------------------------------------------------------------------
+
+
+class QtCanvas2D(QWidget):
+    """The workbench's 2D view. Reads the document, writes back only through its intents."""
+
+    def __init__(self, workbench, parent=None) -> None:
+        super().__init__(parent)
+        self.workbench = workbench
+        self.setObjectName("canvas2d")
+        self.setAccessibleName(tr("2D canvas"))
+        self._drag = None  # (kind, index, offset_x, offset_y, inverse or None, merge_key)
+        self._drag_ids = itertools.count(1)
+        self._hover_key = None
+        self._all_steps_rect: QRectF | None = None
+        self._intermediates: list[np.ndarray] | None = None
+        self._inverse_cache = None  # (bytes of the shown matrix, inverse or reason)
+        self._hidden_intermediate = None
+        self._style_cache = None  # (n, pens, brushes) of the intermediate shapes
+
+        self._build_toolbar()
+        self._build_plot()
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(2)
+        layout.addLayout(self._toolbar)
+        layout.addWidget(self.plot, 1)
+
+        _subscribe(
+            self,
+            [
+                (workbench.stack_changed, self._on_stack_change),
+                (workbench.step_changed, self._on_step_change),
+                (workbench.shape_changed, self._on_shape_change),
+                (workbench.points_changed, self._on_points_change),
+                (workbench.settings_changed, self._on_settings_change),
+            ],
+        )
+
+        self._apply_palette()
+        self._sync_toolbar()
+        self.fit_view()
+
+    # -- construction --
+
+    def _build_toolbar(self) -> None:
+        bar = QHBoxLayout()
+        bar.setContentsMargins(4, 2, 4, 0)
+        label = QLabel(tr("Shape:"))
+        self.shape_chooser = QComboBox()
+        self.shape_chooser.setObjectName("shapeChooser")
+        self.shape_chooser.setAccessibleName(tr("Shape"))
+        lang = i18n.language()
+        for name, shape in SHAPES.items():
+            self.shape_chooser.addItem(shape.title(lang), name)
+        self.shape_chooser.addItem(tr("Edited shape"), None)
+        label.setBuddy(self.shape_chooser)
+        self.shape_chooser.currentIndexChanged.connect(self._on_shape_chosen)
+        bar.addWidget(label)
+        bar.addWidget(self.shape_chooser)
+        bar.addSpacing(8)
+
+        self._toggles: dict[str, QCheckBox] = {}
+        for setting, text, tip, name in (
+            ("show_ghost", "Ghost", "Show the original as a ghost", "showGhostButton"),
+            ("show_intermediates", "Steps", "Show intermediate shapes", "showIntermediatesButton"),
+            ("show_frame", "Frame", "Show the moved coordinate frame", "showFrameButton"),
+        ):
+            # Check boxes, not tool buttons: their state reads at a glance in every style.
+            button = QCheckBox(tr(text))
+            button.setToolTip(tr(tip))
+            button.setAccessibleName(tr(tip))
+            button.setObjectName(name)
+            button.toggled.connect(lambda on, s=setting: self._on_toggle(s, on))
+            bar.addWidget(button)
+            self._toggles[setting] = button
+        bar.addStretch(1)
+        self.reset_button = QToolButton()
+        self.reset_button.setObjectName("resetViewButton")
+        self.reset_button.setText(tr("Reset view"))
+        tip = tr("Fit the view to the shapes (Home, or double-click the canvas)")
+        self.reset_button.setToolTip(tip)
+        self.reset_button.setAccessibleName(tr("Reset view"))
+        self.reset_button.clicked.connect(self.fit_view)
+        bar.addWidget(self.reset_button)
+        self._toolbar = bar
+
+    def _build_plot(self) -> None:
+        self.view_box = _CanvasViewBox()
+        self.plot = pg.PlotWidget(viewBox=self.view_box)
+        self.plot.setObjectName("canvasPlot")
+        self.plot.setAccessibleName(tr("Canvas"))
+        self.plot.setToolTip(
+            tr(
+                "Drag a vertex to move it; drag elsewhere to pan, wheel to zoom, "
+                "double-click or Home to fit"
+            )
+        )
+        self.plot.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.plot.setMinimumSize(240, 200)
+        self.plot.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        # Items antialias themselves where it is cheap (a few polygons); the grid does not need it.
+        self.plot.setAntialiasing(False)
+        self.plot_item = self.plot.getPlotItem()
+        self.plot_item.hideButtons()
+        self.plot_item.setMenuEnabled(False)
+        self.plot_item.setLabel("bottom", "x")
+        self.plot_item.setLabel("left", "y")
+        self.plot_item.showGrid(x=True, y=True, alpha=0.22)
+        vb = self.view_box
+        vb.setAspectLocked(True, 1.0)
+        vb.disableAutoRange()
+        vb.setMenuEnabled(False)
+        vb.drag_handler = self._handle_drag
+        # Double-click is caught at the Qt level: pyqtgraph's own double-click detection
+        # depends on the order of press events, which differs between platforms.
+        self.plot.viewport().installEventFilter(self)
+        for name in ("left", "bottom"):
+            # Grid and tick labels change only with the range; as pixmaps, an edit of the
+            # shapes repaints them by a blit instead of replaying every grid line and label.
+            self.plot_item.getAxis(name).setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+
+        self._axis_x = pg.InfiniteLine(pos=0, angle=0, movable=False)
+        self._axis_y = pg.InfiniteLine(pos=0, angle=90, movable=False)
+        for line in (self._axis_x, self._axis_y):
+            line.setZValue(1)
+            vb.addItem(line, ignoreBounds=True)
+
+        self.intermediate_layer = _PolygonLayer(_Z_INTERMEDIATE)
+        # Smooth 1 px outlines over plain fills: as good to the eye, and measured at a
+        # quarter of the cost of antialiased translucent fills for ten or a hundred shapes.
+        self.intermediate_layer.fill_antialias = False
+        self.intermediate_layer.pad_px = 32.0  # room for the step numbers' text
+        self.ghost_layer = _PolygonLayer(_Z_GHOST)
+        self.shape_layer = _PolygonLayer(_Z_SHAPE)
+        self.frame_layer = _ArrowLayer(_Z_FRAME)
+        self.vector_layer = _ArrowLayer(_Z_POINTS)
+        self.dot_layer = _DotLayer(_Z_POINTS + 1)
+        self.label_layer = _LabelLayer(_Z_LABELS)
+        self.hover_layer = _LabelLayer(_Z_HOVER, boxed=True)
+        self.hover_layer.pad_px = 180.0  # "A' = (2.333, -1.667)" and its box
+        for item in (
+            self.intermediate_layer,
+            self.ghost_layer,
+            self.shape_layer,
+            self.frame_layer,
+            self.vector_layer,
+            self.dot_layer,
+            self.label_layer,
+            self.hover_layer,
+        ):
+            vb.addItem(item, ignoreBounds=True)
+
+        # One rectangle around all changed items repaints faster than Qt's minimal region
+        # (measured 1.5 ms against 2.1 ms per edit), and a handful of items needs no index.
+        self.plot.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.BoundingRectViewportUpdate)
+        self.plot.scene().setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
+        self.plot.scene().sigMouseMoved.connect(self._on_mouse_moved)
+        shortcut = QShortcut(QKeySequence(Qt.Key.Key_Home), self.plot)
+        shortcut.setContext(Qt.ShortcutContext.WidgetShortcut)
+        shortcut.activated.connect(self.fit_view)
+
+    def eventFilter(self, obj, event) -> bool:
+        if (
+            event.type() == QEvent.Type.MouseButtonDblClick
+            and event.button() == Qt.MouseButton.LeftButton
+        ):
+            self.fit_view()
+            return True
+        return super().eventFilter(obj, event)
+
+    # -- colours --
+
+    def changeEvent(self, event) -> None:
+        if event.type() in (QEvent.Type.PaletteChange, QEvent.Type.StyleChange):
+            self._apply_palette()
+        super().changeEvent(event)
+
+    def _apply_palette(self) -> None:
+        if not hasattr(self, "hover_layer"):
+            return  # a palette change while the constructor is still building the plot
+        pal = self.palette()
+        self._fg = QColor(style.fg(pal))
+        self._bg = QColor(style.bg(pal))
+        self._dark = style.is_dark(pal)
+        self.plot.setBackground(self._bg)
+        for name in ("left", "bottom"):
+            axis = self.plot_item.getAxis(name)
+            axis.setPen(pg.mkPen(self._fg))
+            axis.setTextPen(pg.mkPen(self._fg))
+        axis_pen = pg.mkPen(_faded(self._fg, 150), width=1)
+        self._axis_x.setPen(axis_pen)
+        self._axis_y.setPen(axis_pen)
+        self.hover_layer.box_brush = QBrush(pal.color(QPalette.ColorRole.ToolTipBase))
+        self.hover_layer.box_pen = QPen(_faded(pal.color(QPalette.ColorRole.ToolTipText), 110))
+        self._hover_text_color = pal.color(QPalette.ColorRole.ToolTipText)
+        self._redraw_all()
+
+    def shape_fill_color(self) -> QColor:
+        return css_color(style.COLORS["shape_fill"])
+
+    # -- handlers: one per kind of change --
+
+    def _on_stack_change(self, old, new) -> None:
+        self._intermediates = None
+        self._all_steps_rect = None
+        self._inverse_cache = None
+        self._update_intermediates()
+        self._update_shown()
+        if self._drag is None:
+            self._keep_in_view()
+
+    def _on_step_change(self) -> None:
+        self._update_shown()
+        if (
+            self.workbench.settings.show_intermediates
+            and self._coinciding_intermediate() != self._hidden_intermediate
+        ):
+            self._update_intermediates()
+        if self._drag is None:
+            # During Play a rotation sweeps outside the rectangle of the whole steps; grow
+            # the view rather than refit, so the picture does not jump back and forth.
+            self._keep_in_view(grow_only=True)
+
+    def _on_shape_change(self) -> None:
+        self._intermediates = None
+        self._all_steps_rect = None
+        self._update_ghost()
+        self._update_intermediates()
+        self._update_shown()
+        if self._drag is None:
+            self.fit_view()
+
+    def _on_points_change(self) -> None:
+        self._all_steps_rect = None
+        self._update_shown()
+        self._keep_in_view()
+
+    def _on_settings_change(self, old, new) -> None:
+        self._sync_toolbar()
+        if old.show_ghost != new.show_ghost:
+            self._update_ghost()
+        if old.show_intermediates != new.show_intermediates or old.reading != new.reading:
+            self._update_intermediates()
+        if (
+            old.reading != new.reading
+            or old.show_frame != new.show_frame
+            or old.show_ghost != new.show_ghost
+            or old.decimals != new.decimals
+            or old.exact != new.exact
+        ):
+            self._inverse_cache = None
+            self._update_shown()
+        self._hover_key = None
+        self.hover_layer.set_labels([])
+
+    def _sync_toolbar(self) -> None:
+        s = self.workbench.settings
+        for setting, button in self._toggles.items():
+            on = bool(getattr(s, setting))
+            if button.isChecked() != on:
+                button.blockSignals(True)
+                button.setChecked(on)
+                button.blockSignals(False)
+        name = self.workbench.shape.name
+        index = self.shape_chooser.findData(name) if name else self.shape_chooser.count() - 1
+        self.shape_chooser.setCurrentIndex(index)
+
+    # Undo labels stay English in the document; the Edit menu translates them when shown.
+    def _on_toggle(self, setting: str, on: bool) -> None:
+        if getattr(self.workbench.settings, setting) != on:
+            self.workbench.update_settings(label="Change settings", **{setting: on})
+
+    def _on_shape_chosen(self, index: int) -> None:
+        name = self.shape_chooser.itemData(index)
+        if name is None:
+            if self.workbench.shape.name is not None:
+                self._sync_toolbar()  # "Edited shape" is a state, not a choice
+            return
+        if name != self.workbench.shape.name:
+            self.workbench.set_shape_name(name)
+
+    # -- drawing --
+
+    def _redraw_all(self) -> None:
+        self._update_ghost()
+        self._update_intermediates()
+        self._update_shown()
+
+    def _ghost_pen(self) -> QPen:
+        return _pen(QColor(style.COLORS["ghost"]), 1.5, dash=True)
+
+    def _update_ghost(self) -> None:
+        wb = self.workbench
+        if self.shape_chooser.currentData() != wb.shape.name:
+            self._sync_toolbar()
+        if not wb.settings.show_ghost:
+            self.ghost_layer.set_polygons([], [], [])
+            return
+        verts = wb.shape.array()
+        self.ghost_layer.set_polygons([verts], [self._ghost_pen()], [QBrush(Qt.BrushStyle.NoBrush)])
+
+    def intermediates(self) -> list[np.ndarray]:
+        if self._intermediates is None:
+            self._intermediates = self.workbench.intermediate_vertices()
+        return self._intermediates
+
+    def _update_intermediates(self) -> None:
+        if not self.workbench.settings.show_intermediates:
+            self.intermediate_layer.set_polygons([], [], [])
+            self.intermediate_layer.set_tags([])
+            return
+        shapes = self.intermediates()
+        n = len(shapes)
+        self._hidden_intermediate = hidden = self._coinciding_intermediate()
+        pens, brushes = self._intermediate_style(n)
+        keep = [i for i in range(n) if i != hidden]
+        polygons = [shapes[i] for i in keep]
+        pens = [pens[i] for i in keep]
+        brushes = [brushes[i] for i in keep]
+        self.intermediate_layer.set_polygons(polygons, pens, brushes)
+        # "1", "2", ... at each shape: after block 1, after blocks 1–2, ...
+        self.intermediate_layer.set_tags(
+            (*shapes[i].mean(axis=0), str(i + 1), _faded(pens[j].color(), 255))
+            for j, i in enumerate(keep)
+        )
+
+    def _intermediate_style(self, n: int):
+        """Pens and brushes of n fading shapes; they depend only on n, so edits reuse them."""
+        if self._style_cache is None or self._style_cache[0] != n:
+            pens, brushes = [], []
+            for i in range(n):
+                color = style.intermediate_color(i, n)
+                pens.append(_pen(color, 1.0))
+                brushes.append(QBrush(_faded(color, color.alpha() // 6)))
+            self._style_cache = (n, pens, brushes)
+        return self._style_cache[1], self._style_cache[2]
+
+    def _coinciding_intermediate(self) -> int | None:
+        """The intermediate shape that is the shown shape itself, so it is not drawn twice
+        (under the translucent fill it would tint the result with its own colour)."""
+        wb = self.workbench
+        n = len(wb.stack.blocks)
+        if wb.step is None:
+            return n - 1 if n else None
+        if wb.settings.reading == "fixed" and wb.step == int(wb.step) and wb.step >= 1:
+            return int(wb.step) - 1
+        return None
+
+    def _frames(self) -> list[tuple[np.ndarray, bool]]:
+        """(origin, x tip, y tip) per drawn frame; True for the current one."""
+        wb = self.workbench
+        if not wb.settings.show_frame:
+            return []
+        unit = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+        current = wb.shown_matrix()
+        frames = []
+        if wb.settings.reading == "moving":
+            n = len(wb.stack.blocks)
+            k = n if wb.step is None else int(math.floor(wb.step))
+            for m in wb.moving_frames()[: k + 1]:
+                if not np.array_equal(m, current):
+                    frames.append((homogeneous.transform_points(m, unit), False))
+        frames.append((homogeneous.transform_points(current, unit), True))
+        return frames
+
+    def _update_shown(self) -> None:
+        wb = self.workbench
+        verts = wb.transformed_vertices()
+        # Kept for the range check, hover and picking, which run far more often than edits.
+        self._shown_vertices = verts
+        self._moved_points = wb.transformed_points()
+        self._frame_points = self._frames()
+        self.shape_layer.set_polygons(
+            [verts],
+            [_pen(QColor(style.COLORS["shape"]), 2.0)],
+            [QBrush(self.shape_fill_color())],
+        )
+
+        arrows, dots, labels = [], [], []
+        frames = self._frame_points
+        n_old = sum(1 for _, cur in frames if not cur)
+        fx, fy = QColor(style.COLORS["frame_x"]), QColor(style.COLORS["frame_y"])
+        old_index = 0
+        for pts, is_current in frames:
+            (ox, oy), (xx, xy), (yx, yy) = pts
+            if is_current:
+                alpha, width = 255, 2.5
+            else:
+                # Older frames of the moving reading fade towards the first one.
+                alpha, width = int(70 + 110 * (old_index + 1) / max(n_old, 1)), 1.5
+                old_index += 1
+            arrows.append((ox, oy, xx, xy, _faded(fx, alpha), width, False))
+            arrows.append((ox, oy, yx, yy, _faded(fy, alpha), width, False))
+            dots.append((ox, oy, _faded(self._fg, alpha), 2.5, True))
+            if is_current:
+                labels.append((xx, xy, "x'", fx, xx - ox, xy - oy))
+                labels.append((yx, yy, "y'", fy, yx - ox, yy - oy))
+        self.frame_layer.set_arrows(arrows)
+
+        shape_color = QColor(style.COLORS["shape"])
+        centre = verts.mean(axis=0) if len(verts) else np.zeros(2)
+        for i, (x, y) in enumerate(verts):
+            dots.append((x, y, shape_color, 3.0, True))
+            labels.append((x, y, vertex_name(i) + "'", self._fg, x - centre[0], y - centre[1]))
+        if wb.settings.show_ghost:
+            ghost = wb.shape.array()
+            gc = QColor(style.COLORS["ghost"])
+            gcentre = ghost.mean(axis=0)
+            for i, (x, y) in enumerate(ghost):
+                dots.append((x, y, gc, 2.5, False))
+                labels.append((x, y, vertex_name(i), gc, x - gcentre[0], y - gcentre[1]))
+
+        vectors = []
+        point_color, vector_color = QColor(style.COLORS["point"]), QColor(style.COLORS["vector"])
+        ghost_color = QColor(style.COLORS["ghost"])
+        for index, (p, moved) in enumerate(zip(wb.points, self._moved_points)):
+            mx, my = float(moved[0]), float(moved[1])
+            name = self._point_name(index)
+            if p.is_vector:
+                if wb.settings.show_ghost:
+                    vectors.append((0.0, 0.0, p.x, p.y, ghost_color, 1.5, True))
+                vectors.append((0.0, 0.0, mx, my, vector_color, 2.5, False))
+                # Beyond the tip and a little to the side, off the axis the arrow may lie on.
+                labels.append((mx, my, name + "'", vector_color, mx + 0.3 * my, my - 0.3 * mx))
+            else:
+                if wb.settings.show_ghost:
+                    dots.append((p.x, p.y, ghost_color, 3.5, False))
+                dots.append((mx, my, point_color, 4.0, True))
+                labels.append((mx, my, name + "'", point_color, 0.7, 0.7))
+        self.vector_layer.set_arrows(vectors)
+        self.dot_layer.set_dots(dots)
+        self.label_layer.set_labels(labels)
+        if self._hover_key is not None:
+            self._refresh_hover()
+
+    def _point_name(self, index: int) -> str:
+        """P1, P2 ... for points and v1, v2 ... for vectors, counted separately."""
+        points = self.workbench.points
+        is_vector = points[index].is_vector
+        number = sum(1 for p in points[: index + 1] if p.is_vector == is_vector)
+        return f"{'v' if is_vector else 'P'}{number}"
+
+    # -- the view range --
+
+    def content_rect(self, all_steps: bool = True) -> QRectF:
+        """Everything the view should show; with ``all_steps`` also every integer step."""
+        wb = self.workbench
+        parts = [np.zeros((1, 2)), self._shown_vertices]
+        if wb.settings.show_ghost:
+            parts.append(wb.shape.array())
+            parts.extend(np.array([[p.x, p.y]]) for p in wb.points)
+        for pts, _ in self._frame_points:
+            parts.append(pts)
+        parts.extend(np.asarray(m).reshape(1, 2) for m in self._moved_points)
+        if all_steps:
+            if self._all_steps_rect is None:
+                rect = _rect_of(np.vstack([wb.shape.array(), *self.intermediates()]))
+                self._all_steps_rect = rect
+            rect = _rect_of(np.vstack(parts)).united(self._all_steps_rect)
+        else:
+            rect = _rect_of(np.vstack(parts))
+        return rect
+
+    def fit_view(self) -> None:
+        self._set_range(self.content_rect())
+
+    def _set_range(self, rect: QRectF) -> None:
+        w, h = max(rect.width(), 1.0), max(rect.height(), 1.0)
+        c = rect.center()
+        w, h = w * (1 + 2 * _FIT_MARGIN), h * (1 + 2 * _FIT_MARGIN)
+        self.view_box.setRange(QRectF(c.x() - w / 2, c.y() - h / 2, w, h), padding=0.0, update=True)
+
+    def _keep_in_view(self, grow_only: bool = False) -> None:
+        content = self.content_rect(all_steps=not grow_only)
+        view = self.view_box.viewRect()
+        if view.contains(content):
+            return
+        self._set_range(content.united(view) if grow_only else content)
+
+    def data_to_pixel(self, x: float, y: float) -> QPointF:
+        """Where the data point (x, y) is in ``self.plot.grab()``, in (fractional) pixels."""
+        scene = self.view_box.mapViewToScene(QPointF(x, y))
+        local = self.plot.viewportTransform().map(scene)
+        return local + QPointF(self.plot.viewport().pos())
+
+    # -- hover and vertex drag --
+
+    def _handles(self):
+        """(kind, index, x, y) of every vertex under the mouse's reach, ghost first."""
+        wb = self.workbench
+        out = []
+        if wb.settings.show_ghost:
+            out.extend(("ghost", i, x, y) for i, (x, y) in enumerate(wb.shape.array()))
+        out.extend(("shape", i, x, y) for i, (x, y) in enumerate(self._shown_vertices))
+        for i, moved in enumerate(self._moved_points):
+            out.append(("point", i, float(moved[0]), float(moved[1])))
+        return out
+
+    def _pick(self, scene_pos: QPointF):
+        handles = self._handles()
+        if not handles:
+            return None
+        t = self.view_box.childGroup.sceneTransform()
+        xy = np.array([(h[2], h[3]) for h in handles], dtype=float)
+        sx = t.m11() * xy[:, 0] + t.m21() * xy[:, 1] + t.m31()
+        sy = t.m12() * xy[:, 0] + t.m22() * xy[:, 1] + t.m32()
+        d = np.hypot(sx - scene_pos.x(), sy - scene_pos.y())
+        best = int(np.argmin(d))  # argmin returns the first: the ghost wins ties
+        return handles[best] if d[best] <= _HIT_RADIUS_PX else None
+
+    def _shown_inverse(self):
+        """M⁻¹ of the shown matrix, or the reason it has none (cached per shown matrix)."""
+        m = self.workbench.shown_matrix()
+        key = m.tobytes()
+        if self._inverse_cache is None or self._inverse_cache[0] != key:
+            try:
+                value = inverse(m)
+            except SingularMatrixError as exc:
+                value = exc.reason or str(exc)
+            self._inverse_cache = (key, value)
+        return self._inverse_cache[1]
+
+    def _fmt(self, x: float) -> str:
+        s = self.workbench.settings
+        return _number(x, s.decimals, s.exact)
+
+    def _on_mouse_moved(self, scene_pos) -> None:
+        if self._drag is not None:
+            return
+        hit = self._pick(scene_pos)
+        key = None if hit is None else (hit[0], hit[1])
+        draggable = hit is not None and (
+            hit[0] == "ghost" or (hit[0] == "shape" and not isinstance(self._shown_inverse(), str))
+        )
+        cursor = Qt.CursorShape.OpenHandCursor if draggable else Qt.CursorShape.ArrowCursor
+        if self.plot.viewport().cursor().shape() != cursor:
+            self.plot.viewport().setCursor(cursor)
+        if key == self._hover_key:
+            return
+        self._hover_key = key
+        self._refresh_hover()
+
+    def hover_text(self, kind: str, index: int) -> str:
+        """'A' = (3, 1)' for the transformed vertex A, 'A = (2, 2)' for the original."""
+        wb = self.workbench
+        if kind == "ghost":
+            x, y = wb.shape.array()[index]
+            name = vertex_name(index)
+        elif kind == "shape":
+            x, y = self._shown_vertices[index]
+            name = vertex_name(index) + "'"
+        else:
+            x, y = self._moved_points[index]
+            name = self._point_name(index) + "'"
+        text = f"{name} = ({self._fmt(x)}, {self._fmt(y)})"
+        if kind == "shape":
+            inv = self._shown_inverse()
+            if isinstance(inv, str):
+                text += "\n" + tr("the transformed vertex cannot be dragged: {reason}", reason=inv)
+        return text
+
+    def _refresh_hover(self) -> None:
+        key = self._hover_key
+        handles = {(h[0], h[1]): h for h in self._handles()}
+        if key is None or key not in handles:
+            self._hover_key = None
+            self.hover_layer.set_labels([])
+            self.plot.viewport().setToolTip("")
+            return
+        kind, index, x, y = handles[key]
+        text = self.hover_text(kind, index).split("\n")[0]
+        self.hover_layer.set_labels([(x, y, text, self._hover_text_color, 1.0, 1.0)])
+        self.plot.viewport().setToolTip(self.hover_text(kind, index))
+
+    def begin_vertex_drag(self, kind: str, index: int, grab_x=None, grab_y=None) -> bool:
+        """Start dragging vertex ``index`` of the ghost or of the transformed shape.
+
+        ``grab_x, grab_y`` is where the mouse took hold (data units); the vertex keeps its
+        offset from the mouse, so a drag does not start with a jump.
+        """
+        wb = self.workbench
+        if kind == "ghost":
+            x, y = wb.shape.array()[index]
+            inv = None
+        elif kind == "shape":
+            inv = self._shown_inverse()
+            if isinstance(inv, str):
+                return False
+            x, y = self._shown_vertices[index]
+        else:
+            return False
+        gx = x if grab_x is None else grab_x
+        gy = y if grab_y is None else grab_y
+        key = ("canvas-vertex-drag", id(self), next(self._drag_ids))
+        self._drag = (kind, index, x - gx, y - gy, inv, key)
+        self._hover_key = None
+        self.hover_layer.set_labels([])
+        return True
+
+    def drag_vertex_to(self, x: float, y: float, snap: float | None = None) -> None:
+        """Move the dragged vertex so that it (ghost) or its image (shape) is at (x, y)."""
+        if self._drag is None:
+            return
+        kind, index, ox, oy, inv, key = self._drag
+        tx, ty = x + ox, y + oy
+        if snap:
+            tx, ty = round(tx / snap) * snap, round(ty / snap) * snap
+        if kind == "shape":
+            tx, ty = homogeneous.transform_points(inv, np.array([[tx, ty]]))[0]
+        self.workbench.move_vertex(index, float(tx), float(ty), merge_key=key)
+
+    def end_vertex_drag(self) -> None:
+        if self._drag is None:
+            return
+        self._drag = None
+        self.workbench.undo_stack.end_merge()
+        self._keep_in_view()
+
+    def _snap_step(self) -> float:
+        """A round step of 2–20 pixels, so a drag lands on values like 2.5 or 3."""
+        pw = abs(self.view_box.viewPixelSize()[0]) or 0.01
+        return 10 ** math.ceil(math.log10(pw * 2.0))
+
+    def _handle_drag(self, ev) -> bool:
+        if ev.button() != Qt.MouseButton.LeftButton:
+            return False
+        if ev.isStart():
+            hit = self._pick(ev.buttonDownScenePos())
+            if hit is None or hit[0] == "point":
+                return False
+            down = self.view_box.mapSceneToView(ev.buttonDownScenePos())
+            if not self.begin_vertex_drag(hit[0], hit[1], down.x(), down.y()):
+                return False
+            self.plot.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
+        elif self._drag is None:
+            return False
+        ev.accept()
+        pos = self.view_box.mapSceneToView(ev.scenePos())
+        self.drag_vertex_to(pos.x(), pos.y(), snap=self._snap_step())
+        if ev.isFinish():
+            self.end_vertex_drag()
+            self.plot.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
+        return True
+
+
+# ---- typed vertices, points and vectors ---------------------------------------------------
+
+
+def _parse_number(text: str) -> float:
+    """A number or a safe expression (``sqrt(2)/2``); ValueError with a readable reason."""
+    from state.notation import evaluate_expression
+
+    try:
+        value = evaluate_expression(text)
+    except ValueError as exc:
+        raise ValueError(str(exc) or tr("not a number: {text}", text=text)) from None
+    if not math.isfinite(value):
+        raise ValueError(tr("not a number: {text}", text=text))
+    return value
+
+
+def _mark(widget_or_item, error: str | None, palette: QPalette) -> None:
+    """Show a bad value in place, with the reason, instead of refusing the keystroke."""
+    error_color = QColor(style.COLORS["error"])
+    if isinstance(widget_or_item, QTableWidgetItem):
+        if error:
+            widget_or_item.setBackground(QBrush(_faded(error_color, 70)))
+            widget_or_item.setToolTip(tr("{error} — the last valid value stays", error=error))
+        else:
+            widget_or_item.setData(Qt.ItemDataRole.BackgroundRole, None)
+            widget_or_item.setToolTip("")
+        return
+    widget_or_item.setProperty("invalid", bool(error))
+    if error:
+        widget_or_item.setStyleSheet(f"QLineEdit {{ border: 2px solid {error_color.name()}; }}")
+        widget_or_item.setToolTip(tr("{error} — the last valid value stays", error=error))
+    else:
+        widget_or_item.setStyleSheet("")
+        widget_or_item.setToolTip("")
+
+
+class QtVertexTable(QWidget):
+    """The shape's vertices as numbers (x, y editable; x', y' after M), and points/vectors."""
+
+    def __init__(self, workbench, parent=None) -> None:
+        super().__init__(parent)
+        self.workbench = workbench
+        self.setObjectName("vertexTable")
+        self.setAccessibleName(tr("Vertex table"))
+        self._filling = False
+
+        self.table = QTableWidget(0, 4)
+        self.table.setObjectName("vertexGrid")
+        self.table.setAccessibleName(tr("Vertices"))
+        self.table.setHorizontalHeaderLabels(["x", "y", "x'", "y'"])
+        self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
+        self.table.itemChanged.connect(self._on_item_changed)
+
+        self.add_vertex_button = QPushButton(tr("Add vertex"))
+        self.add_vertex_button.setObjectName("addVertexButton")
+        self.add_vertex_button.clicked.connect(self._add_vertex)
+        self.remove_vertex_button = QPushButton(tr("Remove vertex"))
+        self.remove_vertex_button.setObjectName("removeVertexButton")
+        self.remove_vertex_button.clicked.connect(self._remove_vertex)
+        vrow = QHBoxLayout()
+        vrow.addWidget(self.add_vertex_button)
+        vrow.addWidget(self.remove_vertex_button)
+
+        points_label = QLabel(tr("Points and vectors"))
+        self.point_x = QLineEdit("1")
+        self.point_x.setObjectName("pointX")
+        self.point_x.setAccessibleName(tr("Point or vector x"))
+        self.point_y = QLineEdit("1")
+        self.point_y.setObjectName("pointY")
+        self.point_y.setAccessibleName(tr("Point or vector y"))
+        tip = tr("A point (w = 1) moves with every block; a vector (w = 0) ignores translation")
+        self.add_point_button = QPushButton(tr("Add point"))
+        self.add_point_button.setObjectName("addPointButton")
+        self.add_point_button.setToolTip(tip)
+        self.add_point_button.clicked.connect(lambda: self._add_point(vector=False))
+        self.add_vector_button = QPushButton(tr("Add vector"))
+        self.add_vector_button.setObjectName("addVectorButton")
+        self.add_vector_button.setToolTip(tip)
+        self.add_vector_button.clicked.connect(lambda: self._add_point(vector=True))
+        prow = QHBoxLayout()
+        prow.addWidget(QLabel("x"))
+        prow.addWidget(self.point_x)
+        prow.addWidget(QLabel("y"))
+        prow.addWidget(self.point_y)
+        brow = QHBoxLayout()
+        brow.addWidget(self.add_point_button)
+        brow.addWidget(self.add_vector_button)
+        self.point_list = QListWidget()
+        self.point_list.setObjectName("pointList")
+        self.point_list.setAccessibleName(tr("Points and vectors"))
+        self.remove_point_button = QPushButton(tr("Remove"))
+        self.remove_point_button.setObjectName("removePointButton")
+        self.remove_point_button.clicked.connect(self._remove_point)
+        delete = QShortcut(QKeySequence(QKeySequence.StandardKey.Delete), self.point_list)
+        delete.setContext(Qt.ShortcutContext.WidgetShortcut)
+        delete.activated.connect(self._remove_point)
+        for w in (
+            self.add_vertex_button,
+            self.remove_vertex_button,
+            self.add_point_button,
+            self.add_vector_button,
+            self.remove_point_button,
+        ):
+            w.setAccessibleName(w.text())
+
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.addWidget(self.table, 2)
+        layout.addLayout(vrow)
+        layout.addSpacing(6)
+        layout.addWidget(points_label)
+        layout.addLayout(prow)
+        layout.addLayout(brow)
+        layout.addWidget(self.point_list, 1)
+        layout.addWidget(self.remove_point_button)
+
+        _subscribe(
+            self,
+            [
+                (workbench.shape_changed, self._fill),
+                (workbench.stack_changed, self._on_matrix_change),
+                (workbench.step_changed, self._on_matrix_change),
+                (workbench.points_changed, self._fill_points),
+                (workbench.settings_changed, self._on_matrix_change),
+            ],
+        )
+        self._fill()
+        self._fill_points()
+
+    def _fmt(self, x: float) -> str:
+        return _number(x, self.workbench.settings.decimals, False)
+
+    def _on_matrix_change(self, *args) -> None:
+        self._fill_transformed()
+        self._fill_points()
+
+    def _fill(self) -> None:
+        verts = self.workbench.shape.array()
+        self._filling = True
+        try:
+            self.table.setRowCount(len(verts))
+            self.table.setVerticalHeaderLabels([vertex_name(i) for i in range(len(verts))])
+            for row, (x, y) in enumerate(verts):
+                for col, value in enumerate((x, y)):
+                    item = QTableWidgetItem(self._fmt(value))
+                    item.setData(Qt.ItemDataRole.UserRole, float(value))
+                    self.table.setItem(row, col, item)
+            self.remove_vertex_button.setEnabled(len(verts) > 1)
+        finally:
+            self._filling = False
+        self._fill_transformed()
+
+    def _fill_transformed(self) -> None:
+        verts = self.workbench.transformed_vertices()
+        self._filling = True
+        try:
+            for row, (x, y) in enumerate(verts):
+                for col, value in ((2, x), (3, y)):
+                    item = self.table.item(row, col)
+                    if item is None:
+                        item = QTableWidgetItem()
+                        item.setFlags(item.flags() & ~Qt.ItemFlag.ItemIsEditable)
+                        item.setForeground(self.palette().color(QPalette.ColorRole.PlaceholderText))
+                        self.table.setItem(row, col, item)
+                    item.setText(self._fmt(value))
+        finally:
+            self._filling = False
+
+    def _on_item_changed(self, item: QTableWidgetItem) -> None:
+        if self._filling or item.column() > 1:
+            return
+        row, col = item.row(), item.column()
+        try:
+            value = _parse_number(item.text())
+        except ValueError as exc:
+            self._filling = True
+            _mark(item, str(exc), self.palette())
+            self._filling = False
+            return
+        self._filling = True
+        _mark(item, None, self.palette())
+        self._filling = False
+        x, y = self.workbench.shape.array()[row]
+        x, y = (value, y) if col == 0 else (x, value)
+        self.workbench.move_vertex(row, x, y)
+
+    def is_marked(self, row: int, col: int) -> bool:
+        item = self.table.item(row, col)
+        return item is not None and item.data(Qt.ItemDataRole.BackgroundRole) is not None
+
+    def _add_vertex(self) -> None:
+        verts = self.workbench.shape.array()
+        # Halfway back to the first vertex, so the new vertex sits on the closing edge.
+        new = (verts[-1] + verts[0]) / 2 if len(verts) > 1 else verts[-1] + 1.0
+        self.workbench.set_vertices([*verts.tolist(), new.tolist()], label="Add vertex")
+
+    def _remove_vertex(self) -> None:
+        verts = self.workbench.shape.array().tolist()
+        if len(verts) <= 1:
+            return
+        row = self.table.currentRow()
+        row = row if 0 <= row < len(verts) else len(verts) - 1
+        del verts[row]
+        self.workbench.set_vertices(verts, label="Remove vertex")
+
+    def _add_point(self, vector: bool) -> None:
+        values = []
+        for edit in (self.point_x, self.point_y):
+            try:
+                values.append(_parse_number(edit.text()))
+                _mark(edit, None, self.palette())
+            except ValueError as exc:
+                _mark(edit, str(exc), self.palette())
+        if len(values) == 2:
+            self.workbench.add_point(values[0], values[1], vector=vector)
+
+    def _remove_point(self) -> None:
+        row = self.point_list.currentRow()
+        if 0 <= row < len(self.workbench.points):
+            self.workbench.remove_point(row)
+
+    def _fill_points(self) -> None:
+        wb = self.workbench
+        self.point_list.clear()
+        counts = {True: 0, False: 0}
+        for p, moved in zip(wb.points, wb.transformed_points()):
+            counts[p.is_vector] += 1
+            name = f"{'v' if p.is_vector else 'P'}{counts[p.is_vector]}"
+            w = "0" if p.is_vector else "1"
+            self.point_list.addItem(
+                f"{name} = ({self._fmt(p.x)}, {self._fmt(p.y)}, w={w}) → "
+                f"{name}' = ({self._fmt(moved[0])}, {self._fmt(moved[1])})"
+            )
+        self.remove_point_button.setEnabled(bool(wb.points))
+
+
+# The contract names QtStepControls next to the canvas; it lives in its own module.
+from widgets.step_controls import QtStepControls  # noqa: E402, F401
