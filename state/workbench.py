@@ -475,8 +475,10 @@ class Workbench:
 
     def intermediate_vertices(self) -> list[np.ndarray]:
         """The shape after block 1, after blocks 1-2, ... (application order)."""
-        verts = self.shape.array()
-        return [homogeneous.transform_points(m, verts) for m in self.prefix_matrices()[1:]]
+        prefixes = self.prefix_matrices()[1:]
+        if not prefixes:
+            return []
+        return list(homogeneous.transform_points_each(prefixes, self.shape.array()))
 
     def transformed_points(self, matrix: np.ndarray | None = None) -> list[np.ndarray]:
         m = self.shown_matrix() if matrix is None else matrix

@@ -96,6 +96,26 @@ def transform_points(M, pts) -> np.ndarray:
     return out[0] if single else out
 
 
+def transform_points_each(matrices, pts) -> np.ndarray:
+    """Apply each of K matrices to the same points in one product: (K, N, d).
+
+    The step-through draws the shape after every prefix of a long stack; one batched
+    product keeps that cheap where K separate calls would each validate again.
+    """
+    Ms = np.asarray(matrices, dtype=float)
+    if Ms.ndim != 3 or Ms.shape[1] != Ms.shape[2] or Ms.shape[1] not in (3, 4):
+        raise TransformError("expected a list of 3x3 or 4x4 matrices")
+    if not np.all(np.isfinite(Ms)):
+        raise TransformError("a matrix has an entry that is NaN or infinite")
+    d = Ms.shape[1] - 1
+    p, _ = finite_points(pts, "the points", d)
+    h = np.einsum("kij,nj->kni", Ms, np.hstack([p, np.ones((p.shape[0], 1))]))
+    w = h[..., -1]
+    if np.any(w == 0.0):
+        raise TransformError("a point is sent to infinity (w = 0 after a projective matrix)")
+    return h[..., :d] / w[..., None]
+
+
 def transform_vectors(M, vecs) -> np.ndarray:
     """Apply M to direction vectors: v' = M·[v, 0], so the translation is ignored.
 

@@ -7,7 +7,7 @@ from PySide6.QtGui import QColor, QFont, QFontDatabase, QPalette
 # Saturated mid-tone colours read on both a white and a near-black background.
 COLORS = {
     "shape": "#1f77b4",
-    "shape_fill": "#1f77b440",
+    "shape_fill": "#1f77b440",  # CSS order #RRGGBBAA: read it with canvas2d.css_color, not QColor
     "ghost": "#8c8c8c",
     "frame_x": "#d62728",
     "frame_y": "#2ca02c",

@@ -145,3 +145,15 @@ def test_results_do_not_share_memory_with_inputs():
     ):
         assert not np.shares_memory(out, pts)
         assert out.dtype == np.float64
+
+
+def test_transform_points_each_equals_one_by_one():
+    from transforms.homogeneous import transform_points, transform_points_each
+    from transforms.matrices2d import rotate2d, shear2d, translate2d
+
+    pts = np.array([[2.0, 2.0], [4.0, 2.0], [2.0, 3.0]])
+    ms = [translate2d(1, 2), rotate2d(0.3), shear2d(1.5, 0)]
+    out = transform_points_each(ms, pts)
+    assert out.shape == (3, 3, 2)
+    for m, got in zip(ms, out):
+        np.testing.assert_allclose(got, transform_points(m, pts), atol=1e-15)

@@ -1,0 +1,286 @@
+"""``app.py screenshot``: images of every exercise in both languages, hand-outs, SVG, --stack.
+
+The command runs in-process (``cli.screenshot.main``) inside the tests' QApplication, once per
+language for the whole module; one run goes through the real ``app.py`` in a subprocess
+without DISPLAY and QT_QPA_PLATFORM, so it has to start its own virtual X server.
+"""
+
+import contextlib
+import io
+import os
+import re
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtGui import QColor, QImage, QPainter
+
+from cli import screenshot
+from state import i18n
+from state.lessons import Lesson, load_lessons
+from widgets import style
+
+ROOT = Path(__file__).resolve().parents[2]
+SHIPPED = [e for e in load_lessons() if isinstance(e, Lesson)]
+EXERCISES = [(lesson, step) for lesson in SHIPPED for step in lesson.exercises]
+SIZE = (960, 600)
+SIZE_ARG = f"{SIZE[0]}x{SIZE[1]}"
+SUMMARY = re.compile(r"^(\d+) screenshots? in .+/ \(\d+\.\d s\)$")
+
+
+def _run(capsys, *argv):
+    rc = screenshot.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def _pixels(image: QImage) -> np.ndarray:
+    image = image.convertToFormat(QImage.Format.Format_RGB32)
+    buf = np.frombuffer(image.constBits(), dtype=np.uint8, count=image.sizeInBytes())
+    rows = buf.reshape(image.height(), image.bytesPerLine() // 4, 4)
+    return rows[:, : image.width(), :3]
+
+
+def _assert_not_blank(image: QImage, min_colours=64, min_share=0.05):
+    assert not image.isNull()
+    px = _pixels(image).reshape(-1, 3).astype(np.uint32)
+    packed = (px[:, 0] << 16) | (px[:, 1] << 8) | px[:, 2]
+    colours, counts = np.unique(packed, return_counts=True)
+    assert len(colours) >= min_colours, f"only {len(colours)} colours"
+    background_share = counts.max() / packed.size
+    assert 1 - background_share >= min_share, f"{background_share:.0%} is one colour"
+
+
+def _has_colour(image: QImage, hex_colour: str, tol=40, min_pixels=30) -> bool:
+    c = QColor(hex_colour)
+    px = _pixels(image).astype(int)  # BGRA order in memory on little-endian
+    target = np.array([c.blue(), c.green(), c.red()])
+    close = np.abs(px - target).max(axis=2) <= tol
+    return int(close.sum()) >= min_pixels
+
+
+def _pdf_pages(path: Path) -> int:
+    if shutil.which("pdfinfo"):
+        out = subprocess.run(["pdfinfo", str(path)], capture_output=True, text=True, check=True)
+        return int(re.search(r"^Pages:\s+(\d+)", out.stdout, re.M).group(1))
+    return len(re.findall(rb"/Type\s*/Page(?![s\w])", path.read_bytes()))
+
+
+@pytest.fixture(scope="module")
+def rendered(qapp, tmp_path_factory):
+    """Every exercise of every shipped lesson, rendered once per language."""
+    runs = {}
+    for lang in ("en", "cs"):
+        out = tmp_path_factory.mktemp(f"shots-{lang}")
+        stdout, stderr = io.StringIO(), io.StringIO()
+        with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+            rc = screenshot.main(["--out", str(out), "--lang", lang, "--size", SIZE_ARG])
+        runs[lang] = (rc, out, stdout.getvalue(), stderr.getvalue())
+    return runs
+
+
+@pytest.mark.parametrize("lang", ["en", "cs"])
+def test_every_exercise_is_rendered_in_both_languages(rendered, lang):
+    rc, out, stdout, stderr = rendered[lang]
+    assert rc == 0, stderr
+    expected = sorted(screenshot.file_name(le.id, s.index, "png") for le, s in EXERCISES)
+    assert sorted(p.name for p in out.iterdir()) == expected
+    for name in expected:
+        image = QImage(str(out / name))
+        assert (image.width(), image.height()) == SIZE, name
+        _assert_not_blank(image)
+        assert _has_colour(image, style.COLORS["shape"]), f"{name}: no shape on the canvas"
+    m = SUMMARY.match(stdout.strip().splitlines()[-1])
+    assert m and int(m.group(1)) == len(EXERCISES)
+    # Not a terminal: one plain progress line per picture.
+    lines = [line for line in stderr.splitlines() if line.startswith("[")]
+    assert len(lines) == len(EXERCISES)
+    assert lines[-1].startswith(f"[{len(EXERCISES)}/{len(EXERCISES)}] ")
+    assert i18n.language() == "en"  # the in-process run put the test's language back
+
+
+def test_the_two_languages_give_different_pictures(rendered):
+    lesson, step = EXERCISES[0]
+    name = screenshot.file_name(lesson.id, step.index, "png")
+    en, cs = (QImage(str(rendered[lang][1] / name)) for lang in ("en", "cs"))
+    assert en.size() == cs.size() and en != cs
+
+
+def test_pictures_are_deterministic(capsys, qapp, tmp_path):
+    lesson, step = EXERCISES[0]
+    images = []
+    for run in ("a", "b"):
+        rc, *_ = _run(
+            capsys, lesson.id, "--step", step.index, "--size", SIZE_ARG, "--out", tmp_path / run
+        )
+        assert rc == 0
+        name = screenshot.file_name(lesson.id, step.index, "png")
+        images.append(QImage(str(tmp_path / run / name)))
+    assert images[0] == images[1]
+
+
+def test_solved_renders_the_solution_state(capsys, qapp, tmp_path):
+    lesson = next(le for le in SHIPPED if le.id == "composing-transformations")
+    step = next(s for s in lesson.exercises if s.exercise.solution.startswith("T(3, 2) R(90"))
+    args = [lesson.id, "--step", step.index, "--size", SIZE_ARG, "--out", tmp_path]
+    assert _run(capsys, *args)[0] == 0
+    assert _run(capsys, *args, "--solved")[0] == 0
+    plain = QImage(str(tmp_path / screenshot.file_name(lesson.id, step.index, "png")))
+    solved = QImage(str(tmp_path / screenshot.file_name(lesson.id, step.index, "png", True)))
+    _assert_not_blank(solved)
+    assert plain != solved
+
+
+def test_sheet_is_one_pdf_per_lesson_with_one_page_per_exercise(capsys, qapp, tmp_path):
+    rc, out, err = _run(capsys, "--sheet", "--out", tmp_path, "--size", SIZE_ARG, "--lang", "cs")
+    assert rc == 0, err
+    with_exercises = [le for le in SHIPPED if le.exercises]
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        screenshot.sheet_name(le.id) for le in with_exercises
+    )
+    for lesson in with_exercises:
+        path = tmp_path / screenshot.sheet_name(lesson.id)
+        assert path.read_bytes().startswith(b"%PDF")
+        assert _pdf_pages(path) == len(lesson.exercises), lesson.id
+    pages = sum(len(le.exercises) for le in with_exercises)
+    assert f"({pages} pages)" in out
+
+
+def test_svg_parses_has_paths_and_renders_the_shape(capsys, qapp, tmp_path):
+    from PySide6.QtSvg import QSvgRenderer
+
+    lesson, step = EXERCISES[0]
+    rc, _out, err = _run(
+        capsys, lesson.id, "--step", step.index, "--format", "svg", "--out", tmp_path,
+        "--size", SIZE_ARG,
+    )  # fmt: skip
+    assert rc == 0, err
+    path = tmp_path / screenshot.file_name(lesson.id, step.index, "svg")
+    root = ET.parse(path).getroot()
+    assert root.tag.endswith("svg")
+    paths = [el for el in root.iter() if el.tag.rsplit("}", 1)[-1] in ("path", "polyline")]
+    assert len(paths) >= 5
+    shape = style.COLORS["shape"].lower()
+    assert any(
+        shape in (el.get("stroke", "") + el.get("fill", "")).lower() for el in root.iter()
+    ), "the shape's colour is not in the SVG"
+    renderer = QSvgRenderer(str(path))
+    assert renderer.isValid()
+    image = QImage(*SIZE, QImage.Format.Format_ARGB32)
+    image.fill(QColor("white"))
+    painter = QPainter(image)
+    renderer.render(painter)
+    painter.end()
+    _assert_not_blank(image)
+    assert _has_colour(image, style.COLORS["shape"])
+
+
+def test_pdf_format_is_one_page(capsys, qapp, tmp_path):
+    lesson, step = EXERCISES[0]
+    rc, *_ = _run(capsys, lesson.id, "--step", step.index, "--format", "pdf", "--out", tmp_path)
+    assert rc == 0
+    assert _pdf_pages(tmp_path / screenshot.file_name(lesson.id, step.index, "pdf")) == 1
+
+
+def test_lessons_can_be_named_by_path_or_id(capsys, qapp, tmp_path):
+    a, b = SHIPPED[-1], SHIPPED[-2]
+    rc, out, err = _run(capsys, a.path, b.id, "--out", tmp_path, "--size", SIZE_ARG)
+    assert rc == 0, err
+    names = {p.name for p in tmp_path.iterdir()}
+    assert names == {
+        screenshot.file_name(le.id, s.index, "png") for le in (a, b) for s in le.exercises
+    }
+
+
+def test_stack_mode_writes_a_figure_for_slides(capsys, qapp, tmp_path):
+    fig = tmp_path / "fig.png"
+    rc, out, err = _run(
+        capsys, "--stack", "T(3,2) R(90deg) T(-3,-2)", "--shape", "triangle", "--out", fig
+    )
+    assert rc == 0, err
+    image = QImage(str(fig))
+    assert (image.width(), image.height()) == screenshot.DEFAULT_SIZE
+    _assert_not_blank(image)
+    assert _has_colour(image, style.COLORS["shape"])
+    assert "fig.png" in out
+
+
+@pytest.mark.parametrize(
+    "argv, expected",
+    [
+        (["no-such-lesson"], "unknown lesson 'no-such-lesson'"),
+        (["missing/file.toml"], "no such lesson file"),
+        (["--size", "big"], "bad --size 'big'"),
+        (["--size", "10x10"], "must be 200 to 8000"),
+        (["--stack", "T(1, 2"], "bad --stack"),
+        (["--stack", "Q(1)"], "bad --stack"),
+        (["--stack", "T(1,2)", "--shape", "blob"], "unknown --shape 'blob'"),
+        (["--stack", "T(1,2)", "--out", "x.jpg"], "unknown image format .jpg"),
+        (["--stack", "T(1,2)", "rotation"], "does not take LESSON"),
+        (["rotation", "--step", "99"], "has steps 1 to"),
+        (["rotation", "--step", "1", "--solved"], "not an exercise"),
+        (["--sheet", "--format", "png"], "--sheet writes PDF"),
+        (["--shape", "square"], "--shape goes with --stack"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(capsys, tmp_path, argv, expected):
+    rc, out, err = _run(capsys, *argv, *([] if "--out" in argv else ["--out", tmp_path / "o"]))
+    assert rc == 2
+    assert expected in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
+
+
+def test_an_unwritable_out_dir_is_bad_input(capsys, tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    for out in (blocker, blocker / "sub"):
+        rc, _out, err = _run(capsys, "rotation", "--out", out)
+        assert rc == 2 and "cannot write to" in err and err.count("\n") == 1
+
+
+def test_a_broken_lesson_file_named_on_the_command_line(capsys, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('schema_version = 1\nid = "x"\nodrer = 3\n', encoding="utf-8")
+    rc, _out, err = _run(capsys, bad, "--out", tmp_path / "o")
+    assert rc == 2 and "bad.toml" in err and err.count("\n") == 1
+
+
+def test_the_real_command_starts_its_own_display(tmp_path):
+    """No DISPLAY, no QT_QPA_PLATFORM: the command must start Xvfb itself (or say it cannot)."""
+    lesson, step = EXERCISES[0]
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "QT_QPA_PLATFORM")}
+    env.pop("WAYLAND_DISPLAY", None)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "app.py"),
+            "screenshot",
+            lesson.id,
+            "--step",
+            str(step.index),
+            "--out",
+            str(tmp_path),
+            "--size",
+            SIZE_ARG,
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "Traceback" not in proc.stderr
+    if shutil.which("Xvfb") is None:
+        assert "no Xvfb" in proc.stderr
+    else:
+        assert "warning" not in proc.stderr, proc.stderr
+    assert SUMMARY.match(proc.stdout.strip())
+    image = QImage(str(tmp_path / screenshot.file_name(lesson.id, step.index, "png")))
+    assert (image.width(), image.height()) == SIZE
+    _assert_not_blank(image)

@@ -1,0 +1,451 @@
+"""The lesson player as a student meets it, and ``app.py lesson``.
+
+Every shipped lesson is loaded and stepped through (pyqtgraph's test_examples idea): each step
+must open its lab with the step's state, and each exercise must be unsolved at the start and
+solved by its solution, through the same live check the student sees.
+"""
+
+import argparse
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QApplication, QPushButton
+
+import app
+from cli import lesson as lesson_cli
+from state import i18n
+from state.lessons import PANELS, SHIPPED_LESSONS_DIR, Lesson, load_lessons
+from state.progress import Progress
+from widgets.lesson_apply import visible_panels
+from widgets.lesson_player import DONE_MARK, SHOWN_MARK, install_lesson_player, lesson_player
+
+SHIPPED = [e for e in load_lessons() if isinstance(e, Lesson)]
+EXERCISES = [(lesson, step) for lesson in SHIPPED for step in lesson.exercises]
+COMPOSING = "composing-transformations"
+
+
+def _build(qtbot, progress_dir, *argv, lessons_dir=None, restore=False):
+    window = app.build_main_window(list(argv))
+    qtbot.addWidget(window)
+    player = install_lesson_player(
+        window, restore=restore, show=True, progress_dir=progress_dir, lessons_dir=lessons_dir
+    )
+    return window, player
+
+
+@pytest.fixture
+def player(qtbot, tmp_path):
+    window, player = _build(qtbot, tmp_path / "progress")
+    yield player
+    for lab in window.labs.values():
+        lab.undo_stack.set_clean()
+
+
+def _rotation_about_p(lesson):
+    return next(s for s in lesson.exercises if s.exercise.solution.startswith("T(3, 2) R(90"))
+
+
+def _composing():
+    return next(lesson for lesson in SHIPPED if lesson.id == COMPOSING)
+
+
+def _assert_lab_has_step_state(player, step):
+    window = player.window_
+    lab = window.current_lab
+    assert lab is window.labs[step.lab]
+    wb = lab.workbench
+    s = step.state
+    assert wb.stack.equivalent(s.stack) and len(wb.stack.blocks) == len(s.stack.blocks)
+    assert np.allclose(wb.shape.array(), s.vertex_array())
+    assert wb.shape.name == s.shape
+    assert wb.settings.convention == s.convention
+    assert wb.settings.reading == s.reading
+    assert wb.settings.show_intermediates == s.show_intermediates
+    assert wb.settings.angle_unit == s.angle_unit
+    assert [(p.x, p.y) for p in wb.points if not p.is_vector] == [p.at[:2] for p in s.points]
+    assert [(p.x, p.y) for p in wb.points if p.is_vector] == [v.dir[:2] for v in s.vectors]
+    assert wb.step is None
+    assert not wb.undo_stack.can_undo  # opening a step is not an edit the student can undo
+    assert visible_panels(lab) == tuple(p for p in PANELS if p in s.panels)
+
+
+def test_the_shipped_lessons_are_enough_and_all_load():
+    failures = [e for e in load_lessons() if not isinstance(e, Lesson)]
+    assert not failures, [f.message for f in failures]
+    assert len(SHIPPED) >= 5 and len(EXERCISES) >= 12
+
+
+def test_the_outline_lists_every_lesson_in_order_with_its_steps(player):
+    tree = player.browser
+    assert tree.objectName() == "lessonBrowser"
+    assert lesson_player(player.window_) is player
+    assert player.window_.lesson_dock.isVisibleTo(player.window_)
+    orders = [lesson.order for lesson in SHIPPED]
+    assert orders == sorted(orders)
+    assert tree.topLevelItemCount() == len(SHIPPED)
+    for i, lesson in enumerate(SHIPPED):
+        item = tree.topLevelItem(i)
+        assert item.text(0) == lesson.title("en")
+        assert item.childCount() == len(lesson.steps)
+        assert item.child(0).text(0).startswith("1. ")
+        assert item.text(1) == f"0/{len(lesson.steps)}"
+
+
+def test_every_step_of_every_lesson_opens_its_lab_with_the_steps_state(player):
+    for lesson in SHIPPED:
+        for step in lesson.steps:
+            assert player.open_step(lesson.id, step.index)
+            _assert_lab_has_step_state(player, step)
+            assert player.text.toPlainText().strip()
+            assert player.exercise_box.isVisibleTo(player) == (step.exercise is not None)
+            assert f"{step.index} of {len(lesson.steps)}" in player.header.text()
+
+
+@pytest.mark.parametrize(
+    "lesson, step", EXERCISES, ids=[f"{lesson.id}-{s.index}" for lesson, s in EXERCISES]
+)
+def test_each_exercise_starts_unsolved_and_its_solution_solves_it(player, qtbot, lesson, step):
+    player.open_step(lesson.id, step.index)
+    assert not player.is_solved
+    assert player.status.property("state") == "open"
+    assert "Goal:" in player.status.text()
+    wb = player.window_.current_lab.workbench
+
+    qtbot.mouseClick(player.solution_button, Qt.MouseButton.LeftButton)
+    assert player.is_solved and player.status.property("state") == "solved"
+    assert "Solved" in player.status.text()
+    record = player.progress.step(lesson.id, step.index)
+    assert record.solution_shown and not record.solved  # shown, not solved by the student
+    item = player._items[("step", lesson.id, step.index)]
+    assert item.text(1) == SHOWN_MARK
+    assert wb.undo_stack.undo_label == "Show solution"
+    wb.undo_stack.undo()  # "Show solution" is one undo step
+    assert not player.is_solved
+
+    # The student builds it: the live check follows the workbench's own signal.
+    qtbot.mouseClick(player.reset_button, Qt.MouseButton.LeftButton)
+    wb.set_stack(step.exercise.solution_stack)
+    assert player.is_solved
+    assert player.progress.step(lesson.id, step.index).solved
+    assert item.text(1) == DONE_MARK
+
+
+def test_the_live_check_explains_a_near_miss(player):
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, step.index)
+    wb = player.window_.current_lab.workbench
+    wb.set_stack_text("R(90deg)")
+    assert not player.is_solved
+    assert player.result.key == "wrong_centre"
+    assert player.result.message("en")[:40] in player.status.text().replace("&quot;", '"')
+    wb.set_stack_text("T(-3, -2) R(90deg) T(3, 2)")  # the right blocks in the wrong order
+    assert not player.is_solved
+    assert player.status.property("state") == "open"
+
+
+def test_hints_are_revealed_one_at_a_time(player, qtbot):
+    lesson, step = next((le, s) for le, s in EXERCISES if len(s.exercise.hints) >= 2)
+    player.open_step(lesson.id, step.index)
+    hints = step.exercise.hints
+    button = player.hint_button
+    assert button.objectName() == "hintButton"
+    assert button.text() == f"Hint 1 of {len(hints)}"
+    assert not player.hint_text.isVisibleTo(player)
+    for k in range(1, len(hints) + 1):
+        qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
+        assert player.hints_shown == k
+        shown = player.hint_text.text()
+        assert hints[k - 1]("en")[:30] in shown
+        if k < len(hints):
+            assert hints[k]("en")[:30] not in shown
+            assert button.text() == f"Hint {k + 1} of {len(hints)}"
+    assert not button.isEnabled()
+    assert player.progress.step(lesson.id, step.index).hints == len(hints)
+
+
+def test_reset_step_restores_the_initial_state(player, qtbot):
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, step.index)
+    wb = player.window_.current_lab.workbench
+    wb.set_stack_text("S(2, 3) T(1, 1)")
+    wb.set_shape_name("square")
+    wb.update_settings(convention="row", show_intermediates=True)
+    qtbot.mouseClick(player.reset_button, Qt.MouseButton.LeftButton)
+    _assert_lab_has_step_state(player, step)
+    assert not player.is_solved
+
+
+def test_the_check_uses_the_steps_shape_not_an_edited_one(player):
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, step.index)
+    wb = player.window_.current_lab.workbench
+    # Moving the vertices onto the targets is not solving a transformation exercise.
+    wb.set_vertices(step.exercise.goal.points)
+    assert not player.is_solved
+    assert "original shape" in player.status.text()
+
+
+def test_progress_survives_a_restart(qtbot, tmp_path):
+    progress_dir = tmp_path / "progress"
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    window, player = _build(qtbot, progress_dir)
+    player.open_step(lesson.id, 1)
+    player.open_step(lesson.id, step.index)
+    player.reveal_hint()
+    window.current_lab.workbench.set_stack(step.exercise.solution_stack)
+    assert player.is_solved
+    window.current_lab.undo_stack.set_clean()
+    window.close()
+
+    window2, player2 = _build(qtbot, progress_dir, restore=True)
+    assert (player2.lesson.id, player2.step.index) == (lesson.id, step.index)
+    assert player2.hints_shown == 1
+    assert player2.progress.step(lesson.id, step.index).solved
+    assert player2._items[("step", lesson.id, step.index)].text(1) == DONE_MARK
+    assert player2._items[("step", lesson.id, 1)].text(1) == DONE_MARK  # a text step, read
+    assert player2._items[("lesson", lesson.id)].text(1) == f"2/{len(lesson.steps)}"
+    current = player2.browser.currentItem()
+    assert current.data(0, Qt.ItemDataRole.UserRole) == ("step", lesson.id, step.index)
+    window2.current_lab.undo_stack.set_clean()
+
+
+def test_unfinished_work_comes_back_when_the_step_is_reopened(qtbot, tmp_path):
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    window, player = _build(qtbot, tmp_path / "progress")
+    player.open_step(lesson.id, step.index)
+    window.current_lab.workbench.set_stack_text("T(-3, -2)")
+    player.next_step()  # leaving the step saves the work at once
+    assert Progress(tmp_path / "progress").step(lesson.id, step.index).work == "T(-3, -2)"
+    player.previous_step()
+    assert window.current_lab.workbench.stack.to_text() == "T(-3, -2)"
+    player.reset_step()
+    assert not window.current_lab.workbench.stack.blocks
+    assert player.progress.step(lesson.id, step.index).work is None
+    window.current_lab.undo_stack.set_clean()
+
+
+def test_previous_and_next_cross_lesson_boundaries(player, qtbot):
+    first, second = SHIPPED[0], SHIPPED[1]
+    player.open_step(first.id, 1)
+    assert not player.prev_button.isEnabled()
+    for n in range(2, len(first.steps) + 1):
+        qtbot.mouseClick(player.next_button, Qt.MouseButton.LeftButton)
+        assert player.step.index == n
+    qtbot.mouseClick(player.next_button, Qt.MouseButton.LeftButton)
+    assert (player.lesson.id, player.step.index) == (second.id, 1)
+    qtbot.mouseClick(player.prev_button, Qt.MouseButton.LeftButton)
+    assert (player.lesson.id, player.step.index) == (first.id, len(first.steps))
+    last = SHIPPED[-1]
+    player.open_step(last.id, len(last.steps))
+    assert not player.next_button.isEnabled() and not player.next_step()
+
+
+def test_keyboard_shortcuts_turn_the_page(player, qtbot):
+    window = player.window_
+    window.show()
+    qtbot.waitExposed(window)
+    player.open_step(SHIPPED[0].id, 1)
+    keys = {sc.key().toString() for sc in player._shortcuts}
+    assert keys == {"Alt+Left", "Alt+Right"}
+    window.activateWindow()
+    player.text.setFocus()
+    qtbot.waitUntil(lambda: QApplication.focusWidget() is player.text, timeout=2000)
+    qtbot.keyClick(player.text, Qt.Key.Key_Right, Qt.KeyboardModifier.AltModifier)
+    assert player.step.index == 2
+    qtbot.keyClick(player.text, Qt.Key.Key_Left, Qt.KeyboardModifier.AltModifier)
+    assert player.step.index == 1
+    # PgDown scrolls a long text first, then turns the page.
+    player.text.setMarkdown("\n\n".join(f"paragraph {i}" for i in range(300)))
+    bar = player.text.verticalScrollBar()
+    assert bar.maximum() > 0
+    qtbot.keyClick(player.text, Qt.Key.Key_PageDown)
+    assert player.step.index == 1 and bar.value() > 0
+    bar.setValue(bar.maximum())
+    qtbot.keyClick(player.text, Qt.Key.Key_PageDown)
+    assert player.step.index == 2
+    qtbot.keyClick(player.text, Qt.Key.Key_PageUp)
+    assert player.step.index == 1
+
+
+def test_clicking_the_outline_opens_steps_and_lessons(player, qtbot):
+    lesson = _composing()
+    item = player._items[("step", lesson.id, 2)]
+    player.browser.itemClicked.emit(item, 0)
+    assert (player.lesson.id, player.step.index) == (lesson.id, 2)
+    other = SHIPPED[0]
+    player.browser.itemActivated.emit(player._items[("lesson", other.id)], 0)
+    assert (player.lesson.id, player.step.index) == (other.id, 1)
+
+
+def test_a_broken_lesson_is_a_red_entry_and_the_others_still_work(qtbot, tmp_path):
+    lessons = tmp_path / "lessons"
+    lessons.mkdir()
+    for lesson in SHIPPED[:2]:
+        shutil.copy(lesson.path, lessons / lesson.path.name)
+    (lessons / "broken.toml").write_text('schema_version = 1\nid = "broken\n', encoding="utf-8")
+    text = SHIPPED[0].path.read_text(encoding="utf-8")
+    (lessons / "typo.toml").write_text(
+        text.replace('id = "', 'idd = "x"\nid = "typo-', 1).replace("order = ", "order = 9", 1),
+        encoding="utf-8",
+    )
+    window, player = _build(qtbot, tmp_path / "progress", lessons_dir=lessons)
+    errors = [
+        player.browser.topLevelItem(i)
+        for i in range(player.browser.topLevelItemCount())
+        if player.browser.topLevelItem(i).data(0, Qt.ItemDataRole.UserRole)[0] == "error"
+    ]
+    assert len(errors) == 2
+    for item in errors:
+        assert item.text(0).startswith("⚠")
+        assert item.foreground(0).color().red() > 150
+        assert item.childCount() >= 1
+    messages = " ".join(item.toolTip(0) for item in errors)
+    assert "TOML syntax error" in messages
+    assert "did you mean `id`" in messages
+    player._on_item_activated(errors[0], 0)
+    assert "could not be loaded" in player.header.text()
+    assert player.text.toPlainText().strip()
+    assert player.open_step(SHIPPED[1].id, 1)
+    _assert_lab_has_step_state(player, SHIPPED[1].steps[0])
+    window.current_lab.undo_stack.set_clean()
+
+
+def test_czech_shows_czech_titles_texts_and_buttons(qtbot, tmp_path):
+    window, player = _build(qtbot, tmp_path / "progress", "--lang", "cs")
+    assert i18n.language() == "cs" and player.lang == "cs"
+    for i, lesson in enumerate(SHIPPED):
+        assert player.browser.topLevelItem(i).text(0) == lesson.title("cs")
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, step.index)
+    assert step.text("cs").split()[0] in player.text.toPlainText()
+    assert "Cíl:" in player.status.text()
+    assert player.hint_button.text() == f"Nápověda 1 z {len(step.exercise.hints)}"
+    assert player.next_button.text().startswith("Další")
+    assert player.solution_button.text() == "Zobrazit řešení"
+    window.current_lab.workbench.set_stack(step.exercise.solution_stack)
+    assert "Vyřešeno" in player.status.text()
+    window.current_lab.undo_stack.set_clean()
+
+
+def test_a_students_own_document_is_let_go_before_a_step_replaces_it(player, tmp_path):
+    window = player.window_
+    path = tmp_path / "homework.tlab"
+    window.current_lab.workbench.set_stack_text("S(2, 2)")
+    window.save_to(path)
+    window.current_lab.workbench.set_stack_text("S(3, 3)")  # unsaved (no prompt in tests)
+    assert window.document_path == path
+    player.open_step(SHIPPED[0].id, 1)
+    assert window.document_path is None  # Save must not write the lesson into homework.tlab
+    assert "S(2, 2)" in path.read_text(encoding="utf-8")
+
+
+def test_closing_the_dock_gives_the_lab_all_its_panels_back(player):
+    lesson = next(le for le in SHIPPED for s in le.steps if len(s.state.panels) < len(PANELS))
+    step = next(s for s in lesson.steps if len(s.state.panels) < len(PANELS))
+    window = player.window_
+    window.show()
+    player.open_step(lesson.id, step.index)
+    lab = window.current_lab
+    assert visible_panels(lab) != PANELS
+    window.lesson_dock.toggleViewAction().trigger()
+    assert visible_panels(lab) == PANELS
+    window.lesson_dock.toggleViewAction().trigger()
+    assert visible_panels(lab) == tuple(p for p in PANELS if p in step.state.panels)
+
+
+def test_installing_twice_keeps_one_player(player):
+    assert install_lesson_player(player.window_, restore=False, show=True) is player
+    assert player.window_.lesson_dock.widget() is player
+    buttons = {b.objectName() for b in player.findChildren(QPushButton)}
+    assert {"prevStep", "nextStep", "hintButton", "solutionButton", "resetButton"} <= buttons
+    for b in player.findChildren(QPushButton):
+        assert b.accessibleName(), b.objectName()
+
+
+# ---- app.py lesson ---------------------------------------------------------------------------
+
+
+def _lesson_args(path, step=1, lang=None):
+    return argparse.Namespace(path=str(path), step=step, lang=lang, stack=None, open=None)
+
+
+@pytest.mark.parametrize(
+    "path, step, expected",
+    [
+        (SHIPPED_LESSONS_DIR / "no-such.toml", 1, "no such lesson file"),
+        (SHIPPED_LESSONS_DIR, 1, "is a folder"),
+        (SHIPPED_LESSONS_DIR / "rotation.toml", 99, "has steps 1 to"),
+        (SHIPPED_LESSONS_DIR / "rotation.toml", 0, "not 0"),
+    ],
+)
+def test_lesson_command_bad_input_is_one_line_and_exit_2(capsys, path, step, expected):
+    assert lesson_cli.run(_lesson_args(path, step)) == 2
+    err = capsys.readouterr().err
+    assert expected in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_lesson_command_with_a_broken_file(capsys, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("schema_version = 7\n", encoding="utf-8")
+    assert lesson_cli.main([str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "bad.toml" in err and err.count("\n") == 1
+
+
+def test_lesson_command_opens_the_gui_at_the_step_in_czech(qtbot, tmp_path, monkeypatch):
+    monkeypatch.setenv("TRANSFORMLAB_DATA_DIR", str(tmp_path / "data"))
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    path = Path(lesson.path)
+    args = _lesson_args(path, step.index, "cs")
+    loaded, problem = lesson_cli.load(args)
+    assert problem is None
+    window, player = lesson_cli.open_window(args, loaded)
+    qtbot.addWidget(window)
+    assert (player.lesson.id, player.step.index) == (lesson.id, step.index)
+    assert player.browser.topLevelItem(0).text(0) == SHIPPED[0].title("cs")
+    _assert_lab_has_step_state(player, step)
+    window.current_lab.undo_stack.set_clean()
+
+
+def test_lesson_command_accepts_a_file_outside_the_shipped_lessons(qtbot, tmp_path, monkeypatch):
+    monkeypatch.setenv("TRANSFORMLAB_DATA_DIR", str(tmp_path / "data"))
+    source = SHIPPED[0].path.read_text(encoding="utf-8")
+    mine = tmp_path / "mine.toml"
+    mine.write_text(
+        source.replace(f'id = "{SHIPPED[0].id}"', 'id = "my-draft"', 1), encoding="utf-8"
+    )
+    args = _lesson_args(mine, 2)
+    loaded, problem = lesson_cli.load(args)
+    assert problem is None
+    window, player = lesson_cli.open_window(args, loaded)
+    qtbot.addWidget(window)
+    assert (player.lesson.id, player.step.index) == ("my-draft", 2)
+    assert ("lesson", "my-draft") in player._items
+    window.current_lab.undo_stack.set_clean()
+
+
+def test_the_dock_stays_as_the_student_left_it(qtbot, tmp_path):
+    from widgets.application import settings
+
+    window = app.build_main_window([])
+    qtbot.addWidget(window)
+    window.show()
+    install_lesson_player(window, restore=False, progress_dir=tmp_path)
+    assert window.lesson_dock.isVisible()
+    window.lesson_dock.toggleViewAction().trigger()  # the student closes it
+    assert settings().value("lessons/dock_visible", type=bool) is False
+    window2 = app.build_main_window([])
+    qtbot.addWidget(window2)
+    install_lesson_player(window2, restore=False, progress_dir=tmp_path)
+    assert window2.lesson_dock.isHidden()
+    settings().remove("lessons/dock_visible")

@@ -1,0 +1,918 @@
+"""The lesson player in the main window's left dock: outline, step text, exercise, navigation.
+
+The player owns no lab: it configures the main window's labs (``widgets.lesson_apply``),
+listens to the lab's Workbench signals and asks ``state.lessons.check_exercise`` after every
+change, so the check the student sees is the one ``check-lessons`` runs. Progress (ticks,
+hints, the position) lives in ``state.progress`` and is written on every change.
+
+The main window installs it with :func:`install_lesson_player`.
+"""
+
+from __future__ import annotations
+
+import html
+from pathlib import Path
+
+import numpy as np
+import shiboken6
+from PySide6.QtCore import QEvent, QObject, QSize, Qt, QTimer, Signal
+from PySide6.QtGui import QBrush, QColor, QFont, QKeySequence, QPalette, QShortcut
+from PySide6.QtWidgets import (
+    QFrame,
+    QHBoxLayout,
+    QHeaderView,
+    QLabel,
+    QPushButton,
+    QSizePolicy,
+    QSplitter,
+    QTextBrowser,
+    QTreeWidget,
+    QTreeWidgetItem,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state import i18n
+from state.i18n import tr
+from state.lessons import (
+    PANELS,
+    CheckResult,
+    Exercise,
+    Lesson,
+    LessonLoadFailure,
+    Step,
+    check_exercise,
+    display_path,
+    load_lesson,
+    load_lessons,
+)
+from state.progress import Progress
+from state.shapes import vertex_name
+from widgets import style
+from widgets.lesson_apply import apply_solution, apply_step_state, set_visible_panels
+
+i18n.register(
+    {
+        "Lesson outline": "Osnova lekcí",
+        "Lesson text": "Text lekce",
+        "Previous": "Předchozí",
+        "Next": "Další",
+        "Previous step (Alt+Left)": "Předchozí krok (Alt+←)",
+        "Next step (Alt+Right)": "Další krok (Alt+→)",
+        "Reset step": "Obnovit krok",
+        "Put the lab back as this step starts": "Vrátit laboratoř do stavu na začátku kroku",
+        "Show solution": "Zobrazit řešení",
+        "Put the solution on the stack (Undo takes it back); the step is marked as solution "
+        "shown, not as solved": "Vložit řešení do zásobníku (Zpět ho vrátí); krok se označí "
+        "jako „řešení zobrazeno“, ne jako vyřešený",
+        "Hint {k} of {n}": "Nápověda {k} z {n}",
+        "All {n} hints shown": "Zobrazeny všechny nápovědy ({n})",
+        "All hints shown": "Zobrazeny všechny nápovědy",
+        "Reveal the next hint": "Zobrazit další nápovědu",
+        "Hint {k}.": "Nápověda {k}.",
+        "Step {n}": "Krok {n}",
+        "Step {k} of {n}": "Krok {k} z {n}",
+        "Goal:": "Cíl:",
+        "move {names} to {targets}": "přesuňte {names} do {targets}",
+        "build the matrix": "sestavte matici",
+        "reach the orientation q = {q}": "dosáhněte natočení q = {q}",
+        "Use at most {n}.": "Použijte nejvýše {n}.",
+        "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
+        "Solved!": "Vyřešeno!",
+        "Solved with the shown solution. Reset the step to try it yourself.": (
+            "Vyřešeno zobrazeným řešením. Obnovte krok a zkuste to sami."
+        ),
+        "Solution: {stack}": "Řešení: {stack}",
+        "The check uses the step's original shape; Reset step brings it back.": (
+            "Kontrola počítá s původním tvarem kroku; Obnovit krok ho vrátí."
+        ),
+        "This step needs the {lab} lab, which this version does not have.": (
+            "Tento krok potřebuje laboratoř {lab}, kterou tato verze nemá."
+        ),
+        "Completed": "Hotovo",
+        "Solved": "Vyřešeno",
+        "Solution shown": "Řešení zobrazeno",
+        "{done} of {n} steps completed": "Hotovo {done} z {n} kroků",
+        "Could not load {file}": "Nelze načíst {file}",
+        "This lesson could not be loaded": "Tuto lekci nelze načíst",
+        "Choose a lesson in the outline above and a step to start.": (
+            "Vyberte lekci v osnově nahoře a začněte krokem."
+        ),
+        "Exercise solved: {title}": "Úloha vyřešena: {title}",
+    }
+)
+
+DONE_MARK = "✓"
+SHOWN_MARK = "◐"  # half a mark: the student saw the solution, did not solve it
+ROLE = Qt.ItemDataRole.UserRole
+WORK_SAVE_DELAY_MS = 700  # a slider drag is one save, not sixty
+
+
+def _num(x: float, lang: str) -> str:
+    x = round(float(x), 3) + 0.0
+    text = f"{x:.3f}".rstrip("0").rstrip(".").replace("-", "−")
+    return text.replace(".", ",") if lang == "cs" else text
+
+
+def _vec(v, lang: str) -> str:
+    # A decimal comma would make "(1,5, 2)" ambiguous, so Czech separates with a semicolon,
+    # as the checker's own messages do.
+    sep = "; " if lang == "cs" else ", "
+    return "(" + sep.join(_num(c, lang) for c in v) + ")"
+
+
+def _blocks(n: int, lang: str) -> str:
+    if lang != "cs":
+        return f"{n} block" if n == 1 else f"{n} blocks"
+    if n == 1:
+        return "1 blok"
+    return f"{n} bloky" if 2 <= n <= 4 else f"{n} bloků"
+
+
+def goal_html(step: Step, lang: str) -> str:
+    """What the exercise asks for, in words and numbers (rich text for the status label)."""
+    ex = step.exercise
+    goal = ex.goal
+    parts = []
+    if goal.points is not None:
+        if goal.of == "shape":
+            names = [vertex_name(i) for i in range(len(goal.points))]
+        else:
+            names = [p.name or f"P{i + 1}" for i, p in enumerate(step.state.points)]
+        targets = ", ".join(f"{n}′{_vec(p, lang)}" for n, p in zip(names, goal.points))
+        parts.append(tr("move {names} to {targets}", names=", ".join(names), targets=targets))
+    if goal.matrix is not None:
+        cells = [[_num(x, lang) for x in row] for row in goal.matrix]
+        rows = "".join(
+            "<tr>" + "".join(f"<td align='right'>&nbsp;{c}&nbsp;</td>" for c in row) + "</tr>"
+            for row in cells
+        )
+        parts.append(
+            tr("build the matrix")
+            + " M =<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
+            " border-left: 1px solid gray; border-right: 1px solid gray'>" + rows + "</table>"
+        )
+    if goal.orientation is not None:
+        parts.append(tr("reach the orientation q = {q}", q=_vec(goal.orientation, lang)))
+    text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
+    limits = []
+    if goal.max_blocks is not None:
+        limits.append(tr("Use at most {n}.", n=_blocks(goal.max_blocks, lang)))
+    if goal.kinds is not None:
+        limits.append(tr("Use only the blocks {kinds}.", kinds=", ".join(goal.kinds)))
+    if limits:
+        text += "<br>" + " ".join(html.escape(s) for s in limits)
+    return text
+
+
+class _PageKeys(QObject):
+    """PgDown/PgUp in the step text: scroll while there is more to read, then turn the page."""
+
+    def __init__(self, player: QtLessonPlayer) -> None:
+        super().__init__(player)
+        self._player = player
+
+    def eventFilter(self, obj, event) -> bool:  # noqa: N802 - Qt override
+        if event.type() != QEvent.Type.KeyPress or event.modifiers() not in (
+            Qt.KeyboardModifier.NoModifier,
+            Qt.KeyboardModifier.KeypadModifier,
+        ):
+            return False
+        bar = self._player.text.verticalScrollBar()
+        if event.key() == Qt.Key.Key_PageDown and bar.value() >= bar.maximum():
+            self._player.next_step()
+            return True
+        if event.key() == Qt.Key.Key_PageUp and bar.value() <= bar.minimum():
+            self._player.previous_step()
+            return True
+        return False
+
+
+class QtLessonPlayer(QWidget):
+    """Browse lessons, read a step, solve its exercise in the lab it configures."""
+
+    step_opened = Signal(str, int)  # lesson id, 1-based step
+    solved = Signal(str, int)  # an exercise solved by the student
+
+    def __init__(
+        self,
+        window,
+        *,
+        lessons_dir=None,
+        progress_dir=None,
+        entries: list[Lesson | LessonLoadFailure] | None = None,
+        lang: str | None = None,
+        parent: QWidget | None = None,
+    ) -> None:
+        super().__init__(parent)
+        self.setObjectName("lessonPlayer")
+        self.setAccessibleName(tr("Lessons"))
+        self.window_ = window
+        self.lang = lang or i18n.language()
+        if progress_dir is None:
+            from widgets.main_window import data_dir
+
+            progress_dir = data_dir()
+        self.progress = Progress(progress_dir)
+        self.entries: list[Lesson | LessonLoadFailure] = (
+            list(entries) if entries is not None else load_lessons(lessons_dir)
+        )
+        self.lesson: Lesson | None = None
+        self.step: Step | None = None
+        self.result: CheckResult | None = None
+        self._lab = None
+        self._workbench = None
+        self._applying = False
+        self._syncing_tree = False
+        self._credit_blocked = False  # the stack came from "Show solution"
+        self._items: dict[tuple, QTreeWidgetItem] = {}
+        self._owned: set[str] = set()  # labs whose content the player put there
+        self._work_timer = QTimer(self)
+        self._work_timer.setSingleShot(True)
+        self._work_timer.setInterval(WORK_SAVE_DELAY_MS)
+        self._work_timer.timeout.connect(self._save_work)
+        self._build()
+        self._fill_tree()
+        self._show_welcome()
+
+    # ---- construction ----
+
+    def _build(self) -> None:
+        self.browser = QTreeWidget()
+        self.browser.setObjectName("lessonBrowser")
+        self.browser.setAccessibleName(tr("Lesson outline"))
+        self.browser.setColumnCount(2)
+        self.browser.setHeaderHidden(True)
+        self.browser.setUniformRowHeights(True)
+        self.browser.setExpandsOnDoubleClick(False)
+        header = self.browser.header()
+        header.setStretchLastSection(False)
+        header.setSectionResizeMode(0, QHeaderView.ResizeMode.Stretch)
+        header.setSectionResizeMode(1, QHeaderView.ResizeMode.ResizeToContents)
+        self.browser.itemClicked.connect(self._on_item_activated)
+        self.browser.itemActivated.connect(self._on_item_activated)
+
+        self.header = QLabel()
+        self.header.setObjectName("lessonHeader")
+        self.header.setWordWrap(True)
+        self.header.setTextFormat(Qt.TextFormat.RichText)
+
+        self.text = QTextBrowser()
+        self.text.setObjectName("lessonText")
+        self.text.setAccessibleName(tr("Lesson text"))
+        self.text.setOpenExternalLinks(True)
+        self.text.installEventFilter(_PageKeys(self))
+
+        self.status = QLabel()
+        self.status.setObjectName("exerciseStatus")
+        self.status.setWordWrap(True)
+        self.status.setTextFormat(Qt.TextFormat.RichText)
+        self.status.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.status.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Minimum)
+        self.hint_text = QLabel()
+        self.hint_text.setObjectName("hintText")
+        self.hint_text.setWordWrap(True)
+        self.hint_text.setTextFormat(Qt.TextFormat.MarkdownText)
+        self.hint_button = QPushButton()
+        self.hint_button.setObjectName("hintButton")
+        self.hint_button.setToolTip(tr("Reveal the next hint"))
+        self.hint_button.setAccessibleName(tr("Reveal the next hint"))
+        self.hint_button.clicked.connect(self.reveal_hint)
+        self.solution_button = QPushButton(tr("Show solution"))
+        self.solution_button.setObjectName("solutionButton")
+        self.solution_button.setAccessibleName(tr("Show solution"))
+        self.solution_button.setToolTip(
+            tr(
+                "Put the solution on the stack (Undo takes it back); the step is marked as "
+                "solution shown, not as solved"
+            )
+        )
+        self.solution_button.clicked.connect(self.show_solution)
+        buttons = QHBoxLayout()
+        buttons.setContentsMargins(0, 0, 0, 0)
+        buttons.addWidget(self.hint_button)
+        buttons.addWidget(self.solution_button)
+        buttons.addStretch(1)
+        self.exercise_box = QFrame()
+        self.exercise_box.setObjectName("exerciseBox")
+        box = QVBoxLayout(self.exercise_box)
+        box.setContentsMargins(0, 0, 0, 0)
+        box.addWidget(self.status)
+        box.addWidget(self.hint_text)
+        box.addLayout(buttons)
+
+        self.prev_button = QPushButton("◀ " + tr("Previous"))
+        self.prev_button.setObjectName("prevStep")
+        self.prev_button.setAccessibleName(tr("Previous"))
+        self.prev_button.setToolTip(tr("Previous step (Alt+Left)"))
+        self.prev_button.clicked.connect(self.previous_step)
+        self.reset_button = QPushButton(tr("Reset step"))
+        self.reset_button.setObjectName("resetButton")
+        self.reset_button.setAccessibleName(tr("Reset step"))
+        self.reset_button.setToolTip(tr("Put the lab back as this step starts"))
+        self.reset_button.clicked.connect(self.reset_step)
+        self.next_button = QPushButton(tr("Next") + " ▶")
+        self.next_button.setObjectName("nextStep")
+        self.next_button.setAccessibleName(tr("Next"))
+        self.next_button.setToolTip(tr("Next step (Alt+Right)"))
+        self.next_button.clicked.connect(self.next_step)
+        nav = QHBoxLayout()
+        nav.setContentsMargins(0, 0, 0, 0)
+        nav.addWidget(self.prev_button)
+        nav.addStretch(1)
+        nav.addWidget(self.reset_button)
+        nav.addStretch(1)
+        nav.addWidget(self.next_button)
+
+        page = QWidget()
+        page.setObjectName("lessonPage")
+        col = QVBoxLayout(page)
+        col.setContentsMargins(0, 4, 0, 0)
+        col.addWidget(self.header)
+        col.addWidget(self.text, 1)
+        col.addWidget(self.exercise_box)
+        col.addLayout(nav)
+
+        self.splitter = QSplitter(Qt.Orientation.Vertical)
+        self.splitter.setObjectName("lessonSplitter")
+        self.splitter.setChildrenCollapsible(False)
+        self.splitter.addWidget(self.browser)
+        self.splitter.addWidget(page)
+        self.splitter.setStretchFactor(0, 3)
+        self.splitter.setStretchFactor(1, 5)
+        # The outline shows a whole expanded lesson at once; the text scrolls.
+        self.splitter.setSizes([270, 480])
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.addWidget(self.splitter)
+
+        # Window-wide, so they work while the student types in the stack editor too.
+        self._shortcuts = []
+        for key, slot in (("Alt+Left", self.previous_step), ("Alt+Right", self.next_step)):
+            sc = QShortcut(QKeySequence(key), self)
+            sc.setContext(Qt.ShortcutContext.WindowShortcut)
+            sc.activated.connect(slot)
+            self._shortcuts.append(sc)
+
+    def _fill_tree(self) -> None:
+        self.browser.clear()
+        self._items.clear()
+        for entry in self.entries:
+            if isinstance(entry, LessonLoadFailure):
+                self._add_failure(entry)
+                continue
+            item = QTreeWidgetItem([entry.title(self.lang), ""])
+            item.setData(0, ROLE, ("lesson", entry.id))
+            item.setToolTip(0, entry.summary(self.lang))
+            bold = QFont(item.font(0))
+            bold.setBold(True)
+            item.setFont(0, bold)
+            self.browser.addTopLevelItem(item)
+            self._items[("lesson", entry.id)] = item
+            for step in entry.steps:
+                child = QTreeWidgetItem([self._step_title(step), ""])
+                child.setData(0, ROLE, ("step", entry.id, step.index))
+                child.setToolTip(0, self._step_title(step))
+                item.addChild(child)
+                self._items[("step", entry.id, step.index)] = child
+            self._update_marks(entry)
+
+    def _add_failure(self, failure: LessonLoadFailure) -> None:
+        name = failure.path.name
+        title = failure.title(self.lang) if failure.title is not None else name
+        red = QBrush(QColor(style.COLORS["error"]))
+        item = QTreeWidgetItem(["⚠ " + title, ""])
+        item.setData(0, ROLE, ("error", str(failure.path)))
+        item.setForeground(0, red)
+        item.setToolTip(0, failure.message)
+        for error in failure.errors:
+            child = QTreeWidgetItem([str(error), ""])
+            child.setData(0, ROLE, ("error", str(failure.path)))
+            child.setForeground(0, red)
+            child.setToolTip(0, str(error))
+            item.addChild(child)
+        self.browser.addTopLevelItem(item)
+        self._items[("error", str(failure.path))] = item
+
+    def _step_title(self, step: Step) -> str:
+        title = step.title(self.lang) if step.title is not None else tr("Step {n}", n=step.index)
+        return f"{step.index}. {title}"
+
+    def _update_marks(self, lesson: Lesson) -> None:
+        done = self.progress.completed_steps(lesson.id)
+        green = QBrush(QColor(style.COLORS["ok"]))
+        orange = QBrush(QColor(style.COLORS["highlight"]))
+        for step in lesson.steps:
+            item = self._items.get(("step", lesson.id, step.index))
+            if item is None:
+                continue
+            rec = self.progress.step(lesson.id, step.index)
+            if step.index in done:
+                mark, brush = DONE_MARK, green
+                tip = tr("Solved") if step.exercise is not None else tr("Completed")
+            elif rec.solution_shown:
+                mark, brush, tip = SHOWN_MARK, orange, tr("Solution shown")
+            else:
+                mark, brush, tip = "", QBrush(), ""
+            item.setText(1, mark)
+            item.setForeground(1, brush)
+            item.setToolTip(1, tip)
+        top = self._items.get(("lesson", lesson.id))
+        if top is not None:
+            n = len(lesson.steps)
+            count = len(done & {s.index for s in lesson.steps})
+            top.setText(1, DONE_MARK if count == n else f"{count}/{n}")
+            top.setForeground(1, green if count == n else QBrush())
+            top.setToolTip(1, tr("{done} of {n} steps completed", done=count, n=n))
+
+    # ---- lessons ----
+
+    def lessons(self) -> list[Lesson]:
+        return [e for e in self.entries if isinstance(e, Lesson)]
+
+    def failures(self) -> list[LessonLoadFailure]:
+        return [e for e in self.entries if isinstance(e, LessonLoadFailure)]
+
+    def find_lesson(self, lesson_id: str) -> Lesson | None:
+        return next((e for e in self.lessons() if e.id == lesson_id), None)
+
+    def add_lesson(self, lesson: Lesson) -> None:
+        """Add (or replace, by id) a lesson loaded from elsewhere, e.g. ``app.py lesson``."""
+        self.entries = [
+            e
+            for e in self.entries
+            if not (isinstance(e, Lesson) and e.id == lesson.id)
+            and Path(e.path).resolve() != Path(lesson.path).resolve()
+        ]
+        self.entries.append(lesson)
+        self.entries.sort(key=lambda e: (e.order if e.order is not None else 1e9, e.path.name))
+        self._fill_tree()
+        self._select_current()
+
+    def open_lesson_file(self, path, step: int = 1) -> Lesson:
+        """Load ``path`` (raises LessonError or IndexError) and open it at ``step``."""
+        lesson = load_lesson(path)
+        lesson.step(step)  # IndexError with a clear message before anything changes
+        self.add_lesson(lesson)
+        self.open_step(lesson.id, step)
+        return lesson
+
+    # ---- opening steps ----
+
+    def restore(self) -> bool:
+        """Open the lesson and step the student had open last time (if it still exists)."""
+        pos = self.progress.position()
+        if pos is None:
+            return False
+        lesson = self.find_lesson(pos[0])
+        if lesson is None or not 1 <= pos[1] <= len(lesson.steps):
+            return False
+        return self.open_step(lesson.id, pos[1])
+
+    def open_step(self, lesson_id: str, number: int, *, restore_work: bool = True) -> bool:
+        lesson = self.find_lesson(lesson_id)
+        if lesson is None:
+            raise KeyError(f"no lesson with the id {lesson_id!r}")
+        step = lesson.step(number)
+        self._flush_work()
+        lab = self._lab_for(step)
+        if lab is not None and not self._leave_document(lab, step.lab):
+            return False
+        self._connect_lab(lab)
+        self.lesson, self.step = lesson, step
+        self._credit_blocked = False
+        self.result = None
+        if lab is not None:
+            self._applying = True
+            try:
+                self.window_.show_lab(step.lab)
+                apply_step_state(lab, step)
+                self._owned.add(step.lab)
+                work = self.progress.step(lesson.id, number).work if restore_work else None
+                if work and step.exercise is not None:
+                    self._restore_work(lab, work)
+            finally:
+                self._applying = False
+        self.progress.set_position(lesson.id, number)
+        if step.exercise is None:
+            self.progress.mark_completed(lesson.id, number)
+        self._show_step_text(lab is not None)
+        self._update_marks(lesson)
+        self._select_current()
+        self._refresh_exercise()
+        self._update_nav()
+        self.step_opened.emit(lesson.id, number)
+        return lab is not None
+
+    def _leave_document(self, lab, lab_id: str) -> bool:
+        """Before a step replaces what a lab shows: a document of the student's own is offered
+        for saving, and then let go, so that Save cannot write the lesson into that file."""
+        window = self.window_
+        path = getattr(window, "document_path", None)
+        if lab_id in self._owned and path is None:
+            return True
+        maybe_save = getattr(window, "_maybe_save", None)
+        if not lab.undo_stack.is_clean and callable(maybe_save) and not maybe_save():
+            return False
+        if path is not None:
+            window.document_path = None
+            update_title = getattr(window, "_update_title", None)
+            if callable(update_title):
+                update_title()
+        return True
+
+    def _restore_work(self, lab, work: str) -> None:
+        try:
+            lab.workbench.set_stack_text(work)
+        except ValueError:
+            return  # an old work text the notation no longer accepts: keep the step's start
+        lab.workbench.undo_stack.clear()
+        # A stack saved after "Show solution" is still the shown solution.
+        self._credit_blocked = self.progress.step(self.lesson.id, self.step.index).solution_shown
+
+    def _lab_for(self, step: Step):
+        labs = getattr(self.window_, "labs", {})
+        return labs.get(step.lab)
+
+    def _connect_lab(self, lab) -> None:
+        wb = getattr(lab, "workbench", None)
+        if wb is self._workbench:
+            return
+        if self._workbench is not None:
+            for sig in self._signals(self._workbench):
+                sig.disconnect(self._on_workbench_change)
+        self._lab, self._workbench = lab, wb
+        if wb is not None:
+            for sig in self._signals(wb):
+                sig.connect(self._on_workbench_change)
+
+    @staticmethod
+    def _signals(wb):
+        return (wb.stack_changed, wb.shape_changed, wb.points_changed, wb.settings_changed)
+
+    def _on_workbench_change(self, *_args) -> None:
+        if self._applying:
+            return
+        self._refresh_exercise()
+        if self.step is not None and self.step.exercise is not None:
+            self._work_timer.start()
+
+    # ---- the step text ----
+
+    def _show_welcome(self) -> None:
+        self.header.setText(f"<b>{html.escape(tr('Lessons'))}</b>")
+        self.text.setMarkdown(tr("Choose a lesson in the outline above and a step to start."))
+        self.exercise_box.hide()
+        self._update_nav()
+
+    def _show_step_text(self, lab_ok: bool) -> None:
+        lesson, step = self.lesson, self.step
+        big = self.font().pointSizeF() * 1.25
+        title = step.title(self.lang) if step.title is not None else ""
+        position = tr("Step {k} of {n}", k=step.index, n=len(lesson.steps))
+        sub = f"{position} · {html.escape(title)}" if title else position
+        self.header.setText(
+            f"<span style='font-size:{big:.1f}pt; font-weight:600'>"
+            f"{html.escape(lesson.title(self.lang))}</span><br>{sub}"
+        )
+        text = step.text(self.lang)
+        if not lab_ok:
+            missing = tr(
+                "This step needs the {lab} lab, which this version does not have.", lab=step.lab
+            )
+            text = f"{missing}\n\n{text}"
+        self.text.setMarkdown(text)
+        self.text.verticalScrollBar().setValue(0)
+
+    def _show_failure(self, path: str) -> None:
+        failure = next((f for f in self.failures() if str(f.path) == path), None)
+        if failure is None:
+            return
+        self._flush_work()
+        self.lesson = self.step = None
+        self.result = None
+        self.header.setText(
+            f"<b style='color:{style.COLORS['error']}'>"
+            f"{html.escape(tr('This lesson could not be loaded'))}</b>"
+        )
+        color = style.COLORS["error"]
+        lines = "".join(f"<p>{html.escape(str(e))}</p>" for e in failure.errors)
+        self.text.setHtml(
+            f"<p><b>{html.escape(display_path(failure.path))}</b></p>"
+            f"<div style='color:{color}'>{lines}</div>"
+        )
+        self.exercise_box.hide()
+        self._update_nav()
+
+    # ---- the exercise ----
+
+    def check(self) -> CheckResult | None:
+        """Check the lab's current stack against the open exercise (None for a text step)."""
+        step, wb = self.step, self._workbench
+        if step is None or step.exercise is None or wb is None:
+            return None
+        return check_exercise(
+            step.exercise,
+            wb.stack,
+            step.state.vertex_array(),
+            step.state.point_array(),
+            convention=wb.settings.convention,
+        )
+
+    @property
+    def is_solved(self) -> bool:
+        return bool(self.result and self.result.solved)
+
+    def _refresh_exercise(self) -> None:
+        step = self.step
+        if step is None or step.exercise is None:
+            self.exercise_box.hide()
+            return
+        self.exercise_box.show()
+        try:
+            self.result = self.check()
+        except Exception as exc:  # the student must never see a traceback for a live check
+            self.result = None
+            self._set_status("error", html.escape(str(exc)))
+            return
+        if self.result is None:
+            self._set_status("open", goal_html(step, self.lang))
+            self._update_hints()
+            return
+        if self.result.solved and not self._credit_blocked:
+            if self.progress.mark_solved(self.lesson.id, step.index):
+                self._update_marks(self.lesson)
+                self.solved.emit(self.lesson.id, step.index)
+                self._status_bar(tr("Exercise solved: {title}", title=self._step_title(step)))
+        self._render_status(step.exercise)
+        self._update_hints()
+
+    def _render_status(self, exercise: Exercise) -> None:
+        goal = goal_html(self.step, self.lang)
+        extra = ""
+        if self._shape_changed():
+            note = tr("The check uses the step's original shape; Reset step brings it back.")
+            extra = f"<br><i>{html.escape(note)}</i>"
+        if self.result.solved:
+            ok = style.COLORS["ok"]
+            head = (
+                f"<span style='color:{ok}; font-size:{self.font().pointSizeF() * 1.2:.1f}pt;"
+                f" font-weight:700'>{DONE_MARK} {html.escape(self.result.message(self.lang))}"
+                "</span>"
+            )
+            if self._credit_blocked:
+                head += "<br>" + html.escape(
+                    tr("Solved with the shown solution. Reset the step to try it yourself.")
+                )
+            self._set_status("solved", f"{head}<br>{goal}{extra}")
+            return
+        feedback = html.escape(self.result.message(self.lang))
+        solution = ""
+        if self._credit_blocked:
+            solution = "<br>" + html.escape(tr("Solution: {stack}", stack=exercise.solution))
+        self._set_status("open", f"{goal}<br><br>{feedback}{solution}{extra}")
+
+    def _shape_changed(self) -> bool:
+        wb, step = self._workbench, self.step
+        if wb is None or step.exercise.goal.points is None or step.exercise.goal.of != "shape":
+            return False
+        now = wb.shape.array()
+        start = step.state.vertex_array()
+        return now.shape != start.shape or not np.allclose(now, start)
+
+    def _set_status(self, kind: str, text: str) -> None:
+        # Tinted backgrounds with alpha stay legible on the light and the dark palette.
+        colors = {
+            "solved": (style.COLORS["ok"], "rgba(44, 160, 44, 38)"),
+            "open": (self.palette().color(QPalette.ColorRole.Mid).name(), "transparent"),
+            "error": (style.COLORS["error"], "rgba(214, 39, 40, 30)"),
+        }
+        border, background = colors[kind]
+        self.status.setProperty("state", kind)
+        self.status.setStyleSheet(
+            f"QLabel#exerciseStatus {{ border: 1px solid {border}; border-radius: 4px;"
+            f" background: {background}; padding: 6px; }}"
+        )
+        self.status.setText(text)
+
+    def _update_hints(self) -> None:
+        step = self.step
+        hints = step.exercise.hints
+        shown = min(self.progress.step(self.lesson.id, step.index).hints, len(hints))
+        self.hint_button.setVisible(bool(hints))
+        if shown < len(hints):
+            self.hint_button.setText(tr("Hint {k} of {n}", k=shown + 1, n=len(hints)))
+            self.hint_button.setEnabled(True)
+        else:
+            self.hint_button.setText(tr("All hints shown"))
+            self.hint_button.setEnabled(False)
+        self.hint_button.setAccessibleName(self.hint_button.text())
+        parts = [f"**{tr('Hint {k}.', k=i + 1)}** {h(self.lang)}" for i, h in enumerate(hints)]
+        self.hint_text.setText("\n\n".join(parts[:shown]))
+        self.hint_text.setVisible(shown > 0)
+
+    @property
+    def hints_shown(self) -> int:
+        if self.step is None or self.step.exercise is None:
+            return 0
+        n = len(self.step.exercise.hints)
+        return min(self.progress.step(self.lesson.id, self.step.index).hints, n)
+
+    def reveal_hint(self) -> int:
+        """Show the next hint; the number of hints shown."""
+        if self.step is None or self.step.exercise is None:
+            return 0
+        n = self.hints_shown
+        if n < len(self.step.exercise.hints):
+            self.progress.set_hints(self.lesson.id, self.step.index, n + 1)
+        self._update_hints()
+        return self.hints_shown
+
+    def show_solution(self) -> None:
+        if self.step is None or self.step.exercise is None or self._lab is None:
+            return
+        self._credit_blocked = True
+        self.progress.mark_solution_shown(self.lesson.id, self.step.index)
+        apply_solution(self._lab, self.step)  # undoable; the signal re-checks
+        self._refresh_exercise()
+        self._update_marks(self.lesson)
+        self._work_timer.start()
+
+    def reset_step(self) -> None:
+        if self.step is None or self._lab is None:
+            return
+        self._work_timer.stop()
+        self._applying = True
+        try:
+            apply_step_state(self._lab, self.step)
+        finally:
+            self._applying = False
+        self._credit_blocked = False
+        self.progress.set_work(self.lesson.id, self.step.index, None)
+        self._refresh_exercise()
+
+    def _flush_work(self) -> None:
+        if self._work_timer.isActive():
+            self._work_timer.stop()
+            self._save_work()
+
+    def _save_work(self) -> None:
+        step, wb = self.step, self._workbench
+        if step is None or step.exercise is None or wb is None:
+            return
+        same = wb.stack.equivalent(step.state.stack) if step.state.stack.blocks else False
+        empty = not wb.stack.blocks and not step.state.stack.blocks
+        text = None if (same or empty) else wb.stack.to_text()
+        self.progress.set_work(self.lesson.id, step.index, text)
+
+    # ---- navigation ----
+
+    def _sequence(self) -> list[tuple[str, int]]:
+        return [(lesson.id, s.index) for lesson in self.lessons() for s in lesson.steps]
+
+    def _neighbour(self, delta: int) -> tuple[str, int] | None:
+        if self.step is None:
+            return None
+        seq = self._sequence()
+        try:
+            i = seq.index((self.lesson.id, self.step.index)) + delta
+        except ValueError:
+            return None
+        return seq[i] if 0 <= i < len(seq) else None
+
+    def next_step(self) -> bool:
+        target = self._neighbour(+1)
+        if target is None:
+            return False
+        self.open_step(*target)
+        return True
+
+    def previous_step(self) -> bool:
+        target = self._neighbour(-1)
+        if target is None:
+            return False
+        self.open_step(*target)
+        return True
+
+    def _update_nav(self) -> None:
+        self.prev_button.setEnabled(self._neighbour(-1) is not None)
+        self.next_button.setEnabled(self._neighbour(+1) is not None)
+        self.reset_button.setEnabled(self.step is not None and self._lab is not None)
+
+    def _select_current(self) -> None:
+        if self.step is None:
+            return
+        item = self._items.get(("step", self.lesson.id, self.step.index))
+        if item is None:
+            return
+        self._syncing_tree = True
+        try:
+            parent = item.parent()
+            if parent is not None:
+                parent.setExpanded(True)
+            self.browser.setCurrentItem(item)
+            self.browser.scrollToItem(item)
+        finally:
+            self._syncing_tree = False
+
+    def _on_item_activated(self, item: QTreeWidgetItem, _column: int = 0) -> None:
+        if self._syncing_tree:
+            return
+        data = item.data(0, ROLE)
+        if not data:
+            return
+        if data[0] == "error":
+            self._show_failure(data[1])
+        elif data[0] == "lesson":
+            item.setExpanded(True)
+            lesson = self.find_lesson(data[1])
+            if lesson is not None and (self.lesson is None or self.lesson.id != lesson.id):
+                self.open_step(lesson.id, self.progress.last_step(lesson.id) or 1)
+        elif data[0] == "step":
+            if self.step is None or (self.lesson.id, self.step.index) != (data[1], data[2]):
+                self.open_step(data[1], data[2])
+
+    def _status_bar(self, text: str) -> None:
+        bar = getattr(self.window_, "statusBar", None)
+        if callable(bar):
+            bar().showMessage(text, 6000)
+
+    # ---- the dock ----
+
+    def on_dock_visibility(self, visible: bool) -> None:
+        """A lab without the player shows all its panels; with it, the step's panels."""
+        if self._lab is None:
+            return
+        if visible and self.step is not None:
+            set_visible_panels(self._lab, self.step.state.panels)
+        elif not visible:
+            set_visible_panels(self._lab, PANELS)
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        # The dock's first width: room for the lessons' formula blocks without scrolling.
+        return QSize(DOCK_WIDTH, 600)
+
+    def _remember_dock_visible(self, visible: bool) -> None:
+        if not shiboken6.isValid(self.window_) or not self.window_.isVisible():
+            return  # hidden while the window is built or closed: not the student's choice
+        from widgets.application import settings
+
+        settings().setValue(_VISIBLE_KEY, bool(visible))
+
+    def closeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        self._flush_work()
+        super().closeEvent(event)
+
+
+# ---- installing into the main window ----------------------------------------------------------
+
+DOCK_WIDTH = 440
+_VISIBLE_KEY = "lessons/dock_visible"
+
+
+def lesson_player(window) -> QtLessonPlayer | None:
+    """The player installed in ``window``'s lesson dock, if any."""
+    dock = getattr(window, "lesson_dock", None)
+    widget = dock.widget() if dock is not None else None
+    return widget if isinstance(widget, QtLessonPlayer) else None
+
+
+def install_lesson_player(
+    window,
+    *,
+    restore: bool = True,
+    show: bool | None = None,
+    lessons_dir=None,
+    progress_dir=None,
+) -> QtLessonPlayer:
+    """Put a lesson player into ``window.lesson_dock`` (idempotent) and return it.
+
+    ``restore`` reopens the step the student had open last time (applying its lab state, so
+    call it before applying ``--stack``/``--open``); ``show=None`` keeps the dock as the
+    student left it (shown the first time).
+    """
+    player = lesson_player(window)
+    if player is None:
+        player = QtLessonPlayer(window, lessons_dir=lessons_dir, progress_dir=progress_dir)
+        dock = window.lesson_dock
+        dock.setWidget(player)
+        dock.setMinimumWidth(320)
+        action = dock.toggleViewAction()
+        action.toggled.connect(player.on_dock_visibility)
+        action.toggled.connect(player._remember_dock_visible)
+        from PySide6.QtWidgets import QApplication
+
+        app = QApplication.instance()
+        if app is not None:
+            app.aboutToQuit.connect(player._flush_work)
+    if show is None:
+        from widgets.application import settings
+
+        show = settings().value(_VISIBLE_KEY, True, type=bool)
+    window.lesson_dock.setVisible(bool(show))
+    if restore:
+        player.restore()
+    return player
+
+
+__all__ = ["QtLessonPlayer", "goal_html", "install_lesson_player", "lesson_player"]
