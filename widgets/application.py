@@ -69,6 +69,11 @@ def build_main_window(args):
     from widgets.main_window import QtMainWindow
 
     window = QtMainWindow()
+    from widgets.lesson_player import install_lesson_player
+
+    # Before --stack/--open, so that what the command line asks for wins over the
+    # lesson step the student left open last time.
+    install_lesson_player(window)
     stack = getattr(args, "stack", None)
     if stack:
         window.open_stack_text(stack)

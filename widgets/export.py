@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QMarginsF, QRect, QSize
+from PySide6.QtCore import QMarginsF, QPoint, QRect, QSize
 from PySide6.QtGui import QPageLayout, QPageSize, QPainter, QPdfWriter
 from PySide6.QtWidgets import QApplication, QFileDialog, QMessageBox, QWidget
 
@@ -62,7 +62,7 @@ def export_widget(widget: QWidget, path, fmt: str | None = None, size: QSize | N
         gen.setDescription(widget.accessibleName() or widget.objectName())
         painter = QPainter(gen)
         try:
-            widget.render(painter)
+            widget.render(painter, QPoint(0, 0))
         finally:
             painter.end()
     else:
@@ -85,7 +85,7 @@ def render_fitted(painter: QPainter, widget: QWidget, target: QRect) -> None:
     painter.save()
     painter.translate(target.x(), target.y())
     painter.scale(scale, scale)
-    widget.render(painter)
+    widget.render(painter, QPoint(0, 0))
     painter.restore()
 
 

@@ -73,8 +73,9 @@ class QtWorkbenchLab(QWidget):
         left.setObjectName("workbenchLeft")
         left.addWidget(self.palette_view)
         left.addWidget(self.stack_editor)
-        left.setStretchFactor(0, 1)
-        left.setStretchFactor(1, 3)
+        left.setStretchFactor(0, 0)
+        left.setStretchFactor(1, 1)
+        left.setSizes([self.palette_view.sizeHint().height(), 700])
 
         canvas_box = QWidget()
         box = QVBoxLayout(canvas_box)
@@ -86,8 +87,10 @@ class QtWorkbenchLab(QWidget):
         centre.setObjectName("workbenchCentre")
         centre.addWidget(canvas_box)
         centre.addWidget(self.matrix_panel)
-        centre.setStretchFactor(0, 3)
-        centre.setStretchFactor(1, 1)
+        centre.setStretchFactor(0, 1)
+        centre.setStretchFactor(1, 0)
+        # The product with its labels needs about 260 px; the canvas takes the rest.
+        centre.setSizes([600, max(self.matrix_panel.sizeHint().height(), 260)])
 
         side = QTabWidget()
         side.setObjectName("workbenchSide")
