@@ -26,7 +26,8 @@ def lab(qtbot):
 
 
 def _distinct_colours(img: QImage, step: int = 7) -> int:
-    return len({img.pixel(x, y) for x in range(0, img.width(), step) for y in range(0, img.height(), step)})
+    xs, ys = range(0, img.width(), step), range(0, img.height(), step)
+    return len({img.pixel(x, y) for x in xs for y in ys})
 
 
 def test_png(lab, tmp_path):
