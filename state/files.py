@@ -38,7 +38,10 @@ def workbench_to_dict(wb: Workbench) -> dict:
         "dim": wb.dim,
         "stack": wb.stack.to_text(),
         "shape": {"name": wb.shape.name, "vertices": [list(v) for v in wb.shape.vertices]},
-        "points": [{"x": p.x, "y": p.y, "w": p.w} for p in wb.points],
+        "points": [
+            {"x": p.x, "y": p.y, "w": p.w, **({"name": p.name} if p.name else {})}
+            for p in wb.points
+        ],
         "settings": dataclasses.asdict(wb.settings),
         "step": wb.step,
     }
@@ -98,7 +101,12 @@ def apply_dict(wb: Workbench, data: dict, *, undoable: bool = True) -> None:
         if not verts:
             raise FileFormatError("'shape' has no vertices")
         points = tuple(
-            ExtraPoint(float(p["x"]), float(p["y"]), float(p.get("w", 1.0)))
+            ExtraPoint(
+                float(p["x"]),
+                float(p["y"]),
+                float(p.get("w", 1.0)),
+                name=str(p["name"]) if p.get("name") else None,
+            )
             for p in data.get("points", [])
         )
         known = {f.name for f in dataclasses.fields(WorkbenchSettings)}

@@ -71,6 +71,7 @@ class ExtraPoint:
     y: float
     w: float = 1.0
     z: float = 0.0
+    name: str | None = None  # a lesson's "P"; unnamed ones are numbered P1, v1, ...
 
     @property
     def is_vector(self) -> bool:
@@ -479,6 +480,14 @@ class Workbench:
         if not prefixes:
             return []
         return list(homogeneous.transform_points_each(prefixes, self.shape.array()))
+
+    def point_name(self, index: int) -> str:
+        """The point's own name, or P1, P2 ... for points and v1, v2 ... for vectors."""
+        p = self.points[index]
+        if p.name:
+            return p.name
+        number = sum(1 for q in self.points[: index + 1] if q.is_vector == p.is_vector)
+        return f"{'v' if p.is_vector else 'P'}{number}"
 
     def transformed_points(self, matrix: np.ndarray | None = None) -> list[np.ndarray]:
         m = self.shown_matrix() if matrix is None else matrix

@@ -43,3 +43,17 @@ def _english_ui():
     i18n.set_language("en")
     yield
     i18n.set_language("en")
+
+
+@pytest.fixture(autouse=True)
+def _own_user_files(tmp_path_factory, monkeypatch):
+    # Each test gets its own settings, autosave and progress, so that what one test
+    # leaves (a lesson's progress, a theme) cannot change what the next one sees.
+    base = tmp_path_factory.mktemp("user")
+    monkeypatch.setenv("TRANSFORMLAB_CONFIG_DIR", str(base / "config"))
+    monkeypatch.setenv("TRANSFORMLAB_DATA_DIR", str(base / "data"))
+    try:
+        from PySide6.QtCore import QSettings
+    except ImportError:
+        return
+    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(base / "config"))

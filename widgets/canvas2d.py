@@ -881,11 +881,7 @@ class QtCanvas2D(QWidget):
             self._refresh_hover()
 
     def _point_name(self, index: int) -> str:
-        """P1, P2 ... for points and v1, v2 ... for vectors, counted separately."""
-        points = self.workbench.points
-        is_vector = points[index].is_vector
-        number = sum(1 for p in points[: index + 1] if p.is_vector == is_vector)
-        return f"{'v' if is_vector else 'P'}{number}"
+        return self.workbench.point_name(index)
 
     # -- the view range --
 
@@ -1314,10 +1310,8 @@ class QtVertexTable(QWidget):
     def _fill_points(self) -> None:
         wb = self.workbench
         self.point_list.clear()
-        counts = {True: 0, False: 0}
-        for p, moved in zip(wb.points, wb.transformed_points()):
-            counts[p.is_vector] += 1
-            name = f"{'v' if p.is_vector else 'P'}{counts[p.is_vector]}"
+        for i, (p, moved) in enumerate(zip(wb.points, wb.transformed_points())):
+            name = wb.point_name(i)
             w = "0" if p.is_vector else "1"
             self.point_list.addItem(
                 f"{name} = ({self._fmt(p.x)}, {self._fmt(p.y)}, w={w}) → "

@@ -51,7 +51,9 @@ def apply_step_state(lab, step: Step, *, base_settings: WorkbenchSettings | None
         wb.set_shape_name(s.shape)
     else:
         wb.set_vertices(s.vertices, "Open lesson step")
-    points = [_extra(p.at, 1.0) for p in s.points] + [_extra(v.dir, 0.0) for v in s.vectors]
+    points = [_extra(p.at, 1.0, p.name) for p in s.points] + [
+        _extra(v.dir, 0.0, v.name) for v in s.vectors
+    ]
     wb.set_points(points, "Open lesson step")
     wb.set_step(None)
     wb.undo_stack.clear()
@@ -68,9 +70,9 @@ def apply_solution(lab, step: Step, *, undoable: bool = True) -> None:
         lab.workbench.undo_stack.clear()
 
 
-def _extra(coords, w: float) -> ExtraPoint:
+def _extra(coords, w: float, name: str | None = None) -> ExtraPoint:
     x, y, *rest = (float(c) for c in coords)
-    return ExtraPoint(x, y, w, rest[0] if rest else 0.0)
+    return ExtraPoint(x, y, w, rest[0] if rest else 0.0, name or None)
 
 
 def set_visible_panels(lab, panels) -> None:

@@ -142,14 +142,19 @@ def goal_html(step: Step, lang: str) -> str:
         targets = ", ".join(f"{n}′{_vec(p, lang)}" for n, p in zip(names, goal.points))
         parts.append(tr("move {names} to {targets}", names=", ".join(names), targets=targets))
     if goal.matrix is not None:
-        cells = [[_num(x, lang) for x in row] for row in goal.matrix]
+        # Goals are stored for column vectors; a row-vector step shows Mᵀ, as its panel does,
+        # so the goal never hands over the answer the student is asked to transpose.
+        row_step = step.state.convention == "row"
+        matrix = [list(col) for col in zip(*goal.matrix)] if row_step else goal.matrix
+        cells = [[_num(x, lang) for x in row] for row in matrix]
         rows = "".join(
             "<tr>" + "".join(f"<td align='right'>&nbsp;{c}&nbsp;</td>" for c in row) + "</tr>"
             for row in cells
         )
         parts.append(
             tr("build the matrix")
-            + " M =<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
+            + (" Mᵀ =" if row_step else " M =")
+            + "<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
             " border-left: 1px solid gray; border-right: 1px solid gray'>" + rows + "</table>"
         )
     if goal.orientation is not None:
@@ -892,6 +897,12 @@ def install_lesson_player(
     student left it (shown the first time).
     """
     player = lesson_player(window)
+    if player is not None and (lessons_dir is not None or progress_dir is not None):
+        # Asked for other lessons or another progress file (tests, a teacher's folder):
+        # replace the player the window was built with.
+        window.lesson_dock.setWidget(None)
+        player.deleteLater()
+        player = None
     if player is None:
         player = QtLessonPlayer(window, lessons_dir=lessons_dir, progress_dir=progress_dir)
         dock = window.lesson_dock

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from state import files
-from state.workbench import Workbench
+from state.workbench import ExtraPoint, Workbench
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 
@@ -18,6 +18,7 @@ def test_save_open_round_trip(tmp_path):
     wb.set_shape_name("letter_f")
     wb.add_point(1, 2)
     wb.add_point(1, 0, vector=True)
+    wb.set_points([*wb.points, ExtraPoint(3, 2, name="P")])
     wb.update_settings(convention="row", decimals=2, reading="moving")
     path = tmp_path / "work.tlab"
     files.save_workbench(path, wb)

@@ -208,3 +208,11 @@ def test_stacks_are_values():
     a = parse_stack(ROT_P)
     b = dataclasses.replace(a)
     assert a == b
+
+
+def test_point_names_are_kept_or_numbered():
+    from state.workbench import ExtraPoint
+
+    wb = make()
+    wb.set_points([ExtraPoint(3, 2, name="P"), ExtraPoint(1, 0), ExtraPoint(1, 0, 0.0)])
+    assert [wb.point_name(i) for i in range(3)] == ["P", "P2", "v1"]

@@ -23,7 +23,8 @@ def affine2d_built(draw):
     M = (
         m2.translate2d(draw(finite), draw(finite))
         @ m2.rotate2d(draw(angles))
-        @ m2.shear2d(draw(shears), draw(shears) * 0.4)
+        # |shx·shy| <= 2·2·0.2 = 0.8 keeps the shear away from shx·shy = 1, where it is singular
+        @ m2.shear2d(draw(shears), draw(shears) * 0.2)
         @ m2.scale2d(draw(scales), draw(scales))
     )
     if draw(st.booleans()):
