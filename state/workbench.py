@@ -19,12 +19,46 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from state import i18n
 from state.events import Signal
+from state.i18n import tr
 from state.notation import Block, NotationError, Stack, parse_block, parse_stack
 from state.shapes import DEFAULT_SHAPE, SHAPES
 from state.undo import SetValueCommand, UndoStack
 from transforms import homogeneous
 from transforms.analysis import analyze
+
+i18n.register(
+    {
+        "Add {kind}": "Přidat: {kind}",
+        "Delete {kind}": "Smazat: {kind}",
+        "Delete {n} blocks": "Smazat bloky ({n})",
+        "Move {kind} up": "Posunout nahoru: {kind}",
+        "Move {kind} down": "Posunout dolů: {kind}",
+        "Duplicate {kind}": "Zdvojit: {kind}",
+        "Enable {kind}": "Zapnout: {kind}",
+        "Disable {kind}": "Vypnout: {kind}",
+        "Invert {kind}": "Invertovat: {kind}",
+        "Change {kind}": "Změnit: {kind}",
+        "Move vertex {name}": "Posunout vrchol {name}",
+        "Rotate about point": "Otočení kolem bodu",
+        "Edit stack": "Úprava zásobníku",
+        "Edit stack text": "Úprava textu zásobníku",
+        "Expand rotation": "Rozložit otočení",
+        "Collapse rotation": "Složit otočení",
+        "Change shape": "Změnit tvar",
+        "Edit vertices": "Upravit vrcholy",
+        "Add point": "Přidat bod",
+        "Add vector": "Přidat vektor",
+        "Delete point": "Smazat bod",
+        "Delete vector": "Smazat vektor",
+        "Edit points": "Upravit body",
+        "Change settings": "Změna nastavení",
+        "Open file": "Otevření souboru",
+        "Open lesson step": "Otevření kroku lekce",
+        "Show solution": "Zobrazit řešení",
+    }
+)
 
 CONVENTIONS = ("column", "row")
 READINGS = ("fixed", "moving")
@@ -278,6 +312,7 @@ class Workbench:
     def _push(self, setter, old, new, label, merge_key=None) -> None:
         if old == new:
             return
+        label = tr(label)  # fixed labels; composed ones arrive translated already
         self.undo_stack.push(SetValueCommand(setter, old, new, label=label, merge_key=merge_key))
 
     def set_stack(self, stack: Stack, label: str = "Edit stack", merge_key=None) -> None:
@@ -293,45 +328,52 @@ class Workbench:
 
     def add_block(self, block: Block, index: int | None = None) -> None:
         index = len(self.stack.blocks) if index is None else index
-        self.set_stack(stack_insert(self.stack, index, block), f"Add {kind_title(block)}")
+        self.set_stack(
+            stack_insert(self.stack, index, block), tr("Add {kind}", kind=kind_title(block))
+        )
 
     def remove_blocks(self, indices) -> None:
         indices = sorted(set(indices))
         if not indices:
             return
         label = (
-            f"Delete {kind_title(self.stack.blocks[indices[0]])}"
+            tr("Delete {kind}", kind=kind_title(self.stack.blocks[indices[0]]))
             if len(indices) == 1
-            else f"Delete {len(indices)} blocks"
+            else tr("Delete {n} blocks", n=len(indices))
         )
         self.set_stack(stack_remove(self.stack, indices), label)
 
     def move_block(self, src: int, dst: int) -> None:
         if src == dst or not 0 <= src < len(self.stack.blocks):
             return
-        direction = "up" if dst < src else "down"
-        label = f"Move {kind_title(self.stack.blocks[src])} {direction}"
+        template = "Move {kind} up" if dst < src else "Move {kind} down"
+        label = tr(template, kind=kind_title(self.stack.blocks[src]))
         self.set_stack(stack_move(self.stack, src, dst), label)
 
     def duplicate_block(self, index: int) -> None:
         block = self.stack.blocks[index]
-        self.set_stack(stack_insert(self.stack, index + 1, block), f"Duplicate {kind_title(block)}")
+        self.set_stack(
+            stack_insert(self.stack, index + 1, block),
+            tr("Duplicate {kind}", kind=kind_title(block)),
+        )
 
     def set_block_enabled(self, index: int, enabled: bool) -> None:
         block = self.stack.blocks[index]
-        verb = "Enable" if enabled else "Disable"
+        template = "Enable {kind}" if enabled else "Disable {kind}"
         new = dataclasses.replace(block, enabled=enabled)
-        self.set_stack(stack_replace(self.stack, index, new), f"{verb} {kind_title(block)}")
+        self.set_stack(stack_replace(self.stack, index, new), tr(template, kind=kind_title(block)))
 
     def invert_block(self, index: int) -> None:
         block = self.stack.blocks[index]
         new = dataclasses.replace(block, inverted=not block.inverted)
         new.matrix  # noqa: B018 - a singular block refuses inversion here, before the change
-        self.set_stack(stack_replace(self.stack, index, new), f"Invert {kind_title(block)}")
+        self.set_stack(
+            stack_replace(self.stack, index, new), tr("Invert {kind}", kind=kind_title(block))
+        )
 
     def set_block(self, index: int, block: Block, merge_key=None) -> None:
         """Replace block ``index`` (a parameter edit); a drag passes a merge_key."""
-        label = f"Change {kind_title(block)}"
+        label = tr("Change {kind}", kind=kind_title(block))
         self.set_stack(stack_replace(self.stack, index, block), label, merge_key)
 
     def set_block_param(self, index: int, param: int, text: str, merge_key=None) -> Block:
@@ -385,7 +427,7 @@ class Workbench:
         verts[index] = (float(x), float(y))
         from state.shapes import vertex_name
 
-        self.set_vertices(verts, f"Move vertex {vertex_name(index)}", merge_key)
+        self.set_vertices(verts, tr("Move vertex {name}", name=vertex_name(index)), merge_key)
 
     def add_point(self, x: float, y: float, vector: bool = False) -> None:
         p = ExtraPoint(float(x), float(y), 0.0 if vector else 1.0)
@@ -514,8 +556,10 @@ def kind_title(block: Block) -> str:
 
     spec = KINDS.get(block.kind)
     if block.kind == "R" and block.dim == 2 and len(block.params) == 3:
-        return "Rotate about point"
-    return spec.title_en if spec else block.kind
+        return tr("Rotate about point")
+    if spec is None:
+        return block.kind
+    return spec.title_cs if i18n.language() == "cs" else spec.title_en
 
 
 def replace_param(block: Block, param: int, text: str, angle_unit: str) -> Block:

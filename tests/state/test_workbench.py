@@ -216,3 +216,14 @@ def test_point_names_are_kept_or_numbered():
     wb = make()
     wb.set_points([ExtraPoint(3, 2, name="P"), ExtraPoint(1, 0), ExtraPoint(1, 0, 0.0)])
     assert [wb.point_name(i) for i in range(3)] == ["P", "P2", "v1"]
+
+
+def test_undo_labels_follow_the_language():
+    from state import i18n
+
+    i18n.set_language("cs")
+    wb = make()
+    wb.move_block(0, 2)
+    assert wb.undo_stack.undo_label == "Posunout dolů: Posunutí"
+    wb.move_vertex(0, 1, 1)
+    assert wb.undo_stack.undo_label == "Posunout vrchol A"
