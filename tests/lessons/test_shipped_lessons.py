@@ -190,7 +190,7 @@ def test_the_rotation_example_with_one_hint_scenario():
     """The done-when story: wrong first tries get specific help, the solution is marked."""
     step = find_exercise(lesson("composing-transformations"), "T(3, 2) R(90deg) T(-3, -2)")
     assert check_step(step, "R(90deg)").key == "wrong_centre"
-    assert "P(3, 2)" in check_step(step, "R(90deg)").message("cs")
+    assert "P = (3, 2)" in check_step(step, "R(90deg)").message("cs")
     assert check_step(step, "T(-3, -2) R(90deg) T(3, 2)").key == "wrong_order"
     assert check_step(step, "R(-90deg, 3, 2)").key == "wrong_direction"
     assert check_step(step, "T(3, 2) R(pi/2) T(-3, -2)").solved
