@@ -23,6 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from state import i18n
 from transforms import analysis, euler, matrices2d, matrices3d, quaternion
 from transforms.errors import SingularMatrixError, TransformError
 
@@ -47,19 +48,295 @@ _PROPER = ("XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ")
 SEQUENCES = _TAIT_BRYAN + _PROPER + tuple(s.lower() for s in _TAIT_BRYAN + _PROPER)
 
 
-class NotationError(ValueError):
-    """Bad stack text or bad block values; ``column`` is 1-based."""
+class _Text(NamedTuple):
+    """A message as an English template and its fields, put into words in either language.
 
-    def __init__(self, column: int, message: str, param_index: int | None = None):
+    The Czech template is looked up by the English one (``_CS``, registered with i18n). A
+    field may itself be a ``_Text`` (or anything with ``localized(lang)``), so nested parts
+    such as "the end of the text" are translated too; other fields print as they are. Fields
+    that the English template does not use may carry Czech-only words (plural forms).
+    """
+
+    template: str
+    fields: tuple[tuple[str, object], ...] = ()
+
+    def localized(self, lang: str = "en") -> str:
+        template = _cs_template(self.template) if lang == "cs" else self.template
+        if not self.fields:
+            return template
+        return template.format(**{k: _localize(v, lang) for k, v in self.fields})
+
+
+def _t(template: str, /, **fields) -> _Text:
+    return _Text(template, tuple(fields.items()))
+
+
+def _localize(value, lang: str) -> str:
+    return value.localized(lang) if hasattr(value, "localized") else str(value)
+
+
+def _cs_template(template: str) -> str:
+    if template in _CS:
+        return _CS[template]
+    # Templates other modules registered with i18n (for their own NotationErrors).
+    return i18n.tr(template) if i18n.language() == "cs" else template
+
+
+def _cs_plural(n: int, one: str, few: str, many: str) -> str:
+    """The Czech form for a count: 1 číslo, 2-4 čísla, 0 and 5+ čísel."""
+    return one if n == 1 else few if 2 <= n <= 4 else many
+
+
+class _Counts(NamedTuple):
+    """Allowed argument counts, "1, 2 or 3" / "1, 2 nebo 3"."""
+
+    counts: tuple[int, ...]
+
+    def localized(self, lang: str = "en") -> str:
+        counts = sorted(self.counts)
+        if len(counts) == 1:
+            return str(counts[0])
+        word = "nebo" if lang == "cs" else "or"
+        return ", ".join(str(c) for c in counts[:-1]) + f" {word} {counts[-1]}"
+
+
+class _Choices(NamedTuple):
+    """Alternatives, "1.5 or 5.2" / "1.5 nebo 5.2"."""
+
+    items: tuple[str, ...]
+
+    def localized(self, lang: str = "en") -> str:
+        word = " nebo " if lang == "cs" else " or "
+        return word.join(self.items)
+
+
+class _Reason(NamedTuple):
+    """A reason worded by transforms/ (English only; transforms knows no languages)."""
+
+    text: str
+
+    def localized(self, lang: str = "en") -> str:
+        if lang == "cs" and _reason_translators:
+            return _reason_translators[-1](self.text)
+        return self.text
+
+
+_reason_translators: list = []
+
+
+def register_reason_translator(translate) -> None:
+    """Put transforms/' English reasons ("det = 0: ...") into Czech inside notation errors.
+
+    ``translate(text) -> str`` returns the Czech text, or the English one when it does not
+    know the sentence. widgets.analysis_i18n registers itself: state/ cannot import widgets/.
+    """
+    _reason_translators.append(translate)
+
+
+class NotationError(ValueError):
+    """Bad stack text or bad block values; ``column`` is 1-based.
+
+    ``message`` is always English (tests, the command line, lesson checks); ``str(e)`` is in
+    the interface language (``localized()``), built from ``template`` and ``fields``.
+    ``message`` may be given as a ``_Text``; a plain string is its own template.
+    """
+
+    def __init__(
+        self,
+        column: int,
+        message: str | _Text,
+        param_index: int | None = None,
+        text: _Text | None = None,
+    ):
+        if isinstance(message, _Text):
+            text, message = message, message.localized("en")
         super().__init__(f"column {column}: {message}")
         self.column = column
         self.message = message
+        self.text = text if text is not None else _Text(message)
         # Which parameter the problem is in, so the parser can point at that argument when
         # the check ran inside Block (which knows values, not columns).
         self.param_index = param_index
 
+    @classmethod
+    def build(cls, column: int, template: str, /, param_index: int | None = None, **fields):
+        """An error from an English template; register its Czech with i18n.register."""
+        return cls(column, _t(template, **fields), param_index)
+
+    @property
+    def template(self) -> str:
+        return self.text.template
+
+    @property
+    def fields(self) -> dict[str, object]:
+        return dict(self.text.fields)
+
+    def localized(self, lang: str | None = None) -> str:
+        """ "column 7: ..." in ``lang`` (the interface language by default)."""
+        lang = lang or i18n.language()
+        if lang != "cs":
+            return f"column {self.column}: {self.message}"
+        return _CS["column {column}: {message}"].format(
+            column=self.column, message=self.text.localized("cs")
+        )
+
+    def __str__(self) -> str:
+        return self.localized()
+
     def __reduce__(self):
-        return (type(self), (self.column, self.message, self.param_index))
+        return (type(self), (self.column, self.message, self.param_index, self.text))
+
+
+_EULER_RULE = (
+    " (three axes from X, Y, Z, no axis twice in a row: upper case intrinsic, lower case extrinsic)"
+)
+_EULER_RULE_CS = (
+    " (tři osy z X, Y, Z, žádná dvakrát za sebou: velká písmena pro vnitřní, malá pro vnější"
+    " otočení)"
+)
+_E_ARITY = "E takes an axis sequence and 3 angles, for example E(ZYX, 30deg, 20deg, 10deg); "
+_E_ARITY_CS = (
+    "E potřebuje posloupnost os a 3 úhly, například E(ZYX, 30deg, 20deg, 10deg); "
+    "zadáno úhlů: {count}"
+)
+
+# Every message of the parser and of the Block and Stack checks, English template -> Czech.
+_CS = {
+    "column {column}: {message}": "sloupec {column}: {message}",
+    # tokens
+    "the end of the text": "konec textu",
+    "unexpected character '{char}'": "nečekaný znak '{char}'",
+    "unexpected character '{char}'; {hint}": "nečekaný znak '{char}'; {hint}",
+    "use * for multiplication": "pro násobení pište *",
+    "use / for division": "pro dělení pište /",
+    "use ( ) around arguments": "argumenty pište do kulatých závorek ( )",
+    "separate arguments with ','": "argumenty oddělujte čárkou ','",
+    # expressions
+    "'{op}' mixes an angle with a unit and a plain number; give both sides a unit (for "
+    "example pi/2 rad + 10deg)": "'{op}' spojuje úhel s jednotkou a číslo bez jednotky; "
+    "dejte jednotku oběma stranám (například pi/2 rad + 10deg)",
+    "cannot multiply an angle by an angle": "úhel nelze násobit úhlem",
+    "cannot divide by an angle with a unit": "nelze dělit úhlem s jednotkou",
+    "0/0 is not a number (NaN)": "0/0 není číslo (NaN)",
+    "division by zero: the value would be infinite": "dělení nulou: hodnota by byla nekonečná",
+    "an angle with a unit cannot be used in a power": "úhel s jednotkou nelze použít v mocnině",
+    "the power is too large: infinite": "mocnina je příliš velká: nekonečno",
+    "0 to a negative power is a division by zero (infinite)": "0 na zápornou mocninu je "
+    "dělení nulou (nekonečno)",
+    "a negative number to a fractional power is not a real number (NaN)": "záporné číslo na "
+    "neceločíselnou mocninu není reálné číslo (NaN)",
+    "write * between a number and {name}, e.g. 2*{name}(x)": "mezi číslo a {name} napište *, "
+    "např. 2*{name}(x)",
+    "unknown unit '{unit}'; did you mean {hint}?": "neznámá jednotka '{unit}'; měli jste na "
+    "mysli {hint}?",
+    "unknown unit '{unit}'; the units are deg, ° and rad": "neznámá jednotka '{unit}'; "
+    "jednotky jsou deg, ° a rad",
+    "a second unit '{unit}'; the value has one": "druhá jednotka '{unit}'; hodnota už jednu má",
+    "the number {number} is too large (infinite)": "číslo {number} je příliš velké (nekonečno)",
+    "expected '(' after {name}": "očekávána '(' za {name}",
+    "expected ')' to close {name}( at column {column}, found {found}": "očekávána ')', která "
+    "uzavře {name}( ze sloupce {column}; nalezeno: {found}",
+    "the unit '{unit}' must follow a number": "jednotka '{unit}' musí stát za číslem",
+    "expected a number, found the block name {kind}": "očekáváno číslo, nalezen název bloku {kind}",
+    "unknown name '{name}'; did you mean {hint}?": "neznámý název '{name}'; měli jste na mysli "
+    "{hint}?",
+    "unknown name '{name}'; numbers may use pi, π, sqrt, sin, cos, tan": "neznámý název "
+    "'{name}'; v číslech lze použít pi, π, sqrt, sin, cos, tan",
+    "expected ')' to close the '(' at column {column}, found {found}": "očekávána ')', která "
+    "uzavře '(' ze sloupce {column}; nalezeno: {found}",
+    "expected a number, found {found}": "očekáváno číslo; nalezeno: {found}",
+    "sqrt of an angle with a unit": "sqrt nelze počítat z úhlu s jednotkou",
+    "sqrt of a negative number ({number}) is not a real number (NaN)": "sqrt záporného čísla "
+    "({number}) není reálné číslo (NaN)",
+    "the value at '{op}' is not a number (NaN)": "hodnota u '{op}' není číslo (NaN)",
+    "the value at '{op}' is too large (infinite)": "hodnota u '{op}' je příliš velká (nekonečno)",
+    # blocks
+    "a second '~'; one '~' disables a block": "druhá '~'; blok vypíná jediná '~'",
+    "expected a block after '~' at column {column}": "za '~' ve sloupci {column} očekáván blok",
+    "expected a block such as T(1, 2), found the number {number}": "očekáván blok, například "
+    "T(1, 2), nalezeno číslo {number}",
+    "expected a block such as T(1, 2), found {found}": "očekáván blok, například T(1, 2); "
+    "nalezeno: {found}",
+    "expected a block such as T(1, 2), found nothing": "očekáván blok, například T(1, 2); "
+    "nenalezeno nic",
+    "unknown block '{kind}'": "neznámý blok '{kind}'",
+    "unknown block '{kind}'; did you mean {hint}?": "neznámý blok '{kind}'; měli jste na mysli "
+    "{hint}?",
+    "unknown block '{kind}'; the blocks are {kinds}": "neznámý blok '{kind}'; bloky jsou {kinds}",
+    "expected '(' after {kind}, found {found}": "očekávána '(' za {kind}; nalezeno: {found}",
+    "empty argument {n} of {kind}": "prázdný argument {n} bloku {kind}",
+    "expected argument {n} of {kind}, found the end of the text": "očekáván argument {n} bloku "
+    "{kind}, nalezen konec textu",
+    "expected ')' after {n} argument of {kind}": "očekávána ')' po {n} argumentu {kind}",
+    "expected ')' after {n} arguments of {kind}": "očekávána ')' po {n} argumentech {kind}",
+    "use ** for powers ('^' is only for ^-1 after a block)": "pro mocniny pište ** ('^' slouží "
+    "jen pro ^-1 za blokem)",
+    "expected ',' or ')' after argument {n} of {kind}, found {found}": "očekávána ',' nebo ')' "
+    "po argumentu {n} bloku {kind}; nalezeno: {found}",
+    "{kind} at column {column} is a {dim}D block": "{kind} ve sloupci {column} je {dim}D blok",
+    "{kind} at column {column} has {count} numbers": "{kind} ve sloupci {column} má {count} "
+    "{numbers_cs}",
+    "{kind} with {count} numbers": "{kind} s {count} {numbers_cs}",
+    "{what} is a {dim}D block but the stack is {stack_dim}D ({reason})": "{what} je {dim}D blok, "
+    "ale zásobník je {stack_dim}D ({reason})",
+    "the stack was declared {dim}D": "zásobník byl zadán jako {dim}D",
+    "a unit on {name} of {kind}, which is not an angle": "jednotka u parametru {name} bloku "
+    "{kind}, který není úhel",
+    "E needs an axis sequence such as ZYX first, for example E(ZYX, 30deg, 20deg, 10deg)": "E "
+    "potřebuje na prvním místě posloupnost os, třeba ZYX, například E(ZYX, 30deg, 20deg, 10deg)",
+    "unknown Euler sequence '{seq}'" + _EULER_RULE: "neznámá posloupnost Eulerových úhlů "
+    "'{seq}'" + _EULER_RULE_CS,
+    "unknown Euler sequence '{seq}'; did you mean {hint}?" + _EULER_RULE: "neznámá posloupnost "
+    "Eulerových úhlů '{seq}'; měli jste na mysli {hint}?" + _EULER_RULE_CS,
+    "unknown Euler sequence {seq}": "neznámá posloupnost Eulerových úhlů {seq}",
+    "expected ',' after the sequence {seq}, found {found}": "očekávána ',' za posloupností "
+    "{seq}; nalezeno: {found}",
+    "{kind} is already inverted; invert once": "{kind} už je invertovaný; invertujte jen jednou",
+    "only ^-1 (the inverse) may follow a block": "za blokem smí stát jen ^-1 (inverze)",
+    # how many arguments
+    _E_ARITY + "got {count} angle": _E_ARITY_CS,
+    _E_ARITY + "got {count} angles": _E_ARITY_CS,
+    "{kind} takes {counts} {noun} ({dim}D only), got {count}": "{kind} potřebuje {counts} "
+    "{noun_cs} (jen ve {dim}D), zadáno: {count}",
+    "{kind} takes {counts1} {noun} in {dim1}D or {counts2} in {dim2}D, got {count}": "{kind} "
+    "potřebuje {counts1} {noun_cs} ve {dim1}D nebo {counts2} ve {dim2}D, zadáno: {count}",
+    "{message} (for a {dim}D block)": "{message} (pro {dim}D blok)",
+    "{message} — in the notation the decimal point is '.', write {fix}": "{message} — v zápisu "
+    "se desetinná místa oddělují tečkou: napište {fix}",
+    # the whole text
+    "expected a block before '{op}'": "před '{op}' očekáván blok",
+    "expected a block after '{op}' at column {column}": "za '{op}' ve sloupci {column} očekáván "
+    "blok",
+    "expected one block, found more: {found}": "očekáván jeden blok, nalezeno více: {found}",
+    "expected a number, found nothing": "očekáváno číslo, nenalezeno nic",
+    "use ** for powers": "pro mocniny pište **",
+    "unexpected {found} after the expression": "za výrazem nečekaně následuje {found}",
+    "a unit on a number that is not an angle": "jednotka u čísla, které není úhel",
+    # Block and Stack checks
+    "{kind} is a {dim}D block, not {block_dim}D": "{kind} je {dim}D blok, ne {block_dim}D",
+    "only E takes a sequence, not {kind}": "posloupnost os má jen E, ne {kind}",
+    "{n} expressions for {m} parameters": "počet výrazů ({n}) nesouhlasí s počtem parametrů ({m})",
+    "{name} of {kind} is not a number (NaN); give a finite number": "{name} bloku {kind} není "
+    "číslo (NaN); zadejte konečné číslo",
+    "{name} of {kind} is infinite; give a finite number": "{name} bloku {kind} je nekonečno; "
+    "zadejte konečné číslo",
+    "the rotation axis is the zero vector ({axis}); give a direction": "osa otočení je nulový "
+    "vektor ({axis}); zadejte směr",
+    "{block} is the zero quaternion, which is no rotation; give a nonzero (w, x, y, z)": "{block} "
+    "je nulový kvaternion, který není žádným otočením; zadejte nenulové (w, x, y, z)",
+    "{block} has no inverse: a zero scale factor flattens the plane": "{block} nemá inverzi: "
+    "nulový faktor měřítka zploští rovinu",
+    "{block} has no inverse: a zero scale factor flattens space": "{block} nemá inverzi: "
+    "nulový faktor měřítka zploští prostor",
+    "{block} has no inverse: shx·shy = 1, so the plane collapses onto a line": "{block} nemá "
+    "inverzi: shx·shy = 1, takže se rovina zploští do přímky",
+    "{block} has no inverse: {reason}": "{block} nemá inverzi: {reason}",
+    "{block}: {error}": "{block}: {error}",
+    "a stack is 2D or 3D, not {dim}": "zásobník je 2D nebo 3D, ne {dim}",
+    "{block} is a {dim}D block but the stack is {stack_dim}D": "{block} je {dim}D blok, ale "
+    "zásobník je {stack_dim}D",
+}
+i18n.register(_CS)
 
 
 # ---- the registry of kinds ------------------------------------------------------------------
@@ -368,11 +645,11 @@ _OPS = ("**", "⁻¹", "+", "-", "*", "/", "(", ")", ",", "^", "~", "·", "°", 
 # Characters pasted from slides, word processors or LaTeX output.
 _ALIASES = {"−": "-", "⋅": "·", "∙": "·"}
 _HINTS = {
-    "×": "use * for multiplication",
-    "÷": "use / for division",
-    "[": "use ( ) around arguments",
-    "]": "use ( ) around arguments",
-    ";": "separate arguments with ','",
+    "×": _t("use * for multiplication"),
+    "÷": _t("use / for division"),
+    "[": _t("use ( ) around arguments"),
+    "]": _t("use ( ) around arguments"),
+    ";": _t("separate arguments with ','"),
 }
 
 
@@ -408,9 +685,9 @@ def _tokenize(text: str) -> list[_Tok]:
     return toks
 
 
-def _describe(tok: _Tok) -> str:
+def _describe(tok: _Tok) -> str | _Text:
     if tok.kind == "end":
-        return "the end of the text"
+        return _t("the end of the text")
     return f"'{tok.text}'"
 
 
@@ -478,9 +755,11 @@ class _Parser:
         tok = self.toks[self.pos]
         if tok.kind == "bad":
             hint = _HINTS.get(tok.text)
-            raise NotationError(
-                tok.col, f"unexpected character '{tok.text}'" + (f"; {hint}" if hint else "")
-            )
+            if hint:
+                raise NotationError.build(
+                    tok.col, "unexpected character '{char}'; {hint}", char=tok.text, hint=hint
+                )
+            raise NotationError.build(tok.col, "unexpected character '{char}'", char=tok.text)
         return tok
 
     def advance(self) -> _Tok:
@@ -502,10 +781,11 @@ class _Parser:
             op = self.advance()
             right = self.term()
             if left.unit != right.unit:
-                raise NotationError(
+                raise NotationError.build(
                     op.col,
-                    f"'{op.text}' mixes an angle with a unit and a plain number; "
+                    "'{op}' mixes an angle with a unit and a plain number; "
                     "give both sides a unit (for example pi/2 rad + 10deg)",
+                    op=op.text,
                 )
             v = left.v + right.v if op.text == "+" else left.v - right.v
             left = _Value(self.finite(v, op), left.unit, left.unit_col or right.unit_col)
@@ -569,21 +849,30 @@ class _Parser:
             is_unit = tok.text in _UNITS if tok.kind == "name" else tok.text == "°"
             if tok.kind == "name" and not is_unit and tok.col == self.last_end:
                 if tok.text in _FUNCTIONS:
-                    raise NotationError(
-                        tok.col, f"write * between a number and {tok.text}, e.g. 2*{tok.text}(x)"
+                    raise NotationError.build(
+                        tok.col,
+                        "write * between a number and {name}, e.g. 2*{name}(x)",
+                        name=tok.text,
                     )
                 # Glued to the number ("90degrees"), so it was meant as a unit.
                 hint = _suggest(tok.text, _UNITS)
-                raise NotationError(
-                    tok.col,
-                    f"unknown unit '{tok.text}'"
-                    + (f"; did you mean {hint}?" if hint else "; the units are deg, ° and rad"),
+                if hint:
+                    raise NotationError.build(
+                        tok.col,
+                        "unknown unit '{unit}'; did you mean {hint}?",
+                        unit=tok.text,
+                        hint=hint,
+                    )
+                raise NotationError.build(
+                    tok.col, "unknown unit '{unit}'; the units are deg, ° and rad", unit=tok.text
                 )
             if not (is_unit and tok.kind in ("name", "op")):
                 return val
             self.advance()
             if val.unit:
-                raise NotationError(tok.col, f"a second unit '{tok.text}'; the value has one")
+                raise NotationError.build(
+                    tok.col, "a second unit '{unit}'; the value has one", unit=tok.text
+                )
             v = val.v if tok.text == "rad" else math.radians(val.v)
             val = _Value(v, True, tok.col)
 
@@ -593,7 +882,9 @@ class _Parser:
             self.advance()
             v = float(tok.text)
             if not math.isfinite(v):
-                raise NotationError(tok.col, f"the number {tok.text} is too large (infinite)")
+                raise NotationError.build(
+                    tok.col, "the number {number} is too large (infinite)", number=tok.text
+                )
             nxt = self.tok
             # "2pi" and "2π" are how students write it; allow that one implicit product.
             if nxt.kind == "name" and nxt.text in _CONSTANTS:
@@ -610,51 +901,62 @@ class _Parser:
             if name in _FUNCTIONS:
                 self.advance()
                 if not self.at("op", "("):
-                    raise NotationError(self.tok.col, f"expected '(' after {name}")
+                    raise NotationError.build(self.tok.col, "expected '(' after {name}", name=name)
                 self.advance()
                 arg = self.expression()
                 if not self.at("op", ")"):
-                    raise NotationError(
+                    raise NotationError.build(
                         self.tok.col,
-                        f"expected ')' to close {name}( at column {tok.col}, "
-                        f"found {_describe(self.tok)}",
+                        "expected ')' to close {name}( at column {column}, found {found}",
+                        name=name,
+                        column=tok.col,
+                        found=_describe(self.tok),
                     )
                 self.advance()
                 return self.function(name, arg, tok)
             if name in _UNITS:
-                raise NotationError(tok.col, f"the unit '{name}' must follow a number")
+                raise NotationError.build(
+                    tok.col, "the unit '{unit}' must follow a number", unit=name
+                )
             if name in KINDS:
-                raise NotationError(tok.col, f"expected a number, found the block name {name}")
+                raise NotationError.build(
+                    tok.col, "expected a number, found the block name {kind}", kind=name
+                )
             hint = _suggest(name, _EXPR_NAMES)
-            raise NotationError(
+            if hint:
+                raise NotationError.build(
+                    tok.col, "unknown name '{name}'; did you mean {hint}?", name=name, hint=hint
+                )
+            raise NotationError.build(
                 tok.col,
-                f"unknown name '{name}'"
-                + (f"; did you mean {hint}?" if hint else "")
-                + ("" if hint else "; numbers may use pi, π, sqrt, sin, cos, tan"),
+                "unknown name '{name}'; numbers may use pi, π, sqrt, sin, cos, tan",
+                name=name,
             )
         if tok.kind == "op" and tok.text == "(":
             self.advance()
             val = self.expression()
             if not self.at("op", ")"):
-                raise NotationError(
+                raise NotationError.build(
                     self.tok.col,
-                    f"expected ')' to close the '(' at column {tok.col}, "
-                    f"found {_describe(self.tok)}",
+                    "expected ')' to close the '(' at column {column}, found {found}",
+                    column=tok.col,
+                    found=_describe(self.tok),
                 )
             self.advance()
             return val
         if tok.kind == "op" and tok.text == "°":
-            raise NotationError(tok.col, "the unit '°' must follow a number")
-        raise NotationError(tok.col, f"expected a number, found {_describe(tok)}")
+            raise NotationError.build(tok.col, "the unit '{unit}' must follow a number", unit="°")
+        raise NotationError.build(tok.col, "expected a number, found {found}", found=_describe(tok))
 
     def function(self, name: str, arg: _Value, tok: _Tok) -> _Value:
         if name == "sqrt":
             if arg.unit:
                 raise NotationError(tok.col, "sqrt of an angle with a unit")
             if arg.v < 0:
-                raise NotationError(
+                raise NotationError.build(
                     tok.col,
-                    f"sqrt of a negative number ({_short(arg.v)}) is not a real number (NaN)",
+                    "sqrt of a negative number ({number}) is not a real number (NaN)",
+                    number=_short(arg.v),
                 )
             return _Value(math.sqrt(arg.v), False, None)
         # sin, cos and tan read radians; an argument with a unit is already in radians.
@@ -663,9 +965,13 @@ class _Parser:
 
     def finite(self, v: float, tok: _Tok) -> float:
         if math.isnan(v):
-            raise NotationError(tok.col, f"the value at '{tok.text}' is not a number (NaN)")
+            raise NotationError.build(
+                tok.col, "the value at '{op}' is not a number (NaN)", op=tok.text
+            )
         if math.isinf(v):
-            raise NotationError(tok.col, f"the value at '{tok.text}' is too large (infinite)")
+            raise NotationError.build(
+                tok.col, "the value at '{op}' is too large (infinite)", op=tok.text
+            )
         return v
 
     def argument(self) -> _Arg:
@@ -691,31 +997,41 @@ class _Parser:
             if self.at("op", "~"):
                 raise NotationError(self.tok.col, "a second '~'; one '~' disables a block")
             if self.at("end"):
-                raise NotationError(
-                    self.tok.col, f"expected a block after '~' at column {tilde.col}"
+                raise NotationError.build(
+                    self.tok.col, "expected a block after '~' at column {column}", column=tilde.col
                 )
         tok = self.tok
         if tok.kind != "name":
             if tok.kind == "num":
-                raise NotationError(
-                    tok.col, f"expected a block such as T(1, 2), found the number {tok.text}"
+                raise NotationError.build(
+                    tok.col,
+                    "expected a block such as T(1, 2), found the number {number}",
+                    number=tok.text,
                 )
-            raise NotationError(
-                tok.col, f"expected a block such as T(1, 2), found {_describe(tok)}"
+            raise NotationError.build(
+                tok.col, "expected a block such as T(1, 2), found {found}", found=_describe(tok)
             )
         kind = tok.text
         if kind not in KINDS:
             hint = _suggest(kind, KINDS)
             if hint:
-                raise NotationError(tok.col, f"unknown block '{kind}'; did you mean {hint}?")
-            raise NotationError(
-                tok.col, f"unknown block '{kind}'; the blocks are {', '.join(KINDS)}"
+                raise NotationError.build(
+                    tok.col, "unknown block '{kind}'; did you mean {hint}?", kind=kind, hint=hint
+                )
+            raise NotationError.build(
+                tok.col,
+                "unknown block '{kind}'; the blocks are {kinds}",
+                kind=kind,
+                kinds=", ".join(KINDS),
             )
         spec = KINDS[kind]
         self.advance()
         if not self.at("op", "("):
-            raise NotationError(
-                self.tok.col, f"expected '(' after {kind}, found {_describe(self.tok)}"
+            raise NotationError.build(
+                self.tok.col,
+                "expected '(' after {kind}, found {found}",
+                kind=kind,
+                found=_describe(self.tok),
             )
         self.advance()
 
@@ -727,11 +1043,15 @@ class _Parser:
             while True:
                 if self.at("op", ",") or self.at("op", ")"):
                     n = len(args) + 1 + (1 if kind == "E" else 0)
-                    raise NotationError(self.tok.col, f"empty argument {n} of {kind}")
+                    raise NotationError.build(
+                        self.tok.col, "empty argument {n} of {kind}", n=n, kind=kind
+                    )
                 if self.at("end"):
-                    raise NotationError(
+                    raise NotationError.build(
                         self.tok.col,
-                        f"expected argument {len(args) + 1} of {kind}, found the end of the text",
+                        "expected argument {n} of {kind}, found the end of the text",
+                        n=len(args) + 1,
+                        kind=kind,
                     )
                 args.append(self.argument())
                 if self.at("op", ","):
@@ -741,18 +1061,22 @@ class _Parser:
                     break
                 n_args = len(args) + (1 if kind == "E" else 0)
                 if self.at("end"):
-                    plural = "argument" if n_args == 1 else "arguments"
-                    raise NotationError(
-                        self.tok.col, f"expected ')' after {n_args} {plural} of {kind}"
+                    template = (
+                        "expected ')' after {n} argument of {kind}"
+                        if n_args == 1
+                        else "expected ')' after {n} arguments of {kind}"
                     )
+                    raise NotationError.build(self.tok.col, template, n=n_args, kind=kind)
                 if self.at("op", "^"):
                     raise NotationError(
                         self.tok.col, "use ** for powers ('^' is only for ^-1 after a block)"
                     )
-                raise NotationError(
+                raise NotationError.build(
                     self.tok.col,
-                    f"expected ',' or ')' after argument {n_args} of {kind}, "
-                    f"found {_describe(self.tok)}",
+                    "expected ',' or ')' after argument {n} of {kind}, found {found}",
+                    n=n_args,
+                    kind=kind,
+                    found=_describe(self.tok),
                 )
         self.advance()  # the ')'
         inverted = self.inversion(kind)
@@ -760,22 +1084,51 @@ class _Parser:
         count = len(args)
         dims = spec.dims_for_count(count)
         if not dims:
-            raise NotationError(tok.col, _arity_message(spec, count))
+            message = _arity_message(spec, count)
+            if any(count - 1 in spec.counts(d) for d in spec.dims):
+                message = self.decimal_comma_hint(message, args)
+            raise NotationError(tok.col, message)
         block_dim = dims[0] if len(dims) == 1 else None
         if block_dim is not None:
             if dim_ref[0] is None:
                 dim_ref[0] = block_dim
                 dim_ref[1] = (
-                    f"{kind} at column {tok.col} is a {block_dim}D block"
+                    _t(
+                        "{kind} at column {column} is a {dim}D block",
+                        kind=kind,
+                        column=tok.col,
+                        dim=block_dim,
+                    )
                     if len(spec.dims) == 1
-                    else f"{kind} at column {tok.col} has {count} numbers"
+                    else _t(
+                        "{kind} at column {column} has {count} numbers",
+                        kind=kind,
+                        column=tok.col,
+                        count=count,
+                        numbers_cs=_cs_plural(count, "číslo", "čísla", "čísel"),
+                    )
                 )
             elif dim_ref[0] != block_dim:
-                what = kind if len(spec.dims) == 1 else f"{kind} with {count} numbers"
-                raise NotationError(
-                    tok.col,
-                    f"{what} is a {block_dim}D block but the stack is {dim_ref[0]}D ({dim_ref[1]})",
+                what = (
+                    kind
+                    if len(spec.dims) == 1
+                    else _t(
+                        "{kind} with {count} numbers",
+                        kind=kind,
+                        count=count,
+                        numbers_cs=_cs_plural(count, "číslem", "čísly", "čísly"),
+                    )
                 )
+                message = _t(
+                    "{what} is a {dim}D block but the stack is {stack_dim}D ({reason})",
+                    what=what,
+                    dim=block_dim,
+                    stack_dim=dim_ref[0],
+                    reason=dim_ref[1],
+                )
+                if count - 1 in spec.counts(dim_ref[0]):
+                    message = self.decimal_comma_hint(message, args)
+                raise NotationError(tok.col, message)
         dim = block_dim if block_dim is not None else (dim_ref[0] or 2)
         sig = spec.signature(dim, count)
 
@@ -785,9 +1138,11 @@ class _Parser:
                 params.append(self.angle_value(arg))
             else:
                 if arg.value.unit:
-                    raise NotationError(
+                    raise NotationError.build(
                         arg.value.unit_col,
-                        f"a unit on {name} of {kind}, which is not an angle",
+                        "a unit on {name} of {kind}, which is not an angle",
+                        name=name,
+                        kind=kind,
                     )
                 params.append(arg.value.v)
         try:
@@ -802,30 +1157,57 @@ class _Parser:
             )
         except NotationError as e:
             col = tok.col if e.param_index is None else args[e.param_index].col
-            raise NotationError(col, e.message) from None
+            raise NotationError(col, e.message, text=e.text) from None
         return block, tok.col
+
+    def decimal_comma_hint(self, message: _Text, args: list[_Arg]) -> _Text:
+        """``message`` with a hint when two arguments read like a Czech decimal, "1,5".
+
+        Only a hint: the parser still reads "1,5" as two arguments. Called when the block has
+        exactly one argument too many, which is what one decimal comma does.
+        """
+        fixes = []
+        for a, b in zip(args, args[1:]):
+            comma = a.col - 1 + len(a.text)  # 0-based index just after a's text
+            if (
+                re.fullmatch(r"[+-]?\d+", a.text)
+                and re.fullmatch(r"\d+", b.text)
+                and self.text[comma : b.col - 1] == ","
+            ):
+                fixes.append(f"{a.text}.{b.text}")
+        if not fixes:
+            return message
+        return _decimal_hint(message, fixes)
 
     def euler_sequence(self, kind_tok: _Tok) -> str:
         tok = self.tok
-        example = "for example E(ZYX, 30deg, 20deg, 10deg)"
         if tok.kind != "name":
-            raise NotationError(tok.col, f"E needs an axis sequence such as ZYX first, {example}")
+            raise NotationError.build(
+                tok.col,
+                "E needs an axis sequence such as ZYX first, "
+                "for example E(ZYX, 30deg, 20deg, 10deg)",
+            )
         seq = tok.text
         if seq not in SEQUENCES:
             hint = _suggest_sequence(seq)
-            raise NotationError(
-                tok.col,
-                f"unknown Euler sequence '{seq}'"
-                + (f"; did you mean {hint}?" if hint else "")
-                + " (three axes from X, Y, Z, no axis twice in a row: upper case intrinsic,"
-                " lower case extrinsic)",
-            )
+            rule = _EULER_RULE
+            if hint:
+                raise NotationError.build(
+                    tok.col,
+                    "unknown Euler sequence '{seq}'; did you mean {hint}?" + rule,
+                    seq=seq,
+                    hint=hint,
+                )
+            raise NotationError.build(tok.col, "unknown Euler sequence '{seq}'" + rule, seq=seq)
         self.advance()
         if self.at("op", ")"):
             raise NotationError(self.tok.col, _arity_message(KINDS["E"], 0))
         if not self.at("op", ","):
-            raise NotationError(
-                self.tok.col, f"expected ',' after the sequence {seq}, found {_describe(self.tok)}"
+            raise NotationError.build(
+                self.tok.col,
+                "expected ',' after the sequence {seq}, found {found}",
+                seq=seq,
+                found=_describe(self.tok),
             )
         self.advance()
         return seq
@@ -835,7 +1217,9 @@ class _Parser:
         while self.at("op", "^") or self.at("op", "⁻¹"):
             tok = self.advance()
             if inverted:
-                raise NotationError(tok.col, f"{kind} is already inverted; invert once")
+                raise NotationError.build(
+                    tok.col, "{kind} is already inverted; invert once", kind=kind
+                )
             inverted = True
             if tok.text == "⁻¹":
                 continue
@@ -857,35 +1241,57 @@ class _Parser:
         return inverted
 
 
-def _count_words(counts) -> str:
-    counts = sorted(counts)
-    if len(counts) == 1:
-        return str(counts[0])
-    return ", ".join(str(c) for c in counts[:-1]) + f" or {counts[-1]}"
-
-
-def _arity_message(spec: KindSpec, count: int) -> str:
+def _arity_message(spec: KindSpec, count: int) -> _Text:
     if spec.kind == "E":
-        return (
-            "E takes an axis sequence and 3 angles, for example E(ZYX, 30deg, 20deg, 10deg); "
-            f"got {count} angle{'s' if count != 1 else ''}"
+        return _t(
+            _E_ARITY + ("got {count} angle" if count == 1 else "got {count} angles"),
+            count=count,
         )
-    parts = []
-    for d in spec.dims:
-        c = spec.counts(d)
-        noun = "number" if c == (1,) else "numbers"
-        parts.append(f"{_count_words(c)} {noun} in {d}D")
+
+    def noun(counts: tuple[int, ...]) -> tuple[str, str]:
+        # English by the counts ("1 number", "1 or 3 numbers"), Czech by the last one.
+        en = "number" if counts == (1,) else "numbers"
+        return en, _cs_plural(max(counts), "číslo", "čísla", "čísel")
+
     if len(spec.dims) == 1:
-        c = spec.counts(spec.dims[0])
-        noun = "number" if c == (1,) else "numbers"
-        text = f"{spec.kind} takes {_count_words(c)} {noun} ({spec.dims[0]}D only)"
-    else:
-        # "T takes 2 numbers in 2D or 3 in 3D": the noun once reads better.
-        first, second = parts
-        text = (
-            f"{spec.kind} takes {first} or {second.replace(' numbers', '').replace(' number', '')}"
+        d = spec.dims[0]
+        c = spec.counts(d)
+        en, cs = noun(c)
+        return _t(
+            "{kind} takes {counts} {noun} ({dim}D only), got {count}",
+            kind=spec.kind,
+            counts=_Counts(c),
+            noun=en,
+            noun_cs=cs,
+            dim=d,
+            count=count,
         )
-    return f"{text}, got {count}"
+    # "T takes 2 numbers in 2D or 3 in 3D": the noun once reads better.
+    (d1, d2) = spec.dims
+    en, cs = noun(spec.counts(d1))
+    return _t(
+        "{kind} takes {counts1} {noun} in {dim1}D or {counts2} in {dim2}D, got {count}",
+        kind=spec.kind,
+        counts1=_Counts(spec.counts(d1)),
+        noun=en,
+        noun_cs=cs,
+        dim1=d1,
+        counts2=_Counts(spec.counts(d2)),
+        dim2=d2,
+        count=count,
+    )
+
+
+def _decimal_hint(message: _Text, fixes: list[str]) -> _Text:
+    return _t(
+        "{message} — in the notation the decimal point is '.', write {fix}",
+        message=message,
+        fix=_Choices(tuple(fixes)),
+    )
+
+
+def _declared(dim: int | None) -> _Text | str:
+    return _t("the stack was declared {dim}D", dim=dim) if dim else ""
 
 
 def parse_stack(text: str, dim: int | None = None, angle_unit: str = "deg") -> Stack:
@@ -893,17 +1299,20 @@ def parse_stack(text: str, dim: int | None = None, angle_unit: str = "deg") -> S
     if dim not in (None, 2, 3):
         raise ValueError(f"dim must be 2, 3 or None, not {dim!r}")
     p = _Parser(text, angle_unit)
-    dim_ref: list = [dim, f"the stack was declared {dim}D" if dim else ""]
+    dim_ref: list = [dim, _declared(dim)]
     written: list[Block] = []
     sep: _Tok | None = None
     while not p.at("end"):
         if p.at("op", "·") or p.at("op", "*"):
             tok = p.advance()
             if not written:
-                raise NotationError(tok.col, f"expected a block before '{tok.text}'")
+                raise NotationError.build(tok.col, "expected a block before '{op}'", op=tok.text)
             if sep is not None:
-                raise NotationError(
-                    tok.col, f"expected a block after '{sep.text}' at column {sep.col}"
+                raise NotationError.build(
+                    tok.col,
+                    "expected a block after '{op}' at column {column}",
+                    op=sep.text,
+                    column=sep.col,
                 )
             sep = tok
             continue
@@ -911,7 +1320,12 @@ def parse_stack(text: str, dim: int | None = None, angle_unit: str = "deg") -> S
         written.append(block)
         sep = None
     if sep is not None:
-        raise NotationError(p.tok.col, f"expected a block after '{sep.text}' at column {sep.col}")
+        raise NotationError.build(
+            p.tok.col,
+            "expected a block after '{op}' at column {column}",
+            op=sep.text,
+            column=sep.col,
+        )
     return Stack(tuple(reversed(written)), dim_ref[0] or 2)
 
 
@@ -922,10 +1336,12 @@ def parse_block(text: str, dim: int | None = None, angle_unit: str = "deg") -> B
     p = _Parser(text, angle_unit)
     if p.at("end"):
         raise NotationError(p.tok.col, "expected a block such as T(1, 2), found nothing")
-    dim_ref: list = [dim, f"the stack was declared {dim}D" if dim else ""]
+    dim_ref: list = [dim, _declared(dim)]
     block, _ = p.block(dim_ref)
     if not p.at("end"):
-        raise NotationError(p.tok.col, f"expected one block, found more: {_describe(p.tok)}")
+        raise NotationError.build(
+            p.tok.col, "expected one block, found more: {found}", found=_describe(p.tok)
+        )
     return block
 
 
@@ -938,7 +1354,19 @@ def evaluate_expression(text: str, angle: bool = False, angle_unit: str = "deg")
     if not p.at("end"):
         if p.at("op", "^"):
             raise NotationError(p.tok.col, "use ** for powers")
-        raise NotationError(p.tok.col, f"unexpected {_describe(p.tok)} after the expression")
+        message = _t("unexpected {found} after the expression", found=_describe(p.tok))
+        after = p.toks[p.pos + 1]
+        if (
+            p.at("op", ",")
+            and re.fullmatch(r"[+-]?\d+", arg.text)
+            and after.kind == "num"
+            and after.col == p.tok.end
+            and re.fullmatch(r"\d+", after.text)
+            and p.toks[p.pos + 2].kind == "end"
+        ):
+            # "1,5" typed into a parameter field: the Czech decimal comma.
+            message = _decimal_hint(message, [f"{arg.text}.{after.text}"])
+        raise NotationError(p.tok.col, message)
     if angle:
         return p.angle_value(arg)
     if arg.value.unit:
@@ -995,9 +1423,13 @@ class Block:
             object.__setattr__(self, "_fwd", self._forward())
             object.__setattr__(self, "_mat", self._inverse() if self.inverted else self._fwd)
         except SingularMatrixError as e:
-            raise NotationError(1, f"{self._plain()} has no inverse: {e.reason}") from None
+            raise NotationError.build(
+                1, "{block} has no inverse: {reason}", block=self._plain(), reason=_Reason(e.reason)
+            ) from None
         except TransformError as e:
-            raise NotationError(1, f"{self._plain()}: {e}") from None
+            raise NotationError.build(
+                1, "{block}: {error}", block=self._plain(), error=_Reason(str(e))
+            ) from None
 
     # -- checks --
 
@@ -1013,47 +1445,64 @@ class Block:
     def _problem(self) -> tuple[int | None, str] | None:
         if self.kind not in KINDS:
             hint = _suggest(self.kind, KINDS)
-            return None, f"unknown block '{self.kind}'" + (
-                f"; did you mean {hint}?" if hint else ""
-            )
+            if hint:
+                return None, _t(
+                    "unknown block '{kind}'; did you mean {hint}?", kind=self.kind, hint=hint
+                )
+            return None, _t("unknown block '{kind}'", kind=self.kind)
         spec = self.spec
         if self.dim not in spec.dims:
-            return None, f"{self.kind} is a {spec.dims[0]}D block, not {self.dim}D"
+            return None, _t(
+                "{kind} is a {dim}D block, not {block_dim}D",
+                kind=self.kind,
+                dim=spec.dims[0],
+                block_dim=self.dim,
+            )
         if spec.signature(self.dim, len(self.params)) is None:
             msg = _arity_message(spec, len(self.params))
-            return None, f"{msg} (for a {self.dim}D block)" if len(spec.dims) > 1 else msg
+            if len(spec.dims) > 1:
+                msg = _t("{message} (for a {dim}D block)", message=msg, dim=self.dim)
+            return None, msg
         if self.kind == "E":
             if self.seq not in SEQUENCES:
-                return None, f"unknown Euler sequence {self.seq!r}"
+                return None, _t("unknown Euler sequence {seq}", seq=repr(self.seq))
         elif self.seq is not None:
-            return None, f"only E takes a sequence, not {self.kind}"
+            return None, _t("only E takes a sequence, not {kind}", kind=self.kind)
         if self.exprs is not None and len(self.exprs) != len(self.params):
-            return None, f"{len(self.exprs)} expressions for {len(self.params)} parameters"
+            return None, _t(
+                "{n} expressions for {m} parameters", n=len(self.exprs), m=len(self.params)
+            )
         for i, (name, x) in enumerate(zip(self.names, self.params)):
             if not math.isfinite(x):
-                word = "not a number (NaN)" if math.isnan(x) else "infinite"
-                return i, f"{name} of {self.kind} is {word}; give a finite number"
+                template = (
+                    "{name} of {kind} is not a number (NaN); give a finite number"
+                    if math.isnan(x)
+                    else "{name} of {kind} is infinite; give a finite number"
+                )
+                return i, _t(template, name=name, kind=self.kind)
         p = self.params
         if self.kind == "R" and self.dim == 3 and math.hypot(*p[1:4]) <= 1e-12:
-            return 1, (
-                f"the rotation axis is the zero vector ({', '.join(_short(x) for x in p[1:4])});"
-                " give a direction"
+            return 1, _t(
+                "the rotation axis is the zero vector ({axis}); give a direction",
+                axis=", ".join(_short(x) for x in p[1:4]),
             )
         if self.kind == "Q" and math.hypot(*p) <= 1e-12:
-            return None, (
-                f"{self._plain()} is the zero quaternion, which is no rotation; "
-                "give a nonzero (w, x, y, z)"
+            return None, _t(
+                "{block} is the zero quaternion, which is no rotation; give a nonzero (w, x, y, z)",
+                block=self._plain(),
             )
         if self.inverted:
             if self.kind == "S" and any(x == 0 for x in p):
-                space = "the plane" if self.dim == 2 else "space"
-                return None, (
-                    f"{self._plain()} has no inverse: a zero scale factor flattens {space}"
+                template = (
+                    "{block} has no inverse: a zero scale factor flattens the plane"
+                    if self.dim == 2
+                    else "{block} has no inverse: a zero scale factor flattens space"
                 )
+                return None, _t(template, block=self._plain())
             if self.kind == "Sh" and abs(1 - p[0] * p[1]) <= 1e-12:
-                return None, (
-                    f"{self._plain()} has no inverse: shx·shy = 1, so the plane collapses "
-                    "onto a line"
+                return None, _t(
+                    "{block} has no inverse: shx·shy = 1, so the plane collapses onto a line",
+                    block=self._plain(),
                 )
         return None
 
@@ -1302,11 +1751,15 @@ class Stack:
     def __post_init__(self):
         object.__setattr__(self, "blocks", tuple(self.blocks))
         if self.dim not in (2, 3):
-            raise NotationError(1, f"a stack is 2D or 3D, not {self.dim!r}")
+            raise NotationError.build(1, "a stack is 2D or 3D, not {dim}", dim=repr(self.dim))
         for b in self.blocks:
             if b.dim != self.dim:
-                raise NotationError(
-                    1, f"{b.label} is a {b.dim}D block but the stack is {self.dim}D"
+                raise NotationError.build(
+                    1,
+                    "{block} is a {dim}D block but the stack is {stack_dim}D",
+                    block=b.label,
+                    dim=b.dim,
+                    stack_dim=self.dim,
                 )
 
     @property

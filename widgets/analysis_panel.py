@@ -24,9 +24,9 @@ from PySide6.QtWidgets import (
 )
 
 from state.formatting import format_number
-from state.i18n import register, tr
+from state.i18n import language, register, tr
 from transforms.analysis import analyze
-from widgets import style
+from widgets import analysis_i18n, style
 from widgets.matrix_panel import (
     TRANSPOSE,
     MatrixFigure,
@@ -612,4 +612,6 @@ def _sentence(reason: str | None) -> str:
         return ""
     # Not capitalised: the reasons start with "det = 0", which must stay lower case.
     text = reason.strip()
+    if language() == "cs":
+        text = analysis_i18n.translate(text)
     return text if text.endswith(".") else text + "."
