@@ -454,7 +454,7 @@ class _Reader:
                 x = evaluate_expression(value, angle=False)
             except NotationError as e:
                 raise self.error(
-                    step, key, f"the expression {value!r} is not valid: {e}; {hint}"
+                    step, key, f"the expression {value!r} is not valid: {e.localized('en')}; {hint}"
                 ) from None
         else:
             raise self.error(step, key, f"must be a number ({hint}), got {_type_name(value)}")
@@ -517,7 +517,8 @@ class _Reader:
             raise self.error(
                 step,
                 key,
-                f"{e} in {text!r}; write {what} in the stack notation of lessons/README.md, "
+                f"{e.localized('en')} in {text!r}; write {what} in the stack notation "
+                "of lessons/README.md, "
                 f'e.g. "T(3, 2) R(90deg) T(-3, -2)"',
             ) from None
         if stack.blocks and stack.dim != dim:
