@@ -96,6 +96,23 @@ class PaintCounter(QObject):
             app.processEvents()
 
 
+class _EventCount(QObject):
+    """Counts the events of one type delivered to one object."""
+
+    def __init__(self, target: QObject, kind: QEvent.Type) -> None:
+        super().__init__()
+        self.target, self.kind, self.count = target, kind, 0
+        target.installEventFilter(self)
+
+    def eventFilter(self, obj, event) -> bool:
+        if event.type() == self.kind:
+            self.count += 1
+        return False
+
+    def stop(self) -> None:
+        self.target.removeEventFilter(self)
+
+
 def settle(app, seconds: float = 0.05) -> None:
     end = time.perf_counter() + seconds
     while time.perf_counter() < end:
@@ -286,6 +303,7 @@ def figure_window(app, n: int) -> list[str]:
         settle(app, 0.3)
         samples, missing_total = [], {}
         texts = ("5deg", "6deg")
+        relayouts = _EventCount(window, QEvent.Type.LayoutRequest)
         for i in range(n + 3):
             before = counter.snapshot()
             t0 = time.perf_counter()
@@ -306,9 +324,12 @@ def figure_window(app, n: int) -> list[str]:
                 ms < FRAME_MS and not missing_total,
             )
         )
+        relayouts.stop()
         if missing_total:
             out.append(f"    WARNING: did not repaint within 1 s after some edits: {missing_total}")
         out.append("      where it goes: " + _breakdown(app, wb, counter))
+        # A layout request that reaches the main window makes its tab widget repaint it all.
+        out.append(f"      main window relaid out {relayouts.count / (n + 3):.2f} times per edit")
     out.append(f"    (main window 1400×900, every intermediate shape shown, median of {n})")
     # hide(), not close(): close() asks whether to save the benchmark's edits.
     window.hide()
@@ -345,8 +366,31 @@ def _spawn(args: list[str]) -> tuple[float, int, str]:
     return elapsed, proc.returncode, errors[-1] if errors else ""
 
 
+def _compiled_copy() -> Path | None:
+    """The app copied to a scratch folder with its bytecode compiled, as an installed app has
+    it. Only for the informational line: nothing is written into the working tree."""
+    import compileall
+    import shutil
+
+    dst = Path(_TMP) / "compiled-app"
+    shutil.rmtree(dst, ignore_errors=True)
+    dst.mkdir()
+    shutil.copy2(ROOT / "app.py", dst / "app.py")
+    for name in ("widgets", "state", "transforms", "cli", "lessons"):
+        if (ROOT / name).is_dir():
+            skip = shutil.ignore_patterns("__pycache__")
+            shutil.copytree(ROOT / name, dst / name, ignore=skip)
+    return dst if compileall.compile_dir(str(dst), quiet=1) else None
+
+
 def figure_startup(runs: int) -> list[str]:
-    app_times, bare_times, failed, why = [], [], 0, ""
+    # With PYTHONDONTWRITEBYTECODE set (as on these machines) Python compiles the app's own
+    # sources on every start, while the peer's libraries come with their bytecode. The
+    # figure is judged as app.py is really started here; a compiled copy is timed beside it
+    # to say how much of the difference is that compilation.
+    no_cache = bool(sys.flags.dont_write_bytecode or os.environ.get("PYTHONDONTWRITEBYTECODE"))
+    compiled = _compiled_copy() if no_cache else None
+    app_times, bare_times, compiled_times, failed, why = [], [], [], 0, ""
     for _ in range(runs):
         t, rc, err = _spawn([str(ROOT / "app.py")])
         if rc == 0:
@@ -357,11 +401,26 @@ def figure_startup(runs: int) -> list[str]:
         t, rc, err = _spawn([str(ROOT / "bench" / "bare_window.py")])
         if rc == 0:
             bare_times.append(t)
+        if compiled is not None:
+            t, rc, err = _spawn([str(compiled / "app.py")])
+            if rc == 0:
+                compiled_times.append(t)
+    if compiled is not None:
+        import shutil
+
+        shutil.rmtree(compiled, ignore_errors=True)
     if not app_times or not bare_times:
         return [f"startup                  FAILED: app.py failed in {failed} runs ({why})"]
     a, b = median_ms(app_times), median_ms(bare_times)
     out = [line("startup", f"{a:.0f} ms vs {b:.0f} ms", a / b, "<= 1.3x", a / b <= 1.3)]
     out.append(f"    (process start until the first paint and exit, offscreen, median of {runs})")
+    if compiled_times:
+        c = median_ms(compiled_times)
+        out.append(line("  bytecode compiled", f"{c:.0f} ms vs {b:.0f} ms", c / b, "(info)", None))
+        out.append(
+            "    (PYTHONDONTWRITEBYTECODE is set: app.py compiles its own sources on every start;"
+            " the line above is a copy with compiled bytecode, as an installed app has it)"
+        )
     if failed:
         out.append(f"    WARNING: app.py failed {failed} of {runs} runs ({why})")
     return out

@@ -5,8 +5,8 @@ from __future__ import annotations
 import os
 import sys
 
-from PySide6.QtCore import QCoreApplication, QSettings, Qt, QTimer
-from PySide6.QtWidgets import QApplication
+from PySide6.QtCore import QCoreApplication, QEvent, QObject, QSettings, QSize, Qt, QTimer
+from PySide6.QtWidgets import QApplication, QWidget
 
 from state import i18n
 
@@ -62,18 +62,23 @@ def apply_theme(app: QApplication, theme: str) -> None:
         app.setPalette(app.style().standardPalette())
 
 
-def build_main_window(args):
+def build_main_window(args, *, lessons: bool = True):
+    """The fully built window; ``lessons=False`` leaves the lesson dock empty for now (see
+    ``run_gui``), with its place kept so the layout does not move when the player comes."""
     app = ensure_application()
     i18n.set_language(choose_language(getattr(args, "lang", None)))
     apply_theme(app, settings().value("ui/theme", "system", type=str))
     from widgets.main_window import QtMainWindow
 
     window = QtMainWindow()
-    from widgets.lesson_player import install_lesson_player
+    if lessons:
+        from widgets.lesson_player import install_lesson_player
 
-    # Before --stack/--open, so that what the command line asks for wins over the
-    # lesson step the student left open last time.
-    install_lesson_player(window)
+        # Before --stack/--open, so that what the command line asks for wins over the
+        # lesson step the student left open last time.
+        install_lesson_player(window)
+    else:
+        _reserve_lesson_dock(window)
     stack = getattr(args, "stack", None)
     if stack:
         window.open_stack_text(stack)
@@ -83,15 +88,93 @@ def build_main_window(args):
     return window
 
 
-def run_gui(args) -> int:
+# As widgets.lesson_player has them; not imported from there, because that import (and
+# reading and checking every lesson file) is what the first frame goes without.
+_LESSON_DOCK_VISIBLE_KEY = "lessons/dock_visible"
+_LESSON_DOCK_SIZE = QSize(440, 600)  # QtLessonPlayer.sizeHint()
+
+
+class _DockPlaceholder(QWidget):
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        return _LESSON_DOCK_SIZE
+
+
+def _reserve_lesson_dock(window) -> None:
+    dock = window.lesson_dock
+    dock.setWidget(_DockPlaceholder())
+    dock.setMinimumWidth(320)
+    dock.setVisible(settings().value(_LESSON_DOCK_VISIBLE_KEY, True, type=bool))
+
+
+def _lesson_step_to_reopen() -> bool:
+    """Whether the lesson player would reopen a step (it then has to come before --stack).
+    Needs the application (its name places the data folder)."""
+    from state.progress import Progress
+    from widgets.main_window import data_dir
+
     try:
-        window = build_main_window(args)
+        return Progress(data_dir()).position() is not None
+    except Exception:  # noqa: BLE001 - when in doubt, build the player at once, as always
+        return True
+
+
+def _install_lessons(window) -> None:
+    from widgets.lesson_player import install_lesson_player
+
+    placeholder = window.lesson_dock.widget()
+    try:
+        # No step to reopen (that case is built at once), so nothing the command line or
+        # the recovered work put in the lab is replaced.
+        install_lesson_player(window, restore=False)
+    except Exception as exc:  # noqa: BLE001 - the workbench keeps working without lessons
+        print(f"transformlab: lessons: {exc}", file=sys.stderr)
+        return
+    if isinstance(placeholder, _DockPlaceholder):
+        placeholder.deleteLater()
+
+
+class _FirstFrame(QObject):
+    """Calls back (from the event loop) once the window is exposed, i.e. painted."""
+
+    def __init__(self, window, callback) -> None:
+        super().__init__(window)
+        self._callback = callback
+        handle = window.windowHandle()
+        if handle is None or handle.isExposed():
+            QTimer.singleShot(0, callback)
+        else:
+            handle.installEventFilter(self)
+
+    def eventFilter(self, obj, event) -> bool:  # noqa: N802 - Qt override
+        if event.type() == QEvent.Type.Expose and obj.isExposed():
+            obj.removeEventFilter(self)
+            # The widgets are painted while the expose event is handled; call back after it.
+            QTimer.singleShot(0, self._callback)
+        return False
+
+
+def run_gui(args) -> int:
+    # The first frame goes without the lesson player unless it has a step to reopen: its
+    # module, and reading and checking every lesson file, come right after the first paint.
+    ensure_application()
+    lessons_now = _lesson_step_to_reopen()
+    try:
+        window = build_main_window(args, lessons=lessons_now)
     except Exception as exc:  # the command line gets one line, never a traceback
         print(f"transformlab: {exc}", file=sys.stderr)
         return 2
     window.show()
     window.offer_recovery()
-    if os.environ.get("TRANSFORMLAB_EXIT_AFTER_PAINT"):
-        # Benchmarks: quit as soon as the first frame is on screen.
-        QTimer.singleShot(0, lambda: (window.repaint(), QApplication.quit()))
+    exit_after_paint = bool(os.environ.get("TRANSFORMLAB_EXIT_AFTER_PAINT"))
+
+    def first_frame() -> None:
+        if exit_after_paint:
+            QApplication.quit()  # benchmarks: the first frame is on screen
+        elif not lessons_now:
+            _install_lessons(window)
+
+    if exit_after_paint or not lessons_now:
+        window._first_frame_hook = _FirstFrame(window, first_frame)
+    if exit_after_paint:
+        QTimer.singleShot(15000, QApplication.quit)  # a platform that never exposes it
     return QApplication.instance().exec()

@@ -462,7 +462,7 @@ class QtCanvas2D(QWidget):
         self._intermediates: list[np.ndarray] | None = None
         self._inverse_cache = None  # (bytes of the shown matrix, inverse or reason)
         self._hidden_intermediate = None
-        self._style_cache = None  # (n, pens, brushes) of the intermediate shapes
+        self._style_cache = None  # (n, pens, brushes, tag colours) of the intermediate shapes
 
         self._build_toolbar()
         self._build_plot()
@@ -766,10 +766,11 @@ class QtCanvas2D(QWidget):
         brushes = [brushes[i] for i in keep]
         self.intermediate_layer.set_polygons(polygons, pens, brushes)
         # "1", "2", ... at each shape: after block 1, after blocks 1–2, ...
-        self.intermediate_layer.set_tags(
-            (*shapes[i].mean(axis=0), str(i + 1), _faded(pens[j].color(), 255))
-            for j, i in enumerate(keep)
-        )
+        # All centres in one numpy call and the colours from the cache: a 100-block stack
+        # would otherwise spend half a millisecond of every edit on the tags alone.
+        centres = np.asarray(shapes, dtype=float).mean(axis=1).tolist() if n else []
+        colors = self._style_cache[3]
+        self.intermediate_layer.set_tags((*centres[i], str(i + 1), colors[i]) for i in keep)
 
     def _intermediate_style(self, n: int):
         """Pens and brushes of n fading shapes; they depend only on n, so edits reuse them."""
@@ -779,7 +780,7 @@ class QtCanvas2D(QWidget):
                 color = style.intermediate_color(i, n)
                 pens.append(_pen(color, 1.0))
                 brushes.append(QBrush(_faded(color, color.alpha() // 6)))
-            self._style_cache = (n, pens, brushes)
+            self._style_cache = (n, pens, brushes, [_faded(p.color(), 255) for p in pens])
         return self._style_cache[1], self._style_cache[2]
 
     def _coinciding_intermediate(self) -> int | None:

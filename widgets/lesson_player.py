@@ -556,11 +556,12 @@ class QtLessonPlayer(QWidget):
         return (wb.stack_changed, wb.shape_changed, wb.points_changed, wb.settings_changed)
 
     def _on_workbench_change(self, *_args) -> None:
-        if self._applying:
+        # No live check without an open exercise: a text step (or none) costs an edit nothing;
+        # opening a step already showed or hid the exercise box.
+        if self._applying or self.step is None or self.step.exercise is None:
             return
         self._refresh_exercise()
-        if self.step is not None and self.step.exercise is not None:
-            self._work_timer.start()
+        self._work_timer.start()
 
     # ---- the step text ----
 
@@ -694,10 +695,14 @@ class QtLessonPlayer(QWidget):
         }
         border, background = colors[kind]
         self.status.setProperty("state", kind)
-        self.status.setStyleSheet(
+        sheet = (
             f"QLabel#exerciseStatus {{ border: 1px solid {border}; border-radius: 4px;"
             f" background: {background}; padding: 6px; }}"
         )
+        # The live check runs on every edit; setting even the same style sheet re-polishes
+        # the label and lays out the dock again, so only a change of state restyles it.
+        if self.status.styleSheet() != sheet:
+            self.status.setStyleSheet(sheet)
         self.status.setText(text)
 
     def _update_hints(self) -> None:

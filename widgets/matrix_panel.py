@@ -283,9 +283,13 @@ class QtProductView(QWidget):
             + (self._sfm.height() if has_sub else 0)
             + 2 * self._bracket_w * 0.2
         )
-        self._size = QSize(width, height)
-        self.setMinimumSize(self._size)
-        self.updateGeometry()
+        size = QSize(width, height)
+        if size != self._size:
+            # Only a real change of size asks the layouts above for a new geometry: each
+            # request climbs to the main window, whose tab widget then repaints everything.
+            self._size = size
+            self.setMinimumSize(size)
+            self.updateGeometry()
         self.update()
 
     def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
@@ -417,6 +421,7 @@ class QtProductScroll(QScrollArea):
         super().__init__(parent)
         self._view = view
         self._snug = snug  # no wider than the product, so what follows it sits right after it
+        self._fitted_hint = None
         self.setWidget(view)
         self.setWidgetResizable(True)
         self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
@@ -434,8 +439,13 @@ class QtProductScroll(QScrollArea):
         if height != self.height() or self.minimumHeight() != height:
             self.setFixedHeight(height)
         if self._snug:
+            # setMaximumWidth() asks for a new layout itself when the width changes; the size
+            # hint (the view's width, this height) is announced only when it changed.
             self.setMaximumWidth(self._view.minimumWidth() + frame)
-            self.updateGeometry()
+            hint = (self._view.minimumWidth(), self.height())
+            if hint != self._fitted_hint:
+                self._fitted_hint = hint
+                self.updateGeometry()
 
     def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
         if not self._snug:

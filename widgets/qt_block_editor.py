@@ -414,11 +414,28 @@ class QtBlockEditor(QWidget):
         writer_row, source = self._writer if self._writer else (None, None)
         for row in self._rows:
             if row is not writer_row or source != "field":
-                row.field.setText(self._text_of(block, row))
+                text = self._text_of(block, row)
+                if row.field.text() != text:
+                    row.field.setText(text)
                 self._mark(row, None)
             if row.slider is not None and (row is not writer_row or source != "slider"):
                 self._show_on_slider(row, block.params[row.index])
-            row.value.setText(self._value_text(block, row))
+            self._show_value(row, self._value_text(block, row))
+
+    @staticmethod
+    def _show_value(row: _ParamRow, text: str) -> None:
+        label = row.value
+        if label.text() == text:
+            return
+        label.setText(text)
+        # A fixed size turns QLabel's updateGeometry() into a no-op: otherwise every edit
+        # asks each layout up to the main window for a new geometry, and the tab widget
+        # there repaints the whole window. The size only grows, when a longer value needs it.
+        hint = label.sizeHint()
+        fixed = label.minimumSize() == label.maximumSize()
+        width = max(hint.width(), label.minimumWidth() if fixed else 0)
+        if not fixed or (width, hint.height()) != (label.minimumWidth(), label.minimumHeight()):
+            label.setFixedSize(width, hint.height())
 
     def _text_of(self, block, row: _ParamRow) -> str:
         exprs = getattr(block, "exprs", None)
@@ -447,6 +464,8 @@ class QtBlockEditor(QWidget):
         row.slider.blockSignals(False)
 
     def _mark(self, row: _ParamRow, reason: str | None) -> None:
+        if reason is None and row.invalid is None:
+            return  # already shown as valid: nothing to restyle or lay out again
         row.invalid = reason
         if reason:
             block = self._block()
@@ -484,7 +503,7 @@ class QtBlockEditor(QWidget):
         self._mark(row, None)
         block = self._block()
         if block is not None:
-            row.value.setText(self._value_text(block, row))
+            self._show_value(row, self._value_text(block, row))
         return True
 
     def _on_field_focus_in(self, row: _ParamRow) -> None:

@@ -188,13 +188,7 @@ class StackItemModel(QAbstractListModel):
         if not index.isValid():
             # Only the gaps between rows take drops: a block is inserted, never dropped "onto".
             return Qt.ItemFlag.ItemIsDropEnabled
-        return (
-            Qt.ItemFlag.ItemIsSelectable
-            | Qt.ItemFlag.ItemIsEnabled
-            | Qt.ItemFlag.ItemIsUserCheckable
-            | Qt.ItemFlag.ItemIsDragEnabled
-            | Qt.ItemFlag.ItemNeverHasChildren
-        )
+        return _ROW_FLAGS
 
     # -- writing (through intents) --
 
@@ -355,6 +349,16 @@ class StackItemModel(QAbstractListModel):
         first = prefix + inserted
         if first < len(after):
             self.dataChanged.emit(self.index(first), self.index(len(after) - 1))
+
+
+# Built once: the views ask for every painted row's flags, and OR-ing enums costs microseconds.
+_ROW_FLAGS = (
+    Qt.ItemFlag.ItemIsSelectable
+    | Qt.ItemFlag.ItemIsEnabled
+    | Qt.ItemFlag.ItemIsUserCheckable
+    | Qt.ItemFlag.ItemIsDragEnabled
+    | Qt.ItemFlag.ItemNeverHasChildren
+)
 
 
 def _check_state(value) -> Qt.CheckState:

@@ -161,6 +161,24 @@ class QtStackView(QListView):
         self.setContextMenuPolicy(Qt.ContextMenuPolicy.DefaultContextMenu)
         self.setItemDelegate(_NumberedDelegate(self))
 
+    def dataChanged(self, top_left, bottom_right, roles=()) -> None:  # noqa: N802 - Qt
+        # QListView answers any dataChanged with a delayed layout of every row and a repaint
+        # of the whole list (a millisecond for 100 blocks). With uniform item sizes the rows
+        # all take the size of the last one, so a change above it moves nothing: repaint
+        # just the changed rows, as QAbstractItemView does.
+        model = self.model()
+        if (
+            self.uniformItemSizes()
+            and self.viewMode() == QListView.ViewMode.ListMode
+            and model is not None
+            and top_left.isValid()
+            and bottom_right.isValid()
+            and bottom_right.row() < model.rowCount() - 1
+        ):
+            QAbstractItemView.dataChanged(self, top_left, bottom_right, list(roles))
+            return
+        super().dataChanged(top_left, bottom_right, list(roles))
+
     def paintEvent(self, event) -> None:
         super().paintEvent(event)
         model = self.model()
@@ -283,6 +301,9 @@ class QtStackEditor(QWidget):
         self._text_writing = False
         self._text_key = None
         self._text_keys = itertools.count(1)
+        self._text_marked = False
+        # id(block) -> (block, block.to_text()): a parameter edit re-prints one block, not all.
+        self._block_texts: dict[int, tuple] = {}
 
         self.header = QLabel(self)
         self.header.setObjectName("stackHeader")
@@ -386,7 +407,7 @@ class QtStackEditor(QWidget):
         workbench.stack_changed.connect(handler)
         self.destroyed.connect(lambda *_: workbench.stack_changed.disconnect(handler))
 
-        self.text_field.setText(workbench.stack.to_text())
+        self.text_field.setText(self._stack_text(workbench.stack))
         if workbench.stack.blocks:
             self.select_rows([0])
         self._update_actions()
@@ -402,7 +423,10 @@ class QtStackEditor(QWidget):
         return index.row() if index.isValid() else -1
 
     def selected_rows(self) -> list[int]:
-        rows = sorted({i.row() for i in self.view.selectionModel().selectedRows()})
+        # From the selection's ranges: selectedRows() asks the model for the flags of every
+        # selected row, which is most of an edit's cost when a long stack is all selected.
+        ranges = self.view.selectionModel().selection()
+        rows = sorted({r for rng in ranges for r in range(rng.top(), rng.bottom() + 1)})
         if not rows and self.current_row() >= 0:
             rows = [self.current_row()]
         return rows
@@ -654,7 +678,11 @@ class QtStackEditor(QWidget):
             return
         first, removed, inserted = splice(before, after)
         tracked = self._tracked_row
-        if len(before) == len(after) and Counter(before) == Counter(after):
+        # The same blocks in another order: outside the changed middle both are identical,
+        # so comparing the middles is enough (a one-block edit costs no hashing of the rest).
+        if removed == inserted > 1 and Counter(before[first : first + removed]) == Counter(
+            after[first : first + inserted]
+        ):
             # A reordering (undo of a move, a move elsewhere): follow the block itself.
             if 0 <= tracked < len(before):
                 block = before[tracked]
@@ -672,26 +700,42 @@ class QtStackEditor(QWidget):
             self.select_rows([min(max(tracked, 0), len(after) - 1)])
         else:
             self._on_current_row(QModelIndex(), QModelIndex())
-        self._update_actions()
+        # Each branch went through _on_current_row, which updated the actions.
 
     # -- the stack as text --
 
     def _refresh_text(self, stack) -> None:
         if self._text_writing:
             return
-        text = stack.to_text()
+        text = self._stack_text(stack)
         if self.text_field.text() != text:
             self.text_field.setText(text)
         self._mark_text(None)
 
+    def _stack_text(self, stack) -> str:
+        """``stack.to_text()``, printing again only the blocks that are new since last time."""
+        known, texts, parts = self._block_texts, {}, []
+        for block in reversed(stack.blocks):
+            entry = known.get(id(block))
+            if entry is None or entry[0] is not block:
+                entry = (block, block.to_text())
+            texts[id(block)] = entry
+            parts.append(entry[1])
+        self._block_texts = texts
+        return " ".join(parts)
+
     def _mark_text(self, error) -> None:
         if error is None:
+            if not self._text_marked:
+                return  # shown as valid already
+            self._text_marked = False
             self.text_field.setStyleSheet("")
             self.text_error.clear()
             self.text_error.hide()
             self.text_field.setAccessibleDescription(self.text_field.toolTip())
             return
         message = str(error)
+        self._text_marked = True
         self.text_field.setStyleSheet(
             f"QLineEdit {{ border: 2px solid {COLORS['error']}; border-radius: 3px; }}"
         )
@@ -709,7 +753,8 @@ class QtStackEditor(QWidget):
         self._text_key = ("stack-text", id(self), next(self._text_keys))
 
     def _on_text_focus_out(self) -> None:
-        if self._text_timer.isActive() or self.text_field.text() != self._workbench.stack.to_text():
+        stack = self._workbench.stack
+        if self._text_timer.isActive() or self.text_field.text() != self._stack_text(stack):
             self.commit_text(final=True)
         self._text_key = None
 
@@ -734,7 +779,7 @@ class QtStackEditor(QWidget):
             self._workbench.undo_stack.end_merge()
             if self._text_key is not None:
                 self._text_key = ("stack-text", id(self), next(self._text_keys))
-            canonical = self._workbench.stack.to_text()
+            canonical = self._stack_text(self._workbench.stack)
             if self.text_field.text() != canonical:
                 self.text_field.setText(canonical)
         return True
