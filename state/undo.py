@@ -29,6 +29,9 @@ class Command:
         """Absorb ``later`` into self; return True when merged."""
         return False
 
+    def is_noop(self) -> bool:
+        return False
+
 
 @dataclass
 class SetValueCommand(Command):
@@ -46,6 +49,12 @@ class SetValueCommand(Command):
 
     def undo(self) -> None:
         self.setter(self.old)
+
+    def is_noop(self) -> bool:
+        try:
+            return bool(self.old == self.new)
+        except (TypeError, ValueError):
+            return False
 
     def merge(self, later: Command) -> bool:
         if (
@@ -77,6 +86,9 @@ class UndoStack:
         if self._merge_open and self._done and self._done[-1].merge(command):
             if self._clean_index == len(self._done):
                 self._clean_index = None
+            if self._done[-1].is_noop():
+                # A drag or a field visit that ended where it started is no step at all.
+                self._done.pop()
         else:
             self._done.append(command)
             if len(self._done) > self._limit:
@@ -123,6 +135,11 @@ class UndoStack:
     @property
     def is_clean(self) -> bool:
         return self._clean_index == len(self._done)
+
+    @property
+    def merge_open(self) -> bool:
+        """True while a drag's commands are still merging into the last step."""
+        return self._merge_open
 
     @property
     def can_undo(self) -> bool:

@@ -4,8 +4,10 @@ Drawing is batched so that an edit repaints in about the time a hand-written QPa
 widget needs (see ``bench/run.py``): every kind of thing (the intermediate shapes, the
 frames, the labels ...) is one scene item that paints all its pieces in one ``paint()``
 call, the grid and axes are cached as pixmaps, and the view range is changed only on an
-explicit reset, a new shape, or when the content would leave the view. Arrowheads, dots
-and labels are drawn in device pixels, so they keep their size when the student zooms.
+explicit reset, a new shape, or when an edit makes the content leave the view or shrink to
+a sixth of it (not during a drag: a slider held down only grows the view, and the check that
+could zoom back in waits until the drag ends). Arrowheads, dots and labels are drawn in
+device pixels, so they keep their size when the student zooms.
 
 Vertex drag: a press near a vertex of the ghost (the original shape) moves that original
 vertex; a press near a vertex of the transformed shape moves the transformed vertex, and
@@ -17,22 +19,25 @@ drag is one undo step.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import weakref
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QPointF, QRectF, Qt
+from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, QTimer
 from PySide6.QtGui import (
     QBrush,
     QColor,
     QFont,
     QFontMetricsF,
+    QIcon,
     QKeySequence,
     QPainter,
     QPalette,
     QPen,
+    QPixmap,
     QPolygonF,
     QShortcut,
 )
@@ -63,7 +68,7 @@ from state.shapes import SHAPES, vertex_name
 from transforms import homogeneous
 from transforms.analysis import inverse
 from transforms.errors import SingularMatrixError
-from widgets import style
+from widgets import analysis_i18n, style
 
 
 def _number(x: float, decimals: int, exact: bool) -> str:
@@ -116,6 +121,9 @@ i18n.register(
         "the transformed vertex cannot be dragged: {reason}": (
             "transformovaný vrchol nelze táhnout: {reason}"
         ),
+        "{cell}: {error} — the value in force ({value}) stays": (
+            "{cell}: {error} — platí dosavadní hodnota ({value})"
+        ),
     }
 )
 
@@ -128,6 +136,47 @@ _Z_LABELS = 60
 _Z_HOVER = 70
 _HIT_RADIUS_PX = 9.0
 _FIT_MARGIN = 0.12
+# Content a sixth of the view (in both directions) or smaller is refitted after an edit. A
+# fit leaves the content at 1/(1 + 2·margin) ≈ 0.8 of the view, so only a real change (a
+# translation undone, a scale from 100 back to 1) zooms in, never a few degrees of a slider.
+_REFIT_SMALL = 1.0 / 6.0
+# The view never reaches past ±_MAX_COORD: T(1e300, 0) would otherwise give a range whose
+# ticks and pixel mapping lose every digit. What lies beyond stays off screen.
+_MAX_COORD = 1e12
+_MERGE_POLL_MS = 150  # while a drag's undo step is open, look this often whether it ended
+_COINCIDE_PX = 6.0  # a transformed vertex this close to its original shares one label
+
+
+def _quiet(method):
+    """Run ``method`` with numpy's floating-point warnings off: a stack like S(1e300) S(1e300)
+    overflows to inf, which the canvas then leaves undrawn; the console stays clean."""
+
+    @functools.wraps(method)
+    def wrapper(*args, **kwargs):
+        with np.errstate(all="ignore"):
+            return method(*args, **kwargs)
+
+    return wrapper
+
+
+def _clamped(rect: QRectF) -> QRectF:
+    """``rect`` cut to ±_MAX_COORD on both axes (it always contains the origin)."""
+    lim = _MAX_COORD
+    x0 = min(max(rect.left(), -lim), lim)
+    x1 = min(max(rect.right(), -lim), lim)
+    y0 = min(max(rect.top(), -lim), lim)
+    y1 = min(max(rect.bottom(), -lim), lim)
+    return QRectF(QPointF(x0, y0), QPointF(x1, y1))
+
+
+def _merge_open(undo_stack) -> bool:
+    """Whether the undo stack is still merging a run of changes (a drag not yet released)."""
+    return bool(undo_stack.merge_open)
+
+
+def _finite_rows(items, n: int = 2) -> list:
+    """The entries whose first ``n`` values are finite numbers (NaN or inf cannot be drawn)."""
+    return [it for it in items if all(math.isfinite(v) for v in it[:n])]
 
 
 def css_color(text: str) -> QColor:
@@ -258,15 +307,18 @@ class _PolygonLayer(_Layer):
 
     def set_tags(self, tags) -> None:
         """Small texts at data points (the step number at each intermediate shape)."""
-        self.tags = list(tags)
+        self.tags = _finite_rows(tags)
         self.update()
 
     def set_polygons(self, polygons, pens, brushes) -> None:
         self.polygons = [np.array(p, dtype=float).reshape(-1, 2) for p in polygons]
-        self._entries = [
-            (_qpolygon(p), pen, brush) for p, pen, brush in zip(self.polygons, pens, brushes)
-        ]
-        self._set_extent(np.vstack(self.polygons) if self.polygons else None)
+        stacked = np.vstack(self.polygons) if self.polygons else None
+        drawn = zip(self.polygons, pens, brushes)
+        if stacked is not None and not np.isfinite(stacked).all():
+            # A corner at inf (S(1e300) twice) has no place on screen: skip that polygon.
+            drawn = [e for e in drawn if np.isfinite(e[0]).all()]
+        self._entries = [(_qpolygon(p), pen, brush) for p, pen, brush in drawn]
+        self._set_extent(stacked)
 
     def paint(self, painter: QPainter, option, widget=None) -> None:
         t = painter.transform()
@@ -314,7 +366,7 @@ class _ArrowLayer(_Layer):
         self.arrows: list[tuple[float, float, float, float, QColor, float, bool]] = []
 
     def set_arrows(self, arrows) -> None:
-        self.arrows = list(arrows)
+        self.arrows = _finite_rows(arrows, 4)
         pts = [(a[0], a[1]) for a in self.arrows] + [(a[2], a[3]) for a in self.arrows]
         self._set_extent(np.array(pts, dtype=float) if pts else None)
 
@@ -368,7 +420,7 @@ class _DotLayer(_Layer):
         self.dots: list[tuple[float, float, QColor, float, bool]] = []
 
     def set_dots(self, dots) -> None:
-        self.dots = list(dots)
+        self.dots = _finite_rows(dots)
         self._set_extent(np.array([(d[0], d[1]) for d in self.dots]) if self.dots else None)
 
     def paint(self, painter: QPainter, option, widget=None) -> None:
@@ -392,6 +444,7 @@ class _LabelLayer(_Layer):
     def __init__(self, z: float, boxed: bool = False) -> None:
         super().__init__(z)
         self.labels: list[tuple[float, float, str, QColor, float, float]] = []
+        self.pairs: list[tuple[int, int, str]] = []
         self._boxed = boxed
         self._font = QFont()
         self._font.setPointSizeF(max(8.0, self._font.pointSizeF() * 0.95))
@@ -399,19 +452,39 @@ class _LabelLayer(_Layer):
         self.box_brush = QBrush(QColor(255, 255, 220))
         self.box_pen = QPen(QColor(0, 0, 0, 120))
 
-    def set_labels(self, labels) -> None:
-        self.labels = list(labels)
+    def set_labels(self, labels, pairs=()) -> None:
+        """``labels``: (x, y, text, colour, dx, dy). ``pairs``: (i, j, text): when labels i and
+        j land within a few pixels of each other, ``text`` is drawn at i instead of both
+        (the transformed vertex A' on top of the original A reads "A = A'")."""
+        labels = list(labels)
+        self.labels = _finite_rows(labels)
+        if len(self.labels) != len(labels):
+            pairs = ()  # the indices no longer match; a vertex at inf has no neighbour anyway
+        self.pairs = list(pairs)
         self._set_extent(np.array([(lb[0], lb[1]) for lb in self.labels]) if self.labels else None)
 
-    def paint(self, painter: QPainter, option, widget=None) -> None:
-        t = painter.transform()
-        painter.save()
-        painter.resetTransform()
-        painter.setFont(self._font)
-        painter.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
+    def placed(self, t=None) -> list[tuple[QRectF, str, QColor]]:
+        """(text box in device pixels, text, colour) of every label as painted with the item's
+        device transform ``t`` (by default the one of the view it is shown in)."""
+        if t is None:
+            t = self.deviceTransform_()  # pyqtgraph's: None until the view is shown
+            if t is None:
+                return []
         fm = self._metrics
-        for x, y, text, color, dx, dy in self.labels:
-            p = t.map(QPointF(x, y))
+        mapped = [t.map(QPointF(x, y)) for x, y, *_ in self.labels]
+        texts = [lb[2] for lb in self.labels]
+        skip = set()
+        for i, j, text in self.pairs:
+            a, b = mapped[i], mapped[j]
+            if math.hypot(a.x() - b.x(), a.y() - b.y()) <= _COINCIDE_PX:
+                texts[i] = text
+                skip.add(j)
+        out = []
+        for index, (x, y, _, color, dx, dy) in enumerate(self.labels):
+            if index in skip:
+                continue
+            text = texts[index]
+            p = mapped[index]
             q = t.map(QPointF(x + dx, y + dy))
             ux, uy = q.x() - p.x(), q.y() - p.y()
             n = math.hypot(ux, uy)
@@ -420,7 +493,16 @@ class _LabelLayer(_Layer):
             # Centre of the text box 10 px beyond the point, in the outward direction.
             cx = p.x() + ux * (10 + w / 2)
             cy = p.y() + uy * (8 + h / 2)
-            rect = QRectF(cx - w / 2, cy - h / 2, w, h)
+            out.append((QRectF(cx - w / 2, cy - h / 2, w, h), text, color))
+        return out
+
+    def paint(self, painter: QPainter, option, widget=None) -> None:
+        t = painter.transform()
+        painter.save()
+        painter.resetTransform()
+        painter.setFont(self._font)
+        painter.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
+        for rect, text, color in self.placed(t):
             if self._boxed:
                 painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
                 painter.setPen(self.box_pen)
@@ -463,6 +545,10 @@ class QtCanvas2D(QWidget):
         self._inverse_cache = None  # (bytes of the shown matrix, inverse or reason)
         self._hidden_intermediate = None
         self._style_cache = None  # (n, pens, brushes, tag colours) of the intermediate shapes
+        self._merge_timer = QTimer(self)
+        self._merge_timer.setSingleShot(True)
+        self._merge_timer.setInterval(_MERGE_POLL_MS)
+        self._merge_timer.timeout.connect(self._on_merge_poll)
 
         self._build_toolbar()
         self._build_plot()
@@ -647,6 +733,7 @@ class QtCanvas2D(QWidget):
 
     # -- handlers: one per kind of change --
 
+    @_quiet
     def _on_stack_change(self, old, new) -> None:
         self._intermediates = None
         self._all_steps_rect = None
@@ -656,6 +743,7 @@ class QtCanvas2D(QWidget):
         if self._drag is None:
             self._keep_in_view()
 
+    @_quiet
     def _on_step_change(self) -> None:
         self._update_shown()
         if (
@@ -668,6 +756,7 @@ class QtCanvas2D(QWidget):
             # the view rather than refit, so the picture does not jump back and forth.
             self._keep_in_view(grow_only=True)
 
+    @_quiet
     def _on_shape_change(self) -> None:
         self._intermediates = None
         self._all_steps_rect = None
@@ -677,11 +766,13 @@ class QtCanvas2D(QWidget):
         if self._drag is None:
             self.fit_view()
 
+    @_quiet
     def _on_points_change(self) -> None:
         self._all_steps_rect = None
         self._update_shown()
         self._keep_in_view()
 
+    @_quiet
     def _on_settings_change(self, old, new) -> None:
         self._sync_toolbar()
         if old.show_ghost != new.show_ghost:
@@ -728,6 +819,7 @@ class QtCanvas2D(QWidget):
 
     # -- drawing --
 
+    @_quiet
     def _redraw_all(self) -> None:
         self._update_ghost()
         self._update_intermediates()
@@ -847,16 +939,21 @@ class QtCanvas2D(QWidget):
 
         shape_color = QColor(style.COLORS["shape"])
         centre = verts.mean(axis=0) if len(verts) else np.zeros(2)
+        first_shape_label = len(labels)
         for i, (x, y) in enumerate(verts):
             dots.append((x, y, shape_color, 3.0, True))
             labels.append((x, y, vertex_name(i) + "'", self._fg, x - centre[0], y - centre[1]))
+        pairs = []
         if wb.settings.show_ghost:
             ghost = wb.shape.array()
             gc = QColor(style.COLORS["ghost"])
             gcentre = ghost.mean(axis=0)
             for i, (x, y) in enumerate(ghost):
                 dots.append((x, y, gc, 2.5, False))
-                labels.append((x, y, vertex_name(i), gc, x - gcentre[0], y - gcentre[1]))
+                # Where A' lands on A (the identity, a fixed point) one label says both.
+                name = vertex_name(i)
+                pairs.append((first_shape_label + i, len(labels), f"{name} = {name}'"))
+                labels.append((x, y, name, gc, x - gcentre[0], y - gcentre[1]))
 
         vectors = []
         point_color, vector_color = QColor(style.COLORS["point"]), QColor(style.COLORS["vector"])
@@ -877,7 +974,7 @@ class QtCanvas2D(QWidget):
                 labels.append((mx, my, name + "'", point_color, 0.7, 0.7))
         self.vector_layer.set_arrows(vectors)
         self.dot_layer.set_dots(dots)
-        self.label_layer.set_labels(labels)
+        self.label_layer.set_labels(labels, pairs)
         if self._hover_key is not None:
             self._refresh_hover()
 
@@ -905,21 +1002,57 @@ class QtCanvas2D(QWidget):
             rect = _rect_of(np.vstack(parts))
         return rect
 
+    @_quiet
     def fit_view(self) -> None:
+        self._merge_timer.stop()
         self._set_range(self.content_rect())
 
-    def _set_range(self, rect: QRectF) -> None:
+    @staticmethod
+    def _fitted(rect: QRectF) -> QRectF:
+        """The view range that shows ``rect`` (cut to ±_MAX_COORD) with a margin."""
+        rect = _clamped(rect)
         w, h = max(rect.width(), 1.0), max(rect.height(), 1.0)
         c = rect.center()
         w, h = w * (1 + 2 * _FIT_MARGIN), h * (1 + 2 * _FIT_MARGIN)
-        self.view_box.setRange(QRectF(c.x() - w / 2, c.y() - h / 2, w, h), padding=0.0, update=True)
+        return QRectF(c.x() - w / 2, c.y() - h / 2, w, h)
 
+    def _set_range(self, rect: QRectF) -> None:
+        self.view_box.setRange(self._fitted(rect), padding=0.0, update=True)
+
+    @_quiet
     def _keep_in_view(self, grow_only: bool = False) -> None:
-        content = self.content_rect(all_steps=not grow_only)
+        """Refit after an edit when the content left the view or became small in it.
+
+        ``grow_only`` (Play, scrubbing) and a drag that is still going on (its undo step is
+        open) only widen the view to what left it; the check that may zoom back in runs when
+        the drag ends, so a slider held down never makes the picture jump.
+        """
+        content = _clamped(self.content_rect(all_steps=not grow_only))
         view = self.view_box.viewRect()
-        if view.contains(content):
+        dragging = not grow_only and _merge_open(self.workbench.undo_stack)
+        if dragging:
+            self._merge_timer.start()  # look again once the drag is over
+        if not view.contains(content):
+            self._set_range(content.united(view) if grow_only or dragging else content)
+        elif not (grow_only or dragging) and self._too_small(content, view):
+            self._set_range(content)
+
+    def _too_small(self, content: QRectF, view: QRectF) -> bool:
+        """Whether fitting ``content`` would zoom in more than six times."""
+        fitted = self._fitted(content)
+        return (
+            fitted.width() < _REFIT_SMALL * view.width()
+            and fitted.height() < _REFIT_SMALL * view.height()
+        )
+
+    def _on_merge_poll(self) -> None:
+        if self._drag is not None:
+            return  # the canvas's own vertex drag checks the view on release
+        if _merge_open(self.workbench.undo_stack):
+            if self.isVisible():
+                self._merge_timer.start()
             return
-        self._set_range(content.united(view) if grow_only else content)
+        self._keep_in_view()
 
     def data_to_pixel(self, x: float, y: float) -> QPointF:
         """Where the data point (x, y) is in ``self.plot.grab()``, in (fractional) pixels."""
@@ -961,6 +1094,8 @@ class QtCanvas2D(QWidget):
                 value = inverse(m)
             except SingularMatrixError as exc:
                 value = exc.reason or str(exc)
+                if i18n.language() == "cs":
+                    value = analysis_i18n.translate(value)
             self._inverse_cache = (key, value)
         return self._inverse_cache[1]
 
@@ -1097,10 +1232,49 @@ def _parse_number(text: str) -> float:
     try:
         value = evaluate_expression(text)
     except ValueError as exc:
-        raise ValueError(str(exc) or tr("not a number: {text}", text=text)) from None
+        # A NotationError's "column 1: " points into the stack text; a cell has no columns.
+        text = getattr(exc, "text", None)
+        reason = text.localized(i18n.language()) if hasattr(text, "localized") else str(exc)
+        raise ValueError(reason or tr("not a number: {text}", text=text)) from None
     if not math.isfinite(value):
         raise ValueError(tr("not a number: {text}", text=text))
     return value
+
+
+_error_icon_cache: list[QIcon] = []
+
+
+def _error_icon() -> QIcon:
+    """A red disc with a white "!": it shows on a selected cell, where a tint would not."""
+    if not _error_icon_cache:
+        size = 16
+        pixmap = QPixmap(size, size)
+        pixmap.fill(Qt.GlobalColor.transparent)
+        painter = QPainter(pixmap)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        painter.setPen(QPen(QColor("white"), 1.0))
+        painter.setBrush(QBrush(QColor(style.COLORS["error"])))
+        painter.drawEllipse(QRectF(0.5, 0.5, size - 1.0, size - 1.0))
+        font = QFont()
+        font.setBold(True)
+        font.setPixelSize(12)
+        painter.setFont(font)
+        painter.drawText(QRectF(0, 0, size, size), Qt.AlignmentFlag.AlignCenter, "!")
+        painter.end()
+        icon = QIcon(pixmap)
+        icon.addPixmap(pixmap, QIcon.Mode.Selected)  # untinted by the selection colour
+        _error_icon_cache.append(icon)
+    return _error_icon_cache[0]
+
+
+def _error_label(name: str) -> QLabel:
+    label = QLabel()
+    label.setObjectName(name)
+    label.setWordWrap(True)
+    label.setStyleSheet(f"color: {style.COLORS['error']};")
+    label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+    label.hide()
+    return label
 
 
 def _mark(widget_or_item, error: str | None, palette: QPalette) -> None:
@@ -1108,10 +1282,19 @@ def _mark(widget_or_item, error: str | None, palette: QPalette) -> None:
     error_color = QColor(style.COLORS["error"])
     if isinstance(widget_or_item, QTableWidgetItem):
         if error:
+            # Background, text colour and an icon: a selected cell paints the highlight over
+            # the first two, the icon stays.
             widget_or_item.setBackground(QBrush(_faded(error_color, 70)))
+            widget_or_item.setForeground(QBrush(error_color))
+            widget_or_item.setIcon(_error_icon())
             widget_or_item.setToolTip(tr("{error} — the last valid value stays", error=error))
         else:
-            widget_or_item.setData(Qt.ItemDataRole.BackgroundRole, None)
+            for role in (
+                Qt.ItemDataRole.BackgroundRole,
+                Qt.ItemDataRole.ForegroundRole,
+                Qt.ItemDataRole.DecorationRole,
+            ):
+                widget_or_item.setData(role, None)
             widget_or_item.setToolTip("")
         return
     widget_or_item.setProperty("invalid", bool(error))
@@ -1139,6 +1322,8 @@ class QtVertexTable(QWidget):
         self.table.setHorizontalHeaderLabels(["x", "y", "x'", "y'"])
         self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
         self.table.itemChanged.connect(self._on_item_changed)
+        # Why the last typed value was refused, in words under the table (not only a tooltip).
+        self.vertex_error = _error_label("vertexError")
 
         self.add_vertex_button = QPushButton(tr("Add vertex"))
         self.add_vertex_button.setObjectName("addVertexButton")
@@ -1157,6 +1342,9 @@ class QtVertexTable(QWidget):
         self.point_y = QLineEdit("1")
         self.point_y.setObjectName("pointY")
         self.point_y.setAccessibleName(tr("Point or vector y"))
+        self.point_error = _error_label("pointError")
+        for edit in (self.point_x, self.point_y):
+            edit.textEdited.connect(self._recheck_point_fields)
         tip = tr("A point (w = 1) moves with every block; a vector (w = 0) ignores translation")
         self.add_point_button = QPushButton(tr("Add point"))
         self.add_point_button.setObjectName("addPointButton")
@@ -1195,10 +1383,12 @@ class QtVertexTable(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
         layout.addWidget(self.table, 2)
+        layout.addWidget(self.vertex_error)
         layout.addLayout(vrow)
         layout.addSpacing(6)
         layout.addWidget(points_label)
         layout.addLayout(prow)
+        layout.addWidget(self.point_error)
         layout.addLayout(brow)
         layout.addWidget(self.point_list, 1)
         layout.addWidget(self.remove_point_button)
@@ -1219,12 +1409,15 @@ class QtVertexTable(QWidget):
     def _fmt(self, x: float) -> str:
         return _number(x, self.workbench.settings.decimals, False)
 
+    @_quiet
     def _on_matrix_change(self, *args) -> None:
         self._fill_transformed()
         self._fill_points()
 
+    @_quiet
     def _fill(self) -> None:
         verts = self.workbench.shape.array()
+        self._show_vertex_error(None)  # new items: whatever was refused is history
         self._filling = True
         try:
             self.table.setRowCount(len(verts))
@@ -1259,23 +1452,48 @@ class QtVertexTable(QWidget):
         if self._filling or item.column() > 1:
             return
         row, col = item.row(), item.column()
+        verts = self.workbench.shape.array()
+        if row >= len(verts):
+            return
         try:
             value = _parse_number(item.text())
         except ValueError as exc:
+            # The edit has ended (the cell committed it): the cell goes back to the value in
+            # force, marked, and the reason is spelled out under the table.
+            in_force = self._fmt(verts[row][col])
             self._filling = True
-            _mark(item, str(exc), self.palette())
-            self._filling = False
+            try:
+                item.setText(in_force)
+                _mark(item, str(exc), self.palette())
+            finally:
+                self._filling = False
+            cell = f"{vertex_name(row)}, {'xy'[col]}"
+            self._show_vertex_error(
+                tr(
+                    "{cell}: {error} — the value in force ({value}) stays",
+                    cell=cell,
+                    error=str(exc),
+                    value=in_force,
+                )
+            )
             return
         self._filling = True
-        _mark(item, None, self.palette())
-        self._filling = False
-        x, y = self.workbench.shape.array()[row]
+        try:
+            _mark(item, None, self.palette())
+        finally:
+            self._filling = False
+        self._show_vertex_error(None)
+        x, y = verts[row]
         x, y = (value, y) if col == 0 else (x, value)
         self.workbench.move_vertex(row, x, y)
 
+    def _show_vertex_error(self, message: str | None) -> None:
+        self.vertex_error.setText(message or "")
+        self.vertex_error.setVisible(bool(message))
+
     def is_marked(self, row: int, col: int) -> bool:
         item = self.table.item(row, col)
-        return item is not None and item.data(Qt.ItemDataRole.BackgroundRole) is not None
+        return item is not None and item.data(Qt.ItemDataRole.DecorationRole) is not None
 
     def _add_vertex(self) -> None:
         verts = self.workbench.shape.array()
@@ -1292,15 +1510,28 @@ class QtVertexTable(QWidget):
         del verts[row]
         self.workbench.set_vertices(verts, label="Remove vertex")
 
-    def _add_point(self, vector: bool) -> None:
-        values = []
-        for edit in (self.point_x, self.point_y):
+    def _check_point_fields(self) -> list[float] | None:
+        """Both fields read as numbers, or None; a bad one is marked and explained."""
+        values, errors = [], []
+        for axis, edit in (("x", self.point_x), ("y", self.point_y)):
             try:
                 values.append(_parse_number(edit.text()))
                 _mark(edit, None, self.palette())
             except ValueError as exc:
                 _mark(edit, str(exc), self.palette())
-        if len(values) == 2:
+                errors.append(f"{axis}: {exc}")
+        self.point_error.setText("\n".join(errors))
+        self.point_error.setVisible(bool(errors))
+        return values if not errors else None
+
+    def _recheck_point_fields(self, *_) -> None:
+        # Once a field is marked, typing re-checks it, so a fixed value loses its mark.
+        if any(e.property("invalid") for e in (self.point_x, self.point_y)):
+            self._check_point_fields()
+
+    def _add_point(self, vector: bool) -> None:
+        values = self._check_point_fields()
+        if values is not None:
             self.workbench.add_point(values[0], values[1], vector=vector)
 
     def _remove_point(self) -> None:
@@ -1308,6 +1539,7 @@ class QtVertexTable(QWidget):
         if 0 <= row < len(self.workbench.points):
             self.workbench.remove_point(row)
 
+    @_quiet
     def _fill_points(self) -> None:
         wb = self.workbench
         self.point_list.clear()

@@ -6,6 +6,13 @@ that the notation would refuse. Stepping: Up/Down or the mouse wheel change an a
 by 5° and any other number by 0.1; with Shift the step is ten times finer (0.5°,
 0.01); Page Up/Page Down step ten times coarser (50°, 1).
 
+Typing is applied after a short pause (FIELD_PAUSE_MS), on Enter or on focus-out, and
+only when the text is valid as a whole: a half-typed ``1e999`` never puts ``1e99`` into
+the stack. Invalid text is marked with the reason; on focus-out it gives way to the value
+in force again. Esc brings back the value the field had when it got focus (undoing the
+live edits of this visit). Values beyond ±MAX_MAGNITUDE are refused for translations,
+scales, shears, matrix entries and centres: nothing could draw them.
+
 Undo: each visit of a field (focus in .. focus out or Enter) and each slider drag
 (press .. release) carries its own merge key, so it is one undo step however many
 live edits it made.
@@ -28,6 +35,9 @@ from PySide6.QtWidgets import (
 )
 
 from state.i18n import register, tr
+from state.notation import NotationError, evaluate_expression
+from state.workbench import replace_param
+from widgets.qt_stack_model import elide_literals, operation_message
 from widgets.style import COLORS
 
 ANGLE_STEP_DEG = 5.0
@@ -35,6 +45,11 @@ NUMBER_STEP = 0.1
 FINE = 0.1  # Shift
 COARSE = 10.0  # Page Up / Page Down
 SESSION_IDLE_MS = 800  # a wheel or keyboard run on a slider ends after this pause
+FIELD_PAUSE_MS = 350  # typed text is applied after this pause in typing (or on Enter)
+MAX_MAGNITUDE = 1e12  # larger lengths, factors and entries cannot be drawn
+_BOUNDED_KINDS = frozenset({"T", "S", "Sh", "ShX", "ShY", "ShZ", "M"})
+_BOUNDED_NAMES = frozenset({"px", "py", "pz"})  # the centre of a rotation
+TOO_LARGE = "too large to draw; use a value up to 1e12"
 
 # Display names as in the lecture; the notation's ASCII names stay the objectNames.
 _ANGLE_NAMES = {"a": "α", "alpha": "α", "angle": "α", "b": "β", "c": "γ"}
@@ -60,6 +75,7 @@ register(
         ),
         "Esc restores the value in force.": "Esc vrátí platnou hodnotu.",
         "in force: {value}": "platí: {value}",
+        TOO_LARGE: "příliš velké na kreslení; zadejte hodnotu nejvýše 1e12",
     }
 )
 
@@ -159,11 +175,14 @@ class ParamField(QLineEdit):
 
     def focusInEvent(self, event) -> None:
         super().focusInEvent(event)
-        self.focus_entered.emit()
+        # The field's own context menu neither ends nor starts a visit.
+        if event.reason() != Qt.FocusReason.PopupFocusReason:
+            self.focus_entered.emit()
 
     def focusOutEvent(self, event) -> None:
         super().focusOutEvent(event)
-        self.focus_left.emit()
+        if event.reason() != Qt.FocusReason.PopupFocusReason:
+            self.focus_left.emit()
 
 
 class _ParamRow:
@@ -184,6 +203,8 @@ class _ParamRow:
         self.wheel_key = None
         self.invalid: str | None = None
         self.help = ""
+        # The block when the field got focus (or Enter was last pressed): what Esc restores.
+        self.entry_block = None
         # Set when the row's widgets are being thrown away, so their last focus-out
         # cannot write an old field's text into the block that replaced it.
         self.dead = False
@@ -234,6 +255,12 @@ class QtBlockEditor(QWidget):
         self._idle.setSingleShot(True)
         self._idle.setInterval(SESSION_IDLE_MS)
         self._idle.timeout.connect(self._end_idle_sessions)
+        # One field is typed into at a time: its text is applied when this pause runs out.
+        self._typing = QTimer(self)
+        self._typing.setSingleShot(True)
+        self._typing.setInterval(FIELD_PAUSE_MS)
+        self._typing.timeout.connect(self._on_typing_pause)
+        self._typing_row: _ParamRow | None = None
 
         handler = self._on_stack_change
         workbench.stack_changed.connect(handler)
@@ -283,6 +310,8 @@ class QtBlockEditor(QWidget):
 
         block = self._block()
         self._signature = _signature(block)
+        self._typing.stop()
+        self._typing_row = None
         for row in self._rows:
             row.dead = True
         while self._grid.count():
@@ -355,6 +384,7 @@ class QtBlockEditor(QWidget):
         row.error = QLabel(host)
         row.error.setObjectName(f"paramError_{row.name}")
         row.error.setWordWrap(True)
+        wrap_without_widening(row.error)
         row.error.setStyleSheet(f"color: {COLORS['error']};")
         row.error.hide()
         notes = QWidget(host)
@@ -474,13 +504,15 @@ class QtBlockEditor(QWidget):
             row.field.setStyleSheet(_INVALID_CSS)
             row.field.setToolTip(reason)
             row.field.setAccessibleDescription(reason)
-            row.error.setText(shown)
+            row.error.setText(elide_literals(shown))
+            row.error.setToolTip(shown)
             row.error.show()
         else:
             row.field.setStyleSheet("")
             row.field.setToolTip(getattr(row, "help", ""))
             row.field.setAccessibleDescription("")
             row.error.clear()
+            row.error.setToolTip("")
             row.error.hide()
 
     # -- writing to the state --
@@ -492,11 +524,16 @@ class QtBlockEditor(QWidget):
         block = self._block()
         if block is None:
             return False
+        unit = self._workbench.settings.angle_unit
         self._writer = (row, source)
         try:
-            self._workbench.set_block_param(self._index, row.index, text, merge_key=key)
+            # Workbench.set_block_param, with the widget's own check between its two halves.
+            new = replace_param(block, row.index, text, unit)
+            if _too_large(new, row):
+                raise ValueError(tr(TOO_LARGE))
+            self._workbench.set_block(self._index, new, merge_key=key)
         except (ValueError, ArithmeticError) as error:
-            self._mark(row, str(error))
+            self._mark(row, _reason(error, text, row, unit))
             return False
         finally:
             self._writer = None
@@ -510,47 +547,91 @@ class QtBlockEditor(QWidget):
         if row.dead:
             return
         row.field_key = self._new_key("field", row)
+        row.entry_block = self._block()
 
     def _on_field_edited(self, row: _ParamRow, text: str) -> None:
         if row.dead:
             return
         if row.field_key is None:
             row.field_key = self._new_key("field", row)
-        self._apply(row, text, row.field_key, "field")
+        if self._typing_row is not None and self._typing_row is not row:
+            self._on_typing_pause()  # another field's pending text first
+        # Applied when typing pauses: every prefix of "1e999" on the way is left alone.
+        self._typing_row = row
+        self._typing.start()
+
+    def _on_typing_pause(self) -> None:
+        row, self._typing_row = self._typing_row, None
+        self._typing.stop()
+        if row is None or row.dead:
+            return
+        self._apply(row, row.field.text(), row.field_key, "field")
+
+    def _cancel_typing(self, row: _ParamRow) -> None:
+        if self._typing_row is row:
+            self._typing.stop()
+            self._typing_row = None
 
     def _on_field_enter(self, row: _ParamRow) -> None:
         if row.dead:
             return
+        self._cancel_typing(row)
         ok = self._apply(row, row.field.text(), row.field_key, "field")
         self._workbench.undo_stack.end_merge()
         row.field_key = self._new_key("field", row)
         if ok:
             self._show_canonical(row)
+            row.entry_block = self._block()  # Enter commits: Esc now returns to this value
 
     def _on_field_focus_out(self, row: _ParamRow) -> None:
         if row.dead:
             return
+        self._cancel_typing(row)
         block = self._block()
-        ok = row.invalid is None
         if block is not None and row.field.text() != self._text_of(block, row):
-            ok = self._apply(row, row.field.text(), row.field_key, "field")
+            self._apply(row, row.field.text(), row.field_key, "field")
         self._workbench.undo_stack.end_merge()
         row.field_key = None
-        if ok:
-            self._show_canonical(row)
+        row.entry_block = None
+        # Valid text is shown in its canonical form; invalid text gives way to the value in
+        # force (its reason was shown while typing).
+        self._show_canonical(row)
+        self._mark(row, None)
 
     def _on_field_escape(self, row: _ParamRow) -> None:
         if row.dead:
             return
-        block = self._block()
-        if block is not None:
-            row.field.setText(self._text_of(block, row))
+        self._cancel_typing(row)
+        self._restore_entry(row)
+        self._show_canonical(row)
         self._mark(row, None)
+
+    def _restore_entry(self, row: _ParamRow) -> None:
+        """Undo the live edits of this visit of ``row``'s field, inside its undo step."""
+        entry, block = row.entry_block, self._block()
+        if entry is None or block is None or block == entry:
+            return
+        if _same_but(block, entry, row.index):
+            restored = entry
+        else:
+            # Something else changed the block meanwhile: put back this parameter only.
+            try:
+                restored = replace_param(
+                    block, row.index, self._text_of(entry, row), self._workbench.settings.angle_unit
+                )
+            except (ValueError, ArithmeticError):
+                return
+        try:
+            self._workbench.set_block(self._index, restored, merge_key=row.field_key)
+        except (ValueError, ArithmeticError):
+            return
 
     def _show_canonical(self, row: _ParamRow) -> None:
         block = self._block()
         if block is not None:
-            row.field.setText(self._text_of(block, row))
+            text = self._text_of(block, row)
+            if row.field.text() != text:
+                row.field.setText(text)
 
     def _on_field_step(self, row: _ParamRow, steps: float) -> None:
         if row.dead:
@@ -558,6 +639,7 @@ class QtBlockEditor(QWidget):
         block = self._block()
         if block is None:
             return
+        self._cancel_typing(row)  # a step starts from the value in force, not half-typed text
         value = block.params[row.index]
         if row.is_angle:
             text = f"{format_number(math.degrees(value) + steps * ANGLE_STEP_DEG)}deg"
@@ -626,3 +708,44 @@ def _signature(block):
     if block is None:
         return None
     return (block.kind, block.dim, len(block.params), getattr(block, "seq", None))
+
+
+def wrap_without_widening(label: QLabel) -> None:
+    """Let a word-wrapped message label take the width it is given instead of asking for
+    the width of its longest word (the layout's heightForWidth still makes it taller)."""
+    policy = label.sizePolicy()
+    policy.setHorizontalPolicy(QSizePolicy.Policy.Ignored)
+    policy.setVerticalPolicy(QSizePolicy.Policy.Preferred)
+    label.setSizePolicy(policy)
+
+
+def _too_large(block, row: _ParamRow) -> bool:
+    if row.is_angle or (block.kind not in _BOUNDED_KINDS and row.name not in _BOUNDED_NAMES):
+        return False
+    return abs(block.params[row.index]) > MAX_MAGNITUDE
+
+
+def _reason(error: Exception, text: str, row: _ParamRow, unit: str) -> str:
+    """The mark of a refused field text: the notation's column when the typed text itself
+    is wrong; the bare reason when it is fine but the block refuses it (a singular
+    inverse), since that column counts in the block's printed form, not in the field."""
+    if isinstance(error, NotationError):
+        try:
+            evaluate_expression(text, angle=row.is_angle, angle_unit=unit)
+        except (ValueError, ArithmeticError):
+            return str(error)
+        return operation_message(error)
+    return str(error)
+
+
+def _same_but(a, b, index: int) -> bool:
+    """Whether blocks ``a`` and ``b`` differ at most in parameter ``index``."""
+
+    def kind(block) -> tuple:
+        return block.kind, block.dim, block.inverted, block.enabled, block.seq, len(block.params)
+
+    if kind(a) != kind(b):
+        return False
+    n = len(a.params)
+    ea, eb = a.exprs or (None,) * n, b.exprs or (None,) * n
+    return all(a.params[i] == b.params[i] and ea[i] == eb[i] for i in range(n) if i != index)

@@ -9,13 +9,14 @@ from __future__ import annotations
 import html
 from dataclasses import dataclass
 
-from PySide6.QtCore import QItemSelectionModel, QSize, Qt, Signal
-from PySide6.QtGui import QDrag
+from PySide6.QtCore import QEvent, QItemSelectionModel, QSize, Qt, Signal
+from PySide6.QtGui import QDrag, QPalette
 from PySide6.QtWidgets import QAbstractItemView, QListView, QListWidget, QListWidgetItem
 
 from state.i18n import register, tr
 from widgets.icons import block_icon
-from widgets.qt_stack_model import kind_formula, new_block_mime
+from widgets.qt_stack_model import kind_formula, new_block_mime, operation_message
+from widgets.style import is_dark
 
 
 @dataclass(frozen=True)
@@ -171,6 +172,7 @@ class QtPalette(QListWidget):
         self.setResizeMode(QListView.ResizeMode.Adjust)
         self.setGridSize(QSize(GRID_WIDTH, GRID_HEIGHT))
         self.setTextElideMode(Qt.TextElideMode.ElideRight)
+        self._icon_colors = _icon_colors(self.palette())
         for entry in self._entries:
             self.addItem(self._make_item(entry))
         if self.count():
@@ -220,12 +222,28 @@ class QtPalette(QListWidget):
             block = parse_block(text, dim=wb.dim, angle_unit=wb.settings.angle_unit)
             wb.add_block(block)
         except (ValueError, ArithmeticError) as error:
-            self.message.emit(str(error))
+            self.message.emit(operation_message(error))
             return False
         self.block_appended.emit(len(wb.stack.blocks) - 1)
         return True
 
+    def refresh_icons(self) -> None:
+        """Draw the icons again when the palette's colours changed (a theme switch)."""
+        palette = self.palette()
+        colors = _icon_colors(palette)
+        if colors == getattr(self, "_icon_colors", None):
+            return
+        self._icon_colors = colors
+        for row in range(self.count()):
+            item = self.item(row)
+            item.setIcon(block_icon(item.data(self.EntryRole).icon, palette))
+
     # -- Qt overrides --
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        if event.type() in (QEvent.Type.PaletteChange, QEvent.Type.ApplicationPaletteChange):
+            self.refresh_icons()
 
     def sizeHint(self) -> QSize:
         # Tall enough for every entry in two columns, so a splitter shows them all at first.
@@ -261,3 +279,8 @@ class QtPalette(QListWidget):
         drag.setMimeData(self.mimeData([item]))
         drag.setPixmap(item.icon().pixmap(self.iconSize()))
         drag.exec(Qt.DropAction.CopyAction, Qt.DropAction.CopyAction)
+
+
+def _icon_colors(palette: QPalette) -> tuple:
+    """What the icons take from a palette (see widgets.icons.block_icon)."""
+    return palette.color(QPalette.ColorRole.Text).rgba(), is_dark(palette)

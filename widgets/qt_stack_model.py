@@ -13,6 +13,7 @@ import dataclasses
 import html
 import json
 import os
+import re
 
 from PySide6.QtCore import QAbstractListModel, QByteArray, QMimeData, QModelIndex, Qt, Signal
 from PySide6.QtGui import QFont, QPalette
@@ -63,6 +64,49 @@ def kind_formula(kind: str) -> str:
 
     spec = KINDS.get(kind)
     return getattr(spec, "formula", "") or ""
+
+
+# ---- messages for labels ------------------------------------------------------------------
+
+ELIDE_LIMIT = 30  # characters of one literal a message label shows; the tooltip has them all
+
+_LONG = f"{{{ELIDE_LIMIT + 1},}}"  # a regular expression's "more than ELIDE_LIMIT times"
+_QUOTED = re.compile(rf"'([^'\n]{_LONG})'|\"([^\"\n]{_LONG})\"")
+_WORD = re.compile(rf"[^\s'\"]{_LONG}")
+
+
+def _elide(text: str) -> str:
+    head = ELIDE_LIMIT * 2 // 3
+    return f"{text[:head]}…{text[-(ELIDE_LIMIT - head - 1) :]}"
+
+
+def elide_literals(message: str) -> str:
+    """``message`` with every quoted literal, and every unbroken run of characters, longer
+    than ELIDE_LIMIT shortened in the middle: a 309-digit number cannot wrap, so it would
+    widen its label (and the window) past the screen."""
+    if len(message) <= ELIDE_LIMIT:
+        return message
+
+    def quoted(m: re.Match) -> str:
+        inner, quote = (m.group(1), "'") if m.group(1) is not None else (m.group(2), '"')
+        return f"{quote}{_elide(inner)}{quote}"
+
+    message = _QUOTED.sub(quoted, message)
+    return _WORD.sub(lambda m: _elide(m.group(0)), message)
+
+
+def operation_message(error: Exception) -> str:
+    """Why a block operation (invert, append, drop) was refused, in the interface language.
+
+    A NotationError raised there carries "column 1:" of a text nobody typed, so only its
+    message is shown; any other error as it is.
+    """
+    from state.i18n import language
+    from state.notation import NotationError
+
+    if isinstance(error, NotationError):
+        return error.text.localized(language())
+    return str(error)
 
 
 def encode_payload(payload: dict) -> QMimeData:
@@ -184,6 +228,16 @@ class StackItemModel(QAbstractListModel):
             lines.append(f"<i>{html.escape(tr('disabled: left out of the product'))}</i>")
         return "<br>".join(lines)
 
+    def refresh_icons(self) -> None:
+        """Redraw the icons (and the disabled rows' grey) from the current palette: the
+        views call this when the theme changes."""
+        if self._blocks:
+            self.dataChanged.emit(
+                self.index(0),
+                self.index(len(self._blocks) - 1),
+                [Qt.ItemDataRole.DecorationRole, Qt.ItemDataRole.ForegroundRole],
+            )
+
     def flags(self, index):
         if not index.isValid():
             # Only the gaps between rows take drops: a block is inserted, never dropped "onto".
@@ -251,7 +305,7 @@ class StackItemModel(QAbstractListModel):
                 texts = [payload["text"]] if payload["op"] == "new" else payload.get("texts", [])
                 placed = self._drop_new(texts, row)
         except (ValueError, ArithmeticError) as error:
-            self.edit_failed.emit(str(error))
+            self.edit_failed.emit(operation_message(error))
             return False
         if placed is None:
             return False

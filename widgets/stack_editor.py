@@ -45,9 +45,16 @@ from PySide6.QtWidgets import (
 )
 
 from state.i18n import register, tr
-from widgets.qt_block_editor import QtBlockEditor
+from widgets.qt_block_editor import QtBlockEditor, wrap_without_widening
 from widgets.qt_palette import PALETTE_2D, PALETTE_3D, PaletteEntry, QtPalette, palette_entries
-from widgets.qt_stack_model import MIME_TYPE, StackItemModel, decode_payload, numbered_label
+from widgets.qt_stack_model import (
+    MIME_TYPE,
+    StackItemModel,
+    decode_payload,
+    elide_literals,
+    numbered_label,
+    operation_message,
+)
 from widgets.style import COLORS
 
 __all__ = [
@@ -73,6 +80,9 @@ BUTTON_GLYPHS = {
 }
 
 TEXT_PAUSE_MS = 700  # the stack text is applied after this pause in typing (or on Enter)
+# The empty text field's example: no lesson's solution (tests check), so hand-outs and the
+# lesson player give nothing away.
+TEXT_EXAMPLE = "S(2, 1) R(30deg)"
 
 HEADER_EN = (
     "Applied top to bottom — first block first. The matrix is written in reverse: M = Bₙ···B₁"
@@ -107,6 +117,7 @@ register(
         "Drop blocks here from the palette (or press Enter on one)": (
             "Sem přetáhněte bloky z palety (nebo v paletě stiskněte Enter)"
         ),
+        "e.g. {example}": "např. {example}",
     }
 )
 
@@ -160,6 +171,14 @@ class QtStackView(QListView):
         self.setSpacing(1)
         self.setContextMenuPolicy(Qt.ContextMenuPolicy.DefaultContextMenu)
         self.setItemDelegate(_NumberedDelegate(self))
+
+    def changeEvent(self, event) -> None:
+        super().changeEvent(event)
+        # A theme switched while running: the icons are drawn from the palette.
+        if event.type() in (QEvent.Type.PaletteChange, QEvent.Type.ApplicationPaletteChange):
+            model = self.model()
+            if isinstance(model, StackItemModel):
+                model.refresh_icons()
 
     def dataChanged(self, top_left, bottom_right, roles=()) -> None:  # noqa: N802 - Qt
         # QListView answers any dataChanged with a delayed layout of every row and a repaint
@@ -269,16 +288,29 @@ class QtStackView(QListView):
 
 
 class _FocusWatcher(QObject):
-    def __init__(self, on_in, on_out, parent=None) -> None:
+    def __init__(self, on_in, on_out, on_escape=None, parent=None) -> None:
         super().__init__(parent)
         self._on_in = on_in
         self._on_out = on_out
+        self._on_escape = on_escape
 
     def eventFilter(self, obj, event) -> bool:
-        if event.type() == QEvent.Type.FocusIn:
+        kind = event.type()
+        if kind == QEvent.Type.FocusIn:
             self._on_in()
-        elif event.type() == QEvent.Type.FocusOut:
+        elif kind == QEvent.Type.FocusOut:
             self._on_out()
+        elif (
+            kind in (QEvent.Type.KeyPress, QEvent.Type.ShortcutOverride)
+            and self._on_escape is not None
+            and event.key() == Qt.Key.Key_Escape
+            and event.modifiers() == Qt.KeyboardModifier.NoModifier
+        ):
+            # Esc belongs to the field (not to a window shortcut): it restores the text.
+            event.accept()
+            if kind == QEvent.Type.KeyPress:
+                self._on_escape()
+            return True
         return False
 
 
@@ -344,6 +376,7 @@ class QtStackEditor(QWidget):
         self.message_label = QLabel(self)
         self.message_label.setObjectName("stackMessage")
         self.message_label.setWordWrap(True)
+        wrap_without_widening(self.message_label)
         self.message_label.setStyleSheet(f"color: {COLORS['error']};")
         self.message_label.hide()
 
@@ -364,12 +397,13 @@ class QtStackEditor(QWidget):
         )
         self.text_field.setToolTip(help_text)
         self.text_field.setAccessibleDescription(help_text)
-        self.text_field.setPlaceholderText("T(3, 2) R(90deg) T(-3, -2)")
+        self.text_field.setPlaceholderText(tr("e.g. {example}", example=TEXT_EXAMPLE))
         self.text_field.setClearButtonEnabled(True)
         text_label.setBuddy(self.text_field)
         self.text_error = QLabel(self)
         self.text_error.setObjectName("stackTextError")
         self.text_error.setWordWrap(True)
+        wrap_without_widening(self.text_error)
         self.text_error.setStyleSheet(f"color: {COLORS['error']};")
         self.text_error.hide()
         text_hint = QLabel(help_text, self)
@@ -394,7 +428,9 @@ class QtStackEditor(QWidget):
         self._text_timer.timeout.connect(lambda: self.commit_text(final=False))
         self.text_field.textEdited.connect(self._on_text_edited)
         self.text_field.returnPressed.connect(lambda: self.commit_text(final=True))
-        self._text_watcher = _FocusWatcher(self._on_text_focus_in, self._on_text_focus_out, self)
+        self._text_watcher = _FocusWatcher(
+            self._on_text_focus_in, self._on_text_focus_out, self.restore_text, self
+        )
         self.text_field.installEventFilter(self._text_watcher)
 
         self.view.selectionModel().currentRowChanged.connect(self._on_current_row)
@@ -557,7 +593,7 @@ class QtStackEditor(QWidget):
         try:
             intent(*args)
         except (ValueError, ArithmeticError) as error:
-            self._show_message(str(error))
+            self._show_message(operation_message(error))
             return False
         finally:
             self._pending = None
@@ -601,7 +637,7 @@ class QtStackEditor(QWidget):
                 blocks[r] = dataclasses.replace(blocks[r], inverted=not blocks[r].inverted)
                 blocks[r].matrix  # noqa: B018 - a singular block refuses inversion here
         except (ValueError, ArithmeticError) as error:
-            self._show_message(str(error))
+            self._show_message(operation_message(error))
             return
         self._set_blocks(blocks, f"Invert {len(rows)} blocks", rows)
 
@@ -649,7 +685,8 @@ class QtStackEditor(QWidget):
             self._run([start], self._workbench.collapse_blocks, start)
 
     def _show_message(self, text: str) -> None:
-        self.message_label.setText(text)
+        self.message_label.setText(elide_literals(text))
+        self.message_label.setToolTip(text)
         self.message_label.setVisible(bool(text))
         if text:
             self.message.emit(text)
@@ -691,6 +728,11 @@ class QtStackEditor(QWidget):
                     self.select_rows([min(candidates, key=lambda j: abs(j - tracked))])
                     return
         elif removed == 0 and inserted >= 1:
+            if not before:
+                # A whole new stack (--stack, a file, a lesson step): one current block,
+                # as the parameter pane shows one.
+                self.select_rows([0])
+                return
             # New blocks (a palette item, an undone delete): the new ones become current.
             self.select_rows(list(range(first, first + inserted)))
             return
@@ -731,6 +773,7 @@ class QtStackEditor(QWidget):
             self._text_marked = False
             self.text_field.setStyleSheet("")
             self.text_error.clear()
+            self.text_error.setToolTip("")
             self.text_error.hide()
             self.text_field.setAccessibleDescription(self.text_field.toolTip())
             return
@@ -739,12 +782,22 @@ class QtStackEditor(QWidget):
         self.text_field.setStyleSheet(
             f"QLineEdit {{ border: 2px solid {COLORS['error']}; border-radius: 3px; }}"
         )
-        self.text_error.setText(message)
+        self.text_error.setText(elide_literals(message))
+        self.text_error.setToolTip(message)
         self.text_error.show()
         self.text_field.setAccessibleDescription(message)
 
     def text_error_message(self) -> str:
-        return self.text_error.text()
+        """The reason the text was refused, in full (the label elides long literals)."""
+        return self.text_error.toolTip() if self._text_marked else ""
+
+    def restore_text(self) -> None:
+        """Esc: the text of the stack in force again, unmarked; nothing is applied."""
+        self._text_timer.stop()
+        text = self._stack_text(self._workbench.stack)
+        if self.text_field.text() != text:
+            self.text_field.setText(text)
+        self._mark_text(None)
 
     def _on_text_edited(self, _text: str) -> None:
         self._text_timer.start()

@@ -6,7 +6,9 @@ settings; what a fractional step looks like (a rotation turning, a translation s
 
 Play advances by elapsed time (QElapsedTimer), not by counting timer ticks: a slow frame
 makes the animation skip ahead instead of running slow, so one block takes the chosen
-number of seconds on any machine.
+number of seconds on any machine. The step label changes every frame of Play; it keeps one
+size whatever it says (its own row, a fixed height, elided text), so a frame repaints the
+label and never relays the window out.
 """
 
 from __future__ import annotations
@@ -14,13 +16,14 @@ from __future__ import annotations
 import math
 import weakref
 
-from PySide6.QtCore import QElapsedTimer, Qt, QTimer
-from PySide6.QtGui import QKeySequence, QShortcut
+from PySide6.QtCore import QElapsedTimer, QSize, Qt, QTimer
+from PySide6.QtGui import QKeySequence, QPainter, QPalette, QShortcut
 from PySide6.QtWidgets import (
     QComboBox,
     QDoubleSpinBox,
     QHBoxLayout,
     QLabel,
+    QSizePolicy,
     QSlider,
     QStyle,
     QToolButton,
@@ -94,6 +97,57 @@ def _subscribe(widget: QWidget, pairs) -> None:
     widget.destroyed.connect(drop)
 
 
+class _StepLabel(QWidget):
+    """One line of text that never asks for a new layout.
+
+    A QLabel calls updateGeometry() on every setText(), and that relays the whole window
+    out; at 60 frames a second of Play that is most of a frame's work. This label has a
+    fixed height, takes the width it is given (Ignored) and elides what does not fit, so
+    ``setText`` only repaints it. The full text is in ``text()``, the tooltip and the
+    accessible name.
+    """
+
+    def __init__(self, parent=None) -> None:
+        super().__init__(parent)
+        self._text = ""
+        self._elided: tuple[int, str] | None = None  # (width, elided text) of the last paint
+        self.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        self.setFixedHeight(self.fontMetrics().height() + 4)
+
+    def text(self) -> str:
+        return self._text
+
+    def setText(self, text: str) -> None:
+        if text == self._text:
+            return
+        self._text = text
+        self._elided = None
+        self.setToolTip(text)
+        self.setAccessibleName(text)
+        self.update()
+
+    def displayed_text(self) -> str:
+        """The text as painted at the current width (ends with … when it does not fit)."""
+        width = self.contentsRect().width()
+        if self._elided is None or self._elided[0] != width:
+            elided = self.fontMetrics().elidedText(self._text, Qt.TextElideMode.ElideRight, width)
+            self._elided = (width, elided)
+        return self._elided[1]
+
+    def sizeHint(self) -> QSize:
+        return QSize(self.fontMetrics().horizontalAdvance(self._text) + 4, self.height())
+
+    def minimumSizeHint(self) -> QSize:
+        return QSize(0, self.height())
+
+    def paintEvent(self, event) -> None:
+        painter = QPainter(self)
+        painter.setPen(self.palette().color(QPalette.ColorRole.WindowText))
+        align = Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter
+        painter.drawText(self.contentsRect(), align, self.displayed_text())
+        painter.end()
+
+
 class QtStepControls(QWidget):
     def __init__(self, workbench, parent=None) -> None:
         super().__init__(parent)
@@ -142,27 +196,38 @@ class QtStepControls(QWidget):
         )
         for value, text in READING_TEXTS.items():
             self.reading_switch.addItem(tr(text), value)
+        # As wide as its longest text when there is room, narrower (elided) when not, so a
+        # narrow centre column is not held open by a long sentence.
+        full_width = self.reading_switch.sizeHint().width()
+        self.reading_switch.setSizeAdjustPolicy(
+            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
+        )
+        self.reading_switch.setMinimumContentsLength(12)
+        self.reading_switch.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+        self.reading_switch.setMaximumWidth(full_width)
         self.reading_switch.currentIndexChanged.connect(self._on_reading)
 
-        self.label = QLabel()
+        self.label = _StepLabel()
         self.label.setObjectName("stepLabel")
-        self.label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
 
-        reading_label = QLabel(tr("Reading:"))
-        reading_label.setBuddy(self.reading_switch)
+        self.reading_label = QLabel(tr("Reading:"))
+        self.reading_label.setBuddy(self.reading_switch)
         top = QHBoxLayout()
         top.addWidget(self.play_button)
         top.addWidget(self.slider, 1)
         top.addWidget(self.speed_box)
-        bottom = QHBoxLayout()
-        bottom.addWidget(self.label, 1)
-        bottom.addWidget(reading_label)
-        bottom.addWidget(self.reading_switch)
+        # The step text and the reading switch each have a row: the text ("block 2 of 3:
+        # R(90°, 3, 2) — 50 %") can be long, and sharing a row made them run into each other.
+        reading = QHBoxLayout()
+        reading.addWidget(self.reading_label)
+        reading.addWidget(self.reading_switch, 1)
+        reading.addStretch(0)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 2, 4, 2)
         layout.setSpacing(2)
         layout.addLayout(top)
-        layout.addLayout(bottom)
+        layout.addWidget(self.label)
+        layout.addLayout(reading)
 
         for key, handler in (("[", self.step_back), ("]", self.step_forward)):
             shortcut = QShortcut(QKeySequence(key), self)

@@ -59,3 +59,10 @@ def test_changed_signal_fires():
     stack.undo()
     stack.redo()
     assert len(seen) == 3
+
+
+def test_a_drag_back_to_the_start_leaves_no_step():
+    box, stack = Box(), UndoStack()
+    stack.push(SetValueCommand(box.set, 0, 1, label="Drag", merge_key="d"))
+    stack.push(SetValueCommand(box.set, 1, 0, label="Drag", merge_key="d"))
+    assert box.value == 0 and not stack.can_undo

@@ -95,7 +95,7 @@ def test_parameter_edit_keeps_last_good_value():
 
 def test_slider_drag_is_one_undo_step():
     wb = make()
-    for deg in range(0, 91, 5):
+    for deg in range(0, 46, 5):
         wb.set_block_param(1, 0, f"{deg}deg", merge_key=("drag", 1))
     wb.undo_stack.end_merge()
     assert len(wb.undo_stack) == 1

@@ -411,7 +411,7 @@ def test_screenshots_light_and_dark(qtbot, workbench):
         canvas = QtCanvas2D(workbench)
         layout.addWidget(canvas, 1)
         layout.addWidget(QtStepControls(workbench))
-        box.resize(820, 660)
+        box.resize(820, 690)
         box.show()
         qtbot.waitExposed(box)
         canvas.fit_view()
@@ -439,3 +439,242 @@ def test_a_deleted_canvas_stops_listening(qtbot, workbench):
     assert not shiboken6.isValid(canvas) and not shiboken6.isValid(table)
     workbench.set_stack_text("R(30deg)")  # would raise "Internal C++ object already deleted"
     workbench.move_vertex(0, 1, 1)
+
+
+# ---- the view follows the content both ways ------------------------------------------------
+
+
+def shape_box(canvas) -> tuple[int, int]:
+    """Width and height in pixels of the transformed shape's fill as grabbed."""
+    ys, xs = np.nonzero(shape_pixels(canvas))
+    assert len(xs), "the shape is not on screen"
+    return xs.max() - xs.min() + 1, ys.max() - ys.min() + 1
+
+
+@pytest.mark.parametrize("far", ["T(100, 100)", "T(1e300, 1e300)", "S(1e300)"])
+def test_view_zooms_back_in_when_the_content_shrinks(qtbot, qtlog, capfd, canvas, workbench, far):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # numpy overflow must not escape
+        workbench.set_stack_text(far)
+        qtbot.wait(10)
+        canvas.plot.grab()
+        view = canvas.view_box.viewRect()
+        # The view grew to show the far content, but never past the clamp: finite and sane.
+        assert all(math.isfinite(v) for v in (view.left(), view.top(), view.width()))
+        assert max(abs(view.left()), abs(view.right()), abs(view.top()), abs(view.bottom())) < 1e13
+        assert view.contains(QPointF(0, 0))
+        workbench.set_stack_text("T(-2, 1)")
+        qtbot.wait(10)
+        w, h = shape_box(canvas)
+    assert w > 40 and h > 40, (w, h)
+    assert canvas.view_box.viewRect().contains(canvas.content_rect())
+    assert_shape_where_m_says(canvas, workbench)
+    assert "Warning" not in capfd.readouterr().err
+    assert not [r for r in qtlog.records if "NaN" in r.message or "inf" in r.message]
+
+
+def test_overflowing_vertices_are_left_out_quietly(qtbot, qtlog, capfd, canvas, workbench):
+    import warnings
+
+    workbench.update_settings(show_intermediates=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        workbench.set_stack_text("R(45deg) S(1e308)")  # x' = cos·1e308·2 - … overflows
+        workbench.set_step(1.5)
+        workbench.set_step(None)
+        canvas.plot.grab()
+        view = canvas.view_box.viewRect()
+    assert all(math.isfinite(v) for v in (view.left(), view.top(), view.width(), view.height()))
+    assert view.width() < 1e13
+    assert all(np.isfinite(d[:2]).all() for d in canvas.dot_layer.dots)
+    assert all(np.isfinite(lb[:2]).all() for lb in canvas.label_layer.labels)
+    assert "Warning" not in capfd.readouterr().err
+    assert not [r for r in qtlog.records if "NaN" in r.message]
+
+
+def test_small_changes_keep_the_view_hysteresis(qtbot, canvas, workbench):
+    workbench.set_stack_text("S(3)")
+    settle(qtbot, canvas)
+    before = canvas.view_box.viewRect()
+    workbench.set_stack_text("S(1)")  # three times smaller: still well in view, no refit
+    assert canvas.view_box.viewRect() == before
+    workbench.set_stack_text("S(1.2)")
+    assert canvas.view_box.viewRect() == before
+
+
+def test_a_drag_does_not_refit_until_it_ends(qtbot, canvas, workbench):
+    workbench.set_stack_text("R(10deg)")
+    settle(qtbot, canvas)
+    before = canvas.view_box.viewRect()
+    for deg in range(11, 16):  # a slider dragged by a few degrees: nothing moves
+        workbench.set_block_param(0, 0, f"{deg}deg", merge_key="slider")
+    assert canvas.view_box.viewRect() == before
+    workbench.undo_stack.end_merge()
+    qtbot.wait(400)
+    assert canvas.view_box.viewRect() == before
+
+    workbench.set_stack_text("T(100, 100)")
+    grown = canvas.view_box.viewRect()
+    assert grown.contains(canvas.content_rect())
+    for x, y in ((60, 50), (20, 10), (5, 3), (-2, 1)):  # dragged back: the view stays put
+        workbench.set_stack_text(f"T({x}, {y})", merge_key="drag")
+        assert canvas.view_box.viewRect() == grown
+    assert shape_box(canvas)[0] < 40  # a small triangle in a big view, for now
+    workbench.undo_stack.end_merge()  # release: the view refits on its own
+    qtbot.waitUntil(lambda: canvas.view_box.viewRect() != grown, timeout=2000)
+    w, h = shape_box(canvas)
+    assert w > 40 and h > 40
+    assert canvas.view_box.viewRect().contains(canvas.content_rect())
+
+
+def test_undo_of_a_far_move_zooms_back_in(qtbot, canvas, workbench):
+    workbench.set_stack_text("T(-2, 1)")
+    settle(qtbot, canvas)
+    before = canvas.view_box.viewRect()
+    workbench.set_stack_text("T(100, 100)")
+    assert canvas.view_box.viewRect() != before
+    workbench.undo_stack.undo()
+    after = canvas.view_box.viewRect()
+    assert after.width() == pytest.approx(before.width(), rel=1e-6)
+    assert min(shape_box(canvas)) > 40
+
+
+# ---- labels of vertices that did not move ---------------------------------------------------
+
+
+def rects_overlap(placed) -> list[tuple[str, str]]:
+    out = []
+    for i, (a, ta, _) in enumerate(placed):
+        for b, tb, _ in placed[i + 1 :]:
+            if a.intersects(b):
+                out.append((ta, tb))
+    return out
+
+
+def test_a_vertex_on_its_original_has_one_label(qtbot, canvas, workbench):
+    settle(qtbot, canvas)  # the identity: every A' lies on its A
+    placed = canvas.label_layer.placed()
+    texts = [t for _, t, _ in placed]
+    assert {"A = A'", "B = B'", "C = C'"} <= set(texts)
+    assert not {"A", "A'", "B", "B'", "C", "C'"} & set(texts)
+    assert rects_overlap(placed) == []
+
+    workbench.set_stack_text("T(1, 0)")  # A' = (3, 2) lands on B's neighbour, not on A
+    settle(qtbot, canvas)
+    texts = [t for _, t, _ in canvas.label_layer.placed()]
+    assert {"A", "A'", "B", "B'", "C", "C'"} <= set(texts)
+    assert "A = A'" not in texts
+
+    workbench.set_stack_text("R(180deg, 2, 2)")  # only A is a fixed point
+    settle(qtbot, canvas)
+    placed = canvas.label_layer.placed()
+    texts = [t for _, t, _ in placed]
+    assert "A = A'" in texts and {"B", "B'", "C", "C'"} <= set(texts)
+    assert rects_overlap(placed) == []
+
+
+def test_reason_of_a_singular_matrix_in_czech(qtbot, workbench):
+    from state import i18n
+
+    i18n.set_language("cs")
+    canvas = QtCanvas2D(workbench)
+    qtbot.addWidget(canvas)
+    workbench.set_stack_text("S(1, 0)")
+    text = canvas.hover_text("shape", 0)
+    assert "transformovaný vrchol nelze táhnout" in text
+    assert "faktor měřítka sy je 0" in text and "collapses" not in text
+
+
+# ---- the vertex table explains what it refused ----------------------------------------------
+
+
+def cell_pixels(table: QtVertexTable, row: int, col: int) -> np.ndarray:
+    grid = table.table
+    rect = grid.visualItemRect(grid.item(row, col))
+    image = grid.viewport().grab(rect).toImage().convertToFormat(QImage.Format.Format_RGB32)
+    h, w = image.height(), image.width()
+    buf = np.frombuffer(image.constBits(), dtype=np.uint8, count=image.sizeInBytes())
+    return buf.reshape(h, image.bytesPerLine() // 4, 4)[:, :w, [2, 1, 0]].astype(int)
+
+
+@pytest.mark.parametrize(
+    ("text", "reason"), [("abc", "unknown name 'abc'"), ("1e999", "too large")]
+)
+def test_a_refused_cell_reverts_and_says_why(qtbot, workbench, text, reason):
+    table = QtVertexTable(workbench)
+    qtbot.addWidget(table)
+    table.resize(360, 420)
+    table.show()
+    qtbot.waitExposed(table)
+    error = table.findChild(QWidget, "vertexError")
+    assert error is not None and not error.isVisible()
+
+    table.table.item(0, 0).setText(text)
+    assert table.table.item(0, 0).text() == "2"  # the value in force, not the bad text
+    assert workbench.shape.vertices[0] == (2.0, 2.0)
+    assert table.is_marked(0, 0)
+    assert error.isVisible()
+    assert reason in error.text() and "A, x" in error.text() and "(2)" in error.text()
+    assert "column" not in error.text()
+
+    # The mark shows on a selected cell too (the selection paints over a background).
+    table.table.setFocus()
+    table.table.setCurrentCell(0, 0)
+    qtbot.wait(10)
+    red = QColor(style.COLORS["error"]).getRgb()[:3]
+    assert mask_of(cell_pixels(table, 0, 0), red, 40).sum() >= 20
+    table.table.setCurrentCell(1, 0)  # a selected cell without a mark has no red in it
+    qtbot.wait(10)
+    assert mask_of(cell_pixels(table, 1, 0), red, 40).sum() == 0
+
+    table.table.item(0, 0).setText("2.5")
+    assert not table.is_marked(0, 0) and not error.isVisible()
+    assert workbench.shape.vertices[0] == (2.5, 2.0)
+
+
+def test_point_fields_say_why_in_words(qtbot, workbench):
+    table = QtVertexTable(workbench)
+    qtbot.addWidget(table)
+    table.show()
+    qtbot.waitExposed(table)
+    error = table.findChild(QWidget, "pointError")
+    assert error is not None and not error.isVisible()
+    table.point_x.setText("1/0")
+    table.point_y.setText("abc")
+    table.add_point_button.click()
+    assert workbench.points == ()
+    assert error.isVisible()
+    assert "x: division by zero" in error.text() and "y: unknown name 'abc'" in error.text()
+    table.point_y.clear()
+    QTest.keyClicks(table.point_y, "2")  # fixing a field re-checks it as you type
+    assert "y:" not in error.text() and error.isVisible()
+    table.point_x.clear()
+    QTest.keyClicks(table.point_x, "1")
+    assert not error.isVisible() and not table.point_x.property("invalid")
+    table.add_point_button.click()
+    assert [(p.x, p.y) for p in workbench.points] == [(1.0, 2.0)]
+
+
+def test_screenshot_after_the_view_fix(qtbot, canvas, workbench):
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    workbench.set_stack_text("T(100, 100)")
+    workbench.set_stack_text("T(-2, 1)")
+    qtbot.wait(20)
+    path = SHOTS / "canvas_fix.png"
+    assert canvas.grab().save(str(path))
+    assert min(shape_box(canvas)) > 40
+
+
+def test_refused_cell_reason_in_czech(qtbot, workbench):
+    from state import i18n
+
+    i18n.set_language("cs")
+    table = QtVertexTable(workbench)
+    qtbot.addWidget(table)
+    table.table.item(1, 1).setText("1e999")
+    error = table.findChild(QWidget, "vertexError")
+    assert not error.isHidden()
+    assert "příliš velké" in error.text() and "platí dosavadní hodnota (2)" in error.text()
+    assert table.table.item(1, 1).text() == "2"

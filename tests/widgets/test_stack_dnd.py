@@ -168,7 +168,11 @@ def test_bad_notation_or_dimension_is_refused_with_a_reason(qapp, wb):
     assert not model.dropMimeData(new_block_mime("T(1, 2"), COPY, 0, 0, QModelIndex())
     assert not model.dropMimeData(new_block_mime("Rx(30deg)"), COPY, 0, 0, QModelIndex())
     assert wb.stack.to_text() == ROTATE_ABOUT_P
-    assert len(reasons) == 2 and all(r.startswith("column") for r in reasons)
+    # Nobody typed the dropped text, so the reasons name no column of it.
+    assert reasons == [
+        "expected ')' after 2 arguments of T",
+        "Rx is a 3D block but the stack is 2D (the stack was declared 2D)",
+    ]
 
 
 def test_every_palette_entry_drops_into_the_stack(qapp, wb):
@@ -288,7 +292,7 @@ def test_a_refused_drop_is_reported_and_changes_nothing(editor, wb):
     assert enter.isAccepted()  # it looks like a block until it is parsed
     assert not drop.isAccepted()
     assert wb.stack.to_text() == ROTATE_ABOUT_P
-    assert messages and messages[0].startswith("column")
+    assert messages == ["expected argument 2 of T, found the end of the text"]
 
 
 def test_start_drag_never_deletes_rows_itself(editor, wb):

@@ -5,6 +5,7 @@ Runs offscreen: QT_QPA_PLATFORM=offscreen .venv/bin/python -m pytest tests/widge
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -100,6 +101,46 @@ def test_every_icon_draws_something(qapp, key_name):
 )
 def test_icon_key_tells_the_pictograms_apart(text, expected):
     assert icons.icon_key(parse_block(text)) == expected
+
+
+DECORATION = Qt.ItemDataRole.DecorationRole
+
+
+@pytest.fixture
+def restore_palette(qapp):
+    saved = QPalette(qapp.palette())
+    yield
+    qapp.setPalette(saved)
+
+
+def _lightness(icon) -> int:
+    # A pixel on the arrow of the translation pictogram, drawn in the palette's text colour.
+    return icon.pixmap(32, 32).toImage().pixelColor(15, 17).lightness()
+
+
+def test_icons_follow_a_theme_switch_while_running(qtbot, wb, restore_palette):
+    from widgets.style import dark_palette
+
+    palette = QtPalette(wb)
+    editor = QtStackEditor(wb)
+    qtbot.addWidget(palette)
+    qtbot.addWidget(editor)
+    translate = next(i for i, e in enumerate(PALETTE_2D) if e.icon == "T")
+    light_palette_icon = _lightness(palette.item(translate).icon())
+    row = 0  # T(-3, -2)
+    light_stack_icon = _lightness(editor.model.data(editor.model.index(row), DECORATION))
+    changed = []
+    editor.model.dataChanged.connect(
+        lambda tl, br, roles: changed.append((tl.row(), br.row(), roles))
+    )
+    QApplication.setPalette(dark_palette())
+    QApplication.processEvents()
+    assert _lightness(palette.item(translate).icon()) > light_palette_icon + 100
+    assert _lightness(editor.model.data(editor.model.index(row), DECORATION)) > (
+        light_stack_icon + 100
+    )
+    # The list was told to draw its icons again.
+    assert any(tl == 0 and br == 2 and DECORATION in roles for tl, br, roles in changed)
 
 
 # ---- the item model ----------------------------------------------------------------------
@@ -284,6 +325,21 @@ def test_enter_and_double_click_append_one_undoable_block(qtbot, wb):
     assert wb.stack.to_text() == ROTATE_ABOUT_P
 
 
+def test_a_whole_new_stack_selects_one_block(qtbot):
+    wb = Workbench()
+    editor = QtStackEditor(wb)
+    qtbot.addWidget(editor)
+    wb.set_stack_text(ROTATE_ABOUT_P)  # as `app.py --stack` does, after the window is built
+    assert editor.selected_rows() == [0]
+    assert editor.current_row() == 0 and editor.block_editor.block_index == 0
+    # Another whole stack keeps the current row where it still exists.
+    editor.select_rows([1])
+    wb.set_stack_text("S(2, 1) Sh(1, 0) R(30deg) T(1, 1) Ref(0)")
+    assert editor.selected_rows() == [1] and editor.block_editor.block_index == 1
+    wb.set_stack_text("S(2, 1)")
+    assert editor.selected_rows() == [0]
+
+
 def test_appended_block_becomes_current_in_the_stack(qtbot, editor, wb):
     palette = QtPalette(wb)
     qtbot.addWidget(palette)
@@ -365,8 +421,30 @@ def test_invert_of_a_singular_block_is_refused_with_a_message(editor, wb):
     editor.message.connect(with_message.append)
     editor.invert()
     assert not wb.stack.blocks[3].inverted
-    assert with_message and "inverse" in with_message[0]
+    # Nothing was typed, so no "column 1:" of a text the student never saw.
+    assert with_message == ["S(0, 1) has no inverse: a zero scale factor flattens the plane"]
     assert editor.message_label.isVisibleTo(editor)
+    editor.select_rows([2, 3])  # several blocks: the same message
+    editor.invert()
+    assert with_message[-1] == with_message[0]
+
+
+def test_block_operation_messages_are_in_the_interface_language(qtbot, czech):
+    wb = Workbench()
+    wb.set_stack_text("S(0, 1)")
+    editor = QtStackEditor(wb)
+    palette = QtPalette(wb, entries=[dataclasses.replace(PALETTE_2D[0], text="S(0, 1)^-1")])
+    qtbot.addWidget(editor)
+    qtbot.addWidget(palette)
+    messages = []
+    editor.message.connect(messages.append)
+    palette.message.connect(messages.append)
+    editor.select_rows([0])
+    editor.invert()
+    palette.append_row(0)
+    expected = "S(0, 1) nemá inverzi"
+    assert len(messages) == 2
+    assert all(m.startswith(expected) for m in messages), messages
 
 
 def test_expand_and_collapse_rotation_about_point(editor, wb):
@@ -500,8 +578,10 @@ def test_live_typing_is_one_undo_step_per_visit_of_the_field(qtbot, editor, wb):
     field.selectAll()
     before = len(wb.undo_stack)
     QTest.keyClicks(field, "12.5")
-    # Applied while typing, before Enter or focus-out.
-    assert wb.stack.blocks[2].params[0] == 12.5
+    # Not key by key ("1", "12", "12." are no values anyone meant) ...
+    assert wb.stack.blocks[2].params[0] == 3.0
+    # ... but when typing pauses, before Enter or focus-out.
+    qtbot.waitUntil(lambda: wb.stack.blocks[2].params[0] == 12.5, timeout=2000)
     editor.view.setFocus()
     qtbot.waitUntil(lambda: not field.hasFocus())
     assert len(wb.undo_stack) == before + 1
@@ -599,19 +679,175 @@ def test_bad_input_is_marked_with_a_reason_and_the_value_stays(editor, wb, block
     assert not error_label.isVisibleTo(editor)
 
 
-def test_live_typing_marks_invalid_text_and_keeps_the_last_valid_value(editor, wb):
+def _type(field, text: str) -> None:
+    field.setText(text)
+    field.textEdited.emit(text)
+
+
+def test_typing_is_applied_after_a_pause_and_only_when_valid(qtbot, editor, wb):
+    editor.select_rows([2])
+    pane = editor.block_editor
+    field = pane.field("dx")
+    _type(field, "4")
+    _type(field, "4/")
+    assert wb.stack.blocks[2].params[0] == 3.0  # "4" was only on the way to "4/..."
+    qtbot.waitUntil(lambda: pane.error_text("dx") != "", timeout=2000)
+    # Invalid input is marked with the reason and the block keeps its value.
+    assert pane.error_text("dx").startswith("column 3")
+    assert wb.stack.blocks[2].params[0] == 3.0
+    _type(field, "4/2")
+    qtbot.waitUntil(lambda: wb.stack.blocks[2].params[0] == 2.0, timeout=2000)
+    assert pane.error_text("dx") == ""
+    assert field.text() == "4/2"  # what was typed stays while the field is being edited
+
+
+def _focus(qtbot, editor, field) -> None:
+    editor.activateWindow()
+    field.setFocus()
+    qtbot.waitUntil(field.hasFocus)
+
+
+def _leave(qtbot, editor, field) -> None:
+    editor.view.setFocus()
+    qtbot.waitUntil(lambda: not field.hasFocus())
+
+
+TYPOS = ["1e999", "1/0", "10**10**10", "9" * 400, "9" * 308, "1e99"]
+
+
+@pytest.mark.parametrize(
+    "typo", TYPOS, ids=["1e999", "1/0", "power", "400 nines", "308 nines", "1e99"]
+)
+def test_no_prefix_of_a_typo_stays_in_force(qtbot, editor, wb, typo):
+    editor.select_rows([2])
+    pane = editor.block_editor
+    field = pane.field("dx")
+    _focus(qtbot, editor, field)
+    field.selectAll()
+    before = wb.stack
+    QTest.keyClicks(field, typo)
+    qtbot.waitUntil(lambda: pane.error_text("dx") != "", timeout=2000)
+    assert wb.stack == before  # not 1e99, not 1, not 1e10, not a 308-digit number
+    assert "border" in field.styleSheet()
+    # Leaving the field: the value in force comes back, unmarked (the reason was shown).
+    _leave(qtbot, editor, field)
+    assert wb.stack == before
+    assert field.text() == "3"
+    assert pane.error_text("dx") == "" and field.styleSheet() == ""
+
+
+def test_escape_restores_the_value_from_before_the_edit_in_one_undo_step(qtbot, editor, wb):
+    editor.select_rows([2])
+    pane = editor.block_editor
+    field = pane.field("dx")
+    before = len(wb.undo_stack)
+    _focus(qtbot, editor, field)
+    field.selectAll()
+    QTest.keyClicks(field, "5")
+    qtbot.waitUntil(lambda: wb.stack.blocks[2].params[0] == 5.0, timeout=2000)
+    QTest.keyClicks(field, "0")
+    qtbot.waitUntil(lambda: wb.stack.blocks[2].params[0] == 50.0, timeout=2000)
+    QTest.keyClicks(field, "/")  # invalid, and pending
+    key(field, Qt.Key.Key_Escape)
+    assert wb.stack.to_text() == ROTATE_ABOUT_P  # the value from before the visit
+    assert field.text() == "3"
+    assert pane.error_text("dx") == ""
+    qtbot.wait(500)  # the pending "50/" is not applied after Esc
+    assert wb.stack.to_text() == ROTATE_ABOUT_P
+    _leave(qtbot, editor, field)
+    assert len(wb.undo_stack) <= before + 1  # the visit is one step at most
+    wb.undo_stack.undo()
+    assert wb.stack.to_text() == ROTATE_ABOUT_P
+
+
+def test_escape_after_enter_returns_to_the_value_entered(qtbot, editor, wb):
     editor.select_rows([2])
     field = editor.block_editor.field("dx")
-    field.setText("4")
-    field.textEdited.emit("4")
-    field.setText("4/")
-    field.textEdited.emit("4/")
-    assert wb.stack.blocks[2].params[0] == 4.0
-    assert editor.block_editor.error_text("dx").startswith("column 3")
-    field.setText("4/2")
-    field.textEdited.emit("4/2")
-    assert wb.stack.blocks[2].params[0] == 2.0
-    assert editor.block_editor.error_text("dx") == ""
+    _focus(qtbot, editor, field)
+    field.selectAll()
+    QTest.keyClicks(field, "7")
+    key(field, Qt.Key.Key_Return)
+    assert wb.stack.blocks[2].params[0] == 7.0
+    QTest.keyClicks(field, "5")
+    qtbot.waitUntil(lambda: wb.stack.blocks[2].params[0] == 75.0, timeout=2000)
+    key(field, Qt.Key.Key_Escape)
+    assert wb.stack.blocks[2].params[0] == 7.0
+    assert field.text() == "7"
+
+
+@pytest.mark.parametrize(
+    "block_text, name, limit_ok",
+    [
+        ("T(3, 2)", "dx", "1e12"),
+        ("S(2, 1)", "sy", "-1e12"),
+        ("Sh(1.5, 0)", "shy", "1e12"),
+        ("M(1, 0, 0, 0, 1, 0)", "c", "1e12"),
+        ("R(90deg, 3, 2)", "px", "1e12"),
+    ],
+)
+def test_absurd_magnitudes_are_refused_with_a_reason(editor, wb, block_text, name, limit_ok):
+    wb.set_stack_text(block_text)
+    editor.select_rows([0])
+    pane = editor.block_editor
+    field = pane.field(name)
+    good = wb.stack.blocks[0]
+    for bad in ("1.5e12", "-1e13", "9" * 308):
+        field.setText(bad)
+        field.returnPressed.emit()
+        assert wb.stack.blocks[0] == good, bad
+        assert pane.error_text(name) == "too large to draw; use a value up to 1e12"
+    field.setText(limit_ok)
+    field.returnPressed.emit()
+    assert abs(wb.stack.blocks[0].params[pane.names().index(name)]) == 1e12
+    assert pane.error_text(name) == ""
+
+
+def test_an_angle_has_no_magnitude_limit_and_the_reason_is_translated(qtbot, czech):
+    wb = Workbench()
+    wb.set_stack_text("T(3, 2) R(90deg)")
+    editor = QtStackEditor(wb)
+    qtbot.addWidget(editor)
+    editor.select_rows([0])
+    editor.block_editor.field("a").setText("1e13")
+    editor.block_editor.field("a").returnPressed.emit()
+    assert editor.block_editor.error_text("a") == ""
+    editor.select_rows([1])
+    editor.block_editor.field("dx").setText("1e13")
+    editor.block_editor.field("dx").returnPressed.emit()
+    assert editor.block_editor.error_text("dx") == (
+        "příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"
+    )
+    assert wb.stack.blocks[1].params[0] == 3.0
+
+
+def test_long_numbers_never_widen_the_editor(qtbot, editor, wb):
+    width = editor.minimumSizeHint().width()
+    huge = "9" * 308  # the longest run of nines that is finite
+    wb.set_stack_text(f"S(0, 1) T({huge}, 1)")
+    editor.select_rows([0])  # T: its value in force is 309 digits long
+    pane = editor.block_editor
+    field = pane.field("dx")
+    field.setText("9" * 400)
+    field.returnPressed.emit()
+    error_label = pane.findChild(QWidget, "paramError_dx")
+    assert error_label.isVisibleTo(editor)
+    assert len(error_label.text()) < 150  # both long numbers elided ...
+    assert "9" * 400 in error_label.toolTip() and huge in error_label.toolTip()  # ... not here
+    assert "…" in error_label.text()
+    # The stack text's error label and the message line alike.
+    editor.text_field.setText(f"T({'9' * 400}, 1)")
+    editor.text_field.returnPressed.emit()
+    assert editor.text_error.isVisibleTo(editor)
+    assert len(editor.text_error.text()) < 150
+    assert "9" * 400 in editor.text_error_message()
+    wb.set_stack_text(f"S(0, {huge})")
+    editor.select_rows([0])
+    editor.invert()
+    assert editor.message_label.isVisibleTo(editor)
+    assert len(editor.message_label.text()) < 150 and huge in editor.message_label.toolTip()
+    qtbot.wait(10)  # let the layouts settle
+    assert editor.minimumSizeHint().width() <= width
+    assert editor.window().minimumSizeHint().width() <= width
 
 
 def test_a_zero_scale_of_an_inverted_block_is_refused_at_the_field(editor, wb):
@@ -747,6 +983,43 @@ def test_text_is_applied_after_a_pause_without_echoing_into_the_field(qtbot, edi
     assert field.text() == "S(2,1)"
     field.returnPressed.emit()
     assert field.text() == "S(2, 1)"
+
+
+def test_placeholder_is_no_lesson_solution(qtbot):
+    from pathlib import Path
+
+    from state.lessons import check_step, load_lesson
+    from widgets.stack_editor import TEXT_EXAMPLE
+
+    editor = QtStackEditor(Workbench())
+    qtbot.addWidget(editor)
+    assert editor.text_field.text() == ""
+    assert editor.text_field.placeholderText() == f"e.g. {TEXT_EXAMPLE}"
+    lessons = sorted((Path(__file__).parents[2] / "lessons").glob("*.toml"))
+    exercises = [s for p in lessons for s in load_lesson(p).steps if s.exercise]
+    assert len(exercises) > 10
+    for step in exercises:
+        assert not check_step(step, TEXT_EXAMPLE).solved, step.index
+        assert step.exercise.solution.replace(" ", "") not in TEXT_EXAMPLE.replace(" ", "")
+
+
+def test_escape_in_the_stack_text_restores_the_text_in_force(qtbot, editor, wb):
+    _focus(qtbot, editor, editor.text_field)
+    field = editor.text_field
+    field.setText("T(3, 2) R(90deg T(-3, -2)")
+    field.returnPressed.emit()
+    assert editor.text_error.isVisibleTo(editor)
+    key(field, Qt.Key.Key_Escape)
+    assert field.text() == ROTATE_ABOUT_P
+    assert editor.text_error_message() == "" and field.styleSheet() == ""
+    assert not editor.text_error.isVisibleTo(editor)
+    # Typed but not yet applied text goes too, and is not applied later.
+    field.setText("S(2, 1)")
+    field.textEdited.emit("S(2, 1)")
+    key(field, Qt.Key.Key_Escape)
+    assert field.text() == ROTATE_ABOUT_P
+    qtbot.wait(900)
+    assert wb.stack.to_text() == ROTATE_ABOUT_P
 
 
 def test_stack_text_typed_in_one_visit_is_one_undo_step(qtbot, editor, wb):

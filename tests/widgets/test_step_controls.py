@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QEvent, QObject, QPoint, QRect, Qt
 from PySide6.QtGui import QImage
 from PySide6.QtTest import QTest
-from PySide6.QtWidgets import QVBoxLayout, QWidget
+from PySide6.QtWidgets import QApplication, QSizePolicy, QVBoxLayout, QWidget
 
 from state.workbench import Workbench
 from transforms import homogeneous
@@ -207,3 +207,90 @@ def test_new_blocks_show_when_at_the_end(pair, workbench):
     workbench.add_block(workbench.stack.blocks[1])
     assert workbench.step is None and controls.slider.maximum() == 4
     assert controls.slider.value() == 4
+
+
+# ---- the step label: never in the way, never a relayout --------------------------------------
+
+
+class _LayoutRequests(QObject):
+    def __init__(self) -> None:
+        super().__init__()
+        self.count = 0
+
+    def eventFilter(self, obj, event) -> bool:
+        # Widgets only: the plot's own QGraphicsLayout may redo its axes when Play widens
+        # the view, which is the canvas's business and stays inside the scene.
+        if event.type() == QEvent.Type.LayoutRequest and isinstance(obj, QWidget):
+            self.count += 1
+        return False
+
+
+def test_scrubbing_and_play_do_not_relayout_the_window(qtbot, pair, workbench):
+    _, controls = pair
+    app = QApplication.instance()
+    qtbot.wait(20)  # the first layout of the window is done
+    counter = _LayoutRequests()
+    app.installEventFilter(counter)
+    try:
+        height = controls.label.height()
+        for i in range(1, 30):
+            workbench.set_step(i / 10)  # texts of every length: "block 2 of 3: R(90°) — 70 %"
+            app.processEvents()
+        controls.slider.setValue(0)
+        app.processEvents()
+        controls.slider.setValue(3)
+        app.processEvents()
+    finally:
+        app.removeEventFilter(counter)
+    assert counter.count == 0
+    assert controls.label.height() == height
+    assert controls.label.sizePolicy().horizontalPolicy() == QSizePolicy.Policy.Ignored
+
+
+def _global_rect(widget: QWidget) -> QRect:
+    return QRect(widget.mapTo(widget.window(), QPoint(0, 0)), widget.size())
+
+
+@pytest.mark.parametrize("width", [1000, 1280, 1600, 1920])
+def test_step_text_never_runs_into_the_reading_switch(qtbot, width):
+    from widgets.workbench_lab import QtWorkbenchLab
+
+    lab = QtWorkbenchLab()
+    qtbot.addWidget(lab)
+    lab.workbench.set_stack_text("T(3, 2) R(90deg, 3, 2) Sh(0.5, 0.25) T(-3, -2)")
+    lab.resize(width, 860)
+    lab.show()
+    qtbot.waitExposed(lab)
+    controls = lab.step_controls
+    for step in (None, 2.5, 0):
+        lab.workbench.set_step(step)
+        qtbot.wait(5)
+        label = _global_rect(controls.label)
+        shown = controls.label.displayed_text()
+        text_width = controls.label.fontMetrics().horizontalAdvance(shown)
+        assert text_width <= controls.label.contentsRect().width()
+        for other in (controls.reading_label, controls.reading_switch, controls.slider):
+            assert not label.intersects(_global_rect(other)), (width, other.objectName())
+        # The whole text fits at these widths; text() is always the full text.
+        assert shown == controls.label.text() == controls.step_text()
+    assert _global_rect(controls.reading_switch).right() <= _global_rect(controls).right()
+
+
+def test_a_narrow_step_label_elides_and_keeps_the_full_text(qtbot, workbench):
+    controls = QtStepControls(workbench)
+    qtbot.addWidget(controls)
+    controls.resize(180, 90)  # as narrow as it goes
+    controls.show()
+    qtbot.waitExposed(controls)
+    workbench.set_stack_text("T(3, 2) M(1, 0.5, 3, 0.25, 1, 2)")
+    workbench.set_step(0.5)
+    full = "block 1 of 2: M(1, 0.5, 3, 0.25, 1, 2) — 50 %"
+    assert controls.label.text() == full and controls.label.toolTip() == full
+    shown = controls.label.displayed_text()
+    assert shown.endswith("…") and len(shown) < len(full)
+    assert controls.label.fontMetrics().horizontalAdvance(shown) <= controls.label.width()
+    # Narrow as it is, the switch does not hold the controls open wider than they are.
+    assert controls.minimumSizeHint().width() <= 260
+    controls.resize(800, 90)
+    qtbot.wait(5)
+    assert controls.label.displayed_text() == full
