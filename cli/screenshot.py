@@ -12,9 +12,19 @@ before the suffix for ``--solved``; a hand-out is ``<lesson-id>.pdf`` (``<lesson
 
 The images are deterministic too: a fixed window size (``--size``, default 1280x800), the light
 theme, the lab's default display settings apart from what the step sets, no animation, no
-hover, no focus frame and no caret. With no DISPLAY and no QT_QPA_PLATFORM the command starts
-its own virtual X server (Xvfb through PyVirtualDisplay) so OpenGL labs render; without Xvfb
-it falls back to Qt's offscreen platform with a one-line warning.
+hover, no focus frame and no caret. An image is the whole lab, as a screen shows it; SVG and
+PDF are vectors clipped like the screen (``widgets.export``), and an SVG declares ``--size``
+in pixels. A lab whose panels need more room than ``--size`` is scaled down to fit (a warning
+says so), never distorted.
+
+A hand-out (``--sheet``) is laid out for paper instead: A4 portrait, one page per exercise,
+the lesson's title, the exercise's text (Markdown, in the chosen language), then what the
+student works with — the canvas across the page and the matrix panel under it when the step
+shows one — at a scale that prints the lab's text at 10 pt or more, and room for the answer.
+
+With no DISPLAY and no QT_QPA_PLATFORM the command starts its own virtual X server (Xvfb through
+PyVirtualDisplay) so OpenGL labs render; without Xvfb it falls back to Qt's offscreen platform
+with a one-line warning.
 
 Everything that can be wrong with the command line is found before the first window is made
 and reported in one line with exit status 2. Exit status 1 means a shipped lesson could not be
@@ -456,89 +466,34 @@ def _target(lab):
     return lab.export_widget() if hasattr(lab, "export_widget") else lab
 
 
-def write_image(lab, path: Path, fmt: str, size: tuple[int, int]) -> Path:
-    from PySide6.QtCore import QSize, Qt
+def write_image(lab, path: Path, fmt: str, size: tuple[int, int], too_small=None) -> Path:
+    """The whole lab as it shows on a screen of ``size``: PNG pixels, or SVG/PDF vectors.
+
+    A lab whose panels need more room than ``size`` stays at its minimum size and the picture
+    shows it scaled down to fit (``too_small(lab, needed)`` hears of it), never distorted."""
+    from PySide6.QtCore import QSize
+
+    from widgets.export import write_pdf, write_png, write_svg
 
     widget = _target(lab)
     if widget.size() != QSize(*size):
         widget.resize(*size)
     settle(widget)
+    if widget.size() != QSize(*size) and too_small is not None:
+        too_small(lab, widget.size())
     if fmt == "svg":
-        return _write_svg(widget, path)
+        return write_svg(widget, path, QSize(*size))
     if fmt == "pdf":
-        return _write_pdf(widget, path)
-    image = widget.grab().toImage()
-    if image.size() != QSize(*size):
-        # A high-DPI screen grabs at its device pixel ratio; the file has the asked size.
-        image = image.scaled(
-            QSize(*size),
-            Qt.AspectRatioMode.IgnoreAspectRatio,
-            Qt.TransformationMode.SmoothTransformation,
-        )
-    image.setDevicePixelRatio(1.0)
-    if image.isNull() or not image.save(str(path), "PNG"):
-        raise OSError(f"could not write {path}")
-    return path
+        return write_pdf(widget, path)
+    return write_png(widget, path, QSize(*size))
 
 
-def render_widget(painter, widget, target=None) -> None:
-    """Paint ``widget`` (as vector paths where Qt can) into ``target``, scaled uniformly."""
-    from PySide6.QtCore import QPoint
+def render_widget(painter, widget, target=None) -> float:
+    """Paint ``widget`` as vectors, each child clipped as on the screen (``widgets.export``),
+    scaled uniformly into ``target``; returns the scale."""
+    from widgets.export import render_vector
 
-    painter.save()
-    try:
-        if target is not None:
-            scale = min(
-                target.width() / max(widget.width(), 1), target.height() / max(widget.height(), 1)
-            )
-            painter.translate(target.x(), target.y())
-            painter.scale(scale, scale)
-        # PySide6 6.12 wants the offset spelled out when the target is a painter.
-        widget.render(painter, QPoint(0, 0))
-    finally:
-        painter.restore()
-
-
-def _write_svg(widget, path: Path) -> Path:
-    # pyqtgraph's SVGExporter fails on PySide6 >= 6.11 (HEADLESS.md); QSvgGenerator does not.
-    from PySide6.QtCore import QRect
-    from PySide6.QtGui import QPainter
-    from PySide6.QtSvg import QSvgGenerator
-
-    gen = QSvgGenerator()
-    gen.setFileName(str(path))
-    gen.setSize(widget.size())
-    gen.setViewBox(QRect(0, 0, widget.width(), widget.height()))
-    gen.setTitle("TransformLab")
-    gen.setDescription(widget.accessibleName() or widget.objectName())
-    painter = QPainter(gen)
-    if not painter.isActive():
-        raise OSError(f"could not write {path}")
-    try:
-        render_widget(painter, widget)
-    finally:
-        painter.end()
-    return path
-
-
-def _write_pdf(widget, path: Path) -> Path:
-    from PySide6.QtCore import QMarginsF
-    from PySide6.QtGui import QPageLayout, QPageSize, QPainter, QPdfWriter
-
-    writer = QPdfWriter(str(path))
-    writer.setPageSize(QPageSize(QPageSize.PageSizeId.A4))
-    writer.setPageOrientation(QPageLayout.Orientation.Landscape)
-    writer.setPageMargins(QMarginsF(10, 10, 10, 10), QPageLayout.Unit.Millimeter)
-    writer.setResolution(150)
-    writer.setCreator("TransformLab")
-    painter = QPainter(writer)
-    if not painter.isActive():
-        raise OSError(f"could not write {path}")
-    try:
-        render_widget(painter, widget, painter.viewport())
-    finally:
-        painter.end()
-    return path
+    return render_vector(painter, widget, target)
 
 
 def configure_step(lab, step, solved: bool) -> None:
@@ -565,129 +520,302 @@ def configure_stack(lab, stack, shape: str) -> None:
     wb.undo_stack.clear()
 
 
-def write_sheet(path: Path, lesson, jobs: list[Job], session, plan: Plan, lang: str) -> int:
-    """One PDF hand-out: the lesson's title, then one page per exercise (text and picture)."""
-    from PySide6.QtCore import QMarginsF, QRect, QRectF, Qt
-    from PySide6.QtGui import QColor, QFont, QPageLayout, QPageSize, QPainter, QPdfWriter
+# ---- hand-outs ------------------------------------------------------------------------------
+
+# A hand-out page is A4 portrait. Its figure is not the whole lab shrunk to a page (that prints
+# the lab's 9 pt text at about 6 pt) but what a student works with: the canvas, full width, and
+# the matrix panel under it when the step shows one. The lab is resized so that the canvas is
+# SHEET_FIGURE_PX screen pixels wide, or as narrow as its toolbar allows (620 px in Czech);
+# drawn 186 mm wide, the lab's 9 pt text prints at 11.1 pt (10.2 pt), its 8.25 pt vertex
+# labels at 10.2 pt (9.4 pt).
+SHEET_MARGINS_MM = (12.0, 14.0, 12.0, 14.0)  # left, top, right, bottom
+SHEET_DPI = 300
+SHEET_FIGURE_PX = 570
+SHEET_CANVAS_ASPECT = (0.5, 0.8)  # the canvas' height / width, at least and at most
+SHEET_BODY_PT, SHEET_TITLE_PT, SHEET_HEADING_PT, SHEET_SMALL_PT = 11.0, 16.0, 13.0, 10.0
+SHEET_ANSWER_MM = 30.0  # at least this much room for the student's working, when it fits
+SHEET_PARTS = ("canvas2d", "matrixPanel")
+
+
+@dataclass
+class SheetPage:
+    """Where things went on one hand-out page, in millimetres from the page's top-left corner
+    (for the tests: the figure must be large and its text readable)."""
+
+    page_mm: tuple[float, float]
+    figure_mm: tuple[float, float, float, float]  # x, y, width, height (all parts together)
+    parts: tuple[str, ...]  # the objectNames drawn, top to bottom
+    text_pt: float  # the lab's smallest font as printed
+    answer_mm: float  # height of the "Your solution" box (0: none)
+
+
+def _sheet_parts(lab) -> list:
+    """The canvas, and the matrix panel if the step shows it: (widget, the part of it to draw)."""
+    from PySide6.QtCore import QRect
+    from PySide6.QtWidgets import QWidget
+
+    parts = []
+    for name in SHEET_PARTS:
+        widget = lab.findChild(QWidget, name)
+        if widget is None or not widget.isVisibleTo(lab) or widget.width() <= 0:
+            continue
+        source = widget.rect()
+        if parts:  # a panel under the canvas: down to its last child, not its empty bottom
+            used = widget.childrenRect()
+            if used.isValid():
+                source = QRect(0, 0, widget.width(), min(widget.height(), used.bottom() + 7))
+        parts.append((widget, source))
+    if not parts:  # a lab without these parts: the whole lab, as in the screenshots
+        widget = _target(lab)
+        parts.append((widget, widget.rect()))
+    return parts
+
+
+def _hide_beside_canvas(lab) -> list:
+    """Hide what shares the canvas' box (the step-through controls: not on paper, and as wide
+    as their longest label); return them, to be shown again after the page."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtWidgets import QSplitter, QWidget
+
+    canvas = lab.findChild(QWidget, SHEET_PARTS[0])
+    box = canvas.parentWidget() if canvas is not None else None
+    if box is None or box is lab or isinstance(box, QSplitter):
+        return []
+    hidden = [
+        w
+        for w in box.findChildren(QWidget, options=Qt.FindChildOption.FindDirectChildrenOnly)
+        if w is not canvas and w.objectName() not in SHEET_PARTS and w.isVisibleTo(lab)
+    ]
+    for w in hidden:
+        w.hide()
+    return hidden
+
+
+def _fit_canvas(lab, width_px: int, height_px: int) -> None:
+    """Make the lab's canvas ``width_px`` x ``height_px``: its column of the lab's splitter gets
+    the width (the panels beside it take up the difference, or the lab grows), and the lab's
+    height changes by what the canvas' height must (the panels under it do not stretch)."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtWidgets import QSplitter, QWidget
+
+    canvas = lab.findChild(QWidget, SHEET_PARTS[0])
+    if canvas is None:
+        return
+    column, splitter = canvas, None
+    while column.parentWidget() is not None and column is not lab:
+        parent = column.parentWidget()
+        if isinstance(parent, QSplitter) and parent.orientation() == Qt.Orientation.Horizontal:
+            splitter = parent
+            break
+        column = parent
+    for _ in range(4):  # a splitter rounds, and holds its panels' minimum sizes: measure again
+        settle(lab)
+        dw, dh = width_px - canvas.width(), height_px - canvas.height()
+        if dw == 0 and dh == 0:
+            break
+        grow = dw
+        if splitter is not None and dw < 0:
+            sizes = splitter.sizes()
+            i = splitter.indexOf(column)
+            others = [j for j, n in enumerate(sizes) if j != i and n > 0]
+            if others:
+                sizes[i] += dw
+                for j in others:
+                    sizes[j] -= dw // len(others)
+                sizes[others[0]] -= dw % len(others)
+                splitter.setSizes(sizes)
+                grow = 0
+        lab.resize(max(lab.width() + grow, 200), max(lab.height() + dh, 200))
+    settle(lab)
+
+
+def _smallest_font_pt(widgets) -> float:
+    """The smallest font size, in points on the screen, among ``widgets`` and their children."""
+    from PySide6.QtWidgets import QWidget
+
+    sizes = []
+    for top in widgets:
+        for w in (top, *top.findChildren(QWidget)):
+            if w.isVisibleTo(top) or w is top:
+                f = w.font()
+                pt = f.pointSizeF() if f.pointSizeF() > 0 else f.pixelSize() * 72 / w.logicalDpiY()
+                sizes.append(pt)
+    return min(sizes) if sizes else 0.0
+
+
+def _draw_figure(painter, lab, y: float, width: float, room: float, answer: float, mm: float):
+    """Draw the hand-out's figure at ``y``: the canvas SHEET_FIGURE_PX wide scaled to ``width``
+    and as tall as ``room`` less ``answer`` allows, the matrix panel under it. Returns the y
+    below it, the figure's rectangle, the scale (device units per screen pixel) and the parts."""
+    from PySide6.QtCore import QRectF, Qt
+    from PySide6.QtGui import QColor, QPen
+
+    from widgets.export import render_vector
+
+    scale = width / SHEET_FIGURE_PX  # device units per screen pixel
+    parts = _sheet_parts(lab)
+    gap_px = 8
+    if parts[0][0].objectName() == SHEET_PARTS[0]:
+        others = sum(src.height() + gap_px for _w, src in parts[1:])
+        lo, hi = (round(SHEET_FIGURE_PX * a) for a in SHEET_CANVAS_ASPECT)
+        canvas_h = int((room - answer) / scale) - others
+        if canvas_h < lo:  # a long text: the figure stays readable, the box shrinks
+            left = room - (lo + others) * scale
+            answer = left if left >= 24 * mm else 0.0
+            canvas_h = int((room - answer) / scale) - others
+        _fit_canvas(lab, SHEET_FIGURE_PX, max(lo, min(hi, canvas_h)))
+        parts = _sheet_parts(lab)
+    widest = max(src.width() for _w, src in parts)
+    heights = sum(src.height() for _w, src in parts) + gap_px * (len(parts) - 1)
+    fit = min(scale, width / widest, (room - answer) / heights)
+    if fit < scale * 0.999 and answer:
+        answer = 0.0
+        fit = min(scale, width / widest, room / heights)
+    top = y
+    for part, source in parts:
+        target = QRectF(0, y, source.width() * fit, source.height() * fit)
+        render_vector(painter, part, target, source=source, paper=QColor("white"))
+        painter.setPen(QPen(QColor(150, 150, 150), 0.25 * mm))
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.drawRect(target)
+        y = target.bottom() + gap_px * fit
+    figure = QRectF(0, top, widest * fit, y - gap_px * fit - top)
+    return y, figure, fit, parts
+
+
+def write_sheet(
+    path: Path, lesson, jobs: list[Job], session, plan: Plan, lang: str, layout=None
+) -> int:
+    """One PDF hand-out: one A4 page per exercise with the lesson's title, the exercise's text
+    and a readable figure of the canvas (and the matrix panel). ``layout``, a list, receives a
+    :class:`SheetPage` per page."""
+    from PySide6.QtCore import QMarginsF, QRectF, Qt
+    from PySide6.QtGui import QColor, QFont, QPageLayout, QPageSize, QPainter, QPdfWriter, QPen
 
     tr = i18n.tr
-
     writer = QPdfWriter(str(path))
     writer.setPageSize(QPageSize(QPageSize.PageSizeId.A4))
     writer.setPageOrientation(QPageLayout.Orientation.Portrait)
-    writer.setPageMargins(QMarginsF(15, 15, 15, 15), QPageLayout.Unit.Millimeter)
-    writer.setResolution(150)
+    margins = QMarginsF(*SHEET_MARGINS_MM)
+    writer.setPageMargins(margins, QPageLayout.Unit.Millimeter)
+    writer.setResolution(SHEET_DPI)
     writer.setTitle(lesson.title(lang))
     writer.setCreator("TransformLab")
+    mm = SHEET_DPI / 25.4  # device units per millimetre
     painter = QPainter(writer)
     if not painter.isActive():
         raise OSError(f"could not write {path}")
     try:
         page = painter.viewport()
-        width = page.width()
+        width, bottom = page.width(), page.height()
         base = QFont(painter.font())
-        base.setPointSizeF(10.5)
+        base.setPointSizeF(SHEET_BODY_PT)
+        small = QFont(base)
+        small.setPointSizeF(SHEET_SMALL_PT)
+        title_font = QFont(base)
+        title_font.setPointSizeF(SHEET_TITLE_PT)
+        title_font.setBold(True)
+        heading = QFont(base)
+        heading.setPointSizeF(SHEET_HEADING_PT)
+        heading.setBold(True)
+        grey = QColor(100, 100, 100)
+        footer_h = 8 * mm
+        page_mm = writer.pageLayout().fullRectPoints().size().toSizeF() * (25.4 / 72)
         for k, job in enumerate(jobs):
             if k:
                 writer.newPage()
-            lab = session.lab(job.step.lab, plan.size)
-            configure_step(lab, job.step, plan.solved)
-            widget = _target(lab)
-            settle(widget)
-            y = 0
-            if k == 0:
-                title = QFont(base)
-                title.setPointSizeF(20)
-                title.setBold(True)
-                painter.setFont(title)
-                rect = painter.boundingRect(
-                    QRect(0, 0, width, page.height()),
-                    Qt.TextFlag.TextWordWrap,
-                    lesson.title(lang),
-                )
-                painter.drawText(rect, Qt.TextFlag.TextWordWrap, lesson.title(lang))
-                y = rect.bottom() + 12
-                y = _draw_markdown(painter, writer, lesson.summary(lang), base, width, y, 1e9)
-                y += 24
-            heading = QFont(base)
-            heading.setPointSizeF(14)
-            heading.setBold(True)
-            painter.setFont(heading)
             step = job.step
+            y = _draw_text(painter, writer, lesson.title(lang), title_font, width, 0)
+            if k == 0 and lesson.summary(lang):
+                y += 1.5 * mm
+                y = _draw_text(painter, writer, lesson.summary(lang), base, width, y, grey, True)
+            y += 4 * mm
             step_title = step.title(lang) if step.title else tr("Step {n}", n=step.index)
-            rect = painter.boundingRect(
-                QRect(0, y, width, page.height()), Qt.TextFlag.TextWordWrap, step_title
-            )
-            painter.drawText(rect, Qt.TextFlag.TextWordWrap, step_title)
-            y = rect.bottom() + 8
-            footer_h = 40
-            room = page.height() - footer_h
-            # The text gets at most half of what is left, so the picture stays readable.
-            y = _draw_markdown(painter, writer, job.step.text(lang), base, width, y, (room - y) / 2)
-            if plan.solved and job.step.exercise is not None:
-                text = tr("Solution: {stack}", stack=job.step.exercise.solution)
-                y = _draw_markdown(painter, writer, f"**{text}**", base, width, y + 6, 1e9)
-            y += 16
-            box = QRect(0, int(y), width, int(room - y))
-            scale = min(box.width() / widget.width(), box.height() / widget.height())
-            w, h = int(widget.width() * scale), int(widget.height() * scale)
-            target = QRect(box.x() + (box.width() - w) // 2, box.y(), w, h)
-            render_widget(painter, widget, target)
-            painter.setPen(QColor(120, 120, 120))
-            painter.drawRect(QRectF(target).adjusted(-0.5, -0.5, 0.5, 0.5))
-            answer_top = target.bottom() + 30
-            if not plan.solved and room - answer_top > 120:
+            y = _draw_text(painter, writer, f"{k + 1}. {step_title}", heading, width, y)
+            y = _draw_text(painter, writer, step.text(lang), base, width, y + 2 * mm, None, True)
+            if plan.solved and step.exercise is not None:
+                text = tr("Solution: {stack}", stack=step.exercise.solution)
+                y = _draw_text(painter, writer, f"**{text}**", base, width, y + 2 * mm, None, True)
+            y += 5 * mm
+            room = bottom - footer_h - y  # for the figure and the answer box
+            answer = 0.0 if plan.solved else (SHEET_ANSWER_MM + 4) * mm
+
+            lab = session.lab(step.lab, plan.size)
+            configure_step(lab, step, plan.solved)
+            settle(lab)
+            hidden = _hide_beside_canvas(lab)
+            try:
+                y, figure, fit, parts = _draw_figure(painter, lab, y, width, room, answer, mm)
+            finally:
+                for w in hidden:
+                    w.show()
+
+            answer_h = 0.0
+            if not plan.solved and bottom - footer_h - y - 4 * mm >= 20 * mm:
                 # The rest of the page is for the student's working, as on a paper hand-out.
-                painter.setPen(QColor(170, 170, 170))
-                painter.drawRoundedRect(QRectF(0, answer_top, width, room - answer_top - 10), 8, 8)
-                painter.setFont(base)
-                painter.setPen(QColor(110, 110, 110))
-                painter.drawText(
-                    QRect(12, int(answer_top) + 8, width - 24, 40),
-                    Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop,
-                    tr("Your solution:"),
-                )
-            small = QFont(base)
-            small.setPointSizeF(8)
+                box = QRectF(0, y + 2 * mm, width, bottom - footer_h - y - 4 * mm)
+                answer_h = box.height() / mm
+                painter.setPen(QPen(QColor(170, 170, 170), 0.3 * mm))
+                painter.setBrush(Qt.BrushStyle.NoBrush)
+                painter.drawRoundedRect(box, 2 * mm, 2 * mm)
+                painter.save()
+                painter.translate(box.left() + 3 * mm, 0)
+                _draw_text(painter, writer, tr("Your solution:"), base, width, box.top() + 2 * mm,
+                           grey)  # fmt: skip
+                painter.restore()
             painter.setFont(small)
-            painter.drawText(
-                QRect(0, page.height() - footer_h + 10, width, footer_h - 10),
-                Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignBottom,
-                f"{lesson.title(lang)} · TransformLab",
-            )
-            painter.drawText(
-                QRect(0, page.height() - footer_h + 10, width, footer_h - 10),
-                Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignBottom,
-                f"{k + 1} / {len(jobs)}",
-            )
-            painter.setPen(QColor(0, 0, 0))
+            painter.setPen(grey)
+            foot = QRectF(0, bottom - footer_h, width, footer_h)
+            align = Qt.AlignmentFlag.AlignBottom
+            left, right = f"{lesson.title(lang)} · TransformLab", f"{k + 1} / {len(jobs)}"
+            painter.drawText(foot, align | Qt.AlignmentFlag.AlignLeft, left)
+            painter.drawText(foot, align | Qt.AlignmentFlag.AlignRight, right)
+            if layout is not None:
+                widgets = [w for w, _source in parts]
+                printed = _smallest_font_pt(widgets) * fit * widgets[0].logicalDpiY() / SHEET_DPI
+                layout.append(
+                    SheetPage(
+                        page_mm=(page_mm.width(), page_mm.height()),
+                        figure_mm=(
+                            SHEET_MARGINS_MM[0] + figure.x() / mm,
+                            SHEET_MARGINS_MM[1] + figure.y() / mm,
+                            figure.width() / mm,
+                            figure.height() / mm,
+                        ),
+                        parts=tuple(w.objectName() for w in widgets),
+                        text_pt=printed,
+                        answer_mm=answer_h,
+                    )
+                )
     finally:
         painter.end()
     return len(jobs)
 
 
-def _draw_markdown(painter, device, text: str, font, width: int, y: float, max_h: float) -> float:
-    """Typeset Markdown at ``y``; shrink it to fit ``max_h``; return the y below it."""
-    from PySide6.QtGui import QTextDocument
+def _draw_text(
+    painter, device, text: str, font, width: float, y: float, colour=None, markdown=False
+) -> float:
+    """Typeset ``text`` (Markdown or plain) at ``y``, ``width`` wide, at the font's size;
+    return the y below it."""
+    from PySide6.QtGui import QAbstractTextDocumentLayout, QPalette, QTextDocument
 
     doc = QTextDocument()
     doc.documentLayout().setPaintDevice(device)
     doc.setDefaultFont(font)
     doc.setDocumentMargin(0)
-    doc.setMarkdown(text)
+    if markdown:
+        doc.setMarkdown(text)
+    else:
+        doc.setPlainText(text)
     doc.setTextWidth(width)
-    height = doc.size().height()
-    scale = 1.0
-    if height > max_h > 0:
-        scale = max_h / height
-        doc.setTextWidth(width / scale)
-        height = doc.size().height()
+    context = QAbstractTextDocumentLayout.PaintContext()
+    if colour is not None:
+        context.palette.setColor(QPalette.ColorRole.Text, colour)
     painter.save()
     painter.translate(0, y)
-    painter.scale(scale, scale)
-    doc.drawContents(painter)
+    doc.documentLayout().draw(painter, context)
     painter.restore()
-    return y + height * scale
+    return y + doc.size().height()
 
 
 # ---- the command ----------------------------------------------------------------------------
@@ -731,10 +859,24 @@ def _render(plan: Plan, session: _Session, lang: str) -> str:
     from state.lessons import display_path
 
     where = display_path(plan.out)
+    needed: dict[str, tuple[int, int]] = {}
+
+    def too_small(lab, size) -> None:
+        w, h = needed.get(lab.objectName(), (0, 0))
+        needed[lab.objectName()] = (max(w, size.width()), max(h, size.height()))
+
+    def report() -> None:
+        for lab_id, (w, h) in needed.items():
+            _warn(
+                f"{lab_id} needs {w}x{h} pixels for some of these pictures; at --size "
+                f"{plan.size[0]}x{plan.size[1]} they show it scaled down to fit"
+            )
+
     if plan.mode == "stack":
         lab = session.lab("workbench2d", plan.size)
         configure_stack(lab, plan.stack, plan.shape)
-        write_image(lab, plan.out, plan.fmt, plan.size)
+        write_image(lab, plan.out, plan.fmt, plan.size, too_small)
+        report()
         return f"wrote {where}, {plan.size[0]}x{plan.size[1]} {plan.fmt.upper()}"
     if plan.mode == "sheet":
         by_lesson: dict[str, list[Job]] = {}
@@ -756,9 +898,10 @@ def _render(plan: Plan, session: _Session, lang: str) -> str:
     for i, job in enumerate(plan.jobs, 1):
         lab = session.lab(job.step.lab, plan.size)
         configure_step(lab, job.step, plan.solved)
-        write_image(lab, job.path, plan.fmt, plan.size)
+        write_image(lab, job.path, plan.fmt, plan.size, too_small)
         bar.update(i, job.path.name)
     bar.finish()
+    report()
     n = len(plan.jobs)
     return f"{n} screenshot{'s' if n != 1 else ''} in {where}/"
 

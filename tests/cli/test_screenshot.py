@@ -12,6 +12,7 @@ import re
 import shutil
 import subprocess
 import sys
+import unicodedata
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -64,10 +65,71 @@ def _has_colour(image: QImage, hex_colour: str, tol=40, min_pixels=30) -> bool:
 
 
 def _pdf_pages(path: Path) -> int:
-    if shutil.which("pdfinfo"):
-        out = subprocess.run(["pdfinfo", str(path)], capture_output=True, text=True, check=True)
-        return int(re.search(r"^Pages:\s+(\d+)", out.stdout, re.M).group(1))
-    return len(re.findall(rb"/Type\s*/Page(?![s\w])", path.read_bytes()))
+    out = subprocess.run(["pdfinfo", str(path)], capture_output=True, text=True, check=True)
+    return int(re.search(r"^Pages:\s+(\d+)", out.stdout, re.M).group(1))
+
+
+def _pdf_page_image(path: Path, page: int, dpi: int, tmp: Path) -> QImage:
+    stem = tmp / f"{path.stem}-{page}"
+    subprocess.run(
+        ["pdftoppm", "-png", "-r", str(dpi), "-f", str(page), "-l", str(page), "-singlefile",
+         str(path), str(stem)],
+        check=True,
+    )  # fmt: skip
+    return QImage(f"{stem}.png")
+
+
+def _pdf_text(path: Path, page: int) -> str:
+    out = subprocess.run(
+        ["pdftotext", "-f", str(page), "-l", str(page), str(path), "-"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return " ".join(unicodedata.normalize("NFKC", out.stdout).split())  # "ﬁ" is "fi"
+
+
+def _pdf_words(path: Path, page: int) -> list[tuple[float, float, float, float, str]]:
+    """The words on a page with their boxes, in points from the top-left corner."""
+    out = subprocess.run(
+        ["pdftotext", "-bbox", "-f", str(page), "-l", str(page), str(path), "-"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    pattern = r'<word xMin="([\d.]+)" yMin="([\d.]+)" xMax="([\d.]+)" yMax="([\d.]+)">(.*?)</word>'
+    return [(*map(float, m.groups()[:4]), m.group(5)) for m in re.finditer(pattern, out.stdout)]
+
+
+def _svg_raster(path: Path, size) -> QImage:
+    from PySide6.QtSvg import QSvgRenderer
+
+    renderer = QSvgRenderer(str(path))
+    assert renderer.isValid()
+    image = QImage(*size, QImage.Format.Format_ARGB32)
+    image.fill(QColor("white"))
+    painter = QPainter(image)
+    renderer.render(painter)
+    painter.end()
+    return image
+
+
+def _bad_blocks(a: QImage, b: QImage, block: int = 16, tolerance: float = 24) -> int:
+    """Squares whose mean grey level differs a lot: a piece missing or painted out of place."""
+    ga, gb = _pixels(a).astype(float).mean(axis=2), _pixels(b).astype(float).mean(axis=2)
+    assert ga.shape == gb.shape
+    h, w = (n // block for n in ga.shape)
+
+    def means(g):
+        return g[: h * block, : w * block].reshape(h, block, w, block).mean(axis=(1, 3))
+
+    return int((np.abs(means(ga) - means(gb)) > tolerance).sum())
+
+
+needs_poppler = pytest.mark.skipif(
+    not all(shutil.which(t) for t in ("pdfinfo", "pdftoppm", "pdftotext")),
+    reason="needs poppler-utils",
+)
 
 
 @pytest.fixture(scope="module")
@@ -135,30 +197,114 @@ def test_solved_renders_the_solution_state(capsys, qapp, tmp_path):
     assert plain != solved
 
 
-def test_sheet_is_one_pdf_per_lesson_with_one_page_per_exercise(capsys, qapp, tmp_path):
-    rc, out, err = _run(capsys, "--sheet", "--out", tmp_path, "--size", SIZE_ARG, "--lang", "cs")
+@pytest.fixture(scope="module")
+def sheets(qapp, tmp_path_factory):
+    """Every hand-out in Czech, once, with where write_sheet put things on each page."""
+    out = tmp_path_factory.mktemp("sheets")
+    layouts: dict[str, list] = {}
+    write_sheet = screenshot.write_sheet
+
+    def recording(path, lesson, *args, **kwargs):
+        return write_sheet(path, lesson, *args, layout=layouts.setdefault(lesson.id, []), **kwargs)
+
+    stdout, stderr = io.StringIO(), io.StringIO()
+    with pytest.MonkeyPatch.context() as mp, contextlib.redirect_stdout(stdout), \
+            contextlib.redirect_stderr(stderr):  # fmt: skip
+        mp.setattr(screenshot, "write_sheet", recording)
+        rc = screenshot.main(["--sheet", "--out", str(out), "--size", SIZE_ARG, "--lang", "cs"])
+    return rc, out, stdout.getvalue(), stderr.getvalue(), layouts
+
+
+@needs_poppler
+def test_sheet_is_one_pdf_per_lesson_with_one_page_per_exercise(sheets):
+    rc, out, stdout, err, _layouts = sheets
     assert rc == 0, err
     with_exercises = [le for le in SHIPPED if le.exercises]
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+    assert sorted(p.name for p in out.iterdir()) == sorted(
         screenshot.sheet_name(le.id) for le in with_exercises
     )
     for lesson in with_exercises:
-        path = tmp_path / screenshot.sheet_name(lesson.id)
+        path = out / screenshot.sheet_name(lesson.id)
         assert path.read_bytes().startswith(b"%PDF")
         assert _pdf_pages(path) == len(lesson.exercises), lesson.id
     pages = sum(len(le.exercises) for le in with_exercises)
-    assert f"({pages} pages)" in out
+    assert f"({pages} pages)" in stdout
+
+
+def test_sheet_figure_is_the_canvas_large_and_readable(sheets):
+    _rc, _out, _stdout, _err, layouts = sheets
+    for lesson in (le for le in SHIPPED if le.exercises):
+        pages = layouts[lesson.id]
+        assert len(pages) == len(lesson.exercises)
+        for k, page in enumerate(pages, 1):
+            where = f"{lesson.id} page {k}"
+            assert page.page_mm == pytest.approx((210, 297), abs=0.5), where  # A4 portrait
+            # The canvas, and the matrix panel under it: not the palette, stack or analysis.
+            assert page.parts == ("canvas2d", "matrixPanel"), where
+            x, _y, w, h = page.figure_mm
+            assert w >= 0.6 * page.page_mm[0], where
+            assert h >= 0.3 * page.page_mm[1], where
+            assert page.text_pt >= 10, f"{where}: the figure's text prints at {page.text_pt} pt"
+
+
+@needs_poppler
+def test_sheet_pages_show_the_figure_and_the_text(sheets, tmp_path):
+    _rc, out, _stdout, _err, layouts = sheets
+    dpi = 50
+    px_per_mm = dpi / 25.4
+    for lesson in (le for le in SHIPPED if le.exercises):
+        path = out / screenshot.sheet_name(lesson.id)
+        for k, (step, page) in enumerate(zip(lesson.exercises, layouts[lesson.id]), 1):
+            where = f"{lesson.id} page {k}"
+            image = _pdf_page_image(path, k, dpi, tmp_path)
+            assert image.width() == pytest.approx(210 * px_per_mm, abs=2), where
+            x, y, w, h = (round(v * px_per_mm) for v in page.figure_mm)
+            region = _pixels(image)[y : y + h, x : x + w].astype(int)
+            ink = region.min(axis=2) < 240
+            assert ink.mean() > 0.05, f"{where}: the figure region is nearly blank"
+            cols, rows = np.nonzero(ink.any(axis=0))[0], np.nonzero(ink.any(axis=1))[0]
+            assert cols[-1] - cols[0] >= 0.95 * w and rows[-1] - rows[0] >= 0.95 * h, where
+            assert _has_colour(image.copy(x, y, w, h), style.COLORS["shape"], min_pixels=20), (
+                f"{where}: no shape in the figure"
+            )
+            # The figure's text as printed: poppler's word boxes are as tall as the font's
+            # ascent + descent; the footer, set at SHEET_SMALL_PT, says how much that is.
+            words = _pdf_words(path, k)
+            pt = 72 / 25.4
+            top, bottom = page.figure_mm[1] * pt, (page.figure_mm[1] + page.figure_mm[3]) * pt
+            footer = [b for b in words if b[1] > bottom + 10 and b[4] == "TransformLab"]
+            em = (footer[-1][3] - footer[-1][1]) / screenshot.SHEET_SMALL_PT
+            sizes = np.array(
+                sorted(
+                    (b[3] - b[1]) / em
+                    for b in words
+                    if top <= b[1]
+                    and b[3] <= bottom
+                    # not the y axis' title: turned on its side, its box is wider than tall
+                    and not (len(b[4]) == 1 and b[2] - b[0] > b[3] - b[1])
+                )
+            )
+            assert len(sizes) >= 15, where
+            assert np.median(sizes) >= 10, f"{where}: the figure's text is {np.median(sizes)} pt"
+            # The canvas' vertex names are a size smaller than the lab's text (in Czech, whose
+            # wider toolbar keeps the canvas at 620 px, they print at 9.3 pt), a matrix's index
+            # smaller still: nothing like the 6 pt of the whole lab shrunk onto the page.
+            assert np.mean(sizes >= 9.95) >= 0.75, where
+            assert sizes[0] >= 8, f"{where}: some of the figure's text is {sizes[0]:.1f} pt"
+            text = _pdf_text(path, k)
+            assert lesson.title("cs") in text, where  # a title on every page
+            assert " ".join(step.title("cs").split()[:2]) in text, where
+            assert re.search(rf"\b{k}\s*/\s*{len(lesson.exercises)}\b", text), where
 
 
 def test_svg_parses_has_paths_and_renders_the_shape(capsys, qapp, tmp_path):
-    from PySide6.QtSvg import QSvgRenderer
-
     lesson, step = EXERCISES[0]
-    rc, _out, err = _run(
-        capsys, lesson.id, "--step", step.index, "--format", "svg", "--out", tmp_path,
-        "--size", SIZE_ARG,
-    )  # fmt: skip
-    assert rc == 0, err
+    for fmt in ("svg", "png"):
+        rc, _out, err = _run(
+            capsys, lesson.id, "--step", step.index, "--format", fmt, "--out", tmp_path,
+            "--size", SIZE_ARG,
+        )  # fmt: skip
+        assert rc == 0, err
     path = tmp_path / screenshot.file_name(lesson.id, step.index, "svg")
     root = ET.parse(path).getroot()
     assert root.tag.endswith("svg")
@@ -168,22 +314,44 @@ def test_svg_parses_has_paths_and_renders_the_shape(capsys, qapp, tmp_path):
     assert any(
         shape in (el.get("stroke", "") + el.get("fill", "")).lower() for el in root.iter()
     ), "the shape's colour is not in the SVG"
-    renderer = QSvgRenderer(str(path))
-    assert renderer.isValid()
-    image = QImage(*SIZE, QImage.Format.Format_ARGB32)
-    image.fill(QColor("white"))
-    painter = QPainter(image)
-    renderer.render(painter)
-    painter.end()
+    image = _svg_raster(path, SIZE)
     _assert_not_blank(image)
     assert _has_colour(image, style.COLORS["shape"])
+    # What the SVG shows is what the PNG (the screen) shows: nothing spills out of a scroll
+    # area, a list or a tab bar, even in QtSvg, which ignores clip-path.
+    png = QImage(str(tmp_path / screenshot.file_name(lesson.id, step.index, "png")))
+    assert _bad_blocks(png, image) == 0
 
 
+@pytest.mark.parametrize("size", [SIZE, screenshot.DEFAULT_SIZE, (1100, 1300)])
+def test_svg_declares_the_size_asked_for(capsys, qapp, tmp_path, size):
+    from PySide6.QtCore import QSize
+    from PySide6.QtSvg import QSvgRenderer
+
+    fig = tmp_path / "fig.svg"
+    argv = ["--stack", "T(3,2) R(90deg) T(-3,-2)", "--out", fig]
+    if size != screenshot.DEFAULT_SIZE:
+        argv += ["--size", f"{size[0]}x{size[1]}"]
+    rc, out, err = _run(capsys, *argv)
+    assert rc == 0, err
+    assert f"{size[0]}x{size[1]} SVG" in out
+    root = ET.parse(fig).getroot()
+    assert (root.get("width"), root.get("height")) == (str(size[0]), str(size[1]))
+    assert root.get("viewBox").split() == ["0", "0", str(size[0]), str(size[1])]
+    assert QSvgRenderer(str(fig)).defaultSize() == QSize(*size)
+
+
+@needs_poppler
 def test_pdf_format_is_one_page(capsys, qapp, tmp_path):
     lesson, step = EXERCISES[0]
     rc, *_ = _run(capsys, lesson.id, "--step", step.index, "--format", "pdf", "--out", tmp_path)
     assert rc == 0
-    assert _pdf_pages(tmp_path / screenshot.file_name(lesson.id, step.index, "pdf")) == 1
+    path = tmp_path / screenshot.file_name(lesson.id, step.index, "pdf")
+    assert _pdf_pages(path) == 1
+    image = _pdf_page_image(path, 1, 50, tmp_path)
+    assert image.width() > image.height()  # the whole lab, on a landscape page
+    _assert_not_blank(image, min_colours=16)
+    assert _has_colour(image, style.COLORS["shape"], min_pixels=10)
 
 
 def test_lessons_can_be_named_by_path_or_id(capsys, qapp, tmp_path):
