@@ -27,6 +27,7 @@ from state.formatting import format_number
 from state.i18n import language, register, tr
 from transforms.analysis import analyze
 from widgets import analysis_i18n, style
+from widgets.binding import subscribe
 from widgets.matrix_panel import (
     TRANSPOSE,
     MatrixFigure,
@@ -305,16 +306,7 @@ class QtAnalysisPanel(QWidget):
             (wb.settings_changed, self._on_settings_change),
             (wb.step_changed, self._on_step_change),
         ]
-        for signal, handler in links:
-            signal.connect(handler)
-
-        # state/ signals hold plain Python callbacks; once Qt deleted this widget they must
-        # not reach it, or the next edit raises "Internal C++ object already deleted".
-        def disconnect(*_):
-            for signal, handler in links:
-                signal.disconnect(handler)
-
-        self.destroyed.connect(disconnect)
+        subscribe(self, links)
 
     # -- state -> view --
 

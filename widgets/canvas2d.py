@@ -22,7 +22,6 @@ from __future__ import annotations
 import functools
 import itertools
 import math
-import weakref
 
 import numpy as np
 import pyqtgraph as pg
@@ -69,6 +68,7 @@ from transforms import homogeneous
 from transforms.analysis import inverse
 from transforms.errors import SingularMatrixError
 from widgets import analysis_i18n, style
+from widgets.binding import subscribe
 
 
 def _number(x: float, decimals: int, exact: bool) -> str:
@@ -219,26 +219,6 @@ def _rect_of(points: np.ndarray) -> QRectF | None:
         return None
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     return QRectF(QPointF(lo[0], lo[1]), QPointF(hi[0], hi[1]))
-
-
-def _subscribe(widget: QWidget, pairs) -> None:
-    """Connect document signals to a widget's handlers, and drop them when the widget dies.
-
-    The document outlives its views (a test, or a tab that is rebuilt), and its plain-Python
-    signals would otherwise keep calling into a deleted C++ widget.
-    """
-    widget._subscriptions = list(pairs)
-    for signal, handler in widget._subscriptions:
-        signal.connect(handler)
-    # Weak: a strong reference from the C++ connection would keep the wrapper alive forever.
-    ref = weakref.ref(widget)
-
-    def drop(*_):
-        alive = ref()
-        for signal, handler in getattr(alive, "_subscriptions", ()):
-            signal.disconnect(handler)
-
-    widget.destroyed.connect(drop)
 
 
 # ---- scene items: one per kind of thing, each painting all its pieces at once -------------
@@ -558,7 +538,7 @@ class QtCanvas2D(QWidget):
         layout.addLayout(self._toolbar)
         layout.addWidget(self.plot, 1)
 
-        _subscribe(
+        subscribe(
             self,
             [
                 (workbench.stack_changed, self._on_stack_change),
@@ -1393,7 +1373,7 @@ class QtVertexTable(QWidget):
         layout.addWidget(self.point_list, 1)
         layout.addWidget(self.remove_point_button)
 
-        _subscribe(
+        subscribe(
             self,
             [
                 (workbench.shape_changed, self._fill),

@@ -49,6 +49,7 @@ from PySide6.QtWidgets import (
 from state.formatting import format_matrix, format_number
 from state.i18n import register, tr
 from widgets import style
+from widgets.binding import subscribe
 
 register(
     {
@@ -653,16 +654,7 @@ class QtMatrixPanel(QWidget):
             (wb.settings_changed, self._on_settings_change),
             (wb.step_changed, self._on_step_change),
         ]
-        for signal, handler in links:
-            signal.connect(handler)
-
-        # state/ signals hold plain Python callbacks; once Qt deleted this widget they must
-        # not reach it, or the next edit raises "Internal C++ object already deleted".
-        def disconnect(*_):
-            for signal, handler in links:
-                signal.disconnect(handler)
-
-        self.destroyed.connect(disconnect)
+        subscribe(self, links)
 
     # -- state -> view --
 

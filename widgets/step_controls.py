@@ -14,7 +14,6 @@ label and never relays the window out.
 from __future__ import annotations
 
 import math
-import weakref
 
 from PySide6.QtCore import QElapsedTimer, QSize, Qt, QTimer
 from PySide6.QtGui import QKeySequence, QPainter, QPalette, QShortcut
@@ -33,6 +32,7 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.i18n import tr
+from widgets.binding import subscribe
 
 READING_TEXTS = {
     "fixed": "The object moves in fixed axes (read M right to left)",
@@ -75,26 +75,6 @@ i18n.register(
 )
 
 FRAME_MS = 16  # about 60 Hz
-
-
-def _subscribe(widget: QWidget, pairs) -> None:
-    """Connect document signals to a widget's handlers, and drop them when the widget dies.
-
-    The document outlives its views (a test, or a tab that is rebuilt), and its plain-Python
-    signals would otherwise keep calling into a deleted C++ widget.
-    """
-    widget._subscriptions = list(pairs)
-    for signal, handler in widget._subscriptions:
-        signal.connect(handler)
-    # Weak: a strong reference from the C++ connection would keep the wrapper alive forever.
-    ref = weakref.ref(widget)
-
-    def drop(*_):
-        alive = ref()
-        for signal, handler in getattr(alive, "_subscriptions", ()):
-            signal.disconnect(handler)
-
-    widget.destroyed.connect(drop)
 
 
 class _StepLabel(QWidget):
@@ -241,7 +221,7 @@ class QtStepControls(QWidget):
         self._clock = QElapsedTimer()
         self._play_from = 0.0
 
-        _subscribe(
+        subscribe(
             self,
             [
                 (workbench.stack_changed, self._on_stack_change),
