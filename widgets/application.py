@@ -55,11 +55,21 @@ def apply_theme(app: QApplication, theme: str) -> None:
     if theme == "dark":
         app.setStyle("Fusion")
         app.setPalette(style.dark_palette())
-    elif theme == "light":
+        app.setStyleSheet(DARK_INDICATORS)
+        return
+    app.setStyleSheet("")
+    if theme == "light":
         app.setStyle("Fusion")
-        app.setPalette(app.style().standardPalette())
-    else:
-        app.setPalette(app.style().standardPalette())
+    app.setPalette(app.style().standardPalette())
+
+
+# Fusion draws an unchecked box with the window colour darkened, which vanishes on a dark
+# window; the ticked state keeps Fusion's own mark.
+DARK_INDICATORS = (
+    "QCheckBox::indicator:unchecked, QAbstractItemView::indicator:unchecked {"
+    " border: 1px solid #8c8c8c; border-radius: 2px; background: #19191c;"
+    " width: 12px; height: 12px; }"
+)
 
 
 def build_main_window(args, *, lessons: bool = True):
