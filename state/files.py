@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import os
 import tempfile
 import time
@@ -39,7 +40,13 @@ def workbench_to_dict(wb: Workbench) -> dict:
         "stack": wb.stack.to_text(),
         "shape": {"name": wb.shape.name, "vertices": [list(v) for v in wb.shape.vertices]},
         "points": [
-            {"x": p.x, "y": p.y, "w": p.w, **({"name": p.name} if p.name else {})}
+            {
+                "x": p.x,
+                "y": p.y,
+                "w": p.w,
+                **({"z": p.z} if p.z else {}),
+                **({"name": p.name} if p.name else {}),
+            }
             for p in wb.points
         ],
         "settings": dataclasses.asdict(wb.settings),
@@ -79,6 +86,8 @@ def upgrade(data: dict) -> dict:
             f"the file was written by a newer TransformLab (format version {version}; "
             f"this one reads up to {VERSION}): please update the app"
         )
+    if version < VERSION and version not in _MIGRATIONS:
+        raise FileFormatError(f"unknown format version {version}; this one reads 0 to {VERSION}")
     while version < VERSION:
         data = _MIGRATIONS[version](data)
         version = data["version"]
@@ -105,10 +114,18 @@ def apply_dict(wb: Workbench, data: dict, *, undoable: bool = True) -> None:
                 float(p["x"]),
                 float(p["y"]),
                 float(p.get("w", 1.0)),
+                float(p.get("z", 0.0)),
                 name=str(p["name"]) if p.get("name") else None,
             )
             for p in data.get("points", [])
         )
+        if not all(math.isfinite(c) for v in verts for c in v):
+            raise FileFormatError("'shape' has a vertex that is not a finite number")
+        for i, p in enumerate(points, start=1):
+            if not all(math.isfinite(c) for c in (p.x, p.y, p.z)) or p.w not in (0.0, 1.0):
+                raise FileFormatError(
+                    f"'points' entry {i} needs finite coordinates and w = 1 (point) or 0 (vector)"
+                )
         known = {f.name for f in dataclasses.fields(WorkbenchSettings)}
         raw = data.get("settings", {}) or {}
         unknown = set(raw) - known
@@ -123,16 +140,13 @@ def apply_dict(wb: Workbench, data: dict, *, undoable: bool = True) -> None:
         raise FileFormatError(f"damaged workbench file: {exc}") from None
     name = shape.get("name")
     shape_obj = Shape2D(name if isinstance(name, str) else None, verts)
+    new = (stack, shape_obj, points, settings)
     if undoable:
-        wb.set_stack(stack, "Open file")
-        wb._push(wb._set_shape, wb.shape, shape_obj, "Open file")
-        wb.set_points(points, "Open file")
-        wb._push(wb._set_settings, wb.settings, settings, "Open file")
+        # One intent, one undo step: Undo after Open brings back all of the previous work.
+        old = (wb.stack, wb.shape, wb.points, wb.settings)
+        wb._push(wb._set_document, old, new, "Open file")
     else:
-        wb._set_stack(stack)
-        wb._set_shape(shape_obj)
-        wb._set_points(points)
-        wb._set_settings(settings)
+        wb._set_document(new)
     wb.set_step(step)
 
 

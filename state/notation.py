@@ -336,6 +336,9 @@ _CS = {
     "{block} is a {dim}D block but the stack is {stack_dim}D": "{block} je {dim}D blok, ale "
     "zásobník je {stack_dim}D",
 }
+_CS["the expression is nested too deeply to read; simplify it"] = (
+    "výraz je vnořený příliš hluboko; zjednodušte ho"
+)
 i18n.register(_CS)
 
 
@@ -1294,7 +1297,7 @@ def _declared(dim: int | None) -> _Text | str:
     return _t("the stack was declared {dim}D", dim=dim) if dim else ""
 
 
-def parse_stack(text: str, dim: int | None = None, angle_unit: str = "deg") -> Stack:
+def _parse_stack(text: str, dim: int | None = None, angle_unit: str = "deg") -> Stack:
     """Parse stack text (written order) into a Stack (application order)."""
     if dim not in (None, 2, 3):
         raise ValueError(f"dim must be 2, 3 or None, not {dim!r}")
@@ -1329,7 +1332,7 @@ def parse_stack(text: str, dim: int | None = None, angle_unit: str = "deg") -> S
     return Stack(tuple(reversed(written)), dim_ref[0] or 2)
 
 
-def parse_block(text: str, dim: int | None = None, angle_unit: str = "deg") -> Block:
+def _parse_block(text: str, dim: int | None = None, angle_unit: str = "deg") -> Block:
     """Parse exactly one block (``~`` and ``^-1`` allowed)."""
     if dim not in (None, 2, 3):
         raise ValueError(f"dim must be 2, 3 or None, not {dim!r}")
@@ -1345,7 +1348,7 @@ def parse_block(text: str, dim: int | None = None, angle_unit: str = "deg") -> B
     return block
 
 
-def evaluate_expression(text: str, angle: bool = False, angle_unit: str = "deg") -> float:
+def _evaluate_expression(text: str, angle: bool = False, angle_unit: str = "deg") -> float:
     """The value of one parameter expression; for an angle, in radians."""
     p = _Parser(text, angle_unit)
     if p.at("end"):
@@ -1797,3 +1800,31 @@ class Stack:
             and len(self.blocks) == len(other.blocks)
             and all(a.equivalent(b, tol) for a, b in zip(self.blocks, other.blocks))
         )
+
+
+def _too_deep(text: str) -> NotationError:
+    return NotationError(1, "the expression is nested too deeply to read; simplify it")
+
+
+def parse_stack(text: str, dim: int | None = None, angle_unit: str = "deg") -> Stack:
+    """Parse the notation into a Stack (see DESIGN.md, "The stack notation")."""
+    try:
+        return _parse_stack(text, dim, angle_unit)
+    except RecursionError:
+        # Thousands of nested brackets or signs exhaust Python's stack in the recursive
+        # descent; that is bad input like any other, not a crash.
+        raise _too_deep(text) from None
+
+
+def parse_block(text: str, dim: int | None = None, angle_unit: str = "deg") -> Block:
+    try:
+        return _parse_block(text, dim, angle_unit)
+    except RecursionError:
+        raise _too_deep(text) from None
+
+
+def evaluate_expression(text: str, angle: bool = False, angle_unit: str = "deg") -> float:
+    try:
+        return _evaluate_expression(text, angle, angle_unit)
+    except RecursionError:
+        raise _too_deep(text) from None

@@ -87,8 +87,12 @@ class UndoStack:
             if self._clean_index == len(self._done):
                 self._clean_index = None
             if self._done[-1].is_noop():
-                # A drag or a field visit that ended where it started is no step at all.
+                # A drag or a field visit that ended where it started is no step at all; the
+                # run is closed so that moving on cannot merge into the step before it.
                 self._done.pop()
+                self.changed.emit()
+                self._merge_open = False
+                return
         else:
             self._done.append(command)
             if len(self._done) > self._limit:

@@ -57,6 +57,9 @@ i18n.register(
         "Open file": "Otevření souboru",
         "Open lesson step": "Otevření kroku lekce",
         "Show solution": "Zobrazit řešení",
+        "the product of these blocks overflows (an entry becomes infinite); use smaller values": (
+            "součin těchto bloků přeteče (některý prvek je nekonečný); použijte menší hodnoty"
+        ),
     }
 )
 
@@ -294,6 +297,14 @@ class Workbench:
         old, self.settings = self.settings, settings
         self.settings_changed.emit(old, settings)
 
+    def _set_document(self, values) -> None:
+        """Stack, shape, points and settings at once (opening a file is one undo step)."""
+        stack, shape, points, settings = values
+        self._set_stack(stack)
+        self._set_shape(shape)
+        self._set_points(points)
+        self._set_settings(settings)
+
     def set_step(self, step: float | None) -> None:
         """Scrub the step-through (not an undo step: it only changes what is shown)."""
         if step is not None:
@@ -319,6 +330,15 @@ class Workbench:
         if stack.blocks and stack.dim != self.dim:
             raise NotationError(1, f"this workbench is {self.dim}D but the stack is {stack.dim}D")
         stack = dataclasses.replace(stack, dim=self.dim)
+        with np.errstate(over="ignore", invalid="ignore"):
+            finite = all(np.all(np.isfinite(m)) for m in stack.prefix_matrices())
+        if stack.blocks and not finite:
+            # Each block is finite, but e.g. S(1e308, 1) twice overflows: nothing could be drawn.
+            raise NotationError(
+                1,
+                "the product of these blocks overflows (an entry becomes infinite); "
+                "use smaller values",
+            )
         self._push(self._set_stack, self.stack, stack, label, merge_key)
 
     def set_stack_text(self, text: str, merge_key=None) -> None:

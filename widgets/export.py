@@ -23,6 +23,7 @@ pyqtgraph's own SVG exporter fails on PySide6 >= 6.11 (HEADLESS.md); this path d
 from __future__ import annotations
 
 import logging
+import os
 import re
 from pathlib import Path
 
@@ -713,7 +714,7 @@ def fitted_rect(inner: QSize, outer: QSize) -> QRectF:
     return QRectF((outer.width() - w) / 2, (outer.height() - h) / 2, w, h)
 
 
-def write_png(widget: QWidget, path, size: QSize | None = None) -> Path:
+def _write_png_to(widget: QWidget, path, size: QSize | None = None) -> Path:
     """The widget's pixels, ``size`` (default: the widget's size) large: a widget that could not
     be made that small is scaled down to fit, on its window colour, never distorted."""
     path = Path(path)
@@ -738,7 +739,7 @@ def write_png(widget: QWidget, path, size: QSize | None = None) -> Path:
 _SVG_SIZE = re.compile(rb'(<svg\b[^>]*?)\swidth="[^"]*"\s+height="[^"]*"', re.S)
 
 
-def write_svg(
+def _write_svg_to(
     widget: QWidget, path, size: QSize | None = None, title: str = "TransformLab"
 ) -> Path:
     """The widget as an SVG drawing declared ``size`` pixels large (default: the widget's
@@ -783,7 +784,7 @@ def write_svg(
     return path
 
 
-def write_pdf(widget: QWidget, path, title: str = "TransformLab") -> Path:
+def _write_pdf_to(widget: QWidget, path, title: str = "TransformLab") -> Path:
     """The widget on one landscape A4 page, as large as fits."""
     path = Path(path)
     writer = QPdfWriter(str(path))
@@ -801,6 +802,36 @@ def write_pdf(widget: QWidget, path, title: str = "TransformLab") -> Path:
     finally:
         painter.end()
     return path
+
+
+def _atomically(path, write) -> Path:
+    """Write through a temporary file beside ``path``: a crash or a full disk mid-write
+    leaves the old hand-out in place, never half of a new one."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        reason = exc.strerror or str(exc).replace(str(tmp), str(path))
+        raise OSError(f"could not write {path}: {reason}") from None
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_png(widget: QWidget, path, size: QSize | None = None) -> Path:
+    return _atomically(path, lambda tmp: _write_png_to(widget, tmp, size))
+
+
+def write_svg(widget: QWidget, path, size: QSize | None = None, title: str = "TransformLab"):
+    return _atomically(path, lambda tmp: _write_svg_to(widget, tmp, size, title))
+
+
+def write_pdf(widget: QWidget, path, title: str = "TransformLab") -> Path:
+    return _atomically(path, lambda tmp: _write_pdf_to(widget, tmp, title))
 
 
 def export_widget(widget: QWidget, path, fmt: str | None = None, size: QSize | None = None) -> Path:

@@ -102,3 +102,47 @@ def test_autosave_round_trip(tmp_path):
 def test_atomic_write_leaves_no_temporary_files(tmp_path):
     files.write_json_atomic(tmp_path / "a.tlab", {"x": 1})
     assert [p.name for p in tmp_path.iterdir()] == ["a.tlab"]
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        ('"shape": {"vertices": [[NaN, 0]]}', "not a finite number"),
+        ('"shape": {"vertices": [[0, 0]]}, "points": [{"x": 1, "y": 1, "w": 0.5}]', "w = 1"),
+    ],
+)
+def test_bad_values_are_refused_before_anything_changes(tmp_path, extra, message):
+    path = tmp_path / "bad.tlab"
+    path.write_text(
+        '{"format": "transformlab-workbench", "version": 1, "stack": "T(5, 5)", ' + extra + "}"
+    )
+    wb = Workbench()
+    wb.set_stack_text("R(30deg)")
+    before = (wb.stack, wb.shape, wb.points)
+    with pytest.raises(files.FileFormatError, match=message):
+        files.open_workbench(path, wb)
+    assert (wb.stack, wb.shape, wb.points) == before
+
+
+def test_unknown_old_version_is_a_clear_error(tmp_path):
+    path = tmp_path / "old.tlab"
+    path.write_text('{"format": "transformlab-workbench", "version": -1}')
+    with pytest.raises(files.FileFormatError, match="unknown format version -1"):
+        files.open_workbench(path, Workbench())
+
+
+def test_opening_is_one_undo_step_and_keeps_z(tmp_path):
+    src = Workbench()
+    src.set_stack_text("S(2, 1)")
+    src.set_shape_name("square")
+    src.set_points([ExtraPoint(1, 2, 1.0, 3.0, name="Q")])
+    src.update_settings(convention="row")
+    path = tmp_path / "a.tlab"
+    files.save_workbench(path, src)
+    wb = Workbench()
+    wb.set_stack_text("R(30deg)")
+    before = (wb.stack, wb.shape, wb.points, wb.settings)
+    files.open_workbench(path, wb)
+    assert wb.points == src.points and wb.points[0].z == 3.0
+    wb.undo_stack.undo()
+    assert (wb.stack, wb.shape, wb.points, wb.settings) == before

@@ -66,3 +66,15 @@ def test_a_drag_back_to_the_start_leaves_no_step():
     stack.push(SetValueCommand(box.set, 0, 1, label="Drag", merge_key="d"))
     stack.push(SetValueCommand(box.set, 1, 0, label="Drag", merge_key="d"))
     assert box.value == 0 and not stack.can_undo
+
+
+def test_moving_on_after_returning_to_the_start_does_not_merge_into_the_step_before():
+    box, stack = Box(), UndoStack()
+    stack.push(SetValueCommand(box.set, 0, 6, label="Drag", merge_key="d"))
+    stack.end_merge()
+    stack.push(SetValueCommand(box.set, 6, 7, label="Drag", merge_key="d"))
+    stack.push(SetValueCommand(box.set, 7, 6, label="Drag", merge_key="d"))  # back to start
+    stack.push(SetValueCommand(box.set, 6, 8, label="Drag", merge_key="d"))
+    assert len(stack) == 2
+    stack.undo()
+    assert box.value == 6

@@ -227,3 +227,21 @@ def test_undo_labels_follow_the_language():
     assert wb.undo_stack.undo_label == "Posunout dolů: Posunutí"
     wb.move_vertex(0, 1, 1)
     assert wb.undo_stack.undo_label == "Posunout vrchol A"
+
+
+def test_overflowing_product_is_refused():
+    wb = make("R(30deg)")
+    before = wb.stack
+    with pytest.raises(NotationError, match="overflows"):
+        wb.set_stack_text("S(1e308, 1) S(1e308, 1)")
+    assert wb.stack == before
+
+
+def test_deep_nesting_is_a_notation_error_not_a_crash():
+    from state.notation import evaluate_expression, parse_stack
+
+    for text in ("T(" + "-" * 5000 + "1, 0)", "T(" + "(" * 5000 + "1" + ")" * 5000 + ", 0)"):
+        with pytest.raises(NotationError, match="nested too deeply"):
+            parse_stack(text)
+    with pytest.raises(NotationError, match="nested too deeply"):
+        evaluate_expression("(" * 5000 + "1" + ")" * 5000)
