@@ -141,6 +141,20 @@ def new_block_mime(text: str) -> QMimeData:
     return mime
 
 
+def splice(before, after) -> tuple[int, int, int]:
+    """(first changed index, rows removed, rows inserted) turning ``before`` into ``after``."""
+    prefix = 0
+    while prefix < min(len(before), len(after)) and before[prefix] == after[prefix]:
+        prefix += 1
+    suffix = 0
+    while (
+        suffix < min(len(before), len(after)) - prefix
+        and before[len(before) - 1 - suffix] == after[len(after) - 1 - suffix]
+    ):
+        suffix += 1
+    return prefix, len(before) - prefix - suffix, len(after) - prefix - suffix
+
+
 class StackItemModel(QAbstractListModel):
     """The blocks of ``workbench.stack`` in application order (row 0 is applied first)."""
 
@@ -371,17 +385,7 @@ class StackItemModel(QAbstractListModel):
         before, after = self._blocks, tuple(new.blocks)
         if before == after:
             return
-        prefix = 0
-        while prefix < min(len(before), len(after)) and before[prefix] == after[prefix]:
-            prefix += 1
-        suffix = 0
-        while (
-            suffix < min(len(before), len(after)) - prefix
-            and before[len(before) - 1 - suffix] == after[len(after) - 1 - suffix]
-        ):
-            suffix += 1
-        removed = len(before) - prefix - suffix
-        inserted = len(after) - prefix - suffix
+        prefix, removed, inserted = splice(before, after)
         if removed and inserted:
             if removed == inserted:
                 self._blocks = after

@@ -54,6 +54,7 @@ from widgets.qt_stack_model import (
     elide_literals,
     numbered_label,
     operation_message,
+    splice,
 )
 from widgets.style import COLORS
 
@@ -120,20 +121,6 @@ register(
         "e.g. {example}": "např. {example}",
     }
 )
-
-
-def splice(before, after) -> tuple[int, int, int]:
-    """(first changed index, rows removed, rows inserted) turning ``before`` into ``after``."""
-    prefix = 0
-    while prefix < min(len(before), len(after)) and before[prefix] == after[prefix]:
-        prefix += 1
-    suffix = 0
-    while (
-        suffix < min(len(before), len(after)) - prefix
-        and before[len(before) - 1 - suffix] == after[len(after) - 1 - suffix]
-    ):
-        suffix += 1
-    return prefix, len(before) - prefix - suffix, len(after) - prefix - suffix
 
 
 class _NumberedDelegate(QStyledItemDelegate):
