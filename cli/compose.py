@@ -254,10 +254,20 @@ def rotation_part(M: np.ndarray) -> tuple[np.ndarray, str | None]:
         )
     # Polar decomposition in the matrix's own dimension, so a 2D mirror's rotation part stays
     # in the plane. A mirror is removed along the least-stretched direction (nearest rotation).
-    U, _, Vt = np.linalg.svd(A)
-    if np.linalg.det(U @ Vt) < 0:
-        U[:, -1] = -U[:, -1]
-    R[:d, :d] = U @ Vt
+    U, s, Vt = np.linalg.svd(A)
+    polar = U @ Vt  # unique for an invertible A, whatever basis the SVD picked
+    if np.linalg.det(polar) < 0:
+        # Remove the mirror along the least-stretched direction n: R = polar·(I − 2·n·nᵀ).
+        # When several directions stretch least (a uniformly scaled mirror) the SVD's pick
+        # among them is arbitrary, so n is taken from the projector onto all of them: the
+        # projection of the coordinate axis it keeps best, the first of equals.
+        least = Vt[np.abs(s - s[-1]) <= 1e-9 * s[0]].T
+        P = least @ least.T
+        keep = np.round(np.linalg.norm(P, axis=0), 9)
+        n = P[:, int(np.argmax(keep))]
+        n = n / np.linalg.norm(n)
+        polar = polar @ (np.eye(d) - 2.0 * np.outer(n, n))
+    R[:d, :d] = polar
     if det < 0:
         note = (
             "the linear part mirrors (det < 0), so it is no rotation; its rotation part is "

@@ -188,13 +188,16 @@ def _singular_reason(A: np.ndarray, projective: bool = False) -> str:
     # Rank n - 1: a left null vector y (yᵀA = 0) says which rows depend on which.
     u, _, _ = np.linalg.svd(A)
     y = u[:, -1]
-    support = [k for k in range(n) if abs(y[k]) > 1e-9 * float(np.max(np.abs(y)))]
+    # Which row is written as the others decides the sentence, so the choice must not hang
+    # on the last bits of an SVD (they differ between BLAS builds): magnitudes are compared
+    # rounded, and among equals the last row is the one expressed.
+    rel = np.abs(y) / float(np.max(np.abs(y)))
+    support = [k for k in range(n) if rel[k] > 1e-9]
     if len(support) == 2:
-        i, j = support
-        relation = _combo(j, {i: float(-y[i] / y[j])})
+        t = support[1]  # two rows: the later one as a multiple of the earlier
     else:
-        t = max(support, key=lambda k: abs(y[k]))
-        relation = _combo(t, {i: float(-y[i] / y[t]) for i in support if i != t})
+        t = max(support, key=lambda k: (round(float(rel[k]), 9), k))
+    relation = _combo(t, {i: float(-y[i] / y[t]) for i in support if i != t})
     return f"det = 0: the rows are dependent ({relation}), so {collapse}"
 
 
@@ -406,11 +409,24 @@ def _axis_angle(R: np.ndarray) -> tuple[np.ndarray, float]:
     # Near 180° the skew part vanishes, but R + Rᵀ - 2·cos·I = 2·(1 - cos)·a·aᵀ still holds
     # the axis a in every non-zero column.
     B = R + R.T - 2.0 * cos * np.eye(3)
-    col = B[:, int(np.argmax(np.linalg.norm(B, axis=0)))]
+    norms = np.round(np.linalg.norm(B, axis=0) / float(np.max(np.linalg.norm(B, axis=0))), 9)
+    col = B[:, int(np.argmax(norms))]  # the first of equal columns, whatever the rounding
     axis = col / np.linalg.norm(col)
-    if float(axis @ skew) < 0:
+    if sin > 1e-9:
+        if float(axis @ skew) < 0:
+            axis = -axis
+    elif _first_significant(axis) < 0:
+        # At 180° the axis and its opposite are the same rotation and the skew part is only
+        # rounding noise: the printed axis gets its first clear component positive.
         axis = -axis
-    return axis, angle
+    return axis + 0.0, angle
+
+
+def _first_significant(v) -> float:
+    for c in v:
+        if abs(c) > 1e-9:
+            return float(c)
+    return 0.0
 
 
 @dataclass(frozen=True, eq=False)

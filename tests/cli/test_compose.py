@@ -340,3 +340,20 @@ def test_app_compose_bad_input_is_one_line_exit_2():
     assert p.returncode == 2
     assert p.stdout == ""
     assert p.stderr == "transformlab compose: column 7: expected ')' after 2 arguments of T\n"
+
+
+def test_rotation_part_of_a_uniform_mirror_is_the_same_under_rounding_noise():
+    # Every direction stretches equally, so the SVD's choice of where to remove the mirror is
+    # arbitrary; the printed rotation part must not be.
+    from cli.compose import rotation_part
+
+    base = np.diag([-2.0, 2.0, 2.0, 1.0])
+    first, _ = rotation_part(base)
+    rng = np.random.default_rng(3)
+    for _ in range(30):
+        noisy = base.copy()
+        noisy[:3, :3] += rng.integers(-3, 4, size=(3, 3)) * np.spacing(3.0)
+        got, _ = rotation_part(noisy)
+        assert np.allclose(got, first, atol=1e-9)
+    assert np.allclose(first[:3, :3].T @ first[:3, :3], np.eye(3))
+    assert np.linalg.det(first[:3, :3]) == pytest.approx(1.0)

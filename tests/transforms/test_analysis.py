@@ -378,3 +378,42 @@ def test_analyze_projective():
     assert a.inverse is not None and a.decomposition is None
     assert "projective" in a.decomposition_reason
     assert isinstance(an.analyze(np.eye(4)).decomposition, an.Decomposition3D)
+
+
+# ---- the wording must not depend on rounding (BLAS builds differ in the last bits) -----------
+
+
+def _nudged(M: np.ndarray, seed: int) -> np.ndarray:
+    """M with every entry moved by a few units in the last place, as another BLAS might."""
+    rng = np.random.default_rng(seed)
+    steps = rng.integers(-3, 4, size=M.shape)
+    return M + steps * np.spacing(np.abs(M) + 1.0)
+
+
+@pytest.mark.parametrize(
+    ("rows", "sentence"),
+    [
+        ([[1, 0, 1], [0, 1, 1], [1, 1, 2]], "(row 2 = row 0 + row 1)"),
+        ([[1, 0, 1], [0, 1, 1], [-1, 1, 0]], "(row 2 = −row 0 + row 1)"),
+        ([[1, 2, 3], [4, 5, 6], [7, 8, 9]], "(row 1 = 0.5·row 0 + 0.5·row 2)"),
+    ],
+)
+def test_dependent_rows_are_worded_the_same_under_rounding_noise(rows, sentence):
+    # Equal coefficients tie; the last row is the one expressed, whatever the noise says.
+    M = np.eye(4)
+    M[:3, :3] = rows
+    for seed in range(40):
+        linear = _nudged(M[:3, :3], seed)
+        # Nudged entries may leave det barely nonzero; the reason is asked for directly.
+        assert sentence in an._singular_reason(linear), seed
+
+
+@pytest.mark.parametrize("axis", [(1, 1, 0), (1, -1, 0), (0, 1, 1), (1, 1, 1), (-1, 2, 2)])
+def test_half_turn_axis_sign_does_not_follow_rounding_noise(axis):
+    R = m3.rotate_axis(math.pi, axis)[:3, :3]
+    u = np.array(axis, float) / np.linalg.norm(axis)
+    expected = u if next(c for c in u if abs(c) > 1e-9) > 0 else -u
+    for seed in range(40):
+        got, angle = an._axis_angle(_nudged(R, seed))
+        assert angle == pytest.approx(math.pi)
+        assert np.allclose(got, expected, atol=1e-9), (seed, got)

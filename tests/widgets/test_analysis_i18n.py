@@ -40,6 +40,7 @@ STACKS_3D = [
     "S(0, 1, 1)", "S(0, 0, 1)", "S(1, 0, 0)", "S(0, 0, 0)", "S(1, 1, 0) Rx(30deg)",
     "M(1, 2, 3, 0, 2, 4, 6, 0, 0, 1, 1, 0)", "M(1, 2, 3, 0, 2, 4, 6, 0, 3, 6, 9, 0)",
     "M(1, 0, 1, 0, 0, 1, 1, 0, 1, 1, 2, 0)", "M(1, 0, 0, 0, 0, 1, 0, 0, 1, 1, 0, 0)",
+    "M(1, 0, 1, 0, 0, 1, 1, 0, -1, 1, 0, 0)",
     "M(1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0)", "M(1, 0, 0, 0, 2, 0, 0, 0, 3, 0, 0, 0)",
     "M(0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0)", "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 5)",
     "M(1, 2, 3, 0, 0, 0, 0, 0, 4, 5, 6, 0)",
@@ -102,7 +103,8 @@ def test_the_corpus_reaches_every_sentence_shape():
         "the rows are multiples of each other",
         " and row 2 = 3·row 0",
         "the rows are dependent",
-        "= −row 0 + row 2",
+        "(row 2 = row 0 + row 1)",
+        "(row 2 = −row 0 + row 1)",
         "collapses onto a single point",
         "collapses onto a line",
         "collapses onto a plane",
@@ -191,7 +193,7 @@ def test_random_singular_matrices_are_all_translated():
         (
             "M(1, 0, 1, 0, 0, 1, 1, 0, 1, 1, 2, 0)",
             3,
-            "det = 0: řádky jsou lineárně závislé (řádek 1 = −řádek 0 + řádek 2), takže se "
+            "det = 0: řádky jsou lineárně závislé (řádek 2 = řádek 0 + řádek 1), takže se "
             "prostor zploští do roviny",
         ),
     ],
