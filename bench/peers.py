@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QWidget
 
 from state.shapes import vertex_name
 from widgets import style
-from widgets.canvas2d import css_color
+from widgets.workbench.canvas_layers import css_color
 
 
 class QPainterPeer(QWidget):

@@ -143,7 +143,7 @@ def _workbench():
 
 def figure_canvas(app, n: int) -> list[str]:
     from bench.peers import QPainterPeer, make_matplotlib_peer
-    from widgets.canvas2d import QtCanvas2D
+    from widgets.workbench.canvas2d import QtCanvas2D
 
     canvas_wb = _workbench()
     canvas = QtCanvas2D(canvas_wb)

@@ -61,7 +61,7 @@ def load(args: argparse.Namespace):
 def open_window(args: argparse.Namespace, lesson):
     """The main window with the player at ``args.step`` of ``lesson`` (not yet shown)."""
     from widgets.application import build_main_window
-    from widgets.lesson_player import install_lesson_player
+    from widgets.lessons.player import install_lesson_player
 
     window = build_main_window(args)
     # The step the command line asks for wins over the one the student had open last time.

@@ -13,7 +13,7 @@ before the suffix for ``--solved``; a hand-out is ``<lesson-id>.pdf`` (``<lesson
 The images are deterministic too: a fixed window size (``--size``, default 1280x800), the light
 theme, the lab's default display settings apart from what the step sets, no animation, no
 hover, no focus frame and no caret. An image is the whole lab, as a screen shows it; SVG and
-PDF are vectors clipped like the screen (``widgets.export``), and an SVG declares ``--size``
+PDF are vectors clipped like the screen (``widgets.common.export``), and an SVG declares ``--size``
 in pixels. A lab whose panels need more room than ``--size`` is scaled down to fit (a warning
 says so), never distorted.
 
@@ -473,7 +473,7 @@ def write_image(lab, path: Path, fmt: str, size: tuple[int, int], too_small=None
     shows it scaled down to fit (``too_small(lab, needed)`` hears of it), never distorted."""
     from PySide6.QtCore import QSize
 
-    from widgets.export import write_pdf, write_png, write_svg
+    from widgets.common.export import write_pdf, write_png, write_svg
 
     widget = _target(lab)
     if widget.size() != QSize(*size):
@@ -489,16 +489,16 @@ def write_image(lab, path: Path, fmt: str, size: tuple[int, int], too_small=None
 
 
 def render_widget(painter, widget, target=None) -> float:
-    """Paint ``widget`` as vectors, each child clipped as on the screen (``widgets.export``),
+    """Paint ``widget`` as vectors, each child clipped as on the screen (``widgets.common.export``),
     scaled uniformly into ``target``; returns the scale."""
-    from widgets.export import render_vector
+    from widgets.common.export import render_vector
 
     return render_vector(painter, widget, target)
 
 
 def configure_step(lab, step, solved: bool) -> None:
     from state.workbench import WorkbenchSettings
-    from widgets.lesson_apply import apply_solution, apply_step_state
+    from widgets.lessons.apply import apply_solution, apply_step_state
 
     apply_step_state(lab, step, base_settings=WorkbenchSettings())
     if solved and step.exercise is not None:
@@ -650,7 +650,7 @@ def _draw_figure(painter, lab, y: float, width: float, room: float, answer: floa
     from PySide6.QtCore import QRectF, Qt
     from PySide6.QtGui import QColor, QPen
 
-    from widgets.export import render_vector
+    from widgets.common.export import render_vector
 
     scale = width / SHEET_FIGURE_PX  # device units per screen pixel
     parts = _sheet_parts(lab)

@@ -1,7 +1,7 @@
 """Test setup shared by every package's tests.
 
 Runs before any QApplication exists: pyqtgraph caches compiled shaders for the
-whole process, so GL views must share one context (HEADLESS.md). The app's
+whole process, so GL views must share one context (docs/headless.md). The app's
 settings, autosave and progress go to a temporary folder so tests never touch
 a real user's files.
 """

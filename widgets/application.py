@@ -32,7 +32,7 @@ def ensure_application() -> QApplication:
     app = QApplication.instance()
     if app is None:
         # Before the QApplication exists: pyqtgraph caches shaders for the whole process,
-        # so every GL view must share one context (HEADLESS.md).
+        # so every GL view must share one context (docs/headless.md).
         QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
         app = QApplication(sys.argv[:1])
     app.setOrganizationName(ORGANIZATION)
@@ -82,7 +82,7 @@ def build_main_window(args, *, lessons: bool = True):
 
     window = QtMainWindow()
     if lessons:
-        from widgets.lesson_player import install_lesson_player
+        from widgets.lessons.player import install_lesson_player
 
         # Before --stack/--open, so that what the command line asks for wins over the
         # lesson step the student left open last time.
@@ -98,7 +98,7 @@ def build_main_window(args, *, lessons: bool = True):
     return window
 
 
-# As widgets.lesson_player has them; not imported from there, because that import (and
+# As widgets.lessons.player has them; not imported from there, because that import (and
 # reading and checking every lesson file) is what the first frame goes without.
 _LESSON_DOCK_VISIBLE_KEY = "lessons/dock_visible"
 _LESSON_DOCK_SIZE = QSize(440, 600)  # QtLessonPlayer.sizeHint()
@@ -129,7 +129,7 @@ def _lesson_step_to_reopen() -> bool:
 
 
 def _install_lessons(window) -> None:
-    from widgets.lesson_player import install_lesson_player
+    from widgets.lessons.player import install_lesson_player
 
     placeholder = window.lesson_dock.widget()
     try:

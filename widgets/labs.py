@@ -29,7 +29,7 @@ class LabSpec:
 
 
 LABS: list[LabSpec] = [
-    LabSpec("workbench2d", "2D workbench", "widgets.workbench_lab", "QtWorkbenchLab"),
+    LabSpec("workbench2d", "2D workbench", "widgets.workbench.lab", "QtWorkbenchLab"),
 ]
 
 

@@ -466,7 +466,7 @@ class QtMainWindow(QMainWindow):
         return answer == QMessageBox.StandardButton.Discard
 
     def export_dialog(self):
-        from widgets.export import export_dialog
+        from widgets.common.export import export_dialog
 
         export_dialog(self, self.current_lab)
 

@@ -9,14 +9,14 @@ import pytest
 from PySide6.QtGui import QPalette
 from PySide6.QtWidgets import QWidget
 
-import widgets.analysis_panel as analysis_panel
+import widgets.common.analysis_panel as analysis_panel
 from state import i18n
 from state.formatting import format_number
 from state.notation import parse_stack
 from state.workbench import Workbench
 from transforms.analysis import analyze
 from widgets import style
-from widgets.analysis_panel import QtAnalysisPanel
+from widgets.common.analysis_panel import QtAnalysisPanel
 
 SHOTS = Path("/tmp/shots")
 

@@ -20,7 +20,9 @@ from PySide6.QtWidgets import QVBoxLayout, QWidget
 from state.workbench import Workbench
 from transforms import homogeneous
 from widgets import style
-from widgets.canvas2d import QtCanvas2D, QtVertexTable, css_color
+from widgets.workbench.canvas2d import QtCanvas2D
+from widgets.workbench.canvas_layers import css_color
+from widgets.workbench.vertex_table import QtVertexTable
 
 ROTATE_ABOUT_P = "T(3,2) R(90deg) T(-3,-2)"
 SHOTS = Path("/tmp/shots")
@@ -396,7 +398,7 @@ def test_vertex_table_marks_bad_input_and_keeps_the_last_value(qtbot, workbench)
 
 def test_screenshots_light_and_dark(qtbot, workbench):
     """Light and dark screenshots of the lecture's example with its intermediate shapes."""
-    from widgets.step_controls import QtStepControls
+    from widgets.common.step_controls import QtStepControls
 
     SHOTS.mkdir(parents=True, exist_ok=True)
     workbench.set_stack_text(ROTATE_ABOUT_P)

@@ -20,7 +20,7 @@ from PySide6.QtWidgets import QFrame, QListWidget, QListWidgetItem, QScrollArea,
 
 import app
 from cli.screenshot import settle
-from widgets.export import export_widget
+from widgets.common.export import export_widget
 
 PDF_MARGIN_MM = 10  # write_pdf: landscape A4, 10 mm margins, the widget fitted
 PDF_CONTENT_MM = (297 - 2 * PDF_MARGIN_MM, 210 - 2 * PDF_MARGIN_MM)
@@ -137,7 +137,7 @@ def test_svg_declares_the_widget_size_in_pixels(overflowing, tmp_path):
 def test_svg_looks_like_the_screen(lab, tmp_path, caplog):
     widget = lab.export_widget()
     png = QImage(str(export_widget(widget, tmp_path / "lab.png")))
-    with caplog.at_level(logging.WARNING, logger="widgets.export"):
+    with caplog.at_level(logging.WARNING, logger="widgets.common.export"):
         svg = _svg_raster(export_widget(widget, tmp_path / "lab.svg"), png.size())
     assert not caplog.records, "the clipping paint engine failed on something"
     assert _bad_blocks(png, svg) == 0
@@ -147,7 +147,7 @@ def test_svg_looks_like_the_screen(lab, tmp_path, caplog):
 @needs_poppler
 def test_pdf_has_one_page_that_looks_like_the_screen(lab, tmp_path, caplog):
     widget = lab.export_widget()
-    with caplog.at_level(logging.WARNING, logger="widgets.export"):
+    with caplog.at_level(logging.WARNING, logger="widgets.common.export"):
         out = export_widget(widget, tmp_path / "lab.pdf")
     assert not caplog.records, "the clipping paint engine failed on something"
     assert out.read_bytes().startswith(b"%PDF")

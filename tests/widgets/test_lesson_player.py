@@ -19,8 +19,8 @@ from cli import lesson as lesson_cli
 from state import i18n
 from state.lessons import PANELS, SHIPPED_LESSONS_DIR, Lesson, load_lessons
 from state.progress import Progress
-from widgets.lesson_apply import visible_panels
-from widgets.lesson_player import DONE_MARK, SHOWN_MARK, install_lesson_player, lesson_player
+from widgets.lessons.apply import visible_panels
+from widgets.lessons.player import DONE_MARK, SHOWN_MARK, install_lesson_player, lesson_player
 
 SHIPPED = [e for e in load_lessons() if isinstance(e, Lesson)]
 EXERCISES = [(lesson, step) for lesson in SHIPPED for step in lesson.exercises]

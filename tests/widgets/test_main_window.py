@@ -39,7 +39,7 @@ def window(qtbot, tmp_path, monkeypatch):
 
 
 def test_fonts_are_installed(qapp):
-    # Without fonts Qt draws empty boxes and says nothing (HEADLESS.md).
+    # Without fonts Qt draws empty boxes and says nothing (docs/headless.md).
     assert "DejaVu Sans" in QFontDatabase.families()
 
 

@@ -17,7 +17,7 @@ from state.formatting import format_number
 from state.notation import parse_stack
 from state.workbench import Workbench
 from widgets import style
-from widgets.matrix_panel import FORMATS, QtMatrixPanel
+from widgets.common.matrix_panel import FORMATS, QtMatrixPanel
 
 ROTATE_ABOUT_P = "T(3,2) R(90deg) T(-3,-2)"
 M_ABOUT_P = np.array([[0, -1, 5], [1, 0, -1], [0, 0, 1]], dtype=float)
@@ -432,7 +432,7 @@ def tr_literals(path):
 
 
 def test_every_shown_string_has_a_czech_translation():
-    import widgets.matrix_panel as module
+    import widgets.common.matrix_panel as module
 
     strings = tr_literals(module.__file__)
     strings |= set(module._FORMAT_TITLES.values())

@@ -1,4 +1,4 @@
-"""Drag and drop between the palette and the stack, at the three levels of shared/HEADLESS.md:
+"""Drag and drop between the palette and the stack, at the three levels of docs/headless.md:
 
 1. the model's mimeData()/dropMimeData() directly;
 2. the real view, with QDragEnterEvent / QDragMoveEvent / QDropEvent sent to its viewport;
@@ -20,9 +20,9 @@ from PySide6.QtWidgets import QApplication, QHBoxLayout, QWidget
 
 from state.notation import parse_block
 from state.workbench import Workbench
-from widgets.qt_palette import PALETTE_2D
-from widgets.qt_stack_model import MIME_TYPE, StackItemModel, decode_payload, new_block_mime
-from widgets.stack_editor import QtPalette, QtStackEditor
+from widgets.stack.qt_palette import PALETTE_2D
+from widgets.stack.qt_stack_editor import QtPalette, QtStackEditor
+from widgets.stack.qt_stack_model import MIME_TYPE, StackItemModel, decode_payload, new_block_mime
 
 ROTATE_ABOUT_P = "T(3, 2) R(90deg) T(-3, -2)"
 COPY = Qt.DropAction.CopyAction

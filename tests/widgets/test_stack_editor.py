@@ -17,10 +17,10 @@ from PySide6.QtWidgets import QApplication, QLineEdit, QListView, QSlider, QTool
 from state import i18n
 from state.notation import KINDS, parse_block, parse_stack
 from state.workbench import Workbench
-from widgets import icons
-from widgets.qt_palette import PALETTE_2D, PALETTE_3D
-from widgets.qt_stack_model import StackItemModel
-from widgets.stack_editor import HEADER_EN, QtPalette, QtStackEditor
+from widgets.stack import icons
+from widgets.stack.qt_palette import PALETTE_2D, PALETTE_3D
+from widgets.stack.qt_stack_editor import HEADER_EN, QtPalette, QtStackEditor
+from widgets.stack.qt_stack_model import StackItemModel
 
 ROTATE_ABOUT_P = "T(3, 2) R(90deg) T(-3, -2)"
 
@@ -71,7 +71,7 @@ def key(widget, k, modifiers=Qt.KeyboardModifier.NoModifier):
 
 
 def test_a_font_with_the_math_glyphs_is_installed(qapp):
-    # Without fonts Qt draws empty boxes and prints nothing (shared/HEADLESS.md).
+    # Without fonts Qt draws empty boxes and prints nothing (docs/headless.md).
     assert any(f.startswith("DejaVu Sans") for f in QFontDatabase.families())
 
 
@@ -989,7 +989,7 @@ def test_placeholder_is_no_lesson_solution(qtbot):
     from pathlib import Path
 
     from state.lessons import check_step, load_lesson
-    from widgets.stack_editor import TEXT_EXAMPLE
+    from widgets.stack.qt_stack_editor import TEXT_EXAMPLE
 
     editor = QtStackEditor(Workbench())
     qtbot.addWidget(editor)

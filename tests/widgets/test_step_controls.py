@@ -12,8 +12,8 @@ from PySide6.QtWidgets import QApplication, QSizePolicy, QVBoxLayout, QWidget
 
 from state.workbench import Workbench
 from transforms import homogeneous
-from widgets.canvas2d import QtCanvas2D
-from widgets.step_controls import READING_TEXTS, QtStepControls
+from widgets.common.step_controls import READING_TEXTS, QtStepControls
+from widgets.workbench.canvas2d import QtCanvas2D
 
 ROTATE_ABOUT_P = "T(3,2) R(90deg) T(-3,-2)"  # applied: T(-3,-2), then R(90°), then T(3,2)
 
@@ -253,7 +253,7 @@ def _global_rect(widget: QWidget) -> QRect:
 
 @pytest.mark.parametrize("width", [1000, 1280, 1600, 1920])
 def test_step_text_never_runs_into_the_reading_switch(qtbot, width):
-    from widgets.workbench_lab import QtWorkbenchLab
+    from widgets.workbench.lab import QtWorkbenchLab
 
     lab = QtWorkbenchLab()
     qtbot.addWidget(lab)

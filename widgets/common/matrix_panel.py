@@ -7,7 +7,7 @@ an edit formats and measures only the handful of factors a student can actually 
 
 Column vectors (P' = M·P) show M = Bₙ···B₂·B₁; row vectors (P' = P·Mᵀ) show every matrix
 transposed and the product reversed, Mᵀ = B₁ᵀ·B₂ᵀ···Bₙᵀ, which reads left to right in the
-order the blocks are applied. Both are views of the same column-vector state (DESIGN.md).
+order the blocks are applied. Both are views of the same column-vector state (docs/architecture.md).
 
 Copying: text and LaTeX follow the shown convention (Mᵀ for row vectors); NumPy and GLM code
 is always the column-vector M, because that is what ``M @ p`` and ``glm::mat * vec`` expect.
@@ -49,7 +49,7 @@ from PySide6.QtWidgets import (
 from state.formatting import format_matrix, format_number
 from state.i18n import register, tr
 from widgets import style
-from widgets.binding import subscribe
+from widgets.common.binding import subscribe
 
 register(
     {

@@ -4,7 +4,7 @@ The model is a thin adapter over ``Workbench.stack``: it keeps a snapshot of the
 blocks so that Qt's begin/end protocol always sees consistent row counts, writes
 every change back through a workbench intent (so it is undoable) and follows the
 document through ``stack_changed``. All drop logic lives in ``dropMimeData`` so it
-can be tested without a real drag (see shared/HEADLESS.md, "Drag and drop").
+can be tested without a real drag (see docs/headless.md, "Drag and drop").
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from PySide6.QtGui import QFont, QPalette
 from PySide6.QtWidgets import QApplication
 
 from state.i18n import register, tr
-from widgets.icons import block_icon, icon_key
+from widgets.stack.icons import block_icon, icon_key
 
 MIME_TYPE = "application/x-transformlab-block"
 DROP_OPS = ("new", "move")

@@ -50,11 +50,12 @@ class QtWorkbenchLab(QWidget):
 
     def __init__(self, parent=None, dim: int = 2) -> None:
         super().__init__(parent)
-        from widgets.analysis_panel import QtAnalysisPanel
-        from widgets.canvas2d import QtCanvas2D, QtVertexTable
-        from widgets.matrix_panel import QtMatrixPanel
-        from widgets.stack_editor import QtPalette, QtStackEditor
-        from widgets.step_controls import QtStepControls
+        from widgets.common.analysis_panel import QtAnalysisPanel
+        from widgets.common.matrix_panel import QtMatrixPanel
+        from widgets.common.step_controls import QtStepControls
+        from widgets.stack.qt_stack_editor import QtPalette, QtStackEditor
+        from widgets.workbench.canvas2d import QtCanvas2D
+        from widgets.workbench.vertex_table import QtVertexTable
 
         self.setObjectName(self.lab_id)
         self.setAccessibleName(tr("2D workbench"))

@@ -37,7 +37,7 @@ from PySide6.QtWidgets import (
 from state.i18n import register, tr
 from state.notation import NotationError, evaluate_expression
 from state.workbench import replace_param
-from widgets.qt_stack_model import elide_literals, operation_message
+from widgets.stack.qt_stack_model import elide_literals, operation_message
 from widgets.style import COLORS
 
 ANGLE_STEP_DEG = 5.0
@@ -306,7 +306,7 @@ class QtBlockEditor(QWidget):
         return next((r for r in self._rows if r.name == name), None)
 
     def _rebuild(self) -> None:
-        from widgets.qt_stack_model import block_title, subscript
+        from widgets.stack.qt_stack_model import block_title, subscript
 
         block = self._block()
         self._signature = _signature(block)

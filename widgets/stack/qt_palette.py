@@ -14,8 +14,8 @@ from PySide6.QtGui import QDrag, QPalette
 from PySide6.QtWidgets import QAbstractItemView, QListView, QListWidget, QListWidgetItem
 
 from state.i18n import register, tr
-from widgets.icons import block_icon
-from widgets.qt_stack_model import kind_formula, new_block_mime, operation_message
+from widgets.stack.icons import block_icon
+from widgets.stack.qt_stack_model import kind_formula, new_block_mime, operation_message
 from widgets.style import is_dark
 
 
@@ -24,7 +24,7 @@ class PaletteEntry:
     key: str  # stable id, used in objectNames and tests
     title: str  # English; translated with state.i18n.tr when the palette is built
     text: str  # the block it adds, in the stack notation
-    icon: str  # a key of widgets.icons.ICON_KEYS
+    icon: str  # a key of widgets.stack.icons.ICON_KEYS
     note: str = ""  # one more line for the tooltip (English, translated)
     short: str = ""  # the list's label when the title is too long for a narrow column
 
@@ -262,7 +262,7 @@ class QtPalette(QListWidget):
         super().keyPressEvent(event)
 
     def mimeTypes(self) -> list[str]:
-        from widgets.qt_stack_model import MIME_TYPE
+        from widgets.stack.qt_stack_model import MIME_TYPE
 
         return [MIME_TYPE, "text/plain"]
 
@@ -282,5 +282,5 @@ class QtPalette(QListWidget):
 
 
 def _icon_colors(palette: QPalette) -> tuple:
-    """What the icons take from a palette (see widgets.icons.block_icon)."""
+    """What the icons take from a palette (see widgets.stack.icons.block_icon)."""
     return palette.color(QPalette.ColorRole.Text).rgba(), is_dark(palette)

@@ -1,6 +1,6 @@
 """The lesson player in the main window's left dock: outline, step text, exercise, navigation.
 
-The player owns no lab: it configures the main window's labs (``widgets.lesson_apply``),
+The player owns no lab: it configures the main window's labs (``widgets.lessons.apply``),
 listens to the lab's Workbench signals and asks ``state.lessons.check_exercise`` after every
 change, so the check the student sees is the one ``check-lessons`` runs. Progress (ticks,
 hints, the position) lives in ``state.progress`` and is written on every change.
@@ -49,7 +49,7 @@ from state.lessons import (
 from state.progress import Progress
 from state.shapes import vertex_name
 from widgets import style
-from widgets.lesson_apply import apply_solution, apply_step_state, set_visible_panels
+from widgets.lessons.apply import apply_solution, apply_step_state, set_visible_panels
 
 i18n.register(
     {

@@ -32,7 +32,7 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.i18n import tr
-from widgets.binding import subscribe
+from widgets.common.binding import subscribe
 
 READING_TEXTS = {
     "fixed": "The object moves in fixed axes (read M right to left)",

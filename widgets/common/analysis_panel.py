@@ -23,12 +23,13 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from state import analysis_i18n
 from state.formatting import format_number
 from state.i18n import language, register, tr
 from transforms.analysis import analyze
-from widgets import analysis_i18n, style
-from widgets.binding import subscribe
-from widgets.matrix_panel import (
+from widgets import style
+from widgets.common.binding import subscribe
+from widgets.common.matrix_panel import (
     TRANSPOSE,
     MatrixFigure,
     QtProductScroll,

@@ -8,14 +8,13 @@ import re
 import numpy as np
 import pytest
 
-from state import i18n, notation
+from state import analysis_i18n, i18n, notation
+from state.analysis_i18n import translate, translate_label
 from state.notation import NotationError, parse_stack
 from state.workbench import Workbench
 from transforms import analysis
 from transforms.analysis import analyze
 from transforms.errors import SingularMatrixError
-from widgets import analysis_i18n
-from widgets.analysis_i18n import translate, translate_label
 
 # Words of analysis.py's English sentences; none may be left in the Czech.
 ENGLISH = {
@@ -271,7 +270,7 @@ def test_the_module_is_free_of_qt():
 
 
 def panel_texts(qtbot, stack: str, lang: str) -> dict[str, str]:
-    from widgets.analysis_panel import QtAnalysisPanel
+    from widgets.common.analysis_panel import QtAnalysisPanel
 
     i18n.set_language(lang)
     try:

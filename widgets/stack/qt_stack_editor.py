@@ -45,9 +45,15 @@ from PySide6.QtWidgets import (
 )
 
 from state.i18n import register, tr
-from widgets.qt_block_editor import QtBlockEditor, wrap_without_widening
-from widgets.qt_palette import PALETTE_2D, PALETTE_3D, PaletteEntry, QtPalette, palette_entries
-from widgets.qt_stack_model import (
+from widgets.stack.qt_block_editor import QtBlockEditor, wrap_without_widening
+from widgets.stack.qt_palette import (
+    PALETTE_2D,
+    PALETTE_3D,
+    PaletteEntry,
+    QtPalette,
+    palette_entries,
+)
+from widgets.stack.qt_stack_model import (
     MIME_TYPE,
     StackItemModel,
     decode_payload,
