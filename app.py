@@ -14,8 +14,7 @@ import argparse
 import importlib
 import sys
 
-APP_NAME = "TransformLab"
-APP_VERSION = "0.1.0"
+from about import APP_NAME, version
 
 # Sub-command name -> module with add_parser(subparsers) and run(args) -> int.
 # Imported only when used, so the GUI does not pay for the command line.
@@ -28,8 +27,13 @@ SUBCOMMANDS = {
 
 
 def _gui_arguments(parser: argparse.ArgumentParser) -> None:
+    # Lab ids are not imported here (that would import the labs for --help); the window
+    # checks them and says which exist.
     parser.add_argument(
-        "--stack", help='open the 2D workbench with this stack, e.g. "T(3,2) R(90deg)"'
+        "--lab", metavar="LAB", help="open this lab: workbench2d (default), workbench3d, ..."
+    )
+    parser.add_argument(
+        "--stack", help='open the workbench with this stack, e.g. "T(3,2) R(90deg)"'
     )
     parser.add_argument("--lang", choices=("cs", "en"), help="language of the UI and the lessons")
     parser.add_argument("--open", metavar="FILE", help="open a saved workbench (.tlab)")
@@ -41,7 +45,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         description="Geometric transformations in 2D and 3D: matrices, composition, "
         "Euler angles, quaternions.",
     )
-    parser.add_argument("--version", action="version", version=f"{APP_NAME} {APP_VERSION}")
+    parser.add_argument("--version", action="version", version=f"{APP_NAME} {version()}")
     _gui_arguments(parser)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, module_name in SUBCOMMANDS.items():

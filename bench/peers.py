@@ -11,7 +11,7 @@ from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import QWidget
 
-from state.shapes import vertex_name
+from state.workbench.shapes import vertex_name
 from widgets import style
 from widgets.workbench.canvas_layers import css_color
 

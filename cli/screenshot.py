@@ -245,7 +245,7 @@ def _select_lessons(names: list[str], plan: Plan) -> list:
 
 def _stack_plan(args: argparse.Namespace, size: tuple[int, int]) -> Plan:
     from state.notation import NotationError, parse_stack
-    from state.shapes import SHAPES
+    from state.workbench.shapes import SHAPES
 
     for flag, given in (
         ("LESSON", bool(args.lessons)),
@@ -402,11 +402,12 @@ class _Session:
         from PySide6.QtGui import QCursor, QGuiApplication
         from PySide6.QtTest import QTest
 
-        from widgets.labs import lab_spec
+        from state.labs import lab_info
 
         lab = self._labs.get(lab_id)
         if lab is None:
-            lab = lab_spec(lab_id).create(parent=None)
+            info = lab_info(lab_id)
+            lab = info.widget_class()(info, parent=None)
             lab.resize(*size)
             lab.move(0, 0)
             screen = QGuiApplication.primaryScreen()
@@ -463,7 +464,7 @@ def settle(widget) -> None:
 
 
 def _target(lab):
-    return lab.export_widget() if hasattr(lab, "export_widget") else lab
+    return lab.export_widget()
 
 
 def write_image(lab, path: Path, fmt: str, size: tuple[int, int], too_small=None) -> Path:
@@ -497,22 +498,20 @@ def render_widget(painter, widget, target=None) -> float:
 
 
 def configure_step(lab, step, solved: bool) -> None:
-    from state.workbench import WorkbenchSettings
-    from widgets.lessons.apply import apply_solution, apply_step_state
-
-    apply_step_state(lab, step, base_settings=WorkbenchSettings())
-    if solved and step.exercise is not None:
-        apply_solution(lab, step, undoable=False)
+    """The step's state on the lab's default view settings (the same pixels every time)."""
+    lab.reset_view_settings()
+    lab.apply_step(step)
+    exercise = step.exercise
+    if solved and exercise is not None and not exercise.typed:
+        lab.lesson_kind.apply_work(lab.document, exercise.solution_work, "Show solution")
+        lab.undo_stack.clear()
 
 
 def configure_stack(lab, stack, shape: str) -> None:
-    import dataclasses
-
     from state.notation import Stack
-    from state.workbench import WorkbenchSettings
 
-    wb = lab.workbench
-    wb.update_settings(**dataclasses.asdict(WorkbenchSettings()))
+    lab.reset_view_settings()
+    wb = lab.document
     wb.set_stack(stack if stack is not None else Stack((), 2))
     wb.set_shape_name(shape)
     wb.set_points(())

@@ -1,6 +1,7 @@
-"""Saving and opening a workbench, and the autosave that survives a crash.
+"""Saving and opening a lab's document, and the autosave that survives a crash.
 
-A workbench file is JSON with a format name and a version. Older versions are
+A ``.tlab`` file is JSON with a format name, a version, the lab it belongs to and the lab's
+document section (``document.to_dict()``). Older versions are
 upgraded step by step by the functions in ``_MIGRATIONS`` (glue's session
 back-compat pattern); a frozen file of every released version is loaded by the
 tests, so an upgrade never silently breaks a student's saved homework.
@@ -11,47 +12,27 @@ of a save leaves the old file, never half of a new one.
 
 from __future__ import annotations
 
-import dataclasses
 import json
-import math
 import os
 import tempfile
 import time
 from pathlib import Path
 
-from state.notation import NotationError, parse_stack
-from state.workbench import ExtraPoint, Shape2D, Workbench, WorkbenchSettings
-
-FORMAT = "transformlab-workbench"
-VERSION = 1
+FORMAT = "transformlab"
+VERSION = 2
 SUFFIX = ".tlab"
 AUTOSAVE_NAME = "autosave.tlab"
+# Versions 0 and 1 were workbench files under this format name.
+_WORKBENCH_FORMAT = "transformlab-workbench"
 
 
 class FileFormatError(ValueError):
-    """A file that is not a workbench, or a damaged one; the message says where."""
+    """A file that is not a TransformLab file, or a damaged one; the message says where."""
 
 
-def workbench_to_dict(wb: Workbench) -> dict:
-    return {
-        "format": FORMAT,
-        "version": VERSION,
-        "dim": wb.dim,
-        "stack": wb.stack.to_text(),
-        "shape": {"name": wb.shape.name, "vertices": [list(v) for v in wb.shape.vertices]},
-        "points": [
-            {
-                "x": p.x,
-                "y": p.y,
-                "w": p.w,
-                **({"z": p.z} if p.z else {}),
-                **({"name": p.name} if p.name else {}),
-            }
-            for p in wb.points
-        ],
-        "settings": dataclasses.asdict(wb.settings),
-        "step": wb.step,
-    }
+def document_file(lab_id: str, document) -> dict:
+    """The whole file for ``document`` of the lab ``lab_id``."""
+    return {"format": FORMAT, "version": VERSION, "lab": lab_id, "document": document.to_dict()}
 
 
 def _upgrade_v0(data: dict) -> dict:
@@ -61,7 +42,7 @@ def _upgrade_v0(data: dict) -> dict:
     if not isinstance(blocks, list) or not all(isinstance(b, str) for b in blocks):
         raise FileFormatError("'blocks' must be a list of block texts")
     return {
-        "format": FORMAT,
+        "format": _WORKBENCH_FORMAT,
         "version": 1,
         "dim": 2,
         "stack": " ".join(reversed(blocks)),
@@ -72,14 +53,25 @@ def _upgrade_v0(data: dict) -> dict:
     }
 
 
-_MIGRATIONS = {0: _upgrade_v0}
+def _upgrade_v1(data: dict) -> dict:
+    # Version 1 was the 2D workbench's own file. Version 2 names the lab and keeps the
+    # document in its own section; view settings (units, convention, toggles) are no longer
+    # in files: they are the user's preferences, kept by the app.
+    dim = data.get("dim", 2)
+    lab = "workbench3d" if dim == 3 else "workbench2d"
+    document = {k: data[k] for k in ("dim", "stack", "shape", "points", "step") if k in data}
+    return {"format": FORMAT, "version": 2, "lab": lab, "document": document}
+
+
+_MIGRATIONS = {0: _upgrade_v0, 1: _upgrade_v1}
 
 
 def upgrade(data: dict) -> dict:
-    if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise FileFormatError("this is not a TransformLab workbench file (no 'format' entry)")
+    """``data`` as the current version, migrated step by step from older ones."""
+    if not isinstance(data, dict) or data.get("format") not in (FORMAT, _WORKBENCH_FORMAT):
+        raise FileFormatError("this is not a TransformLab file (no 'format' entry)")
     version = data.get("version")
-    if not isinstance(version, int):
+    if not isinstance(version, int) or isinstance(version, bool):
         raise FileFormatError("the file has no whole-number 'version'")
     if version > VERSION:
         raise FileFormatError(
@@ -91,63 +83,88 @@ def upgrade(data: dict) -> dict:
     while version < VERSION:
         data = _MIGRATIONS[version](data)
         version = data["version"]
+    if not isinstance(data.get("lab"), str):
+        raise FileFormatError("the file does not say which lab it belongs to ('lab')")
+    if not isinstance(data.get("document"), dict):
+        raise FileFormatError("the file has no 'document' section")
     return data
 
 
-def apply_dict(wb: Workbench, data: dict, *, undoable: bool = True) -> None:
-    """Load ``data`` into ``wb``; everything is validated before anything changes."""
-    data = upgrade(data)
+def read_document(path: str | os.PathLike) -> tuple[str, dict]:
+    """(lab id, document section) of a saved file; FileFormatError naming the file."""
+    from state.labs import lab_ids
+
+    name = Path(path).name
     try:
-        dim = int(data.get("dim", 2))
-        if dim != wb.dim:
-            raise FileFormatError(f"this is a {dim}D workbench; open it in the {dim}D workbench")
-        try:
-            stack = parse_stack(str(data.get("stack", "")), dim=dim)
-        except NotationError as exc:
-            raise FileFormatError(f"'stack': {exc}") from None
-        shape = data.get("shape") or {}
-        verts = tuple((float(x), float(y)) for x, y in shape.get("vertices", []))
-        if not verts:
-            raise FileFormatError("'shape' has no vertices")
-        points = tuple(
-            ExtraPoint(
-                float(p["x"]),
-                float(p["y"]),
-                float(p.get("w", 1.0)),
-                float(p.get("z", 0.0)),
-                name=str(p["name"]) if p.get("name") else None,
-            )
-            for p in data.get("points", [])
+        data = upgrade(read_json(path))
+    except FileFormatError as exc:
+        raise FileFormatError(f"{name}: {exc}") from None
+    lab = data["lab"]
+    if lab not in lab_ids():
+        raise FileFormatError(
+            f"{name}: the file belongs to the lab {lab!r}, which this TransformLab does not have"
         )
-        if not all(math.isfinite(c) for v in verts for c in v):
-            raise FileFormatError("'shape' has a vertex that is not a finite number")
-        for i, p in enumerate(points, start=1):
-            if not all(math.isfinite(c) for c in (p.x, p.y, p.z)) or p.w not in (0.0, 1.0):
-                raise FileFormatError(
-                    f"'points' entry {i} needs finite coordinates and w = 1 (point) or 0 (vector)"
-                )
-        known = {f.name for f in dataclasses.fields(WorkbenchSettings)}
-        raw = data.get("settings", {}) or {}
-        unknown = set(raw) - known
-        if unknown:
-            raise FileFormatError(f"unknown settings: {', '.join(sorted(unknown))}")
-        settings = dataclasses.replace(WorkbenchSettings(), **raw).validated()
-        step = data.get("step")
-        step = None if step is None else float(step)
+    return lab, data["document"]
+
+
+def load_document(document, data: dict, *, undoable: bool = True, where: str = "") -> None:
+    """Load a document section into ``document``; FileFormatError with the reason."""
+    try:
+        document.load_dict(data, undoable=undoable)
     except FileFormatError:
         raise
     except (TypeError, ValueError, KeyError, AttributeError) as exc:
-        raise FileFormatError(f"damaged workbench file: {exc}") from None
-    name = shape.get("name")
-    shape_obj = Shape2D(name if isinstance(name, str) else None, verts)
-    new = (stack, shape_obj, points, settings)
-    if undoable:
-        # One intent, one undo step: Undo after Open brings back all of the previous work.
-        old = (wb.stack, wb.shape, wb.points, wb.settings)
-        wb._push(wb._set_document, old, new, "Open file")
-    else:
-        wb._set_document(new)
-    wb.set_step(step)
+        prefix = f"{where}: " if where else ""
+        raise FileFormatError(f"{prefix}{exc}") from None
+
+
+def save_document(path: str | os.PathLike, lab_id: str, document) -> None:
+    write_json_atomic(path, document_file(lab_id, document))
+
+
+def open_document(path: str | os.PathLike, lab_id: str, document) -> None:
+    """Open ``path`` into ``document`` of ``lab_id`` (FileFormatError if it is another lab's)."""
+    from state.labs import lab_info
+
+    lab, data = read_document(path)
+    if lab != lab_id:
+        raise FileFormatError(
+            f"{Path(path).name}: this file belongs to the {lab_info(lab).title}, "
+            f"not the {lab_info(lab_id).title}"
+        )
+    load_document(document, data, where=Path(path).name)
+
+
+# ---- the workbench's own names, as tests and older callers use them -------------------------
+
+
+def workbench_lab_id(wb) -> str:
+    return "workbench3d" if wb.dim == 3 else "workbench2d"
+
+
+def workbench_to_dict(wb) -> dict:
+    return document_file(workbench_lab_id(wb), wb)
+
+
+def apply_dict(wb, data: dict, *, undoable: bool = True) -> None:
+    """Load a whole file's ``data`` (any version) into the workbench ``wb``."""
+    data = upgrade(data)
+    if data["lab"] != workbench_lab_id(wb):
+        dim = data["document"].get("dim", 2)
+        raise FileFormatError(f"this is a {dim}D workbench; open it in the {dim}D workbench")
+    load_document(wb, data["document"], undoable=undoable)
+
+
+def save_workbench(path: str | os.PathLike, wb) -> None:
+    save_document(path, workbench_lab_id(wb), wb)
+
+
+def open_workbench(path: str | os.PathLike, wb) -> None:
+    data = read_json(path)
+    try:
+        apply_dict(wb, data)
+    except FileFormatError as exc:
+        raise FileFormatError(f"{Path(path).name}: {exc}") from None
 
 
 def write_json_atomic(path: str | os.PathLike, data: dict) -> None:
@@ -183,32 +200,37 @@ def read_json(path: str | os.PathLike) -> dict:
         ) from None
 
 
-def save_workbench(path: str | os.PathLike, wb: Workbench) -> None:
-    write_json_atomic(path, workbench_to_dict(wb))
-
-
-def open_workbench(path: str | os.PathLike, wb: Workbench) -> None:
-    data = read_json(path)
-    try:
-        apply_dict(wb, data)
-    except FileFormatError as exc:
-        raise FileFormatError(f"{Path(path).name}: {exc}") from None
-
-
 # ---- autosave -----------------------------------------------------------------------------
 
 
-def write_autosave(directory: str | os.PathLike, labs: dict[str, dict], document_path=None):
-    """Record every lab's state; called every few seconds while there are unsaved changes."""
+def write_autosave(directory: str | os.PathLike, labs: dict[str, dict]) -> None:
+    """Record the unsaved labs: ``{lab_id: {"file": document_file(...), "path": ...}}``;
+    called every few seconds while there are unsaved changes."""
     payload = {
         "format": "transformlab-autosave",
-        "version": 1,
+        "version": 2,
         "time": time.time(),
         "pid": os.getpid(),
-        "document_path": str(document_path) if document_path else None,
         "labs": labs,
     }
     write_json_atomic(Path(directory) / AUTOSAVE_NAME, payload)
+
+
+def autosave_entries(data: dict) -> dict[str, tuple[dict, str | None]]:
+    """{lab_id: (the file, upgraded, its path or None)} of an autosave of any version; labs
+    whose entry is damaged are left out."""
+    out = {}
+    version = data.get("version", 1)
+    for lab_id, entry in data.get("labs", {}).items():
+        try:
+            if version == 1:  # a whole workbench file per lab, one path for the window
+                file_data, path = entry, data.get("document_path")
+            else:
+                file_data, path = entry["file"], entry.get("path")
+            out[lab_id] = (upgrade(file_data), path if isinstance(path, str) else None)
+        except (FileFormatError, KeyError, TypeError, AttributeError):
+            continue
+    return out
 
 
 def read_autosave(directory: str | os.PathLike) -> dict | None:

@@ -170,3 +170,9 @@ def _glm(m: np.ndarray, decimals, exact: bool) -> str:
         end = ")" if c == cols - 1 else ","
         lines.append(f"    {values}{end}  // column {c}")
     return "\n".join(lines)
+
+
+def vertex_name(i: int) -> str:
+    """A, B, ..., Z, A1, B1, ... so any number of vertices gets a label."""
+    letter = chr(ord("A") + i % 26)
+    return letter if i < 26 else f"{letter}{i // 26}"

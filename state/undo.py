@@ -136,6 +136,11 @@ class UndoStack:
         self._clean_index = len(self._done)
         self.changed.emit()
 
+    def mark_dirty(self) -> None:
+        """The document differs from every saved state (recovered work, say) until saved."""
+        self._clean_index = None
+        self.changed.emit()
+
     @property
     def is_clean(self) -> bool:
         return self._clean_index == len(self._done)

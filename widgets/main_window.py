@@ -1,4 +1,10 @@
-"""The main window: one tab per lab, a lesson dock, menus, status bar, files and autosave."""
+"""The main window: one tab per lab, a lesson dock, menus, status bar, files and autosave.
+
+It knows labs only through the registry (``state.labs``) and the lab contract
+(``widgets.common.lab.QtLab``): a lab's tab is built the first time it is shown, its menus and
+View actions are in the menu bar only while its tab is current, and each lab has its own
+document, file and undo history.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +12,7 @@ import os
 from datetime import datetime
 from pathlib import Path
 
-from PySide6.QtCore import QStandardPaths, Qt, QTimer
+from PySide6.QtCore import QStandardPaths, Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import (
     QApplication,
@@ -15,11 +21,13 @@ from PySide6.QtWidgets import (
     QMainWindow,
     QMessageBox,
     QTabWidget,
+    QWidget,
 )
 
+import about
 from state import files, i18n
 from state.i18n import tr
-from widgets.labs import LABS
+from state.labs import lab_info, labs
 
 i18n.register(
     {
@@ -46,9 +54,6 @@ i18n.register(
         "Light": "Světlý",
         "Dark": "Tmavý",
         "Language": "Jazyk",
-        "The language changes when TransformLab starts next time.": (
-            "Jazyk se změní při příštím spuštění TransformLabu."
-        ),
         "&About TransformLab": "&O aplikaci TransformLab",
         "&Keyboard shortcuts": "&Klávesové zkratky",
         "Lessons": "Lekce",
@@ -77,6 +82,28 @@ i18n.register(
     }
 )
 
+i18n.register(
+    {
+        "Untitled": "Bez názvu",
+        "Save your changes to {name} before opening another file?": (
+            "Uložit změny v {name} před otevřením jiného souboru?"
+        ),
+        "Save your changes to {name} before starting a new document?": (
+            "Uložit změny v {name} před založením nového dokumentu?"
+        ),
+        "Save your changes to {name} before the lesson step replaces them?": (
+            "Uložit změny v {name}, než je nahradí krok lekce?"
+        ),
+        "Save your changes to {name} before closing?": "Uložit změny v {name} před zavřením?",
+        "Copied {what}": "Zkopírováno: {what}",
+        "Language: {lang}": "Jazyk: {lang}",
+        "Restored work is not saved yet: save it to keep it.": (
+            "Obnovená práce zatím není uložená: uložte ji, chcete-li ji zachovat."
+        ),
+        "The file belongs to the {lab}; opened there.": "Soubor patří do: {lab}; otevřen tam.",
+    }
+)
+
 ABOUT_EN = (
     "<h3>TransformLab {version}</h3><p>Geometric transformations in 2D and 3D: homogeneous "
     "coordinates, the translate, rotate, scale and shear matrices, composition, Euler angles "
@@ -87,6 +114,12 @@ ABOUT_EN = (
 
 AUTOSAVE_INTERVAL_MS = 3000
 MAX_RECENT = 8
+_QUESTIONS = {
+    "open": "Save your changes to {name} before opening another file?",
+    "new": "Save your changes to {name} before starting a new document?",
+    "lesson": "Save your changes to {name} before the lesson step replaces them?",
+    "close": "Save your changes to {name} before closing?",
+}
 
 
 def data_dir() -> Path:
@@ -97,30 +130,43 @@ def data_dir() -> Path:
     return Path(loc or Path.home() / ".transformlab")
 
 
+class _LabPlaceholder(QWidget):
+    """A tab's page until its lab is built (labs are built when first shown)."""
+
+    def __init__(self, lab_id: str, parent=None) -> None:
+        super().__init__(parent)
+        self.lab_id = lab_id
+        self.setObjectName(f"{lab_id}Placeholder")
+
+
 class QtMainWindow(QMainWindow):
+    # A lab's document was replaced by File → New or Open (not by an edit): a lesson exercise
+    # that was judging it lets go.
+    document_replaced = Signal(str)
+    lab_created = Signal(str)
+    language_changed = Signal(str)
+
     def __init__(self, parent=None) -> None:
         super().__init__(parent)
         from widgets.application import settings
 
         self._settings = settings()
         self.setObjectName("mainWindow")
-        self.setWindowTitle("TransformLab")
-        self.document_path: Path | None = None
         self._autosave_generation = -1
+        self._changes = 0
+        self.labs: dict = {}  # the labs built so far, by id
+        self._paths: dict[str, Path | None] = {}
+        self._lab_menu_actions: list[QAction] = []
+        self._lab_view_actions: list[QAction] = []
+        self._shown_lab = None
 
         self.tabs = QTabWidget(self)
         self.tabs.setObjectName("labTabs")
         self.tabs.setAccessibleName("Labs")
         self.tabs.setDocumentMode(True)
         self.setCentralWidget(self.tabs)
-        self.labs = {}
-        for spec in LABS:
-            lab = spec.create(parent=self.tabs)
-            self.labs[spec.lab_id] = lab
-            self.tabs.addTab(lab, spec.title())
-            lab.undo_stack.changed.connect(self._update_undo_actions)
-            if hasattr(lab, "status_message"):
-                lab.status_message.connect(self._show_status)
+        for info in labs():
+            self.tabs.addTab(_LabPlaceholder(info.lab_id), info.title_text())
 
         self.lesson_dock = QDockWidget(tr("Lessons"), self)
         self.lesson_dock.setObjectName("lessonDock")
@@ -133,8 +179,8 @@ class QtMainWindow(QMainWindow):
         self._build_menus()
         self.statusBar().setObjectName("statusBar")
         self.statusBar().showMessage(tr("Ready"), 3000)
-        self.tabs.currentChanged.connect(self._update_undo_actions)
-        self._update_undo_actions()
+        self.tabs.currentChanged.connect(self._on_tab_changed)
+        self._on_tab_changed(self.tabs.currentIndex())
 
         self.resize(1400, 900)
         geometry = self._settings.value("window/geometry")
@@ -150,28 +196,87 @@ class QtMainWindow(QMainWindow):
         )
         self._autosave_timer.timeout.connect(self.autosave)
         self._autosave_timer.start()
-        self._changes = 0
-        for lab in self.labs.values():
-            lab.undo_stack.changed.connect(self._count_change)
 
-    # ---- the current lab ----
+    # ---- labs ----
+
+    def _tab_index(self, lab_id: str) -> int:
+        for i in range(self.tabs.count()):
+            page = self.tabs.widget(i)
+            if getattr(page, "lab_id", None) == lab_id:
+                return i
+        raise KeyError(f"unknown lab {lab_id!r}")
+
+    def lab(self, lab_id: str):
+        """The lab's tab, built now if it was not yet."""
+        lab = self.labs.get(lab_id)
+        if lab is not None:
+            return lab
+        info = lab_info(lab_id)
+        index = self._tab_index(lab_id)
+        lab = info.widget_class()(info, parent=self.tabs)
+        lab.restore_settings(self._settings)
+        self.labs[lab_id] = lab
+        self._paths.setdefault(lab_id, None)
+        lab.undo_stack.changed.connect(self._update_undo_actions)
+        lab.undo_stack.changed.connect(self._count_change)
+        lab.status_message.connect(self._show_status)
+        placeholder = self.tabs.widget(index)
+        current = self.tabs.currentIndex()
+        self.tabs.blockSignals(True)
+        try:
+            self.tabs.removeTab(index)
+            self.tabs.insertTab(index, lab, info.title_text())
+            self.tabs.setCurrentIndex(current)
+        finally:
+            self.tabs.blockSignals(False)
+        placeholder.deleteLater()
+        self.lab_created.emit(lab_id)
+        if current == index:
+            self._show_lab_ui(lab)
+        return lab
 
     @property
     def current_lab(self):
-        return self.tabs.currentWidget()
-
-    def lab(self, lab_id: str):
-        return self.labs[lab_id]
+        page = self.tabs.currentWidget()
+        lab_id = getattr(page, "lab_id", None)
+        return None if lab_id is None else self.lab(lab_id)
 
     def show_lab(self, lab_id: str):
-        lab = self.labs[lab_id]
+        lab = self.lab(lab_id)
         self.tabs.setCurrentWidget(lab)
         return lab
 
-    def open_stack_text(self, text: str) -> None:
-        """``--stack``: open the 2D workbench with this stack; bad text is one clear error."""
-        lab = self.show_lab("workbench2d")
-        lab.workbench.set_stack_text(text)
+    def open_stack_text(self, text: str, lab_id: str = "workbench2d") -> None:
+        """``--stack``: open a workbench with this stack; bad text is one clear error."""
+        lab = self.show_lab(lab_id)
+        lab.document.set_stack_text(text)
+
+    def _on_tab_changed(self, index: int) -> None:
+        page = self.tabs.widget(index)
+        lab_id = getattr(page, "lab_id", None)
+        if lab_id is None:
+            return
+        lab = self.lab(lab_id)  # builds it on first show
+        self._show_lab_ui(lab)
+
+    def _show_lab_ui(self, lab) -> None:
+        """The current lab's menus, View actions and Copy formats; the last one's go."""
+        if lab is self._shown_lab:
+            self._update_undo_actions()
+            return
+        self._shown_lab = lab
+        bar = self.menuBar()
+        for act in self._lab_menu_actions:
+            bar.removeAction(act)
+        for act in self._lab_view_actions:
+            self.view_menu.removeAction(act)
+        self._lab_menu_actions = [m.menuAction() for m in lab.menus()]
+        for act in self._lab_menu_actions:
+            bar.insertAction(self.help_menu.menuAction(), act)
+        self._lab_view_actions = list(lab.view_actions())
+        self.view_menu.addActions(self._lab_view_actions)
+        self._fill_copy_menu(lab)
+        self._update_undo_actions()
 
     # ---- menus ----
 
@@ -239,19 +344,8 @@ class QtMainWindow(QMainWindow):
         edit.addAction(self.undo_action)
         edit.addAction(self.redo_action)
         edit.addSeparator()
-        copy_menu = edit.addMenu(tr("Copy matrix as"))
-        copy_menu.setObjectName("copyMenu")
-        for fmt, text, key in (
-            ("text", "Text", "Ctrl+Shift+C"),
-            ("latex", "LaTeX", None),
-            ("numpy", "NumPy", None),
-            ("glm", "GLM (C++)", None),
-        ):
-            copy_menu.addAction(
-                self._action(
-                    text, lambda _=False, f=fmt: self.copy_matrix(f), key, f"actionCopy_{fmt}"
-                )
-            )
+        self.copy_menu = edit.addMenu(tr("Copy matrix as"))
+        self.copy_menu.setObjectName("copyMenu")
 
         view = bar.addMenu(tr("&View"))
         view.setObjectName("viewMenu")
@@ -281,22 +375,24 @@ class QtMainWindow(QMainWindow):
         view.addSeparator()
         self.lesson_dock.toggleViewAction().setText(tr("Lessons"))
         view.addAction(self.lesson_dock.toggleViewAction())
+        view.addSeparator()  # the current lab's View actions follow
         self.view_menu = view
 
         lab_menu = bar.addMenu(tr("&Lab"))
         lab_menu.setObjectName("labMenu")
-        for i, spec in enumerate(LABS):
+        for i, info in enumerate(labs()):
             act = self._action(
-                spec.title_en,
-                lambda _=False, k=spec.lab_id: self.show_lab(k),
-                f"Ctrl+{i + 1}",
-                f"actionLab_{spec.lab_id}",
+                info.title,
+                lambda _=False, k=info.lab_id: self.show_lab(k),
+                f"Ctrl+{i + 1}" if i < 9 else None,
+                f"actionLab_{info.lab_id}",
             )
             lab_menu.addAction(act)
         self.lab_menu = lab_menu
 
         help_menu = bar.addMenu(tr("&Help"))
         help_menu.setObjectName("helpMenu")
+        self.help_menu = help_menu
         help_menu.addAction(
             self._action(
                 "&Keyboard shortcuts",
@@ -309,15 +405,23 @@ class QtMainWindow(QMainWindow):
             self._action("&About TransformLab", self.show_about, None, "actionAbout")
         )
 
-        for lab in self.labs.values():
-            if hasattr(lab, "populate_menus"):
-                lab.populate_menus(self)
+    def _fill_copy_menu(self, lab) -> None:
+        self.copy_menu.clear()
+        formats = lab.copy_formats()
+        for i, (fmt, text) in enumerate(formats.items()):
+            act = QAction(text, self)
+            act.setObjectName(f"actionCopy_{fmt}")
+            if i == 0:
+                act.setShortcut(QKeySequence("Ctrl+Shift+C"))
+            act.triggered.connect(lambda _=False, f=fmt: self.copy_matrix(f))
+            self.copy_menu.addAction(act)
+        self.copy_menu.setEnabled(bool(formats))
 
     def _update_undo_actions(self, *_):
-        lab = self.current_lab
-        stack = getattr(lab, "undo_stack", None)
-        if stack is None:
+        lab = self._shown_lab
+        if lab is None:
             return
+        stack = lab.undo_stack
         self.undo_action.setEnabled(stack.can_undo)
         self.redo_action.setEnabled(stack.can_redo)
         self.undo_action.setText(
@@ -328,52 +432,77 @@ class QtMainWindow(QMainWindow):
         )
         self._update_title()
 
+    def document_name(self, lab_id: str | None = None) -> str:
+        lab_id = lab_id or self._current_id()
+        path = self._paths.get(lab_id) if lab_id else None
+        return path.name if path else tr("Untitled")
+
     def _update_title(self):
-        name = self.document_path.name if self.document_path else None
-        stack = getattr(self.current_lab, "undo_stack", None)
-        dirty = stack is not None and not stack.is_clean
+        lab = self._shown_lab
+        dirty = lab is not None and not lab.undo_stack.is_clean
         # Qt draws the "modified" mark where the [*] placeholder stands, as platforms expect.
-        title = "TransformLab[*]" if not name else f"{name}[*] — TransformLab"
-        self.setWindowTitle(title)
+        self.setWindowTitle(f"{self.document_name()}[*] — {about.APP_NAME}")
         self.setWindowModified(dirty)
 
     def _show_status(self, text: str, ms: int = 5000):
         self.statusBar().showMessage(text, ms)
 
+    def _current_id(self) -> str | None:
+        return getattr(self.tabs.currentWidget(), "lab_id", None)
+
+    # ---- the current lab's document path ----
+
+    @property
+    def document_path(self) -> Path | None:
+        lab_id = self._current_id()
+        return self._paths.get(lab_id) if lab_id else None
+
+    @document_path.setter
+    def document_path(self, path) -> None:
+        lab_id = self._current_id()
+        if lab_id:
+            self._paths[lab_id] = Path(path) if path else None
+            self._update_title()
+
+    def path_of(self, lab_id: str) -> Path | None:
+        return self._paths.get(lab_id)
+
+    def detach_document(self, lab_id: str) -> None:
+        """Let go of the lab's file: what the lab shows next is not that file's content."""
+        self._paths[lab_id] = None
+        self._update_title()
+
     # ---- edit ----
 
     def undo(self):
-        stack = getattr(self.current_lab, "undo_stack", None)
-        if stack is not None:
-            stack.undo()
+        if self._shown_lab is not None:
+            self._shown_lab.undo_stack.undo()
 
     def redo(self):
-        stack = getattr(self.current_lab, "undo_stack", None)
-        if stack is not None:
-            stack.redo()
+        if self._shown_lab is not None:
+            self._shown_lab.undo_stack.redo()
 
     def copy_matrix(self, fmt: str):
         lab = self.current_lab
-        if hasattr(lab, "copy_matrix"):
-            lab.copy_matrix(fmt)
-            self._show_status(tr("Copy matrix as") + f" {fmt}", 2000)
+        if lab is None or fmt not in lab.copy_formats():
+            return None
+        text = lab.copy(fmt)
+        if text is not None:
+            self._show_status(tr("Copy matrix as") + f" {lab.copy_formats()[fmt]}", 2000)
+        return text
 
     # ---- files ----
 
-    def _lab_for_files(self):
-        return self.labs["workbench2d"]
-
     def new_document(self):
-        if not self._maybe_save():
+        lab = self.current_lab
+        if lab is None or not self.confirm_discard(lab.lab_id, "new"):
             return
-        lab = self._lab_for_files()
         lab.reset_document()
-        self.document_path = None
-        self._update_title()
+        lab.undo_stack.set_clean()
+        self.detach_document(lab.lab_id)
+        self.document_replaced.emit(lab.lab_id)
 
     def open_dialog(self):
-        if not self._maybe_save():
-            return
         path, _ = QFileDialog.getOpenFileName(
             self,
             tr("&Open…").replace("&", ""),
@@ -384,17 +513,27 @@ class QtMainWindow(QMainWindow):
             self.open_file(path)
 
     def open_file(self, path) -> bool:
-        lab = self._lab_for_files()
+        """Open a saved file in its own lab (switching to it); False when it was not opened."""
         try:
-            lab.open_file(path)
+            lab_id, data = files.read_document(path)
         except files.FileFormatError as exc:
             QMessageBox.warning(self, tr("Cannot open file"), str(exc))
             return False
-        self.document_path = Path(path)
+        lab = self.lab(lab_id)
+        if not self.confirm_discard(lab_id, "open"):
+            return False
+        try:
+            files.load_document(lab.document, data, where=Path(path).name)
+        except files.FileFormatError as exc:
+            QMessageBox.warning(self, tr("Cannot open file"), str(exc))
+            return False
+        lab.undo_stack.set_clean()
+        self._paths[lab_id] = Path(path)
         self._add_recent(path)
-        self.show_lab("workbench2d")
+        self.show_lab(lab_id)
         self._show_status(tr("Opened {path}", path=path))
         self._update_title()
+        self.document_replaced.emit(lab_id)
         return True
 
     def save(self) -> bool:
@@ -413,14 +552,15 @@ class QtMainWindow(QMainWindow):
             path += files.SUFFIX
         return self.save_to(path)
 
-    def save_to(self, path) -> bool:
-        lab = self._lab_for_files()
+    def save_to(self, path, lab_id: str | None = None) -> bool:
+        lab = self.lab(lab_id) if lab_id else self.current_lab
         try:
-            lab.save_file(path)
+            files.save_document(path, lab.lab_id, lab.document)
         except OSError as exc:
             QMessageBox.warning(self, tr("Cannot save file"), f"{path}: {exc.strerror or exc}")
             return False
-        self.document_path = Path(path)
+        lab.undo_stack.set_clean()
+        self._paths[lab.lab_id] = Path(path)
         self._add_recent(path)
         self._show_status(tr("Saved {path}", path=path))
         self._update_title()
@@ -448,15 +588,19 @@ class QtMainWindow(QMainWindow):
             act.triggered.connect(lambda _=False, p=path: self.open_file(p))
         self.recent_menu.setEnabled(True)
 
-    def _maybe_save(self) -> bool:
-        """True when it is fine to discard the current document."""
-        lab = self._lab_for_files()
-        if lab.undo_stack.is_clean or os.environ.get("TRANSFORMLAB_NO_PROMPTS"):
+    def confirm_discard(self, lab_id: str, action: str = "close") -> bool:
+        """True when the lab's document may be replaced; asks to save unsaved changes with
+        the question that fits ``action`` ("open", "new", "lesson", "close")."""
+        lab = self.labs.get(lab_id)
+        if lab is None or lab.undo_stack.is_clean or os.environ.get("TRANSFORMLAB_NO_PROMPTS"):
             return True
+        if self.tabs.currentWidget() is not lab:
+            self.show_lab(lab_id)  # the question is about what the student sees
+        question = tr(_QUESTIONS.get(action, _QUESTIONS["close"]), name=self.document_name(lab_id))
         answer = QMessageBox.question(
             self,
             tr("Unsaved changes"),
-            tr("Save your changes before closing?"),
+            question,
             QMessageBox.StandardButton.Save
             | QMessageBox.StandardButton.Discard
             | QMessageBox.StandardButton.Cancel,
@@ -476,21 +620,24 @@ class QtMainWindow(QMainWindow):
         self._changes += 1
 
     def autosave(self, force: bool = False) -> bool:
-        """Write every lab's state when something changed since the last autosave."""
+        """Write every lab's unsaved document when something changed since the last autosave."""
         if not force and self._changes == self._autosave_generation:
             return False
-        if not force and all(lab.undo_stack.is_clean for lab in self.labs.values()):
+        dirty = {lab_id: lab for lab_id, lab in self.labs.items() if not lab.undo_stack.is_clean}
+        if not force and not dirty:
             # Nothing unsaved: a crash now would lose nothing, so leave nothing to restore.
             files.clear_autosave(data_dir())
             self._autosave_generation = self._changes
             return False
-        labs = {
-            lab_id: lab.state_dict()
-            for lab_id, lab in self.labs.items()
-            if hasattr(lab, "state_dict")
+        entries = {
+            lab_id: {
+                "file": files.document_file(lab_id, lab.document),
+                "path": str(self._paths[lab_id]) if self._paths.get(lab_id) else None,
+            }
+            for lab_id, lab in (dirty or self.labs).items()
         }
         try:
-            files.write_autosave(data_dir(), labs, self.document_path)
+            files.write_autosave(data_dir(), entries)
         except OSError:
             return False
         self._autosave_generation = self._changes
@@ -516,15 +663,17 @@ class QtMainWindow(QMainWindow):
         else:
             restore = choice == "yes"
         if restore:
-            for lab_id, state in data["labs"].items():
-                lab = self.labs.get(lab_id)
-                if lab is not None:
-                    try:
-                        lab.load_state_dict(state)
-                    except (ValueError, files.FileFormatError) as exc:
-                        self._show_status(str(exc), 8000)
-            path = data.get("document_path")
-            self.document_path = Path(path) if path else None
+            for lab_id, (file_data, path) in files.autosave_entries(data).items():
+                try:
+                    lab = self.lab(lab_id)
+                    files.load_document(lab.document, file_data["document"], undoable=False)
+                except (KeyError, files.FileFormatError) as exc:
+                    self._show_status(str(exc), 8000)
+                    continue
+                lab.undo_stack.clear()
+                # Recovered work is unsaved work until it is saved.
+                lab.undo_stack.mark_dirty()
+                self._paths[lab_id] = Path(path) if path else None
             self._show_status(tr("Restored unsaved work from {time}", time=when), 8000)
         files.clear_autosave(data_dir())
         self._update_title()
@@ -540,14 +689,16 @@ class QtMainWindow(QMainWindow):
 
     def set_language(self, lang: str):
         self._settings.setValue("ui/language", lang)
-        self._show_status(tr("The language changes when TransformLab starts next time."), 8000)
+        i18n.set_language(lang)
+        self.language_changed.emit(lang)
+        self._show_status(tr("Language: {lang}", lang={"cs": "čeština", "en": "English"}[lang]))
 
     def show_about(self):
-        from app import APP_VERSION
-
         text = tr("about_text") if i18n.language() == "cs" else ABOUT_EN
         QMessageBox.about(
-            self, tr("&About TransformLab").replace("&", ""), text.format(version=APP_VERSION)
+            self,
+            tr("&About TransformLab").replace("&", ""),
+            text.format(version=about.version()),
         )
 
     def shortcut_rows(self) -> list[tuple[str, str]]:
@@ -565,7 +716,7 @@ class QtMainWindow(QMainWindow):
                         )
                     )
         lab = self.current_lab
-        if hasattr(lab, "shortcut_rows"):
+        if lab is not None:
             rows.extend(lab.shortcut_rows())
         return rows
 
@@ -576,14 +727,14 @@ class QtMainWindow(QMainWindow):
     # ---- closing ----
 
     def closeEvent(self, event):
-        if not self._maybe_save():
-            event.ignore()
-            return
+        for lab_id in list(self.labs):
+            if not self.confirm_discard(lab_id, "close"):
+                event.ignore()
+                return
         self._settings.setValue("window/geometry", self.saveGeometry())
         self._settings.setValue("window/state", self.saveState())
         for lab in self.labs.values():
-            if hasattr(lab, "save_settings"):
-                lab.save_settings(self._settings)
+            lab.save_settings(self._settings)
         self._settings.sync()
         self._autosave_timer.stop()
         files.clear_autosave(data_dir())

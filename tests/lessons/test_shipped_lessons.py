@@ -261,19 +261,23 @@ def test_the_readme_example_is_a_valid_lesson(tmp_path):
 
 
 def test_the_readme_describes_every_key():
-    from state import lessons as module
+    from state.labs import labs
+    from state.lessons import answers, loader
 
     readme = (SHIPPED_LESSONS_DIR / "README.md").read_text(encoding="utf-8")
     keys = (
-        module._TOP_KEYS
-        + module._STEP_KEYS
-        + module._STATE_KEYS
-        + module._EXERCISE_KEYS
-        + module._GOAL_KEYS
-        + module.FEEDBACK_KEYS
-        + module.PANELS
+        loader.TOP_KEYS
+        + loader.STEP_KEYS
+        + loader.EXERCISE_KEYS
+        + answers.ANSWER_KEYS
+        + answers.FEEDBACK_KEYS
     )
-    for key in keys:
+    for info in labs():
+        kind = info.lesson_kind
+        keys += kind.state_keys + kind.goal_keys + kind.feedback_keys + info.panels
+        keys += (info.lab_id,)
+    keys += ("Rp",)
+    for key in dict.fromkeys(keys):
         assert f"`{key}`" in readme or f'`"{key}"`' in readme, key
 
 

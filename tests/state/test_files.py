@@ -23,14 +23,17 @@ def test_save_open_round_trip(tmp_path):
     path = tmp_path / "work.tlab"
     files.save_workbench(path, wb)
     data = json.loads(path.read_text())
-    assert data["format"] == files.FORMAT and data["version"] == files.VERSION
+    assert data["format"] == files.FORMAT and data["version"] == files.VERSION == 2
+    assert data["lab"] == "workbench2d" and "stack" in data["document"]
+    # View settings are the user's preferences, never in a file.
+    assert "settings" not in data["document"]
 
     other = Workbench()
     files.open_workbench(path, other)
     assert other.stack.equivalent(wb.stack)
     assert other.shape == wb.shape
     assert other.points == wb.points
-    assert other.settings == wb.settings
+    assert other.settings != wb.settings  # the file did not carry the other's view
     np.testing.assert_allclose(other.matrix, wb.matrix)
     other.undo_stack.undo()  # opening is one undoable change set
     assert other.undo_stack.can_redo
@@ -40,7 +43,24 @@ def test_frozen_version_1_file_opens():
     wb = Workbench()
     files.open_workbench(DATA / "workbench_v1.tlab", wb)
     np.testing.assert_allclose(wb.transformed_vertices(), [[3, 1], [3, 3], [2, 1]], atol=1e-12)
-    assert wb.settings.convention == "row"
+    assert [(p.x, p.y, p.w) for p in wb.points] == [(1.0, 0.0, 0.0)]
+    # Version 1 kept view settings; they are dropped in the migration, not applied.
+    assert wb.settings.convention == "column"
+
+
+def test_version_1_migrates_to_a_named_lab():
+    data = json.loads((DATA / "workbench_v1.tlab").read_text())
+    up = files.upgrade(data)
+    assert up["version"] == 2 and up["lab"] == "workbench2d"
+    assert up["document"]["stack"] == "T(3, 2) R(90deg) T(-3, -2)"
+    assert "settings" not in up["document"]
+
+
+def test_a_file_of_another_lab_is_refused_with_its_name(tmp_path):
+    path = tmp_path / "g.tlab"
+    path.write_text('{"format": "transformlab", "version": 2, "lab": "nolab", "document": {}}')
+    with pytest.raises(files.FileFormatError, match="the lab 'nolab'"):
+        files.read_document(path)
 
 
 def test_frozen_version_0_file_is_upgraded():
@@ -53,7 +73,7 @@ def test_frozen_version_0_file_is_upgraded():
     "content, message",
     [
         ("{not json", "not valid JSON at line 1"),
-        ('{"format": "something-else"}', "not a TransformLab workbench"),
+        ('{"format": "something-else"}', "not a TransformLab file"),
         ('{"format": "transformlab-workbench", "version": 99}', "newer TransformLab"),
         (
             '{"format": "transformlab-workbench", "version": 1, "stack": "T(1,",'
@@ -66,9 +86,9 @@ def test_frozen_version_0_file_is_upgraded():
             "no vertices",
         ),
         (
-            '{"format": "transformlab-workbench", "version": 1, "stack": "",'
-            ' "shape": {"vertices": [[0,0]]}, "settings": {"colour": 1}}',
-            "unknown settings: colour",
+            '{"format": "transformlab", "version": 2, "lab": "workbench2d", "document":'
+            ' {"stack": "", "shape": {"vertices": [[0,0]]}, "colour": 1}}',
+            "unknown keys in the document: colour",
         ),
     ],
 )
@@ -92,9 +112,12 @@ def test_missing_file_message(tmp_path):
 def test_autosave_round_trip(tmp_path):
     wb = Workbench()
     wb.set_stack_text("S(2, 1)")
-    files.write_autosave(tmp_path, {"workbench2d": files.workbench_to_dict(wb)})
+    entry = {"file": files.workbench_to_dict(wb), "path": None}
+    files.write_autosave(tmp_path, {"workbench2d": entry})
     data = files.read_autosave(tmp_path)
-    assert data["labs"]["workbench2d"]["stack"] == wb.stack.to_text()
+    entries = files.autosave_entries(data)
+    file_data, path = entries["workbench2d"]
+    assert file_data["document"]["stack"] == wb.stack.to_text() and path is None
     files.clear_autosave(tmp_path)
     assert files.read_autosave(tmp_path) is None
 
@@ -132,15 +155,13 @@ def test_unknown_old_version_is_a_clear_error(tmp_path):
 
 
 def test_opening_is_one_undo_step_and_keeps_z(tmp_path):
-    src = Workbench()
-    src.set_stack_text("S(2, 1)")
-    src.set_shape_name("square")
+    src = Workbench(3)
+    src.set_stack_text("S(2, 1, 1)")
     src.set_points([ExtraPoint(1, 2, 1.0, 3.0, name="Q")])
-    src.update_settings(convention="row")
     path = tmp_path / "a.tlab"
     files.save_workbench(path, src)
-    wb = Workbench()
-    wb.set_stack_text("R(30deg)")
+    wb = Workbench(3)
+    wb.set_stack_text("Rz(30deg)")
     before = (wb.stack, wb.shape, wb.points, wb.settings)
     files.open_workbench(path, wb)
     assert wb.points == src.points and wb.points[0].z == 3.0

@@ -9,13 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from state import lessons
 from state.lessons import (
     DEFAULT_PANELS,
     FEEDBACK_KEYS,
-    LABS,
     CheckResult,
-    LabSpec,
     Lesson,
     LessonError,
     LessonLoadFailure,
@@ -54,7 +51,7 @@ solution = "T(3, 2) R(90deg) T(-3, -2)"
 
 [steps.exercise.goal]
 points = [[3, 1], [3, 3], [2, 1]]
-kinds = ["T", "R"]
+kinds = ["T", "R", "Rp"]
 """
 
 
@@ -100,7 +97,9 @@ def test_a_valid_lesson_loads_with_defaults(tmp_path):
     assert ex.solution == "T(3, 2) R(90deg) T(-3, -2)"
     assert [b.kind for b in ex.solution_stack.blocks] == ["T", "R", "T"]
     assert ex.goal.points == ((3.0, 1.0), (3.0, 3.0), (2.0, 1.0))
-    assert ex.goal.of == "shape" and ex.goal.kinds == ("T", "R") and ex.goal.max_blocks is None
+    assert (
+        ex.goal.of == "shape" and ex.goal.kinds == ("T", "R", "Rp") and ex.goal.max_blocks is None
+    )
     assert lesson.exercises == (step,)
     with pytest.raises(IndexError):
         lesson.step(2)
@@ -252,7 +251,7 @@ def test_unsolvable_exercise_is_reported_by_check_lesson():
 def test_initially_solved_exercise_is_reported_by_check_lesson():
     (problem,) = check_lesson(load_lesson(BAD / "initially_solved.toml"))
     assert (problem.step, problem.key) == (1, "state.stack")
-    assert "the initial stack 'R(pi/2)' already solves the exercise" in str(problem)
+    assert "the step's initial state ('R(pi/2)') already solves the exercise" in str(problem)
 
 
 def test_duplicate_id_fails_the_second_file_only():
@@ -320,7 +319,7 @@ def test_top_level_errors(tmp_path, top, key, wording):
 
 
 def test_unknown_key_without_a_close_match_lists_the_allowed_keys(tmp_path):
-    err = error_of(write(tmp_path, ROTATE_ABOUT_P.replace('kinds = ["T", "R"]', "xyz = 1")))
+    err = error_of(write(tmp_path, ROTATE_ABOUT_P.replace('kinds = ["T", "R", "Rp"]', "xyz = 1")))
     assert err.key == "exercise.goal.xyz"
     assert "did you mean" not in str(err)
     assert "`matrix`, `points`, `of`, `max_blocks`, `kinds`, `orientation`" in str(err)
@@ -344,12 +343,12 @@ def test_unknown_key_without_a_close_match_lists_the_allowed_keys(tmp_path):
         ),
         ('shape = "triangle"', "shape = 3", "state.shape", ["must be a shape's name"]),
         (
-            'kinds = ["T", "R"]',
+            'kinds = ["T", "R", "Rp"]',
             'kinds = ["T", "Rot"]',
             "exercise.goal.kinds[2]",
             ['"Rot" is not a block kind', 'did you mean "R"?'],
         ),
-        ('kinds = ["T", "R"]', "kinds = []", "exercise.goal.kinds", ["non-empty array"]),
+        ('kinds = ["T", "R", "Rp"]', "kinds = []", "exercise.goal.kinds", ["non-empty array"]),
         (
             "points = [[3, 1], [3, 3], [2, 1]]",
             "points = [[3, 1], [3, 3], [2]]",
@@ -545,6 +544,20 @@ def test_solution_solves_and_details_report_each_goal(tmp_path):
     assert by_name["kinds"].passed and by_name["kinds"].distance == 0
 
 
+def test_rotation_about_a_point_is_its_own_kind(tmp_path):
+    # "With the blocks T and R": the one-block rotation about P does not count as R.
+    step = exercise_step(
+        tmp_path, ROTATE_ABOUT_P.replace('kinds = ["T", "R", "Rp"]', 'kinds = ["T", "R"]')
+    )
+    assert check(step, "T(3, 2) R(90deg) T(-3, -2)").solved
+    result = check(step, "R(pi/2, 3, 2)")
+    assert result.key == "forbidden_kind" and not result.solved
+    assert "R(90°, 3, 2)" in result.message("en")
+    from state.workbench.checking import goal_kinds
+
+    assert "Rp" in goal_kinds(2) and "Rp" in goal_kinds(3)
+
+
 def test_equivalent_stacks_also_solve(tmp_path):
     step = exercise_step(tmp_path)
     for text in ["R(pi/2, 3, 2)", "T(3, 2) · R(pi/2) · T(3, 2)^-1", "~S(2) R(90deg, 3, 2)"]:
@@ -606,7 +619,7 @@ def test_wrong_centre_in_both_languages(tmp_path):
 def test_wrong_centre_for_a_scale_speaks_of_the_linear_part(tmp_path):
     body = ROTATE_ABOUT_P.replace('"T(3, 2) R(90deg) T(-3, -2)"', '"T(2, 2) S(2) T(-2, -2)"')
     body = body.replace("[[3, 1], [3, 3], [2, 1]]", "[[2, 2], [6, 2], [2, 4]]")
-    body = body.replace('kinds = ["T", "R"]', 'kinds = ["T", "S"]')
+    body = body.replace('kinds = ["T", "R", "Rp"]', 'kinds = ["T", "S"]')
     result = check(exercise_step(tmp_path, body), "S(2, 2)")
     assert result.key == "wrong_centre"
     assert result.message("en").startswith("Right linear part, wrong position:")
@@ -672,7 +685,9 @@ max_blocks = 1
 
 
 def test_too_many_blocks_and_forbidden_kinds(tmp_path):
-    body = ROTATE_ABOUT_P.replace('kinds = ["T", "R"]', 'kinds = ["T", "R"]\nmax_blocks = 1')
+    body = ROTATE_ABOUT_P.replace(
+        'kinds = ["T", "R", "Rp"]', 'kinds = ["T", "R", "Rp"]\nmax_blocks = 1'
+    )
     body = body.replace('"T(3, 2) R(90deg) T(-3, -2)"', '"R(pi/2, 3, 2)"')
     step = exercise_step(tmp_path, body)
     many = check(step, "T(3, 2) R(90deg) T(-3, -2)")
@@ -691,9 +706,9 @@ def test_too_many_blocks_and_forbidden_kinds(tmp_path):
     forbidden = check(step, "R(90deg, 3, 2) S(1, 1)")
     assert forbidden.key == "forbidden_kind" and not forbidden.solved
     assert forbidden.message("en").startswith(
-        "This exercise allows only the blocks T, R; remove or replace S(1, 1)."
+        "This exercise allows only the blocks T, R, Rp; remove or replace S(1, 1)."
     )
-    assert forbidden.message("cs").startswith("V této úloze jsou povoleny jen bloky T, R;")
+    assert forbidden.message("cs").startswith("V této úloze jsou povoleny jen bloky T, R, Rp;")
     # A wrong result is explained first; the forbidden block is mentioned after it.
     both = check(step, "S(2, 2)")
     assert [m.key for m in both.messages] == ["not_yet", "forbidden_kind"]
@@ -701,7 +716,7 @@ def test_too_many_blocks_and_forbidden_kinds(tmp_path):
 
 
 def test_czech_plurals_of_blocks(tmp_path):
-    body = ROTATE_ABOUT_P.replace('kinds = ["T", "R"]', "max_blocks = 2")
+    body = ROTATE_ABOUT_P.replace('kinds = ["T", "R", "Rp"]', "max_blocks = 2")
     body = body.replace('"T(3, 2) R(90deg) T(-3, -2)"', '"R(pi/2, 3, 2)"')
     step = exercise_step(tmp_path, body)
     text = check(step, "T(0, 0) T(0, 0) T(0, 0) T(0, 0) R(pi/2, 3, 2)").message("cs")
@@ -814,8 +829,28 @@ def test_every_message_key_is_in_the_feedback_vocabulary(tmp_path):
     } <= seen
 
 
-def test_orientation_goal_in_a_3d_lab(tmp_path, monkeypatch):
-    monkeypatch.setitem(LABS, "test3d", LabSpec("test3d", 3, "Test 3D", "Test 3D"))
+@pytest.fixture
+def test3d_lab():
+    from state import labs
+    from state.workbench import Workbench
+    from state.workbench.lesson import PANELS, WorkbenchLessonKind
+
+    labs.register(
+        labs.LabInfo(
+            lab_id="test3d",
+            title="Test 3D",
+            new_document=lambda: Workbench(3),
+            lesson_kind=WorkbenchLessonKind("test3d", 3),
+            widget="widgets.workbench.lab:QtWorkbenchLab",
+            panels=PANELS,
+            dim=3,
+        )
+    )
+    yield
+    labs.unregister("test3d")
+
+
+def test_orientation_goal_in_a_3d_lab(tmp_path, test3d_lab):
     c = math.cos(math.pi / 4)
     body = f"""
 [[steps]]
@@ -841,10 +876,13 @@ orientation = [{c}, {c}, 0, 0]
     assert not check_lesson(load_lesson(tmp_path / "lesson.toml"))
 
 
-def test_registering_a_lab(monkeypatch):
-    monkeypatch.setattr(lessons, "LABS", dict(LABS))
-    lessons.register_lab(LabSpec("gimbal", 3, "Gimbal", "Kardanův závěs"))
-    assert lessons.LABS["gimbal"].dim == 3
+def test_registering_a_lab(test3d_lab):
+    from state import labs
+
+    assert labs.lab_info("test3d").dim == 3
+    assert "test3d" in labs.lab_ids()
+    with pytest.raises(ValueError, match="already registered"):
+        labs.register(labs.lab_info("test3d"))
 
 
 def test_localized_text():

@@ -190,8 +190,8 @@ def test_settings_validated():
     assert wb.settings.convention == "column"
     wb.update_settings(convention="row")
     assert wb.settings.convention == "row"
-    wb.undo_stack.undo()
-    assert wb.settings.convention == "column"
+    # A view setting is no undo step and does not make the document unsaved.
+    assert not wb.undo_stack.can_undo and wb.undo_stack.is_clean
 
 
 def test_3d_workbench_refuses_2d_blocks():
@@ -233,7 +233,12 @@ def test_overflowing_product_is_refused():
     wb = make("R(30deg)")
     before = wb.stack
     with pytest.raises(NotationError, match="overflows"):
-        wb.set_stack_text("S(1e308, 1) S(1e308, 1)")
+        wb.set_stack_text(" ".join(["S(1e12, 1)"] * 26))
+    assert wb.stack == before
+    with pytest.raises(NotationError, match="too large to draw"):
+        wb.set_stack_text("S(1e308, 1)")  # beyond what any view can draw
+    with pytest.raises(NotationError, match="too large to draw"):
+        wb.set_stack_text("R(30deg, 1e300, 0)")  # a centre far away
     assert wb.stack == before
 
 

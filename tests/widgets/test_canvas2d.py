@@ -17,6 +17,7 @@ from PySide6.QtGui import QColor, QImage
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 
+from state.notation import parse_stack
 from state.workbench import Workbench
 from transforms import homogeneous
 from widgets import style
@@ -453,7 +454,7 @@ def shape_box(canvas) -> tuple[int, int]:
     return xs.max() - xs.min() + 1, ys.max() - ys.min() + 1
 
 
-@pytest.mark.parametrize("far", ["T(100, 100)", "T(1e300, 1e300)", "S(1e300)"])
+@pytest.mark.parametrize("far", ["T(100, 100)", "T(1e12, 1e12)", "S(1e12)"])
 def test_view_zooms_back_in_when_the_content_shrinks(qtbot, qtlog, capfd, canvas, workbench, far):
     import warnings
 
@@ -483,7 +484,9 @@ def test_overflowing_vertices_are_left_out_quietly(qtbot, qtlog, capfd, canvas, 
     workbench.update_settings(show_intermediates=True)
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)
-        workbench.set_stack_text("R(45deg) S(1e308)")  # x' = cos·1e308·2 - … overflows
+        # The document refuses such a stack from the student; the canvas must still cope
+        # with whatever a document holds (a file from elsewhere, a future block).
+        workbench._set_stack(parse_stack("R(45deg) S(1e308)", dim=2))  # x' overflows
         workbench.set_step(1.5)
         workbench.set_step(None)
         canvas.plot.grab()

@@ -19,7 +19,6 @@ from cli import lesson as lesson_cli
 from state import i18n
 from state.lessons import PANELS, SHIPPED_LESSONS_DIR, Lesson, load_lessons
 from state.progress import Progress
-from widgets.lessons.apply import visible_panels
 from widgets.lessons.player import DONE_MARK, SHOWN_MARK, install_lesson_player, lesson_player
 
 SHIPPED = [e for e in load_lessons() if isinstance(e, Lesson)]
@@ -52,7 +51,7 @@ def _composing():
     return next(lesson for lesson in SHIPPED if lesson.id == COMPOSING)
 
 
-def _assert_lab_has_step_state(player, step):
+def _assert_lab_has_step_state(player, step, *, undoable=False):
     window = player.window_
     lab = window.current_lab
     assert lab is window.labs[step.lab]
@@ -68,8 +67,9 @@ def _assert_lab_has_step_state(player, step):
     assert [(p.x, p.y) for p in wb.points if not p.is_vector] == [p.at[:2] for p in s.points]
     assert [(p.x, p.y) for p in wb.points if p.is_vector] == [v.dir[:2] for v in s.vectors]
     assert wb.step is None
-    assert not wb.undo_stack.can_undo  # opening a step is not an edit the student can undo
-    assert visible_panels(lab) == tuple(p for p in PANELS if p in s.panels)
+    # Opening a step is not an edit the student can undo; Reset step is.
+    assert wb.undo_stack.can_undo == undoable
+    assert lab.visible_panels() == tuple(p for p in PANELS if p in s.panels)
 
 
 def test_the_shipped_lessons_are_enough_and_all_load():
@@ -176,8 +176,12 @@ def test_reset_step_restores_the_initial_state(player, qtbot):
     wb.set_shape_name("square")
     wb.update_settings(convention="row", show_intermediates=True)
     qtbot.mouseClick(player.reset_button, Qt.MouseButton.LeftButton)
-    _assert_lab_has_step_state(player, step)
+    _assert_lab_has_step_state(player, step, undoable=True)
     assert not player.is_solved
+    # Reset step is one undo step: Undo brings the student's own stack and shape back.
+    assert wb.undo_stack.undo_label == "Reset step"
+    wb.undo_stack.undo()
+    assert wb.stack.to_text() == "S(2, 3) T(1, 1)" and wb.shape.name == "square"
 
 
 def test_the_check_uses_the_steps_shape_not_an_edited_one(player):
@@ -355,11 +359,11 @@ def test_closing_the_dock_gives_the_lab_all_its_panels_back(player):
     window.show()
     player.open_step(lesson.id, step.index)
     lab = window.current_lab
-    assert visible_panels(lab) != PANELS
+    assert lab.visible_panels() != PANELS
     window.lesson_dock.toggleViewAction().trigger()
-    assert visible_panels(lab) == PANELS
+    assert lab.visible_panels() == PANELS
     window.lesson_dock.toggleViewAction().trigger()
-    assert visible_panels(lab) == tuple(p for p in PANELS if p in step.state.panels)
+    assert lab.visible_panels() == tuple(p for p in PANELS if p in step.state.panels)
 
 
 def test_installing_twice_keeps_one_player(player):

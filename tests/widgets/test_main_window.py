@@ -129,7 +129,8 @@ def test_autosave_written_only_with_unsaved_work(window, tmp_path):
     window.lab("workbench2d").workbench.set_stack_text("S(3, 3)")
     assert window.autosave()
     saved = files.read_autosave(data)
-    assert saved["labs"]["workbench2d"]["stack"] == "S(3, 3)"
+    file_data, _path = files.autosave_entries(saved)["workbench2d"]
+    assert file_data["document"]["stack"] == "S(3, 3)"
 
 
 def test_autosave_recovery_after_the_process_is_killed(qtbot, tmp_path, monkeypatch):
@@ -164,6 +165,9 @@ def test_autosave_recovery_after_the_process_is_killed(qtbot, tmp_path, monkeypa
     wb = win.lab("workbench2d").workbench
     np.testing.assert_allclose(wb.transformed_vertices(), [[3, 1], [3, 3], [2, 1]], atol=1e-12)
     assert not autosave.exists()
+    # Recovered work is unsaved work until it is saved: the title says so, and quitting asks.
+    assert not win.lab("workbench2d").undo_stack.is_clean
+    assert win.isWindowModified() and "[*]" in win.windowTitle()
 
 
 def test_about_and_shortcuts_do_not_crash(window, monkeypatch):

@@ -103,8 +103,9 @@ def test_convention_switch_transposes_and_reverses(panel, wb):
     assert "Mᵀ = B₁ᵀ · B₂ᵀ · B₃ᵀ" in panel.formula_text()
     assert "P' = P·Mᵀ" in panel.formula_text()
 
-    # The switch is an undoable setting and follows state changes made elsewhere.
-    wb.undo_stack.undo()
+    # The switch is a view setting (no undo step) and follows changes made elsewhere.
+    assert wb.undo_stack.undo_label != "Change settings"
+    wb.update_settings(convention="column")
     assert wb.settings.convention == "column"
     assert switch.currentData() == "column"
     assert panel.result_texts() == texts_of(M_ABOUT_P)

@@ -822,9 +822,10 @@ def test_an_angle_has_no_magnitude_limit_and_the_reason_is_translated(qtbot, cze
 
 def test_long_numbers_never_widen_the_editor(qtbot, editor, wb):
     width = editor.minimumSizeHint().width()
-    huge = "9" * 308  # the longest run of nines that is finite
+    # Values beyond 1e12 are refused, but an expression in force can still be very long.
+    huge = "0." + "0" * 300 + "1"
     wb.set_stack_text(f"S(0, 1) T({huge}, 1)")
-    editor.select_rows([0])  # T: its value in force is 309 digits long
+    editor.select_rows([0])  # T: its value in force is 303 characters long
     pane = editor.block_editor
     field = pane.field("dx")
     field.setText("9" * 400)

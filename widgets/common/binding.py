@@ -28,3 +28,12 @@ def subscribe(widget: QWidget, pairs) -> None:
             signal.disconnect(handler)
 
     widget.destroyed.connect(drop)
+
+
+def unsubscribe(widget: QWidget, pairs) -> None:
+    """Undo ``subscribe`` for these pairs (a view that follows another document now)."""
+    pairs = list(pairs)
+    for signal, handler in pairs:
+        signal.disconnect(handler)
+    kept = [p for p in getattr(widget, "_subscriptions", ()) if p not in pairs]
+    widget._subscriptions = kept

@@ -678,7 +678,7 @@ class QtMatrixPanel(QWidget):
     def _on_convention_pick(self, index: int) -> None:
         convention = self._convention.itemData(index)
         if convention and convention != self._wb.settings.convention:
-            self._wb.update_settings(label=tr("Change convention"), convention=convention)
+            self._wb.update_settings(convention=convention)
 
     def _on_show_all_toggle(self, checked: bool) -> None:
         self._show_all = bool(checked)

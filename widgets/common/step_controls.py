@@ -355,12 +355,12 @@ class QtStepControls(QWidget):
 
     def _on_speed(self, value: float) -> None:
         if abs(value - self.workbench.settings.seconds_per_block) > 1e-9:
-            self.workbench.update_settings(label="Change speed", seconds_per_block=value)
+            self.workbench.update_settings(seconds_per_block=value)
 
     def _on_reading(self, index: int) -> None:
         value = self.reading_switch.itemData(index)
         if value != self.workbench.settings.reading:
-            self.workbench.update_settings(label="Change reading", reading=value)
+            self.workbench.update_settings(reading=value)
 
     # -- playing --
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
-import numpy as np
 import shiboken6
 from PySide6.QtCore import QEvent, QObject, QSize, Qt, QTimer, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QKeySequence, QPalette, QShortcut
@@ -22,6 +21,7 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QHeaderView,
     QLabel,
+    QLineEdit,
     QPushButton,
     QSizePolicy,
     QSplitter,
@@ -34,22 +34,22 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.i18n import tr
+from state.labs import lab_ids
 from state.lessons import (
-    PANELS,
     CheckResult,
     Exercise,
     Lesson,
     LessonLoadFailure,
     Step,
-    check_exercise,
+    check_step,
     display_path,
     load_lesson,
     load_lessons,
 )
+from state.lessons.answers import answer_text
 from state.progress import Progress
-from state.shapes import vertex_name
 from widgets import style
-from widgets.lessons.apply import apply_solution, apply_step_state, set_visible_panels
+from widgets.common.binding import subscribe, unsubscribe
 
 i18n.register(
     {
@@ -72,12 +72,6 @@ i18n.register(
         "Hint {k}.": "Nápověda {k}.",
         "Step {n}": "Krok {n}",
         "Step {k} of {n}": "Krok {k} z {n}",
-        "Goal:": "Cíl:",
-        "move {names} to {targets}": "přesuňte {names} do {targets}",
-        "build the matrix": "sestavte matici",
-        "reach the orientation q = {q}": "dosáhněte natočení q = {q}",
-        "Use at most {n}.": "Použijte nejvýše {n}.",
-        "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
         "Solved!": "Vyřešeno!",
         "Solved with the shown solution. Reset the step to try it yourself.": (
             "Vyřešeno zobrazeným řešením. Obnovte krok a zkuste to sami."
@@ -99,6 +93,21 @@ i18n.register(
             "Vyberte lekci v osnově nahoře a začněte krokem."
         ),
         "Exercise solved: {title}": "Úloha vyřešena: {title}",
+        "Goal:": "Cíl:",
+        "Your answer": "Vaše odpověď",
+        "Check": "Zkontrolovat",
+        "Type {names} and press Enter.": "Napište {names} a stiskněte Enter.",
+        "Put the answer into the field (the step is marked as solution shown, not as "
+        "solved)": "Vložit odpověď do pole (krok se označí jako „řešení zobrazeno“, ne jako "
+        "vyřešený)",
+        "Answer: {answer}": "Odpověď: {answer}",
+        "You opened another document, so this exercise no longer checks the lab.": (
+            "Otevřeli jste jiný dokument, takže tato úloha laboratoř už nekontroluje."
+        ),
+        "Back to the step": "Zpět ke kroku",
+        "Put the step's state back into the lab (your document is offered for saving first)": (
+            "Vrátit do laboratoře stav kroku (váš dokument se nejprve nabídne k uložení)"
+        ),
     }
 )
 
@@ -106,68 +115,6 @@ DONE_MARK = "✓"
 SHOWN_MARK = "◐"  # half a mark: the student saw the solution, did not solve it
 ROLE = Qt.ItemDataRole.UserRole
 WORK_SAVE_DELAY_MS = 700  # a slider drag is one save, not sixty
-
-
-def _num(x: float, lang: str) -> str:
-    x = round(float(x), 3) + 0.0
-    text = f"{x:.3f}".rstrip("0").rstrip(".").replace("-", "−")
-    return text.replace(".", ",") if lang == "cs" else text
-
-
-def _vec(v, lang: str) -> str:
-    # A decimal comma would make "(1,5, 2)" ambiguous, so Czech separates with a semicolon,
-    # as the checker's own messages do.
-    sep = "; " if lang == "cs" else ", "
-    return "(" + sep.join(_num(c, lang) for c in v) + ")"
-
-
-def _blocks(n: int, lang: str) -> str:
-    if lang != "cs":
-        return f"{n} block" if n == 1 else f"{n} blocks"
-    if n == 1:
-        return "1 blok"
-    return f"{n} bloky" if 2 <= n <= 4 else f"{n} bloků"
-
-
-def goal_html(step: Step, lang: str) -> str:
-    """What the exercise asks for, in words and numbers (rich text for the status label)."""
-    ex = step.exercise
-    goal = ex.goal
-    parts = []
-    if goal.points is not None:
-        if goal.of == "shape":
-            names = [vertex_name(i) for i in range(len(goal.points))]
-        else:
-            names = [p.name or f"P{i + 1}" for i, p in enumerate(step.state.points)]
-        targets = ", ".join(f"{n}′{_vec(p, lang)}" for n, p in zip(names, goal.points))
-        parts.append(tr("move {names} to {targets}", names=", ".join(names), targets=targets))
-    if goal.matrix is not None:
-        # Goals are stored for column vectors; a row-vector step shows Mᵀ, as its panel does,
-        # so the goal never hands over the answer the student is asked to transpose.
-        row_step = step.state.convention == "row"
-        matrix = [list(col) for col in zip(*goal.matrix)] if row_step else goal.matrix
-        cells = [[_num(x, lang) for x in row] for row in matrix]
-        rows = "".join(
-            "<tr>" + "".join(f"<td align='right'>&nbsp;{c}&nbsp;</td>" for c in row) + "</tr>"
-            for row in cells
-        )
-        parts.append(
-            tr("build the matrix")
-            + (" Mᵀ =" if row_step else " M =")
-            + "<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
-            " border-left: 1px solid gray; border-right: 1px solid gray'>" + rows + "</table>"
-        )
-    if goal.orientation is not None:
-        parts.append(tr("reach the orientation q = {q}", q=_vec(goal.orientation, lang)))
-    text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
-    limits = []
-    if goal.max_blocks is not None:
-        limits.append(tr("Use at most {n}.", n=_blocks(goal.max_blocks, lang)))
-    if goal.kinds is not None:
-        limits.append(tr("Use only the blocks {kinds}.", kinds=", ".join(goal.kinds)))
-    if limits:
-        text += "<br>" + " ".join(html.escape(s) for s in limits)
-    return text
 
 
 class _PageKeys(QObject):
@@ -226,7 +173,7 @@ class QtLessonPlayer(QWidget):
         self.step: Step | None = None
         self.result: CheckResult | None = None
         self._lab = None
-        self._workbench = None
+        self._attached = False  # the lab shows the step's document, not one opened since
         self._applying = False
         self._syncing_tree = False
         self._credit_blocked = False  # the stack came from "Show solution"
@@ -239,6 +186,9 @@ class QtLessonPlayer(QWidget):
         self._build()
         self._fill_tree()
         self._show_welcome()
+        replaced = getattr(window, "document_replaced", None)
+        if replaced is not None:
+            replaced.connect(self._on_document_replaced)
 
     # ---- construction ----
 
@@ -298,11 +248,35 @@ class QtLessonPlayer(QWidget):
         buttons.addWidget(self.hint_button)
         buttons.addWidget(self.solution_button)
         buttons.addStretch(1)
+        self.answer_edit = QLineEdit()
+        self.answer_edit.setObjectName("answerField")
+        self.answer_edit.setAccessibleName(tr("Your answer"))
+        self.answer_edit.setPlaceholderText(tr("Your answer"))
+        self.answer_edit.returnPressed.connect(self.check_answer)
+        self.answer_edit.textEdited.connect(lambda _text: self._work_timer.start())
+        self.check_button = QPushButton(tr("Check"))
+        self.check_button.setObjectName("checkAnswer")
+        self.check_button.setAccessibleName(tr("Check"))
+        self.check_button.clicked.connect(self.check_answer)
+        self.answer_row = QWidget()
+        answer_layout = QHBoxLayout(self.answer_row)
+        answer_layout.setContentsMargins(0, 0, 0, 0)
+        answer_layout.addWidget(self.answer_edit, 1)
+        answer_layout.addWidget(self.check_button)
+        self.back_button = QPushButton(tr("Back to the step"))
+        self.back_button.setObjectName("backToStep")
+        self.back_button.setAccessibleName(tr("Back to the step"))
+        self.back_button.setToolTip(
+            tr("Put the step's state back into the lab (your document is offered for saving first)")
+        )
+        self.back_button.clicked.connect(self.back_to_step)
         self.exercise_box = QFrame()
         self.exercise_box.setObjectName("exerciseBox")
         box = QVBoxLayout(self.exercise_box)
         box.setContentsMargins(0, 0, 0, 0)
         box.addWidget(self.status)
+        box.addWidget(self.answer_row)
+        box.addWidget(self.back_button)
         box.addWidget(self.hint_text)
         box.addLayout(buttons)
 
@@ -481,18 +455,20 @@ class QtLessonPlayer(QWidget):
         step = lesson.step(number)
         self._flush_work()
         lab = self._lab_for(step)
-        if lab is not None and not self._leave_document(lab, step.lab):
+        if lab is not None and not self._leave_document(lab):
             return False
         self._connect_lab(lab)
         self.lesson, self.step = lesson, step
         self._credit_blocked = False
         self.result = None
+        self.answer_edit.clear()
         if lab is not None:
             self._applying = True
             try:
                 self.window_.show_lab(step.lab)
-                apply_step_state(lab, step)
+                lab.apply_step(step)
                 self._owned.add(step.lab)
+                self._attached = True
                 work = self.progress.step(lesson.id, number).work if restore_work else None
                 if work and step.exercise is not None:
                     self._restore_work(lab, work)
@@ -509,59 +485,82 @@ class QtLessonPlayer(QWidget):
         self.step_opened.emit(lesson.id, number)
         return lab is not None
 
-    def _leave_document(self, lab, lab_id: str) -> bool:
+    def _leave_document(self, lab) -> bool:
         """Before a step replaces what a lab shows: a document of the student's own is offered
         for saving, and then let go, so that Save cannot write the lesson into that file."""
         window = self.window_
-        path = getattr(window, "document_path", None)
-        if lab_id in self._owned and path is None:
-            return True
-        maybe_save = getattr(window, "_maybe_save", None)
-        if not lab.undo_stack.is_clean and callable(maybe_save) and not maybe_save():
+        lab_id = lab.lab_id
+        path = window.path_of(lab_id) if hasattr(window, "path_of") else None
+        if lab_id in self._owned and path is None and self._attached:
+            return True  # the lab shows the lesson's own work, kept in the progress file
+        confirm = getattr(window, "confirm_discard", None)
+        if callable(confirm) and not confirm(lab_id, "lesson"):
             return False
         if path is not None:
-            window.document_path = None
-            update_title = getattr(window, "_update_title", None)
-            if callable(update_title):
-                update_title()
+            window.detach_document(lab_id)
         return True
 
     def _restore_work(self, lab, work: str) -> None:
-        try:
-            lab.workbench.set_stack_text(work)
-        except ValueError:
-            return  # an old work text the notation no longer accepts: keep the step's start
-        lab.workbench.undo_stack.clear()
-        # A stack saved after "Show solution" is still the shown solution.
-        self._credit_blocked = self.progress.step(self.lesson.id, self.step.index).solution_shown
+        step = self.step if self.step is not None else None
+        exercise = step.exercise if step is not None else None
+        if exercise is None:
+            return
+        if exercise.typed:
+            self.answer_edit.setText(work)
+        else:
+            kind = lab.lesson_kind
+            try:
+                value = kind.work_from_text(work, step)
+                kind.apply_work(lab.document, value, "Open lesson step")
+            except ValueError:
+                return  # an old work text the lab no longer accepts: keep the step's start
+            lab.undo_stack.clear()
+        # Work saved after "Show solution" is still the shown solution.
+        self._credit_blocked = self.progress.step(self.lesson.id, step.index).solution_shown
 
     def _lab_for(self, step: Step):
-        labs = getattr(self.window_, "labs", {})
-        return labs.get(step.lab)
+        if step.lab not in lab_ids() or not hasattr(self.window_, "lab"):
+            return None
+        return self.window_.lab(step.lab)
 
     def _connect_lab(self, lab) -> None:
-        wb = getattr(lab, "workbench", None)
-        if wb is self._workbench:
+        if lab is self._lab:
             return
-        if self._workbench is not None:
-            for sig in self._signals(self._workbench):
-                sig.disconnect(self._on_workbench_change)
-        self._lab, self._workbench = lab, wb
-        if wb is not None:
-            for sig in self._signals(wb):
-                sig.connect(self._on_workbench_change)
+        if self._lab is not None and shiboken6.isValid(self._lab):
+            unsubscribe(self, [(sig, self._on_lab_change) for sig in self._lab.check_signals()])
+        self._lab = lab
+        if lab is not None:
+            subscribe(self, [(sig, self._on_lab_change) for sig in lab.check_signals()])
 
-    @staticmethod
-    def _signals(wb):
-        return (wb.stack_changed, wb.shape_changed, wb.points_changed, wb.settings_changed)
+    @property
+    def _document(self):
+        return self._lab.document if self._lab is not None else None
 
-    def _on_workbench_change(self, *_args) -> None:
+    def _on_lab_change(self, *_args) -> None:
         # No live check without an open exercise: a text step (or none) costs an edit nothing;
         # opening a step already showed or hid the exercise box.
         if self._applying or self.step is None or self.step.exercise is None:
             return
+        if self.step.exercise.typed or not self._attached:
+            return  # a typed answer is checked on Enter; a detached exercise judges nothing
         self._refresh_exercise()
         self._work_timer.start()
+
+    def _on_document_replaced(self, lab_id: str) -> None:
+        """File → New or Open replaced the lab's document: the exercise lets go of it."""
+        if self.step is None or self.step.lab != lab_id or not self._attached:
+            return
+        self._flush_work()
+        self._attached = False
+        self._refresh_exercise()
+        self._update_nav()
+
+    def back_to_step(self) -> bool:
+        """Bring the step's state (and the saved work) back after another document was
+        opened; the opened document is offered for saving first."""
+        if self.step is None:
+            return False
+        return self.open_step(self.lesson.id, self.step.index)
 
     # ---- the step text ----
 
@@ -613,21 +612,43 @@ class QtLessonPlayer(QWidget):
     # ---- the exercise ----
 
     def check(self) -> CheckResult | None:
-        """Check the lab's current stack against the open exercise (None for a text step)."""
-        step, wb = self.step, self._workbench
-        if step is None or step.exercise is None or wb is None:
+        """Check the lab's current work (or the typed answer) against the open exercise;
+        None for a text step, an unanswered typed exercise or a detached exercise."""
+        step, lab = self.step, self._lab
+        if step is None or step.exercise is None:
             return None
-        return check_exercise(
-            step.exercise,
-            wb.stack,
-            step.state.vertex_array(),
-            step.state.point_array(),
-            convention=wb.settings.convention,
-        )
+        if step.exercise.typed:
+            text = self.answer_edit.text()
+            return check_step(step, text) if text.strip() else None
+        if lab is None or not self._attached:
+            return None
+        work = lab.lesson_kind.work_of(lab.document)
+        return check_step(step, work, view=lab.view_settings())
+
+    def check_answer(self) -> CheckResult | None:
+        """Enter or Check in the answer field."""
+        if self.step is None or self.step.exercise is None or not self.step.exercise.typed:
+            return None
+        self._refresh_exercise()
+        self._flush_work()
+        self._save_work()
+        return self.result
 
     @property
     def is_solved(self) -> bool:
         return bool(self.result and self.result.solved)
+
+    def goal_html(self) -> str:
+        step = self.step
+        ex = step.exercise
+        if ex.typed:
+            names = ", ".join(ex.answer.labels)
+            return f"<b>{html.escape(tr('Goal:'))}</b> " + html.escape(
+                tr("Type {names} and press Enter.", names=names)
+            )
+        if self._lab is not None:
+            return self._lab.goal_html(step, self.lang)
+        return ""
 
     def _refresh_exercise(self) -> None:
         step = self.step
@@ -635,6 +656,27 @@ class QtLessonPlayer(QWidget):
             self.exercise_box.hide()
             return
         self.exercise_box.show()
+        typed = step.exercise.typed
+        self.answer_row.setVisible(typed)
+        detached = not typed and not self._attached and self._lab is not None
+        self.back_button.setVisible(detached)
+        self.solution_button.setToolTip(
+            tr(
+                "Put the answer into the field (the step is marked as solution shown, not as "
+                "solved)"
+            )
+            if typed
+            else tr(
+                "Put the solution on the stack (Undo takes it back); the step is marked as "
+                "solution shown, not as solved"
+            )
+        )
+        if detached:
+            self.result = None
+            note = tr("You opened another document, so this exercise no longer checks the lab.")
+            self._set_status("open", f"{self.goal_html()}<br><br><i>{html.escape(note)}</i>")
+            self._update_hints()
+            return
         try:
             self.result = self.check()
         except Exception as exc:  # the student must never see a traceback for a live check
@@ -642,7 +684,7 @@ class QtLessonPlayer(QWidget):
             self._set_status("error", html.escape(str(exc)))
             return
         if self.result is None:
-            self._set_status("open", goal_html(step, self.lang))
+            self._set_status("open", self.goal_html())
             self._update_hints()
             return
         if self.result.solved and not self._credit_blocked:
@@ -654,11 +696,13 @@ class QtLessonPlayer(QWidget):
         self._update_hints()
 
     def _render_status(self, exercise: Exercise) -> None:
-        goal = goal_html(self.step, self.lang)
+        goal = self.goal_html()
         extra = ""
-        if self._shape_changed():
-            note = tr("The check uses the step's original shape; Reset step brings it back.")
-            extra = f"<br><i>{html.escape(note)}</i>"
+        note = None
+        if not exercise.typed and self._lab is not None:
+            note = self._lab.lesson_kind.shape_note(self.step, self._lab.document)
+        if note is not None:
+            extra = f"<br><i>{html.escape(note(self.lang))}</i>"
         if self.result.solved:
             ok = style.COLORS["ok"]
             head = (
@@ -675,16 +719,12 @@ class QtLessonPlayer(QWidget):
         feedback = html.escape(self.result.message(self.lang))
         solution = ""
         if self._credit_blocked:
-            solution = "<br>" + html.escape(tr("Solution: {stack}", stack=exercise.solution))
+            if exercise.typed:
+                shown = tr("Answer: {answer}", answer=answer_text(exercise.answer, self.lang))
+            else:
+                shown = tr("Solution: {stack}", stack=exercise.solution)
+            solution = "<br>" + html.escape(shown)
         self._set_status("open", f"{goal}<br><br>{feedback}{solution}{extra}")
-
-    def _shape_changed(self) -> bool:
-        wb, step = self._workbench, self.step
-        if wb is None or step.exercise.goal.points is None or step.exercise.goal.of != "shape":
-            return False
-        now = wb.shape.array()
-        start = step.state.vertex_array()
-        return now.shape != start.shape or not np.allclose(now, start)
 
     def _set_status(self, kind: str, text: str) -> None:
         # Tinted backgrounds with alpha stay legible on the light and the dark palette.
@@ -739,24 +779,40 @@ class QtLessonPlayer(QWidget):
         return self.hints_shown
 
     def show_solution(self) -> None:
-        if self.step is None or self.step.exercise is None or self._lab is None:
+        step = self.step
+        if step is None or step.exercise is None:
+            return
+        ex = step.exercise
+        if not ex.typed and (self._lab is None or not self._attached):
             return
         self._credit_blocked = True
-        self.progress.mark_solution_shown(self.lesson.id, self.step.index)
-        apply_solution(self._lab, self.step)  # undoable; the signal re-checks
+        self.progress.mark_solution_shown(self.lesson.id, step.index)
+        if ex.typed:
+            self.answer_edit.setText(answer_text(ex.answer, self.lang))
+        else:
+            # Undoable; the document's signal checks again.
+            self._lab.lesson_kind.apply_work(self._lab.document, ex.solution_work, "Show solution")
         self._refresh_exercise()
         self._update_marks(self.lesson)
         self._work_timer.start()
 
     def reset_step(self) -> None:
-        if self.step is None or self._lab is None:
+        """Put the lab back as the step starts, as one undo step. A document the student
+        opened since is never overwritten: it is offered for saving and let go first."""
+        if self.step is None:
+            return
+        if not self._attached and self._lab is not None:
+            self.progress.set_work(self.lesson.id, self.step.index, None)
+            self.open_step(self.lesson.id, self.step.index, restore_work=False)
             return
         self._work_timer.stop()
-        self._applying = True
-        try:
-            apply_step_state(self._lab, self.step)
-        finally:
-            self._applying = False
+        self.answer_edit.clear()
+        if self._lab is not None:
+            self._applying = True
+            try:
+                self._lab.apply_step(self.step, label="Reset step")
+            finally:
+                self._applying = False
         self._credit_blocked = False
         self.progress.set_work(self.lesson.id, self.step.index, None)
         self._refresh_exercise()
@@ -767,12 +823,18 @@ class QtLessonPlayer(QWidget):
             self._save_work()
 
     def _save_work(self) -> None:
-        step, wb = self.step, self._workbench
-        if step is None or step.exercise is None or wb is None:
+        step = self.step
+        if step is None or step.exercise is None:
             return
-        same = wb.stack.equivalent(step.state.stack) if step.state.stack.blocks else False
-        empty = not wb.stack.blocks and not step.state.stack.blocks
-        text = None if (same or empty) else wb.stack.to_text()
+        if step.exercise.typed:
+            text = self.answer_edit.text().strip() or None
+        else:
+            lab = self._lab
+            if lab is None or not self._attached:
+                return
+            kind = lab.lesson_kind
+            work = kind.work_of(lab.document)
+            text = kind.work_to_text(work) if kind.work_changed(step, work) else None
         self.progress.set_work(self.lesson.id, step.index, text)
 
     # ---- navigation ----
@@ -807,7 +869,12 @@ class QtLessonPlayer(QWidget):
     def _update_nav(self) -> None:
         self.prev_button.setEnabled(self._neighbour(-1) is not None)
         self.next_button.setEnabled(self._neighbour(+1) is not None)
-        self.reset_button.setEnabled(self.step is not None and self._lab is not None)
+        self.reset_button.setEnabled(
+            self.step is not None and (self._lab is not None or self._is_typed())
+        )
+
+    def _is_typed(self) -> bool:
+        return self.step is not None and self.step.exercise is not None and self.step.exercise.typed
 
     def _select_current(self) -> None:
         if self.step is None:
@@ -851,12 +918,12 @@ class QtLessonPlayer(QWidget):
 
     def on_dock_visibility(self, visible: bool) -> None:
         """A lab without the player shows all its panels; with it, the step's panels."""
-        if self._lab is None:
+        if self._lab is None or not shiboken6.isValid(self._lab):
             return
-        if visible and self.step is not None:
-            set_visible_panels(self._lab, self.step.state.panels)
+        if visible and self.step is not None and self._attached:
+            self._lab.set_visible_panels(self.step.state.panels)
         elif not visible:
-            set_visible_panels(self._lab, PANELS)
+            self._lab.set_visible_panels(self._lab.info.panels)
 
     def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
         # The dock's first width: room for the lessons' formula blocks without scrolling.
@@ -931,4 +998,4 @@ def install_lesson_player(
     return player
 
 
-__all__ = ["QtLessonPlayer", "goal_html", "install_lesson_player", "lesson_player"]
+__all__ = ["QtLessonPlayer", "install_lesson_player", "lesson_player"]

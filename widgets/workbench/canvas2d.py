@@ -49,7 +49,7 @@ from PySide6.QtWidgets import (
 
 from state import analysis_i18n, i18n
 from state.i18n import tr
-from state.shapes import SHAPES, vertex_name
+from state.workbench.shapes import SHAPES, vertex_name
 from transforms import homogeneous
 from transforms.analysis import inverse
 from transforms.errors import SingularMatrixError
@@ -408,7 +408,7 @@ class QtCanvas2D(QWidget):
     # Undo labels stay English in the document; the Edit menu translates them when shown.
     def _on_toggle(self, setting: str, on: bool) -> None:
         if getattr(self.workbench.settings, setting) != on:
-            self.workbench.update_settings(label="Change settings", **{setting: on})
+            self.workbench.update_settings(**{setting: on})
 
     def _on_shape_chosen(self, index: int) -> None:
         name = self.shape_chooser.itemData(index)

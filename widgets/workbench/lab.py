@@ -1,21 +1,25 @@
-"""The 2D workbench lab: palette, stack editor, canvas with step-through, matrix and analysis.
+"""The workbench lab: palette, stack editor, canvas with step-through, matrix and analysis.
 
-This module only assembles the views around one ``state.workbench.Workbench`` and
-connects the menus; each view subscribes to the document itself.
+This module only assembles the views around one ``state.workbench.Workbench`` (the lab's
+document) and offers them through the lab contract (``widgets.common.lab``); each view
+subscribes to the document itself.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import html
 
-from PySide6.QtCore import QSettings, Qt, Signal
+from PySide6.QtCore import QSettings, Qt
 from PySide6.QtGui import QAction, QActionGroup
-from PySide6.QtWidgets import QSplitter, QTabWidget, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
-from state import files, i18n
+from state import i18n
+from state.formatting import vertex_name
 from state.i18n import tr
-from state.notation import NotationError
-from state.workbench import Workbench, WorkbenchSettings
+from state.workbench import WorkbenchSettings
+from widgets.common.binding import subscribe
+from widgets.common.lab import QtLab
 
 i18n.register(
     {
@@ -34,22 +38,44 @@ i18n.register(
         "Vertices": "Vrcholy",
         "Analysis": "Rozbor",
         "Workbench": "Pracoviště",
-        "Change settings": "Změna nastavení",
-        "Edit stack": "Úprava zásobníku",
-        "Open file": "Otevření souboru",
     }
 )
 
-# Settings remembered between runs (the rest belongs to the document).
-PERSISTENT = ("angle_unit", "decimals", "exact", "convention", "reading", "show_intermediates")
+i18n.register(
+    {
+        "Goal:": "Cíl:",
+        "move {names} to {targets}": "přesuňte {names} do {targets}",
+        "build the matrix": "sestavte matici",
+        "reach the orientation q = {q}": "dosáhněte natočení q = {q}",
+        "Use at most {n}.": "Použijte nejvýše {n}.",
+        "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
+        "Text": "Text",
+    }
+)
+
+# Settings remembered between runs; the step-through speed and the toggles too: they are
+# how this user likes to look at things, not part of any document.
+PERSISTENT = (
+    "angle_unit",
+    "decimals",
+    "exact",
+    "convention",
+    "reading",
+    "show_intermediates",
+    "show_frame",
+    "show_ghost",
+    "seconds_per_block",
+)
+COPY_FORMATS = {"text": "Text", "latex": "LaTeX", "numpy": "NumPy", "glm": "GLM (C++)"}
 
 
-class QtWorkbenchLab(QWidget):
-    lab_id = "workbench2d"
-    status_message = Signal(str, int)
+class QtWorkbenchLab(QtLab):
+    def __init__(self, info=None, parent=None, document=None) -> None:
+        if info is None:
+            from state.labs import lab_info
 
-    def __init__(self, parent=None, dim: int = 2) -> None:
-        super().__init__(parent)
+            info = lab_info("workbench2d")
+        super().__init__(info, parent, document)
         from widgets.common.analysis_panel import QtAnalysisPanel
         from widgets.common.matrix_panel import QtMatrixPanel
         from widgets.common.step_controls import QtStepControls
@@ -57,10 +83,7 @@ class QtWorkbenchLab(QWidget):
         from widgets.workbench.canvas2d import QtCanvas2D
         from widgets.workbench.vertex_table import QtVertexTable
 
-        self.setObjectName(self.lab_id)
-        self.setAccessibleName(tr("2D workbench"))
-        self.workbench = Workbench(dim=dim)
-        self._load_settings()
+        self.workbench = self.document
 
         self.palette_view = QtPalette(self.workbench)
         self.stack_editor = QtStackEditor(self.workbench)
@@ -112,19 +135,50 @@ class QtWorkbenchLab(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
         layout.addWidget(self.splitter)
-        self.workbench.settings_changed.connect(self._on_settings_change)
         self._view_actions: dict[str, QAction] = {}
+        self._view_action_list = self._build_view_actions()
+        subscribe(self, [(self.workbench.settings_changed, self._on_settings_change)])
 
-    @property
-    def undo_stack(self):
-        return self.workbench.undo_stack
+    # ---- the lab contract ----
 
-    # ---- settings kept between runs ----
+    def view_settings(self):
+        return self.workbench.settings
 
-    def _load_settings(self) -> None:
-        from widgets.application import settings
+    def check_signals(self) -> list:
+        # The convention words the feedback ("the block applied first is written rightmost").
+        return [self.workbench.changed, self.workbench.settings_changed]
 
-        s = settings()
+    def panel_widgets(self):
+        return {
+            "canvas": (self.canvas, self.step_controls),
+            "stack": (self.stack_editor,),
+            "palette": (self.palette_view,),
+            "matrix": (self.matrix_panel,),
+            "analysis": (self.analysis_panel,),
+        }
+
+    def copy_formats(self) -> dict[str, str]:
+        return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
+
+    def copy(self, fmt: str) -> str | None:
+        return self.matrix_panel.copy_matrix(fmt)
+
+    def copy_matrix(self, fmt: str):
+        return self.copy(fmt)
+
+    def view_actions(self) -> list[QAction]:
+        return self._view_action_list
+
+    def goal_html(self, step, lang: str) -> str:
+        return goal_html(step, lang)
+
+    def save_settings(self, s: QSettings) -> None:
+        for name in PERSISTENT:
+            s.setValue(f"{self.lab_id}/{name}", getattr(self.workbench.settings, name))
+        for splitter in self._splitters:
+            s.setValue(f"{self.lab_id}/splitter/{splitter.objectName()}", splitter.saveState())
+
+    def restore_settings(self, s: QSettings) -> None:
         defaults = WorkbenchSettings()
         values = {}
         for name in PERSISTENT:
@@ -139,55 +193,51 @@ class QtWorkbenchLab(QWidget):
                 value = default
             values[name] = value
         try:
-            self.workbench._set_settings(dataclasses.replace(defaults, **values))
+            self.workbench.update_settings(**values)
         except ValueError:
             pass  # a hand-edited settings file: keep the defaults rather than fail to start
-
-    def save_settings(self, s: QSettings) -> None:
-        for name in PERSISTENT:
-            s.setValue(f"{self.lab_id}/{name}", getattr(self.workbench.settings, name))
-        for splitter in self._splitters:
-            s.setValue(f"{self.lab_id}/splitter/{splitter.objectName()}", splitter.saveState())
-
-    def restore_layout(self, s: QSettings) -> None:
         for splitter in self._splitters:
             state = s.value(f"{self.lab_id}/splitter/{splitter.objectName()}")
             if state is not None:
                 splitter.restoreState(state)
 
-    # ---- menus ----
+    def reset_view_settings(self) -> None:
+        self.workbench.update_settings(**dataclasses.asdict(WorkbenchSettings()))
 
-    def populate_menus(self, window) -> None:
-        from widgets.application import settings
+    # ---- the View menu's part of this lab ----
 
-        self.restore_layout(settings())
-        view = window.view_menu
-        view.addSeparator()
-        unit = view.addMenu(tr("Angle unit"))
+    def _build_view_actions(self) -> list[QAction]:
+        out: list[QAction] = []
+        unit = QMenu(tr("Angle unit"), self)
         self._radio(unit, "angle_unit", (("deg", "Degrees"), ("rad", "Radians")))
-        decimals = view.addMenu(tr("Decimals"))
+        decimals = QMenu(tr("Decimals"), self)
         self._radio(decimals, "decimals", tuple((n, str(n)) for n in (0, 1, 2, 3, 4, 6)))
-        self._toggle(view, "exact", "Exact forms (½, √2/2)")
-        view.addSeparator()
-        conv_group = self._radio(
-            view,
+        out += [
+            unit.menuAction(),
+            decimals.menuAction(),
+            self._toggle("exact", "Exact forms (½, √2/2)"),
+        ]
+        out.append(_separator(self))
+        out += self._radio(
+            None,
             "convention",
             (("column", "Column vectors (P' = M·P)"), ("row", "Row vectors (P' = P·Mᵀ)")),
         )
-        del conv_group
-        view.addSeparator()
-        self._radio(
-            view,
+        out.append(_separator(self))
+        out += self._radio(
+            None,
             "reading",
             (("fixed", "Object moves in fixed axes"), ("moving", "Axes move with the object")),
         )
-        view.addSeparator()
-        self._toggle(view, "show_intermediates", "Show intermediate shapes")
-        self._toggle(view, "show_frame", "Show the moved coordinate frame")
-        self._toggle(view, "show_ghost", "Show the original as a ghost")
+        out.append(_separator(self))
+        out.append(self._toggle("show_intermediates", "Show intermediate shapes"))
+        out.append(self._toggle("show_frame", "Show the moved coordinate frame"))
+        out.append(self._toggle("show_ghost", "Show the original as a ghost"))
+        return out
 
-    def _radio(self, menu, name, options):
+    def _radio(self, menu, name, options) -> list[QAction]:
         group = QActionGroup(self)
+        actions = []
         for value, text in options:
             act = QAction(tr(text), self)
             act.setCheckable(True)
@@ -195,22 +245,24 @@ class QtWorkbenchLab(QWidget):
             act.setChecked(getattr(self.workbench.settings, name) == value)
             act.triggered.connect(lambda _=False, v=value: self._set(name, v))
             group.addAction(act)
-            menu.addAction(act)
+            if menu is not None:
+                menu.addAction(act)
+            actions.append(act)
             self._view_actions[f"{name}={value}"] = act
-        return group
+        return actions
 
-    def _toggle(self, menu, name, text):
+    def _toggle(self, name, text) -> QAction:
         act = QAction(tr(text), self)
         act.setCheckable(True)
         act.setObjectName(f"action_{name}")
         act.setChecked(bool(getattr(self.workbench.settings, name)))
         act.toggled.connect(lambda on: self._set(name, on))
-        menu.addAction(act)
         self._view_actions[name] = act
+        return act
 
     def _set(self, name, value):
         if getattr(self.workbench.settings, name) != value:
-            self.workbench.update_settings(label="Change settings", **{name: value})
+            self.workbench.update_settings(**{name: value})
 
     def _on_settings_change(self, old, new):
         for key, act in self._view_actions.items():
@@ -222,40 +274,71 @@ class QtWorkbenchLab(QWidget):
                 act.setChecked(checked)
                 act.blockSignals(False)
 
-    # ---- document ----
 
-    def state_dict(self) -> dict:
-        return files.workbench_to_dict(self.workbench)
+def _separator(parent) -> QAction:
+    act = QAction(parent)
+    act.setSeparator(True)
+    return act
 
-    def load_state_dict(self, data: dict) -> None:
-        files.apply_dict(self.workbench, data, undoable=False)
-        self.workbench.undo_stack.clear()
 
-    def open_file(self, path) -> None:
-        files.open_workbench(path, self.workbench)
-        self.workbench.undo_stack.set_clean()
+# ---- the goal of a workbench exercise, as the player and hand-outs show it -------------------
 
-    def save_file(self, path) -> None:
-        files.save_workbench(path, self.workbench)
-        self.workbench.undo_stack.set_clean()
 
-    def reset_document(self) -> None:
-        fresh = Workbench(dim=self.workbench.dim)
-        data = files.workbench_to_dict(fresh)
-        data["settings"] = dataclasses.asdict(self.workbench.settings)
-        files.apply_dict(self.workbench, data, undoable=False)
-        self.workbench.undo_stack.clear()
+def _num(x: float, lang: str) -> str:
+    x = round(float(x), 3)
+    text = f"{x:.3f}".rstrip("0").rstrip(".") if x != 0 else "0"
+    text = text.replace("-", "−")
+    return text.replace(".", ",") if lang == "cs" else text
 
-    def set_stack_text(self, text: str) -> bool:
-        try:
-            self.workbench.set_stack_text(text)
-        except NotationError as exc:
-            self.status_message.emit(str(exc), 8000)
-            return False
-        return True
 
-    def copy_matrix(self, fmt: str) -> None:
-        self.matrix_panel.copy_matrix(fmt)
+def _vec(v, lang: str) -> str:
+    # A decimal comma would make "(1,5, 2)" ambiguous, so Czech separates with a semicolon.
+    sep = "; " if lang == "cs" else ", "
+    return "(" + sep.join(_num(c, lang) for c in v) + ")"
 
-    def export_widget(self) -> QWidget:
-        return self
+
+def _blocks(n: int, lang: str) -> str:
+    if lang == "cs":
+        return f"{n} blok" if n == 1 else f"{n} bloky" if 2 <= n <= 4 else f"{n} bloků"
+    return f"{n} block" if n == 1 else f"{n} blocks"
+
+
+def goal_html(step, lang: str) -> str:
+    """What the exercise asks for, in words and numbers (rich text for the status label)."""
+    ex = step.exercise
+    goal = ex.goal
+    parts = []
+    if goal.points is not None:
+        if goal.of == "shape":
+            names = [vertex_name(i) for i in range(len(goal.points))]
+        else:
+            names = [p.name or f"P{i + 1}" for i, p in enumerate(step.state.points)]
+        targets = ", ".join(f"{n}′{_vec(p, lang)}" for n, p in zip(names, goal.points))
+        parts.append(tr("move {names} to {targets}", names=", ".join(names), targets=targets))
+    if goal.matrix is not None:
+        # Goals are stored for column vectors; a row-vector step shows Mᵀ, as its panel does,
+        # so the goal never hands over the answer the student is asked to transpose.
+        row_step = step.state.convention == "row"
+        matrix = [list(col) for col in zip(*goal.matrix)] if row_step else goal.matrix
+        cells = [[_num(x, lang) for x in row] for row in matrix]
+        rows = "".join(
+            "<tr>" + "".join(f"<td align='right'>&nbsp;{c}&nbsp;</td>" for c in row) + "</tr>"
+            for row in cells
+        )
+        parts.append(
+            tr("build the matrix")
+            + (" Mᵀ =" if row_step else " M =")
+            + "<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
+            " border-left: 1px solid gray; border-right: 1px solid gray'>" + rows + "</table>"
+        )
+    if goal.orientation is not None:
+        parts.append(tr("reach the orientation q = {q}", q=_vec(goal.orientation, lang)))
+    text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
+    limits = []
+    if goal.max_blocks is not None:
+        limits.append(tr("Use at most {n}.", n=_blocks(goal.max_blocks, lang)))
+    if goal.kinds is not None:
+        limits.append(tr("Use only the blocks {kinds}.", kinds=", ".join(goal.kinds)))
+    if limits:
+        text += "<br>" + " ".join(html.escape(s) for s in limits)
+    return text

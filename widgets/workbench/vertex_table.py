@@ -33,7 +33,7 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.i18n import tr
-from state.shapes import vertex_name
+from state.workbench.shapes import vertex_name
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.workbench.canvas_layers import faded, label_number, quiet

@@ -1,6 +1,8 @@
-"""The shapes a student can put on the canvas.
+"""The shapes a student can put on the canvas (2D) or in the 3D view.
 
-Vertices are cartesian (x, y); the canvas labels them A, B, C, ... in order.
+Vertices are cartesian, (x, y) or (x, y, z); the views label them A, B, C, ... in order. A 3D
+shape's faces and edges for drawing come from ``transforms.meshes`` by the shape's name; its
+vertices here are the points the mathematics (and a lesson's goal) speaks of.
 The two triangles are the lecture's worked examples (erratum 5: the slides
 call them "čtverec ABC", but ABC is a triangle).
 """
@@ -10,6 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from state.formatting import vertex_name  # noqa: F401 - where the views look for it
 
 
 @dataclass(frozen=True)
@@ -22,6 +26,10 @@ class Shape:
 
     def title(self, lang: str) -> str:
         return self.title_cs if lang == "cs" else self.title_en
+
+    @property
+    def dim(self) -> int:
+        return int(self.vertices.shape[1])
 
 
 def _shape(name, en, cs, pts, closed=True):
@@ -73,18 +81,30 @@ SHAPES: dict[str, Shape] = {
     )
 }
 
+SHAPES_3D: dict[str, Shape] = {
+    s.name: s
+    for s in (
+        _shape(
+            "cube",
+            "Unit cube",
+            "Jednotková krychle",
+            [(x, y, z) for z in (0, 1) for y in (0, 1) for x in (0, 1)],
+        ),
+    )
+}
+
 DEFAULT_SHAPE = "triangle"
+DEFAULT_SHAPES = {2: "triangle", 3: "cube"}
 
 
-def vertex_name(i: int) -> str:
-    """A, B, ..., Z, A1, B1, ... so any number of vertices gets a label."""
-    letter = chr(ord("A") + i % 26)
-    return letter if i < 26 else f"{letter}{i // 26}"
+def shapes_for(dim: int) -> dict[str, Shape]:
+    return SHAPES if dim == 2 else SHAPES_3D
 
 
-def get_shape(name: str) -> Shape:
+def get_shape(name: str, dim: int = 2) -> Shape:
+    shapes = shapes_for(dim)
     try:
-        return SHAPES[name]
+        return shapes[name]
     except KeyError:
-        known = ", ".join(SHAPES)
+        known = ", ".join(shapes)
         raise ValueError(f"unknown shape {name!r}; known shapes: {known}") from None

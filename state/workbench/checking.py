@@ -1,0 +1,510 @@
+"""Checking a workbench stack against a goal, and the near-miss feedback.
+
+When the goal is not met, the miss is explained in terms of order, direction and centre; the
+explanations are computed from the goal itself, so they work for any exercise an author
+writes, and an author can replace the text of any of them with
+``[[steps.exercise.feedback]]``.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from state.lessons.model import (
+    CheckResult,
+    Exercise,
+    GoalDetail,
+    Message,
+    Step,
+    message,
+    solved_message,
+)
+from state.notation import KINDS, Stack, parse_stack
+
+# One key per message the checker can give. Authors override the generic text of a key; they
+# cannot invent new situations, because only the checker knows how to recognise them.
+FEEDBACK_KEYS = (
+    "solved",
+    "empty",
+    "wrong_order",
+    "wrong_direction",
+    "inverse",
+    "wrong_centre",
+    "wrong_position",
+    "too_many_blocks",
+    "forbidden_kind",
+    "not_yet",
+)
+
+# Permutations grow as n!; beyond this many blocks the order diagnosis is skipped so that the
+# live check while the student drags a slider stays instant (6! = 720 reorderings take about
+# 20 ms; 7! would take seven times as long).
+MAX_PERMUTED_BLOCKS = 6
+ROTATION_KINDS = ("R", "Rx", "Ry", "Rz")
+ROTATE_ABOUT_POINT = "Rp"
+
+
+def goal_kind(block) -> str:
+    """The kind a goal's ``kinds`` names a block by: "Rp" for a rotation about a point (R with
+    a centre, 3 numbers in 2D, 7 in 3D), otherwise the block's own kind."""
+    own = getattr(block, "goal_kind", None)
+    if isinstance(own, str):
+        return own
+    if block.kind == "R" and len(block.params) == {2: 3, 3: 7}.get(block.dim, -1):
+        return ROTATE_ABOUT_POINT
+    return block.kind
+
+
+def goal_kinds(dim: int) -> tuple[str, ...]:
+    """The names a goal's ``kinds`` may use in a ``dim``-D lab."""
+    kinds = [k for k, spec in KINDS.items() if dim in spec.dims]
+    if "R" in kinds:
+        kinds.insert(kinds.index("R") + 1, ROTATE_ABOUT_POINT)
+    return tuple(kinds)
+
+
+def _message(exercise: Exercise, key: str, **kw) -> Message:
+    if key == "solved":
+        return solved_message(exercise)
+    return message(exercise, key, _text(key, "cs", kw), _text(key, "en", kw))
+
+
+def check_step(step: Step, stack: Stack | str) -> CheckResult:
+    """Check ``stack`` against the exercise of ``step`` with the step's own shape and points."""
+    if step.exercise is None:
+        raise ValueError(f"step {step.index} has no exercise")
+    return check_exercise(
+        step.exercise,
+        stack,
+        step.state.vertex_array(),
+        step.state.point_array(),
+        convention=step.state.convention,
+    )
+
+
+def check_exercise(
+    exercise: Exercise,
+    stack: Stack | str,
+    vertices,
+    points=None,
+    *,
+    convention: str = "column",
+) -> CheckResult:
+    """Does ``stack`` meet the goal? If not, the most specific explanation of the miss.
+
+    ``vertices`` are the shape's (untransformed) vertices and ``points`` the step's extra
+    points, both cartesian (N, d). A string is parsed as the stack notation (it may raise
+    NotationError). Disabled blocks are ignored, as on the canvas.
+    """
+    if isinstance(stack, str):
+        stack = parse_stack(stack, dim=exercise.goal.dim, angle_unit=exercise.goal.angle_unit)
+    ctx = _Context(exercise, vertices, points)
+    blocks = [b for b in stack.blocks if b.enabled]
+    matrix = _product(blocks, exercise.goal.dim)
+    geometric = ctx.details(matrix)
+    geometric_ok = all(d.passed for d in geometric)
+    goal = exercise.goal
+    details = list(geometric)
+    too_many = goal.max_blocks is not None and len(blocks) > goal.max_blocks
+    if goal.max_blocks is not None:
+        details.append(GoalDetail("max_blocks", not too_many, len(blocks), goal.max_blocks))
+    forbidden = [b for b in blocks if goal.kinds is not None and goal_kind(b) not in goal.kinds]
+    if goal.kinds is not None:
+        details.append(GoalDetail("kinds", not forbidden, len(forbidden), 0))
+
+    messages: list[Message] = []
+    if geometric_ok and not too_many and not forbidden:
+        messages.append(_message(exercise, "solved"))
+    else:
+        if not geometric_ok:
+            messages.append(_diagnose(ctx, blocks, matrix, convention))
+        if forbidden:
+            messages.append(
+                _message(exercise, "forbidden_kind", kinds=goal.kinds, blocks=forbidden)
+            )
+        if too_many and geometric_ok:
+            messages.append(
+                _message(exercise, "too_many_blocks", n=len(blocks), limit=goal.max_blocks)
+            )
+    return CheckResult(
+        solved=messages[0].key == "solved",
+        key=messages[0].key,
+        messages=tuple(messages),
+        details=tuple(details),
+    )
+
+
+class _Context:
+    def __init__(self, exercise: Exercise, vertices, points) -> None:
+        self.exercise = exercise
+        self.goal = exercise.goal
+        self.dim = exercise.goal.dim
+        self.tol = exercise.tolerance
+        d = self.dim
+        if self.goal.points is not None:
+            src = vertices if self.goal.of == "shape" else points
+            self.sources = np.asarray(src, dtype=float).reshape(-1, d)
+            self.targets = np.array(self.goal.points, dtype=float).reshape(-1, d)
+            if self.sources.shape != self.targets.shape:
+                raise ValueError(
+                    f"the goal has {len(self.targets)} target points but "
+                    f"{len(self.sources)} {'vertices' if self.goal.of == 'shape' else 'points'}"
+                    " were given"
+                )
+        self.target_matrix = self.goal.matrix_array()
+        self.target_rotation = (
+            None if self.goal.orientation is None else _quaternion_matrix(self.goal.orientation)
+        )
+
+    def details(self, matrix: np.ndarray) -> list[GoalDetail]:
+        out = []
+        if self.target_matrix is not None:
+            dist = float(np.max(np.abs(matrix - self.target_matrix)))
+            out.append(GoalDetail("matrix", dist <= self.tol, dist, self.tol))
+        if self.goal.points is not None:
+            dist = float(np.max(np.linalg.norm(self.images(matrix) - self.targets, axis=1)))
+            out.append(GoalDetail("points", dist <= self.tol, dist, self.tol))
+        if self.target_rotation is not None:
+            dist = float(np.max(np.abs(matrix[:3, :3] - self.target_rotation)))
+            out.append(GoalDetail("orientation", dist <= self.tol, dist, self.tol))
+        return out
+
+    def met(self, matrix: np.ndarray) -> bool:
+        # The same test as details(), without building them: the order diagnosis calls this
+        # for every permutation of the student's blocks.
+        tol = self.tol
+        if self.target_matrix is not None:
+            if np.max(np.abs(matrix - self.target_matrix)) > tol:
+                return False
+        if self.goal.points is not None:
+            diff = self.images(matrix) - self.targets
+            if np.max(np.einsum("ij,ij->i", diff, diff)) > tol * tol:
+                return False
+        if self.target_rotation is not None:
+            if np.max(np.abs(matrix[:3, :3] - self.target_rotation)) > tol:
+                return False
+        return True
+
+    def images(self, matrix: np.ndarray) -> np.ndarray:
+        return _transform(matrix, self.sources)
+
+    def offset(self, matrix: np.ndarray) -> np.ndarray | None:
+        """The common displacement from the target when only the position is wrong."""
+        d = self.dim
+        if self.target_matrix is not None:
+            if np.max(np.abs(matrix[:d, :d] - self.target_matrix[:d, :d])) > self.tol:
+                return None
+            return matrix[:d, d] - self.target_matrix[:d, d]
+        if self.goal.points is not None:
+            diff = self.images(matrix) - self.targets
+            mean = diff.mean(axis=0)
+            if np.max(np.abs(diff - mean)) > self.tol:
+                return None
+            return mean
+        return None
+
+
+def _product(blocks, dim: int) -> np.ndarray:
+    m = np.eye(dim + 1)
+    for b in blocks:
+        m = np.asarray(b.matrix, dtype=float) @ m
+    return m
+
+
+def _transform(matrix: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    h = np.hstack([pts, np.ones((len(pts), 1))]) @ matrix.T
+    return h[:, :-1] / h[:, -1:]
+
+
+def _quaternion_matrix(q) -> np.ndarray:
+    w, x, y, z = q
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def _diagnose(ctx: _Context, blocks, matrix, convention: str) -> Message:
+    ex = ctx.exercise
+    if not blocks:
+        return _message(ex, "empty")
+    order = _wrong_order(ctx, blocks)
+    if order is not None:
+        return _message(ex, "wrong_order", pair=order, convention=convention)
+    turned = _wrong_direction(ctx, blocks)
+    if turned is not None:
+        return _message(ex, "wrong_direction", blocks=turned)
+    if abs(np.linalg.det(matrix)) > 1e-12 and ctx.met(np.linalg.inv(matrix)):
+        return _message(ex, "inverse")
+    offset = ctx.offset(matrix)
+    if offset is not None and ctx.target_rotation is None:
+        linear = matrix[: ctx.dim, : ctx.dim]
+        if np.max(np.abs(linear - np.eye(ctx.dim))) <= ctx.tol:
+            return _message(ex, "wrong_position", offset=offset)
+        return _message(ex, "wrong_centre", offset=offset, rotation=_is_rotation(linear))
+    return _message(ex, "not_yet", ctx=ctx, matrix=matrix)
+
+
+def _is_rotation(linear: np.ndarray) -> bool:
+    n = len(linear)
+    return bool(
+        np.allclose(linear.T @ linear, np.eye(n), atol=1e-9)
+        and np.linalg.det(linear) > 0
+        and not np.allclose(linear, np.eye(n), atol=1e-9)
+    )
+
+
+def _wrong_order(ctx: _Context, blocks):
+    """The pair (first, second) of blocks the student applies in the wrong order, taken from
+    the reordering closest to theirs that meets the goal; None when no reordering does."""
+    n = len(blocks)
+    if n < 2 or n > MAX_PERMUTED_BLOCKS:
+        return None
+    matrices = [np.asarray(b.matrix, dtype=float) for b in blocks]
+    # Equal blocks are interchangeable: a reordering that only swaps them is not a new one.
+    labels = [b.label for b in blocks]
+    classes = [labels.index(label) for label in labels]
+    best = None
+    seen = set()
+    identity = tuple(range(n))
+    for perm in itertools.permutations(range(n)):
+        if perm == identity:
+            continue
+        signature = tuple(classes[i] for i in perm)
+        if signature in seen:
+            continue
+        seen.add(signature)
+        m = np.eye(ctx.dim + 1)
+        for i in perm:
+            m = matrices[i] @ m
+        if not ctx.met(m):
+            continue
+        cost = _inversions(perm)
+        if best is None or cost < best[0]:
+            best = (cost, perm)
+    if best is None:
+        return None
+    position = {block: pos for pos, block in enumerate(best[1])}
+    for i in range(n):
+        for j in range(i + 1, n):
+            if position[i] > position[j]:
+                return blocks[i], blocks[j]
+    return None
+
+
+def _inversions(perm) -> int:
+    return sum(1 for i, j in itertools.combinations(range(len(perm)), 2) if perm[i] > perm[j])
+
+
+def _wrong_direction(ctx: _Context, blocks):
+    """The rotation blocks whose angle has the wrong sign, if flipping them meets the goal."""
+    rotations = [i for i, b in enumerate(blocks) if b.kind in ROTATION_KINDS and b.params]
+    if not rotations or len(rotations) > 4:
+        return None
+    for size in range(1, len(rotations) + 1):
+        for subset in itertools.combinations(rotations, size):
+            trial = list(blocks)
+            try:
+                for i in subset:
+                    b = blocks[i]
+                    trial[i] = b.with_params(-b.params[0], *b.params[1:])
+            except (TypeError, ValueError):
+                return None
+            if ctx.met(_product(trial, ctx.dim)):
+                return [blocks[i] for i in subset]
+    return None
+
+
+# ---- messages -------------------------------------------------------------------------------
+
+# Czech needs the noun of each kind in the nominative only, thanks to the phrasing
+# "X se provede dříve než Y" ("X is done earlier than Y") chosen to avoid declension.
+_KIND_NOUNS = {
+    "T": ("the translation", "posunutí"),
+    "R": ("the rotation", "otočení"),
+    "Rx": ("the rotation", "otočení"),
+    "Ry": ("the rotation", "otočení"),
+    "Rz": ("the rotation", "otočení"),
+    "S": ("the scaling", "změna měřítka"),
+    "Sh": ("the shear", "zkosení"),
+    "ShX": ("the shear", "zkosení"),
+    "ShY": ("the shear", "zkosení"),
+    "ShZ": ("the shear", "zkosení"),
+    "Ref": ("the reflection", "zrcadlení"),
+    "M": ("the matrix", "matice"),
+    "Q": ("the quaternion rotation", "otočení kvaternionem"),
+    "E": ("the rotation by Euler angles", "otočení Eulerovými úhly"),
+}
+
+
+def _noun(block, lang: str) -> str:
+    en, cs = _KIND_NOUNS.get(block.kind, ("the block", "blok"))
+    return f"{cs if lang == 'cs' else en} {block.label}"
+
+
+def _num(x: float, lang: str) -> str:
+    x = round(float(x), 3)
+    if x == 0:
+        x = 0.0
+    text = f"{x:.3f}".rstrip("0").rstrip(".")
+    text = text.replace("-", "−")
+    return text.replace(".", ",") if lang == "cs" else text
+
+
+def _vec(v, lang: str) -> str:
+    # A decimal comma would make "(1,5, 2)" ambiguous, so Czech separates with a semicolon.
+    sep = "; " if lang == "cs" else ", "
+    return "(" + sep.join(_num(c, lang) for c in v) + ")"
+
+
+def _blocks_word(n: int) -> str:
+    if n == 1:
+        return "1 blok"
+    if 2 <= n <= 4:
+        return f"{n} bloky"
+    return f"{n} bloků"
+
+
+def _labels(blocks) -> str:
+    return ", ".join(b.label for b in blocks)
+
+
+def _text(key: str, lang: str, kw: dict) -> str:
+    cs = lang == "cs"
+    if key == "solved":
+        return "Vyřešeno!" if cs else "Solved!"
+    if key == "empty":
+        if cs:
+            return "Zásobník je prázdný: přidejte bloky z palety nebo je napište do zásobníku."
+        return "The stack is empty: add blocks from the palette or type them into the stack."
+    if key == "wrong_order":
+        first, second = kw["pair"]
+        if cs:
+            rule = (
+                "Se sloupcovými vektory (P′ = M·P) se blok, který se provede první, píše "
+                "úplně vpravo."
+                if kw["convention"] == "column"
+                else "V řádkovém zápisu P′ = P·Mᵀ se matice, která se provede první, píše "
+                "úplně vlevo (v zápisu zásobníku je stále vpravo)."
+            )
+            return (
+                f"Správné bloky, špatné pořadí: {_noun(first, lang)} se provede dříve než "
+                f"{_noun(second, lang)}, má to být naopak. {rule}"
+            )
+        rule = (
+            "With column vectors (P′ = M·P) the block applied first is written rightmost."
+            if kw["convention"] == "column"
+            else "In the row-vector form P′ = P·Mᵀ the matrix applied first is written "
+            "leftmost (in the stack notation it is still the rightmost block)."
+        )
+        return (
+            f"Right blocks, wrong order: {_noun(first, lang)} is applied before "
+            f"{_noun(second, lang)}; it should be the other way round. {rule}"
+        )
+    if key == "wrong_direction":
+        labels = _labels(kw["blocks"])
+        if cs:
+            return (
+                f"Otočení na opačnou stranu: {labels} otáčí špatným směrem. Kladný úhel otáčí "
+                "proti směru hodinových ručiček (od osy +x k ose +y)."
+            )
+        return (
+            f"Rotation in the wrong direction: {labels} turns the wrong way. A positive angle "
+            "turns counter-clockwise (from the +x axis towards +y)."
+        )
+    if key == "inverse":
+        if cs:
+            return (
+                "Sestavili jste inverzní transformaci: váš zásobník cílovou transformaci "
+                "ruší. Pro inverzi platí (A·B)⁻¹ = B⁻¹·A⁻¹: invertujte bloky a obraťte "
+                "jejich pořadí."
+            )
+        return (
+            "You built the inverse: your stack undoes the goal transformation. Remember "
+            "(A·B)⁻¹ = B⁻¹·A⁻¹: invert the blocks and reverse their order."
+        )
+    if key == "wrong_centre":
+        off = _vec(kw["offset"], lang)
+        if kw["rotation"]:
+            if cs:
+                return (
+                    f"Správné otočení, špatný střed: obrazec je natočený správně, ale od cíle je "
+                    f"posunutý o {off}. Samotné R(a) otáčí kolem počátku; chcete-li otáčet kolem "
+                    "středu c, posuňte c do počátku, otočte a posuňte zpět: T(c)·R·T(−c)."
+                )
+            return (
+                f"Right rotation, wrong centre: the shape is turned correctly but lies {off} "
+                "off target. R(a) alone rotates about the origin; to rotate about a centre c, "
+                "move c to the origin, rotate and move it back: T(c)·R·T(−c)."
+            )
+        if cs:
+            return (
+                f"Lineární část je správně, poloha ne: obrazec má správný tvar, velikost i "
+                f"natočení, ale od cíle je posunutý o {off}. Opravte posunutí; má-li "
+                "transformace nechat na místě bod c, použijte T(c)·…·T(−c)."
+            )
+        return (
+            f"Right linear part, wrong position: the shape has the right form, size and turn "
+            f"but lies {off} off target. Fix the translation; if the transformation must keep "
+            "a point c fixed, use T(c)·…·T(−c)."
+        )
+    if key == "wrong_position":
+        off = _vec(kw["offset"], lang)
+        if cs:
+            return (
+                f"Velikost i natočení sedí, poloha ne: obrazec je od cíle posunutý o {off}. "
+                "Opravte posunutí."
+            )
+        return (
+            f"Right size and orientation, wrong place: the shape lies {off} off target. "
+            "Fix the translation."
+        )
+    if key == "too_many_blocks":
+        n, limit = kw["n"], kw["limit"]
+        if cs:
+            return (
+                f"Výsledek je správný, ale použili jste {_blocks_word(n)}; v této úloze "
+                f"smíte použít nejvýše {_blocks_word(limit)}."
+            )
+        plural = "block" if limit == 1 else "blocks"
+        return (
+            f"The result is right, but you used {n} blocks; this exercise allows at most "
+            f"{limit} {plural}."
+        )
+    if key == "forbidden_kind":
+        kinds = ", ".join(kw["kinds"])
+        labels = _labels(kw["blocks"])
+        if cs:
+            return (
+                f"V této úloze jsou povoleny jen bloky {kinds}; odstraňte nebo nahraďte {labels}."
+            )
+        return f"This exercise allows only the blocks {kinds}; remove or replace {labels}."
+    if key == "not_yet":
+        ctx: _Context = kw["ctx"]
+        matrix = kw["matrix"]
+        parts = []
+        if ctx.goal.points is not None:
+            dists = np.linalg.norm(ctx.images(matrix) - ctx.targets, axis=1)
+            hit = int(np.sum(dists <= ctx.tol))
+            worst = _num(float(dists.max()), lang)
+            if cs:
+                parts.append(f"Bodů v cíli: {hit}/{len(dists)}, největší odchylka: {worst}.")
+            else:
+                parts.append(f"Points on target: {hit}/{len(dists)}, largest miss: {worst}.")
+        elif ctx.target_matrix is not None:
+            worst = _num(float(np.max(np.abs(matrix - ctx.target_matrix))), lang)
+            if cs:
+                parts.append(f"Matice se od cílové liší, největší rozdíl v prvku: {worst}.")
+            else:
+                parts.append(f"The matrix differs from the target; largest difference: {worst}.")
+        else:
+            parts.append(
+                "Natočení zatím neodpovídá cíli." if cs else "The orientation is not there yet."
+            )
+        return ("Zatím ne. " if cs else "Not yet. ") + " ".join(parts)
+    raise KeyError(key)

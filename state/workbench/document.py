@@ -1,0 +1,838 @@
+"""The workbench document (2D and 3D): a stack of blocks, a shape, points and vectors.
+
+Everything a student changes goes through an intent method here (``add_block``,
+``move_blocks``, ``set_block_param`` ...) that pushes an undoable command with a translated
+label; the low-level ``_set_*`` setters validate, store and announce the change only when the
+value really changed. Views subscribe to one signal per kind of change and never compute
+mathematics themselves: they ask the derived accessors below (matrices, prefixes, frames, the
+step-through state of each block, the analysis), which are computed once per stack.
+
+The same code serves ``dim`` 2 and 3: coordinates are tuples of ``dim`` numbers.
+
+View settings (units, decimals, convention, reading, toggles) are held here for the views to
+read, but they are not document content: changing them is no undo step and does not mark the
+document unsaved; the widgets keep them in QSettings. Stacks are immutable
+(``state.notation.Stack``), so a command keeps the old and the new stack and undo is exact.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from state import i18n
+from state.events import Signal
+from state.i18n import tr
+from state.notation import Block, NotationError, Stack, parse_block, parse_stack
+from state.undo import SetValueCommand, UndoStack
+from state.workbench.edits import (
+    collapse_rotate_about_point,
+    expand_rotate_about_point,
+    stack_insert,
+    stack_move,
+    stack_remove,
+    stack_replace,
+)
+from state.workbench.shapes import DEFAULT_SHAPES, shapes_for, vertex_name
+from transforms import homogeneous
+from transforms.analysis import analyze
+
+i18n.register(
+    {
+        "Add {kind}": "Přidat: {kind}",
+        "Delete {kind}": "Smazat: {kind}",
+        "Delete {n} blocks": "Smazat bloky ({n})",
+        "Move {kind} up": "Posunout nahoru: {kind}",
+        "Move {kind} down": "Posunout dolů: {kind}",
+        "Duplicate {kind}": "Zdvojit: {kind}",
+        "Enable {kind}": "Zapnout: {kind}",
+        "Disable {kind}": "Vypnout: {kind}",
+        "Invert {kind}": "Invertovat: {kind}",
+        "Change {kind}": "Změnit: {kind}",
+        "Move vertex {name}": "Posunout vrchol {name}",
+        "Rotate about point": "Otočení kolem bodu",
+        "Edit stack": "Úprava zásobníku",
+        "Edit stack text": "Úprava textu zásobníku",
+        "Expand rotation": "Rozložit otočení",
+        "Collapse rotation": "Složit otočení",
+        "Change shape": "Změnit tvar",
+        "Edit vertices": "Upravit vrcholy",
+        "Add point": "Přidat bod",
+        "Add vector": "Přidat vektor",
+        "Delete point": "Smazat bod",
+        "Delete vector": "Smazat vektor",
+        "Edit points": "Upravit body",
+        "Change settings": "Změna nastavení",
+        "Open file": "Otevření souboru",
+        "Open lesson step": "Otevření kroku lekce",
+        "Show solution": "Zobrazit řešení",
+        "the product of these blocks overflows (an entry becomes infinite); use smaller values": (
+            "součin těchto bloků přeteče (některý prvek je nekonečný); použijte menší hodnoty"
+        ),
+    }
+)
+
+i18n.register(
+    {
+        "Add {n} blocks": "Přidat bloky ({n})",
+        "Duplicate {n} blocks": "Zdvojit bloky ({n})",
+        "Invert {n} blocks": "Invertovat bloky ({n})",
+        "Enable {n} blocks": "Zapnout bloky ({n})",
+        "Disable {n} blocks": "Vypnout bloky ({n})",
+        "Move {n} blocks up": "Posunout bloky nahoru ({n})",
+        "Move {n} blocks down": "Posunout bloky dolů ({n})",
+        "Move {n} blocks": "Přesunout bloky ({n})",
+        "Copy {n} blocks": "Zkopírovat bloky ({n})",
+        "Reset step": "Obnovení kroku",
+        "New document": "Nový dokument",
+        "{name} of {kind} is too large to draw; use a value up to 1e12": (
+            "{name} bloku {kind} je příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"
+        ),
+    }
+)
+
+CONVENTIONS = ("column", "row")
+READINGS = ("fixed", "moving")
+ANGLE_UNITS = ("deg", "rad")
+FILE_KEYS = ("dim", "stack", "shape", "points", "step")
+
+# Lengths, factors, matrix entries and rotation centres beyond this cannot be drawn (a view's
+# range and tick labels lose every digit); angles are unbounded (they wrap).
+MAX_MAGNITUDE = 1e12
+_BOUNDED_KINDS = frozenset({"T", "S", "Sh", "ShX", "ShY", "ShZ", "M"})
+_BOUNDED_NAMES = frozenset({"px", "py", "pz"})
+
+
+@dataclass(frozen=True)
+class WorkbenchSettings:
+    """How the document is shown: view state, never undo steps, never in files."""
+
+    angle_unit: str = "deg"
+    decimals: int = 3
+    exact: bool = True
+    convention: str = "column"  # P' = M·P (GLM) or P' = P·Mᵀ
+    reading: str = "fixed"  # "fixed": the object moves in fixed axes; "moving": the axes move
+    show_intermediates: bool = False
+    show_frame: bool = True
+    show_ghost: bool = True
+    seconds_per_block: float = 1.0
+
+    def validated(self) -> WorkbenchSettings:
+        problems = []
+        if self.angle_unit not in ANGLE_UNITS:
+            problems.append(f"angle_unit must be one of {ANGLE_UNITS}, not {self.angle_unit!r}")
+        if self.convention not in CONVENTIONS:
+            problems.append(f"convention must be one of {CONVENTIONS}, not {self.convention!r}")
+        if self.reading not in READINGS:
+            problems.append(f"reading must be one of {READINGS}, not {self.reading!r}")
+        if not isinstance(self.decimals, int) or not 0 <= self.decimals <= 12:
+            problems.append(f"decimals must be a whole number from 0 to 12, not {self.decimals!r}")
+        if not (
+            isinstance(self.seconds_per_block, (int, float))
+            and 0.05 <= self.seconds_per_block <= 60
+        ):
+            problems.append("seconds_per_block must be between 0.05 and 60")
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self
+
+
+@dataclass(frozen=True)
+class ExtraPoint:
+    """A point (w = 1) or a vector (w = 0) the student added; z is 0 in 2D."""
+
+    x: float
+    y: float
+    w: float = 1.0
+    z: float = 0.0
+    name: str | None = None  # a lesson's "P"; unnamed ones are numbered P1, v1, ...
+
+    @property
+    def is_vector(self) -> bool:
+        return self.w == 0.0
+
+    def coords(self, dim: int) -> tuple[float, ...]:
+        return (self.x, self.y) if dim == 2 else (self.x, self.y, self.z)
+
+    @classmethod
+    def at(cls, coords, vector: bool = False, name: str | None = None) -> ExtraPoint:
+        x, y, *rest = (float(c) for c in coords)
+        return cls(x, y, 0.0 if vector else 1.0, rest[0] if rest else 0.0, name or None)
+
+
+@dataclass(frozen=True)
+class Shape:
+    """The object being transformed: a shipped shape's ``name`` (None once edited) and its
+    vertices, tuples of ``dim`` coordinates."""
+
+    name: str | None
+    vertices: tuple[tuple[float, ...], ...]
+
+    @property
+    def dim(self) -> int:
+        return len(self.vertices[0]) if self.vertices else 2
+
+    def array(self) -> np.ndarray:
+        return np.array(self.vertices, dtype=float).reshape(-1, self.dim)
+
+
+Shape2D = Shape  # the name of the 2D-only days, kept for saved code and tests
+
+
+def shape_from_name(name: str, dim: int = 2) -> Shape:
+    shapes = shapes_for(dim)
+    if name not in shapes:
+        raise ValueError(f"unknown shape {name!r}; known: {', '.join(shapes)}")
+    return Shape(name, tuple(map(tuple, shapes[name].vertices.tolist())))
+
+
+def _finite(*values) -> bool:
+    return all(isinstance(v, (int, float)) and math.isfinite(v) for v in values)
+
+
+def too_large_param(block: Block) -> int | None:
+    """The index of a parameter of ``block`` beyond MAX_MAGNITUDE (None if there is none)."""
+    for i, (name, x) in enumerate(zip(block.names, block.params)):
+        if name in block.spec.angle_params:
+            continue
+        if (block.kind in _BOUNDED_KINDS or name in _BOUNDED_NAMES) and abs(x) > MAX_MAGNITUDE:
+            return i
+    return None
+
+
+@dataclass
+class _Derived:
+    stack: Stack | None = None
+    matrix: np.ndarray | None = None
+    prefixes: list[np.ndarray] = field(default_factory=list)
+    frames: list[np.ndarray] | None = None
+    analysis: object = None
+    shown_key: tuple | None = None
+    shown_analysis: object = None
+
+
+def _blocks_label(template_one: str, template_many: str, blocks) -> str:
+    if len(blocks) == 1:
+        return tr(template_one, kind=kind_title(blocks[0]))
+    return tr(template_many, n=len(blocks))
+
+
+# ---- the document -------------------------------------------------------------------------
+
+
+class Workbench:
+    """What the student is working on in one workbench tab (2D or 3D)."""
+
+    def __init__(self, dim: int = 2) -> None:
+        if dim not in (2, 3):
+            raise ValueError(f"a workbench is 2D or 3D, not {dim!r}")
+        self.dim = dim
+        self.stack = Stack((), dim)
+        self.shape = shape_from_name(DEFAULT_SHAPES[dim], dim)
+        self.points: tuple[ExtraPoint, ...] = ()
+        self.settings = WorkbenchSettings()
+        self.step: float | None = None  # blocks applied in the views; None = all of them
+        self.undo_stack = UndoStack()
+        self.stack_changed = Signal()  # (old_stack, new_stack)
+        self.shape_changed = Signal()
+        self.points_changed = Signal()
+        self.settings_changed = Signal()  # (old, new)
+        self.step_changed = Signal()
+        self.changed = Signal()  # any change of content (stack, shape, points)
+        self._derived = _Derived()
+
+    # -- low-level setters: validate, store, announce real changes only --
+
+    def _set_stack(self, stack: Stack) -> None:
+        if stack == self.stack:
+            return
+        old, self.stack = self.stack, stack
+        if self.step is not None and self.step > len(stack.blocks):
+            self.step = float(len(stack.blocks))
+        self.stack_changed.emit(old, stack)
+        self.changed.emit()
+
+    def _set_shape(self, shape: Shape) -> None:
+        if shape == self.shape:
+            return
+        arr = shape.array()
+        if arr.shape[0] < 1 or arr.shape[1] != self.dim or not np.all(np.isfinite(arr)):
+            raise ValueError(
+                f"a shape needs at least one vertex with {self.dim} finite coordinates"
+            )
+        self.shape = shape
+        self.shape_changed.emit()
+        self.changed.emit()
+
+    def _set_points(self, points: tuple[ExtraPoint, ...]) -> None:
+        if points == self.points:
+            return
+        for p in points:
+            if not _finite(p.x, p.y, p.w, p.z) or p.w not in (0.0, 1.0):
+                raise ValueError(f"bad point {p}: coordinates must be finite and w 0 or 1")
+            if self.dim == 2 and p.z != 0.0:
+                raise ValueError(f"bad point {p}: a 2D point has no z")
+        self.points = points
+        self.points_changed.emit()
+        self.changed.emit()
+
+    def _set_settings(self, settings: WorkbenchSettings) -> None:
+        settings.validated()
+        if settings == self.settings:
+            return
+        old, self.settings = self.settings, settings
+        self.settings_changed.emit(old, settings)
+
+    def _set_document(self, values) -> None:
+        """Stack, shape and points at once (opening a file is one undo step)."""
+        stack, shape, points = values
+        self._set_stack(stack)
+        self._set_shape(shape)
+        self._set_points(points)
+
+    def set_step(self, step: float | None) -> None:
+        """Scrub the step-through (not an undo step: it only changes what is shown)."""
+        if step is not None:
+            if not math.isfinite(step):
+                raise ValueError("step must be a finite number")
+            step = float(min(max(step, 0.0), len(self.stack.blocks)))
+            if step == len(self.stack.blocks) and not self.stack.blocks:
+                step = None
+        if step == self.step:
+            return
+        self.step = step
+        self.step_changed.emit()
+
+    # -- intents (undoable) --
+
+    def _push(self, setter, old, new, label, merge_key=None) -> None:
+        if old == new:
+            return
+        label = tr(label)  # fixed labels; composed ones arrive translated already
+        self.undo_stack.push(SetValueCommand(setter, old, new, label=label, merge_key=merge_key))
+
+    def check_stack(self, stack: Stack) -> Stack:
+        """``stack`` as this document takes it, or NotationError saying what is wrong."""
+        if stack.blocks and stack.dim != self.dim:
+            raise NotationError(1, f"this workbench is {self.dim}D but the stack is {stack.dim}D")
+        stack = dataclasses.replace(stack, dim=self.dim)
+        for block in stack.blocks:
+            index = too_large_param(block)
+            if index is not None:
+                raise NotationError.build(
+                    1,
+                    "{name} of {kind} is too large to draw; use a value up to 1e12",
+                    param_index=index,
+                    name=block.names[index],
+                    kind=block.kind,
+                )
+        with np.errstate(over="ignore", invalid="ignore"):
+            finite = all(np.all(np.isfinite(m)) for m in stack.prefix_matrices())
+        if stack.blocks and not finite:
+            # Each block is finite, but e.g. S(1e12, 1) a few times overflows: nothing to draw.
+            raise NotationError(
+                1,
+                "the product of these blocks overflows (an entry becomes infinite); "
+                "use smaller values",
+            )
+        return stack
+
+    def set_stack(self, stack: Stack, label: str = "Edit stack", merge_key=None) -> None:
+        stack = self.check_stack(stack)
+        self._push(self._set_stack, self.stack, stack, label, merge_key)
+
+    def set_stack_text(self, text: str, merge_key=None) -> None:
+        """Parse and apply; a NotationError leaves the stack as it was."""
+        stack = parse_stack(text, dim=self.dim, angle_unit=self.settings.angle_unit)
+        self.set_stack(stack, "Edit stack text", merge_key)
+
+    def add_block(self, block: Block, index: int | None = None) -> None:
+        self.insert_blocks(len(self.stack.blocks) if index is None else index, [block])
+
+    def insert_blocks(self, index: int, blocks, label: str | None = None) -> None:
+        """Insert ``blocks`` (application order) at ``index`` as one undo step."""
+        blocks = list(blocks)
+        if not blocks:
+            return
+        stack = self.stack
+        for offset, block in enumerate(blocks):
+            stack = stack_insert(stack, index + offset, block)
+        label = label or _blocks_label("Add {kind}", "Add {n} blocks", blocks)
+        self.set_stack(stack, label)
+
+    def remove_blocks(self, indices) -> None:
+        indices = sorted({i for i in indices if 0 <= i < len(self.stack.blocks)})
+        if not indices:
+            return
+        label = _blocks_label(
+            "Delete {kind}", "Delete {n} blocks", [self.stack.blocks[i] for i in indices]
+        )
+        self.set_stack(stack_remove(self.stack, indices), label)
+
+    def move_block(self, src: int, dst: int) -> None:
+        if src == dst or not 0 <= src < len(self.stack.blocks):
+            return
+        template = "Move {kind} up" if dst < src else "Move {kind} down"
+        label = tr(template, kind=kind_title(self.stack.blocks[src]))
+        self.set_stack(stack_move(self.stack, src, dst), label)
+
+    def move_blocks(self, indices, dst: int) -> list[int]:
+        """Move the blocks at ``indices`` together so that the first lands at ``dst`` (an
+        index of the result); the new indices of the moved blocks."""
+        blocks = list(self.stack.blocks)
+        rows = sorted({i for i in indices if 0 <= i < len(blocks)})
+        if not rows:
+            return []
+        if len(rows) == 1:
+            self.move_block(rows[0], dst)
+            return [max(0, min(dst, len(blocks) - 1))]
+        moved = [blocks[r] for r in rows]
+        rest = [b for i, b in enumerate(blocks) if i not in set(rows)]
+        dst = max(0, min(dst, len(rest)))
+        rest[dst:dst] = moved
+        if dst < rows[0]:
+            label = tr("Move {n} blocks up", n=len(rows))
+        elif dst > rows[0]:
+            label = tr("Move {n} blocks down", n=len(rows))
+        else:
+            label = tr("Move {n} blocks", n=len(rows))
+        self.set_stack(dataclasses.replace(self.stack, blocks=tuple(rest)), label)
+        return list(range(dst, dst + len(moved)))
+
+    def duplicate_block(self, index: int) -> None:
+        self.duplicate_blocks([index])
+
+    def duplicate_blocks(self, indices) -> list[int]:
+        """Copies of the blocks at ``indices`` right after the last of them; their indices."""
+        blocks = list(self.stack.blocks)
+        rows = sorted({i for i in indices if 0 <= i < len(blocks)})
+        if not rows:
+            return []
+        copies = [blocks[r] for r in rows]
+        at = rows[-1] + 1
+        label = _blocks_label("Duplicate {kind}", "Duplicate {n} blocks", copies)
+        self.insert_blocks(at, copies, label)
+        return list(range(at, at + len(copies)))
+
+    def set_block_enabled(self, index: int, enabled: bool) -> None:
+        self.set_blocks_enabled([index], enabled)
+
+    def set_blocks_enabled(self, indices, enabled: bool) -> None:
+        blocks = list(self.stack.blocks)
+        rows = sorted({i for i in indices if 0 <= i < len(blocks)})
+        if not rows:
+            return
+        for r in rows:
+            blocks[r] = dataclasses.replace(blocks[r], enabled=enabled)
+        one, many = (
+            ("Enable {kind}", "Enable {n} blocks")
+            if enabled
+            else ("Disable {kind}", "Disable {n} blocks")
+        )
+        label = _blocks_label(one, many, [self.stack.blocks[r] for r in rows])
+        self.set_stack(dataclasses.replace(self.stack, blocks=tuple(blocks)), label)
+
+    def toggle_blocks(self, indices) -> None:
+        """Like a group of check boxes: if any is on, all go off; otherwise all on."""
+        rows = [i for i in indices if 0 <= i < len(self.stack.blocks)]
+        if rows:
+            self.set_blocks_enabled(rows, not any(self.stack.blocks[r].enabled for r in rows))
+
+    def invert_block(self, index: int) -> None:
+        self.invert_blocks([index])
+
+    def invert_blocks(self, indices) -> None:
+        blocks = list(self.stack.blocks)
+        rows = sorted({i for i in indices if 0 <= i < len(blocks)})
+        if not rows:
+            return
+        for r in rows:
+            blocks[r] = dataclasses.replace(blocks[r], inverted=not blocks[r].inverted)
+            blocks[r].matrix  # noqa: B018 - a singular block refuses inversion here, before the change
+        label = _blocks_label(
+            "Invert {kind}", "Invert {n} blocks", [self.stack.blocks[r] for r in rows]
+        )
+        self.set_stack(dataclasses.replace(self.stack, blocks=tuple(blocks)), label)
+
+    def set_block(self, index: int, block: Block, merge_key=None) -> None:
+        """Replace block ``index`` (a parameter edit); a drag passes a merge_key."""
+        label = tr("Change {kind}", kind=kind_title(block))
+        self.set_stack(stack_replace(self.stack, index, block), label, merge_key)
+
+    def set_block_param(self, index: int, param: int, text: str, merge_key=None) -> Block:
+        """Set one parameter from the text of an editor; raises NotationError, keeps the old."""
+        block = self.stack.blocks[index]
+        new = replace_param(block, param, text, self.settings.angle_unit)
+        self.set_block(index, new, merge_key)
+        return new
+
+    def expandable(self, index: int) -> bool:
+        blocks = self.stack.blocks
+        return 0 <= index < len(blocks) and expand_rotate_about_point(blocks[index]) is not None
+
+    def expand_block(self, index: int) -> bool:
+        parts = expand_rotate_about_point(self.stack.blocks[index])
+        if parts is None:
+            return False
+        blocks = list(self.stack.blocks)
+        blocks[index : index + 1] = parts
+        self.set_stack(dataclasses.replace(self.stack, blocks=tuple(blocks)), "Expand rotation")
+        return True
+
+    def collapse_start(self, index: int) -> int | None:
+        """Where the expanded rotation that contains block ``index`` starts, or None."""
+        blocks = self.stack.blocks
+        if not 0 <= index < len(blocks):
+            return None
+        for start in range(max(0, index - 6), index + 1):
+            for size in (7, 3):
+                if start <= index < start + size and start + size <= len(blocks):
+                    if collapse_rotate_about_point(list(blocks[start : start + size])):
+                        return start
+        return None
+
+    def collapse_blocks(self, index: int) -> bool:
+        """Collapse the expanded rotation containing block ``index`` back into one block."""
+        start = self.collapse_start(index)
+        if start is None:
+            return False
+        blocks = list(self.stack.blocks)
+        for size in (7, 3):
+            merged = collapse_rotate_about_point(blocks[start : start + size])
+            if merged is not None:
+                blocks[start : start + size] = [merged]
+                self.set_stack(
+                    dataclasses.replace(self.stack, blocks=tuple(blocks)), "Collapse rotation"
+                )
+                return True
+        return False
+
+    def set_shape_name(self, name: str, label: str = "Change shape") -> None:
+        self._push(self._set_shape, self.shape, shape_from_name(name, self.dim), label)
+
+    def set_vertices(self, vertices, label: str = "Edit vertices", merge_key=None) -> None:
+        verts = tuple(tuple(float(c) for c in v) for v in vertices)
+        if not verts or not all(len(v) == self.dim and _finite(*v) for v in verts):
+            raise ValueError(f"every vertex needs {self.dim} finite coordinates")
+        name = self.shape.name if verts == self.shape.vertices else None
+        self._push(self._set_shape, self.shape, Shape(name, verts), label, merge_key)
+
+    def move_vertex(self, index: int, *coords: float, merge_key=None) -> None:
+        if len(coords) != self.dim or not _finite(*coords):
+            raise ValueError(f"a vertex needs {self.dim} finite coordinates")
+        verts = list(self.shape.vertices)
+        verts[index] = tuple(float(c) for c in coords)
+        self.set_vertices(verts, tr("Move vertex {name}", name=vertex_name(index)), merge_key)
+
+    def add_point(self, *coords: float, vector: bool = False) -> None:
+        if len(coords) != self.dim or not _finite(*coords):
+            raise ValueError(f"a point needs {self.dim} finite coordinates")
+        p = ExtraPoint.at(coords, vector)
+        self._push(
+            self._set_points,
+            self.points,
+            (*self.points, p),
+            "Add vector" if vector else "Add point",
+        )
+
+    def remove_point(self, index: int) -> None:
+        pts = list(self.points)
+        p = pts.pop(index)
+        self._push(
+            self._set_points,
+            self.points,
+            tuple(pts),
+            "Delete vector" if p.is_vector else "Delete point",
+        )
+
+    def set_points(self, points, label: str = "Edit points") -> None:
+        self._push(self._set_points, self.points, tuple(points), label)
+
+    def update_settings(self, **changes) -> None:
+        """Change view settings: no undo step, the document stays as saved."""
+        self._set_settings(dataclasses.replace(self.settings, **changes).validated())
+
+    # -- the file section and a fresh start (the lab contract) --
+
+    def to_dict(self) -> dict:
+        return {
+            "dim": self.dim,
+            "stack": self.stack.to_text(),
+            "shape": {"name": self.shape.name, "vertices": [list(v) for v in self.shape.vertices]},
+            "points": [
+                {
+                    "x": p.x,
+                    "y": p.y,
+                    "w": p.w,
+                    **({"z": p.z} if p.z else {}),
+                    **({"name": p.name} if p.name else {}),
+                }
+                for p in self.points
+            ],
+            "step": self.step,
+        }
+
+    def load_dict(self, data: dict, *, undoable: bool = True, label: str = "Open file") -> None:
+        """Load a file section; everything is validated before anything changes (ValueError
+        whose message names the key)."""
+        stack, shape, points, step = self._read_dict(data)
+        new = (stack, shape, points)
+        if undoable:
+            # One intent, one undo step: Undo after Open brings back all of the previous work.
+            self._push(self._set_document, (self.stack, self.shape, self.points), new, label)
+        else:
+            self._set_document(new)
+        self.set_step(step)
+
+    def _read_dict(self, data: dict):
+        if not isinstance(data, dict):
+            raise ValueError("the document section must be a JSON object")
+        unknown = set(data) - set(FILE_KEYS)
+        if unknown:
+            raise ValueError(f"unknown keys in the document: {', '.join(sorted(unknown))}")
+        try:
+            dim = int(data.get("dim", self.dim))
+        except (TypeError, ValueError):
+            raise ValueError("'dim' must be 2 or 3") from None
+        if dim != self.dim:
+            raise ValueError(f"this is a {dim}D workbench; open it in the {dim}D workbench")
+        try:
+            stack = self.check_stack(parse_stack(str(data.get("stack", "")), dim=dim))
+        except NotationError as exc:
+            raise ValueError(f"'stack': {exc.localized('en')}") from None
+        try:
+            shape = data.get("shape") or {}
+            verts = tuple(tuple(float(c) for c in v) for v in shape.get("vertices", []))
+            if not verts:
+                raise ValueError("'shape' has no vertices")
+            if any(len(v) != dim for v in verts):
+                raise ValueError(f"'shape' needs vertices of {dim} coordinates")
+            if not all(math.isfinite(c) for v in verts for c in v):
+                raise ValueError("'shape' has a vertex that is not a finite number")
+            points = []
+            for i, p in enumerate(data.get("points", []), start=1):
+                point = ExtraPoint(
+                    float(p["x"]),
+                    float(p["y"]),
+                    float(p.get("w", 1.0)),
+                    float(p.get("z", 0.0)),
+                    name=str(p["name"]) if p.get("name") else None,
+                )
+                if not _finite(point.x, point.y, point.z) or point.w not in (0.0, 1.0):
+                    raise ValueError(
+                        f"'points' entry {i} needs finite coordinates and w = 1 (point) or "
+                        "0 (vector)"
+                    )
+                if dim == 2 and point.z:
+                    raise ValueError(f"'points' entry {i} has a z in a 2D workbench")
+                points.append(point)
+            step = data.get("step")
+            step = None if step is None else float(step)
+            if step is not None and not math.isfinite(step):
+                raise ValueError("'step' must be a finite number or null")
+        except (TypeError, KeyError, AttributeError) as exc:
+            raise ValueError(f"damaged workbench document: {exc}") from None
+        name = shape.get("name")
+        return stack, Shape(name if isinstance(name, str) else None, verts), tuple(points), step
+
+    def replace_content(self, stack: Stack, shape: Shape, points, label: str) -> None:
+        """Stack, shape and points at once, as one undo step (a lesson step, Reset step)."""
+        stack = self.check_stack(stack)
+        points = tuple(points)
+        self._push(
+            self._set_document, (self.stack, self.shape, self.points), (stack, shape, points), label
+        )
+
+    def reset(self, label: str = "New document") -> None:
+        """A fresh document (File → New) as one undo step; view settings stay."""
+        fresh = Workbench(self.dim)
+        self._push(
+            self._set_document,
+            (self.stack, self.shape, self.points),
+            (fresh.stack, fresh.shape, fresh.points),
+            label,
+        )
+        self.set_step(None)
+
+    # -- derived values (views ask these; cached per stack) --
+
+    def _refresh(self) -> _Derived:
+        d = self._derived
+        if d.stack is not self.stack:
+            d.stack = self.stack
+            d.prefixes = self.stack.prefix_matrices()
+            d.matrix = d.prefixes[-1]
+            d.frames = None
+            d.analysis = None
+            d.shown_key = None
+            d.shown_analysis = None
+        return d
+
+    @property
+    def matrix(self) -> np.ndarray:
+        return self._refresh().matrix
+
+    def prefix_matrices(self) -> list[np.ndarray]:
+        """I, B1, B2·B1, ... : the product after each block in application order."""
+        return self._refresh().prefixes
+
+    def analysis(self):
+        d = self._refresh()
+        if d.analysis is None:
+            d.analysis = analyze(d.matrix)
+        return d.analysis
+
+    def shown_analysis(self):
+        """The analysis of what the views show: M, or the partial product while stepping."""
+        d = self._refresh()
+        if self.step is None or self.step >= len(self.stack.blocks):
+            return self.analysis()
+        key = (self.step, self.settings.reading)
+        if d.shown_key != key:
+            d.shown_key = key
+            d.shown_analysis = analyze(self.matrix_at(self.step))
+        return d.shown_analysis
+
+    def moving_frames(self) -> list[np.ndarray]:
+        """I, Bn, Bn·Bn-1, ... : the frames when reading left to right (axes move)."""
+        d = self._refresh()
+        if d.frames is None:
+            frames = [np.eye(self.dim + 1)]
+            for block in reversed(self.stack.blocks):
+                m = block.matrix if block.enabled else np.eye(self.dim + 1)
+                frames.append(frames[-1] @ m)
+            d.frames = frames
+        return d.frames
+
+    # -- the step-through: one reading order for every view --
+
+    def reading_index(self, k: int) -> int:
+        """The block index of the k-th block (0-based) in the current reading order:
+        application order for fixed axes, written order (left to right) for moving axes."""
+        n = len(self.stack.blocks)
+        return n - 1 - k if self.settings.reading == "moving" else k
+
+    def reading_position(self, index: int) -> int:
+        """Where block ``index`` comes in the current reading order (0-based)."""
+        return self.reading_index(index)  # the map is its own inverse
+
+    def block_state(self, index: int) -> tuple[str, float]:
+        """("applied" | "partial" | "pending", fraction) of block ``index`` at the step."""
+        n = len(self.stack.blocks)
+        step = self.step
+        if step is None or step >= n:
+            return "applied", 1.0
+        k = int(math.floor(step))
+        t = step - k
+        order = self.reading_position(index)
+        if order < k:
+            return "applied", 1.0
+        if order == k and t > 0:
+            return "partial", t
+        return "pending", 0.0
+
+    def matrix_at(self, position: float | None = None) -> np.ndarray:
+        """The matrix shown at a step-through position: k blocks and a fraction of the next.
+
+        In the fixed-axes reading that is the first k blocks of application order;
+        in the moving-axes reading the first k blocks of written order (left to right).
+        """
+        n = len(self.stack.blocks)
+        if position is None or position >= n:
+            return self.matrix
+        position = max(0.0, float(position))
+        k = int(math.floor(position))
+        t = position - k
+        blocks = self.stack.blocks
+        nxt = blocks[self.reading_index(k)]
+        if self.settings.reading == "moving":
+            return self.moving_frames()[k] @ _partial(nxt, t, self.dim)
+        return _partial(nxt, t, self.dim) @ self.prefix_matrices()[k]
+
+    def shown_matrix(self) -> np.ndarray:
+        return self.matrix_at(self.step)
+
+    def transformed_vertices(self, matrix: np.ndarray | None = None) -> np.ndarray:
+        m = self.shown_matrix() if matrix is None else matrix
+        return homogeneous.transform_points(m, self.shape.array())
+
+    def intermediate_vertices(self) -> list[np.ndarray]:
+        """The shape after block 1, after blocks 1-2, ... (application order)."""
+        prefixes = self.prefix_matrices()[1:]
+        if not prefixes:
+            return []
+        return list(homogeneous.transform_points_each(prefixes, self.shape.array()))
+
+    def point_name(self, index: int) -> str:
+        """The point's own name, or P1, P2 ... for points and v1, v2 ... for vectors."""
+        p = self.points[index]
+        if p.name:
+            return p.name
+        number = sum(1 for q in self.points[: index + 1] if q.is_vector == p.is_vector)
+        return f"{'v' if p.is_vector else 'P'}{number}"
+
+    def transformed_points(self, matrix: np.ndarray | None = None) -> list[np.ndarray]:
+        m = self.shown_matrix() if matrix is None else matrix
+        out = []
+        for p in self.points:
+            xy = np.array([p.coords(self.dim)])
+            if p.is_vector:
+                out.append(homogeneous.transform_vectors(m, xy)[0])
+            else:
+                out.append(homogeneous.transform_points(m, xy)[0])
+        return out
+
+
+def _partial(block: Block, t: float, dim: int) -> np.ndarray:
+    if not block.enabled or t <= 0:
+        return np.eye(dim + 1)
+    if t >= 1:
+        return block.matrix
+    return block.interpolated(t).matrix
+
+
+def kind_title(block: Block) -> str:
+    from state.notation import KINDS
+
+    spec = KINDS.get(block.kind)
+    if block.kind == "R" and len(block.params) == {2: 3, 3: 7}[block.dim]:
+        return tr("Rotate about point")
+    if spec is None:
+        return block.kind
+    return spec.title_cs if i18n.language() == "cs" else spec.title_en
+
+
+def replace_param(block: Block, param: int, text: str, angle_unit: str) -> Block:
+    """A copy of ``block`` with parameter ``param`` read from ``text``, checked as a whole.
+
+    The block is re-parsed from its own printed form with the new argument, so every
+    check of the notation (NaN, zero axis, singular inverse) applies to field edits too.
+    """
+    from state.notation import evaluate_expression
+
+    spec_angle = _is_angle_param(block, param)
+    value = evaluate_expression(text, angle=spec_angle, angle_unit=angle_unit)
+    exprs = list(block.exprs or [None] * len(block.params))
+    exprs[param] = text.strip()
+    if spec_angle and _bare_number(text):
+        exprs[param] = text.strip() + angle_unit
+    params = list(block.params)
+    params[param] = value
+    new = dataclasses.replace(block, params=tuple(params), exprs=tuple(exprs))
+    new = parse_block(new.to_text(), dim=block.dim, angle_unit=angle_unit)
+    return new
+
+
+def _bare_number(text: str) -> bool:
+    try:
+        float(text.strip())
+        return True
+    except ValueError:
+        return False
+
+
+def _is_angle_param(block: Block, index: int) -> bool:
+    return block.names[index] in block.spec.angle_params

@@ -1,0 +1,188 @@
+"""The contract between a lab's tab and the rest of the app.
+
+The main window, the lesson player, File → Export, ``screenshot`` and the hand-outs know a lab
+only through :class:`QtLab`: its registry entry and document, its menus and View actions
+(shown only while its tab is current), what Edit → Copy offers, what is exported and printed,
+which panels a lesson step may hide, and its view settings. A lab subclasses it and overrides
+what it has; the defaults are what a lab without that feature needs.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QSettings, Qt, Signal
+from PySide6.QtGui import QAction
+from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QWidget
+
+from state.labs import LabInfo
+
+
+class QtLab(QWidget):
+    """Base of every lab's tab. ``document`` is the lab's state document (``state.labs``)."""
+
+    status_message = Signal(str, int)  # text for the status bar, and how long (ms)
+
+    def __init__(self, info: LabInfo, parent=None, document=None) -> None:
+        super().__init__(parent)
+        self.info = info
+        self.document = document if document is not None else info.new_document()
+        self.setObjectName(info.lab_id)
+        self.setAccessibleName(info.title_text())
+
+    # ---- identity and the document ----
+
+    @property
+    def lab_id(self) -> str:
+        return self.info.lab_id
+
+    @property
+    def undo_stack(self):
+        return self.document.undo_stack
+
+    @property
+    def lesson_kind(self):
+        return self.info.lesson_kind
+
+    def view_settings(self):
+        """The view settings a lesson check may word its feedback by (or None)."""
+        return None
+
+    def check_signals(self) -> list:
+        """The state signals after which an open exercise is checked again."""
+        return [self.document.changed]
+
+    # ---- menus and actions (shown while the tab is current) ----
+
+    def menus(self) -> list[QMenu]:
+        """The lab's own menus, put in the menu bar before Help."""
+        return []
+
+    def view_actions(self) -> list[QAction]:
+        """Actions added to the View menu (separators are QActions with setSeparator)."""
+        return []
+
+    def shortcut_rows(self) -> list[tuple[str, str]]:
+        """(action, keys) rows for Help → Keyboard shortcuts, beyond the menus' own."""
+        return []
+
+    # ---- copy, export, hand-outs ----
+
+    def copy_formats(self) -> dict[str, str]:
+        """Format id → menu text ("text": "Text", "latex": "LaTeX" ...) for Edit → Copy."""
+        return {}
+
+    def copy(self, fmt: str) -> str | None:
+        """Copy in ``fmt`` to the clipboard; the text copied, or None."""
+        return None
+
+    def export_widget(self) -> QWidget:
+        """What File → Export screenshot writes."""
+        return self
+
+    def figure_widget(self) -> QWidget:
+        """The clean figure of a hand-out page (no controls)."""
+        return self.export_widget()
+
+    def goal_html(self, step, lang: str) -> str:
+        """The exercise's goal as rich text for the player and hand-outs."""
+        text = self.lesson_kind.goal_text(step, lang)
+        return text
+
+    # ---- lessons ----
+
+    def apply_step(self, step, *, base_settings=None, label: str | None = None) -> None:
+        """Put a lesson step's state into the lab: its undo stack is cleared, or, with a
+        ``label`` (Reset step), the change is one undo step."""
+        kwargs = {}
+        if base_settings is not None:
+            kwargs["base_settings"] = base_settings
+        if label is not None:
+            kwargs["label"] = label
+        self.lesson_kind.apply_state(self.document, step.state, **kwargs)
+        self.set_visible_panels(step.state.panels)
+
+    def apply_cli(self, args) -> None:
+        """The command line's state (--stack, --euler, --quat); ValueError when it is bad."""
+        if self.info.apply_cli is not None:
+            self.info.apply_cli(self.document, args)
+
+    def panel_widgets(self) -> dict[str, tuple[QWidget, ...]]:
+        """Panel name (as lesson steps name them) → the widgets that make it up."""
+        return {}
+
+    def set_visible_panels(self, panels) -> None:
+        """Show the panels named in ``panels`` and hide the others."""
+        panels = set(panels)
+        for name, widgets in self.panel_widgets().items():
+            for widget in widgets:
+                _set_panel_visible(self, widget, name in panels)
+
+    def visible_panels(self) -> tuple[str, ...]:
+        """The panels a student would see now (tests, the screenshot check)."""
+        out = []
+        for name, widgets in self.panel_widgets().items():
+            for widget in widgets:
+                tabs = _tab_widget_of(widget, self)
+                if tabs is not None:
+                    shown = tabs.isTabVisible(tabs.indexOf(widget)) and tabs.isVisibleTo(self)
+                else:
+                    shown = widget.isVisibleTo(self)
+                if shown:
+                    out.append(name)
+                    break
+        return tuple(out)
+
+    # ---- view settings, kept in QSettings ----
+
+    def save_settings(self, settings: QSettings) -> None:
+        pass
+
+    def reset_view_settings(self) -> None:
+        """The default view settings (screenshots and hand-outs look the same every time)."""
+
+    def restore_settings(self, settings: QSettings) -> None:
+        pass
+
+    def reset_document(self) -> None:
+        """File → New for this lab: a fresh document, as one undo step."""
+        self.document.reset()
+
+
+# ---- panel visibility inside splitters and tab widgets ----------------------------------------
+
+
+def _set_panel_visible(lab: QWidget, widget: QWidget, visible: bool) -> None:
+    tabs = _tab_widget_of(widget, lab)
+    if tabs is not None:
+        tabs.setTabVisible(tabs.indexOf(widget), visible)
+        tabs.setVisible(any(tabs.isTabVisible(i) for i in range(tabs.count())))
+        _sync_containers(tabs, lab)
+        return
+    widget.setVisible(visible)
+    _sync_containers(widget, lab)
+
+
+def _tab_widget_of(widget: QWidget, lab: QWidget) -> QTabWidget | None:
+    # A page of a QTabWidget sits in the tab widget's internal QStackedWidget.
+    stacked = widget.parentWidget()
+    tabs = stacked.parentWidget() if stacked is not None else None
+    if isinstance(tabs, QTabWidget) and tabs is not lab and tabs.indexOf(widget) >= 0:
+        return tabs
+    return None
+
+
+def _sync_containers(widget: QWidget, lab: QWidget) -> None:
+    """Hide a splitter or plain box whose children are all hidden, so it leaves no blank
+    space; show it again as soon as one child is back."""
+    parent = widget.parentWidget()
+    while parent is not None and parent is not lab:
+        if isinstance(parent, QSplitter):
+            children = [parent.widget(i) for i in range(parent.count())]
+        elif type(parent) is QWidget:
+            children = parent.findChildren(
+                QWidget, options=Qt.FindChildOption.FindDirectChildrenOnly
+            )
+        else:
+            return
+        if children:
+            parent.setVisible(any(c.isVisibleTo(parent) for c in children))
+        parent = parent.parentWidget()
