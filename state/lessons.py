@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from state.notation import KINDS, NotationError, Stack, evaluate_expression, parse_stack
+from state.notation import KINDS, NotationError, Stack, evaluate_expression, kind_noun, parse_stack
 from state.shapes import SHAPES
 
 SCHEMA_VERSION = 1
@@ -1581,29 +1581,10 @@ def _wrong_direction(ctx: _Context, blocks):
 
 # ---- messages -------------------------------------------------------------------------------
 
-# Czech needs the noun of each kind in the nominative only, thanks to the phrasing
-# "X se provede dříve než Y" ("X is done earlier than Y") chosen to avoid declension.
-_KIND_NOUNS = {
-    "T": ("the translation", "posunutí"),
-    "R": ("the rotation", "otočení"),
-    "Rx": ("the rotation", "otočení"),
-    "Ry": ("the rotation", "otočení"),
-    "Rz": ("the rotation", "otočení"),
-    "S": ("the scaling", "změna měřítka"),
-    "Sh": ("the shear", "zkosení"),
-    "ShX": ("the shear", "zkosení"),
-    "ShY": ("the shear", "zkosení"),
-    "ShZ": ("the shear", "zkosení"),
-    "Ref": ("the reflection", "zrcadlení"),
-    "M": ("the matrix", "matice"),
-    "Q": ("the quaternion rotation", "otočení kvaternionem"),
-    "E": ("the rotation by Euler angles", "otočení Eulerovými úhly"),
-}
-
 
 def _noun(block, lang: str) -> str:
-    en, cs = _KIND_NOUNS.get(block.kind, ("the block", "blok"))
-    return f"{cs if lang == 'cs' else en} {block.label}"
+    # The nouns are on the kinds' specs (state.notation.kinds), in the nominative only.
+    return f"{kind_noun(block, lang)} {block.label}"
 
 
 def _num(x: float, lang: str) -> str:

@@ -24,7 +24,8 @@ from state.notation import (
 )
 from state.workbench import Workbench
 
-NOTATION_SOURCE = Path(notation.__file__).read_text(encoding="utf-8")
+# Every module of the package: the parser's, the blocks' and each kind's own messages.
+NOTATION_SOURCES = sorted(Path(notation.__file__).parent.glob("*.py"))
 
 
 @pytest.fixture
@@ -234,7 +235,13 @@ def test_every_message_has_czech(czech):
 def test_every_template_in_the_source_is_registered():
     """Literal templates of _t(...), NotationError.build(...), NotationError(col, "...")."""
     found = set()
-    for node in ast.walk(ast.parse(NOTATION_SOURCE)):
+    nodes = [
+        node
+        for path in NOTATION_SOURCES
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+    ]
+    assert len(NOTATION_SOURCES) >= 5  # the package, not one module
+    for node in nodes:
         arg = None
         if isinstance(node, ast.Call):
             func = node.func
@@ -298,7 +305,7 @@ def test_block_errors_keep_their_template_when_the_parser_repoints_them(czech):
 
 
 def test_reasons_from_transforms_use_the_registered_translator(czech, monkeypatch):
-    monkeypatch.setattr(notation, "_reason_translators", [])
+    monkeypatch.setattr(notation.messages, "_reason_translators", [])
     e = error_of(parse_stack, "M(1, 2, 3, 2, 4, 6)^-1")
     assert str(e).startswith("sloupec 1: M(1, 2, 3, 2, 4, 6) nemá inverzi: det = 0: the rows")
     notation.register_reason_translator(lambda text: "«" + text[:7] + "»")
