@@ -15,6 +15,8 @@ same run (these machines are noisy, so absolute times from another day mean litt
     frame.
 (d) startup: ``python app.py`` until its window is painted (TRANSFORMLAB_EXIT_AFTER_PAINT=1)
     against ``bench/bare_window.py``, a bare PySide6 + pyqtgraph window that quits the same way.
+(e) notation_*: a 100-block stack parsed and its matrix built, against numpy multiplying 100
+    4×4 matrices (``bench/notation.py``, which also runs alone).
 
 "Painted" means a QEvent.Paint delivered to the widget (or, for (c), to any widget inside each
 panel), waited for with QApplication.processEvents(); nobody calls repaint() for a side.
@@ -42,6 +44,8 @@ sys.path.insert(0, str(ROOT))
 
 from PySide6.QtCore import QCoreApplication, QEvent, QObject, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QWidget  # noqa: E402
+
+from bench.notation import figure_notation  # noqa: E402
 
 FRAME_MS = 1000.0 / 60.0
 BLOCKS10 = (
@@ -430,7 +434,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("-n", type=int, default=100, help="samples per figure (default 100)")
     parser.add_argument("--startup-runs", type=int, default=9)
-    parser.add_argument("--only", choices=("canvas", "window", "startup"))
+    parser.add_argument("--only", choices=("canvas", "window", "startup", "notation"))
     args = parser.parse_args(argv)
 
     QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
@@ -454,6 +458,8 @@ def main(argv=None) -> int:
     if args.only in (None, "startup"):
         for text in figure_startup(args.startup_runs):
             print(text, flush=True)
+    if args.only in (None, "notation"):
+        print(*figure_notation(args.n), sep="\n", flush=True)
     print(f"    (total {time.perf_counter() - started:.1f} s)")
     return 0
 

@@ -242,3 +242,19 @@ def test_kind_noun():
     assert kind_noun(parse_block("E(ZYX, 1, 2, 3)"), "cs") == "otočení Eulerovými úhly"
     assert kind_noun("Nope", "cs") == "blok" and kind_noun("Nope", "en") == "the block"
     assert kind_noun("Q") == "the quaternion rotation"
+
+
+def test_the_benchmark_runs():
+    # Its rows are timings (judged by a person, never asserted); here only that it still runs.
+    import importlib.util
+
+    path = Path(__file__).resolve().parents[2] / "bench" / "notation.py"
+    spec = importlib.util.spec_from_file_location("bench_notation", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    rows = module.figure_notation(2)
+    assert [r.split()[0] for r in rows[:3]] == [
+        "notation_parse_100_2d",
+        "notation_parse_100_3d",
+        "notation_matrix_100_3d",
+    ]
