@@ -95,7 +95,7 @@ def register_reason_translator(translate) -> None:
     """Put transforms/' English reasons ("det = 0: ...") into Czech inside notation errors.
 
     ``translate(text) -> str`` returns the Czech text, or the English one when it does not
-    know the sentence. widgets.analysis_i18n registers itself: state/ cannot import widgets/.
+    know the sentence. state.analysis_i18n registers itself when it is imported.
     """
     _reason_translators.append(translate)
 
