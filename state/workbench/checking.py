@@ -21,7 +21,7 @@ from state.lessons.model import (
     message,
     solved_message,
 )
-from state.notation import KINDS, Stack, parse_stack
+from state.notation import Stack, kind_noun, parse_stack
 
 # One key per message the checker can give. Authors override the generic text of a key; they
 # cannot invent new situations, because only the checker knows how to recognise them.
@@ -43,26 +43,12 @@ FEEDBACK_KEYS = (
 # 20 ms; 7! would take seven times as long).
 MAX_PERMUTED_BLOCKS = 6
 ROTATION_KINDS = ("R", "Rx", "Ry", "Rz")
-ROTATE_ABOUT_POINT = "Rp"
 
 
 def goal_kind(block) -> str:
     """The kind a goal's ``kinds`` names a block by: "Rp" for a rotation about a point (R with
     a centre, 3 numbers in 2D, 7 in 3D), otherwise the block's own kind."""
-    own = getattr(block, "goal_kind", None)
-    if isinstance(own, str):
-        return own
-    if block.kind == "R" and len(block.params) == {2: 3, 3: 7}.get(block.dim, -1):
-        return ROTATE_ABOUT_POINT
-    return block.kind
-
-
-def goal_kinds(dim: int) -> tuple[str, ...]:
-    """The names a goal's ``kinds`` may use in a ``dim``-D lab."""
-    kinds = [k for k, spec in KINDS.items() if dim in spec.dims]
-    if "R" in kinds:
-        kinds.insert(kinds.index("R") + 1, ROTATE_ABOUT_POINT)
-    return tuple(kinds)
+    return block.goal_kind
 
 
 def _message(exercise: Exercise, key: str, **kw) -> Message:
@@ -322,29 +308,10 @@ def _wrong_direction(ctx: _Context, blocks):
 
 # ---- messages -------------------------------------------------------------------------------
 
-# Czech needs the noun of each kind in the nominative only, thanks to the phrasing
-# "X se provede dříve než Y" ("X is done earlier than Y") chosen to avoid declension.
-_KIND_NOUNS = {
-    "T": ("the translation", "posunutí"),
-    "R": ("the rotation", "otočení"),
-    "Rx": ("the rotation", "otočení"),
-    "Ry": ("the rotation", "otočení"),
-    "Rz": ("the rotation", "otočení"),
-    "S": ("the scaling", "změna měřítka"),
-    "Sh": ("the shear", "zkosení"),
-    "ShX": ("the shear", "zkosení"),
-    "ShY": ("the shear", "zkosení"),
-    "ShZ": ("the shear", "zkosení"),
-    "Ref": ("the reflection", "zrcadlení"),
-    "M": ("the matrix", "matice"),
-    "Q": ("the quaternion rotation", "otočení kvaternionem"),
-    "E": ("the rotation by Euler angles", "otočení Eulerovými úhly"),
-}
-
 
 def _noun(block, lang: str) -> str:
-    en, cs = _KIND_NOUNS.get(block.kind, ("the block", "blok"))
-    return f"{cs if lang == 'cs' else en} {block.label}"
+    # The nouns are on the kinds' specs (state.notation.kinds), in the nominative only.
+    return f"{kind_noun(block, lang)} {block.label}"
 
 
 def _num(x: float, lang: str) -> str:

@@ -53,7 +53,6 @@ i18n.register(
         "Invert {kind}": "Invertovat: {kind}",
         "Change {kind}": "Změnit: {kind}",
         "Move vertex {name}": "Posunout vrchol {name}",
-        "Rotate about point": "Otočení kolem bodu",
         "Edit stack": "Úprava zásobníku",
         "Edit stack text": "Úprava textu zásobníku",
         "Expand rotation": "Rozložit otočení",
@@ -795,14 +794,10 @@ def _partial(block: Block, t: float, dim: int) -> np.ndarray:
 
 
 def kind_title(block: Block) -> str:
-    from state.notation import KINDS
+    """The block's kind in words, in the interface language (undo labels)."""
+    from state.notation import kind_title as notation_kind_title
 
-    spec = KINDS.get(block.kind)
-    if block.kind == "R" and len(block.params) == {2: 3, 3: 7}[block.dim]:
-        return tr("Rotate about point")
-    if spec is None:
-        return block.kind
-    return spec.title_cs if i18n.language() == "cs" else spec.title_en
+    return notation_kind_title(block)
 
 
 def replace_param(block: Block, param: int, text: str, angle_unit: str) -> Block:

@@ -24,8 +24,8 @@ from state.lessons.model import (
     Step,
 )
 from state.lessons.reader import Invalid, Reader, type_name, unknown_value
-from state.notation import NotationError, Stack, parse_stack
-from state.workbench.checking import FEEDBACK_KEYS, check_exercise, goal_kinds
+from state.notation import NotationError, Stack, goal_kinds, parse_stack
+from state.workbench.checking import FEEDBACK_KEYS, check_exercise
 from state.workbench.document import (
     ExtraPoint,
     Shape,

@@ -553,7 +553,7 @@ def test_rotation_about_a_point_is_its_own_kind(tmp_path):
     result = check(step, "R(pi/2, 3, 2)")
     assert result.key == "forbidden_kind" and not result.solved
     assert "R(90°, 3, 2)" in result.message("en")
-    from state.workbench.checking import goal_kinds
+    from state.notation import goal_kinds
 
     assert "Rp" in goal_kinds(2) and "Rp" in goal_kinds(3)
 
