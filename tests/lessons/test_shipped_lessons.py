@@ -8,6 +8,7 @@ lesson cannot drift away from the lecture's results.
 from __future__ import annotations
 
 import argparse
+import math
 import re
 from pathlib import Path
 
@@ -190,7 +191,8 @@ def test_the_rotation_example_with_one_hint_scenario():
     """The done-when story: wrong first tries get specific help, the solution is marked."""
     step = find_exercise(lesson("composing-transformations"), "T(3, 2) R(90deg) T(-3, -2)")
     assert check_step(step, "R(90deg)").key == "wrong_centre"
-    assert "P = (3, 2)" in check_step(step, "R(90deg)").message("cs")
+    assert "P(3; 2)" in check_step(step, "R(90deg)").message("cs")
+    assert "P(3, 2)" in check_step(step, "R(90deg)").message("en")
     assert check_step(step, "T(-3, -2) R(90deg) T(3, 2)").key == "wrong_order"
     assert check_step(step, "R(-90deg, 3, 2)").key == "wrong_direction"
     assert check_step(step, "T(3, 2) R(pi/2) T(-3, -2)").solved
@@ -214,13 +216,16 @@ def test_shear_inverse_exercise_teaches_erratum_2():
     correct = np.array([[1, -a, 0], [-b, 1, 0], [0, 0, 1 - a * b]]) / (1 - a * b)
     np.testing.assert_allclose(correct @ sh, np.eye(3), atol=1e-12)
     np.testing.assert_allclose(step.exercise.goal.matrix, correct, atol=1e-12)
-    # The slide's form is not the inverse here, and the lesson says so when a student tries it.
+    # The step quotes the slide's form; the slide's form is not accepted, and the step after
+    # the exercise explains why, with this exercise's factor 1 − a·b = 0.5.
+    les = lesson("scale-mirror-shear")
+    assert all("−S_hx" in step.text(lang) for lang in LANGUAGES)
     slide = check_step(step, "M(1, -1, 0, -0.5, 1, 0)")
-    assert not slide.solved and "0.5·I" in slide.message("en") and "0,5·I" in slide.message("cs")
-    text = {
-        lang: lesson("scale-mirror-shear").step(step.index - 1).text(lang) for lang in LANGUAGES
-    }
-    assert all("1 − a·b" in t for t in text.values())
+    assert not slide.solved
+    after = les.step(step.index + 1)
+    assert after.exercise is None
+    assert "1 − a·b" in after.text("cs") and "0,5·I" in after.text("cs")
+    assert "1 − a·b" in after.text("en") and "0.5·I" in after.text("en")
 
 
 def test_window_to_viewport_teaches_erratum_1():
@@ -233,7 +238,7 @@ def test_window_to_viewport_teaches_erratum_1():
     slide = check_step(step, "T(1, 1) S(0.5, 1) T(-1, -1)")  # the slide's + xV_max
     assert slide.key == "wrong_centre" and "xV_min" in slide.message("en")
     for lang in LANGUAGES:
-        assert "xV_min" in les.step(1).text(lang) and "xV_max" in les.step(1).text(lang)
+        assert "+ xV_min" in les.step(1).text(lang)
 
 
 def test_normals_example_matches_the_lecture():
@@ -328,3 +333,343 @@ def test_check_lessons_plugs_into_the_app_parser(capsys):
     assert check_lessons.run(args) == 2
     out = capsys.readouterr().out
     assert "wrong_type.toml: step 1: exercise.goal.max_blocks: must be an integer" in out
+
+
+# ---- exercises that cannot be passed by copying ---------------------------------------------
+
+# A run of blocks in the stack notation inside a text: "T(3, 2) R(90deg) T(-3, -2)".
+_BLOCK = r"(?:Ref|Sh|T|R|S|M)\([^()]*\)(?:\^-1|⁻¹)?"
+_STACK_RE = re.compile(rf"(?<![\w′]){_BLOCK}(?:[ ·]*{_BLOCK})*")
+
+
+def stacks_in(text: str, dim: int = 2):
+    """The stacks written in ``text`` that parse (symbolic ones such as T(dx, dy) do not)."""
+    from state.notation import NotationError, parse_stack
+
+    for m in _STACK_RE.finditer(text.replace("−", "-")):
+        try:
+            stack = parse_stack(m.group(0), dim)
+        except NotationError:
+            continue
+        if stack.blocks:
+            yield m.group(0), stack
+
+
+def _solves(step, stack) -> bool:
+    return check_step(step, stack).solved
+
+
+def _both(text):
+    return [(lang, text(lang)) for lang in LANGUAGES]
+
+
+# Exercises whose task names the moves on purpose: the exercise is their order, or how to
+# compose the lecture's worked example from the given centre and angle.
+GIVEN_ANGLES = {
+    ("composing-transformations", "R(90deg) T(1, 1)"): "the exercise is the order",
+    ("composing-transformations", "T(3, 2) R(90deg) T(-3, -2)"): "the lecture's example",
+    ("composing-transformations", "R(pi/2, 3, 2)"): "the same example in one block",
+    ("composing-transformations", "T(3, 1) R(90deg)"): "the exercise is the order",
+}
+
+
+@pytest.mark.parametrize("lesson, step", all_exercises())
+def test_the_task_does_not_state_the_answer(lesson, step):
+    for block in step.exercise.solution_stack.blocks:
+        for lang, text in _both(step.text):
+            flat = text.replace("−", "-")
+            assert block.label.replace("−", "-") not in flat, (lang, block.label)
+            assert block.to_text() not in flat, (lang, block.to_text())
+        if block.kind == "R" and (lesson.id, step.exercise.solution) not in GIVEN_ANGLES:
+            degrees = f"{np.degrees(abs(block.params[0])):g}°"
+            for lang, text in _both(step.text):
+                assert degrees not in text, (lang, degrees)
+            for lang, title in _both(step.title):
+                assert degrees not in title, (lang, degrees)
+
+
+def test_the_translation_exercise_gives_targets_not_the_shift():
+    step = find_exercise(lesson("introduction"), "T(3, 1)")
+    assert "3 jednotky" not in step.text("cs") and "o 1 nahoru" not in step.text("cs")
+    assert "3 units" not in step.text("en") and "1 unit up" not in step.text("en")
+
+
+@pytest.mark.parametrize("lesson, step", all_exercises())
+def test_no_step_before_an_exercise_shows_its_solution(lesson, step):
+    for earlier in lesson.steps[: step.index - 1]:
+        if earlier.exercise is None and earlier.state.stack.blocks:
+            assert not _solves(step, earlier.state.stack), (earlier.index, earlier.state.stack_text)
+        parts = [earlier.text] + (
+            list(earlier.exercise.hints) + [fb.text for fb in earlier.exercise.feedback]
+            if earlier.exercise
+            else []
+        )
+        for part in parts:
+            for lang, text in _both(part):
+                for written, stack in stacks_in(text):
+                    assert not _solves(step, stack), (earlier.index, lang, written)
+
+
+@pytest.mark.parametrize("lesson, step", all_exercises())
+def test_hints_are_graded_and_follow_the_goal(lesson, step):
+    hints = step.exercise.hints
+    kinds = step.exercise.goal.kinds
+    for i, hint in enumerate(hints, 1):
+        for lang, text in _both(hint):
+            for written, stack in stacks_in(text):
+                if kinds is not None:
+                    bad = [b.label for b in stack.blocks if b.kind not in kinds]
+                    assert not bad, (i, lang, written, "a hint offers a forbidden kind")
+                if i == 1 and len(hints) > 1:
+                    assert not _solves(step, stack), (lang, "the first hint gives the answer")
+
+
+def test_the_linear_part_and_translation_hints_keep_the_tasks_order():
+    # The task: a linear transformation *followed by* a translation. A hint that offers the
+    # translation first contradicts it (it meets the goal, which cannot see the order).
+    step = find_exercise(lesson("linear-and-affine"), "T(1, -1) S(2, 2)")
+    assert "[ 2  0   1 ]" not in step.text("cs") and "[ 2  0   1 ]" not in step.text("en")
+    for hint in step.exercise.hints:
+        for lang, text in _both(hint):
+            for written, stack in stacks_in(text):
+                kinds = [b.kind for b in stack.blocks]  # in the order they are applied
+                if "S" in kinds and "T" in kinds:
+                    assert kinds.index("S") < kinds.index("T"), (lang, written)
+
+
+# Where typing the question and reading Analysis gives the answer: the step's solution, the
+# stack a student would type (the matrix the task is about), and what Analysis would show.
+REVEALING = [
+    ("introduction", "T(-2, -1)", "T(2, 1)", "inverse"),
+    ("translation", "T(-3, -2)", "T(3, 2)", "inverse"),
+    ("rotation", "R(-30deg)", "M(sqrt(3)/2, 0.5, 0, -0.5, sqrt(3)/2, 0)", "decomposition"),
+    ("scale-mirror-shear", "M(2, -2, 0, -1, 2, 0)", "Sh(1, 0.5)", "inverse"),
+    ("normals", "S(0.5, 1)", "S(2, 1)", "inverse"),
+    ("normals", "Sh(0, -1)", "Sh(1, 0)", "inverse transposed"),
+]
+
+
+@pytest.mark.parametrize("id_, solution, typed, shows", REVEALING, ids=[r[1] for r in REVEALING])
+def test_analysis_is_hidden_where_it_would_give_the_answer(id_, solution, typed, shows):
+    from state.notation import parse_stack
+    from transforms.analysis import analyze
+
+    step = find_exercise(lesson(id_), solution)
+    a = analyze(parse_stack(typed, 2).matrix)
+    goal = np.array(step.exercise.goal.matrix) if step.exercise.goal.matrix else None
+    answer = step.exercise.solution_stack.matrix
+    if shows == "inverse":
+        np.testing.assert_allclose(a.inverse, answer, atol=1e-9)
+    elif shows == "inverse transposed":
+        np.testing.assert_allclose(a.inverse[:2, :2].T, goal[:2, :2], atol=1e-9)
+    else:
+        assert np.isclose(a.decomposition.angle, step.exercise.solution_stack.blocks[0].params[0])
+    assert "analysis" not in step.state.panels, "Analysis would show the answer"
+
+
+def meets_goal(step, matrix) -> bool:
+    """Does ``matrix`` meet the geometric goal of ``step`` (whatever blocks would make it)?"""
+    from state.lessons import _Context
+
+    ctx = _Context(step.exercise, step.state.vertex_array(), step.state.point_array())
+    return ctx.met(np.asarray(matrix, dtype=float))
+
+
+@pytest.mark.parametrize("lesson, step", all_exercises())
+def test_analysis_of_the_initial_stack_does_not_solve_the_exercise(lesson, step):
+    # Analysis is on by default and shows the inverse of the stack from the first moment.
+    from transforms.analysis import analyze
+
+    if "analysis" in step.state.panels and step.state.stack.blocks:
+        inverse = analyze(step.state.stack.matrix).inverse
+        assert inverse is None or not meets_goal(step, inverse)
+
+
+def test_the_matrix_panel_is_hidden_where_an_inverted_block_prints_the_answer():
+    # The matrix panel draws every block, forbidden kinds and inverted ones included: typing
+    # Sh(1, 0.5)^-1 would print the matrix the student is asked to write as M.
+    from state.notation import parse_stack
+
+    step = find_exercise(lesson("scale-mirror-shear"), "M(2, -2, 0, -1, 2, 0)")
+    shown = parse_stack("Sh(1, 0.5)^-1", 2).matrix
+    np.testing.assert_allclose(shown, step.exercise.goal.matrix, atol=1e-12)
+    assert "matrix" not in step.state.panels and "analysis" not in step.state.panels
+    assert "canvas" in step.state.panels  # the check that gives no numbers away
+
+
+# ---- feedback that is true where it is shown -------------------------------------------------
+
+# A custom text replaces the checker's message for every stack of its situation, so it may
+# not guess at the cause ("did you forget…", "you wrote … from the slide").
+_GUESSES = ("did you", "forget", "forgot", "nezapomněl", "napsali jste", "použili jste")
+
+
+@pytest.mark.parametrize("lesson, step", all_exercises())
+def test_custom_feedback_does_not_guess_or_give_the_answer(lesson, step):
+    goal_points = step.exercise.goal.points or ()
+    for fb in step.exercise.feedback:
+        for lang, text in _both(fb.text):
+            if fb.when != "solved":
+                assert not any(g in text.lower() for g in _GUESSES), (fb.when, lang, text)
+                for written, stack in stacks_in(text):
+                    assert not _solves(step, stack), (fb.when, lang, written)
+                task = step.text(lang)
+                for x, y in goal_points:
+                    sep = "; " if lang == "cs" else ", "
+                    target = f"({_fmt(x, lang)}{sep}{_fmt(y, lang)})"
+                    if target not in task:
+                        assert target not in text, (fb.when, lang, "a target not in the task")
+
+
+def _fmt(x, lang):
+    text = f"{x:g}".replace("-", "−")
+    return text.replace(".", ",") if lang == "cs" else text
+
+
+def test_a_wrong_translation_is_not_blamed_on_the_weight():
+    step = find_exercise(lesson("homogeneous-coordinates"), "T(2, 1)")
+    for typed in ("T(1, 0)", "T(5, 3)"):
+        result = check_step(step, typed)
+        assert result.key == "wrong_position"
+        assert "vah" not in result.message("cs") and "weight" not in result.message("en")
+
+
+def test_a_wrong_viewport_shift_is_not_blamed_on_the_slide():
+    step = find_exercise(lesson("window-to-viewport"), "T(-1, -1) S(0.5, 1) T(-1, -1)")
+    result = check_step(step, "S(0.5, 1) T(-1, -1)")  # forgot the last move, not the slide
+    assert result.key == "wrong_centre"
+    assert "snímk" not in result.message("cs") and "slide" not in result.message("en")
+
+
+# ---- find the mistake on the slide --------------------------------------------------------
+
+
+def _mistake_steps(les: Lesson):
+    return [
+        s
+        for s in les.steps
+        if s.title is not None
+        and s.title("cs").startswith("Najděte chybu na snímku")
+        and s.title("en").startswith("Find the mistake on the slide")
+    ]
+
+
+@pytest.mark.parametrize(
+    "id_, quoted, wrong",
+    [
+        ("window-to-viewport", "+ xV_max", "T(3, 4) S(0.5, 1.5) T(2, 1)"),
+        ("scale-mirror-shear", "čtverec ABC", "Sh(1, 5)"),
+        ("scale-mirror-shear", "−S_hx", "M(1, -1, 0, -0.5, 1, 0)"),
+        ("composing-transformations", "tento čtverec", "R(90deg)"),
+    ],
+)
+def test_each_erratum_has_a_find_the_mistake_step(id_, quoted, wrong):
+    les = lesson(id_)
+    (step,) = [s for s in _mistake_steps(les) if quoted in s.text("cs")]
+    assert quoted in step.text("en"), "the slide is quoted as it is, in both languages"
+    assert step.exercise is not None, "the correct form is built and checked"
+    assert not check_step(step, wrong).solved, "the slide's reading is not accepted"
+    explained = step.index < len(les.steps) and les.step(step.index + 1).exercise is None
+    assert explained, "the step after it explains why"
+    for _lang, text in _both(step.text):
+        assert "README" not in text and "shared" not in text
+
+
+def test_lessons_cite_the_lecture_not_files():
+    for path in FILES:
+        for where, text in texts(load_lesson(path)):
+            for lang, t in _both(text):
+                assert "README" not in t and "shared/" not in t, (path.stem, where, lang)
+                assert "slajd" not in t.lower(), (path.stem, where, lang)
+    readme = (SHIPPED_LESSONS_DIR / "README.md").read_text(encoding="utf-8")
+    assert "../" not in readme and "shared/" not in readme
+
+
+# ---- "with T and R(α) only" -----------------------------------------------------------------
+
+# These steps mean rotation about the origin: R(a, px, py) would pass `kinds = ["T", "R"]`
+# today. Once rotation about a point is a kind of its own, the single block must fail here.
+T_AND_R_ONLY = ["R(90deg) T(1, 1)", "T(3, 2) R(90deg) T(-3, -2)", "T(3, 1) R(90deg)"]
+
+
+@pytest.mark.parametrize("solution", T_AND_R_ONLY)
+def test_steps_with_t_and_r_only_say_so(solution):
+    from state.notation import KINDS, parse_stack
+
+    step = find_exercise(lesson("composing-transformations"), solution)
+    assert step.exercise.goal.kinds == ("T", "R")
+    assert re.search(r"blok(?:y|ů) T a R\(α\)", step.text("cs")), step.text("cs")
+    assert "the blocks T and R(α)" in step.text("en") or "T and R(α) only" in step.text("en")
+    if "Rp" in KINDS:  # rotation about a point has become a kind of its own
+        m = step.exercise.solution_stack.matrix
+        centre = np.linalg.solve(np.eye(2) - m[:2, :2], m[:2, 2])
+        angle = math.degrees(math.atan2(m[1, 0], m[0, 0]))
+        one_block = f"R({angle}deg, {centre[0]}, {centre[1]})"
+        assert meets_goal(step, parse_stack(one_block, 2).matrix)  # the same map, one block
+        assert not check_step(step, one_block).solved
+
+
+# ---- Czech and English wording ---------------------------------------------------------------
+
+_OLD_CZECH = (
+    "zaškrtávátk",
+    "veze s ",
+    "splácn",
+    "slajd",
+    "Matice provedená první",
+    "provedená první",
+    "dvakrát zvětš",
+    "Zvětšete trojúhelník dvakrát",
+    "inverzní transpozic",
+    "jsou uspořádaná trojice",
+    "Rotace",
+    "Vlastní matice",
+)
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
+def test_czech_wording(path):
+    for where, text in texts(load_lesson(path)):
+        for old in _OLD_CZECH:
+            assert old not in text("cs"), (where, old)
+
+
+_ITEM = (
+    r"\s*[-−+]?\s*(?:\d+(?:[.,]\d+)?[a-z]?|[A-Za-zα-ω√][A-Za-z₀-₉′'/]?(?:_\w+|[A-Z](?:_\w+)?)?)"
+    r"(?:\s*[-−+·/*]\s*(?:\d+(?:[.,]\d+)?|[A-Za-z√]\w{0,5}))*\s*"
+)
+_GROUP = re.compile(rf"([(\[])({_ITEM}(?:[,;]{_ITEM}){{1,3}})[)\]]")
+_NOT_COORDINATES = re.compile(r"(?:\b(?:Ref|Sh|T|R|S|M|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$")
+
+
+def coordinate_groups(text: str):
+    """The coordinate tuples of a text: (…) and […] groups of numbers and symbols, leaving out
+    the stack notation, matrices written as [[…]], code blocks, and quotes of the slides."""
+    text = re.sub(r"```.*?```", "", text, flags=re.S)
+    text = re.sub(r"^>.*$", "", text, flags=re.M)
+    text = re.sub(r"„[^“]*“|\"[^\"]*\"", "", text)
+    text = re.sub(r"\[\[.*?\]\]", "", text)
+    for m in _GROUP.finditer(text):
+        if not _NOT_COORDINATES.search(text[: m.start()]):
+            yield m.group(0)
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
+def test_coordinates_are_written_one_way_per_language(path):
+    found = {"cs": 0, "en": 0}
+    for where, text in texts(load_lesson(path)):
+        for group in coordinate_groups(text("cs")):
+            found["cs"] += 1
+            assert ", " not in group, (where, group, "Czech separates coordinates with '; '")
+        for group in coordinate_groups(text("en")):
+            found["en"] += 1
+            assert ";" not in group, (where, group, "English separates coordinates with ', '")
+            assert not re.search(r"\d,\d", group), (where, group, "English has a decimal point")
+    assert found["cs"] == 0 or found["en"] > 0
+
+
+def test_the_coordinate_scanner():
+    assert list(coordinate_groups("A′(3; 1) a T(3, 1), v = (1,5; 2)")) == ["(3; 1)", "(1,5; 2)"]
+    assert list(coordinate_groups("[[1, −1], [−1/2, 1]] i [6; 4; 2]")) == ["[6; 4; 2]"]
+    assert list(coordinate_groups("(koule, židle …) a (1, 5)")) == ["(1, 5)"]
+    assert list(coordinate_groups("„A=(0, 0)“")) == []
