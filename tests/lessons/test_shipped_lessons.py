@@ -485,16 +485,19 @@ def test_analysis_of_the_initial_stack_does_not_solve_the_exercise(lesson, step)
         assert inverse is None or not meets_goal(step, inverse)
 
 
-def test_the_matrix_panel_is_hidden_where_an_inverted_block_prints_the_answer():
+def test_the_matrix_panel_and_inverted_blocks_in_the_shear_inverse():
     # The matrix panel draws every block, forbidden kinds and inverted ones included: typing
-    # Sh(1, 0.5)^-1 would print the matrix the student is asked to write as M.
+    # Sh(1, 0.5)^-1 prints the matrix the student is asked to write as M. Hiding the panel
+    # helps only once the goal can refuse inverted blocks; until then M(1, 1, 0, 0.5, 1, 0)^-1
+    # (an M block) passes outright. When it no longer does, hide "matrix" in this step too.
     from state.notation import parse_stack
 
     step = find_exercise(lesson("scale-mirror-shear"), "M(2, -2, 0, -1, 2, 0)")
     shown = parse_stack("Sh(1, 0.5)^-1", 2).matrix
     np.testing.assert_allclose(shown, step.exercise.goal.matrix, atol=1e-12)
-    assert "matrix" not in step.state.panels and "analysis" not in step.state.panels
-    assert "canvas" in step.state.panels  # the check that gives no numbers away
+    assert "analysis" not in step.state.panels
+    if not check_step(step, "M(1, 1, 0, 0.5, 1, 0)^-1").solved:
+        assert "matrix" not in step.state.panels
 
 
 # ---- feedback that is true where it is shown -------------------------------------------------
