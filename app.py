@@ -35,6 +35,13 @@ def _gui_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--stack", help='open the workbench with this stack, e.g. "T(3,2) R(90deg)"'
     )
+    parser.add_argument("--shape", help="with --stack: the workbench's shape, e.g. letter_f")
+    parser.add_argument(
+        "--euler", metavar="E(SEQ, a, b, c)", help="open the gimbal lab at these Euler angles"
+    )
+    parser.add_argument(
+        "--quat", metavar="Q(w, x, y, z)", help="open the quaternion lab at this quaternion"
+    )
     parser.add_argument("--lang", choices=("cs", "en"), help="language of the UI and the lessons")
     parser.add_argument("--open", metavar="FILE", help="open a saved workbench (.tlab)")
 

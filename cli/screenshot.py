@@ -111,11 +111,18 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         help="write one PDF hand-out per lesson: each exercise's text and picture, one a page",
     )
     p.add_argument(
+        "--lab",
+        metavar="LAB",
+        help="render this lab in the state the options below give, instead of lessons",
+    )
+    p.add_argument(
         "--stack",
         metavar="NOTATION",
         help='render this stack instead of lessons, e.g. "T(3,2) R(90deg) T(-3,-2)"',
     )
     p.add_argument("--shape", help="with --stack: the shape (default triangle)")
+    p.add_argument("--euler", metavar="E(SEQ, a, b, c)", help="with --lab gimbal: the angles")
+    p.add_argument("--quat", metavar="Q(w, x, y, z)", help="with --lab quaternion: the quaternion")
 
 
 # ---- the plan: everything checked before Qt starts ------------------------------------------
@@ -136,9 +143,9 @@ class Plan:
     solved: bool = False
     sheet: bool = False
     jobs: list[Job] = field(default_factory=list)
-    stack: object = None  # state.notation.Stack in --stack mode
-    shape: str = "triangle"
-    mode: str = "images"  # "images", "sheet" or "stack"
+    lab: str | None = None  # the lab in "state" mode
+    args: object = None  # the command line whose --stack, --euler ... set that lab
+    mode: str = "images"  # "images", "sheet" or "state"
     warnings: list[str] = field(default_factory=list)
 
 
@@ -164,8 +171,9 @@ def sheet_name(lesson_id: str, solved: bool = False) -> str:
 
 def make_plan(args: argparse.Namespace) -> Plan:
     size = parse_size(args.size)
-    if args.stack is not None:
-        return _stack_plan(args, size)
+    options = [n for n in ("stack", "euler", "quat") if getattr(args, n, None) is not None]
+    if getattr(args, "lab", None) is not None or options:
+        return _state_plan(args, size)
     if args.shape is not None:
         raise BadInput("--shape goes with --stack; a lesson step names its own shape")
     if args.sheet and args.format not in (None, "pdf"):
@@ -243,9 +251,9 @@ def _select_lessons(names: list[str], plan: Plan) -> list:
     return chosen
 
 
-def _stack_plan(args: argparse.Namespace, size: tuple[int, int]) -> Plan:
-    from state.notation import NotationError, parse_stack
-    from state.workbench.shapes import SHAPES
+def _state_plan(args: argparse.Namespace, size: tuple[int, int]) -> Plan:
+    """--lab LAB with its state options (--stack, --shape, --euler, --quat): one picture."""
+    from state.labs import cli_lab, lab_info
 
     for flag, given in (
         ("LESSON", bool(args.lessons)),
@@ -254,14 +262,15 @@ def _stack_plan(args: argparse.Namespace, size: tuple[int, int]) -> Plan:
         ("--sheet", args.sheet),
     ):
         if given:
-            raise BadInput(f"--stack renders one workbench state; it does not take {flag}")
+            raise BadInput(f"--lab and --stack render one lab state; it does not take {flag}")
     try:
-        stack = parse_stack(args.stack, dim=2) if args.stack.strip() else None
-    except NotationError as exc:
-        raise BadInput(f"bad --stack {args.stack!r}: {exc}") from None
-    shape = args.shape or "triangle"
-    if shape not in SHAPES:
-        raise BadInput(f"unknown --shape {shape!r}; the shapes are: {', '.join(SHAPES)}")
+        lab_id = cli_lab(getattr(args, "lab", None), args) or "workbench2d"
+        info = lab_info(lab_id)
+        if info.apply_cli is not None:
+            # Checked now, on a document of its own, so a typo is one line before Qt starts.
+            info.apply_cli(info.new_document(), args)
+    except ValueError as exc:
+        raise BadInput(str(exc)) from None
     out = Path(args.out or "figure.png")
     suffix = out.suffix.lower().lstrip(".")
     if out.is_dir() or not suffix:
@@ -274,7 +283,7 @@ def _stack_plan(args: argparse.Namespace, size: tuple[int, int]) -> Plan:
     else:
         fmt = suffix
     _check_writable(out.parent)
-    return Plan(size=size, fmt=fmt, out=out, stack=stack, shape=shape, mode="stack")
+    return Plan(size=size, fmt=fmt, out=out, lab=lab_id, args=args, mode="state")
 
 
 def _check_writable(folder: Path) -> None:
@@ -507,16 +516,12 @@ def configure_step(lab, step, solved: bool) -> None:
         lab.undo_stack.clear()
 
 
-def configure_stack(lab, stack, shape: str) -> None:
-    from state.notation import Stack
-
+def configure_state(lab, args) -> None:
+    """The lab's default view and a fresh document, then what the command line sets."""
     lab.reset_view_settings()
-    wb = lab.document
-    wb.set_stack(stack if stack is not None else Stack((), 2))
-    wb.set_shape_name(shape)
-    wb.set_points(())
-    wb.set_step(None)
-    wb.undo_stack.clear()
+    lab.reset_document()
+    lab.apply_cli(args)
+    lab.undo_stack.clear()
 
 
 # ---- hand-outs ------------------------------------------------------------------------------
@@ -871,9 +876,9 @@ def _render(plan: Plan, session: _Session, lang: str) -> str:
                 f"{plan.size[0]}x{plan.size[1]} they show it scaled down to fit"
             )
 
-    if plan.mode == "stack":
-        lab = session.lab("workbench2d", plan.size)
-        configure_stack(lab, plan.stack, plan.shape)
+    if plan.mode == "state":
+        lab = session.lab(plan.lab, plan.size)
+        configure_state(lab, plan.args)
         write_image(lab, plan.out, plan.fmt, plan.size, too_small)
         report()
         return f"wrote {where}, {plan.size[0]}x{plan.size[1]} {plan.fmt.upper()}"

@@ -94,6 +94,28 @@ def lab_ids() -> tuple[str, ...]:
     return tuple(info.lab_id for info in labs())
 
 
+CLI_OPTIONS = ("stack", "shape", "euler", "quat")
+
+
+def cli_lab(lab_id: str | None, args) -> str | None:
+    """The lab the command line's ``--lab`` and state options (``--stack`` ...) mean, or None
+    when it names none; ValueError with one clear sentence when they do not fit."""
+    given = [n for n in CLI_OPTIONS if getattr(args, n, None) not in (None, "")]
+    if lab_id is None and given:
+        # The first lab that understands the first option given (--stack: the 2D workbench).
+        lab_id = next((i for i in lab_ids() if given[0] in lab_info(i).cli_options), None)
+    if lab_id is None:
+        return None
+    if lab_id not in lab_ids():
+        raise ValueError(f"unknown lab {lab_id!r}; the labs are {', '.join(lab_ids())}")
+    info = lab_info(lab_id)
+    for name in given:
+        if name not in info.cli_options:
+            accepted = ", ".join(f"--{o}" for o in info.cli_options) or "no state options"
+            raise ValueError(f"--{name} does not apply to the lab {lab_id} (it takes {accepted})")
+    return lab_id
+
+
 def lab_info(lab_id: str) -> LabInfo:
     _load_builtin()
     try:

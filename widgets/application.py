@@ -98,21 +98,11 @@ def build_main_window(args, *, lessons: bool = True):
 
 def apply_command_line(window, args) -> None:
     """``--lab`` and the lab's own options (``--stack`` ...); ValueError with one clear line."""
-    from state.labs import lab_ids, lab_info
+    from state.labs import cli_lab
 
-    lab_id = getattr(args, "lab", None)
-    given = [n for n in ("stack", "euler", "quat") if getattr(args, n, None) not in (None, "")]
-    if lab_id is None and given:
-        # The first lab that understands the first option given (--stack: the 2D workbench).
-        lab_id = next((i for i in lab_ids() if given[0] in lab_info(i).cli_options), None)
+    lab_id = cli_lab(getattr(args, "lab", None), args)
     if lab_id is None:
         return
-    if lab_id not in lab_ids():
-        raise ValueError(f"unknown lab {lab_id!r}; the labs are {', '.join(lab_ids())}")
-    info = lab_info(lab_id)
-    for name in given:
-        if name not in info.cli_options:
-            raise ValueError(f"--{name} does not apply to the lab {lab_id}")
     lab = window.show_lab(lab_id)
     lab.apply_cli(args)
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from state import i18n
 from state.labs import LabInfo
+from state.notation import NotationError
 from state.workbench.document import Workbench
 from state.workbench.lesson import PANELS, WorkbenchLessonKind
 
@@ -11,10 +12,19 @@ i18n.register({"2D workbench": "2D pracoviště", "3D workbench": "3D pracovišt
 
 
 def _apply_stack(document: Workbench, args) -> None:
-    """``--stack "T(3,2) R(90deg)"``: the stack, as one undo step (ValueError if bad)."""
+    """``--stack "T(3,2) R(90deg)"`` and ``--shape NAME``: as undo steps (ValueError if bad)."""
+    shape = getattr(args, "shape", None)
+    if shape:
+        try:
+            document.set_shape_name(shape)
+        except ValueError as exc:
+            raise ValueError(f"unknown --shape {shape!r}: {exc}") from None
     text = getattr(args, "stack", None)
     if text:
-        document.set_stack_text(text)
+        try:
+            document.set_stack_text(text)
+        except NotationError as exc:
+            raise ValueError(f"bad --stack {text!r}: {exc}") from None
 
 
 def _workbench(lab_id: str, title: str, dim: int) -> LabInfo:
@@ -26,7 +36,7 @@ def _workbench(lab_id: str, title: str, dim: int) -> LabInfo:
         widget="widgets.workbench.lab:QtWorkbenchLab",
         panels=PANELS,
         dim=dim,
-        cli_options=("stack",),
+        cli_options=("stack", "shape"),
         apply_cli=_apply_stack,
     )
 
