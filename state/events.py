@@ -44,3 +44,35 @@ class Signal:
                 signal._blocked -= 1
 
         return _Block()
+
+
+# ---- where a change comes from ----------------------------------------------------------------
+#
+# A view that writes to the document does so inside ``acting_as(self)`` (or of the one control
+# that wrote); its handlers can then tell their own change from anyone else's with
+# ``current_origin()`` and leave alone what already shows the new value (the field being
+# typed in, the slider being dragged). Undo and redo run with no origin, so every view hears
+# them. This is napari's event blocker and glue's ignore_callback, in one place.
+
+_origins: list = []
+
+
+class acting_as:
+    """Context manager: changes made inside come from ``origin``."""
+
+    __slots__ = ("origin",)
+
+    def __init__(self, origin) -> None:
+        self.origin = origin
+
+    def __enter__(self):
+        _origins.append(self.origin)
+        return self.origin
+
+    def __exit__(self, *exc) -> None:
+        _origins.pop()
+
+
+def current_origin():
+    """Who is making the change being announced now (None: undo, redo, a lesson, a file)."""
+    return _origins[-1] if _origins else None

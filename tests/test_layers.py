@@ -88,3 +88,15 @@ def test_transforms_and_state_import_without_qt():
     # Not vacuous: the modules everything else stands on were really imported.
     for name in ("transforms.matrices2d", "transforms.quaternion", "state.notation", "cli.compose"):
         assert name in result["imported"]
+
+
+def test_the_import_contracts_hold():
+    """pyproject.toml's [tool.importlinter] contracts (layers, labs, the entry point)."""
+    import shutil
+
+    exe = shutil.which("lint-imports") or str(Path(sys.executable).parent / "lint-imports")
+    proc = subprocess.run(
+        [exe, "--no-cache"], cwd=ROOT, capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
+    assert "0 broken" in proc.stdout

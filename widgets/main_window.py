@@ -28,6 +28,7 @@ import about
 from state import files, i18n
 from state.i18n import tr
 from state.labs import lab_info, labs
+from widgets.common.binding import updating
 
 i18n.register(
     {
@@ -222,13 +223,10 @@ class QtMainWindow(QMainWindow):
         lab.status_message.connect(self._show_status)
         placeholder = self.tabs.widget(index)
         current = self.tabs.currentIndex()
-        self.tabs.blockSignals(True)
-        try:
+        with updating(self.tabs):
             self.tabs.removeTab(index)
             self.tabs.insertTab(index, lab, info.title_text())
             self.tabs.setCurrentIndex(current)
-        finally:
-            self.tabs.blockSignals(False)
         placeholder.deleteLater()
         self.lab_created.emit(lab_id)
         if current == index:
@@ -688,10 +686,56 @@ class QtMainWindow(QMainWindow):
         apply_theme(QApplication.instance(), theme)
 
     def set_language(self, lang: str):
+        """Switch the language now: the documents stay, every view is built again in it."""
         self._settings.setValue("ui/language", lang)
+        if lang == i18n.language():
+            return
         i18n.set_language(lang)
+        from widgets import application
+
+        install = getattr(application, "install_qt_translation", None)
+        if callable(install):
+            install(lang)
+        self.retranslate()
         self.language_changed.emit(lang)
         self._show_status(tr("Language: {lang}", lang={"cs": "čeština", "en": "English"}[lang]))
+
+    def retranslate(self) -> None:
+        """Build the menus, the labs' views and the lesson player again in the current
+        language. The documents, their undo histories, files and the open lesson step stay:
+        only the widgets are new (their view settings go through QSettings)."""
+        current = self._current_id()
+        for lab_id in list(self.labs):
+            old = self.labs[lab_id]
+            old.save_settings(self._settings)
+            info = old.info
+            new = info.widget_class()(info, parent=self.tabs, document=old.document)
+            new.restore_settings(self._settings)
+            new.status_message.connect(self._show_status)
+            index = self.tabs.indexOf(old)
+            with updating(self.tabs):
+                self.tabs.removeTab(index)
+                self.tabs.insertTab(index, new, info.title_text())
+            self.labs[lab_id] = new
+            old.setParent(None)
+            old.deleteLater()
+        for i in range(self.tabs.count()):
+            lab_id = getattr(self.tabs.widget(i), "lab_id", None)
+            if lab_id is not None:
+                self.tabs.setTabText(i, lab_info(lab_id).title_text())
+        self.menuBar().clear()
+        self._lab_menu_actions, self._lab_view_actions = [], []
+        self._build_menus()
+        self.lesson_dock.setWindowTitle(tr("Lessons"))
+        self._shown_lab = None
+        if current is not None:
+            with updating(self.tabs):
+                self.tabs.setCurrentIndex(self._tab_index(current))
+            self._show_lab_ui(self.lab(current))
+        from widgets.lessons.player import install_lesson_player, lesson_player
+
+        if lesson_player(self) is not None:
+            install_lesson_player(self, restore=False, show=self.lesson_dock.isVisible())
 
     def show_about(self):
         text = tr("about_text") if i18n.language() == "cs" else ABOUT_EN

@@ -236,9 +236,12 @@ def test_an_unexpected_error_becomes_a_sentence(panel, wb, monkeypatch):
     def broken(matrix):
         raise RuntimeError("the analysis is broken")
 
-    monkeypatch.setattr(analysis_panel, "analyze", broken)
+    from state.workbench import document
+
+    # The document computes the analysis once for every view; the panel asks it.
+    monkeypatch.setattr(document, "analyze", broken)
     wb.set_stack_text("R(10deg)")
-    wb.set_step(0.5)  # the step-through path calls analyze directly
+    wb.set_step(0.5)
     t = shown(panel)
     assert t["analysisError"] == "Could not analyse this matrix: the analysis is broken"
     assert panel.analysis() is None

@@ -186,3 +186,31 @@ def test_czech_ui(qtbot):
     menus = [a.text().replace("&", "") for a in win.menuBar().actions()]
     assert menus == ["Soubor", "Úpravy", "Zobrazení", "Laboratoř", "Nápověda"]
     QApplication.processEvents()
+
+
+def test_switching_the_language_applies_at_once_and_keeps_the_work(qtbot, tmp_path):
+    win = app.build_main_window([])
+    qtbot.addWidget(win)
+    from widgets.lessons.player import install_lesson_player, lesson_player
+
+    install_lesson_player(win, restore=False, show=True, progress_dir=tmp_path / "p")
+    player = lesson_player(win)
+    lesson = player.lessons()[0]
+    player.open_step(lesson.id, 1)
+    wb = win.lab("workbench2d").document
+    wb.set_stack_text("T(1, 2) R(30deg)")
+    menus = [a.text().replace("&", "") for a in win.menuBar().actions()]
+    assert menus[:2] == ["File", "Edit"]
+    win.set_language("cs")
+    menus = [a.text().replace("&", "") for a in win.menuBar().actions()]
+    assert menus[:2] == ["Soubor", "Úpravy"]
+    # The same document, its undo history and the open step: only the views are new.
+    assert win.lab("workbench2d").document is wb
+    assert wb.stack.to_text() == "T(1, 2) R(30deg)" and wb.undo_stack.can_undo
+    new_player = lesson_player(win)
+    assert new_player is not player and new_player.lang == "cs"
+    assert (new_player.lesson.id, new_player.step.index) == (lesson.id, 1)
+    assert win.tabs.tabText(0) == "2D pracoviště"
+    win.set_language("en")
+    assert [a.text().replace("&", "") for a in win.menuBar().actions()][0] == "File"
+    wb.undo_stack.set_clean()

@@ -795,7 +795,10 @@ def test_absurd_magnitudes_are_refused_with_a_reason(editor, wb, block_text, nam
         field.setText(bad)
         field.returnPressed.emit()
         assert wb.stack.blocks[0] == good, bad
-        assert pane.error_text(name) == "too large to draw; use a value up to 1e12"
+        # The document refuses it (as it refuses the stack text and --stack), naming the value.
+        assert pane.error_text(name) == (
+            f"{name} of {good.kind} is too large to draw; use a value up to 1e12"
+        )
     field.setText(limit_ok)
     field.returnPressed.emit()
     assert abs(wb.stack.blocks[0].params[pane.names().index(name)]) == 1e12
@@ -815,7 +818,7 @@ def test_an_angle_has_no_magnitude_limit_and_the_reason_is_translated(qtbot, cze
     editor.block_editor.field("dx").setText("1e13")
     editor.block_editor.field("dx").returnPressed.emit()
     assert editor.block_editor.error_text("dx") == (
-        "příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"
+        "dx bloku T je příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"
     )
     assert wb.stack.blocks[1].params[0] == 3.0
 

@@ -26,7 +26,6 @@ from PySide6.QtWidgets import (
 from state import analysis_i18n
 from state.formatting import format_number
 from state.i18n import language, register, tr
-from transforms.analysis import analyze
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.common.matrix_panel import (
@@ -330,7 +329,7 @@ class QtAnalysisPanel(QWidget):
         try:
             if self._stepping():
                 self._matrix = np.array(wb.shown_matrix(), dtype=float)
-                self._analysis = analyze(self._matrix)
+                self._analysis = wb.shown_analysis()
                 k = wb.step
                 k_text = str(int(k)) if float(k).is_integer() else f"{k:.2f}".rstrip("0")
                 heading = tr(

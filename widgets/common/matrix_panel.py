@@ -49,7 +49,7 @@ from PySide6.QtWidgets import (
 from state.formatting import format_matrix, format_number
 from state.i18n import register, tr
 from widgets import style
-from widgets.common.binding import subscribe
+from widgets.common.binding import subscribe, updating
 
 register(
     {
@@ -671,9 +671,8 @@ class QtMatrixPanel(QWidget):
     def _sync_convention(self) -> None:
         index = self._convention.findData(self._wb.settings.convention)
         if index >= 0 and index != self._convention.currentIndex():
-            self._convention.blockSignals(True)
-            self._convention.setCurrentIndex(index)
-            self._convention.blockSignals(False)
+            with updating(self._convention):
+                self._convention.setCurrentIndex(index)
 
     def _on_convention_pick(self, index: int) -> None:
         convention = self._convention.itemData(index)
@@ -685,22 +684,8 @@ class QtMatrixPanel(QWidget):
         self._refresh()
 
     def _step_state(self, index: int, n: int) -> tuple[str, float]:
-        """("applied" | "partial" | "pending", fraction) of block ``index`` at the current step.
-
-        Mirrors Workbench.matrix_at: the fixed-axes reading applies blocks from the first in
-        application order, the moving-axes reading from the first in written order.
-        """
-        step = self._wb.step
-        if step is None or step >= n:
-            return "applied", 1.0
-        k = int(math.floor(step))
-        t = step - k
-        order = index if self._wb.settings.reading != "moving" else n - 1 - index
-        if order < k:
-            return "applied", 1.0
-        if order == k and t > 0:
-            return "partial", t
-        return "pending", 0.0
+        """("applied" | "partial" | "pending", fraction) of block ``index`` at the step."""
+        return self._wb.block_state(index)
 
     def _visible_positions(self, count: int, keep: set[int]) -> list[int]:
         if self._show_all or count <= self.MAX_FACTORS:

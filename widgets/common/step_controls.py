@@ -32,7 +32,7 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.i18n import tr
-from widgets.common.binding import subscribe
+from widgets.common.binding import subscribe, updating
 
 READING_TEXTS = {
     "fixed": "The object moves in fixed axes (read M right to left)",
@@ -252,10 +252,9 @@ class QtStepControls(QWidget):
 
     def _sync_range(self) -> None:
         n = self.count
-        self.slider.blockSignals(True)
-        self.slider.setRange(0, n)
-        self.slider.setValue(int(math.floor(self.position())))
-        self.slider.blockSignals(False)
+        with updating(self.slider):
+            self.slider.setRange(0, n)
+            self.slider.setValue(int(math.floor(self.position())))
         self.slider.setEnabled(n > 0)
         self.play_button.setEnabled(n > 0)
         self._sync_label()
@@ -263,9 +262,8 @@ class QtStepControls(QWidget):
     def _sync_settings(self) -> None:
         s = self.workbench.settings
         if abs(self.speed_box.value() - s.seconds_per_block) > 1e-9:
-            self.speed_box.blockSignals(True)
-            self.speed_box.setValue(s.seconds_per_block)
-            self.speed_box.blockSignals(False)
+            with updating(self.speed_box):
+                self.speed_box.setValue(s.seconds_per_block)
         index = self.reading_switch.findData(s.reading)
         if index != self.reading_switch.currentIndex():
             self.reading_switch.setCurrentIndex(index)
@@ -283,10 +281,7 @@ class QtStepControls(QWidget):
 
     def block_at(self, k: int):
         """The k-th block in reading order (1-based): application order, or written order."""
-        blocks = self.workbench.stack.blocks
-        if self.workbench.settings.reading == "moving":
-            return blocks[len(blocks) - k]
-        return blocks[k - 1]
+        return self.workbench.stack.blocks[self.workbench.reading_index(k - 1)]
 
     def step_text(self) -> str:
         n = self.count
@@ -320,9 +315,8 @@ class QtStepControls(QWidget):
     def _on_step_change(self) -> None:
         value = int(math.floor(self.position()))
         if self.slider.value() != value:
-            self.slider.blockSignals(True)
-            self.slider.setValue(value)
-            self.slider.blockSignals(False)
+            with updating(self.slider):
+                self.slider.setValue(value)
         self._sync_label()
 
     def _on_settings_change(self, old, new) -> None:

@@ -914,6 +914,30 @@ class QtLessonPlayer(QWidget):
         if callable(bar):
             bar().showMessage(text, 6000)
 
+    # ---- a new language ----
+
+    def resume_from(self, old: QtLessonPlayer) -> None:
+        """Take over the step ``old`` had open (the window was rebuilt in another language):
+        the lab keeps its document, so nothing is applied again."""
+        self.progress = old.progress
+        self._owned = set(old._owned)
+        self._attached = old._attached
+        self._credit_blocked = old._credit_blocked
+        if old.lesson is None or old.step is None:
+            return
+        self.lesson = self.find_lesson(old.lesson.id)
+        if self.lesson is None:
+            return
+        self.step = self.lesson.step(old.step.index)
+        self.answer_edit.setText(old.answer_edit.text())
+        lab = self._lab_for(self.step)
+        self._connect_lab(lab)
+        self._show_step_text(lab is not None)
+        self._update_marks(self.lesson)
+        self._select_current()
+        self._refresh_exercise()
+        self._update_nav()
+
     # ---- the dock ----
 
     def on_dock_visibility(self, visible: bool) -> None:
@@ -969,6 +993,15 @@ def install_lesson_player(
     student left it (shown the first time).
     """
     player = lesson_player(window)
+    if player is not None and player.lang != i18n.language():
+        # The window changed its language: a player in the new one takes over the step.
+        old = player
+        player = QtLessonPlayer(window, entries=old.entries, progress_dir=None)
+        player.resume_from(old)
+        _put_in_dock(window, player)
+        old._flush_work()
+        old.setParent(None)
+        old.deleteLater()
     if player is not None and (lessons_dir is not None or progress_dir is not None):
         # Asked for other lessons or another progress file (tests, a teacher's folder):
         # replace the player the window was built with.
@@ -977,17 +1010,7 @@ def install_lesson_player(
         player = None
     if player is None:
         player = QtLessonPlayer(window, lessons_dir=lessons_dir, progress_dir=progress_dir)
-        dock = window.lesson_dock
-        dock.setWidget(player)
-        dock.setMinimumWidth(320)
-        action = dock.toggleViewAction()
-        action.toggled.connect(player.on_dock_visibility)
-        action.toggled.connect(player._remember_dock_visible)
-        from PySide6.QtWidgets import QApplication
-
-        app = QApplication.instance()
-        if app is not None:
-            app.aboutToQuit.connect(player._flush_work)
+        _put_in_dock(window, player)
     if show is None:
         from widgets.application import settings
 
@@ -996,6 +1019,20 @@ def install_lesson_player(
     if restore:
         player.restore()
     return player
+
+
+def _put_in_dock(window, player: QtLessonPlayer) -> None:
+    dock = window.lesson_dock
+    dock.setWidget(player)
+    dock.setMinimumWidth(320)
+    action = dock.toggleViewAction()
+    action.toggled.connect(player.on_dock_visibility)
+    action.toggled.connect(player._remember_dock_visible)
+    from PySide6.QtWidgets import QApplication
+
+    app = QApplication.instance()
+    if app is not None:
+        app.aboutToQuit.connect(player._flush_work)
 
 
 __all__ = ["QtLessonPlayer", "install_lesson_player", "lesson_player"]

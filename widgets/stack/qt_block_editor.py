@@ -10,8 +10,8 @@ Typing is applied after a short pause (FIELD_PAUSE_MS), on Enter or on focus-out
 only when the text is valid as a whole: a half-typed ``1e999`` never puts ``1e99`` into
 the stack. Invalid text is marked with the reason; on focus-out it gives way to the value
 in force again. Esc brings back the value the field had when it got focus (undoing the
-live edits of this visit). Values beyond ±MAX_MAGNITUDE are refused for translations,
-scales, shears, matrix entries and centres: nothing could draw them.
+live edits of this visit). The document refuses values it cannot draw (beyond ±1e12 for
+translations, scales, shears, matrix entries and centres); the field shows its reason.
 
 Undo: each visit of a field (focus in .. focus out or Enter) and each slider drag
 (press .. release) carries its own merge key, so it is one undo step however many
@@ -37,6 +37,7 @@ from PySide6.QtWidgets import (
 from state.i18n import register, tr
 from state.notation import NotationError, evaluate_expression
 from state.workbench import replace_param
+from widgets.common.binding import acting_as, current_origin, updating
 from widgets.stack.qt_stack_model import elide_literals, operation_message
 from widgets.style import COLORS
 
@@ -46,10 +47,6 @@ FINE = 0.1  # Shift
 COARSE = 10.0  # Page Up / Page Down
 SESSION_IDLE_MS = 800  # a wheel or keyboard run on a slider ends after this pause
 FIELD_PAUSE_MS = 350  # typed text is applied after this pause in typing (or on Enter)
-MAX_MAGNITUDE = 1e12  # larger lengths, factors and entries cannot be drawn
-_BOUNDED_KINDS = frozenset({"T", "S", "Sh", "ShX", "ShY", "ShZ", "M"})
-_BOUNDED_NAMES = frozenset({"px", "py", "pz"})  # the centre of a rotation
-TOO_LARGE = "too large to draw; use a value up to 1e12"
 
 # Display names as in the lecture; the notation's ASCII names stay the objectNames.
 _ANGLE_NAMES = {"a": "α", "alpha": "α", "angle": "α", "b": "β", "c": "γ"}
@@ -75,7 +72,6 @@ register(
         ),
         "Esc restores the value in force.": "Esc vrátí platnou hodnotu.",
         "in force: {value}": "platí: {value}",
-        TOO_LARGE: "příliš velké na kreslení; zadejte hodnotu nejvýše 1e12",
     }
 )
 
@@ -232,7 +228,6 @@ class QtBlockEditor(QWidget):
         self._index = -1
         self._signature = None
         self._rows: list[_ParamRow] = []
-        self._writer: tuple[_ParamRow, str] | None = None
         self._keys = itertools.count(1)
         self._watcher = _SliderFocusWatcher(self._on_slider_focus_out, self)
 
@@ -441,14 +436,15 @@ class QtBlockEditor(QWidget):
     def _refresh(self, block) -> None:
         if block is None:
             return
-        writer_row, source = self._writer if self._writer else (None, None)
+        # The control being typed in or dragged already shows its value: leave it alone.
+        writer = current_origin()
         for row in self._rows:
-            if row is not writer_row or source != "field":
+            if row.field is not writer:
                 text = self._text_of(block, row)
                 if row.field.text() != text:
                     row.field.setText(text)
                 self._mark(row, None)
-            if row.slider is not None and (row is not writer_row or source != "slider"):
+            if row.slider is not None and row.slider is not writer:
                 self._show_on_slider(row, block.params[row.index])
             self._show_value(row, self._value_text(block, row))
 
@@ -489,9 +485,8 @@ class QtBlockEditor(QWidget):
         lo, hi, ticks = row.range
         shown = math.degrees(value) if row.is_angle else value
         position = round(min(max(shown, lo), hi) * ticks)
-        row.slider.blockSignals(True)
-        row.slider.setValue(position)
-        row.slider.blockSignals(False)
+        with updating(row.slider):
+            row.slider.setValue(position)
 
     def _mark(self, row: _ParamRow, reason: str | None) -> None:
         if reason is None and row.invalid is None:
@@ -525,18 +520,14 @@ class QtBlockEditor(QWidget):
         if block is None:
             return False
         unit = self._workbench.settings.angle_unit
-        self._writer = (row, source)
+        control = row.slider if source == "slider" else row.field
         try:
-            # Workbench.set_block_param, with the widget's own check between its two halves.
             new = replace_param(block, row.index, text, unit)
-            if _too_large(new, row):
-                raise ValueError(tr(TOO_LARGE))
-            self._workbench.set_block(self._index, new, merge_key=key)
+            with acting_as(control):
+                self._workbench.set_block(self._index, new, merge_key=key)
         except (ValueError, ArithmeticError) as error:
             self._mark(row, _reason(error, text, row, unit))
             return False
-        finally:
-            self._writer = None
         self._mark(row, None)
         block = self._block()
         if block is not None:
@@ -717,12 +708,6 @@ def wrap_without_widening(label: QLabel) -> None:
     policy.setHorizontalPolicy(QSizePolicy.Policy.Ignored)
     policy.setVerticalPolicy(QSizePolicy.Policy.Preferred)
     label.setSizePolicy(policy)
-
-
-def _too_large(block, row: _ParamRow) -> bool:
-    if row.is_angle or (block.kind not in _BOUNDED_KINDS and row.name not in _BOUNDED_NAMES):
-        return False
-    return abs(block.params[row.index]) > MAX_MAGNITUDE
 
 
 def _reason(error: Exception, text: str, row: _ParamRow, unit: str) -> str:

@@ -14,7 +14,6 @@ field shows them as the product is written, rightmost applied first.
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 from collections import Counter
 
@@ -45,6 +44,7 @@ from PySide6.QtWidgets import (
 )
 
 from state.i18n import register, tr
+from widgets.common.binding import acting_as, current_origin
 from widgets.stack.qt_block_editor import QtBlockEditor, wrap_without_widening
 from widgets.stack.qt_palette import (
     PALETTE_2D,
@@ -320,10 +320,9 @@ class QtStackEditor(QWidget):
         self.setObjectName("stackEditor")
         self.setAccessibleName(tr("Stack"))
         self._workbench = workbench
-        self._pending: list[int] | None = None
+        self._select_after: list[int] | None = None  # rows to select after its own intent
         self._tracked_row = -1
         self._emitted_row = None
-        self._text_writing = False
         self._text_key = None
         self._text_keys = itertools.count(1)
         self._text_marked = False
@@ -563,41 +562,25 @@ class QtStackEditor(QWidget):
         self.actions_by_name["collapse"].setEnabled(self._collapse_start(current) is not None)
 
     def _expandable(self, row: int) -> bool:
-        from state.workbench import expand_rotate_about_point
-
-        blocks = self._workbench.stack.blocks
-        return 0 <= row < len(blocks) and expand_rotate_about_point(blocks[row]) is not None
+        return self._workbench.expandable(row)
 
     def _collapse_start(self, row: int) -> int | None:
-        from state.workbench import collapse_rotate_about_point
-
-        blocks = self._workbench.stack.blocks
-        if not 0 <= row < len(blocks):
-            return None
-        # The same search order as Workbench.collapse_blocks.
-        for start in (row - 2, row - 1, row):
-            if start >= 0 and collapse_rotate_about_point(list(blocks[start : start + 3])):
-                return start
-        return None
+        return self._workbench.collapse_start(row)
 
     def _run(self, select_after: list[int], intent, *args) -> bool:
         """Call a workbench intent; on success select ``select_after`` (new-stack rows)."""
-        self._pending = select_after
+        self._select_after = select_after
         try:
-            intent(*args)
+            with acting_as(self):
+                intent(*args)
         except (ValueError, ArithmeticError) as error:
             self._show_message(operation_message(error))
             return False
         finally:
-            self._pending = None
+            self._select_after = None
         self._show_message("")
         self._update_actions()
         return True
-
-    def _set_blocks(self, blocks, label: str, select_after: list[int]) -> bool:
-        wb = self._workbench
-        stack = dataclasses.replace(wb.stack, blocks=tuple(blocks))
-        return self._run(select_after, wb.set_stack, stack, label)
 
     def delete(self) -> None:
         rows = self.selected_rows()
@@ -606,66 +589,27 @@ class QtStackEditor(QWidget):
 
     def duplicate(self) -> None:
         rows = self.selected_rows()
-        if not rows:
-            return
-        if len(rows) == 1:
-            self._run([rows[0] + 1], self._workbench.duplicate_block, rows[0])
-            return
-        blocks = list(self._workbench.stack.blocks)
-        copies = [blocks[r] for r in rows]
-        at = rows[-1] + 1
-        blocks[at:at] = copies
-        self._set_blocks(blocks, f"Duplicate {len(rows)} blocks", list(range(at, at + len(copies))))
+        if rows:
+            at = rows[-1] + 1
+            self._run(list(range(at, at + len(rows))), self._workbench.duplicate_blocks, rows)
 
     def invert(self) -> None:
         rows = self.selected_rows()
-        if not rows:
-            return
-        if len(rows) == 1:
-            self._run(rows, self._workbench.invert_block, rows[0])
-            return
-        blocks = list(self._workbench.stack.blocks)
-        try:
-            for r in rows:
-                blocks[r] = dataclasses.replace(blocks[r], inverted=not blocks[r].inverted)
-                blocks[r].matrix  # noqa: B018 - a singular block refuses inversion here
-        except (ValueError, ArithmeticError) as error:
-            self._show_message(operation_message(error))
-            return
-        self._set_blocks(blocks, f"Invert {len(rows)} blocks", rows)
+        if rows:
+            self._run(rows, self._workbench.invert_blocks, rows)
 
     def toggle(self) -> None:
         rows = self.selected_rows()
-        if not rows:
-            return
-        blocks = list(self._workbench.stack.blocks)
-        if len(rows) == 1:
-            self._run(rows, self._workbench.set_block_enabled, rows[0], not blocks[rows[0]].enabled)
-            return
-        # Like a group of check boxes: if any is on, switch all off; otherwise all on.
-        enable = not any(blocks[r].enabled for r in rows)
-        for r in rows:
-            blocks[r] = dataclasses.replace(blocks[r], enabled=enable)
-        verb = "Enable" if enable else "Disable"
-        self._set_blocks(blocks, f"{verb} {len(rows)} blocks", rows)
+        if rows:
+            self._run(rows, self._workbench.toggle_blocks, rows)
 
     def move(self, delta: int) -> None:
         rows = self.selected_rows()
         n = len(self._workbench.stack.blocks)
         if not rows or rows[0] + delta < 0 or rows[-1] + delta >= n:
             return
-        if len(rows) == 1:
-            self._run([rows[0] + delta], self._workbench.move_block, rows[0], rows[0] + delta)
-            return
-        blocks = list(self._workbench.stack.blocks)
-        moved = [blocks[r] for r in rows]
-        rest = [b for i, b in enumerate(blocks) if i not in set(rows)]
         at = rows[0] + delta
-        rest[at:at] = moved
-        direction = "up" if delta < 0 else "down"
-        self._set_blocks(
-            rest, f"Move {len(rows)} blocks {direction}", list(range(at, at + len(moved)))
-        )
+        self._run(list(range(at, at + len(rows))), self._workbench.move_blocks, rows, at)
 
     def expand(self) -> None:
         row = self.current_row()
@@ -699,11 +643,12 @@ class QtStackEditor(QWidget):
     def _on_stack_change(self, old, new) -> None:
         self._refresh_text(new)
         before, after = tuple(old.blocks), tuple(new.blocks)
-        if self._pending is not None:
-            rows = [r for r in self._pending if r < len(after)] or (
+        if current_origin() is self and self._select_after is not None:
+            # Its own intent: select what the action said (the moved, pasted, kept rows).
+            rows = [r for r in self._select_after if r < len(after)] or (
                 [len(after) - 1] if after else []
             )
-            self._pending = None
+            self._select_after = None
             self.select_rows(rows)
             return
         first, removed, inserted = splice(before, after)
@@ -740,8 +685,8 @@ class QtStackEditor(QWidget):
     # -- the stack as text --
 
     def _refresh_text(self, stack) -> None:
-        if self._text_writing:
-            return
+        if current_origin() is self.text_field:
+            return  # the field shows what is being typed; it is rewritten on Enter
         text = self._stack_text(stack)
         if self.text_field.text() != text:
             self.text_field.setText(text)
@@ -809,17 +754,15 @@ class QtStackEditor(QWidget):
         undo step and rewrites the field in the canonical notation."""
         self._text_timer.stop()
         text = self.text_field.text()
-        self._text_writing = True
         try:
-            self._workbench.set_stack_text(text, merge_key=self._text_key)
+            with acting_as(self.text_field):
+                self._workbench.set_stack_text(text, merge_key=self._text_key)
         except (ValueError, ArithmeticError) as error:
             self._mark_text(error)
             column = getattr(error, "column", None)
             if final and isinstance(column, int):
                 self.text_field.setCursorPosition(max(0, min(column - 1, len(text))))
             return False
-        finally:
-            self._text_writing = False
         self._mark_text(None)
         if final:
             self._workbench.undo_stack.end_merge()

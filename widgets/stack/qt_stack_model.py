@@ -9,7 +9,6 @@ can be tested without a real drag (see docs/headless.md, "Drag and drop").
 
 from __future__ import annotations
 
-import dataclasses
 import html
 import json
 import os
@@ -339,15 +338,7 @@ class StackItemModel(QAbstractListModel):
             blocks.extend(parse_stack(text, dim=wb.dim, angle_unit=unit).blocks)
         if not blocks:
             return None
-        if len(blocks) == 1:
-            wb.add_block(blocks[0], row)
-        else:
-            stack = list(wb.stack.blocks)
-            stack[row:row] = blocks
-            wb.set_stack(
-                dataclasses.replace(wb.stack, blocks=tuple(stack)),
-                f"Add {len(blocks)} blocks",
-            )
+        wb.insert_blocks(row, blocks)
         return list(range(row, row + len(blocks)))
 
     def _drop_move(self, rows: list[int], row: int, action) -> list[int] | None:
@@ -358,25 +349,12 @@ class StackItemModel(QAbstractListModel):
             return None
         if action == Qt.DropAction.CopyAction:
             copies = [blocks[r] for r in rows]
-            blocks[row:row] = copies
-            if len(copies) == 1:
-                wb.add_block(copies[0], row)
-            else:
-                wb.set_stack(
-                    dataclasses.replace(wb.stack, blocks=tuple(blocks)),
-                    f"Copy {len(copies)} blocks",
-                )
+            label = None if len(copies) == 1 else tr("Copy {n} blocks", n=len(copies))
+            wb.insert_blocks(row, copies, label)
             return list(range(row, row + len(copies)))
         # The insertion point, counted after the moved rows are taken out.
         dst = row - sum(1 for r in rows if r < row)
-        if len(rows) == 1:
-            wb.move_block(rows[0], dst)
-            return [dst]
-        moved = [blocks[r] for r in rows]
-        rest = [b for i, b in enumerate(blocks) if i not in set(rows)]
-        rest[dst:dst] = moved
-        wb.set_stack(dataclasses.replace(wb.stack, blocks=tuple(rest)), f"Move {len(rows)} blocks")
-        return list(range(dst, dst + len(moved)))
+        return wb.move_blocks(rows, dst)
 
     # -- following the document --
 

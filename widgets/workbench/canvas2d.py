@@ -54,7 +54,7 @@ from transforms import homogeneous
 from transforms.analysis import inverse
 from transforms.errors import SingularMatrixError
 from widgets import style
-from widgets.common.binding import subscribe
+from widgets.common.binding import subscribe, updating
 from widgets.workbench.canvas_layers import (
     FIT_MARGIN,
     HIT_RADIUS_PX,
@@ -398,9 +398,8 @@ class QtCanvas2D(QWidget):
         for setting, button in self._toggles.items():
             on = bool(getattr(s, setting))
             if button.isChecked() != on:
-                button.blockSignals(True)
-                button.setChecked(on)
-                button.blockSignals(False)
+                with updating(button):
+                    button.setChecked(on)
         name = self.workbench.shape.name
         index = self.shape_chooser.findData(name) if name else self.shape_chooser.count() - 1
         self.shape_chooser.setCurrentIndex(index)

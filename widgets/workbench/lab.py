@@ -18,7 +18,7 @@ from state import i18n
 from state.formatting import vertex_name
 from state.i18n import tr
 from state.workbench import WorkbenchSettings
-from widgets.common.binding import subscribe
+from widgets.common.binding import subscribe, updating
 from widgets.common.lab import QtLab
 
 i18n.register(
@@ -270,9 +270,8 @@ class QtWorkbenchLab(QtLab):
             current = getattr(new, name)
             checked = (str(current) == value) if value else bool(current)
             if act.isChecked() != checked:
-                act.blockSignals(True)
-                act.setChecked(checked)
-                act.blockSignals(False)
+                with updating(act):
+                    act.setChecked(checked)
 
 
 def _separator(parent) -> QAction:

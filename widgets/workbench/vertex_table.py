@@ -35,7 +35,7 @@ from state import i18n
 from state.i18n import tr
 from state.workbench.shapes import vertex_name
 from widgets import style
-from widgets.common.binding import subscribe
+from widgets.common.binding import subscribe, updating
 from widgets.workbench.canvas_layers import faded, label_number, quiet
 
 # ---- typed vertices, points and vectors ---------------------------------------------------
@@ -130,7 +130,6 @@ class QtVertexTable(QWidget):
         self.workbench = workbench
         self.setObjectName("vertexTable")
         self.setAccessibleName(tr("Vertex table"))
-        self._filling = False
 
         self.table = QTableWidget(0, 4)
         self.table.setObjectName("vertexGrid")
@@ -234,8 +233,7 @@ class QtVertexTable(QWidget):
     def _fill(self) -> None:
         verts = self.workbench.shape.array()
         self._show_vertex_error(None)  # new items: whatever was refused is history
-        self._filling = True
-        try:
+        with updating(self.table):
             self.table.setRowCount(len(verts))
             self.table.setVerticalHeaderLabels([vertex_name(i) for i in range(len(verts))])
             for row, (x, y) in enumerate(verts):
@@ -244,14 +242,11 @@ class QtVertexTable(QWidget):
                     item.setData(Qt.ItemDataRole.UserRole, float(value))
                     self.table.setItem(row, col, item)
             self.remove_vertex_button.setEnabled(len(verts) > 1)
-        finally:
-            self._filling = False
         self._fill_transformed()
 
     def _fill_transformed(self) -> None:
         verts = self.workbench.transformed_vertices()
-        self._filling = True
-        try:
+        with updating(self.table):
             for row, (x, y) in enumerate(verts):
                 for col, value in ((2, x), (3, y)):
                     item = self.table.item(row, col)
@@ -261,11 +256,9 @@ class QtVertexTable(QWidget):
                         item.setForeground(self.palette().color(QPalette.ColorRole.PlaceholderText))
                         self.table.setItem(row, col, item)
                     item.setText(self._fmt(value))
-        finally:
-            self._filling = False
 
     def _on_item_changed(self, item: QTableWidgetItem) -> None:
-        if self._filling or item.column() > 1:
+        if item.column() > 1:
             return
         row, col = item.row(), item.column()
         verts = self.workbench.shape.array()
@@ -277,12 +270,9 @@ class QtVertexTable(QWidget):
             # The edit has ended (the cell committed it): the cell goes back to the value in
             # force, marked, and the reason is spelled out under the table.
             in_force = self._fmt(verts[row][col])
-            self._filling = True
-            try:
+            with updating(self.table):
                 item.setText(in_force)
                 _mark(item, str(exc), self.palette())
-            finally:
-                self._filling = False
             cell = f"{vertex_name(row)}, {'xy'[col]}"
             self._show_vertex_error(
                 tr(
@@ -293,11 +283,8 @@ class QtVertexTable(QWidget):
                 )
             )
             return
-        self._filling = True
-        try:
+        with updating(self.table):
             _mark(item, None, self.palette())
-        finally:
-            self._filling = False
         self._show_vertex_error(None)
         x, y = verts[row]
         x, y = (value, y) if col == 0 else (x, value)
