@@ -35,6 +35,7 @@ FEEDBACK_KEYS = (
     "wrong_position",
     "too_many_blocks",
     "forbidden_kind",
+    "inverted_block",
     "not_yet",
 )
 
@@ -99,9 +100,12 @@ def check_exercise(
     forbidden = [b for b in blocks if goal.kinds is not None and goal_kind(b) not in goal.kinds]
     if goal.kinds is not None:
         details.append(GoalDetail("kinds", not forbidden, len(forbidden), 0))
+    inverted = [] if goal.allow_inverted else [b for b in blocks if b.inverted]
+    if not goal.allow_inverted:
+        details.append(GoalDetail("inverted", not inverted, len(inverted), 0))
 
     messages: list[Message] = []
-    if geometric_ok and not too_many and not forbidden:
+    if geometric_ok and not too_many and not forbidden and not inverted:
         messages.append(_message(exercise, "solved"))
     else:
         if not geometric_ok:
@@ -110,6 +114,8 @@ def check_exercise(
             messages.append(
                 _message(exercise, "forbidden_kind", kinds=goal.kinds, blocks=forbidden)
             )
+        if inverted:
+            messages.append(_message(exercise, "inverted_block", blocks=inverted))
         if too_many and geometric_ok:
             messages.append(
                 _message(exercise, "too_many_blocks", n=len(blocks), limit=goal.max_blocks)
@@ -442,6 +448,17 @@ def _text(key: str, lang: str, kw: dict) -> str:
         return (
             f"The result is right, but you used {n} blocks; this exercise allows at most "
             f"{limit} {plural}."
+        )
+    if key == "inverted_block":
+        labels = _labels(kw["blocks"])
+        if cs:
+            return (
+                f"Inverzi sestavte sami: tlačítko Invertovat (^-1) tu nepomůže. Nahraďte {labels} "
+                "blokem s parametry inverzní transformace."
+            )
+        return (
+            f"Build the inverse yourself: the Invert button (^-1) does not count here. Replace "
+            f"{labels} with a block whose own parameters make the inverse."
         )
     if key == "forbidden_kind":
         kinds = ", ".join(kw["kinds"])

@@ -52,7 +52,7 @@ STATE_KEYS = (
     "panels",
     "angle_unit",
 )
-GOAL_KEYS = ("matrix", "points", "of", "max_blocks", "kinds", "orientation")
+GOAL_KEYS = ("matrix", "points", "of", "max_blocks", "kinds", "allow_inverted", "orientation")
 POINT_KEYS = ("name", "at")
 VECTOR_KEYS = ("name", "dir")
 
@@ -102,6 +102,7 @@ class Goal:
     of: str = "shape"  # the points are the images of the shape's vertices, or of state.points
     max_blocks: int | None = None
     kinds: tuple[str, ...] | None = None
+    allow_inverted: bool = True  # False: an inverted block (^-1) does not count
     orientation: tuple[float, float, float, float] | None = None  # (w, x, y, z), 3D labs
     dim: int = 2
     angle_unit: str = "deg"
@@ -397,6 +398,7 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
         lambda v: r.integer(v, index, f"{key}.max_blocks", "the most blocks allowed", 1),
     )
     field("kinds", lambda v: _kinds(v, index, dim, r))
+    field("allow_inverted", lambda v: r.boolean(v, index, f"{key}.allow_inverted"))
     field("orientation", lambda v: _orientation(v, index, dim, lab_id, r))
     if not any(k in raw for k in ("matrix", "points", "orientation")):
         r.error(
@@ -435,6 +437,7 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
         of=of,
         max_blocks=values.get("max_blocks"),
         kinds=values.get("kinds"),
+        allow_inverted=values.get("allow_inverted", True),
         orientation=values.get("orientation"),
     )
 

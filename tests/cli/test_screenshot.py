@@ -239,8 +239,11 @@ def test_sheet_figure_is_the_canvas_large_and_readable(sheets):
         for k, page in enumerate(pages, 1):
             where = f"{lesson.id} page {k}"
             assert page.page_mm == pytest.approx((210, 297), abs=0.5), where  # A4 portrait
-            # The canvas, and the matrix panel under it: not the palette, stack or analysis.
-            assert page.parts == ("canvas2d", "matrixPanel"), where
+            # The canvas, and the matrix panel under it when the step shows it: not the
+            # palette, stack or analysis.
+            step = lesson.exercises[k - 1]
+            want = ("canvas2d", "matrixPanel") if "matrix" in step.state.panels else ("canvas2d",)
+            assert page.parts == want, where
             x, _y, w, h = page.figure_mm
             assert w >= 0.6 * page.page_mm[0], where
             assert h >= 0.3 * page.page_mm[1], where

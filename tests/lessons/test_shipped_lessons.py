@@ -491,17 +491,32 @@ def test_analysis_of_the_initial_stack_does_not_solve_the_exercise(lesson, step)
 
 def test_the_matrix_panel_and_inverted_blocks_in_the_shear_inverse():
     # The matrix panel draws every block, forbidden kinds and inverted ones included: typing
-    # Sh(1, 0.5)^-1 prints the matrix the student is asked to write as M. Hiding the panel
-    # helps only once the goal can refuse inverted blocks; until then M(1, 1, 0, 0.5, 1, 0)^-1
-    # (an M block) passes outright. When it no longer does, hide "matrix" in this step too.
+    # Sh(1, 0.5)^-1 prints the matrix the student is asked to write as M. So the panel is
+    # hidden, and the inverted M block, which is the same matrix, does not count.
     from state.notation import parse_stack
 
     step = find_exercise(lesson("scale-mirror-shear"), "M(2, -2, 0, -1, 2, 0)")
     shown = parse_stack("Sh(1, 0.5)^-1", 2).matrix
     np.testing.assert_allclose(shown, step.exercise.goal.matrix, atol=1e-12)
     assert "analysis" not in step.state.panels
-    if not check_step(step, "M(1, 1, 0, 0.5, 1, 0)^-1").solved:
-        assert "matrix" not in step.state.panels
+    result = check_step(step, "M(1, 1, 0, 0.5, 1, 0)^-1")
+    assert not result.solved and result.key == "inverted_block"
+    assert "matrix" not in step.state.panels
+
+
+@pytest.mark.parametrize(
+    "lesson_id, solution, inverted",
+    [
+        ("translation", "T(-3, -2)", "T(3, 2)^-1"),
+        ("normals", "S(0.5, 1)", "S(2, 1)^-1"),
+        ("normals", "Sh(0, -1)", "Sh(0, 1)^-1"),
+    ],
+)
+def test_inverse_exercises_cannot_be_passed_with_the_invert_button(lesson_id, solution, inverted):
+    step = find_exercise(lesson(lesson_id), solution)
+    assert check_step(step, solution).solved
+    result = check_step(step, inverted)
+    assert not result.solved and result.key == "inverted_block"
 
 
 # ---- feedback that is true where it is shown -------------------------------------------------
@@ -681,3 +696,15 @@ def test_the_coordinate_scanner():
     assert list(coordinate_groups("[[1, −1], [−1/2, 1]] i [6; 4; 2]")) == ["[6; 4; 2]"]
     assert list(coordinate_groups("(koule, židle …) a (1, 5)")) == ["(1, 5)"]
     assert list(coordinate_groups("„A=(0, 0)“")) == []
+
+
+@pytest.mark.parametrize("lesson, step", all_exercises())
+def test_no_palette_block_as_it_comes_solves_an_exercise(lesson, step):
+    # One drag from the palette must not be the answer: its defaults are neutral examples.
+    from widgets.stack.qt_palette import palette_entries
+
+    dim = step.dim or 2
+    if step.exercise.typed:
+        return
+    for entry in palette_entries(dim):
+        assert not check_step(step, entry.text).solved, (lesson.id, step.index, entry.text)

@@ -322,7 +322,8 @@ def test_unknown_key_without_a_close_match_lists_the_allowed_keys(tmp_path):
     err = error_of(write(tmp_path, ROTATE_ABOUT_P.replace('kinds = ["T", "R", "Rp"]', "xyz = 1")))
     assert err.key == "exercise.goal.xyz"
     assert "did you mean" not in str(err)
-    assert "`matrix`, `points`, `of`, `max_blocks`, `kinds`, `orientation`" in str(err)
+    allowed = "`matrix`, `points`, `of`, `max_blocks`, `kinds`, `allow_inverted`, `orientation`"
+    assert allowed in str(err)
 
 
 @pytest.mark.parametrize(

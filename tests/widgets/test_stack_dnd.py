@@ -89,8 +89,8 @@ def test_drop_new_inserts_at_the_row_as_one_undo_step(qapp, wb):
 
 def test_drop_row_minus_one_appends_and_onto_a_row_inserts_before_it(qapp, wb):
     model = StackItemModel(wb)
-    model.dropMimeData(new_block_mime("Sh(1.5, 0)"), COPY, -1, -1, QModelIndex())
-    assert texts(wb)[-1] == "Sh(1.5, 0)"
+    model.dropMimeData(new_block_mime("Sh(0.5, 0)"), COPY, -1, -1, QModelIndex())
+    assert texts(wb)[-1] == "Sh(0.5, 0)"
     model.dropMimeData(new_block_mime("Ref(0)"), COPY, -1, -1, model.index(1))
     assert wb.stack.blocks[1] == parse_block("Ref(0)")
 
@@ -186,8 +186,8 @@ def test_palette_mime_data_is_a_new_payload(qtbot, wb):
     palette = QtPalette(wb)
     qtbot.addWidget(palette)
     mime = palette.mimeData([palette.item(2)])
-    assert decode_payload(mime) == {"op": "new", "text": "R(90deg, 3, 2)"}
-    assert mime.text() == "R(90deg, 3, 2)"
+    assert decode_payload(mime) == {"op": "new", "text": "R(45deg, 1, 1)"}
+    assert mime.text() == "R(45deg, 1, 1)"
 
 
 # ---- level 2: events through the real view -----------------------------------------------
@@ -250,8 +250,8 @@ def test_drop_below_the_last_row_appends(editor, wb):
     view = editor.view
     below = _lower_half(view, 2) + QPoint(0, 40)
     assert not view.indexAt(below).isValid()
-    _send_drag(view, new_block_mime("Sh(1.5, 0)"), below, COPY)
-    assert texts(wb)[-1] == "Sh(1.5, 0)"
+    _send_drag(view, new_block_mime("Sh(0.5, 0)"), below, COPY)
+    assert texts(wb)[-1] == "Sh(0.5, 0)"
 
 
 def test_reordering_in_the_view_keeps_the_moved_block_selected(editor, wb):

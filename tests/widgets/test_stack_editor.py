@@ -283,7 +283,7 @@ def test_palette_lists_the_lecture_blocks_with_icons_and_formula_tooltips(qtbot,
     assert palette.accessibleName()
     texts_ = [palette.item(i).data(QtPalette.TextRole) for i in range(palette.count())]
     assert texts_ == [e.text for e in PALETTE_2D]
-    assert {"Ref(0)", "Ref(90deg)", "Ref(30deg)", "M(1, 0, 0, 0, 1, 0)", "R(90deg, 3, 2)"} <= set(
+    assert {"Ref(0)", "Ref(90deg)", "Ref(30deg)", "M(1, 0, 0, 0, 1, 0)", "R(45deg, 1, 1)"} <= set(
         texts_
     )
     for i in range(palette.count()):
@@ -311,7 +311,7 @@ def test_enter_and_double_click_append_one_undoable_block(qtbot, wb):
     with qtbot.waitSignal(palette.block_appended) as appended:
         key(palette, Qt.Key.Key_Return)
     assert appended.args == [3]
-    assert texts(wb)[-1] == "Sh(1.5, 0)"
+    assert texts(wb)[-1] == "Sh(0.5, 0)"
     item = palette.item(rows["mirror_y"])
     where = palette.visualItemRect(item).center()
     no = Qt.KeyboardModifier.NoModifier

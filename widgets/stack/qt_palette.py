@@ -43,12 +43,12 @@ PALETTE_2D: tuple[PaletteEntry, ...] = (
     PaletteEntry(
         "rotate_about_point",
         "Rotate about point",
-        "R(90deg, 3, 2)",
+        "R(45deg, 1, 1)",
         "Rp",
         "R(α, px, py) = T(px, py) · R(α) · T(−px, −py)",
     ),
     PaletteEntry("scale", "Scale", "S(2, 1)", "S", "a negative factor mirrors"),
-    PaletteEntry("shear", "Shear", "Sh(1.5, 0)", "Sh", "x′ = x + shx·y,  y′ = y + shy·x"),
+    PaletteEntry("shear", "Shear", "Sh(0.5, 0)", "Sh", "x′ = x + shx·y,  y′ = y + shy·x"),
     PaletteEntry(
         "mirror_x", "Mirror about the x axis", "Ref(0)", "RefX", "Ref(0): y → −y", "Mirror (x axis)"
     ),
