@@ -18,7 +18,15 @@ COLORS = {
     "error": "#d62728",
     "ok": "#2ca02c",
     "intermediate": ["#ff7f0e", "#17becf", "#bcbd22", "#8c564b", "#e377c2", "#7f7f7f"],
+    # An exercise's target: a gold no other item uses, darker on a light background and
+    # lighter on a dark one, so its dashed outline and labels read on both.
+    "target": "#9a6700",
+    "target_dark": "#f2b233",
 }
+
+
+def target_color(palette: QPalette) -> QColor:
+    return QColor(COLORS["target_dark" if is_dark(palette) else "target"])
 
 
 def is_dark(palette: QPalette) -> bool:

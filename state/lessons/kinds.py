@@ -64,6 +64,13 @@ class LessonKind:
         """The goal in one or two plain lines (the player, hand-outs, grade)."""
         return ""
 
+    def target(self, step: Step) -> Any:
+        """What the lab may draw as the exercise's target (where things must land), or None.
+
+        Never the answer of a typed exercise: that is what the student is asked to predict.
+        """
+        return None
+
     # ---- the document ----
 
     def apply_state(self, document: Any, state: Any, *, label: str | None = None) -> None:

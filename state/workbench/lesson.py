@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from state.formatting import vertex_name
 from state.lessons.kinds import LessonKind
 from state.lessons.model import (
     CheckResult,
@@ -111,6 +112,37 @@ class Goal:
         return None if self.matrix is None else np.array(self.matrix, dtype=float)
 
 
+@dataclass(frozen=True)
+class Target:
+    """Where a goal wants things to land, for the canvas to draw: the images of the shape's
+    vertices (a polygon, in the shape's order) and of the step's named points."""
+
+    vertices: tuple[tuple[float, ...], ...] = ()
+    vertex_labels: tuple[str, ...] = ()
+    points: tuple[tuple[float, ...], ...] = ()
+    point_labels: tuple[str, ...] = ()
+
+    def coordinates(self) -> np.ndarray:
+        """Every target position as rows (the view's fit includes them)."""
+        rows = list(self.vertices) + list(self.points)
+        dim = len(rows[0]) if rows else 2
+        return np.array(rows, dtype=float).reshape(-1, dim)
+
+
+def goal_target(step: Step) -> Target | None:
+    """The target of ``step``'s exercise: its goal's ``points`` (a matrix or an orientation
+    alone has no place to draw), None for a typed answer or a step without an exercise."""
+    ex = step.exercise
+    if ex is None or ex.typed or ex.goal is None or ex.goal.points is None:
+        return None
+    points = tuple(tuple(float(c) for c in p) for p in ex.goal.points)
+    if ex.goal.of == "shape":
+        labels = tuple(vertex_name(i) + "′" for i in range(len(points)))
+        return Target(vertices=points, vertex_labels=labels)
+    names = tuple((p.name or f"P{i + 1}") + "′" for i, p in enumerate(step.state.points))
+    return Target(points=points, point_labels=names)
+
+
 def step_settings(step: Step, base: WorkbenchSettings) -> WorkbenchSettings:
     """``base`` (the student's own display preferences) with the keys the step sets."""
     s = step.state if isinstance(step, Step) else step
@@ -170,6 +202,9 @@ class WorkbenchLessonKind(LessonKind):
 
     def initial_work(self, state: StepState) -> Stack:
         return state.stack
+
+    def target(self, step: Step) -> Target | None:
+        return goal_target(step)
 
     # -- the document --
 

@@ -904,3 +904,52 @@ def test_missing_top_level_keys(tmp_path):
     err = error_of(path)
     assert [e.key for e in err.problems] == ["id", "order", "chapter", "title", "summary", "steps"]
     assert "missing required key `id` in the lesson (top level); add it" in str(err)
+
+
+# ---- the target a lab may draw -------------------------------------------------------------
+
+
+def test_the_target_of_a_goal(tmp_path):
+    from state.workbench.lesson import Target
+
+    step = exercise_step(tmp_path)
+    target = step.kind.target(step)
+    assert target == Target(
+        vertices=((3.0, 1.0), (3.0, 3.0), (2.0, 1.0)), vertex_labels=("A′", "B′", "C′")
+    )
+    np.testing.assert_allclose(target.coordinates(), [(3, 1), (3, 3), (2, 1)])
+
+    of_points = ROTATE_ABOUT_P.replace(
+        "points = [[3, 1], [3, 3], [2, 1]]", 'points = [[2, 3]]\nof = "points"'
+    ).replace('solution = "T(3, 2) R(90deg) T(-3, -2)"', 'solution = "T(-1, 1)"')
+    step = exercise_step(tmp_path, of_points)
+    assert step.kind.target(step) == Target(points=((2.0, 3.0),), point_labels=("P′",))
+
+    matrix_only = ROTATE_ABOUT_P.replace(
+        "points = [[3, 1], [3, 3], [2, 1]]", "matrix = [[0, -1, 5], [1, 0, -1], [0, 0, 1]]"
+    )
+    step = exercise_step(tmp_path, matrix_only)
+    assert step.kind.target(step) is None, "a matrix has no place to draw"
+
+
+def test_a_typed_answer_has_no_target(tmp_path):
+    # The points of a "predict A′" answer are what the student is asked for: never drawn.
+    body = """
+[[steps]]
+lab = "workbench2d"
+text = { cs = "Kam se posunou vrcholy?", en = "Where do the vertices go?" }
+
+[steps.exercise]
+tolerance = 0.01
+hints = [{ cs = "Přičtěte (1; 0).", en = "Add (1, 0)." }]
+
+[steps.exercise.answer]
+points = [[3, 2], [5, 2], [3, 3]]
+"""
+    step = exercise_step(tmp_path, body)
+    assert step.exercise.typed
+    assert step.kind.target(step) is None
+    text_step = load_lesson(
+        write(tmp_path, '[[steps]]\nlab = "workbench2d"\ntext = { cs = "Text", en = "Text" }\n')
+    ).steps[0]
+    assert text_step.kind.target(text_step) is None

@@ -683,3 +683,90 @@ def test_refused_cell_reason_in_czech(qtbot, workbench):
     assert not error.isHidden()
     assert "příliš velké" in error.text() and "platí dosavadní hodnota (2)" in error.text()
     assert table.table.item(1, 1).text() == "2"
+
+
+# ---- an exercise's target --------------------------------------------------------------------
+
+
+def _target_pixels(canvas) -> np.ndarray:
+    return mask_of(grab_rgb(canvas), np.array(canvas._target_color.getRgb()[:3]), 40)
+
+
+@pytest.mark.parametrize("theme", ["light", "dark"])
+def test_the_target_is_drawn_where_the_goal_puts_it(qtbot, workbench, theme):
+    from state.workbench.lesson import Target
+    from widgets.style import dark_palette
+
+    host = QWidget()
+    if theme == "dark":
+        host.setPalette(dark_palette())
+    qtbot.addWidget(host)
+    canvas = QtCanvas2D(workbench, host)
+    QVBoxLayout(host).addWidget(canvas)
+    host.resize(640, 560)
+    host.show()
+    qtbot.waitExposed(host)
+    goal = [(3.0, 1.0), (3.0, 3.0), (2.0, 1.0)]
+    canvas.set_target(Target(vertices=tuple(goal), vertex_labels=("A′", "B′", "C′")))
+    qtbot.wait(10)
+    mask = _target_pixels(canvas)
+    assert mask.sum() > 60, "the dashed outline and its rings are drawn"
+    # A ring around every target vertex: target-coloured pixels 4-7 px from its centre.
+    for x, y in goal:
+        cx, cy = px(canvas, x, y)
+        ys, xs = np.nonzero(mask)
+        d = np.hypot(xs + 0.5 - cx, ys + 0.5 - cy)
+        assert ((d > 3.5) & (d < 7.5)).sum() >= 8, (x, y)
+    # Along each edge (dashed: some of the points on it, not all).
+    for (x0, y0), (x1, y1) in zip(goal, goal[1:] + goal[:1]):
+        hits = 0
+        for t in np.linspace(0.2, 0.8, 13):
+            cx, cy = px(canvas, x0 + t * (x1 - x0), y0 + t * (y1 - y0))
+            window = mask[int(cy) - 2 : int(cy) + 3, int(cx) - 2 : int(cx) + 3]
+            hits += bool(window.any())
+        assert hits >= 6, ((x0, y0), (x1, y1), hits)
+    # Nothing of that colour far from the target (the shape, axes and grid are other colours).
+    lo = np.min([px(canvas, *p) for p in goal], axis=0) - 40
+    hi = np.max([px(canvas, *p) for p in goal], axis=0) + 40
+    ys, xs = np.nonzero(mask)
+    outside = (xs < lo[0]) | (xs > hi[0]) | (ys < lo[1]) | (ys > hi[1])
+    assert outside.sum() == 0
+    texts = [t for _, t, _ in canvas.label_layer.placed()]
+    assert {"A'", "B'", "C'"} <= set(texts)
+    # The initial view holds the shape and the target together.
+    view = canvas.view_box.viewRect()
+    for x, y in goal + [tuple(v) for v in workbench.shape.array()]:
+        assert view.contains(QPointF(x, y)), (x, y)
+    canvas.set_target(None)
+    qtbot.wait(10)
+    assert _target_pixels(canvas).sum() == 0
+
+
+def test_the_view_fits_a_far_target_and_the_shape(qtbot, canvas, workbench):
+    from state.workbench.lesson import Target
+
+    far = ((-9.0, -7.0), (-7.0, -7.0), (-9.0, -6.0))
+    before = canvas.view_box.viewRect()
+    assert not before.contains(QPointF(-9, -7))
+    canvas.set_target(Target(vertices=far, vertex_labels=("A′", "B′", "C′")))
+    view = canvas.view_box.viewRect()
+    for x, y in far + tuple(tuple(v) for v in workbench.shape.array()):
+        assert view.contains(QPointF(x, y)), (x, y)
+    # The shape landing on the target leaves one label per vertex, not two.
+    workbench.set_stack_text("T(-11, -9)")
+    texts = [t for _, t, _ in canvas.label_layer.placed()]
+    assert texts.count("A'") == 1 and texts.count("B'") == 1
+
+
+def test_a_target_of_named_points(qtbot, canvas, workbench):
+    from state.workbench.lesson import Target
+
+    workbench.add_point(1, 1)
+    canvas.set_target(Target(points=((3.0, 2.0),), point_labels=("P′",)))
+    qtbot.wait(10)
+    cx, cy = px(canvas, 3, 2)
+    mask = _target_pixels(canvas)
+    ys, xs = np.nonzero(mask)
+    d = np.hypot(xs + 0.5 - cx, ys + 0.5 - cy)
+    assert ((d > 3.5) & (d < 7.5)).sum() >= 8
+    assert "P'" in [t for _, t, _ in canvas.label_layer.placed()]

@@ -453,3 +453,38 @@ def test_the_dock_stays_as_the_student_left_it(qtbot, tmp_path):
     install_lesson_player(window2, restore=False, progress_dir=tmp_path)
     assert window2.lesson_dock.isHidden()
     settings().remove("lessons/dock_visible")
+
+
+# ---- the exercise's target on the canvas ------------------------------------------------------
+
+
+def test_an_exercise_draws_its_target_and_the_view_holds_shape_and_target(player, qtbot):
+    from PySide6.QtCore import QPointF
+
+    window = player.window_
+    window.show()
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, 1)  # a text step: nothing to reach
+    canvas = window.current_lab.canvas
+    assert canvas.target is None
+    player.open_step(lesson.id, step.index)
+    assert canvas.target is not None
+    np.testing.assert_allclose(canvas.target.vertices, step.exercise.goal.points)
+    view = canvas.view_box.viewRect()
+    for x, y in list(step.exercise.goal.points) + list(step.state.vertices):
+        assert view.contains(QPointF(x, y)), (x, y)
+    # Reset step keeps it; a document of the student's own (File → New) lets it go.
+    player.reset_step()
+    assert canvas.target is not None
+    window.new_document()
+    assert canvas.target is None
+    player.back_to_step()
+    assert canvas.target is not None
+    # Hiding the player leaves a plain workbench.
+    window.lesson_dock.toggleViewAction().trigger()
+    assert canvas.target is None
+    window.lesson_dock.toggleViewAction().trigger()
+    assert canvas.target is not None
+    player.next_step()
+    assert canvas.target is None  # step 5 explains; it has no exercise

@@ -100,6 +100,10 @@ class QtLab(QWidget):
         self.lesson_kind.apply_state(self.document, step.state, **kwargs)
         self.set_visible_panels(step.state.panels)
 
+    def show_target(self, target) -> None:
+        """Draw an exercise's target (what its lesson kind's ``target(step)`` gives), or
+        stop drawing one (None). A lab without a picture of targets ignores it."""
+
     def apply_cli(self, args) -> None:
         """The command line's state (--stack, --euler, --quat); ValueError when it is bad."""
         if self.info.apply_cli is not None:

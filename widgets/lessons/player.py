@@ -174,6 +174,7 @@ class QtLessonPlayer(QWidget):
         self.result: CheckResult | None = None
         self._lab = None
         self._attached = False  # the lab shows the step's document, not one opened since
+        self._shown = True  # the dock is shown (a hidden player leaves the lab alone)
         self._applying = False
         self._syncing_tree = False
         self._credit_blocked = False  # the stack came from "Show solution"
@@ -482,6 +483,7 @@ class QtLessonPlayer(QWidget):
         self._select_current()
         self._refresh_exercise()
         self._update_nav()
+        self._show_target()
         self.step_opened.emit(lesson.id, number)
         return lab is not None
 
@@ -518,6 +520,19 @@ class QtLessonPlayer(QWidget):
         # Work saved after "Show solution" is still the shown solution.
         self._credit_blocked = self.progress.step(self.lesson.id, step.index).solution_shown
 
+    def _show_target(self) -> None:
+        """The open exercise's target in its lab (where the shape must land), or none: a
+        text step, a typed answer (that is what the student predicts), a detached exercise
+        or a hidden player show nothing."""
+        lab = self._lab
+        if lab is None or not shiboken6.isValid(lab):
+            return
+        step = self.step
+        target = None
+        if step is not None and step.exercise is not None and self._attached and self._shown:
+            target = lab.lesson_kind.target(step)
+        lab.show_target(target)
+
     def _lab_for(self, step: Step):
         if step.lab not in lab_ids() or not hasattr(self.window_, "lab"):
             return None
@@ -528,6 +543,7 @@ class QtLessonPlayer(QWidget):
             return
         if self._lab is not None and shiboken6.isValid(self._lab):
             unsubscribe(self, [(sig, self._on_lab_change) for sig in self._lab.check_signals()])
+            self._lab.show_target(None)
         self._lab = lab
         if lab is not None:
             subscribe(self, [(sig, self._on_lab_change) for sig in lab.check_signals()])
@@ -554,6 +570,7 @@ class QtLessonPlayer(QWidget):
         self._attached = False
         self._refresh_exercise()
         self._update_nav()
+        self._show_target()
 
     def back_to_step(self) -> bool:
         """Bring the step's state (and the saved work) back after another document was
@@ -596,6 +613,7 @@ class QtLessonPlayer(QWidget):
         self._flush_work()
         self.lesson = self.step = None
         self.result = None
+        self._show_target()
         self.header.setText(
             f"<b style='color:{style.COLORS['error']}'>"
             f"{html.escape(tr('This lesson could not be loaded'))}</b>"
@@ -937,17 +955,20 @@ class QtLessonPlayer(QWidget):
         self._select_current()
         self._refresh_exercise()
         self._update_nav()
+        self._show_target()
 
     # ---- the dock ----
 
     def on_dock_visibility(self, visible: bool) -> None:
         """A lab without the player shows all its panels; with it, the step's panels."""
+        self._shown = bool(visible)
         if self._lab is None or not shiboken6.isValid(self._lab):
             return
         if visible and self.step is not None and self._attached:
             self._lab.set_visible_panels(self.step.state.panels)
         elif not visible:
             self._lab.set_visible_panels(self._lab.info.panels)
+        self._show_target()
 
     def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
         # The dock's first width: room for the lessons' formula blocks without scrolling.

@@ -67,6 +67,7 @@ from widgets.workbench.canvas_layers import (
     Z_LABELS,
     Z_POINTS,
     Z_SHAPE,
+    Z_TARGET,
     ArrowLayer,
     CanvasViewBox,
     DotLayer,
@@ -147,6 +148,7 @@ class QtCanvas2D(QWidget):
         self._inverse_cache = None  # (bytes of the shown matrix, inverse or reason)
         self._hidden_intermediate = None
         self._style_cache = None  # (n, pens, brushes, tag colours) of the intermediate shapes
+        self._target = None  # an exercise's target (state.workbench.lesson.Target) or None
         self._merge_timer = QTimer(self)
         self._merge_timer.setSingleShot(True)
         self._merge_timer.setInterval(MERGE_POLL_MS)
@@ -266,6 +268,7 @@ class QtCanvas2D(QWidget):
         self.intermediate_layer.fill_antialias = False
         self.intermediate_layer.pad_px = 32.0  # room for the step numbers' text
         self.ghost_layer = PolygonLayer(Z_GHOST)
+        self.target_layer = PolygonLayer(Z_TARGET)
         self.shape_layer = PolygonLayer(Z_SHAPE)
         self.frame_layer = ArrowLayer(Z_FRAME)
         self.vector_layer = ArrowLayer(Z_POINTS)
@@ -276,6 +279,7 @@ class QtCanvas2D(QWidget):
         for item in (
             self.intermediate_layer,
             self.ghost_layer,
+            self.target_layer,
             self.shape_layer,
             self.frame_layer,
             self.vector_layer,
@@ -328,6 +332,7 @@ class QtCanvas2D(QWidget):
         self.hover_layer.box_brush = QBrush(pal.color(QPalette.ColorRole.ToolTipBase))
         self.hover_layer.box_pen = QPen(faded(pal.color(QPalette.ColorRole.ToolTipText), 110))
         self._hover_text_color = pal.color(QPalette.ColorRole.ToolTipText)
+        self._target_color = style.target_color(pal)
         self._redraw_all()
 
     def shape_fill_color(self) -> QColor:
@@ -423,8 +428,66 @@ class QtCanvas2D(QWidget):
     @quiet
     def _redraw_all(self) -> None:
         self._update_ghost()
+        self._update_target()
         self._update_intermediates()
         self._update_shown()
+
+    # -- an exercise's target --
+
+    @property
+    def target(self):
+        return self._target
+
+    @quiet
+    def set_target(self, target) -> None:
+        """Draw ``target`` (a ``state.workbench.lesson.Target``, or None for none) and fit the
+        view to the shape and the target together, so the student sees where to go."""
+        if target is not None and not (target.vertices or target.points):
+            target = None
+        self._target = target
+        self._update_target()
+        self._update_shown()
+        self.fit_view()
+
+    def _target_pen(self) -> QPen:
+        pen = pixel_pen(self._target_color, 2.0, dash=True)
+        pen.setDashPattern([5.0, 3.0])  # longer dashes than the ghost's, in another colour
+        return pen
+
+    def _update_target(self) -> None:
+        target = self._target
+        if target is None or len(target.vertices) < 2:
+            self.target_layer.set_polygons([], [], [])
+            return
+        self.target_layer.set_polygons(
+            [np.array(target.vertices, dtype=float)[:, :2]],
+            [self._target_pen()],
+            [QBrush(Qt.BrushStyle.NoBrush)],
+        )
+
+    def _target_marks(self, dots, labels, pairs, shape_labels: dict[str, int]) -> None:
+        """Rings and labels at the target positions; a label on top of the same name's
+        shape label (the shape has arrived) is left out, so it reads once."""
+        target = self._target
+        if target is None:
+            return
+        color = self._target_color
+        entries = list(zip(target.vertices, target.vertex_labels)) + list(
+            zip(target.points, target.point_labels)
+        )
+        coords = np.array([p[:2] for p, _ in entries], dtype=float).reshape(-1, 2)
+        centre = coords.mean(axis=0) if len(coords) else np.zeros(2)
+        for (x, y), (_, name) in zip(coords, entries):
+            x, y = float(x), float(y)
+            dots.append((x, y, color, 5.5, False))
+            text = name.replace("′", "'")  # the canvas writes primes as the shape's labels do
+            own = shape_labels.get(text)
+            if own is not None:
+                pairs.append((own, len(labels), None))
+            dx, dy = x - centre[0], y - centre[1]
+            if len(entries) == 1 or math.hypot(dx, dy) < 1e-9:
+                dx, dy = -0.7, 0.7
+            labels.append((x, y, text, color, dx, dy))
 
     def _ghost_pen(self) -> QPen:
         return pixel_pen(QColor(style.COLORS["ghost"]), 1.5, dash=True)
@@ -557,6 +620,7 @@ class QtCanvas2D(QWidget):
                 labels.append((x, y, name, gc, x - gcentre[0], y - gcentre[1]))
 
         vectors = []
+        point_labels: dict[str, int] = {}
         point_color, vector_color = QColor(style.COLORS["point"]), QColor(style.COLORS["vector"])
         ghost_color = QColor(style.COLORS["ghost"])
         for index, (p, moved) in enumerate(zip(wb.points, self._moved_points)):
@@ -572,7 +636,13 @@ class QtCanvas2D(QWidget):
                 if wb.settings.show_ghost:
                     dots.append((p.x, p.y, ghost_color, 3.5, False))
                 dots.append((mx, my, point_color, 4.0, True))
+                point_labels[name + "'"] = len(labels)
                 labels.append((mx, my, name + "'", point_color, 0.7, 0.7))
+        own_labels = {
+            labels[first_shape_label + i][2]: first_shape_label + i for i in range(len(verts))
+        }
+        own_labels.update(point_labels)
+        self._target_marks(dots, labels, pairs, own_labels)
         self.vector_layer.set_arrows(vectors)
         self.dot_layer.set_dots(dots)
         self.label_layer.set_labels(labels, pairs)
@@ -594,6 +664,8 @@ class QtCanvas2D(QWidget):
         for pts, _ in self._frame_points:
             parts.append(pts)
         parts.extend(np.asarray(m).reshape(1, 2) for m in self._moved_points)
+        if self._target is not None:
+            parts.append(self._target.coordinates()[:, :2])
         if all_steps:
             if self._all_steps_rect is None:
                 rect = rect_of(np.vstack([wb.shape.array(), *self.intermediates()]))

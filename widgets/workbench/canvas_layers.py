@@ -33,6 +33,7 @@ def label_number(x: float, decimals: int, exact: bool) -> str:
 
 Z_INTERMEDIATE = 10
 Z_GHOST = 20
+Z_TARGET = 25  # under the shape: a shape on target covers the dashed outline
 Z_SHAPE = 30
 Z_FRAME = 40
 Z_POINTS = 50
@@ -339,7 +340,8 @@ class LabelLayer(Layer):
     def set_labels(self, labels, pairs=()) -> None:
         """``labels``: (x, y, text, colour, dx, dy). ``pairs``: (i, j, text): when labels i and
         j land within a few pixels of each other, ``text`` is drawn at i instead of both
-        (the transformed vertex A' on top of the original A reads "A = A'")."""
+        (the transformed vertex A' on top of the original A reads "A = A'"); a ``text`` of
+        None keeps label i as it is and leaves j out."""
         labels = list(labels)
         self.labels = finite_rows(labels)
         if len(self.labels) != len(labels):
@@ -361,7 +363,8 @@ class LabelLayer(Layer):
         for i, j, text in self.pairs:
             a, b = mapped[i], mapped[j]
             if math.hypot(a.x() - b.x(), a.y() - b.y()) <= COINCIDE_PX:
-                texts[i] = text
+                if text is not None:  # None: label i says it already
+                    texts[i] = text
                 skip.add(j)
         out = []
         for index, (x, y, _, color, dx, dy) in enumerate(self.labels):

@@ -172,6 +172,9 @@ class QtWorkbenchLab(QtLab):
     def goal_html(self, step, lang: str) -> str:
         return goal_html(step, lang)
 
+    def show_target(self, target) -> None:
+        self.canvas.set_target(target)
+
     def save_settings(self, s: QSettings) -> None:
         for name in PERSISTENT:
             s.setValue(f"{self.lab_id}/{name}", getattr(self.workbench.settings, name))
