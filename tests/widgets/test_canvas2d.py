@@ -503,10 +503,57 @@ def test_small_changes_keep_the_view_hysteresis(qtbot, canvas, workbench):
     workbench.set_stack_text("S(3)")
     settle(qtbot, canvas)
     before = canvas.view_box.viewRect()
-    workbench.set_stack_text("S(1)")  # three times smaller: still well in view, no refit
+    workbench.set_stack_text("S(2.6)")  # a little smaller: still well in view, no refit
     assert canvas.view_box.viewRect() == before
-    workbench.set_stack_text("S(1.2)")
+    workbench.set_stack_text("S(2.9)")
     assert canvas.view_box.viewRect() == before
+
+
+def test_the_view_fits_again_when_the_content_shrinks_back(qtbot, canvas, workbench):
+    # A student drags S(1) up to S(3) and back: the triangle must not stay a third of its
+    # size until Reset view.
+    workbench.set_stack_text("S(1)")
+    settle(qtbot, canvas)
+    fitted = shape_box(canvas)
+    workbench.set_stack_text("S(3)")
+    for k in (2.5, 2, 1.5, 1):
+        workbench.set_block_param(0, 0, str(k), merge_key="slider")
+    workbench.undo_stack.end_merge()
+    qtbot.waitUntil(lambda: shape_box(canvas)[0] > 0.9 * fitted[0], timeout=2000)
+    assert abs(shape_box(canvas)[1] - fitted[1]) <= 3
+
+
+def test_the_view_fits_again_after_play(qtbot, canvas, workbench):
+    from widgets.common.step_controls import QtStepControls
+
+    controls = QtStepControls(workbench)
+    qtbot.addWidget(controls)
+    # A full turn sweeps a circle around the origin and ends where it began: the view grows
+    # while it plays and must come back to the triangle afterwards.
+    workbench.set_stack_text("R(360deg)")
+    workbench.update_settings(seconds_per_block=0.3)
+    settle(qtbot, canvas)
+    fitted = canvas.view_box.viewRect()
+    controls.play()
+    qtbot.waitUntil(lambda: canvas.view_box.viewRect().width() > 1.5 * fitted.width(), timeout=3000)
+    qtbot.waitUntil(lambda: not controls.playing, timeout=3000)
+    assert workbench.step is None
+    after = canvas.view_box.viewRect()
+    assert after.width() == pytest.approx(fitted.width(), rel=0.02)
+
+
+def test_the_view_stays_where_the_student_put_it(qtbot, canvas, workbench):
+    workbench.set_stack_text("S(3)")
+    settle(qtbot, canvas)
+    canvas.view_box.scaleBy((1.5, 1.5))
+    canvas.view_box.sigRangeChangedManually.emit([True, True])  # as a wheel turn does
+    chosen = canvas.view_box.viewRect()
+    workbench.set_stack_text("S(1)")
+    assert canvas.view_box.viewRect() == chosen, "a zoomed or panned view is the student's"
+    canvas.fit_view()  # Reset view: automatic again
+    workbench.set_stack_text("S(3)")
+    workbench.set_stack_text("S(1)")
+    assert canvas.view_box.viewRect().width() < 0.6 * chosen.width()
 
 
 def test_a_drag_does_not_refit_until_it_ends(qtbot, canvas, workbench):

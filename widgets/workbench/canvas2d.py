@@ -4,9 +4,10 @@ Drawing is batched so that an edit repaints in about the time a hand-written QPa
 widget needs (see ``bench/run.py``): every kind of thing (the intermediate shapes, the
 frames, the labels ...) is one scene item that paints all its pieces in one ``paint()``
 call, the grid and axes are cached as pixmaps, and the view range is changed only on an
-explicit reset, a new shape, or when an edit makes the content leave the view or shrink to
-a sixth of it (not during a drag: a slider held down only grows the view, and the check that
-could zoom back in waits until the drag ends). Arrowheads, dots and labels are drawn in
+explicit reset, a new shape or target, or when an edit makes the content leave the view or
+shrink to half of it (not during a drag or Play: a slider held down only grows the view, and
+the check that could zoom back in waits until the drag or Play ends; never after the student
+panned or zoomed, until Reset view). Arrowheads, dots and labels are drawn in
 device pixels, so they keep their size when the student zooms.
 
 Vertex drag: a press near a vertex of the ghost (the original shape) moves that original
@@ -149,6 +150,7 @@ class QtCanvas2D(QWidget):
         self._hidden_intermediate = None
         self._style_cache = None  # (n, pens, brushes, tag colours) of the intermediate shapes
         self._target = None  # an exercise's target (state.workbench.lesson.Target) or None
+        self._user_view = False  # panned or zoomed by the student: the view is theirs
         self._merge_timer = QTimer(self)
         self._merge_timer.setSingleShot(True)
         self._merge_timer.setInterval(MERGE_POLL_MS)
@@ -248,6 +250,7 @@ class QtCanvas2D(QWidget):
         vb.disableAutoRange()
         vb.setMenuEnabled(False)
         vb.drag_handler = self._handle_drag
+        vb.sigRangeChangedManually.connect(self._on_user_view)
         # Double-click is caught at the Qt level: pyqtgraph's own double-click detection
         # depends on the order of press events, which differs between platforms.
         self.plot.viewport().installEventFilter(self)
@@ -360,8 +363,9 @@ class QtCanvas2D(QWidget):
             self._update_intermediates()
         if self._drag is None:
             # During Play a rotation sweeps outside the rectangle of the whole steps; grow
-            # the view rather than refit, so the picture does not jump back and forth.
-            self._keep_in_view(grow_only=True)
+            # the view rather than refit, so the picture does not jump back and forth. At
+            # the end (all blocks shown) the view may fit the content again.
+            self._keep_in_view(grow_only=self.workbench.step is not None)
 
     @quiet
     def _on_shape_change(self) -> None:
@@ -677,8 +681,13 @@ class QtCanvas2D(QWidget):
 
     @quiet
     def fit_view(self) -> None:
+        """Reset view: fit the content, and follow it again from now on."""
         self._merge_timer.stop()
+        self._user_view = False
         self._set_range(self.content_rect())
+
+    def _on_user_view(self, *_args) -> None:
+        self._user_view = True
 
     @staticmethod
     def _fitted(rect: QRectF) -> QRectF:
@@ -707,7 +716,7 @@ class QtCanvas2D(QWidget):
             self._merge_timer.start()  # look again once the drag is over
         if not view.contains(content):
             self._set_range(content.united(view) if grow_only or dragging else content)
-        elif not (grow_only or dragging) and self._too_small(content, view):
+        elif not (grow_only or dragging or self._user_view) and self._too_small(content, view):
             self._set_range(content)
 
     def _too_small(self, content: QRectF, view: QRectF) -> bool:

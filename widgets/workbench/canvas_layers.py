@@ -41,10 +41,11 @@ Z_LABELS = 60
 Z_HOVER = 70
 HIT_RADIUS_PX = 9.0
 FIT_MARGIN = 0.12
-# Content a sixth of the view (in both directions) or smaller is refitted after an edit. A
-# fit leaves the content at 1/(1 + 2·margin) ≈ 0.8 of the view, so only a real change (a
-# translation undone, a scale from 100 back to 1) zooms in, never a few degrees of a slider.
-REFIT_SMALL = 1.0 / 6.0
+# Content half the view (in both directions) or smaller is refitted after an edit, a drag
+# or Play, unless the student has panned or zoomed. A fit leaves the content at
+# 1/(1 + 2·margin) ≈ 0.8 of the view, so a few degrees of a slider never zoom, but a scale
+# dragged up and back, a translation undone or a full turn played do.
+REFIT_SMALL = 0.5
 # The view never reaches past ±MAX_COORD: T(1e300, 0) would otherwise give a range whose
 # ticks and pixel mapping lose every digit. What lies beyond stays off screen.
 MAX_COORD = 1e12
