@@ -25,6 +25,7 @@ from state.lessons import (
     load_lesson,
     load_lessons,
 )
+from state.lessons.answers import answer_text
 from state.workbench import WorkbenchSettings
 
 FILES = sorted(SHIPPED_LESSONS_DIR.glob("*.toml"))
@@ -36,10 +37,22 @@ def all_lessons() -> list[Lesson]:
 
 
 def all_exercises():
+    """The exercises solved by building something (a stack); typed answers are below."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
         for step in lesson.exercises
+        if not step.exercise.typed
+    ]
+
+
+def predict_steps():
+    """The "predict first" steps: the student types A′ … before building the stack."""
+    return [
+        pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
+        for lesson in all_lessons()
+        for step in lesson.exercises
+        if step.exercise.typed
     ]
 
 
@@ -708,3 +721,128 @@ def test_no_palette_block_as_it_comes_solves_an_exercise(lesson, step):
         return
     for entry in palette_entries(dim):
         assert not check_step(step, entry.text).solved, (lesson.id, step.index, entry.text)
+
+
+# ---- predict first: typed answers that cannot be copied --------------------------------------
+
+
+def _images(step, stack) -> np.ndarray:
+    """Every position the canvas of ``step`` shows after ``stack``: vertices, points, and
+    vectors (w = 0), as rows."""
+    m = np.asarray(stack.matrix, dtype=float)
+    s = step.state
+    rows = [apply(m, s.vertex_array())]
+    if s.points:
+        rows.append(apply(m, s.point_array()))
+    if s.vectors:
+        rows.append(np.array([m[:2, :2] @ np.array(v.dir[:2]) for v in s.vectors]))
+    return np.vstack(rows)
+
+
+def _shows_all(images: np.ndarray, answer) -> bool:
+    return all(np.min(np.hypot(*(images - np.asarray(p)).T)) < 1e-6 for p in answer.values)
+
+
+def _written(point, lang) -> list[str]:
+    """How a text would write ``point``: exactly, and rounded to 1 to 3 decimals."""
+    sep = "; " if lang == "cs" else ", "
+    forms = set()
+    for digits in (None, 1, 2, 3):
+        xy = [x if digits is None else round(x, digits) for x in point]
+        forms.add("(" + sep.join(_fmt(x + 0.0, lang) for x in xy) + ")")
+    return sorted(forms)
+
+
+def test_every_lesson_has_a_predict_first_step():
+    for lesson in all_lessons():
+        steps = [s for s in lesson.exercises if s.exercise.typed]
+        assert steps, f"{lesson.id} has no predict-first step"
+        for step in steps:
+            assert step.title("cs").startswith("Předpověď: "), step.index
+            assert step.title("en").startswith("Predict: "), step.index
+            assert step.exercise.answer.kind == "points"
+
+
+@pytest.mark.parametrize("lesson, step", predict_steps())
+def test_the_next_step_builds_what_was_predicted(lesson, step):
+    answer = step.exercise.answer
+    # Predicted before it is built: the step itself offers no stack to build it with.
+    assert "stack" not in step.state.panels and "palette" not in step.state.panels
+    assert not step.state.stack.blocks
+    assert step.kind.target(step) is None, "a prediction's answer is never drawn"
+    after = lesson.step(step.index + 1)
+    assert after.exercise is not None and not after.exercise.typed, "then the student builds it"
+    assert _shows_all(_images(after, after.exercise.solution_stack), answer)
+    # ... and sees it: the built step draws the target, or (a normal, a vector) draws the
+    # vector the prediction was about.
+    vectors = {v.dir for v in after.state.vectors}
+    assert after.kind.target(after) is not None or vectors
+
+
+@pytest.mark.parametrize("lesson, step", predict_steps())
+def test_a_prediction_is_checked_tolerantly(lesson, step):
+    answer = step.exercise.answer
+    assert 1e-3 <= step.exercise.tolerance <= 0.05
+    for lang in LANGUAGES:
+        assert check_step(step, answer_text(answer, lang)).solved, lang
+    # Typed with two decimals, in English and in Czech, with the real minus sign too.
+    en = " ".join("(" + ", ".join(f"{x:.2f}" for x in p) + ")" for p in answer.values)
+    cs = " ".join(
+        "(" + "; ".join(f"{x:.2f}".replace(".", ",") for x in p) + ")" for p in answer.values
+    )
+    flat = ", ".join(f"{x:.2f}" for p in answer.values for x in p)
+    for typed in (en, cs, cs.replace("-", "−"), flat):
+        result = check_step(step, typed)
+        assert result.solved, (typed, result.message("en"))
+    # Copying the canvas (the original positions) does not pass, and a miss names the
+    # entries that are off, never their values.
+    s = step.state
+    start = list(s.vertex_array())
+    if s.points:
+        start += list(s.point_array())
+    if s.vectors:
+        start += [np.array(v.dir, dtype=float) for v in s.vectors]
+    copied = " ".join(f"({x:g}, {y:g})" for x, y in start[: len(answer.values)])
+    result = check_step(step, copied)
+    assert not result.solved
+    for lang in LANGUAGES:
+        for p in answer.values:
+            for written in _written(p, lang):
+                assert written not in result.message(lang)
+
+
+@pytest.mark.parametrize("lesson, step", predict_steps())
+def test_a_prediction_is_not_given_away(lesson, step):
+    answer = step.exercise.answer
+
+    def gives_away(text: str, lang: str) -> bool:
+        # A given may equal one entry (O(2; 1) is where B′ lands; a vector stays itself under
+        # a translation), so a text gives the answer away when it names an entry with its
+        # label, or writes all of them.
+        named = any(
+            label + w in text
+            for label, p in zip(answer.labels, answer.values)
+            for w in _written(p, lang)
+        )
+        return named or all(any(w in text for w in _written(p, lang)) for p in answer.values)
+
+    hints = step.exercise.hints
+    own = [step.text, step.title] + ([hints[0]] if len(hints) > 1 else [])
+    own += [fb.text for fb in step.exercise.feedback if fb.when != "solved"]
+    for part in own:
+        for lang, text in _both(part):
+            assert not gives_away(text, lang), (lang, text)
+    for earlier in lesson.steps[: step.index - 1]:
+        parts = [earlier.text]
+        if earlier.exercise is not None:
+            parts += list(earlier.exercise.hints) + [fb.text for fb in earlier.exercise.feedback]
+        for part in parts:
+            for lang, text in _both(part):
+                assert not gives_away(text, lang), (earlier.index, lang)
+        # Nor on an earlier canvas: its start, or the stack its exercise has the student build.
+        shown = [earlier.state.stack]
+        if earlier.exercise is not None and not earlier.exercise.typed:
+            shown.append(earlier.exercise.solution_stack)
+        for stack in shown:
+            assert not _shows_all(_images(earlier, stack), answer), earlier.index
+    assert not _shows_all(_images(step, step.state.stack), answer)

@@ -23,6 +23,8 @@ from widgets.lessons.player import DONE_MARK, SHOWN_MARK, install_lesson_player,
 
 SHIPPED = [e for e in load_lessons() if isinstance(e, Lesson)]
 EXERCISES = [(lesson, step) for lesson in SHIPPED for step in lesson.exercises]
+BUILT = [(lesson, step) for lesson, step in EXERCISES if not step.exercise.typed]
+TYPED = [(lesson, step) for lesson, step in EXERCISES if step.exercise.typed]
 COMPOSING = "composing-transformations"
 
 
@@ -105,7 +107,7 @@ def test_every_step_of_every_lesson_opens_its_lab_with_the_steps_state(player):
 
 
 @pytest.mark.parametrize(
-    "lesson, step", EXERCISES, ids=[f"{lesson.id}-{s.index}" for lesson, s in EXERCISES]
+    "lesson, step", BUILT, ids=[f"{lesson.id}-{s.index}" for lesson, s in BUILT]
 )
 def test_each_exercise_starts_unsolved_and_its_solution_solves_it(player, qtbot, lesson, step):
     player.open_step(lesson.id, step.index)
@@ -488,3 +490,56 @@ def test_an_exercise_draws_its_target_and_the_view_holds_shape_and_target(player
     assert canvas.target is not None
     player.next_step()
     assert canvas.target is None  # step 5 explains; it has no exercise
+
+
+# ---- predict first --------------------------------------------------------------------------
+
+
+def test_a_predict_first_step_takes_a_typed_answer_then_the_next_builds_it(player, qtbot):
+    from PySide6.QtTest import QTest
+
+    window = player.window_
+    window.show()
+    lesson = next(le for le in SHIPPED if le.id == "rotation")
+    step = next(s for s in lesson.exercises if s.exercise.typed)
+    player.open_step(lesson.id, step.index)
+    lab = window.current_lab
+    # Only the canvas: nothing to build the answer with, and no target that would show it.
+    assert lab.visible_panels() == ("canvas",)
+    assert lab.canvas.target is None
+    assert player.answer_row.isVisibleTo(player)
+    player.answer_edit.setFocus()
+    QTest.keyClicks(player.answer_edit, "(0, 2.8) (1.4, 4.2) (-0.7, 3.5)")  # too rough
+    QTest.keyClick(player.answer_edit, Qt.Key.Key_Return)
+    assert not player.is_solved
+    assert "2.8" not in player.status.text()  # says which entries, not what they should be
+    player.answer_edit.clear()
+    # Czech style, with the minus sign a word processor writes (QTest types ASCII only).
+    player.answer_edit.setText("(0; 2,83) (1,41; 4,24) (−0,71; 3,54)")
+    QTest.keyClick(player.answer_edit, Qt.Key.Key_Return)
+    assert player.is_solved, player.status.text()
+    assert player.progress.step(lesson.id, step.index).solved
+    player.next_step()
+    assert lab.canvas.target is not None
+    np.testing.assert_allclose(lab.canvas.target.vertices, step.exercise.answer.values)
+    lab.workbench.set_stack_text("R(pi/4)")
+    assert player.is_solved
+
+
+@pytest.mark.parametrize("lesson, step", TYPED, ids=[f"{le.id}-{s.index}" for le, s in TYPED])
+def test_a_typed_answer_is_shown_and_reset_like_a_built_one(player, qtbot, lesson, step):
+    from state.lessons.answers import answer_text
+
+    player.open_step(lesson.id, step.index)
+    assert not player.is_solved and player.status.property("state") == "open"
+    assert "Type" in player.status.text()
+    qtbot.mouseClick(player.solution_button, Qt.MouseButton.LeftButton)
+    assert player.answer_edit.text() == answer_text(step.exercise.answer, "en")
+    assert player.is_solved
+    record = player.progress.step(lesson.id, step.index)
+    assert record.solution_shown and not record.solved
+    qtbot.mouseClick(player.reset_button, Qt.MouseButton.LeftButton)
+    assert player.answer_edit.text() == ""
+    player.answer_edit.setText(answer_text(step.exercise.answer, "en"))
+    player.check_answer()
+    assert player.is_solved and player.progress.step(lesson.id, step.index).solved

@@ -968,7 +968,8 @@ class QtLessonPlayer(QWidget):
             self._lab.set_visible_panels(self.step.state.panels)
         elif not visible:
             self._lab.set_visible_panels(self._lab.info.panels)
-        self._show_target()
+        if shiboken6.isValid(self.window_) and self.window_.isVisible():
+            self._show_target()  # not while the window closes and takes its views down
 
     def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
         # The dock's first width: room for the lessons' formula blocks without scrolling.

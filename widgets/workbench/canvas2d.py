@@ -448,6 +448,8 @@ class QtCanvas2D(QWidget):
         view to the shape and the target together, so the student sees where to go."""
         if target is not None and not (target.vertices or target.points):
             target = None
+        if target == self._target:
+            return
         self._target = target
         self._update_target()
         self._update_shown()
