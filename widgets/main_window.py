@@ -141,8 +141,9 @@ class _LabPlaceholder(QWidget):
 
 
 class QtMainWindow(QMainWindow):
-    # A lab's document was replaced by File → New or Open (not by an edit): a lesson exercise
-    # that was judging it lets go.
+    # A lab's document is about to be / was replaced by File → New or Open (not by an edit): a
+    # lesson exercise that was judging it saves the work it had and lets go.
+    document_replacing = Signal(str)
     document_replaced = Signal(str)
     lab_created = Signal(str)
     language_changed = Signal(str)
@@ -495,6 +496,7 @@ class QtMainWindow(QMainWindow):
         lab = self.current_lab
         if lab is None or not self.confirm_discard(lab.lab_id, "new"):
             return
+        self.document_replacing.emit(lab.lab_id)
         lab.reset_document()
         lab.undo_stack.set_clean()
         self.detach_document(lab.lab_id)
@@ -520,6 +522,7 @@ class QtMainWindow(QMainWindow):
         lab = self.lab(lab_id)
         if not self.confirm_discard(lab_id, "open"):
             return False
+        self.document_replacing.emit(lab_id)
         try:
             files.load_document(lab.document, data, where=Path(path).name)
         except files.FileFormatError as exc:

@@ -85,7 +85,7 @@ i18n.register(
         "Move {n} blocks down": "Posunout bloky dolů ({n})",
         "Move {n} blocks": "Přesunout bloky ({n})",
         "Copy {n} blocks": "Zkopírovat bloky ({n})",
-        "Reset step": "Obnovení kroku",
+        "Return to the step": "Návrat ke kroku",
         "New document": "Nový dokument",
         "{name} of {kind} is too large to draw; use a value up to 1e12": (
             "{name} bloku {kind} je příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"

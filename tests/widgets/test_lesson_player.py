@@ -453,3 +453,100 @@ def test_the_dock_stays_as_the_student_left_it(qtbot, tmp_path):
     install_lesson_player(window2, restore=False, progress_dir=tmp_path)
     assert window2.lesson_dock.isHidden()
     settings().remove("lessons/dock_visible")
+
+
+# ---- work is never lost ----------------------------------------------------------------------
+
+
+def _saved_file(tmp_path, text="S(3, 3)"):
+    from state import files
+    from state.workbench import Workbench
+
+    wb = Workbench()
+    wb.set_stack_text(text)
+    path = tmp_path / "mine.tlab"
+    files.save_workbench(path, wb)
+    return path
+
+
+def test_opening_a_file_detaches_the_exercise_and_reset_never_writes_into_it(
+    player, tmp_path, monkeypatch
+):
+    from widgets import main_window as mw
+
+    window = player.window_
+    asked = []
+    monkeypatch.setattr(
+        mw.QFileDialog, "getSaveFileName", lambda *a, **k: asked.append(a) or ("", "")
+    )
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, step.index)
+    path = _saved_file(tmp_path)
+    before = path.read_bytes()
+    assert window.open_file(path)
+    # The exercise lets go of the opened document and says so; it judges nothing there.
+    assert player.check() is None
+    assert "no longer checks" in player.status.text()
+    assert player.back_button.isVisibleTo(player)
+    window.lab("workbench2d").document.set_stack(step.exercise.solution_stack)
+    assert not player.is_solved
+    # Reset step: the step's state comes back, the file is let go, and it is one undo step.
+    player.reset_step()
+    wb = window.lab("workbench2d").document
+    assert not wb.stack.blocks and window.document_path is None
+    assert wb.undo_stack.can_undo and wb.undo_stack.undo_label == "Reset step"
+    wb.set_stack_text("T(1, 1)")
+    assert not window.save()  # no file any more: Save asks where (cancelled here)
+    assert asked and path.read_bytes() == before
+    wb.undo_stack.undo()
+    wb.undo_stack.undo()
+    assert wb.stack.equivalent(step.exercise.solution_stack)  # the student's work came back
+    wb.undo_stack.set_clean()
+
+
+def test_new_document_detaches_and_back_to_the_step_restores_the_saved_work(player):
+    window = player.window_
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, step.index)
+    wb = window.lab("workbench2d").document
+    wb.set_stack_text("T(-3, -2)")  # not saved yet: the save waits for a pause in editing
+    window.new_document()  # ... and is made before the document is replaced
+    assert player.check() is None and not wb.stack.blocks
+    assert player.back_to_step()
+    assert wb.stack.to_text() == "T(-3, -2)"
+    assert player.check() is not None
+    assert wb.undo_stack.undo_label == "Return to the step"
+    wb.undo_stack.set_clean()
+
+
+def test_the_unsaved_changes_question_fits_the_action(player, tmp_path, monkeypatch):
+    from PySide6.QtWidgets import QMessageBox
+
+    from widgets import main_window as mw
+
+    window = player.window_
+    asked = []
+
+    def question(parent, title, text, buttons):
+        asked.append(text)
+        return QMessageBox.StandardButton.Discard
+
+    monkeypatch.delenv("TRANSFORMLAB_NO_PROMPTS", raising=False)
+    monkeypatch.setattr(mw.QMessageBox, "question", question)
+    wb = window.lab("workbench2d").document
+    path = _saved_file(tmp_path)
+    wb.set_stack_text("R(10deg)")
+    window.open_file(path)
+    wb.set_stack_text("R(20deg)")
+    window.new_document()
+    wb.set_stack_text("R(30deg)")
+    lesson = _composing()
+    player.open_step(lesson.id, _rotation_about_p(lesson).index)
+    assert asked == [
+        "Save your changes to Untitled before opening another file?",
+        "Save your changes to mine.tlab before starting a new document?",
+        "Save your changes to Untitled before the lesson step replaces them?",
+    ]
+    wb.undo_stack.set_clean()

@@ -186,6 +186,9 @@ class QtLessonPlayer(QWidget):
         self._build()
         self._fill_tree()
         self._show_welcome()
+        replacing = getattr(window, "document_replacing", None)
+        if replacing is not None:
+            replacing.connect(self._on_document_replacing)
         replaced = getattr(window, "document_replaced", None)
         if replaced is not None:
             replaced.connect(self._on_document_replaced)
@@ -546,21 +549,20 @@ class QtLessonPlayer(QWidget):
         self._refresh_exercise()
         self._work_timer.start()
 
-    def _on_document_replaced(self, lab_id: str) -> None:
-        """File → New or Open replaced the lab's document: the exercise lets go of it."""
+    def _on_document_replacing(self, lab_id: str) -> None:
+        """File → New or Open is about to replace the lab's document: the work done for the
+        step so far is saved, and the exercise lets go (it judges nothing it did not set)."""
         if self.step is None or self.step.lab != lab_id or not self._attached:
             return
         self._flush_work()
         self._attached = False
+
+    def _on_document_replaced(self, lab_id: str) -> None:
+        if self.step is None or self.step.lab != lab_id:
+            return
+        self._attached = False
         self._refresh_exercise()
         self._update_nav()
-
-    def back_to_step(self) -> bool:
-        """Bring the step's state (and the saved work) back after another document was
-        opened; the opened document is offered for saving first."""
-        if self.step is None:
-            return False
-        return self.open_step(self.lesson.id, self.step.index)
 
     # ---- the step text ----
 
@@ -799,23 +801,48 @@ class QtLessonPlayer(QWidget):
     def reset_step(self) -> None:
         """Put the lab back as the step starts, as one undo step. A document the student
         opened since is never overwritten: it is offered for saving and let go first."""
-        if self.step is None:
-            return
-        if not self._attached and self._lab is not None:
-            self.progress.set_work(self.lesson.id, self.step.index, None)
-            self.open_step(self.lesson.id, self.step.index, restore_work=False)
-            return
+        self._reapply(restore_work=False)
+
+    def back_to_step(self) -> bool:
+        """After another document was opened: the step's state and the work saved for it come
+        back (the opened document is offered for saving first), as an undo step."""
+        return self._reapply(restore_work=True)
+
+    def _reapply(self, *, restore_work: bool) -> bool:
+        step = self.step
+        if step is None:
+            return False
         self._work_timer.stop()
+        lab = self._lab
+        if lab is not None and not self._attached and not self._leave_document(lab):
+            return False
+        work = self.progress.step(self.lesson.id, step.index).work if restore_work else None
         self.answer_edit.clear()
-        if self._lab is not None:
+        if lab is not None:
+            label = "Return to the step" if restore_work else "Reset step"
             self._applying = True
             try:
-                self._lab.apply_step(self.step, label="Reset step")
+                lab.apply_step(step, label=label)
+                self._attached = True
+                self._owned.add(step.lab)
+                if work and step.exercise is not None and not step.exercise.typed:
+                    kind = lab.lesson_kind
+                    try:
+                        kind.apply_work(lab.document, kind.work_from_text(work, step), label)
+                    except ValueError:
+                        pass  # an old work text the lab no longer accepts: the step's start
             finally:
                 self._applying = False
-        self._credit_blocked = False
-        self.progress.set_work(self.lesson.id, self.step.index, None)
+        if work and step.exercise is not None and step.exercise.typed:
+            self.answer_edit.setText(work)
+        if restore_work:
+            self._credit_blocked = self.progress.step(self.lesson.id, step.index).solution_shown
+        else:
+            self._credit_blocked = False
+            self.progress.set_work(self.lesson.id, step.index, None)
         self._refresh_exercise()
+        self._update_nav()
+        return True
 
     def _flush_work(self) -> None:
         if self._work_timer.isActive():
