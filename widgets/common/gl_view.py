@@ -1,0 +1,837 @@
+"""The one OpenGL view of the 3D labs: pyqtgraph's GLViewWidget rendering a ``state.camera``.
+
+The camera is view state the caller keeps (``camera_changed`` tells it about every change the
+user makes; ``set_camera`` shows one). The widget overrides pyqtgraph's ``viewMatrix`` and
+``projectionMatrix`` so pyqtgraph's own azimuth/elevation orbit is never used: it clamps at the
+poles and jumps when a new drag starts elsewhere (pyqtgraph #2843), and its
+``rotationMethod='quaternion'`` breaks the grid items (#3629, #3634).
+
+Mouse: left drag orbits (Shoemake's arcball), right or middle drag or Shift+left pans, the
+wheel zooms. Keys: see :meth:`QtGLView.shortcut_rows`.
+
+Meshes (``transforms.meshes``) become items once; poses change item transforms only
+(:meth:`QtMeshItem.set_matrix`), and a camera move changes nothing but two matrices.
+
+Without OpenGL (the offscreen platform, a broken driver) a lab shows :class:`QtNoOpenGL`
+instead; :func:`opengl_available` says which. Creating a GLViewWidget on the offscreen
+platform prints warnings and its grabs come back empty, so never do it there.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable
+from dataclasses import replace
+
+import numpy as np
+from PySide6.QtCore import QEvent, QSize, Qt, Signal
+from PySide6.QtGui import (
+    QColor,
+    QFont,
+    QGuiApplication,
+    QMatrix4x4,
+    QOffscreenSurface,
+    QOpenGLContext,
+    QPainter,
+    QVector3D,
+)
+from PySide6.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
+
+from state import i18n
+from state.camera import Camera, CameraDrag, CameraError
+from state.i18n import tr
+from transforms.meshes import Mesh, arrow_matrix, cone, grid_segments
+from widgets import style
+
+try:  # PyOpenGL is a dependency, but a broken libGL must not take the whole app down
+    import pyqtgraph.opengl as gl
+    from OpenGL import GL
+    from pyqtgraph.opengl import shaders
+
+    _IMPORT_ERROR = ""
+    _GLBase = gl.GLViewWidget
+    _MeshBase = gl.GLMeshItem
+    _LineBase = gl.GLLinePlotItem
+except Exception as exc:  # noqa: BLE001 - any failure to load GL means "no OpenGL"
+    gl = GL = shaders = None
+    _IMPORT_ERROR = f"{type(exc).__name__}: {exc}"
+    _GLBase = QWidget
+    _MeshBase = _LineBase = object
+
+__all__ = [
+    "QtGLView",
+    "QtMeshItem",
+    "QtNoOpenGL",
+    "from_qmatrix",
+    "opengl_available",
+    "qmatrix",
+]
+
+log = logging.getLogger(__name__)
+
+i18n.register(
+    {
+        "3D view": "3D pohled",
+        "Drag to orbit, right-drag or Shift+drag to pan, wheel to zoom; "
+        "keys 1, 3, 7 and 0 choose a view.": "Táhněte pro otáčení, pravým tlačítkem nebo "
+        "s Shiftem pro posun, kolečkem pro přiblížení; klávesy 1, 3, 7 a 0 volí pohled.",
+        "This view needs OpenGL, which is not available here: {reason}.": "Tento pohled "
+        "potřebuje OpenGL, které tu není k dispozici: {reason}.",
+        "Run TransformLab on a desktop, or without a screen under Xvfb with Mesa: "
+        "xvfb-run -a python app.py": "Spusťte TransformLab na ploše, nebo bez obrazovky pod "
+        "Xvfb s Mesou: xvfb-run -a python app.py",
+        "no Qt application is running": "neběží žádná aplikace Qt",
+        "the Qt platform “{name}” has no OpenGL": "platforma Qt „{name}“ nemá OpenGL",
+        "PyOpenGL could not be loaded ({error})": "PyOpenGL nelze načíst ({error})",
+        "no OpenGL context could be created": "nelze vytvořit kontext OpenGL",
+        "OpenGL {version} is too old (2.1 or newer is needed)": "OpenGL {version} je příliš "
+        "staré (je potřeba 2.1 nebo novější)",
+        "Orbit the view": "Otáčet pohledem",
+        "Pan the view": "Posouvat pohled",
+        "Zoom": "Přiblížit / oddálit",
+        "Front view (again: back)": "Pohled zepředu (znovu: zezadu)",
+        "Right view (again: left)": "Pohled zprava (znovu: zleva)",
+        "Top view (again: bottom)": "Pohled shora (znovu: zdola)",
+        "Isometric view": "Izometrický pohled",
+        "Perspective / orthographic": "Perspektiva / pravoúhlé promítání",
+        "Zoom in / out": "Přiblížit / oddálit",
+        "Turn the view by 15°": "Otočit pohled o 15°",
+        "Reset the view": "Výchozí pohled",
+        "Cancel the drag": "Zrušit tažení",
+        "Left drag": "Tažení levým",
+        "Right or middle drag, Shift+left drag": "Tažení pravým nebo prostředním, Shift+levým",
+        "Wheel": "Kolečko",
+        "Arrows": "Šipky",
+    }
+)
+
+#: One arrow key turns the view by this much.
+TURN_STEP = math.radians(15.0)
+#: One wheel notch or +/- key changes the distance by this factor.
+ZOOM_STEP = 1.2
+
+AXIS_COLORS = {
+    "x": style.COLORS["frame_x"],
+    "y": style.COLORS["frame_y"],
+    "z": style.COLORS["frame_z"],
+}
+
+# Pressing a preset key again shows the opposite side (Ctrl+digit switches labs).
+_PRESET_KEYS = {
+    Qt.Key.Key_1: ("front", "back"),
+    Qt.Key.Key_3: ("right", "left"),
+    Qt.Key.Key_7: ("top", "bottom"),
+    Qt.Key.Key_0: ("isometric", "isometric"),
+}
+
+_opengl_cache: dict[str, tuple[bool, str]] = {}
+
+
+def opengl_available() -> tuple[bool, str]:
+    """(True, "") when a GL view can work here, else (False, a reason for the student).
+
+    False on the offscreen and minimal platforms (no OpenGL at all), when PyOpenGL cannot be
+    loaded, or when no OpenGL 2.1 context can be created. Needs a QGuiApplication.
+    """
+    if QGuiApplication.instance() is None:
+        return False, tr("no Qt application is running")
+    platform = QGuiApplication.platformName()
+    if platform in ("offscreen", "minimal"):
+        return False, tr("the Qt platform “{name}” has no OpenGL", name=platform)
+    if _IMPORT_ERROR:
+        return False, tr("PyOpenGL could not be loaded ({error})", error=_IMPORT_ERROR)
+    if platform not in _opengl_cache:
+        _opengl_cache[platform] = _probe_context()
+    return _opengl_cache[platform]
+
+
+def _probe_context() -> tuple[bool, str]:
+    context = QOpenGLContext()
+    if not context.create():
+        return False, tr("no OpenGL context could be created")
+    surface = QOffscreenSurface()
+    surface.setFormat(context.format())
+    surface.create()
+    try:
+        if not context.makeCurrent(surface):
+            return False, tr("no OpenGL context could be created")
+        version = context.format().version()
+        context.doneCurrent()
+    finally:
+        surface.destroy()
+    if not context.isOpenGLES() and tuple(version) < (2, 1):
+        return False, tr(
+            "OpenGL {version} is too old (2.1 or newer is needed)",
+            version=f"{version[0]}.{version[1]}",
+        )
+    return True, ""
+
+
+class QtNoOpenGL(QWidget):
+    """What a 3D lab shows in place of its view when there is no OpenGL."""
+
+    def __init__(self, reason: str, parent: QWidget | None = None):
+        super().__init__(parent)
+        self.setObjectName("noOpenGL")
+        self.reason = reason
+        label = QLabel(
+            tr("This view needs OpenGL, which is not available here: {reason}.", reason=reason)
+            + "\n\n"
+            + tr(
+                "Run TransformLab on a desktop, or without a screen under Xvfb with Mesa: "
+                "xvfb-run -a python app.py"
+            )
+        )
+        label.setObjectName("noOpenGLText")
+        label.setWordWrap(True)
+        label.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.setAccessibleName(label.text())
+        layout = QVBoxLayout(self)
+        layout.addStretch(1)
+        layout.addWidget(label)
+        layout.addStretch(1)
+        self.label = label
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+
+
+# --------------------------------------------------------------------------------------------
+# Matrices
+
+
+def qmatrix(m) -> QMatrix4x4:
+    """A numpy 4x4 (column vectors, m[row, col]) as a QMatrix4x4 that maps points the same way.
+
+    QMatrix4x4's 16-number constructor takes the entries row by row, so the numpy matrix is
+    passed as it is written, not transposed (Qt stores columns internally, GLM too).
+    """
+    a = np.asarray(m, dtype=np.float64)
+    if a.shape != (4, 4) or not np.all(np.isfinite(a)):
+        raise ValueError("expected a 4x4 matrix of finite numbers")
+    return QMatrix4x4(*a.ravel().tolist())
+
+
+def from_qmatrix(m: QMatrix4x4) -> np.ndarray:
+    """A QMatrix4x4 as a numpy 4x4, m[row, col]."""
+    return np.array([[m[r, c] for c in range(4)] for r in range(4)], dtype=np.float64)
+
+
+def _rgba(color) -> tuple[float, float, float, float]:
+    """An RGBA tuple (0..1) from a QColor, a colour name / #hex, or 3-4 numbers in 0..1."""
+    if isinstance(color, (str, QColor)):
+        c = QColor(color)
+        if not c.isValid():
+            raise ValueError(f"not a colour: {color!r}")
+        return c.getRgbF()
+    values = tuple(float(v) for v in color)
+    if len(values) == 3:
+        values += (1.0,)
+    if len(values) != 4:
+        raise ValueError(f"a colour is 3 or 4 numbers in 0..1, got {color!r}")
+    return values
+
+
+# --------------------------------------------------------------------------------------------
+# Items
+
+# Lit from the upper left and a little from the front, in view space, so every side a student
+# turns towards the camera is lit and no two sides of a box look the same. A weak light from
+# the lower right keeps the shadow side from going black.
+_LIT_VERTEX = """
+uniform mat4 u_mvp;
+uniform mat3 u_normal;
+attribute vec4 a_position;
+attribute vec3 a_normal;
+attribute vec4 a_color;
+varying vec4 v_color;
+varying vec3 v_normal;
+void main() {
+    v_normal = normalize(u_normal * a_normal);
+    v_color = a_color;
+    gl_Position = u_mvp * a_position;
+}
+"""
+_LIT_FRAGMENT = """
+#ifdef GL_ES
+precision mediump float;
+#endif
+varying vec4 v_color;
+varying vec3 v_normal;
+void main() {
+    vec3 n = normalize(v_normal);
+    float key = max(dot(n, normalize(vec3(-0.45, 0.6, 0.65))), 0.0);
+    float fill = max(dot(n, normalize(vec3(0.5, -0.4, 0.3))), 0.0);
+    vec3 rgb = v_color.rgb * (0.38 + 0.55 * key + 0.2 * fill);
+    gl_FragColor = vec4(min(rgb, vec3(1.0)), v_color.a);
+}
+"""
+_lit_program = None
+
+
+def _lit_shader():
+    global _lit_program
+    if _lit_program is None:
+        _lit_program = shaders.ShaderProgram(
+            "transformlab-lit",
+            [shaders.VertexShader(_LIT_VERTEX), shaders.FragmentShader(_LIT_FRAGMENT)],
+        )
+    return _lit_program
+
+
+def _face_options(opaque: bool) -> dict:
+    # Faces are pushed back a little in depth so that the edge lines drawn on them win the
+    # depth test everywhere (no stitching).
+    opts = {
+        GL.GL_DEPTH_TEST: True,
+        GL.GL_CULL_FACE: False,
+        GL.GL_POLYGON_OFFSET_FILL: True,
+        "glPolygonOffset": (1.0, 1.0),
+    }
+    if opaque:
+        opts[GL.GL_BLEND] = False
+    else:
+        opts[GL.GL_BLEND] = True
+        opts["glBlendFuncSeparate"] = (
+            GL.GL_SRC_ALPHA,
+            GL.GL_ONE_MINUS_SRC_ALPHA,
+            GL.GL_ONE,
+            GL.GL_ONE_MINUS_SRC_ALPHA,
+        )
+    return opts
+
+
+_GRID_OPTIONS = (
+    {
+        GL.GL_DEPTH_TEST: True,
+        GL.GL_BLEND: True,
+        GL.GL_CULL_FACE: False,
+        "glBlendFunc": (GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA),
+        "glDepthMask": (GL.GL_FALSE,),
+    }
+    if GL is not None
+    else {}
+)
+
+
+class QtMeshItem(_MeshBase):
+    """A ``transforms.meshes.Mesh`` in a GL view: shaded faces and its outline edges.
+
+    The GPU buffers are built once; :meth:`set_matrix` moves the item (and its edges, a
+    child item) without touching them.
+    """
+
+    def __init__(
+        self,
+        mesh: Mesh,
+        color=(0.6, 0.6, 0.6, 1.0),
+        *,
+        edges: bool = True,
+        edge_color=None,
+        edge_width: float = 1.5,
+        faces: bool = True,
+        shaded: bool = True,
+        parentItem=None,
+    ):
+        rgba = _rgba(color)
+        fixed = any(c is not None for c in mesh.group_colors)
+        md = gl.MeshData(
+            vertexes=np.asarray(mesh.vertices, dtype=np.float32),
+            faces=np.asarray(mesh.faces, dtype=np.uint32),
+            faceColors=mesh.face_colors(rgba).astype(np.float32) if fixed else None,
+        )
+        super().__init__(
+            parentItem=parentItem,
+            meshdata=md,
+            color=rgba,
+            # pyqtgraph can interpolate normals only with per-vertex colours; a mesh with
+            # coloured groups is drawn flat (its groups are flat parts anyway).
+            smooth=mesh.smooth and not fixed,
+            drawFaces=faces,
+            shader=_lit_shader() if shaded else None,
+            glOptions=_face_options(rgba[3] >= 1.0),
+        )
+        self.mesh = mesh
+        self._fixed_colors = fixed
+        self.edges_item = None
+        if edges and len(mesh.edges):
+            if edge_color is None:
+                edge_color = (0.1, 0.1, 0.12, 1.0) if faces else rgba
+            self.edges_item = gl.GLLinePlotItem(
+                parentItem=self,
+                pos=mesh.edge_segments(),
+                mode="lines",
+                color=_rgba(edge_color),
+                width=float(edge_width),
+                antialias=True,
+                glOptions="translucent",
+            )
+            # Children are drawn before their parent at equal depth values; the outline must
+            # come after the faces, or its antialiased fringe is blended with the background.
+            self.edges_item.setDepthValue(1)
+
+    def set_matrix(self, matrix) -> None:
+        """Place the mesh by a 4x4 matrix (column vectors, P' = M·P), relative to its parent."""
+        self.setTransform(qmatrix(matrix))
+
+    def matrix(self) -> np.ndarray:
+        return from_qmatrix(self.transform())
+
+    def set_color(self, color) -> None:
+        """A new colour for the faces outside coloured groups."""
+        rgba = _rgba(color)
+        if self._fixed_colors:
+            self.opts["meshdata"].setFaceColors(self.mesh.face_colors(rgba).astype(np.float32))
+            self.meshDataChanged()
+        self.setColor(rgba)
+
+
+class _GridItem(_LineBase):
+    """The ground grid, drawn after the meshes, depth-tested but leaving no depth behind.
+
+    So it is hidden by what stands on the ground, shows faintly over what is below it, and
+    never covers an axis: seen edge-on (the front view) the grid lines in front of the x axis
+    would otherwise hide it.
+    """
+
+    def __init__(self, **kwds):
+        super().__init__(glOptions=dict(_GRID_OPTIONS), **kwds)
+        self.setDepthValue(500)
+
+    def paint(self):
+        try:
+            super().paint()
+        finally:
+            GL.glDepthMask(GL.GL_TRUE)  # or the next frame's glClear keeps the old depths
+
+
+# --------------------------------------------------------------------------------------------
+# The view
+
+
+class QtGLView(_GLBase):
+    """A 3D view whose camera is a ``state.camera.Camera`` (see the module's docstring).
+
+    ``camera_changed(Camera)`` is emitted for every change the user makes (drag, wheel, keys);
+    :meth:`set_camera` shows a camera without emitting. ``home`` is the camera Home returns
+    to (the starting camera unless given).
+    """
+
+    camera_changed = Signal(object)
+
+    def __init__(
+        self,
+        camera: Camera | None = None,
+        parent: QWidget | None = None,
+        home: Camera | None = None,
+    ):
+        if gl is None:
+            raise RuntimeError(f"OpenGL is not available: {_IMPORT_ERROR}")
+        self._camera = camera or Camera()
+        self._home = home or self._camera
+        self._drag: CameraDrag | None = None
+        self._drag_button = Qt.MouseButton.NoButton
+        self._overlay: Callable[[QPainter, QSize], None] | None = None
+        self._grid = None
+        self._grid_spec = (10.0, 1.0)
+        self._axes_length = 0.0
+        self._axis_labels: list = []
+        super().__init__(parent)
+        self.setObjectName("glView")
+        self.setAccessibleName(tr("3D view"))
+        self.setAccessibleDescription(
+            tr(
+                "Drag to orbit, right-drag or Shift+drag to pan, wheel to zoom; "
+                "keys 1, 3, 7 and 0 choose a view."
+            )
+        )
+        self.setToolTip(self.accessibleDescription())
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self.setMinimumSize(160, 120)
+        self._apply_palette()
+        self._sync_opts()
+        self._ready = True
+
+    # -- the camera ------------------------------------------------------------------------
+
+    @property
+    def camera(self) -> Camera:
+        return self._camera
+
+    def set_camera(self, camera: Camera) -> None:
+        """Render ``camera`` (no ``camera_changed``: the caller knows). A drag in progress is
+        dropped, so the next one starts from this camera."""
+        if not isinstance(camera, Camera):
+            raise TypeError(f"expected a state.camera.Camera, got {type(camera).__name__}")
+        self._drag = None
+        self._drag_button = Qt.MouseButton.NoButton
+        if camera != self._camera:
+            self._camera = camera
+            self._sync_opts()
+            self.update()
+
+    @property
+    def home(self) -> Camera:
+        return self._home
+
+    def set_home(self, camera: Camera) -> None:
+        self._home = camera
+
+    @property
+    def drag(self) -> CameraDrag | None:
+        """The drag in progress (for an overlay that draws it), or None."""
+        return self._drag
+
+    def _change(self, camera: Camera) -> None:
+        if camera == self._camera:
+            return
+        self._camera = camera
+        self._sync_opts()
+        self.update()
+        self.camera_changed.emit(camera)
+
+    def _sync_opts(self) -> None:
+        # Items and helpers of pyqtgraph read these (GLScatterPlotItem's pixel sizes read the
+        # horizontal fov, pixelSize() the distance); they follow the camera, never lead it.
+        cam = self._camera
+        self.opts["center"] = QVector3D(*cam.target)
+        self.opts["distance"] = cam.distance
+        aspect = max(self.width(), 1) / max(self.height(), 1)
+        self.opts["fov"] = math.degrees(2.0 * math.atan(math.tan(0.5 * cam.fov) * aspect))
+
+    def project(self, points) -> np.ndarray:
+        """World points → widget pixels (x right, y down), for overlays and tests."""
+        return self._camera.project(points, max(self.width(), 1), max(self.height(), 1))
+
+    # pyqtgraph's hooks: the two matrices come from the camera.
+
+    def viewMatrix(self) -> QMatrix4x4:  # noqa: N802 - pyqtgraph override
+        return qmatrix(self._camera.view_matrix())
+
+    def projectionMatrix(self, region, viewport) -> QMatrix4x4:  # noqa: N802
+        x0, y0, w, h = viewport
+        p = self._camera.projection_matrix(w / h if h else 1.0)
+        if tuple(region) != tuple(viewport):
+            # pyqtgraph renders a sub-rectangle of the viewport (renderToArray tiles, picking):
+            # stretch that rectangle's part of normalised device space over the whole of it.
+            rx, ry, rw, rh = region
+            left, right = (rx - x0) * 2.0 / w - 1.0, (rx + rw - x0) * 2.0 / w - 1.0
+            bottom, top = (ry - y0) * 2.0 / h - 1.0, (ry + rh - y0) * 2.0 / h - 1.0
+            s = np.eye(4)
+            s[0, 0], s[0, 3] = 2.0 / (right - left), -(right + left) / (right - left)
+            s[1, 1], s[1, 3] = 2.0 / (top - bottom), -(top + bottom) / (top - bottom)
+            p = s @ p
+        return qmatrix(p)
+
+    def cameraPosition(self) -> QVector3D:  # noqa: N802
+        return QVector3D(*self._camera.eye.tolist())
+
+    def setCameraPosition(
+        self, pos=None, distance=None, elevation=None, azimuth=None, rotation=None
+    ):  # noqa: N802
+        """Only ``pos`` (the target) and ``distance``: the orientation is the Camera's."""
+        if elevation is not None or azimuth is not None or rotation is not None:
+            raise TypeError(
+                "QtGLView has no azimuth/elevation/rotation; give it a state.camera.Camera "
+                "with set_camera()"
+            )
+        cam = self._camera
+        fields = {}
+        if pos is not None:
+            xyz = (pos.x(), pos.y(), pos.z()) if isinstance(pos, QVector3D) else pos
+            fields["target"] = tuple(float(c) for c in xyz)
+        if distance is not None:
+            fields["distance"] = distance
+        if fields:
+            self._change(replace(cam, **fields))
+
+    def setCameraParams(self, **kwds):  # noqa: N802
+        unknown = set(kwds) - {"center", "distance"}
+        if unknown:
+            raise TypeError(
+                f"QtGLView's camera is a state.camera.Camera; cannot set {sorted(unknown)}"
+            )
+        self.setCameraPosition(pos=kwds.get("center"), distance=kwds.get("distance"))
+
+    def cameraParams(self):  # noqa: N802
+        return {
+            "center": self.opts["center"],
+            "distance": self.opts["distance"],
+            "fov": self.opts["fov"],
+        }
+
+    def orbit(self, azim, elev):
+        """Turn by degrees about the view's axes (pyqtgraph's signature, the arcball's axes)."""
+        self._change(self._camera.turned(math.radians(-azim), math.radians(elev)))
+
+    def pan(self, dx, dy, dz=0.0, relative="global"):
+        """``global``: move the target by (dx, dy, dz); ``view``: follow the mouse by pixels."""
+        if relative == "global":
+            t = np.asarray(self._camera.target) + (dx, dy, dz)
+            self.setCameraPosition(pos=tuple(t.tolist()))
+        else:
+            self._change(self._camera.panned(dx, dy, max(self.height(), 1)))
+
+    def reset(self):
+        # GLViewMixin.__init__ calls reset() to fill opts; afterwards it means Home.
+        super().reset()
+        if getattr(self, "_ready", False):
+            self._apply_palette()
+            self._sync_opts()
+            self._change(self._home)
+
+    def resizeGL(self, w, h):  # noqa: N802
+        super().resizeGL(w, h)
+        self._sync_opts()
+
+    # -- mouse and keys --------------------------------------------------------------------
+
+    def mousePressEvent(self, ev):  # noqa: N802
+        button, mods = ev.button(), ev.modifiers()
+        if button == Qt.MouseButton.LeftButton and not (
+            mods & (Qt.KeyboardModifier.ShiftModifier | Qt.KeyboardModifier.ControlModifier)
+        ):
+            mode = "orbit"
+        elif button in (
+            Qt.MouseButton.LeftButton,
+            Qt.MouseButton.RightButton,
+            Qt.MouseButton.MiddleButton,
+        ):
+            mode = "pan"
+        else:
+            ev.ignore()
+            return
+        pos = ev.position()
+        try:
+            self._drag = CameraDrag(
+                self._camera, max(self.width(), 1), max(self.height(), 1), pos.x(), pos.y(), mode
+            )
+        except CameraError as exc:
+            log.warning("no camera drag: %s", exc)
+            return
+        self._drag_button = button
+        ev.accept()
+
+    def mouseMoveEvent(self, ev):  # noqa: N802
+        if self._drag is None:
+            ev.ignore()
+            return
+        if not ev.buttons() & self._drag_button:  # the release went elsewhere
+            self._end_drag()
+            return
+        pos = ev.position()
+        self._change(self._drag.move(pos.x(), pos.y()))
+        ev.accept()
+
+    def mouseReleaseEvent(self, ev):  # noqa: N802
+        if self._drag is not None and ev.button() == self._drag_button:
+            pos = ev.position()
+            self._change(self._drag.move(pos.x(), pos.y()))
+            self._end_drag()
+            ev.accept()
+
+    def _end_drag(self) -> None:
+        if self._drag is not None:
+            self._drag.end()
+        self._drag = None
+        self._drag_button = Qt.MouseButton.NoButton
+        self.update()
+
+    def wheelEvent(self, ev):  # noqa: N802
+        delta = ev.angleDelta().y() or ev.angleDelta().x()
+        if delta:
+            self._change(self._camera.zoomed(ZOOM_STEP ** (-delta / 120.0)))
+        ev.accept()
+
+    def keyPressEvent(self, ev):  # noqa: N802
+        key = ev.key()
+        cam = self._camera
+        if key == Qt.Key.Key_Escape and self._drag is not None:
+            self._change(self._drag.cancel())
+            self._end_drag()
+        elif key in _PRESET_KEYS and not ev.modifiers() & Qt.KeyboardModifier.ControlModifier:
+            first, second = _PRESET_KEYS[key]
+            target = cam.with_preset(first)
+            if np.allclose(target.orientation, cam.orientation, atol=1e-9):
+                target = cam.with_preset(second)
+            self._change(target)
+        elif key in (Qt.Key.Key_P, Qt.Key.Key_5):
+            self._change(cam.toggled_projection())
+        elif key in (Qt.Key.Key_Plus, Qt.Key.Key_Equal):
+            self._change(cam.zoomed(1.0 / ZOOM_STEP))
+        elif key in (Qt.Key.Key_Minus, Qt.Key.Key_Underscore):
+            self._change(cam.zoomed(ZOOM_STEP))
+        elif key == Qt.Key.Key_Left:
+            self._change(cam.turned(right=-TURN_STEP))
+        elif key == Qt.Key.Key_Right:
+            self._change(cam.turned(right=TURN_STEP))
+        elif key == Qt.Key.Key_Up:
+            self._change(cam.turned(up=-TURN_STEP))
+        elif key == Qt.Key.Key_Down:
+            self._change(cam.turned(up=TURN_STEP))
+        elif key == Qt.Key.Key_Home:
+            self._change(self._home)
+        else:
+            ev.ignore()
+            return
+        ev.accept()
+
+    def keyReleaseEvent(self, ev):  # noqa: N802
+        ev.ignore()  # pyqtgraph's key timer would orbit with azimuth/elevation
+
+    def shortcut_rows(self) -> list[tuple[str, str]]:
+        """(what, keys) rows for Help → Keyboard shortcuts."""
+        return [
+            (tr("Orbit the view"), tr("Left drag")),
+            (tr("Pan the view"), tr("Right or middle drag, Shift+left drag")),
+            (tr("Zoom"), tr("Wheel")),
+            (tr("Front view (again: back)"), "1"),
+            (tr("Right view (again: left)"), "3"),
+            (tr("Top view (again: bottom)"), "7"),
+            (tr("Isometric view"), "0"),
+            (tr("Perspective / orthographic"), "P, 5"),
+            (tr("Zoom in / out"), "+, −"),
+            (tr("Turn the view by 15°"), tr("Arrows")),
+            (tr("Reset the view"), "Home"),
+            (tr("Cancel the drag"), "Esc"),
+        ]
+
+    # -- painting --------------------------------------------------------------------------
+
+    def set_overlay(self, paint: Callable[[QPainter, QSize], None] | None) -> None:
+        """``paint(painter, size)`` draws over the 3D scene after every frame (None: nothing).
+
+        The painter works in widget pixels (x right, y down); :meth:`project` maps world
+        points there.
+        """
+        self._overlay = paint
+        self.update()
+
+    def paintGL(self):  # noqa: N802
+        super().paintGL()
+        if self._overlay is None:
+            return
+        painter = QPainter(self)
+        try:
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            self._overlay(painter, self.size())
+        except Exception:  # an overlay bug must not stop the 3D view from painting
+            log.exception("the overlay of the 3D view failed")
+        finally:
+            painter.end()
+
+    def changeEvent(self, ev):  # noqa: N802
+        if ev.type() == QEvent.Type.PaletteChange:
+            self._apply_palette()
+        super().changeEvent(ev)
+
+    def _apply_palette(self) -> None:
+        dark = style.is_dark(self.palette())
+        self.setBackgroundColor((26, 26, 30) if dark else (250, 250, 251))
+        if self._grid is not None:
+            self._grid.setData(color=self._grid_color())
+
+    def _grid_color(self) -> tuple[float, float, float, float]:
+        return (0.8, 0.8, 0.84, 0.25) if style.is_dark(self.palette()) else (0.2, 0.2, 0.24, 0.2)
+
+    # -- scene helpers ---------------------------------------------------------------------
+
+    def add_grid(self, size: float = 10.0, spacing: float = 1.0):
+        """The ground grid: the xy-plane, ``size`` wide, centred on the origin (one item)."""
+        self._grid_spec = (float(size), float(spacing))
+        grid = _GridItem(
+            pos=grid_segments(size, spacing, self._axes_length).astype(np.float32),
+            mode="lines",
+            color=self._grid_color(),
+            width=1.0,
+            antialias=True,
+        )
+        if self._grid is not None:
+            self.removeItem(self._grid)
+        self.addItem(grid)
+        self._grid = grid
+        return grid
+
+    def add_axes(self, length: float = 1.5, labels: bool = True) -> list:
+        """The world axes x, y, z from the origin: red, green and blue arrows, labelled."""
+        items = []
+        self._axes_length = float(length)
+        if self._grid is not None:  # open the grid where the axes lie
+            self._grid.setData(
+                pos=grid_segments(*self._grid_spec, self._axes_length).astype(np.float32)
+            )
+        head_length = 0.1 * length
+        head = cone(0.035 * length, head_length)
+        font = QFont(self.font())
+        font.setPixelSize(15)
+        font.setBold(True)
+        for name, direction in (("x", (1, 0, 0)), ("y", (0, 1, 0)), ("z", (0, 0, 1))):
+            axis = np.asarray(direction, dtype=np.float64)
+            item = self.add_mesh(head, AXIS_COLORS[name], edges=False)
+            item.set_matrix(
+                arrow_matrix(axis * (length - head_length), axis * head_length, head_length)
+            )
+            items.append(item)
+            # The shaft is a line of fixed pixel width: a cylinder thin enough to look like an
+            # axis is thinner than a pixel in a small view and breaks up.
+            shaft = gl.GLLinePlotItem(
+                pos=np.array([(0.0, 0.0, 0.0), axis * (length - 0.5 * head_length)]),
+                mode="lines",
+                color=_rgba(AXIS_COLORS[name]),
+                width=2.5,
+                antialias=True,
+                glOptions="translucent",
+            )
+            shaft.setDepthValue(1)
+            self.addItem(shaft)
+            items.append(shaft)
+            if labels:
+                text = gl.GLTextItem(
+                    pos=np.multiply(direction, length * 1.1),
+                    text=name,
+                    color=QColor(AXIS_COLORS[name]),
+                    font=font,
+                    alignment=Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignVCenter,
+                )
+                text.setDepthValue(1000)  # painted last, so no mesh hides the name of an axis
+                self.addItem(text)
+                self._axis_labels.append(text)
+                items.append(text)
+        return items
+
+    def add_mesh(
+        self,
+        mesh: Mesh,
+        color=(0.6, 0.6, 0.6, 1.0),
+        *,
+        matrix=None,
+        edges: bool = True,
+        edge_color=None,
+        edge_width: float = 1.5,
+        faces: bool = True,
+        shaded: bool = True,
+        parent=None,
+    ) -> QtMeshItem:
+        """Add a mesh (built once); place it later with ``item.set_matrix(M)``.
+
+        ``color`` as a QColor, a name or #hex, or RGB(A) in 0..1 (alpha < 1 blends);
+        groups of the mesh with their own colour keep it. ``edges`` draws its outline,
+        ``faces=False`` only the outline (a wireframe, in ``color`` unless ``edge_color``).
+        ``parent``: an item whose transform this one rides on (a gimbal's rings).
+        """
+        item = QtMeshItem(
+            mesh,
+            color,
+            edges=edges,
+            edge_color=edge_color,
+            edge_width=edge_width,
+            faces=faces,
+            shaded=shaded,
+            parentItem=parent,
+        )
+        if matrix is not None:
+            item.set_matrix(matrix)
+        if parent is None:
+            self.addItem(item)
+        return item
