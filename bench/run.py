@@ -430,7 +430,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("-n", type=int, default=100, help="samples per figure (default 100)")
     parser.add_argument("--startup-runs", type=int, default=9)
-    parser.add_argument("--only", choices=("canvas", "window", "startup"))
+    parser.add_argument("--only", choices=("canvas", "window", "startup", "gl"))
     args = parser.parse_args(argv)
 
     QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
@@ -454,6 +454,14 @@ def main(argv=None) -> int:
     if args.only in (None, "startup"):
         for text in figure_startup(args.startup_runs):
             print(text, flush=True)
+    if args.only in (None, "gl"):  # in a child process on its own Xvfb: see bench/gl.py
+        from bench import gl
+
+        for row in gl.figures(args.n):
+            ok = "ratio" in row
+            print(line(row["name"], row["text"], row["ratio"], row["goal"], row["ok"]) if ok
+                  else f"{row['name']:<24}{row['text']}" if row["name"] else row["text"],
+                  flush=True)  # fmt: skip
     print(f"    (total {time.perf_counter() - started:.1f} s)")
     return 0
 

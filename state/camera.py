@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -177,20 +178,30 @@ class Camera:
 
     def rotation(self) -> np.ndarray:
         """The 3x3 camera-to-world rotation; its columns are right, up and backward."""
+        return self._rotation.copy()
+
+    # A frozen camera never changes, so its matrices are computed once (a view asks for them
+    # every frame).
+    @cached_property
+    def _rotation(self) -> np.ndarray:
         return Q.to_matrix(self.orientation)
+
+    @cached_property
+    def _view(self) -> np.ndarray:
+        return m3.look_at(self.eye, self.target, self.up)
 
     @property
     def right(self) -> np.ndarray:
-        return self.rotation()[:, 0]
+        return self._rotation[:, 0].copy()
 
     @property
     def up(self) -> np.ndarray:
-        return self.rotation()[:, 1]
+        return self._rotation[:, 1].copy()
 
     @property
     def forward(self) -> np.ndarray:
         """The direction the camera looks in (its −z axis), in world coordinates."""
-        return -self.rotation()[:, 2]
+        return -self._rotation[:, 2]
 
     @property
     def eye(self) -> np.ndarray:
@@ -198,7 +209,7 @@ class Camera:
 
     def view_matrix(self) -> np.ndarray:
         """World → camera, glm.lookAt(eye, target, up)."""
-        return m3.look_at(self.eye, self.target, self.up)
+        return self._view.copy()
 
     def clip_range(self) -> tuple[float, float]:
         """(near, far) distances of the clipping planes.

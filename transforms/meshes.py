@@ -32,6 +32,7 @@ __all__ = [
     "airplane",
     "arrow",
     "arrow_matrix",
+    "combine",
     "cone",
     "extrude",
     "grid_segments",
@@ -174,6 +175,38 @@ class Mesh:
                 f"the mesh {self.name!r} has no group {group!r}; it has {', '.join(self.groups)}"
             )
         return np.flatnonzero(self.face_groups == self.groups.index(group))
+
+
+def combine(parts, name: str = "meshes") -> Mesh:
+    """One mesh of several: ``parts`` are (mesh, group, colour or None) triples, and each
+    part's faces become that group. For things drawn together that never move apart (an
+    axis cross's three heads): one item to draw instead of three."""
+    parts = list(parts)
+    if not parts:
+        raise TransformError("nothing to combine: give at least one mesh")
+    groups: list[str] = []
+    colors: list[RGBA | None] = []
+    verts, faces, edges, face_groups = [], [], [], []
+    offset = 0
+    for mesh, group, color in parts:
+        if group not in groups:
+            groups.append(group)
+            colors.append(None if color is None else tuple(float(c) for c in color))
+        verts.append(mesh.vertices)
+        faces.append(mesh.faces + offset)
+        edges.append(mesh.edges + offset)
+        face_groups.append(np.full(len(mesh.faces), groups.index(group)))
+        offset += len(mesh.vertices)
+    return Mesh(
+        name,
+        np.concatenate(verts),
+        np.concatenate(faces),
+        np.concatenate(edges),
+        np.concatenate(face_groups),
+        tuple(groups),
+        tuple(colors),
+        all(m.smooth for m, _, _ in parts),
+    )
 
 
 def _directed_edges(faces: np.ndarray) -> np.ndarray:

@@ -265,8 +265,19 @@ def test_grid_axes_and_labels_draw_in_a_small_view(make_view):
         mid = view.project(np.multiply(direction, 0.7))
         patch = img[int(mid[1]) - 2 : int(mid[1]) + 3, int(mid[0]) - 2 : int(mid[0]) + 3]
         assert (np.abs(patch - color).max(axis=2) < 60).any(), f"no {name} axis at {mid}"
-    labels = [i for i in items if isinstance(i, gl_view.gl.GLTextItem)]
-    assert [label.text for label in labels] == ["x", "y", "z"]
+    assert len(items) == 3  # heads, shafts, labels: three items whatever the axes
+    assert [text for _, text, _ in items[2].labels] == ["x", "y", "z"]
+
+
+def test_labels_are_drawn_centred_on_their_points(make_view):
+    view = make_view(Camera.preset("front", distance=4.0))
+    point = (0.8, 0.0, 0.6)
+    item = view.add_labels([(point, "WWW", "#0000ff")], pixel_size=20)
+    img = grab(view)
+    blue = (img[..., 2] > 150) & (img[..., 0] < 100) & (img[..., 1] < 100)
+    np.testing.assert_allclose(centroid(blue), view.project(point), atol=3)
+    item.set_labels([])
+    assert not ((grab(view)[..., 2] > 150) & (grab(view)[..., 0] < 100)).any()
 
 
 # ------------------------------------------------------------------------------------------
@@ -479,8 +490,8 @@ def test_camera_moves_and_new_poses_never_rebuild_meshes(make_view, monkeypatch)
     monkeypatch.setattr(
         item, "upload_vertex_buffers", counting("upload", item.upload_vertex_buffers)
     )
-    edges = item.edges_item
-    monkeypatch.setattr(edges, "setData", counting("edges", edges.setData))
+    assert item.has_edges
+    monkeypatch.setattr(item, "upload_edges", counting("edges", item.upload_edges))
     drag(view, [(200, 150), (260, 120), (300, 200)])
     QTest.keyClick(view, Qt.Key.Key_7)
     view.set_camera(Camera.preset("front"))

@@ -25,10 +25,11 @@ from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
-from PySide6.QtCore import QEvent, QSize, Qt, Signal
+from PySide6.QtCore import QEvent, QPointF, QRectF, QSize, Qt, Signal
 from PySide6.QtGui import (
     QColor,
     QFont,
+    QFontMetricsF,
     QGuiApplication,
     QMatrix4x4,
     QOffscreenSurface,
@@ -41,7 +42,7 @@ from PySide6.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 from state import i18n
 from state.camera import Camera, CameraDrag, CameraError
 from state.i18n import tr
-from transforms.meshes import Mesh, arrow_matrix, cone, grid_segments
+from transforms.meshes import Mesh, arrow_matrix, combine, cone, grid_segments
 from widgets import style
 
 try:  # PyOpenGL is a dependency, but a broken libGL must not take the whole app down
@@ -53,11 +54,13 @@ try:  # PyOpenGL is a dependency, but a broken libGL must not take the whole app
     _GLBase = gl.GLViewWidget
     _MeshBase = gl.GLMeshItem
     _LineBase = gl.GLLinePlotItem
+    from pyqtgraph.opengl.GLGraphicsItem import GLGraphicsItem as _GraphicsBase
+    from PySide6 import QtOpenGL
 except Exception as exc:  # noqa: BLE001 - any failure to load GL means "no OpenGL"
     gl = GL = shaders = None
     _IMPORT_ERROR = f"{type(exc).__name__}: {exc}"
     _GLBase = QWidget
-    _MeshBase = _LineBase = object
+    _MeshBase = _LineBase = _GraphicsBase = object
 
 __all__ = [
     "QtGLView",
@@ -314,11 +317,37 @@ _GRID_OPTIONS = (
 )
 
 
+_locations: dict[int, dict[str, int]] = {}
+
+
+def _program_locations(program) -> dict[str, int]:
+    """Attribute and uniform locations of a linked program, looked up once (not every frame)."""
+    key = int(program)
+    locs = _locations.get(key)
+    if locs is None:
+        locs = {
+            n: GL.glGetAttribLocation(program, n) for n in ("a_position", "a_normal", "a_color")
+        }
+        locs |= {n: GL.glGetUniformLocation(program, n) for n in ("u_mvp", "u_normal")}
+        _locations[key] = locs
+    return locs
+
+
+def _upload(vbo, arr) -> None:
+    if not vbo.isCreated():
+        vbo.create()
+    vbo.bind()
+    vbo.allocate(arr, arr.nbytes)
+    vbo.release()
+
+
 class QtMeshItem(_MeshBase):
     """A ``transforms.meshes.Mesh`` in a GL view: shaded faces and its outline edges.
 
-    The GPU buffers are built once; :meth:`set_matrix` moves the item (and its edges, a
-    child item) without touching them.
+    The GPU buffers are built once; :meth:`set_matrix` moves the item without touching them.
+    The outline is drawn by the item itself, right after its faces, rather than by a child
+    line item: on software OpenGL every pyqtgraph item costs about a millisecond a frame
+    whatever it draws, and an outline per mesh would double the scene's cost.
     """
 
     def __init__(
@@ -353,22 +382,18 @@ class QtMeshItem(_MeshBase):
         )
         self.mesh = mesh
         self._fixed_colors = fixed
-        self.edges_item = None
-        if edges and len(mesh.edges):
-            if edge_color is None:
-                edge_color = (0.1, 0.1, 0.12, 1.0) if faces else rgba
-            self.edges_item = gl.GLLinePlotItem(
-                parentItem=self,
-                pos=mesh.edge_segments(),
-                mode="lines",
-                color=_rgba(edge_color),
-                width=float(edge_width),
-                antialias=True,
-                glOptions="translucent",
-            )
-            # Children are drawn before their parent at equal depth values; the outline must
-            # come after the faces, or its antialiased fringe is blended with the background.
-            self.edges_item.setDepthValue(1)
+        self._edge_pos = mesh.edge_segments() if edges and len(mesh.edges) else None
+        if edge_color is None:
+            edge_color = (0.1, 0.1, 0.12, 1.0) if faces else rgba
+        self._edge_color = _rgba(edge_color)
+        self._edge_width = float(edge_width)
+        self._edge_vbo = QtOpenGL.QOpenGLBuffer(QtOpenGL.QOpenGLBuffer.Type.VertexBuffer)
+        self._edges_uploaded = False
+        self._vaos: dict = {}
+
+    @property
+    def has_edges(self) -> bool:
+        return self._edge_pos is not None
 
     def set_matrix(self, matrix) -> None:
         """Place the mesh by a 4x4 matrix (column vectors, P' = M·P), relative to its parent."""
@@ -384,6 +409,194 @@ class QtMeshItem(_MeshBase):
             self.opts["meshdata"].setFaceColors(self.mesh.face_colors(rgba).astype(np.float32))
             self.meshDataChanged()
         self.setColor(rgba)
+
+    def set_edge_color(self, color) -> None:
+        self._edge_color = _rgba(color)
+        self.update()
+
+    def upload_edges(self) -> None:
+        _upload(self._edge_vbo, self._edge_pos)
+        self._edges_uploaded = True
+
+    def paint(self):
+        # GLMeshItem.paint, leaner: vertex arrays recorded once in a VAO per program (so a
+        # frame makes a handful of GL calls per mesh, not twenty), and the outline drawn here.
+        self.setupGLState()
+        if dirty := self.parseMeshData():
+            self.upload_vertex_buffers(dirty)
+            self._vaos.clear()
+        if self._edge_pos is not None and not self._edges_uploaded:
+            self.upload_edges()
+        view = self.view()
+        modelview = view.currentModelView()
+        mvp = np.array((view.currentProjection() * modelview).data(), dtype=np.float32)
+        context = QOpenGLContext.currentContext()
+        if self.opts["drawFaces"] and self.vertexes is not None:
+            self._paint_faces(mvp, modelview, context)
+        if self._edge_pos is not None:
+            batch = getattr(view, "_outline_batch", None)
+            if batch is None:  # in a plain GLViewWidget: draw the outline now
+                _OutlinePass.draw(context, [(mvp, self)])
+            else:
+                batch.append((mvp, self))
+
+    def _vao(self, key, record):
+        # A VAO belongs to one context (unlike buffers, it is not shared); Qt destroys it
+        # with its context, when the view is moved to another window, and it is recorded
+        # again here.
+        vao = self._vaos.get(key)
+        if vao is None or not vao.isCreated():
+            vao = QtOpenGL.QOpenGLVertexArrayObject()
+            vao.create()
+            vao.bind()
+            record()
+            vao.release()
+            self._vaos[key] = vao
+        return vao
+
+    def _record_faces(self, locs) -> None:
+        arrays = (
+            ("a_position", self.m_vbo_position, 3),
+            ("a_normal", self.m_vbo_normal if self.normals is not None else None, 3),
+            ("a_color", self.m_vbo_color if self.colors is not None else None, 4),
+        )
+        for name, vbo, size in arrays:
+            if (loc := locs[name]) != -1 and vbo is not None:
+                vbo.bind()
+                GL.glVertexAttribPointer(loc, size, GL.GL_FLOAT, False, 0, None)
+                GL.glEnableVertexAttribArray(loc)
+                vbo.release()
+        if self.faces is not None:
+            self.m_ibo_faces.bind()  # the element buffer is part of the VAO: left bound
+
+    def _paint_faces(self, mvp, modelview, context) -> None:
+        shader = self.shader()
+        program = shader.program(es2_compat=context.hasExtension(b"GL_ARB_ES2_compatibility"))
+        locs = _program_locations(program)
+        vao = self._vao(int(program), lambda: self._record_faces(locs))
+        # Constant attributes are context state, not VAO state: set them every frame.
+        if self.normals is None and locs["a_normal"] != -1:
+            GL.glVertexAttrib3f(locs["a_normal"], 0, 0, 1)
+        if self.colors is None and locs["a_color"] != -1:
+            color = self.opts["color"]
+            GL.glVertexAttrib4f(
+                locs["a_color"], *(color.getRgbF() if isinstance(color, QColor) else color)
+            )
+        vao.bind()
+        with shader:
+            GL.glUniformMatrix4fv(locs["u_mvp"], 1, False, mvp)
+            if locs["u_normal"] != -1:
+                normal = np.array(modelview.normalMatrix().data(), dtype=np.float32)
+                GL.glUniformMatrix3fv(locs["u_normal"], 1, False, normal)
+            if self.faces is None:
+                GL.glDrawArrays(GL.GL_TRIANGLES, 0, int(np.prod(self.vertexes.shape[:-1])))
+            else:
+                GL.glDrawElements(GL.GL_TRIANGLES, self.faces.size, GL.GL_UNSIGNED_INT, None)
+        vao.release()
+
+    def _record_edges(self) -> None:
+        self._edge_vbo.bind()
+        GL.glVertexAttribPointer(0, 3, GL.GL_FLOAT, False, 0, None)
+        GL.glEnableVertexAttribArray(0)
+        self._edge_vbo.release()
+
+
+class _OutlinePass(_GraphicsBase):
+    """Draws the outlines of every QtMeshItem of a view in one go, after all faces.
+
+    Each mesh item queues (its mvp, itself) while it paints its faces; this item, painted
+    after them, sets the line state and the program once and then needs four GL calls per
+    outline instead of fifteen, which is most of what an outline costs on software OpenGL.
+    """
+
+    def __init__(self):
+        super().__init__()
+        self.setDepthValue(400)  # after the meshes, before the grid and the labels
+
+    def paint(self):
+        view = self.view()
+        batch = getattr(view, "_outline_batch", None)
+        if batch:
+            self.draw(QOpenGLContext.currentContext(), batch)
+            batch.clear()
+
+    @staticmethod
+    def draw(context, batch) -> None:
+        program = gl.GLLinePlotItem.getShaderProgram()  # a_position at 0, a_color at 1
+        u_mvp = _program_locations(program)["u_mvp"]
+        GL.glEnable(GL.GL_DEPTH_TEST)
+        GL.glDepthMask(GL.GL_TRUE)
+        GL.glEnable(GL.GL_BLEND)
+        GL.glBlendFuncSeparate(
+            GL.GL_SRC_ALPHA, GL.GL_ONE_MINUS_SRC_ALPHA, GL.GL_ONE, GL.GL_ONE_MINUS_SRC_ALPHA
+        )
+        smooth = not context.isOpenGLES()
+        if smooth:
+            GL.glEnable(GL.GL_LINE_SMOOTH)
+        wide = _wide_lines(context)
+        width = None
+        GL.glUseProgram(program)
+        for mvp, item in batch:
+            vao = item._vao("edges", item._record_edges)
+            if wide and item._edge_width != width:
+                width = item._edge_width
+                GL.glLineWidth(width)
+            vao.bind()
+            GL.glVertexAttrib4f(1, *item._edge_color)
+            GL.glUniformMatrix4fv(u_mvp, 1, False, mvp)
+            GL.glDrawArrays(GL.GL_LINES, 0, len(item._edge_pos))
+        vao.release()
+        GL.glUseProgram(0)
+        if smooth:
+            GL.glDisable(GL.GL_LINE_SMOOTH)
+        GL.glDisable(GL.GL_BLEND)
+        if wide:
+            GL.glLineWidth(1.0)
+
+
+def _wide_lines(context) -> bool:
+    # A forward-compatible core profile rejects any line width but 1.
+    fmt = context.format()
+    return not (
+        fmt.profile() == fmt.OpenGLContextProfile.CoreProfile
+        and not fmt.testOption(fmt.FormatOption.DeprecatedFunctions)
+    )
+
+
+class _LabelsItem(_GraphicsBase):
+    """Texts at 3D points, painted with one QPainter after the scene (GLTextItem opens a
+    painter per text, which costs a millisecond each on software OpenGL)."""
+
+    def __init__(self, font: QFont):
+        super().__init__()
+        self.font = font
+        self.labels: list[tuple[np.ndarray, str, QColor]] = []
+        self.setDepthValue(1000)  # painted last, so no mesh hides a label
+
+    def set_labels(self, labels) -> None:
+        self.labels = [(np.asarray(p, dtype=np.float64), str(t), QColor(c)) for p, t, c in labels]
+        self.update()
+
+    def paint(self):
+        view = self.view()
+        if not self.labels or view is None:
+            return
+        rect = QRectF(view.rect())
+        to_pixels = QMatrix4x4()
+        to_pixels.viewport(rect.left(), rect.bottom(), rect.width(), -rect.height())
+        project = to_pixels * self.mvpMatrix()
+        metrics = QFontMetricsF(self.font)
+        painter = QPainter(view)
+        try:
+            painter.setRenderHint(QPainter.RenderHint.TextAntialiasing)
+            painter.setFont(self.font)
+            for pos, text, color in self.labels:
+                p = project.map(QVector3D(*pos.tolist())).toPointF()
+                box = metrics.tightBoundingRect(text)
+                painter.setPen(color)
+                painter.drawText(QPointF(p.x() - box.width() / 2, p.y() + box.height() / 2), text)
+        finally:
+            painter.end()
 
 
 class _GridItem(_LineBase):
@@ -435,7 +648,6 @@ class QtGLView(_GLBase):
         self._grid = None
         self._grid_spec = (10.0, 1.0)
         self._axes_length = 0.0
-        self._axis_labels: list = []
         super().__init__(parent)
         self.setObjectName("glView")
         self.setAccessibleName(tr("3D view"))
@@ -451,6 +663,9 @@ class QtGLView(_GLBase):
         self.setMinimumSize(160, 120)
         self._apply_palette()
         self._sync_opts()
+        self._outline_batch: list = []
+        self._outline_pass = _OutlinePass()
+        self.addItem(self._outline_pass)
         self._ready = True
 
     # -- the camera ------------------------------------------------------------------------
@@ -708,6 +923,14 @@ class QtGLView(_GLBase):
         self._overlay = paint
         self.update()
 
+    def paint(self, *, region, viewport, useItemNames=False):  # noqa: N803
+        self._outline_batch.clear()  # what an interrupted frame left
+        super().paint(region=region, viewport=viewport, useItemNames=useItemNames)
+
+    def clear(self):
+        super().clear()
+        self.addItem(self._outline_pass)
+
     def paintGL(self):  # noqa: N802
         super().paintGL()
         if self._overlay is None:
@@ -754,8 +977,12 @@ class QtGLView(_GLBase):
         return grid
 
     def add_axes(self, length: float = 1.5, labels: bool = True) -> list:
-        """The world axes x, y, z from the origin: red, green and blue arrows, labelled."""
-        items = []
+        """The world axes x, y, z from the origin: red, green and blue arrows, labelled.
+
+        Three items whatever the axes: the heads (one mesh), the shafts (one line item, of a
+        fixed pixel width: a cylinder thin enough to look like an axis breaks up in a small
+        view) and the labels.
+        """
         self._axes_length = float(length)
         if self._grid is not None:  # open the grid where the axes lie
             self._grid.setData(
@@ -763,42 +990,49 @@ class QtGLView(_GLBase):
             )
         head_length = 0.1 * length
         head = cone(0.035 * length, head_length)
-        font = QFont(self.font())
-        font.setPixelSize(15)
-        font.setBold(True)
-        for name, direction in (("x", (1, 0, 0)), ("y", (0, 1, 0)), ("z", (0, 0, 1))):
-            axis = np.asarray(direction, dtype=np.float64)
-            item = self.add_mesh(head, AXIS_COLORS[name], edges=False)
-            item.set_matrix(
-                arrow_matrix(axis * (length - head_length), axis * head_length, head_length)
-            )
-            items.append(item)
-            # The shaft is a line of fixed pixel width: a cylinder thin enough to look like an
-            # axis is thinner than a pixel in a small view and breaks up.
-            shaft = gl.GLLinePlotItem(
-                pos=np.array([(0.0, 0.0, 0.0), axis * (length - 0.5 * head_length)]),
-                mode="lines",
-                color=_rgba(AXIS_COLORS[name]),
-                width=2.5,
-                antialias=True,
-                glOptions="translucent",
-            )
-            shaft.setDepthValue(1)
-            self.addItem(shaft)
-            items.append(shaft)
-            if labels:
-                text = gl.GLTextItem(
-                    pos=np.multiply(direction, length * 1.1),
-                    text=name,
-                    color=QColor(AXIS_COLORS[name]),
-                    font=font,
-                    alignment=Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignVCenter,
+        axes = np.eye(3)
+        colors = [_rgba(AXIS_COLORS[n]) for n in "xyz"]
+        heads = combine(
+            [
+                (
+                    head.transformed(
+                        arrow_matrix(a * (length - head_length), a * head_length, head_length)
+                    ),
+                    n,
+                    c,
                 )
-                text.setDepthValue(1000)  # painted last, so no mesh hides the name of an axis
-                self.addItem(text)
-                self._axis_labels.append(text)
-                items.append(text)
+                for a, n, c in zip(axes, "xyz", colors)
+            ],
+            name="axis heads",
+        )
+        items = [self.add_mesh(heads, colors[0], edges=False)]
+        shafts = gl.GLLinePlotItem(
+            pos=np.concatenate([[np.zeros(3), a * (length - 0.5 * head_length)] for a in axes]),
+            color=np.repeat(np.array(colors, dtype=np.float32), 2, axis=0),
+            mode="lines",
+            width=2.5,
+            antialias=True,
+            glOptions="translucent",
+        )
+        self.addItem(shafts)
+        items.append(shafts)
+        if labels:
+            text = self.add_labels(
+                [(a * length * 1.1, n, AXIS_COLORS[n]) for a, n in zip(axes, "xyz")]
+            )
+            items.append(text)
         return items
+
+    def add_labels(self, labels, pixel_size: int = 15, bold: bool = True):
+        """Texts centred on 3D points, drawn over the scene: ``labels`` are (point, text,
+        colour) triples. Returns the item; ``item.set_labels(...)`` changes them."""
+        font = QFont(self.font())
+        font.setPixelSize(pixel_size)
+        font.setBold(bold)
+        item = _LabelsItem(font)
+        item.set_labels(labels)
+        self.addItem(item)
+        return item
 
     def add_mesh(
         self,
