@@ -586,8 +586,9 @@ def ring(radius=1.0, tube=0.05, segments: int = 96, sides: int = 12) -> Mesh:
     """A torus about the z axis (lying in the xy-plane): a gimbal ring.
 
     ``radius`` from the axis to the centre of the tube, ``tube`` the tube's radius;
-    ``segments`` around the axis, ``sides`` around the tube. Its edges are four circles (the
-    outer and inner rims, the top and bottom) when ``sides`` is a multiple of 4, else two.
+    ``segments`` around the axis, ``sides`` around the tube. Its edges are its outer and
+    inner rims in the ring's plane (the outline seen face-on); more lines along a tube this
+    thin only read as noise.
     """
     radius = finite_scalar(radius, "the ring radius")
     tube = finite_scalar(tube, "the tube radius")
@@ -615,7 +616,7 @@ def ring(radius=1.0, tube=0.05, segments: int = 96, sides: int = 12) -> Mesh:
         return (ii % segments) * sides + (jj % sides)
 
     faces = _quads(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1))
-    rims = [0, sides // 4, sides // 2, 3 * sides // 4] if sides % 4 == 0 else [0, sides // 2]
+    rims = [0, sides // 2] if sides % 2 == 0 else [0]
     edges = np.concatenate(
         [
             np.stack([at(np.arange(segments), r), at(np.arange(segments) + 1, r)], axis=1)

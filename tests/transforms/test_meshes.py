@@ -163,9 +163,10 @@ def test_ring_and_sphere_sizes_and_outline():
     np.testing.assert_allclose(lo, [-2.1, -2.1, -0.1], atol=1e-3)
     assert r.smooth
     assert len(r.faces) == 2 * 96 * 12
-    assert len(r.edges) == 4 * 96  # outer, top, inner, bottom rims
+    assert len(r.edges) == 2 * 96  # the outer and inner rims
     radii = np.linalg.norm(r.vertices[r.edges.ravel()][:, :2], axis=1)
-    assert set(np.round(radii, 6)) <= {1.9, 2.0, 2.1}
+    assert set(np.round(radii, 6)) == {1.9, 2.1}
+    np.testing.assert_allclose(r.vertices[r.edges.ravel()][:, 2], 0, atol=1e-15)
     assert r.signed_volume() == pytest.approx(2 * math.pi**2 * 2.0 * 0.1**2, rel=0.05)
 
     s = M.sphere(1.5, segments=24, rings=12)
@@ -301,3 +302,18 @@ def test_grid_segments_leave_room_for_the_axes():
 def test_bad_arguments_are_clear_errors(call):
     with pytest.raises(TransformError):
         call()
+
+
+def test_combine_joins_meshes_into_groups_with_colours():
+    a = M.cone(0.1, 0.2)
+    b = a.transformed(m3.translate3d(1, 0, 0))
+    both = M.combine([(a, "x", (1, 0, 0, 1)), (b, "y", None)], name="heads")
+    assert both.name == "heads" and both.groups == ("x", "y")
+    assert len(both.faces) == 2 * len(a.faces) and len(both.edges) == 2 * len(a.edges)
+    assert both.is_closed()
+    assert both.signed_volume() == pytest.approx(2 * a.signed_volume())
+    colors = both.face_colors((0, 0, 1))
+    np.testing.assert_allclose(colors[both.group_faces("x")], [[1, 0, 0, 1]] * len(a.faces))
+    np.testing.assert_allclose(colors[both.group_faces("y")], [[0, 0, 1, 1]] * len(a.faces))
+    with pytest.raises(TransformError, match="nothing to combine"):
+        M.combine([])

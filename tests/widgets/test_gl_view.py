@@ -7,6 +7,7 @@ default, and CI) they all run.
 
 from __future__ import annotations
 
+import gc
 import math
 import os
 import subprocess
@@ -15,10 +16,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import shiboken6
 from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QColor, QGuiApplication, QImage, QVector3D, QWheelEvent
 from PySide6.QtTest import QTest
-from PySide6.QtWidgets import QApplication
+from PySide6.QtWidgets import QApplication, QVBoxLayout, QWidget
 
 from state import i18n
 from state.camera import Camera, CameraDrag
@@ -62,8 +64,9 @@ def make_view(qtbot):
 
     yield make
     for view in views:  # pyqtgraph caches shaders per process: never leave a view behind
-        view.close()
-        view.deleteLater()
+        if shiboken6.isValid(view):  # a view inside a closed window went with it
+            view.close()
+            view.deleteLater()
     QApplication.processEvents()
 
 
@@ -511,3 +514,104 @@ def test_accessible_names_and_shortcut_rows(make_view):
     assert ("Reset the view", "Home") in rows
     i18n.set_language("cs")
     assert ("Výchozí pohled", "Home") in view.shortcut_rows()
+
+
+def test_a_view_moved_to_another_window_still_draws(make_view, qtbot):
+    # Qt gives a QOpenGLWidget a new context when it moves to another top-level window; the
+    # vertex arrays recorded in the old one are gone and must be recorded again.
+    view = make_view(Camera.preset("front", distance=4.0, projection="orthographic"))
+    view.add_mesh(meshes.unit_cube(), RED, edge_color=(0, 0, 0, 1))
+    assert reddish(grab(view)).sum() > 2000
+    window = QWidget()
+    qtbot.addWidget(window)
+    layout = QVBoxLayout(window)
+    layout.setContentsMargins(0, 0, 0, 0)
+    layout.addWidget(view)
+    window.resize(W, H)
+    window.show()
+    qtbot.waitExposed(window)
+    img = grab(view)
+    assert reddish(img).sum() > 2000
+    assert (img.max(axis=2) < 90).sum() > 100  # and its outline
+
+
+def test_an_item_rides_on_its_parent(make_view):
+    # A gimbal: the inner ring is a child of the outer one and moves with it.
+    view = make_view(Camera.preset("top", distance=6.0, projection="orthographic"))
+    outer = view.add_mesh(meshes.ring(1.5, 0.08), (0.5, 0.5, 0.5, 1.0), edges=False)
+    small = meshes.unit_cube(centered=True).transformed(m3.scale3d(0.4, 0.4, 0.4))
+    inner = view.add_mesh(small, RED, edges=False, parent=outer, matrix=m3.translate3d(1, 0, 0))
+    assert inner not in view.items  # drawn through its parent
+    before = centroid(reddish(grab(view)))
+    np.testing.assert_allclose(before, view.project([1, 0, 0]), atol=2)
+    outer.set_matrix(m3.rotate_z(math.pi / 2))  # the child's (1, 0, 0) goes to (0, 1, 0)
+    after = centroid(reddish(grab(view)))
+    np.testing.assert_allclose(after, view.project([0, 1, 0]), atol=2)
+
+
+def test_a_mirrored_mesh_is_lit_like_the_original(make_view):
+    # The normal matrix of a mirror flips the normals with the faces, so the mirror image of
+    # a lit side is as bright as the side itself.
+    view = make_view(Camera.preset("front", distance=5.0, projection="orthographic"))
+    cube = meshes.unit_cube(centered=True)
+    view.add_mesh(cube, (0.8, 0.8, 0.8, 1.0), edges=False, matrix=m3.translate3d(-1, 0, 0))
+    view.add_mesh(
+        cube,
+        (0.8, 0.8, 0.8, 1.0),
+        edges=False,
+        matrix=m3.translate3d(1, 0, 0) @ m3.scale3d(1, -1, 1),
+    )
+    img = grab(view)
+    left, right = view.project([-1, 0, 0]), view.project([1, 0, 0])
+    a = img[int(left[1]), int(left[0])]
+    b = img[int(right[1]), int(right[0])]
+    np.testing.assert_allclose(a, b, atol=3)
+    assert a.min() > 100  # lit, not the dark inside
+
+
+def test_an_item_moved_to_another_view_still_draws(make_view):
+    # The two views have two contexts: buffers are shared between them, vertex arrays not.
+    first = make_view(Camera.preset("front", distance=4.0, projection="orthographic"))
+    item = first.add_mesh(meshes.unit_cube(), RED, edge_color=(0, 0, 0, 1))
+    assert reddish(grab(first)).sum() > 2000
+    second = make_view(Camera.preset("front", distance=4.0, projection="orthographic"))
+    assert second.context() is not first.context()
+    first.removeItem(item)
+    second.addItem(item)
+    img = grab(second)
+    assert reddish(img).sum() > 2000
+    assert (img.max(axis=2) < 90).sum() > 100  # its outline too
+    assert not reddish(grab(first)).any()
+
+
+def test_no_garbage_collection_while_a_view_paints(make_view, qtbot):
+    # Items and views hold each other in cycles, so a view dropped without deleteLater() is
+    # freed by the cyclic garbage collector, whenever that runs. Its destructor makes its own
+    # GL context current; in the middle of another view's frame that would leave the frame
+    # with no context at all (errors for every item, then a crash in the driver). So the
+    # collector is off while a QtGLView paints, and the dropped view goes between frames.
+    needs_gl()
+    old = QtGLView(Camera())
+    old.resize(200, 150)
+    ring = old.add_mesh(meshes.ring(1.0, 0.05), RED)
+    old.add_mesh(meshes.unit_cube(), GREEN, parent=ring)
+    old.show()
+    qtbot.waitExposed(old)
+    grab(old)
+    old.close()
+    del old, ring
+    view = make_view(Camera.preset("front", distance=4.0, projection="orthographic"))
+    view.add_mesh(meshes.unit_cube(), RED)
+    seen = []
+
+    class Probe(gl_view.gl.GLGraphicsItem.GLGraphicsItem):
+        def paint(self):
+            seen.append(gc.isenabled())
+
+    view.addItem(Probe())
+    assert gc.isenabled()
+    img = grab(view)
+    assert seen == [False] and gc.isenabled()
+    assert reddish(img).sum() > 2000
+    gc.collect()  # between frames: harmless
+    assert reddish(grab(view)).sum() > 2000

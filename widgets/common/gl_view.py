@@ -19,6 +19,7 @@ platform prints warnings and its grabs come back empty, so never do it there.
 
 from __future__ import annotations
 
+import gc
 import logging
 import math
 from collections.abc import Callable
@@ -294,6 +295,9 @@ def _face_options(opaque: bool) -> dict:
     if opaque:
         opts[GL.GL_BLEND] = False
     else:
+        # A see-through surface leaves no depth, so what lies behind it stays visible (the
+        # item also paints after the opaque ones; QtMeshItem.paint turns writes back on).
+        opts["glDepthMask"] = (GL.GL_FALSE,)
         opts[GL.GL_BLEND] = True
         opts["glBlendFuncSeparate"] = (
             GL.GL_SRC_ALPHA,
@@ -382,9 +386,13 @@ class QtMeshItem(_MeshBase):
         )
         self.mesh = mesh
         self._fixed_colors = fixed
+        if rgba[3] < 1.0:
+            self.setDepthValue(100)  # after the opaque meshes, before outlines and grid
         self._edge_pos = mesh.edge_segments() if edges and len(mesh.edges) else None
         if edge_color is None:
-            edge_color = (0.1, 0.1, 0.12, 1.0) if faces else rgba
+            # A dark shade of the face: it outlines as well as black and is quieter on
+            # curved things with many edges (a ring's rims).
+            edge_color = (*(0.3 * c for c in rgba[:3]), 1.0) if faces else rgba
         self._edge_color = _rgba(edge_color)
         self._edge_width = float(edge_width)
         self._edge_vbo = QtOpenGL.QOpenGLBuffer(QtOpenGL.QOpenGLBuffer.Type.VertexBuffer)
@@ -433,6 +441,7 @@ class QtMeshItem(_MeshBase):
         context = QOpenGLContext.currentContext()
         if self.opts["drawFaces"] and self.vertexes is not None:
             self._paint_faces(mvp, modelview, context)
+            GL.glDepthMask(GL.GL_TRUE)  # a see-through surface turned it off
         if self._edge_pos is not None:
             batch = getattr(view, "_outline_batch", None)
             if batch is None:  # in a plain GLViewWidget: draw the outline now
@@ -441,9 +450,9 @@ class QtMeshItem(_MeshBase):
                 batch.append((mvp, self))
 
     def _vao(self, key, record):
-        # A VAO belongs to one context (unlike buffers, it is not shared); Qt destroys it
-        # with its context, when the view is moved to another window, and it is recorded
-        # again here.
+        # A VAO belongs to one context (unlike buffers, it is not shared between views): one
+        # per context, recorded again when Qt has destroyed it with its context.
+        key = (key, id(QOpenGLContext.currentContext()))
         vao = self._vaos.get(key)
         if vao is None or not vao.isCreated():
             vao = QtOpenGL.QOpenGLVertexArrayObject()
@@ -932,9 +941,21 @@ class QtGLView(_GLBase):
         self.addItem(self._outline_pass)
 
     def paintGL(self):  # noqa: N802
-        super().paintGL()
-        if self._overlay is None:
-            return
+        # No cyclic garbage collection while this view's context is current: pyqtgraph's items
+        # and their views hold each other in cycles, and a dropped GL view collected in the
+        # middle of this frame would make its own context current to clean up and leave this
+        # frame with none (errors for every item, then a crash in the driver).
+        collecting = gc.isenabled()
+        gc.disable()
+        try:
+            super().paintGL()
+            if self._overlay is not None:
+                self._paint_overlay()
+        finally:
+            if collecting:
+                gc.enable()
+
+    def _paint_overlay(self) -> None:
         painter = QPainter(self)
         try:
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
