@@ -89,13 +89,22 @@ def build_main_window(args, *, lessons: bool = True):
         install_lesson_player(window)
     else:
         _reserve_lesson_dock(window)
-    stack = getattr(args, "stack", None)
-    if stack:
-        window.open_stack_text(stack)
+    apply_command_line(window, args)
     path = getattr(args, "open", None)
     if path:
         window.open_file(path)
     return window
+
+
+def apply_command_line(window, args) -> None:
+    """``--lab`` and the lab's own options (``--stack`` ...); ValueError with one clear line."""
+    from state.labs import cli_lab
+
+    lab_id = cli_lab(getattr(args, "lab", None), args)
+    if lab_id is None:
+        return
+    lab = window.show_lab(lab_id)
+    lab.apply_cli(args)
 
 
 # As widgets.lessons.player has them; not imported from there, because that import (and
