@@ -50,7 +50,7 @@ def figures(n: int = 100, timeout: float = 900.0) -> list[dict]:
     from pyvirtualdisplay import Display
 
     # manage_global_env=False: this process keeps its own DISPLAY; only the child uses Xvfb.
-    display = Display(visible=False, size=(1920, 1080), color_depth=24, manage_global_env=False)
+    display = Display(visible=False, size=(1700, 1300), color_depth=24, manage_global_env=False)
     try:
         display.start()
     except Exception as exc:  # noqa: BLE001 - no Xvfb here: say so and go on
@@ -197,10 +197,14 @@ def _measure(n: int) -> None:
         for item, m in zip(our_items, ms):
             item.set_matrix(m)
 
+    mpl, mpl_update = _matplotlib(f_mesh, colors, versions)
+
     floor.move(0, 0)
     ours.move(820, 0)
+    mpl.move(0, 660)  # three windows side by side, none over another
     floor.show()
     ours.show()
+    mpl.show()
 
     def settle(seconds=0.2):
         end = time.perf_counter() + seconds
@@ -214,8 +218,9 @@ def _measure(n: int) -> None:
     if shots:
         floor.grabFramebuffer().save(os.path.join(shots, "bench-floor.png"))
         ours.grabFramebuffer().save(os.path.join(shots, "bench-ours.png"))
+        mpl.grab().save(os.path.join(shots, "bench-mplot3d.png"))
 
-    def wait_painted(view, before, timeout=2.0) -> bool:
+    def wait_painted(view, before, timeout=5.0) -> bool:
         end = time.perf_counter() + timeout
         while view.painted <= before:
             if time.perf_counter() > end:
@@ -258,6 +263,7 @@ def _measure(n: int) -> None:
         "our repaint": (ours, lambda i: ours.update()),
         "our orbit": (ours, orbit(ours)),
         "floor orbit": (floor, orbit(floor)),
+        "mplot3d edit": (mpl, mpl_update),
     }
     samples = {name: [] for name in sides}
     misses = dict.fromkeys(sides, 0)
@@ -272,6 +278,10 @@ def _measure(n: int) -> None:
                 misses[name] += 1
             elif i >= 5:  # the first few warm caches up
                 samples[name].append(time.perf_counter() - t0)
+            # Let the X server finish this side's image (matplotlib's is a large one) before
+            # the next side's clock starts.
+            app.sync()
+            settle(0.03 if view is mpl else 0.005)
     for view in (ours, floor):
         mouse(view, QEvent.Type.MouseButtonRelease, 400, 300, Qt.MouseButton.NoButton)
 
@@ -279,15 +289,14 @@ def _measure(n: int) -> None:
     gl_renderer = GL.glGetString(GL.GL_RENDERER).decode(errors="replace")
     ours.doneCurrent()
     sizes = f"floor {floor.width()}×{floor.height()}, ours {ours.width()}×{ours.height()}"
-    floor.close()
-    ours.close()
+    size = f"{mpl.width()}×{mpl.height()}"
+    for w in (floor, ours, mpl):
+        w.close()
     settle(0.1)
-
-    mpl_samples, mpl_size, misses["mplot3d"] = _matplotlib(app, f_mesh, colors, versions, n, settle)
 
     a, b = _median_ms(samples["floor edit"]), _median_ms(samples["our edit"])
     p, c = _median_ms(samples["floor repaint"]), _median_ms(samples["our orbit"])
-    e, d = _median_ms(samples["floor orbit"]), _median_ms(mpl_samples)
+    e, d = _median_ms(samples["floor orbit"]), _median_ms(samples["mplot3d edit"])
     r = _median_ms(samples["our repaint"])
     _emit({"name": "gl_floor_edit", "text": f"{a:.2f} ms (bare GLViewWidget, 10 setTransform)"})
     _emit(_ratio_row("gl_edit_vs_floor", b, a, 1.3))
@@ -312,13 +321,13 @@ def _measure(n: int) -> None:
     )
     _emit(_ratio_row("gl_edit_vs_mplot3d", b, d, 0.4))
     note = (
-        f"    ({sizes}, mplot3d {mpl_size}; 11 letter-F meshes of {len(f_mesh.faces)} "
+        f"    ({sizes}, mplot3d {size}; 11 letter-F meshes of {len(f_mesh.faces)} "
         f"triangles; {gl_renderer}; median of {n})"
     )
     _emit({"name": "", "text": note})
     missed = {k: v for k, v in misses.items() if v}
     if missed:
-        _emit({"name": "", "text": f"    WARNING: no paint within 2 s: {missed}"})
+        _emit({"name": "", "text": f"    WARNING: no paint within 5 s: {missed}"})
 
 
 def _ratio_row(name: str, ours: float, peer: float, goal: float) -> dict:
@@ -332,12 +341,14 @@ def _ratio_row(name: str, ours: float, peer: float, goal: float) -> dict:
     }
 
 
-def _matplotlib(app, mesh, colors, versions, n, settle):
+def _matplotlib(mesh, colors, versions):
+    """The peer: mplot3d in a FigureCanvasQTAgg 800×600, one Poly3DCollection of all the
+    triangles. Returns the canvas (with a ``painted`` count) and its ``update(i)``."""
     import numpy as np
     from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
     from matplotlib.figure import Figure
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-    from PySide6.QtCore import QEvent, QObject
+    from PySide6.QtCore import QEvent
 
     from transforms import homogeneous
 
@@ -358,47 +369,27 @@ def _matplotlib(app, mesh, colors, versions, n, settle):
         linewidths=0.5,
     )
     ax.add_collection3d(collection)
-    canvas = FigureCanvasQTAgg(fig)
-    canvas.resize(800, 600)
 
-    class Counter(QObject):
+    class Canvas(FigureCanvasQTAgg):
         painted = 0
 
-        def eventFilter(self, obj, event):  # noqa: N802
-            if event.type() == QEvent.Type.Paint:
+        def event(self, ev):
+            if ev.type() == QEvent.Type.Paint:
                 self.painted += 1
-            return False
+            return super().event(ev)
 
-    counter = Counter()
-    canvas.installEventFilter(counter)
+    canvas = Canvas(fig)
+    canvas.resize(800, 600)
 
     def update(i):
+        # The vertices are moved on the CPU: matplotlib has no item transforms.
         ms = versions[i % 2] + [np.eye(4)]
         tris = [homogeneous.transform_points(m, mesh.vertices)[mesh.faces] for m in ms]
         collection.set_verts(np.concatenate(tris))
         canvas.draw()
 
     update(0)
-    canvas.show()
-    settle(0.5)
-    shots = os.environ.get("GLBENCH_SHOTS")
-    if shots:
-        canvas.grab().save(os.path.join(shots, "bench-mplot3d.png"))
-    samples, misses = [], 0
-    for i in range(n + 3):
-        before = counter.painted
-        t0 = time.perf_counter()
-        update(i)
-        end = time.perf_counter() + 5.0
-        while counter.painted <= before and time.perf_counter() < end:
-            app.processEvents()
-        if counter.painted <= before:
-            misses += 1
-        elif i >= 3:
-            samples.append(time.perf_counter() - t0)
-    size = f"{canvas.width()}×{canvas.height()}"
-    canvas.close()
-    return samples, size, misses
+    return canvas, update
 
 
 def _print(rows: list[dict]) -> None:
