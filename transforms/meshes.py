@@ -27,6 +27,7 @@ from transforms.errors import TransformError, finite_matrix, finite_scalar, fini
 from transforms.quaternion import from_axis_angle, to_matrix4
 
 __all__ = [
+    "CREASE_DEG",
     "RGBA",
     "Mesh",
     "airplane",
@@ -35,6 +36,7 @@ __all__ = [
     "combine",
     "cone",
     "extrude",
+    "feature_edges",
     "grid_segments",
     "letter_f",
     "ring",
