@@ -283,7 +283,7 @@ def test_palette_lists_the_lecture_blocks_with_icons_and_formula_tooltips(qtbot,
     assert palette.accessibleName()
     texts_ = [palette.item(i).data(QtPalette.TextRole) for i in range(palette.count())]
     assert texts_ == [e.text for e in PALETTE_2D]
-    assert {"Ref(0)", "Ref(90deg)", "Ref(30deg)", "M(1, 0, 0, 0, 1, 0)", "R(90deg, 3, 2)"} <= set(
+    assert {"Ref(0)", "Ref(90deg)", "Ref(30deg)", "M(1, 0, 0, 0, 1, 0)", "R(45deg, 1, 1)"} <= set(
         texts_
     )
     for i in range(palette.count()):
@@ -311,7 +311,7 @@ def test_enter_and_double_click_append_one_undoable_block(qtbot, wb):
     with qtbot.waitSignal(palette.block_appended) as appended:
         key(palette, Qt.Key.Key_Return)
     assert appended.args == [3]
-    assert texts(wb)[-1] == "Sh(1.5, 0)"
+    assert texts(wb)[-1] == "Sh(0.5, 0)"
     item = palette.item(rows["mirror_y"])
     where = palette.visualItemRect(item).center()
     no = Qt.KeyboardModifier.NoModifier
@@ -795,7 +795,10 @@ def test_absurd_magnitudes_are_refused_with_a_reason(editor, wb, block_text, nam
         field.setText(bad)
         field.returnPressed.emit()
         assert wb.stack.blocks[0] == good, bad
-        assert pane.error_text(name) == "too large to draw; use a value up to 1e12"
+        # The document refuses it (as it refuses the stack text and --stack), naming the value.
+        assert pane.error_text(name) == (
+            f"{name} of {good.kind} is too large to draw; use a value up to 1e12"
+        )
     field.setText(limit_ok)
     field.returnPressed.emit()
     assert abs(wb.stack.blocks[0].params[pane.names().index(name)]) == 1e12
@@ -815,7 +818,7 @@ def test_an_angle_has_no_magnitude_limit_and_the_reason_is_translated(qtbot, cze
     editor.block_editor.field("dx").setText("1e13")
     editor.block_editor.field("dx").returnPressed.emit()
     assert editor.block_editor.error_text("dx") == (
-        "příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"
+        "dx bloku T je příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"
     )
     assert wb.stack.blocks[1].params[0] == 3.0
 
