@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from transforms.errors import TransformError, finite_vector
-from transforms.quaternion import from_matrix
+from transforms.quaternion import from_axis_angle, from_matrix, qmul
 
 __all__ = [
     "LOCK_TOL",
@@ -38,6 +38,7 @@ __all__ = [
     "EulerAngles",
     "describe_ranges",
     "euler_to_matrix",
+    "euler_to_quaternion",
     "is_intrinsic",
     "is_tait_bryan",
     "matrix_to_euler",
@@ -133,6 +134,22 @@ def euler_to_matrix(seq: str, angles) -> np.ndarray:
     if s.isupper():
         return m[0] @ m[1] @ m[2]
     return m[2] @ m[1] @ m[0]
+
+
+def euler_to_quaternion(seq: str, angles) -> np.ndarray:
+    """The unit quaternion (w, x, y, z) of the Euler angles (radians): the product of the three
+    elementary quaternions in the order of :func:`euler_to_matrix`, so its matrix is that one.
+
+    Not reduced to w >= 0: E(ZYX, 360°, 0, 0) gives −1, the full turn the angles describe
+    (the same rotation as +1).
+    """
+    s = _check_seq(seq)
+    a = _angles(angles)
+    axes = [np.eye(3)[_AXIS[c]] for c in s.upper()]
+    q = [from_axis_angle(axis, float(v)) for axis, v in zip(axes, a, strict=True)]
+    if s.isupper():
+        return qmul(qmul(q[0], q[1]), q[2])
+    return qmul(qmul(q[2], q[1]), q[0])
 
 
 def _angles(angles) -> np.ndarray:

@@ -10,10 +10,10 @@ non-zero multiple of a unit quaternion gives the same rotation; the algebra (:fu
 :func:`conjugate`, ...) never normalises.
 
 Generic elements: :func:`qmul`, :func:`qmul_sv`, :func:`conjugate`, :func:`compose`,
-:func:`rotate_vector` and :func:`rotate_vector_naive` also accept sequences whose elements are
-not plain numbers (for example :class:`transforms.opcount.Counted`, or symbols). They then run
-the very same formulas on those elements, skip validation and normalisation (the caller
-promises a unit quaternion) and return a tuple. That is how ``opcount`` counts the operations
+:func:`to_matrix`, :func:`rotate_vector` and :func:`rotate_vector_naive` also accept sequences
+whose elements are not plain numbers (for example :class:`transforms.opcount.Counted`, or
+symbols). They then run the very same formulas on those elements, skip validation and
+normalisation (the caller promises a unit quaternion) and return tuples. That is how ``opcount`` counts the operations
 of the code the app really runs, instead of a copy of it.
 """
 
@@ -47,6 +47,7 @@ __all__ = [
     "rotate_vector",
     "rotate_vector_naive",
     "slerp",
+    "slerp_unflipped",
     "to_axis_angle",
     "to_matrix",
     "to_matrix4",
@@ -270,21 +271,32 @@ def to_axis_angle(q) -> tuple[np.ndarray, float]:
     return axis / math.hypot(*axis.tolist()), angle
 
 
+def _matrix_kernel(w, x, y, z):
+    # The doublings first (tx = 2x, ...), then nine products: 12 multiplications and 12
+    # additions, the count the lecture quotes. Bit for bit the same numbers as the entries
+    # written 2(xy − wz): scaling by 2 is exact in binary floating point.
+    tx, ty, tz = 2 * x, 2 * y, 2 * z
+    twx, twy, twz = tx * w, ty * w, tz * w
+    txx, txy, txz = tx * x, ty * x, tz * x
+    tyy, tyz, tzz = ty * y, tz * y, tz * z
+    return (
+        (1 - (tyy + tzz), txy - twz, txz + twy),
+        (txy + twz, 1 - (txx + tzz), tyz - twx),
+        (txz - twy, tyz + twx, 1 - (txx + tyy)),
+    )
+
+
 def to_matrix(q) -> np.ndarray:
     """The 3x3 rotation matrix of q for column vectors (P' = R·P), equal to ``glm.mat3_cast``.
 
     Row 0 is (1 − 2y² − 2z², 2xy − 2wz, 2xz + 2wy). The lecture's slide prints the transpose
     (erratum 4, see :func:`to_matrix_slide`). q is normalised first, so the result is a rotation
-    for any non-zero q (``glm.mat3_cast`` assumes a unit quaternion and does not).
+    for any non-zero q (``glm.mat3_cast`` assumes a unit quaternion and does not). Generic
+    elements give nested tuples (rows).
     """
-    w, x, y, z = normalize(q).tolist()
-    return np.array(
-        [
-            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
-            [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
-            [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
-        ]
-    )
+    if _is_generic(q):
+        return _matrix_kernel(*_parts(q)[0])
+    return np.array(_matrix_kernel(*normalize(q).tolist()))
 
 
 def to_matrix4(q) -> np.ndarray:
@@ -403,7 +415,7 @@ def _first_nonzero_negative(v) -> bool:
 
 def _rotate_kernel(w, x, y, z, vx, vy, vz):
     # v' = v + 2w(u×v) + 2u×(u×v) written as v + w·t + u×t with t = 2(u×v): 18 multiplications
-    # (the 2 counts) and 12 additions, against 32 and 27 for two full products q·v·q*.
+    # (the 2 counts) and 12 additions, against 24 and 18 for q·v·q* written out.
     tx = 2 * (y * vz - z * vy)
     ty = 2 * (z * vx - x * vz)
     tz = 2 * (x * vy - y * vx)
@@ -461,20 +473,36 @@ def rotate_vector(q, v):
     return _pack(out, generic)
 
 
+def _rotate_literal_kernel(w, x, y, z, vx, vy, vz):
+    # p = q·v with v = 0 + vx·i + vy·j + vz·k: the products with v's zero real part are left
+    # out (they are 0), 12 multiplications and 9 additions (one is the sign of p's real part).
+    pw = -x * vx - y * vy - z * vz
+    px = w * vx + y * vz - z * vy
+    py = w * vy + z * vx - x * vz
+    pz = w * vz + x * vy - y * vx
+    # p·q* with q* = (w, −x, −y, −z) folded into the signs; only the vector part, since the
+    # real part of q·v·q* is 0 for a pure v: 12 multiplications and 9 additions.
+    return (
+        px * w - pw * x - py * z + pz * y,
+        py * w - pw * y - pz * x + px * z,
+        pz * w - pw * z - px * y + py * x,
+    )
+
+
 def rotate_vector_naive(q, v):
     """q·v·q* computed literally as two quaternion products, v = 0 + v0·i + v1·j + v2·k.
 
     The same result as :func:`rotate_vector` (q normalised first); kept to show and count the
-    textbook form. Only one vector (3,) at a time.
+    textbook form. Written out fairly: no product with v's zero real part, no real part of the
+    result (it is 0), the conjugate's signs folded into the second product (24 multiplications,
+    18 additions; see ``transforms.opcount``). Only one vector (3,) at a time.
     """
     if _is_generic(q):
         qq, _ = _parts(q)
     else:
-        qq = normalize(q)
-    (vx, vy, vz), _ = _vec3_parts(v)
-    p = qmul(qmul(qq, (0, vx, vy, vz)), conjugate(qq))
-    # The real part of q·v·q* is 0 for a pure v (lecture); only the vector part is the result.
-    return _pack(tuple(p)[1:], _is_generic(p))
+        qq = tuple(normalize(q).tolist())
+    (vx, vy, vz), vg = _vec3_parts(v)
+    return _pack(_rotate_literal_kernel(*qq, vx, vy, vz), _is_generic(q) or vg)
 
 
 # --------------------------------------------------------------------------------------------
@@ -502,16 +530,42 @@ def slerp(q0, q1, t, shortest: bool = True) -> np.ndarray:
     rejected. t outside [0, 1] extrapolates along the same great circle.
     """
     a, b = _endpoints(q0, q1, shortest)
+    return _slerp_arc(
+        a,
+        b,
+        t,
+        "the two orientations are the same, so the long way round (a full turn) has no "
+        "defined axis; use shortest=True",
+    )
+
+
+def slerp_unflipped(q0, q1, t) -> np.ndarray:
+    """The slerp formula exactly as written, without choosing the sign of q1:
+
+    (sin((1 − t)·θ)·q0 + sin(t·θ)·q1) / sin θ,  cos θ = q0·q1.
+
+    When q0·q1 < 0 the 4D angle θ is more than 90°, so the path turns the long way round (more
+    than 180°): that is why :func:`slerp` replaces q1 by −q1 first. When q0·q1 >= 0 this is
+    :func:`slerp`. q0 and q1 are normalised first; q1 = −q0 (θ = 180°, sin θ = 0) has no
+    defined path and is rejected.
+    """
+    return _slerp_arc(
+        normalize(q0),
+        normalize(q1),
+        t,
+        "the second quaternion is the negative of the first (the same orientation): without "
+        "the sign flip the formula divides by sin 180° = 0",
+    )
+
+
+def _slerp_arc(a: np.ndarray, b: np.ndarray, t, opposite: str) -> np.ndarray:
     t = finite_scalar(t, "the interpolation parameter t")
     # The 4D angle from |a − b| and |a + b| stays accurate when it is tiny, unlike acos(a·b).
     theta = 2.0 * math.atan2(math.hypot(*(a - b).tolist()), math.hypot(*(a + b).tolist()))
     s = math.sin(theta)
     if s < _SLERP_MIN_SIN:
         if theta > 0.5 * math.pi:
-            raise TransformError(
-                "the two orientations are the same, so the long way round (a full turn) has no "
-                "defined axis; use shortest=True"
-            )
+            raise TransformError(opposite)
         return _normalized_or_error((1.0 - t) * a + t * b)
     r = (math.sin((1.0 - t) * theta) * a + math.sin(t * theta) * b) / s
     return r / math.hypot(*r.tolist())

@@ -220,3 +220,26 @@ def test_describe_ranges_documents_ranges_and_lock(seq):
     else:
         assert "[0, π]" in text and "proper" in text
     assert ("intrinsic" in text) == seq.isupper()
+
+
+@SETTINGS
+@given(seqs, wide_angle, wide_angle, wide_angle)
+def test_euler_to_quaternion_has_the_matrix_and_matches_scipy(seq, a, b, c):
+    q = E.euler_to_quaternion(seq, [a, b, c])
+    assert abs(np.linalg.norm(q) - 1) < 1e-12
+    np.testing.assert_allclose(Q.to_matrix(q), E.euler_to_matrix(seq, [a, b, c]), atol=1e-12)
+    x, y, z, w = Rotation.from_euler(seq, [a, b, c]).as_quat()
+    assert abs(abs(float(q @ [w, x, y, z])) - 1) < 1e-12  # the same rotation, up to sign
+
+
+def test_euler_to_quaternion_keeps_the_full_turn():
+    np.testing.assert_allclose(
+        E.euler_to_quaternion("ZYX", [2 * math.pi, 0, 0]), [-1, 0, 0, 0], atol=1e-15
+    )
+    np.testing.assert_allclose(
+        E.euler_to_quaternion("ZYX", [math.pi / 2, 0, 0]),
+        [math.sqrt(0.5), 0, 0, math.sqrt(0.5)],
+        atol=1e-15,
+    )
+    with pytest.raises(TransformError, match="unknown Euler sequence"):
+        E.euler_to_quaternion("ZZY", [0, 0, 0])

@@ -528,3 +528,83 @@ def test_complex_rotation_equals_the_2d_matrix_and_a_quaternion_about_z(angle, x
 def test_complex_quarter_turn():
     assert abs(Q.complex_rotation(math.pi / 2) - 1j) < 1e-16
     assert np.allclose(Q.rotate_complex(1, 0, math.pi / 2), (0, 1))
+
+
+# --- the matrix kernel, the literal product, the formula without the flip -------------------
+
+
+@SETTINGS
+@given(quats())
+def test_to_matrix_doubles_first_and_equals_the_written_entries_bit_for_bit(q):
+    # to_matrix computes 2x·y where the formula reads 2(x·y); doubling is exact in binary
+    # floating point, so the two agree to the last bit (opcount counts both forms), except
+    # where a product underflows into the subnormal numbers and loses bits anyway.
+    w, x, y, z = Q.normalize(q).tolist()
+    assume(all(c == 0 or abs(c) > 1e-150 for c in (w, x, y, z)))
+    written = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    assert np.array_equal(Q.to_matrix(q), written)
+
+
+def test_to_matrix_runs_on_generic_elements():
+    class Sym:
+        def __init__(self, s):
+            self.s = s
+
+        def __mul__(self, o):
+            return Sym(f"({self.s}*{getattr(o, 's', o)})")
+
+        def __rmul__(self, o):
+            return Sym(f"({getattr(o, 's', o)}*{self.s})")
+
+        def __add__(self, o):
+            return Sym(f"({self.s}+{getattr(o, 's', o)})")
+
+        __radd__ = __add__
+
+        def __sub__(self, o):
+            return Sym(f"({self.s}-{getattr(o, 's', o)})")
+
+        def __rsub__(self, o):
+            return Sym(f"({getattr(o, 's', o)}-{self.s})")
+
+    m = Q.to_matrix([Sym(c) for c in "wxyz"])
+    assert isinstance(m, tuple) and len(m) == 3 and all(len(row) == 3 for row in m)
+    assert m[0][1].s == "(((2*y)*x)-((2*z)*w))"
+
+
+@SETTINGS
+@given(quats(), vectors)
+def test_rotate_vector_naive_is_the_literal_product(q, v):
+    u = Q.normalize(q)
+    full = Q.qmul(Q.qmul(u, np.concatenate([[0.0], v])), Q.conjugate(u))
+    assert abs(full[0]) <= 1e-12 * max(1.0, float(np.linalg.norm(v)))
+    np.testing.assert_allclose(Q.rotate_vector_naive(q, v), full[1:], rtol=0, atol=1e-12)
+
+
+@SETTINGS
+@given(unit_quats(), unit_quats(), st.floats(-1.5, 2.5))
+def test_slerp_unflipped_is_slerp_when_the_dot_is_positive_else_the_long_way(q0, q1, t):
+    d = float(q0 @ q1)
+    assume(abs(d) < 1 - 1e-6)
+    out = Q.slerp_unflipped(q0, q1, t)
+    assert abs(np.linalg.norm(out) - 1) < 1e-12
+    if d >= 0:
+        np.testing.assert_allclose(out, Q.slerp(q0, q1, t), atol=1e-9)
+    else:
+        np.testing.assert_allclose(out, Q.slerp(q0, q1, t, shortest=False), atol=1e-9)
+    np.testing.assert_allclose(Q.slerp_unflipped(q0, q1, 0.0), q0, atol=1e-12)
+    np.testing.assert_allclose(Q.slerp_unflipped(q0, q1, 1.0), q1, atol=1e-12)
+
+
+def test_slerp_unflipped_rejects_opposite_quaternions():
+    q = Q.from_axis_angle((0, 0, 1), 0.7)
+    with pytest.raises(TransformError, match="divides by sin 180° = 0"):
+        Q.slerp_unflipped(q, -q, 0.5)
+    # The same orientation from the same side is fine: the path stands still.
+    np.testing.assert_allclose(Q.slerp_unflipped(q, 2 * q, 0.3), q, atol=1e-15)
