@@ -3,6 +3,7 @@
 ``python app.py`` opens the GUI; sub-commands work on the command line:
 
     python app.py compose "T(3,2) R(90deg) T(-3,-2)" --points "(2,2) (4,2) (2,3)"
+    python app.py quat "rotate(R(120, 1, 1, 1), V(1, 2, 3))"
     python app.py check-lessons [PATH ...]
     python app.py lesson lessons/<file>.toml [--step N]
     python app.py screenshot [LESSON ...] [--out DIR]
@@ -21,6 +22,7 @@ APP_VERSION = "0.1.0"
 # Imported only when used, so the GUI does not pay for the command line.
 SUBCOMMANDS = {
     "compose": "cli.compose",
+    "quat": "cli.quat",
     "check-lessons": "cli.check_lessons",
     "lesson": "cli.lesson",
     "screenshot": "cli.screenshot",
@@ -53,10 +55,25 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+# Options of the GUI that take a value: "--lang cs quat ..." names the command after them.
+_VALUED_OPTIONS = ("--stack", "--lang", "--open")
+
+
+def _command(argv: list[str]) -> str | None:
+    skip = False
+    for arg in argv:
+        if skip:
+            skip = False
+        elif arg in _VALUED_OPTIONS:
+            skip = True
+        elif not arg.startswith("-"):
+            return arg if arg in SUBCOMMANDS else None
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    first = next((a for a in argv if not a.startswith("-")), None)
-    command = first if first in SUBCOMMANDS else None
+    command = _command(argv)
     parser = build_parser(only=command or "")
     args = parser.parse_args(argv)
     if args.command:

@@ -14,7 +14,9 @@ same run (these machines are noisy, so absolute times from another day mean litt
     panel and the canvas have all run a paint event, for 10 and 100 blocks; goal: one 60 Hz
     frame.
 (d) startup: ``python app.py`` until its window is painted (TRANSFORMLAB_EXIT_AFTER_PAINT=1)
-    against ``bench/bare_window.py``, a bare PySide6 + pyqtgraph window that quits the same way.
+    against ``bench/bare_window.py``, a bare PySide6 + pyqtgraph window that quits the same way;
+    then cli_startup: ``python app.py quat "..."`` until it answers, against
+    ``python -c "import numpy"`` (bench/cli_startup.py, which also runs alone).
 
 "Painted" means a QEvent.Paint delivered to the widget (or, for (c), to any widget inside each
 panel), waited for with QApplication.processEvents(); nobody calls repaint() for a side.
@@ -42,6 +44,8 @@ sys.path.insert(0, str(ROOT))
 
 from PySide6.QtCore import QCoreApplication, QEvent, QObject, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QWidget  # noqa: E402
+
+from bench import cli_startup  # noqa: E402
 
 FRAME_MS = 1000.0 / 60.0
 BLOCKS10 = (
@@ -454,6 +458,7 @@ def main(argv=None) -> int:
     if args.only in (None, "startup"):
         for text in figure_startup(args.startup_runs):
             print(text, flush=True)
+        print(*(line(*row) for row in cli_startup.figure(args.startup_runs)), sep="\n")
     print(f"    (total {time.perf_counter() - started:.1f} s)")
     return 0
 

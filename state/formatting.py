@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-__all__ = ["EXACT_TOL", "format_matrix", "format_number", "format_vector"]
+__all__ = ["EXACT_TOL", "format_matrix", "format_number", "format_quaternion", "format_vector"]
 
 EXACT_TOL = 1e-12
 
@@ -76,6 +76,19 @@ def format_number(x: float, decimals: int | None = 3, exact: bool = True) -> str
 def format_vector(v, decimals: int | None = 3, exact: bool = True) -> str:
     """A point or vector as "(3, 1)"."""
     return "(" + ", ".join(format_number(x, decimals, exact) for x in np.ravel(v)) + ")"
+
+
+def format_quaternion(q, decimals: int | None = 3, exact: bool = True) -> str:
+    """(w, x, y, z) as "w + xi + yj + zk": "½ + ½i - ½j + (√2/2)k"; every term is shown, zeros
+    too. With ``exact=False`` the text is also an expression of ``state.quat_expr``."""
+    w, *v = (format_number(c, decimals, exact) for c in np.ravel(q))
+    text = w
+    for number, unit in zip(v, "ijk"):
+        sign, digits = ("-", number[1:]) if number.startswith("-") else ("+", number)
+        if "/" in digits:
+            digits = f"({digits})"  # √2/2k would read as √2/(2k)
+        text += f" {sign} {digits}{unit}"
+    return text
 
 
 def _latex_number(x: float, decimals, exact: bool) -> str:

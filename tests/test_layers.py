@@ -81,10 +81,52 @@ def test_the_blocker_really_blocks():
 
 
 def test_transforms_and_state_import_without_qt():
-    result = _run(["transforms", "state"], extra=["cli.compose"])
+    result = _run(["transforms", "state"], extra=["cli.compose", "cli.quat"])
     problems = "\n".join(f"{name}:\n{tb}" for name, tb in result["failures"].items())
     assert not result["failures"], problems
     assert not result["leaked"]
     # Not vacuous: the modules everything else stands on were really imported.
-    for name in ("transforms.matrices2d", "transforms.quaternion", "state.notation", "cli.compose"):
+    for name in (
+        "transforms.matrices2d",
+        "transforms.quaternion",
+        "state.notation",
+        "state.quat_expr",
+        "cli.compose",
+        "cli.quat",
+    ):
         assert name in result["imported"]
+
+
+_RUN_QUAT = r"""
+import importlib.abc, json, sys
+
+class Refuse(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in BLOCKED:
+            raise ImportError(f"{name} is not available (the layer test blocks it)")
+        return None
+
+BLOCKED = set(json.loads(sys.argv[1]))
+sys.meta_path.insert(0, Refuse())
+sys.path.insert(0, sys.argv[2])
+sys.argv = ["app.py", "quat", "rotate(R(120, 1, 1, 1), V(1, 2, 3))", "--lang", "en"]
+import app
+code = app.main()
+leaked = sorted(m for m in sys.modules if m.split(".")[0] in BLOCKED)
+print(json.dumps({"code": code, "leaked": leaked}))
+"""
+
+
+def test_the_quat_command_runs_without_qt():
+    # The whole command, through app.py, on a machine without Qt: nothing on its path needs it.
+    proc = subprocess.run(
+        [sys.executable, "-c", _RUN_QUAT, json.dumps(BLOCKED), str(ROOT)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert lines[0] == "v = (3, 1, 2)"
+    assert json.loads(lines[-1]) == {"code": 0, "leaked": []}

@@ -13,8 +13,8 @@ Generic elements: :func:`qmul`, :func:`qmul_sv`, :func:`conjugate`, :func:`compo
 :func:`to_matrix`, :func:`rotate_vector` and :func:`rotate_vector_naive` also accept sequences
 whose elements are not plain numbers (for example :class:`transforms.opcount.Counted`, or
 symbols). They then run the very same formulas on those elements, skip validation and
-normalisation (the caller promises a unit quaternion) and return tuples. That is how ``opcount`` counts the operations
-of the code the app really runs, instead of a copy of it.
+normalisation (the caller promises a unit quaternion) and return tuples. That is how
+``opcount`` counts the operations of the code the app really runs, instead of a copy of it.
 """
 
 from __future__ import annotations
