@@ -20,6 +20,7 @@ from dataclasses import fields, is_dataclass
 
 import numpy as np
 
+from state.decomposition import factor_texts
 from state.formatting import format_matrix, format_number, format_vector
 from state.notation import SEQUENCES, NotationError, evaluate_expression, parse_stack
 from transforms import analysis, euler, homogeneous, quaternion
@@ -484,7 +485,8 @@ def _compose(args: argparse.Namespace) -> str:
         text.append(f"  {describe}")
         factors = []
         if a.decomposition is not None:
-            factors = [label for label, _ in a.decomposition.factors()]
+            # Exact notation: the line can be pasted back into compose for the same matrix.
+            factors = factor_texts(a.decomposition)
             text.append(f"  decomposition: M = {' · '.join(factors)}")
         else:
             text.append(f"  no decomposition: {a.decomposition_reason}")

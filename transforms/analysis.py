@@ -12,11 +12,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from transforms.errors import SingularMatrixError, TransformError, finite_matrix
-from transforms.matrices2d import _fmt, _fmt_deg, rotate2d, scale2d, shear2d, translate2d
-from transforms.matrices3d import scale3d, translate3d
+from transforms.matrices2d import _fmt, rotate2d, scale2d, shear2d, translate2d
+from transforms.matrices3d import scale3d, shear_x, shear_y, translate3d
 
 __all__ = [
     "Analysis",
+    "BlockFactor",
     "Classification",
     "Decomposition2D",
     "Decomposition3D",
@@ -331,6 +332,28 @@ def _check_decomposable(M: np.ndarray, d: int) -> None:
         )
 
 
+@dataclass(frozen=True, eq=False)
+class BlockFactor:
+    """One factor of a decomposition as a block of the stack notation.
+
+    ``kind`` names the block (T, R, Sh, S in 2D; T, R, ShY, ShX, S in 3D), ``params`` are its
+    numbers in the notation's order with the angle in radians (R's first; a 3D R is
+    R(angle, ax, ay, az) with a unit axis), and ``matrix`` is the block's homogeneous matrix.
+    transforms/ knows no notation: ``state.decomposition`` writes these as text.
+    """
+
+    kind: str
+    params: tuple[float, ...]
+    matrix: np.ndarray
+
+
+def _product(factors: list[BlockFactor], size: int) -> np.ndarray:
+    out = np.eye(size)
+    for f in factors:
+        out = out @ f.matrix
+    return out
+
+
 @dataclass(frozen=True)
 class Decomposition2D:
     """M = T(tx, ty) · R(angle) · Sh(shear, 0) · S(sx, sy), with sx >= 0.
@@ -343,22 +366,19 @@ class Decomposition2D:
     shear: float
     scale: tuple[float, float]
 
-    def factors(self) -> list[tuple[str, np.ndarray]]:
-        """(label, matrix) pairs in written order: T, R, Sh, S."""
+    def factors(self) -> list[BlockFactor]:
+        """The blocks in written order: T, R, Sh, S."""
         tx, ty = self.translation
         sx, sy = self.scale
         return [
-            (f"T({_fmt(tx)}, {_fmt(ty)})", translate2d(tx, ty)),
-            (f"R({_fmt_deg(self.angle)})", rotate2d(self.angle)),
-            (f"Sh({_fmt(self.shear)}, 0)", shear2d(self.shear, 0.0)),
-            (f"S({_fmt(sx)}, {_fmt(sy)})", scale2d(sx, sy)),
+            BlockFactor("T", (tx, ty), translate2d(tx, ty)),
+            BlockFactor("R", (self.angle,), rotate2d(self.angle)),
+            BlockFactor("Sh", (self.shear, 0.0), shear2d(self.shear, 0.0)),
+            BlockFactor("S", (sx, sy), scale2d(sx, sy)),
         ]
 
     def recompose(self) -> np.ndarray:
-        out = np.eye(3)
-        for _, m in self.factors():
-            out = out @ m
-        return out
+        return _product(self.factors(), 3)
 
 
 def decompose2d(M) -> Decomposition2D:
@@ -443,38 +463,26 @@ class Decomposition3D:
     shear: tuple[float, float, float]
     scale: tuple[float, float, float]
 
-    def _shear_matrix(self) -> np.ndarray:
+    def factors(self) -> list[BlockFactor]:
+        """The blocks in written order: T, R, ShY, ShX, S (Sh = ShY(0, yz) · ShX(xy, xz)).
+
+        R's matrix is :attr:`rotation` itself; R(angle, axis) in the notation is the same
+        rotation to rounding (axis and angle are read from it, stable near 0° and 180°).
+        """
         xy, xz, yz = self.shear
-        m = np.eye(4)
-        m[0, 1], m[0, 2], m[1, 2] = xy, xz, yz
-        return m
-
-    def _rotation_label(self) -> str:
-        axis, angle = _axis_angle(self.rotation)
-        if angle == 0.0:
-            return "R(0°)"
-        ax = ", ".join(_fmt(c) for c in axis)
-        return f"R({_fmt_deg(angle)} about ({ax}))"
-
-    def factors(self) -> list[tuple[str, np.ndarray]]:
-        """(label, matrix) pairs in written order: T, R, Sh, S."""
         r4 = np.eye(4)
         r4[:3, :3] = self.rotation
-        t = ", ".join(_fmt(c) for c in self.translation)
-        sh = ", ".join(_fmt(c) for c in self.shear)
-        sc = ", ".join(_fmt(c) for c in self.scale)
+        axis, angle = _axis_angle(self.rotation)
         return [
-            (f"T({t})", translate3d(*self.translation)),
-            (self._rotation_label(), r4),
-            (f"Sh({sh})", self._shear_matrix()),
-            (f"S({sc})", scale3d(*self.scale)),
+            BlockFactor("T", tuple(self.translation), translate3d(*self.translation)),
+            BlockFactor("R", (angle, *(float(c) for c in axis)), r4),
+            BlockFactor("ShY", (0.0, yz), shear_y(0.0, yz)),
+            BlockFactor("ShX", (xy, xz), shear_x(xy, xz)),
+            BlockFactor("S", tuple(self.scale), scale3d(*self.scale)),
         ]
 
     def recompose(self) -> np.ndarray:
-        out = np.eye(4)
-        for _, m in self.factors():
-            out = out @ m
-        return out
+        return _product(self.factors(), 4)
 
 
 def decompose3d(M) -> Decomposition3D:

@@ -23,7 +23,7 @@ from typing import NamedTuple
 
 from state import notation
 
-__all__ = ["translate", "translate_label"]
+__all__ = ["translate"]
 
 # A number as transforms.matrices2d._fmt prints it: "2", "0.5", "−0.333" (a real minus).
 _NUM = r"[−-]?\d+(?:\.\d+)?"
@@ -201,17 +201,6 @@ def translate(reason: str) -> str:
     lead = reason[: len(reason) - len(reason.lstrip())]
     tail = reason[len(reason.rstrip()) :]
     return f"{lead}{out}{stop}{tail}"
-
-
-_LABELS = [
-    # Decomposition3D._rotation_label: "R(30° about (0, 0, 1))".
-    _rule(r"R\((?P<angle>[^ ()]+) about \((?P<axis>[^()]*)\)\)", "R({angle} kolem ({axis}))"),
-]
-
-
-def translate_label(label: str) -> str:
-    """The Czech for a decomposition factor's label (only R(… about …) has words)."""
-    return _apply(_LABELS, label) or label
 
 
 notation.register_reason_translator(translate)

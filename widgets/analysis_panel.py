@@ -23,6 +23,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from state.decomposition import factor_text
 from state.formatting import format_number
 from state.i18n import language, register, tr
 from transforms.analysis import analyze
@@ -404,9 +405,10 @@ class QtAnalysisPanel(QWidget):
         self._dec_value.setText(typeset("\n".join(self._decomposition_lines(d, three, settings))))
         self._dec_value.setVisible(True)
         factors = []
-        # factors() is in written order T, R, Sh, S; row vectors read them transposed and
+        # factors() is in written order T, R, Sh, S (3D: T, R, ShY, ShX, S), each captioned in
+        # the notation at the panel's decimals; row vectors read them transposed and
         # reversed, exactly like the matrix panel reads the stack.
-        pairs = list(d.factors())
+        pairs = [(factor_text(f, settings.decimals), f.matrix) for f in d.factors()]
         if row:
             pairs = [(transposed_label(lab), m.T) for lab, m in reversed(pairs)]
         for lab, m in pairs:

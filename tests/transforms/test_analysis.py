@@ -268,8 +268,10 @@ def test_decompose2d_recovers_the_factors():
     assert d.angle == pytest.approx(0.5, abs=1e-15)
     assert d.shear == pytest.approx(0.3, abs=1e-14)
     assert d.scale == pytest.approx((2.0, -3.0), abs=1e-14)
-    labels = [label for label, _ in d.factors()]
-    assert labels == ["T(1, 2)", "R(28.648°)", "Sh(0.3, 0)", "S(2, −3)"]
+    factors = d.factors()
+    assert [f.kind for f in factors] == ["T", "R", "Sh", "S"]
+    assert factors[0].params == (1.0, 2.0) and factors[2].params[1] == 0.0
+    assert factors[1].params == (d.angle,) and factors[3].params == d.scale
     np.testing.assert_allclose(d.recompose(), M, atol=1e-12)
 
 
@@ -300,8 +302,8 @@ def test_decompose2d_recomposes(M):
     np.testing.assert_allclose(d.recompose(), M, rtol=0, atol=1e-12)
     # And the factors multiply in written order to the same matrix.
     out = np.eye(3)
-    for _, f in d.factors():
-        out = out @ f
+    for f in d.factors():
+        out = out @ f.matrix
     np.testing.assert_allclose(out, M, rtol=0, atol=1e-12)
 
 
@@ -318,17 +320,27 @@ def test_decompose3d_recovers_the_factors():
     np.testing.assert_allclose(d.rotation, m3.rotate_axis(2.0, (1, 2, 3))[:3, :3], atol=1e-14)
     np.testing.assert_allclose(d.shear, (0.3, 0.2, 0.4), atol=1e-14)
     np.testing.assert_allclose(d.scale, (2, 3, -4), atol=1e-14)
-    labels = [label for label, _ in d.factors()]
-    assert labels[0] == "T(1, 2, 3)"
-    assert labels[1] == "R(114.592° about (0.267, 0.535, 0.802))"
-    assert labels[2:] == ["Sh(0.3, 0.2, 0.4)", "S(2, 3, −4)"]
+    factors = d.factors()
+    assert [f.kind for f in factors] == ["T", "R", "ShY", "ShX", "S"]
+    assert factors[0].params == (1.0, 2.0, 3.0)
+    angle, *axis = factors[1].params
+    assert angle == pytest.approx(2.0, abs=1e-14)
+    np.testing.assert_allclose(axis, np.array([1, 2, 3]) / math.sqrt(14), atol=1e-14)
+    np.testing.assert_allclose(factors[2].params, (0, 0.4), atol=1e-14)  # the lecture's S_HY
+    np.testing.assert_allclose(factors[3].params, (0.3, 0.2), atol=1e-14)  # and S_HX
+    np.testing.assert_allclose(factors[4].params, (2, 3, -4), atol=1e-14)
+    np.testing.assert_allclose(factors[2].matrix, m3.shear_y(0, 0.4), atol=1e-14)
+    np.testing.assert_allclose(factors[3].matrix, m3.shear_x(0.3, 0.2), atol=1e-14)
     np.testing.assert_allclose(d.recompose(), M, atol=1e-12)
 
 
-def test_decompose3d_rotation_labels_near_half_turn():
+def test_decompose3d_rotation_factor_near_half_turn_and_at_zero():
     d = an.decompose3d(m3.rotate_axis(math.pi, (0, 1, 1)))
-    assert d.factors()[1][0] == "R(180° about (0, 0.707, 0.707))"
-    assert an.decompose3d(np.eye(4)).factors()[1][0] == "R(0°)"
+    angle, *axis = d.factors()[1].params
+    assert angle == pytest.approx(math.pi)
+    np.testing.assert_allclose(axis, [0, math.sqrt(0.5), math.sqrt(0.5)], atol=1e-12)
+    # No rotation: angle 0 about z (every axis is right; the notation needs one).
+    assert an.decompose3d(np.eye(4)).factors()[1].params == (0.0, 0.0, 0.0, 1.0)
 
 
 @FEW

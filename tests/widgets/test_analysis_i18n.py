@@ -9,13 +9,14 @@ import numpy as np
 import pytest
 
 from state import i18n, notation
+from state.decomposition import factor_text
 from state.notation import NotationError, parse_stack
 from state.workbench import Workbench
 from transforms import analysis
 from transforms.analysis import analyze
 from transforms.errors import SingularMatrixError
 from widgets import analysis_i18n
-from widgets.analysis_i18n import translate, translate_label
+from widgets.analysis_i18n import translate
 
 # Words of analysis.py's English sentences; none may be left in the Czech.
 ENGLISH = {
@@ -241,12 +242,11 @@ def test_full_stop_and_spaces_are_kept():
     )
 
 
-def test_rotation_label():
+def test_decomposition_captions_are_notation_in_both_languages():
+    # The captions have no words left to translate: they are blocks of the notation.
     d = analysis.decompose3d(parse_stack("Rz(90deg)", dim=3).matrix)
-    label = d.factors()[1][0]
-    assert label == "R(90° about (0, 0, 1))"
-    assert translate_label(label) == "R(90° kolem (0, 0, 1))"
-    assert translate_label("T(1, 2, 3)") == "T(1, 2, 3)"
+    i18n.set_language("cs")
+    assert factor_text(d.factors()[1], 3) == "R(90°, 0, 0, 1)"
 
 
 def test_notation_errors_use_it():

@@ -197,6 +197,11 @@ def test_3d_analysis_speaks_of_volume_and_axis(qtbot):
     assert "shear (xy, xz, yz) = (0, 0, 0)" in t["decompositionValue"]
     assert "scale (2, 2, 2)" in t["decompositionValue"]
     assert len(panel.inverse_texts()) == 4
+    # The captions under the factors are blocks of the notation, and read back.
+    labels = [plain(x) for x in panel.decomposition_labels()]
+    assert labels == ["T(1, 2, 3)", "R(60°, 1, 1, 0)", "ShY(0, 0)", "ShX(0, 0)", "S(2, 2, 2)", "M"]
+    back = parse_stack(" ".join(labels[:-1]), dim=3).matrix
+    np.testing.assert_allclose(back, wb.matrix, atol=1e-12)
 
     wb.set_stack(parse_stack("S(1, 0, 1)", dim=3))
     t = shown(panel)
