@@ -32,7 +32,7 @@ def ensure_application() -> QApplication:
     app = QApplication.instance()
     if app is None:
         # Before the QApplication exists: pyqtgraph caches shaders for the whole process,
-        # so every GL view must share one context (HEADLESS.md).
+        # so every GL view must share one context (docs/headless.md).
         QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
         app = QApplication(sys.argv[:1])
     app.setOrganizationName(ORGANIZATION)
@@ -82,23 +82,42 @@ def build_main_window(args, *, lessons: bool = True):
 
     window = QtMainWindow()
     if lessons:
-        from widgets.lesson_player import install_lesson_player
+        from widgets.lessons.player import install_lesson_player
 
         # Before --stack/--open, so that what the command line asks for wins over the
         # lesson step the student left open last time.
         install_lesson_player(window)
     else:
         _reserve_lesson_dock(window)
-    stack = getattr(args, "stack", None)
-    if stack:
-        window.open_stack_text(stack)
+    apply_command_line(window, args)
     path = getattr(args, "open", None)
     if path:
         window.open_file(path)
     return window
 
 
-# As widgets.lesson_player has them; not imported from there, because that import (and
+def apply_command_line(window, args) -> None:
+    """``--lab`` and the lab's own options (``--stack`` ...); ValueError with one clear line."""
+    from state.labs import lab_ids, lab_info
+
+    lab_id = getattr(args, "lab", None)
+    given = [n for n in ("stack", "euler", "quat") if getattr(args, n, None) not in (None, "")]
+    if lab_id is None and given:
+        # The first lab that understands the first option given (--stack: the 2D workbench).
+        lab_id = next((i for i in lab_ids() if given[0] in lab_info(i).cli_options), None)
+    if lab_id is None:
+        return
+    if lab_id not in lab_ids():
+        raise ValueError(f"unknown lab {lab_id!r}; the labs are {', '.join(lab_ids())}")
+    info = lab_info(lab_id)
+    for name in given:
+        if name not in info.cli_options:
+            raise ValueError(f"--{name} does not apply to the lab {lab_id}")
+    lab = window.show_lab(lab_id)
+    lab.apply_cli(args)
+
+
+# As widgets.lessons.player has them; not imported from there, because that import (and
 # reading and checking every lesson file) is what the first frame goes without.
 _LESSON_DOCK_VISIBLE_KEY = "lessons/dock_visible"
 _LESSON_DOCK_SIZE = QSize(440, 600)  # QtLessonPlayer.sizeHint()
@@ -129,7 +148,7 @@ def _lesson_step_to_reopen() -> bool:
 
 
 def _install_lessons(window) -> None:
-    from widgets.lesson_player import install_lesson_player
+    from widgets.lessons.player import install_lesson_player
 
     placeholder = window.lesson_dock.widget()
     try:

@@ -17,10 +17,13 @@ from PySide6.QtGui import QColor, QImage
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 
+from state.notation import parse_stack
 from state.workbench import Workbench
 from transforms import homogeneous
 from widgets import style
-from widgets.canvas2d import QtCanvas2D, QtVertexTable, css_color
+from widgets.workbench.canvas2d import QtCanvas2D
+from widgets.workbench.canvas_layers import css_color
+from widgets.workbench.vertex_table import QtVertexTable
 
 ROTATE_ABOUT_P = "T(3,2) R(90deg) T(-3,-2)"
 SHOTS = Path("/tmp/shots")
@@ -396,7 +399,7 @@ def test_vertex_table_marks_bad_input_and_keeps_the_last_value(qtbot, workbench)
 
 def test_screenshots_light_and_dark(qtbot, workbench):
     """Light and dark screenshots of the lecture's example with its intermediate shapes."""
-    from widgets.step_controls import QtStepControls
+    from widgets.common.step_controls import QtStepControls
 
     SHOTS.mkdir(parents=True, exist_ok=True)
     workbench.set_stack_text(ROTATE_ABOUT_P)
@@ -451,7 +454,7 @@ def shape_box(canvas) -> tuple[int, int]:
     return xs.max() - xs.min() + 1, ys.max() - ys.min() + 1
 
 
-@pytest.mark.parametrize("far", ["T(100, 100)", "T(1e300, 1e300)", "S(1e300)"])
+@pytest.mark.parametrize("far", ["T(100, 100)", "T(1e12, 1e12)", "S(1e12)"])
 def test_view_zooms_back_in_when_the_content_shrinks(qtbot, qtlog, capfd, canvas, workbench, far):
     import warnings
 
@@ -481,7 +484,9 @@ def test_overflowing_vertices_are_left_out_quietly(qtbot, qtlog, capfd, canvas, 
     workbench.update_settings(show_intermediates=True)
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)
-        workbench.set_stack_text("R(45deg) S(1e308)")  # x' = cos·1e308·2 - … overflows
+        # The document refuses such a stack from the student; the canvas must still cope
+        # with whatever a document holds (a file from elsewhere, a future block).
+        workbench._set_stack(parse_stack("R(45deg) S(1e308)", dim=2))  # x' overflows
         workbench.set_step(1.5)
         workbench.set_step(None)
         canvas.plot.grab()

@@ -32,7 +32,7 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.i18n import tr
-from widgets.binding import subscribe
+from widgets.common.binding import subscribe
 
 READING_TEXTS = {
     "fixed": "The object moves in fixed axes (read M right to left)",
@@ -355,12 +355,12 @@ class QtStepControls(QWidget):
 
     def _on_speed(self, value: float) -> None:
         if abs(value - self.workbench.settings.seconds_per_block) > 1e-9:
-            self.workbench.update_settings(label="Change speed", seconds_per_block=value)
+            self.workbench.update_settings(seconds_per_block=value)
 
     def _on_reading(self, index: int) -> None:
         value = self.reading_switch.itemData(index)
         if value != self.workbench.settings.reading:
-            self.workbench.update_settings(label="Change reading", reading=value)
+            self.workbench.update_settings(reading=value)
 
     # -- playing --
 

@@ -1,0 +1,344 @@
+"""The workbench lab: palette, stack editor, canvas with step-through, matrix and analysis.
+
+This module only assembles the views around one ``state.workbench.Workbench`` (the lab's
+document) and offers them through the lab contract (``widgets.common.lab``); each view
+subscribes to the document itself.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import html
+
+from PySide6.QtCore import QSettings, Qt
+from PySide6.QtGui import QAction, QActionGroup
+from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
+
+from state import i18n
+from state.formatting import vertex_name
+from state.i18n import tr
+from state.workbench import WorkbenchSettings
+from widgets.common.binding import subscribe
+from widgets.common.lab import QtLab
+
+i18n.register(
+    {
+        "Angle unit": "Jednotka úhlu",
+        "Degrees": "Stupně",
+        "Radians": "Radiány",
+        "Decimals": "Desetinná místa",
+        "Exact forms (½, √2/2)": "Přesné tvary (½, √2/2)",
+        "Column vectors (P' = M·P)": "Sloupcové vektory (P' = M·P)",
+        "Row vectors (P' = P·Mᵀ)": "Řádkové vektory (P' = P·Mᵀ)",
+        "Object moves in fixed axes": "Objekt se pohybuje v pevných osách",
+        "Axes move with the object": "Osy se pohybují s objektem",
+        "Show intermediate shapes": "Zobrazit mezikroky",
+        "Show the moved coordinate frame": "Zobrazit posunutou soustavu souřadnic",
+        "Show the original as a ghost": "Zobrazit původní tvar",
+        "Vertices": "Vrcholy",
+        "Analysis": "Rozbor",
+        "Workbench": "Pracoviště",
+    }
+)
+
+i18n.register(
+    {
+        "Goal:": "Cíl:",
+        "move {names} to {targets}": "přesuňte {names} do {targets}",
+        "build the matrix": "sestavte matici",
+        "reach the orientation q = {q}": "dosáhněte natočení q = {q}",
+        "Use at most {n}.": "Použijte nejvýše {n}.",
+        "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
+        "Text": "Text",
+    }
+)
+
+# Settings remembered between runs; the step-through speed and the toggles too: they are
+# how this user likes to look at things, not part of any document.
+PERSISTENT = (
+    "angle_unit",
+    "decimals",
+    "exact",
+    "convention",
+    "reading",
+    "show_intermediates",
+    "show_frame",
+    "show_ghost",
+    "seconds_per_block",
+)
+COPY_FORMATS = {"text": "Text", "latex": "LaTeX", "numpy": "NumPy", "glm": "GLM (C++)"}
+
+
+class QtWorkbenchLab(QtLab):
+    def __init__(self, info=None, parent=None, document=None) -> None:
+        if info is None:
+            from state.labs import lab_info
+
+            info = lab_info("workbench2d")
+        super().__init__(info, parent, document)
+        from widgets.common.analysis_panel import QtAnalysisPanel
+        from widgets.common.matrix_panel import QtMatrixPanel
+        from widgets.common.step_controls import QtStepControls
+        from widgets.stack.qt_stack_editor import QtPalette, QtStackEditor
+        from widgets.workbench.canvas2d import QtCanvas2D
+        from widgets.workbench.vertex_table import QtVertexTable
+
+        self.workbench = self.document
+
+        self.palette_view = QtPalette(self.workbench)
+        self.stack_editor = QtStackEditor(self.workbench)
+        self.canvas = QtCanvas2D(self.workbench)
+        self.step_controls = QtStepControls(self.workbench)
+        self.matrix_panel = QtMatrixPanel(self.workbench)
+        self.analysis_panel = QtAnalysisPanel(self.workbench)
+        self.vertex_table = QtVertexTable(self.workbench)
+
+        left = QSplitter(Qt.Orientation.Vertical)
+        left.setObjectName("workbenchLeft")
+        left.addWidget(self.palette_view)
+        left.addWidget(self.stack_editor)
+        left.setStretchFactor(0, 0)
+        left.setStretchFactor(1, 1)
+        left.setSizes([self.palette_view.sizeHint().height(), 700])
+
+        canvas_box = QWidget()
+        box = QVBoxLayout(canvas_box)
+        box.setContentsMargins(0, 0, 0, 0)
+        box.addWidget(self.canvas, 1)
+        box.addWidget(self.step_controls)
+
+        centre = QSplitter(Qt.Orientation.Vertical)
+        centre.setObjectName("workbenchCentre")
+        centre.addWidget(canvas_box)
+        centre.addWidget(self.matrix_panel)
+        centre.setStretchFactor(0, 1)
+        centre.setStretchFactor(1, 0)
+        # The product with its labels needs about 260 px; the canvas takes the rest.
+        centre.setSizes([600, max(self.matrix_panel.sizeHint().height(), 260)])
+
+        side = QTabWidget()
+        side.setObjectName("workbenchSide")
+        side.addTab(self.analysis_panel, tr("Analysis"))
+        side.addTab(self.vertex_table, tr("Vertices"))
+
+        self.splitter = QSplitter(Qt.Orientation.Horizontal)
+        self.splitter.setObjectName("workbenchSplitter")
+        self.splitter.addWidget(left)
+        self.splitter.addWidget(centre)
+        self.splitter.addWidget(side)
+        self.splitter.setStretchFactor(0, 0)
+        self.splitter.setStretchFactor(1, 1)
+        self.splitter.setStretchFactor(2, 0)
+        self.splitter.setSizes([330, 780, 300])
+        self._splitters = (self.splitter, left, centre)
+
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.addWidget(self.splitter)
+        self._view_actions: dict[str, QAction] = {}
+        self._view_action_list = self._build_view_actions()
+        subscribe(self, [(self.workbench.settings_changed, self._on_settings_change)])
+
+    # ---- the lab contract ----
+
+    def view_settings(self):
+        return self.workbench.settings
+
+    def check_signals(self) -> list:
+        # The convention words the feedback ("the block applied first is written rightmost").
+        return [self.workbench.changed, self.workbench.settings_changed]
+
+    def panel_widgets(self):
+        return {
+            "canvas": (self.canvas, self.step_controls),
+            "stack": (self.stack_editor,),
+            "palette": (self.palette_view,),
+            "matrix": (self.matrix_panel,),
+            "analysis": (self.analysis_panel,),
+        }
+
+    def copy_formats(self) -> dict[str, str]:
+        return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
+
+    def copy(self, fmt: str) -> str | None:
+        return self.matrix_panel.copy_matrix(fmt)
+
+    def copy_matrix(self, fmt: str):
+        return self.copy(fmt)
+
+    def view_actions(self) -> list[QAction]:
+        return self._view_action_list
+
+    def goal_html(self, step, lang: str) -> str:
+        return goal_html(step, lang)
+
+    def save_settings(self, s: QSettings) -> None:
+        for name in PERSISTENT:
+            s.setValue(f"{self.lab_id}/{name}", getattr(self.workbench.settings, name))
+        for splitter in self._splitters:
+            s.setValue(f"{self.lab_id}/splitter/{splitter.objectName()}", splitter.saveState())
+
+    def restore_settings(self, s: QSettings) -> None:
+        defaults = WorkbenchSettings()
+        values = {}
+        for name in PERSISTENT:
+            default = getattr(defaults, name)
+            raw = s.value(f"{self.lab_id}/{name}", default)
+            try:
+                if isinstance(default, bool):
+                    value = raw if isinstance(raw, bool) else str(raw).lower() in ("true", "1")
+                else:
+                    value = type(default)(raw)
+            except (TypeError, ValueError):
+                value = default
+            values[name] = value
+        try:
+            self.workbench.update_settings(**values)
+        except ValueError:
+            pass  # a hand-edited settings file: keep the defaults rather than fail to start
+        for splitter in self._splitters:
+            state = s.value(f"{self.lab_id}/splitter/{splitter.objectName()}")
+            if state is not None:
+                splitter.restoreState(state)
+
+    def reset_view_settings(self) -> None:
+        self.workbench.update_settings(**dataclasses.asdict(WorkbenchSettings()))
+
+    # ---- the View menu's part of this lab ----
+
+    def _build_view_actions(self) -> list[QAction]:
+        out: list[QAction] = []
+        unit = QMenu(tr("Angle unit"), self)
+        self._radio(unit, "angle_unit", (("deg", "Degrees"), ("rad", "Radians")))
+        decimals = QMenu(tr("Decimals"), self)
+        self._radio(decimals, "decimals", tuple((n, str(n)) for n in (0, 1, 2, 3, 4, 6)))
+        out += [
+            unit.menuAction(),
+            decimals.menuAction(),
+            self._toggle("exact", "Exact forms (½, √2/2)"),
+        ]
+        out.append(_separator(self))
+        out += self._radio(
+            None,
+            "convention",
+            (("column", "Column vectors (P' = M·P)"), ("row", "Row vectors (P' = P·Mᵀ)")),
+        )
+        out.append(_separator(self))
+        out += self._radio(
+            None,
+            "reading",
+            (("fixed", "Object moves in fixed axes"), ("moving", "Axes move with the object")),
+        )
+        out.append(_separator(self))
+        out.append(self._toggle("show_intermediates", "Show intermediate shapes"))
+        out.append(self._toggle("show_frame", "Show the moved coordinate frame"))
+        out.append(self._toggle("show_ghost", "Show the original as a ghost"))
+        return out
+
+    def _radio(self, menu, name, options) -> list[QAction]:
+        group = QActionGroup(self)
+        actions = []
+        for value, text in options:
+            act = QAction(tr(text), self)
+            act.setCheckable(True)
+            act.setObjectName(f"action_{name}_{value}")
+            act.setChecked(getattr(self.workbench.settings, name) == value)
+            act.triggered.connect(lambda _=False, v=value: self._set(name, v))
+            group.addAction(act)
+            if menu is not None:
+                menu.addAction(act)
+            actions.append(act)
+            self._view_actions[f"{name}={value}"] = act
+        return actions
+
+    def _toggle(self, name, text) -> QAction:
+        act = QAction(tr(text), self)
+        act.setCheckable(True)
+        act.setObjectName(f"action_{name}")
+        act.setChecked(bool(getattr(self.workbench.settings, name)))
+        act.toggled.connect(lambda on: self._set(name, on))
+        self._view_actions[name] = act
+        return act
+
+    def _set(self, name, value):
+        if getattr(self.workbench.settings, name) != value:
+            self.workbench.update_settings(**{name: value})
+
+    def _on_settings_change(self, old, new):
+        for key, act in self._view_actions.items():
+            name, _, value = key.partition("=")
+            current = getattr(new, name)
+            checked = (str(current) == value) if value else bool(current)
+            if act.isChecked() != checked:
+                act.blockSignals(True)
+                act.setChecked(checked)
+                act.blockSignals(False)
+
+
+def _separator(parent) -> QAction:
+    act = QAction(parent)
+    act.setSeparator(True)
+    return act
+
+
+# ---- the goal of a workbench exercise, as the player and hand-outs show it -------------------
+
+
+def _num(x: float, lang: str) -> str:
+    x = round(float(x), 3)
+    text = f"{x:.3f}".rstrip("0").rstrip(".") if x != 0 else "0"
+    text = text.replace("-", "−")
+    return text.replace(".", ",") if lang == "cs" else text
+
+
+def _vec(v, lang: str) -> str:
+    # A decimal comma would make "(1,5, 2)" ambiguous, so Czech separates with a semicolon.
+    sep = "; " if lang == "cs" else ", "
+    return "(" + sep.join(_num(c, lang) for c in v) + ")"
+
+
+def _blocks(n: int, lang: str) -> str:
+    if lang == "cs":
+        return f"{n} blok" if n == 1 else f"{n} bloky" if 2 <= n <= 4 else f"{n} bloků"
+    return f"{n} block" if n == 1 else f"{n} blocks"
+
+
+def goal_html(step, lang: str) -> str:
+    """What the exercise asks for, in words and numbers (rich text for the status label)."""
+    ex = step.exercise
+    goal = ex.goal
+    parts = []
+    if goal.points is not None:
+        if goal.of == "shape":
+            names = [vertex_name(i) for i in range(len(goal.points))]
+        else:
+            names = [p.name or f"P{i + 1}" for i, p in enumerate(step.state.points)]
+        targets = ", ".join(f"{n}′{_vec(p, lang)}" for n, p in zip(names, goal.points))
+        parts.append(tr("move {names} to {targets}", names=", ".join(names), targets=targets))
+    if goal.matrix is not None:
+        # Goals are stored for column vectors; a row-vector step shows Mᵀ, as its panel does,
+        # so the goal never hands over the answer the student is asked to transpose.
+        row_step = step.state.convention == "row"
+        matrix = [list(col) for col in zip(*goal.matrix)] if row_step else goal.matrix
+        cells = [[_num(x, lang) for x in row] for row in matrix]
+        rows = "".join(
+            "<tr>" + "".join(f"<td align='right'>&nbsp;{c}&nbsp;</td>" for c in row) + "</tr>"
+            for row in cells
+        )
+        parts.append(
+            tr("build the matrix")
+            + (" Mᵀ =" if row_step else " M =")
+            + "<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
+            " border-left: 1px solid gray; border-right: 1px solid gray'>" + rows + "</table>"
+        )
+    if goal.orientation is not None:
+        parts.append(tr("reach the orientation q = {q}", q=_vec(goal.orientation, lang)))
+    text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
+    limits = []
+    if goal.max_blocks is not None:
+        limits.append(tr("Use at most {n}.", n=_blocks(goal.max_blocks, lang)))
+    if goal.kinds is not None:
+        limits.append(tr("Use only the blocks {kinds}.", kinds=", ".join(goal.kinds)))
+    if limits:
+        text += "<br>" + " ".join(html.escape(s) for s in limits)
+    return text
