@@ -420,13 +420,20 @@ class _Session:
         return lab
 
     def close(self) -> None:
-        from PySide6.QtCore import qInstallMessageHandler
+        import gc
+
+        from PySide6.QtCore import QEvent, qInstallMessageHandler
         from PySide6.QtWidgets import QApplication
 
         for lab in self._labs.values():
             lab.close()
             lab.deleteLater()
         self._labs.clear()
+        # Delete the labs now: processEvents() outside an event loop leaves deferred deletes
+        # pending, and a lab then freed whenever the garbage collector reaches its reference
+        # cycles can be freed inside the next session's setStyleSheet, which crashes Qt.
+        gc.collect()
+        QApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
         QApplication.processEvents()
         qInstallMessageHandler(self._previous_handler)
         i18n.set_language(self._lang)
