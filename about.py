@@ -3,13 +3,15 @@ version is written once, in pyproject.toml)."""
 
 from __future__ import annotations
 
-from importlib import metadata
-
 APP_NAME = "TransformLab"
 DISTRIBUTION = "transformlab"
 
 
 def version() -> str:
+    # Imported when asked: importlib.metadata (email, zipfile, csv) and the search through the
+    # installed distributions take about 40 ms, a sixth of `app.py quat`'s whole start.
+    from importlib import metadata
+
     try:
         return metadata.version(DISTRIBUTION)
     except metadata.PackageNotFoundError:

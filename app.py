@@ -41,13 +41,25 @@ def _gui_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--open", metavar="FILE", help="open a saved workbench (.tlab)")
 
 
+class _VersionAction(argparse.Action):
+    """--version, looked up only when asked for (reading the package metadata is slow)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, **kwargs):
+        kwargs.setdefault("help", "show the program's version number and exit")
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"{APP_NAME} {version()}")  # on stdout, as argparse's own version action
+        parser.exit()
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="transformlab",
         description="Geometric transformations in 2D and 3D: matrices, composition, "
         "Euler angles, quaternions.",
     )
-    parser.add_argument("--version", action="version", version=f"{APP_NAME} {version()}")
+    parser.add_argument("--version", action=_VersionAction)
     _gui_arguments(parser)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, module_name in SUBCOMMANDS.items():

@@ -34,7 +34,6 @@ traceback.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 
@@ -209,6 +208,8 @@ def _evaluate(args: argparse.Namespace) -> str:
     with np.errstate(all="ignore"):
         result = evaluate(args.expression, angle_unit=args.angle_unit)
     if args.format == "json":
+        import json  # only here: every millisecond of the start counts (bench/cli_startup.py)
+
         return json.dumps(_json(args.expression, result, args.decimals), ensure_ascii=False) + "\n"
     return "\n".join(_text(result, 3 if args.decimals is None else args.decimals)) + "\n"
 

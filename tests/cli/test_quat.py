@@ -277,3 +277,17 @@ def test_app_quat_lang_before_the_command_and_a_leading_minus():
     proc = _app("quat", "--", "-i * j")
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("q = 0 + 0i + 0j - 1k\n")
+
+
+def test_app_version_is_read_only_when_asked():
+    # Reading the package metadata costs ~40 ms of every start; only --version pays it.
+    proc = _app("--version")
+    assert proc.returncode == 0 and proc.stdout.startswith("TransformLab ") and proc.stderr == ""
+    probe = (
+        "import sys; sys.argv = ['app.py', 'quat', 'i']; import app; app.main(); "
+        "print('importlib.metadata' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, timeout=60
+    )
+    assert out.stdout.splitlines()[-1] == "False", out.stderr
