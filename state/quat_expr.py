@@ -446,7 +446,6 @@ class _Parser:
         self.names = names
         self.toks = _tokenize(text)
         self.pos = 0
-        self.last_end = 1
 
     # -- tokens --
 
@@ -476,7 +475,6 @@ class _Parser:
         tok = self.tok
         if tok.kind != "end":
             self.pos += 1
-            self.last_end = tok.end
         return tok
 
     def at(self, kind: str, text: str | None = None) -> bool:

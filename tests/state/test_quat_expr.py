@@ -260,7 +260,9 @@ def test_result_is_a_copy_without_negative_zeros():
 
 # ---- the algebra (hypothesis) ------------------------------------------------------------------
 
-coord = st.floats(-10, 10, allow_nan=False)
+# No tiny non-zero numbers: their products underflow, in the oracles too, which is not the
+# algebra under test.
+coord = st.floats(-10, 10, allow_nan=False).filter(lambda x: x == 0 or abs(x) > 1e-100)
 quats = st.tuples(coord, coord, coord, coord).map(np.array)
 nonzero = quats.filter(lambda q: np.linalg.norm(q) > 1e-2)
 vectors = st.tuples(coord, coord, coord).map(np.array)
@@ -284,7 +286,7 @@ def test_the_product_is_associative(p, q, r):
 @given(quats, quats)
 def test_the_norm_is_multiplicative(p, q):
     pq = evaluate(f"norm({q_text(p)} * {q_text(q)})").scalar
-    assert pq == pytest.approx(np.linalg.norm(p) * np.linalg.norm(q), rel=1e-12, abs=1e-300)
+    assert pq == pytest.approx(math.hypot(*p) * math.hypot(*q), rel=1e-12, abs=1e-300)
     # and the product agrees with PyGLM's
     g = glm.dquat(*p) * glm.dquat(*q)
     np.testing.assert_allclose(
