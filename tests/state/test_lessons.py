@@ -322,7 +322,8 @@ def test_unknown_key_without_a_close_match_lists_the_allowed_keys(tmp_path):
     err = error_of(write(tmp_path, ROTATE_ABOUT_P.replace('kinds = ["T", "R", "Rp"]', "xyz = 1")))
     assert err.key == "exercise.goal.xyz"
     assert "did you mean" not in str(err)
-    assert "`matrix`, `points`, `of`, `max_blocks`, `kinds`, `orientation`" in str(err)
+    allowed = "`matrix`, `points`, `of`, `max_blocks`, `kinds`, `allow_inverted`, `orientation`"
+    assert allowed in str(err)
 
 
 @pytest.mark.parametrize(
@@ -553,7 +554,7 @@ def test_rotation_about_a_point_is_its_own_kind(tmp_path):
     result = check(step, "R(pi/2, 3, 2)")
     assert result.key == "forbidden_kind" and not result.solved
     assert "R(90°, 3, 2)" in result.message("en")
-    from state.workbench.checking import goal_kinds
+    from state.notation import goal_kinds
 
     assert "Rp" in goal_kinds(2) and "Rp" in goal_kinds(3)
 
