@@ -6,6 +6,7 @@
     python app.py check-lessons [PATH ...]
     python app.py lesson lessons/<file>.toml [--step N]
     python app.py screenshot [LESSON ...] [--out DIR]
+    python app.py grade LESSON [--step N] FILE.tlab ... | --answer TEXT
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ SUBCOMMANDS = {
     "check-lessons": "cli.check_lessons",
     "lesson": "cli.lesson",
     "screenshot": "cli.screenshot",
+    "grade": "cli.grade",
 }
 
 

@@ -203,44 +203,21 @@ def _select_lessons(names: list[str], plan: Plan) -> list:
         Lesson,
         LessonError,
         LessonLoadFailure,
+        LessonNotFound,
         display_path,
-        load_lesson,
+        find_lessons,
         load_lessons,
     )
 
-    shipped = None
     if not names:
         shipped = load_lessons()
         for failure in (e for e in shipped if isinstance(e, LessonLoadFailure)):
             plan.warnings.append(f"skipped {display_path(failure.path)}: {failure.errors[0]}")
         return [e for e in shipped if isinstance(e, Lesson)]
-    chosen, seen = [], set()
-    for name in names:
-        path = Path(name)
-        if path.is_file() or name.endswith(".toml") or os.sep in name or "/" in name:
-            if not path.is_file():
-                raise BadInput(f"{name}: no such lesson file")
-            try:
-                lesson = load_lesson(path)
-            except LessonError as exc:
-                raise BadInput(str(exc)) from None
-        else:
-            if shipped is None:
-                shipped = load_lessons()
-            lesson = next((e for e in shipped if isinstance(e, Lesson) and e.id == name), None)
-            if lesson is None:
-                failed = next(
-                    (e for e in shipped if isinstance(e, LessonLoadFailure) and e.id == name),
-                    None,
-                )
-                if failed is not None:
-                    raise BadInput(str(failed.errors[0]))
-                known = ", ".join(e.id for e in shipped if isinstance(e, Lesson))
-                raise BadInput(f"unknown lesson {name!r}; the shipped lessons are: {known}")
-        if lesson.id not in seen:
-            seen.add(lesson.id)
-            chosen.append(lesson)
-    return chosen
+    try:
+        return find_lessons(names)
+    except (LessonError, LessonNotFound) as exc:
+        raise BadInput(str(exc)) from None
 
 
 def _stack_plan(args: argparse.Namespace, size: tuple[int, int]) -> Plan:

@@ -160,9 +160,8 @@ def save_workbench(path: str | os.PathLike, wb) -> None:
 
 
 def open_workbench(path: str | os.PathLike, wb) -> None:
-    data = read_json(path)
     try:
-        apply_dict(wb, data)
+        apply_dict(wb, read_json(path))
     except FileFormatError as exc:
         raise FileFormatError(f"{Path(path).name}: {exc}") from None
 
@@ -186,18 +185,21 @@ def write_json_atomic(path: str | os.PathLike, data: dict) -> None:
 
 
 def read_json(path: str | os.PathLike) -> dict:
+    """The JSON in ``path``; FileFormatError saying why not (the caller names the file)."""
     try:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
-        raise FileFormatError(f"cannot read {path}: {exc.strerror or exc}") from None
+        raise FileFormatError(f"cannot read the file: {exc.strerror or exc}") from None
     except UnicodeDecodeError:
-        raise FileFormatError(f"{path} is not a text file") from None
+        raise FileFormatError("not a text file") from None
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
         raise FileFormatError(
-            f"{path}: not valid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
+            f"not valid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}"
         ) from None
+    except RecursionError:
+        raise FileFormatError("not a TransformLab file (its JSON is nested too deeply)") from None
 
 
 # ---- autosave -----------------------------------------------------------------------------

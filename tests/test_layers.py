@@ -81,10 +81,72 @@ def test_the_blocker_really_blocks():
 
 
 def test_transforms_and_state_import_without_qt():
-    result = _run(["transforms", "state"], extra=["cli.compose"])
+    result = _run(["transforms", "state"], extra=["cli.compose", "cli.grade"])
     problems = "\n".join(f"{name}:\n{tb}" for name, tb in result["failures"].items())
     assert not result["failures"], problems
     assert not result["leaked"]
     # Not vacuous: the modules everything else stands on were really imported.
-    for name in ("transforms.matrices2d", "transforms.quaternion", "state.notation", "cli.compose"):
+    for name in (
+        "transforms.matrices2d",
+        "transforms.quaternion",
+        "state.notation",
+        "cli.compose",
+        "cli.grade",
+    ):
         assert name in result["imported"]
+
+
+_GRADE = r"""
+import importlib.abc, json, sys
+
+BLOCKED = set(json.loads(sys.argv[1]))
+
+class Refuse(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in BLOCKED:
+            raise ImportError(f"{name} is not available (the layer test blocks it)")
+        return None
+
+sys.meta_path.insert(0, Refuse())
+sys.path.insert(0, sys.argv[2])
+
+from cli import grade
+from state import files
+from state.lessons import find_lessons
+
+step = find_lessons(["composing-transformations"])[0].step(4)
+kind = step.kind
+for name, stack in (("alice", "T(3, 2) R(90deg) T(-3, -2)"), ("bob", "T(-3, -2) R(90deg) T(3, 2)")):
+    document = kind.new_document()
+    kind.apply_state(document, step.state)
+    kind.apply_work(document, kind.work_from_text(stack, step), "Edit")
+    files.save_document(f"{sys.argv[3]}/{name}.tlab", step.lab, document)
+code = grade.main(
+    ["composing-transformations", "--step", "4", f"{sys.argv[3]}/alice.tlab",
+     f"{sys.argv[3]}/bob.tlab", "--answer", "R(pi/2, 3, 2)", "--format", "json"]
+)
+leaked = sorted(m for m in sys.modules if m.split(".")[0] in BLOCKED)
+print(json.dumps({"code": code, "leaked": leaked}))
+"""
+
+
+def test_grade_checks_files_without_qt(tmp_path):
+    # Not only importable: grading (lesson kinds, file migration, the checker) runs with Qt,
+    # pyqtgraph and OpenGL refused, as it will on a teacher's server.
+    proc = subprocess.run(
+        [sys.executable, "-c", _GRADE, json.dumps(BLOCKED), str(ROOT), str(tmp_path)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    *graded, last = proc.stdout.strip().splitlines()
+    result = json.loads(last)
+    assert result == {"code": 1, "leaked": []}
+    rows = json.loads("\n".join(graded))
+    assert [(r["passed"], r["key"]) for r in rows] == [
+        (True, "solved"),
+        (False, "wrong_order"),
+        (False, "forbidden_kind"),
+    ]

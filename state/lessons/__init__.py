@@ -11,7 +11,9 @@ from state.lessons.checking import check_step
 from state.lessons.loader import (
     SCHEMA_VERSION,
     SHIPPED_LESSONS_DIR,
+    LessonNotFound,
     check_lesson,
+    find_lessons,
     load_lesson,
     load_lesson_files,
     load_lessons,
@@ -31,6 +33,7 @@ from state.lessons.model import (
     LocalizedText,
     Message,
     Step,
+    WorkError,
     display_path,
 )
 
@@ -76,12 +79,15 @@ __all__ = [
     "Lesson",
     "LessonError",
     "LessonLoadFailure",
+    "LessonNotFound",
     "LocalizedText",
     "Message",
     "Step",
+    "WorkError",
     "check_lesson",
     "check_step",
     "display_path",
+    "find_lessons",
     "load_lesson",
     "load_lesson_files",
     "load_lessons",

@@ -86,13 +86,18 @@ class LessonKind:
         raise NotImplementedError
 
     def work_from_text(self, text: str, step: Step) -> Any:
-        """Raises ValueError with a readable message."""
+        """Raises ValueError with a readable message (a ``WorkError`` says it in both
+        languages)."""
         raise NotImplementedError
 
     def work_from_document_dict(self, data: dict, step: Step) -> Any:
-        """The work in a saved file's document section (``grade``); ValueError if bad."""
+        """The work in a saved file's document section (``grade``): the section is loaded into
+        a fresh document, as File → Open would, so a file the app cannot open fails here too.
+        Raises ``state.files.FileFormatError`` (a ValueError) saying what is wrong."""
+        from state.files import load_document
+
         document = self.new_document()
-        document.load_dict(data, undoable=False)
+        load_document(document, data, undoable=False)
         return self.work_of(document)
 
     def new_document(self) -> Any:

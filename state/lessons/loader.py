@@ -14,6 +14,7 @@ others: a bad file becomes a :class:`LessonLoadFailure` entry that the browser s
 from __future__ import annotations
 
 import math
+import os
 import re
 from collections.abc import Iterable
 from pathlib import Path
@@ -444,6 +445,45 @@ def load_lesson_files(
 def _sort_key(entry: Lesson | LessonLoadFailure):
     order = entry.order if entry.order is not None else math.inf
     return (order, entry.path.name)
+
+
+class LessonNotFound(LookupError):
+    """A lesson named on the command line that is neither a lesson file nor a shipped id."""
+
+
+def find_lessons(names: Iterable[str], directory: str | Path | None = None) -> list[Lesson]:
+    """The lessons a command line names, in order and each once: a lesson file's path, or the
+    id of a lesson in ``directory`` (default: the shipped lessons). A file that does not load
+    raises its :class:`LessonError`; a name that is neither raises :class:`LessonNotFound`
+    with a one-line message that lists the ids there are."""
+    shipped: list[Lesson | LessonLoadFailure] | None = None
+    chosen: list[Lesson] = []
+    seen: set[str] = set()
+    for name in names:
+        path = Path(name)
+        if path.is_file() or name.endswith(".toml") or os.sep in name or "/" in name:
+            if path.is_dir():
+                raise LessonNotFound(f"{name}: is a folder, not a lesson file")
+            if not path.is_file():
+                raise LessonNotFound(f"{name}: no such lesson file")
+            lesson = load_lesson(path)
+        else:
+            if shipped is None:
+                shipped = load_lessons(directory)
+            lesson = next((e for e in shipped if isinstance(e, Lesson) and e.id == name), None)
+            if lesson is None:
+                failed = next(
+                    (e for e in shipped if isinstance(e, LessonLoadFailure) and e.id == name),
+                    None,
+                )
+                if failed is not None:
+                    raise failed.errors[0]
+                known = ", ".join(e.id for e in shipped if isinstance(e, Lesson))
+                raise LessonNotFound(f"unknown lesson {name!r}; the shipped lessons are: {known}")
+        if lesson.id not in seen:
+            seen.add(lesson.id)
+            chosen.append(lesson)
+    return chosen
 
 
 def check_lesson(lesson: Lesson) -> list[LessonError]:

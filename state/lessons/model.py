@@ -198,6 +198,19 @@ def _rebuild_error(file, step, key, message, line, column) -> LessonError:
     return LessonError(file, step, key, message, line=line, column=column)
 
 
+class WorkError(ValueError):
+    """A student's work that cannot be read: a typed stack that does not parse, a saved
+    document section that is damaged. ``text`` says why in both languages, so ``grade`` and
+    the player word it like the rest of the feedback; ``str()`` is the English."""
+
+    def __init__(self, text: LocalizedText) -> None:
+        super().__init__(text.en)
+        self.text = text
+
+    def localized(self, lang: str) -> str:
+        return self.text(lang)
+
+
 @dataclass(frozen=True)
 class LessonLoadFailure:
     """A lesson file that could not be loaded, shown in the browser as an error entry."""

@@ -22,6 +22,7 @@ from state.lessons.model import (
     CheckResult,
     LocalizedText,
     Step,
+    WorkError,
 )
 from state.lessons.reader import Invalid, Reader, type_name, unknown_value
 from state.notation import NotationError, Stack, goal_kinds, parse_stack
@@ -216,7 +217,7 @@ class WorkbenchLessonKind(LessonKind):
         try:
             return parse_stack(text, dim=self.dim, angle_unit=step.state.angle_unit)
         except NotationError as exc:
-            raise ValueError(exc.localized("en")) from None
+            raise WorkError(LocalizedText(exc.localized("cs"), exc.localized("en"))) from None
 
     def shape_note(self, step: Step, document: Workbench) -> LocalizedText | None:
         goal = step.exercise.goal if step.exercise is not None else None
