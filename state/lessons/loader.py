@@ -332,7 +332,16 @@ def _exercise(index: int, raw, info, state, r: Reader) -> Exercise:
 def _kind_goal(index: int, raw, kind, state, r: Reader):
     key = "exercise.goal"
     raw = r.table(raw, index, key, "what the work must achieve", "[steps.exercise.goal]")
-    return kind.read_goal(raw, state, r, index)
+    before = len(r.errors)
+    # As for [steps.state]: the kind lists its keys, the loader rejects the others, so no
+    # kind can forget to (a typo would otherwise reach the kind as a missing key).
+    r.keys(raw, kind.goal_keys, (), index, key, "[steps.exercise.goal]")
+    if len(r.errors) > before:
+        raw = {k: v for k, v in raw.items() if k in kind.goal_keys}
+    goal = kind.read_goal(raw, state, r, index)
+    if len(r.errors) > before:
+        raise Invalid()
+    return goal
 
 
 def _hints(index, value, r: Reader):

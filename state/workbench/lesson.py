@@ -380,7 +380,6 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
     key = "exercise.goal"
     raw = r.table(raw, index, key, "what the stack must achieve", "[steps.exercise.goal]")
     before = len(r.errors)
-    r.keys(raw, GOAL_KEYS, (), index, key, "[steps.exercise.goal]")
     values: dict[str, Any] = {}
 
     def field(name, fn):
