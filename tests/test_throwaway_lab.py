@@ -13,7 +13,7 @@ import json
 from dataclasses import dataclass
 
 import pytest
-from PySide6.QtCore import QSignalBlocker, Qt
+from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QApplication, QMenu, QSpinBox, QVBoxLayout
 
@@ -33,7 +33,7 @@ from state.lessons.model import (
     solved_message,
 )
 from state.undo import SetValueCommand, UndoStack
-from widgets.common.binding import subscribe
+from widgets.common.binding import acting_as, subscribe, updating
 from widgets.common.lab import QtLab
 from widgets.lessons.player import install_lesson_player
 
@@ -173,7 +173,7 @@ class QtCounterLab(QtLab):
         layout.addWidget(self.spin)
         layout.addStretch(1)
         self.spin.valueChanged.connect(self._on_spin)
-        subscribe(self, [(self.document.changed, self._on_value_change)])
+        subscribe(self, [(self.document.changed, self._on_value_change)], ignore_own=True)
         self._menu = QMenu(tr("&Counter"), self)
         self._menu.setObjectName("counterMenu")
         self.reset_action = QAction(tr("Reset to zero"), self._menu)
@@ -182,12 +182,12 @@ class QtCounterLab(QtLab):
         self._menu.addAction(self.reset_action)
 
     def _on_spin(self, value: int) -> None:
-        self.document.set_value(value)
+        with acting_as(self):
+            self.document.set_value(value)
 
     def _on_value_change(self) -> None:
-        # The contract has no origin-aware signals (see the report): the view blocks its own
-        # echo, so an undo or a lesson step sets the box without pushing a command back.
-        with QSignalBlocker(self.spin):
+        # An undo, a lesson step or a file: showing the value is not the user changing it.
+        with updating(self.spin):
             self.spin.setValue(self.document.value)
 
     def menus(self):
@@ -332,6 +332,22 @@ def test_a_registered_lab_goes_everywhere_a_lab_goes(
     assert lab.spin.value() == 0 and window.undo_action.text() == "Undo Reset to zero"
     window.undo_action.trigger()
     assert lab.spin.value() == 5
+
+    # ---- a new language rebuilds the tab around the same document ----
+    window.set_language("cs")
+    rebuilt = window.lab(LAB)
+    assert rebuilt is not lab and rebuilt.document is lab.document
+    assert window.current_lab is rebuilt and rebuilt.spin.value() == 5
+    assert "Počítadlo" in _menu_titles(window)
+    player = install_lesson_player(window, restore=False)
+    assert player.is_solved and "Vyřešeno!" in player.status.text()
+    qtbot.keyClick(rebuilt.spin, Qt.Key.Key_Down)
+    assert player.result.key == "not_yet" and "Ještě 1." in player.status.text()
+    window.undo_action.trigger()
+    assert rebuilt.spin.value() == 5
+    window.set_language("en")
+    lab = window.lab(LAB)
+    assert "Counter" in _menu_titles(window)
 
     # ---- File → Save through the window ----
     path = tmp_path / "homework.tlab"
