@@ -29,6 +29,7 @@ import io
 import json
 import math
 import sys
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -102,7 +103,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "grade",
         help="check students' saved files or typed work against an exercise",
-        description=DESCRIPTION,
+        description=_wrapped(DESCRIPTION),
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -110,6 +111,11 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     parser.set_defaults(func=run)
     _parse_intermixed(parser)
     return parser
+
+
+def _wrapped(text: str) -> str:
+    # The raw formatter keeps the examples' lines, so it would not wrap the description.
+    return textwrap.fill(text, width=88)
 
 
 def _parse_intermixed(parser: argparse.ArgumentParser) -> None:
@@ -171,7 +177,7 @@ def main(argv: list[str] | None = None) -> int:
         argv = argv[1:]
     parser = argparse.ArgumentParser(
         prog=PROG,
-        description=DESCRIPTION,
+        description=_wrapped(DESCRIPTION),
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
