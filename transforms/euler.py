@@ -36,6 +36,7 @@ __all__ = [
     "SEQUENCES",
     "TAIT_BRYAN",
     "EulerAngles",
+    "axis_rotation",
     "describe_ranges",
     "euler_to_matrix",
     "is_intrinsic",
@@ -123,6 +124,13 @@ def _elementary(axis: int, angle: float) -> np.ndarray:
     if axis == 1:
         return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def axis_rotation(axis: str, angle: float) -> np.ndarray:
+    """The 3x3 rotation by ``angle`` (radians) about the coordinate axis "X", "Y" or "Z"."""
+    if not isinstance(axis, str) or axis.upper() not in _AXIS:
+        raise TransformError(f"unknown axis {axis!r}; use X, Y or Z")
+    return _elementary(_AXIS[axis.upper()], float(angle))
 
 
 def euler_to_matrix(seq: str, angles) -> np.ndarray:

@@ -1,0 +1,508 @@
+"""The gimbal lab's lesson kind: a step's pose and view, goals on the orientation, the lock
+and the angle triple, with feedback on the mistakes Euler angles invite (order, frame).
+
+A step's state::
+
+    [steps.state]
+    euler = "E(ZYX, 0, 0, 0)"         # the pose the step starts from (degrees unless a unit)
+    lock_tolerance = 1                # degrees from the pole that count as gimbal lock
+    path = "spin"                     # what the plot shows: "slerp" or "spin"
+    path_start = "E(ZYX, -40, 20, 30)"; path_end = "E(ZYX, 70, 86, -40)"; spin_axis = [0, 1, 0]
+    panels = ["view", "angles", "lock"]
+
+A goal (only the keys given are checked)::
+
+    [steps.exercise.goal]
+    orientation = "E(xyz, 10, 20, 30)"  # or [w, x, y, z]: whatever angles reach it
+    tolerance_deg = 1                   # how close the orientation must be (default 1°)
+    sequence = "ZYX"                    # the gimbal the student must use
+    lock = true                         # the rings must be in lock (within lock_tolerance)
+    new_triple = true                   # not the step's own angles (a second solution)
+
+The solution is written as an E block: ``solution = "E(ZYX, 30, 20, 10)"``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from state.gimbal.document import (
+    PATHS,
+    Gimbal,
+    GimbalError,
+    GimbalSettings,
+    Pose,
+    check_sequence,
+    euler_text,
+    parse_euler,
+)
+from state.lessons.kinds import LessonKind
+from state.lessons.model import CheckResult, GoalDetail, Step, message, solved_message
+from state.lessons.reader import Invalid, Reader, type_name
+from transforms import euler, gimbal
+from transforms import quaternion as Q
+
+PANELS = ("view", "angles", "lock", "matrix", "plot", "table")
+STATE_KEYS = (
+    "euler",
+    "lock_tolerance",
+    "path",
+    "path_start",
+    "path_end",
+    "spin_axis",
+    "panels",
+)
+GOAL_KEYS = ("orientation", "tolerance_deg", "sequence", "lock", "new_triple")
+FEEDBACK_KEYS = (
+    "solved",
+    "not_yet",
+    "close",
+    "wrong_sequence",
+    "wrong_order",
+    "wrong_frame",
+    "not_locked",
+    "same_triple",
+)
+DEFAULT_TOLERANCE_DEG = 1.0
+#: A miss within this many tolerances is "close".
+CLOSE_FACTOR = 5.0
+
+
+@dataclass(frozen=True)
+class GimbalWork:
+    """What the student made: a pose (immutable)."""
+
+    sequence: str
+    angles: tuple[float, float, float]
+
+    def matrix(self) -> np.ndarray:
+        return euler.euler_to_matrix(self.sequence, self.angles)
+
+
+@dataclass(frozen=True)
+class GimbalStepState:
+    euler_text: str
+    sequence: str
+    angles: tuple[float, float, float]
+    lock_tolerance: float
+    path: str
+    path_start: tuple[float, float, float]
+    path_end: tuple[float, float, float]
+    spin_axis: tuple[float, float, float]
+    panels: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class GimbalGoal:
+    orientation: tuple[float, float, float, float] | None  # (w, x, y, z)
+    orientation_text: str | None  # as the author wrote it, for the goal's line
+    tolerance_deg: float
+    sequence: str | None
+    lock: bool
+    new_triple: bool
+    lock_tolerance: float
+
+
+def _settings_of(state: GimbalStepState, base: GimbalSettings | None) -> GimbalSettings:
+    import dataclasses
+
+    return dataclasses.replace(
+        base or GimbalSettings(),
+        lock_tolerance=state.lock_tolerance,
+        path=state.path,
+        path_start=state.path_start,
+        path_end=state.path_end,
+        spin_axis=state.spin_axis,
+    ).validated()
+
+
+class GimbalLessonKind(LessonKind):
+    lab_id = "gimbal"
+    state_keys = STATE_KEYS
+    goal_keys = GOAL_KEYS
+    feedback_keys = FEEDBACK_KEYS
+    exercise_panels = ("angles",)
+    solution_hint = 'the pose that solves it as an E block, e.g. "E(ZYX, 30, 20, 10)"'
+    initial_key = "state.euler"
+
+    # -- reading --
+
+    def read_state(self, raw, r: Reader, step: int, panels) -> GimbalStepState:
+        before = len(r.errors)
+        text, seq, angles = "E(ZYX, 0°, 0°, 0°)", "ZYX", (0.0, 0.0, 0.0)
+        if "euler" in raw:
+            try:
+                text, (seq, angles) = (
+                    raw["euler"],
+                    _read_euler(r, raw["euler"], step, "state.euler"),
+                )
+            except Invalid:
+                pass
+        tol = 1.0
+        if "lock_tolerance" in raw:
+            try:
+                tol = r.number(raw["lock_tolerance"], step, "state.lock_tolerance", "degrees")
+                if not 0.001 <= tol <= 30:
+                    r.error(
+                        step,
+                        "state.lock_tolerance",
+                        f"must be from 0.001 to 30 degrees, got {tol:g}",
+                    )
+            except Invalid:
+                pass
+        path = "slerp"
+        if "path" in raw:
+            try:
+                path = r.choice(raw["path"], step, "state.path", PATHS)
+            except Invalid:
+                pass
+        defaults = GimbalSettings()
+        ends = {}
+        for key in ("path_start", "path_end"):
+            ends[key] = getattr(defaults, key)
+            if key in raw:
+                try:
+                    s, a = _read_euler(r, raw[key], step, f"state.{key}")
+                    zyx = euler.matrix_to_euler("ZYX", euler.euler_to_matrix(s, a)).degrees
+                    ends[key] = tuple(float(v) for v in zyx)
+                except Invalid:
+                    pass
+        axis = defaults.spin_axis
+        if "spin_axis" in raw:
+            try:
+                axis = r.coords(raw["spin_axis"], step, "state.spin_axis", 3, "the spin axis")
+                if math.hypot(*axis) < 1e-9:
+                    r.error(
+                        step,
+                        "state.spin_axis",
+                        "is the zero vector; give a direction such as [0, 1, 0]",
+                    )
+            except Invalid:
+                pass
+        shown = tuple(panels)
+        if "panels" in raw:
+            try:
+                shown = r.panels(raw["panels"], step, "state.panels", panels)
+            except Invalid:
+                pass
+        if len(r.errors) > before:
+            raise Invalid()
+        return GimbalStepState(
+            euler_text=text,
+            sequence=seq,
+            angles=angles,
+            lock_tolerance=float(tol),
+            path=path,
+            path_start=ends["path_start"],
+            path_end=ends["path_end"],
+            spin_axis=tuple(float(c) for c in axis),
+            panels=shown,
+        )
+
+    def read_goal(self, raw, state: GimbalStepState, r: Reader, step: int) -> GimbalGoal:
+        key = "exercise.goal"
+        before = len(r.errors)
+        r.keys(raw, GOAL_KEYS, (), step, key, "[steps.exercise.goal]")
+        q = text = None
+        if "orientation" in raw:
+            try:
+                q, text = _read_orientation(r, raw["orientation"], step, f"{key}.orientation")
+            except Invalid:
+                pass
+        tol = DEFAULT_TOLERANCE_DEG
+        if "tolerance_deg" in raw:
+            try:
+                tol = r.number(raw["tolerance_deg"], step, f"{key}.tolerance_deg", "degrees")
+                if not 0.001 <= tol <= 45:
+                    r.error(
+                        step,
+                        f"{key}.tolerance_deg",
+                        f"must be from 0.001 to 45 degrees, got {tol:g}",
+                    )
+            except Invalid:
+                pass
+        seq = None
+        if "sequence" in raw:
+            value = raw["sequence"]
+            if not isinstance(value, str):
+                r.error(
+                    step,
+                    f"{key}.sequence",
+                    f'must be a sequence such as "ZYX", got {type_name(value)}',
+                )
+            else:
+                try:
+                    seq = check_sequence(value)
+                except GimbalError as exc:
+                    r.error(step, f"{key}.sequence", exc.en)
+        flags = {}
+        for name in ("lock", "new_triple"):
+            flags[name] = False
+            if name in raw:
+                try:
+                    flags[name] = r.boolean(raw[name], step, f"{key}.{name}")
+                except Invalid:
+                    pass
+        if "orientation" not in raw and not flags["lock"]:
+            r.error(
+                step,
+                key,
+                "the goal checks nothing; give `orientation` (an E block or [w, x, y, z]) "
+                "and/or `lock = true`",
+            )
+        if flags["new_triple"] and "orientation" not in raw:
+            r.error(
+                step,
+                f"{key}.new_triple",
+                "a second triple needs the orientation it must reach: add `orientation`",
+            )
+        if len(r.errors) > before:
+            raise Invalid()
+        return GimbalGoal(
+            orientation=q,
+            orientation_text=text,
+            tolerance_deg=float(tol),
+            sequence=seq,
+            lock=flags["lock"],
+            new_triple=flags["new_triple"],
+            lock_tolerance=state.lock_tolerance,
+        )
+
+    def read_solution(self, value, state, r: Reader, step: int):
+        seq, angles = _read_euler(r, value, step, "exercise.solution")
+        return value, GimbalWork(seq, angles)
+
+    # -- checking --
+
+    def check(self, step: Step, work, *, view=None) -> CheckResult:
+        return check_work(step, work)
+
+    def initial_work(self, state: GimbalStepState) -> GimbalWork:
+        return GimbalWork(state.sequence, state.angles)
+
+    def goal_text(self, step: Step, lang: str) -> str:
+        return goal_text(step.exercise.goal, lang)
+
+    # -- the document --
+
+    def new_document(self) -> Gimbal:
+        return Gimbal()
+
+    def apply_state(
+        self, document: Gimbal, state: GimbalStepState, *, base_settings=None, label=None
+    ):
+        document.update_settings(
+            **_settings_dict(_settings_of(state, base_settings or document.settings))
+        )
+        document.set_pose(state.sequence, state.angles, label or "Open lesson step")
+        if label is None:
+            document.undo_stack.clear()
+
+    def apply_work(self, document: Gimbal, work: GimbalWork, label: str) -> None:
+        document.set_pose(work.sequence, work.angles, label)
+
+    def work_of(self, document: Gimbal) -> GimbalWork:
+        return GimbalWork(document.sequence, document.angles)
+
+    def work_to_text(self, work: GimbalWork) -> str:
+        return euler_text(work.sequence, work.angles)
+
+    def work_from_text(self, text: str, step: Step) -> GimbalWork:
+        try:
+            seq, angles = parse_euler(text)
+        except GimbalError as exc:
+            raise ValueError(exc.en) from None
+        return GimbalWork(seq, angles)
+
+    def work_changed(self, step: Step, work: GimbalWork) -> bool:
+        start = self.initial_work(step.state)
+        if work.sequence != start.sequence:
+            return True
+        return _angle_gap(work.angles, start.angles) > 1e-9
+
+
+def _settings_dict(s: GimbalSettings) -> dict:
+    import dataclasses
+
+    return dataclasses.asdict(s)
+
+
+def _read_euler(r: Reader, value, step, key) -> tuple[str, tuple[float, float, float]]:
+    text = r.string(value, step, key, 'an E block such as "E(ZYX, 30, 20, 10)" (degrees)')
+    try:
+        return parse_euler(text)
+    except GimbalError as exc:
+        raise r.error(
+            step, key, f'{exc.en} in {text!r}; write an E block such as "E(ZYX, 30, 20, 10)"'
+        ) from None
+
+
+def _read_orientation(r: Reader, value, step, key):
+    if isinstance(value, str):
+        seq, angles = _read_euler(r, value, step, key)
+        q = Q.from_matrix(euler.euler_to_matrix(seq, angles))
+        return tuple(q.tolist()), value
+    if isinstance(value, list):
+        q = r.coords(value, step, key, 4, "a unit quaternion [w, x, y, z]")
+        n = math.sqrt(sum(c * c for c in q))
+        if n < 1e-9:
+            raise r.error(step, key, "is the zero quaternion; give a rotation as [w, x, y, z]")
+        return tuple(c / n for c in q), None
+    raise r.error(
+        step,
+        key,
+        f'must be an E block such as "E(xyz, 10, 20, 30)" or a quaternion [w, x, y, z], '
+        f"got {type_name(value)}",
+    )
+
+
+def _angle_gap(a, b) -> float:
+    return max(abs(math.remainder(x - y, 2 * math.pi)) for x, y in zip(a, b))
+
+
+def _miss_deg(work_matrix: np.ndarray, q_goal) -> float:
+    return math.degrees(gimbal.geodesic_angle(Q.from_matrix(work_matrix), q_goal))
+
+
+def check_work(step: Step, work: GimbalWork) -> CheckResult:
+    ex = step.exercise
+    goal: GimbalGoal = ex.goal
+    details = []
+    R = work.matrix()
+    ok = True
+    main: tuple | None = None  # (key, cs, en) of the first unmet part
+    if goal.sequence is not None:
+        right = work.sequence == goal.sequence
+        details.append(GoalDetail("sequence", right, 0.0 if right else 1.0, 0.0))
+        if not right:
+            ok = False
+            main = (
+                "wrong_sequence",
+                f"Nastavte posloupnost {goal.sequence} (nabídka Posloupnost); teď je "
+                f"{work.sequence}.",
+                f"Use the {goal.sequence} sequence (the Sequence menu); it is {work.sequence} now.",
+            )
+    if goal.orientation is not None:
+        miss = _miss_deg(R, goal.orientation)
+        met = miss <= goal.tolerance_deg
+        details.append(GoalDetail("orientation", met, miss, goal.tolerance_deg))
+        if not met:
+            ok = False
+            if main is None:
+                main = _orientation_feedback(work, goal, miss)
+        elif goal.new_triple:
+            start = step.state.angles
+            same = work.sequence == step.state.sequence and math.degrees(
+                _angle_gap(work.angles, start)
+            ) <= max(goal.tolerance_deg, 1e-6)
+            details.append(GoalDetail("new_triple", not same, 0.0 if not same else 1.0, 0.0))
+            if same:
+                ok = False
+                if main is None:
+                    main = (
+                        "same_triple",
+                        "To jsou úhly, kterými krok začal. Najděte jinou trojici pro stejné "
+                        "natočení.",
+                        "Those are the angles the step started with. Find another triple for "
+                        "the same orientation.",
+                    )
+    if goal.lock:
+        distance = math.degrees(gimbal.lock_distance(work.sequence, work.angles))
+        met = distance <= goal.lock_tolerance
+        details.append(GoalDetail("lock", met, distance, goal.lock_tolerance))
+        if not met:
+            ok = False
+            if main is None:
+                pole = "±90°" if euler.is_tait_bryan(work.sequence) else "0° nebo 180°"
+                pole_en = "±90°" if euler.is_tait_bryan(work.sequence) else "0° or 180°"
+                main = (
+                    "not_locked",
+                    f"Prostřední úhel je {_num(distance, 'cs')}° od zámku ({pole}).",
+                    f"The middle angle is {_num(distance, 'en')}° from lock ({pole_en}).",
+                )
+    if ok:
+        return CheckResult(True, "solved", (solved_message(ex),), tuple(details))
+    key, cs, en = main
+    return CheckResult(False, key, (message(ex, key, cs, en),), tuple(details))
+
+
+def _num(x: float, lang: str) -> str:
+    text = f"{x:.1f}"
+    return text.replace(".", ",") if lang == "cs" else text
+
+
+def _orientation_feedback(work: GimbalWork, goal: GimbalGoal, miss: float):
+    tol = goal.tolerance_deg
+    q = goal.orientation
+    reversed_angles = tuple(reversed(work.angles))
+    if _miss_deg(euler.euler_to_matrix(work.sequence, reversed_angles), q) <= tol:
+        return (
+            "wrong_order",
+            "Správné úhly ve špatném pořadí: v posloupnosti "
+            f"{work.sequence} patří první úhel k ose {work.sequence[0].upper()}.",
+            f"The right angles in the wrong order: in {work.sequence} the first angle turns "
+            f"about {work.sequence[0].upper()}.",
+        )
+    if _miss_deg(euler.euler_to_matrix(work.sequence.swapcase(), work.angles), q) <= tol:
+        other = "vnější (malá písmena)" if work.sequence.isupper() else "vnitřní (velká písmena)"
+        other_en = "extrinsic (lower case)" if work.sequence.isupper() else "intrinsic (upper case)"
+        return (
+            "wrong_frame",
+            f"Tyto úhly by seděly jako {other} posloupnost: záleží na tom, zda se otáčí kolem "
+            "pevných, nebo otáčených os.",
+            f"These angles would fit as an {other_en} sequence: it matters whether the turns "
+            "are about fixed or about turned axes.",
+        )
+    if miss <= CLOSE_FACTOR * tol:
+        return (
+            "close",
+            f"Blízko: natočení se liší o {_num(miss, 'cs')}° (stačí do {_num(tol, 'cs')}°).",
+            f"Close: the orientation is {_num(miss, 'en')}° off (within {_num(tol, 'en')}° "
+            "counts).",
+        )
+    return (
+        "not_yet",
+        f"Natočení se zatím liší o {_num(miss, 'cs')}°.",
+        f"The orientation is still {_num(miss, 'en')}° off.",
+    )
+
+
+def goal_text(goal: GimbalGoal, lang: str) -> str:
+    cs = lang == "cs"
+    parts = []
+    if goal.orientation is not None:
+        what = (
+            goal.orientation_text or "q = (" + ", ".join(f"{c:.4f}" for c in goal.orientation) + ")"
+        )
+        tol = _num(goal.tolerance_deg, lang)
+        parts.append(
+            f"natočte letadlo do {what} (s přesností {tol}°)"
+            if cs
+            else f"turn the airplane to {what} (within {tol}°)"
+        )
+    if goal.sequence is not None:
+        parts.append(f"na kardanu {goal.sequence}" if cs else f"on the {goal.sequence} gimbal")
+    if goal.new_triple:
+        parts.append(
+            "jinými úhly, než jakými krok začal" if cs else "with angles other than the step's own"
+        )
+    if goal.lock:
+        tol = _num(goal.lock_tolerance, lang)
+        parts.append(
+            f"uveďte prstence do zámku (do {tol}°)"
+            if cs
+            else f"bring the rings into lock (within {tol}°)"
+        )
+    head = "Cíl: " if cs else "Goal: "
+    return head + "; ".join(parts)
+
+
+def goal_pose(goal: GimbalGoal, sequence: str) -> Pose | None:
+    """The goal's orientation as angles of ``sequence`` (hand-outs, tests)."""
+    if goal.orientation is None:
+        return None
+    ea = euler.matrix_to_euler(sequence, Q.to_matrix(goal.orientation))
+    return Pose(sequence, tuple(ea.angles.tolist()))
