@@ -42,6 +42,7 @@ __all__ = [
     "lock_pole",
     "lost_direction",
     "other_solution",
+    "rate_curve",
     "rate_factor",
     "ring_angles",
     "ring_basis",
@@ -167,6 +168,17 @@ def rate_factor(seq: str, angles) -> float:
     b = _middle(seq, angles)
     c = abs(math.cos(b)) if euler.is_tait_bryan(seq) else abs(math.sin(b))
     return math.inf if c == 0.0 else 1.0 / c
+
+
+def rate_curve(seq: str, n: int = 361, cap: float = 60.0) -> tuple[np.ndarray, np.ndarray]:
+    """(β, rate_factor(β)) over the middle angle's whole turn, −π..π, the factor capped at
+    ``cap`` (it is infinite at the poles): for a plot of how the rates grow near lock."""
+    n = _samples(n)
+    b = np.linspace(-math.pi, math.pi, n)
+    c = np.abs(np.cos(b)) if euler.is_tait_bryan(seq) else np.abs(np.sin(b))
+    with np.errstate(divide="ignore"):
+        f = np.where(c > 1.0 / cap, 1.0 / np.maximum(c, 1e-300), cap)
+    return b, f
 
 
 def lost_direction(seq: str, angles) -> np.ndarray:

@@ -71,8 +71,9 @@ RING_TUBE = 0.035
 #: Beyond this many times the object's rate the angles are said to race (about 11.5° from lock).
 NEAR_LOCK_RATE = 5.0
 RING_LABELS = ("Turn the outer ring", "Turn the middle ring", "Turn the inner ring")
-DEFAULT_PATH_START = (-40.0, 20.0, 30.0)  # ZYX degrees
-DEFAULT_PATH_END = (70.0, 86.0, -40.0)
+# A slerp that passes a tenth of a degree from lock: α and γ jump by about 180° on the way.
+DEFAULT_PATH_START = (-30.0, 45.0, 20.0)  # ZYX degrees
+DEFAULT_PATH_END = (150.0, 50.0, -160.0)
 DEFAULT_SPIN_AXIS = (0.0, 1.0, 0.2)
 
 
@@ -273,6 +274,14 @@ class Derived:
     @cached_property
     def intrinsic(self) -> tuple[str, tuple[int, int, int]]:
         return gimbal.intrinsic_form(self.pose.sequence)
+
+    @cached_property
+    def factors(self) -> list[tuple[str, int, np.ndarray]]:
+        """The product R = R₁·R₂·R₃ from the outer ring in: (axis, written angle, 3x3)."""
+        axes, order = self.intrinsic
+        return [
+            (a, i, euler.axis_rotation(a, self.pose.angles[i])) for a, i in zip(axes, order)
+        ]
 
     @cached_property
     def frames(self) -> list[np.ndarray]:

@@ -9,7 +9,6 @@ the lab asks from a worker thread and shows the result when it comes.
 
 from __future__ import annotations
 
-import functools
 import math
 import re
 import threading
@@ -134,8 +133,10 @@ def _number(x: float) -> str:
     return f"{x:g}"
 
 
-@functools.lru_cache(maxsize=96)
-def _cached(seq: str, pole: float | None) -> SymbolicMatrix:
+_cache: dict[tuple, SymbolicMatrix] = {}
+
+
+def _compute(seq: str, pole: float | None) -> SymbolicMatrix:
     sp = _sympy()
     r, syms = product(seq, pole)
     combination = None
@@ -160,7 +161,16 @@ def symbolic_matrix(seq: str, pole: float | None = None) -> SymbolicMatrix:
     ):
         raise ValueError(f"{pole!r} is not a gimbal-lock pole (±π/2, 0 or π)")
     with _lock:  # sympy's caches are not made for two threads at once
-        return _cached(seq, key)
+        result = _cache.get((seq, key))
+        if result is None:
+            result = _cache[(seq, key)] = _compute(seq, key)
+        return result
+
+
+def cached_result(seq: str, pole: float | None = None) -> SymbolicMatrix | None:
+    """The answer if it was computed already, else None (never computes)."""
+    key = None if pole is None else round(float(pole), 12)
+    return _cache.get((seq, key))
 
 
 def is_loaded() -> bool:

@@ -73,12 +73,40 @@ def fitted_rect(inner: QSize, outer: QSize) -> QRectF:
     return QRectF((outer.width() - w) / 2, (outer.height() - h) / 2, w, h)
 
 
+def _grab_with_gl(widget: QWidget) -> QImage:
+    """``widget.grab()``, with every OpenGL child painted in again from its own framebuffer.
+
+    QWidget.grab() composes a QOpenGLWidget from the texture of its last frame without what
+    paintGL drew with a QPainter (labels, overlays); grabFramebuffer() renders a frame of its
+    own and keeps them.
+    """
+    from PySide6.QtOpenGLWidgets import QOpenGLWidget
+
+    image = widget.grab().toImage()
+    gl_children = [w for w in widget.findChildren(QOpenGLWidget) if w.isVisibleTo(widget)]
+    if not gl_children:
+        return image
+    ratio = image.devicePixelRatio()
+    painter = QPainter(image)
+    try:
+        for child in gl_children:
+            frame = child.grabFramebuffer()
+            if frame.isNull():
+                continue  # no OpenGL (offscreen): keep what grab() drew
+            frame.setDevicePixelRatio(ratio)
+            top_left = child.mapTo(widget, child.rect().topLeft())
+            painter.drawImage(top_left, frame)
+    finally:
+        painter.end()
+    return image
+
+
 def _write_png_to(widget: QWidget, path, size: QSize | None = None) -> Path:
     """The widget's pixels, ``size`` (default: the widget's size) large: a widget that could not
     be made that small is scaled down to fit, on its window colour, never distorted."""
     path = Path(path)
     size = QSize(size or widget.size())
-    image = widget.grab().toImage()
+    image = _grab_with_gl(widget)
     image.setDevicePixelRatio(1.0)
     if image.size() != size:
         # A high-DPI screen grabs at its device pixel ratio (same aspect: a plain scale-down);

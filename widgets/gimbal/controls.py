@@ -1,0 +1,387 @@
+"""The angles: the sequence and frame, three fields and sliders, the E notation, and the line
+that says which ring is which factor of R = R₁·R₂·R₃.
+
+Fields take the notation's expressions ("90/2", "pi/4", "45deg"); Up/Down and the wheel step
+by 1° (Shift 10°, Alt or Ctrl 0.1°). A slider drag is one undo step; Shift while dragging a
+slider moves it ten times finer.
+"""
+
+from __future__ import annotations
+
+import math
+
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtWidgets import (
+    QComboBox,
+    QGridLayout,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QSizePolicy,
+    QSlider,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state import i18n
+from state.gimbal.document import Gimbal, GimbalError
+from state.i18n import tr
+from transforms import euler
+from widgets import style
+from widgets.common.binding import subscribe
+
+i18n.register(
+    {
+        "Sequence": "Posloupnost",
+        "Sequence:": "Posloupnost:",
+        "Frame:": "Soustava:",
+        "intrinsic (turning axes)": "vnitřní (otáčené osy)",
+        "extrinsic (fixed axes)": "vnější (pevné osy)",
+        "Tait–Bryan": "Tait–Bryan",
+        "proper Euler": "vlastní Eulerovy",
+        "Euler angles:": "Eulerovy úhly:",
+        "about {axis}, {ring} ring": "kolem {axis}, {ring} prstenec",
+        "outer": "vnější",
+        "middle": "prostřední",
+        "inner": "vnitřní",
+        "yaw": "kurz (yaw)",
+        "pitch": "klopení (pitch)",
+        "roll": "klonění (roll)",
+        "Type an angle (degrees unless a unit: 45, 90/2, pi/4, 30deg); Up/Down step 1°, "
+        "Shift 10°, Alt or Ctrl 0.1°": "Zadejte úhel (ve stupních, není-li uvedena jednotka: "
+        "45, 90/2, pi/4, 30deg); šipky nahoru/dolů krok 1°, se Shiftem 10°, s Alt nebo Ctrl "
+        "0,1°",
+        "Drag to turn the ring; hold Shift for fine control": "Táhněte pro otočení prstence; "
+        "se Shiftem jemně",
+        "The whole pose in the notation, e.g. E(ZYX, 40, 90, 10)": "Celá poloha v zápisu, "
+        "např. E(ZYX, 40, 90, 10)",
+        "R = {product}: the outer ring is {outer}, the middle ring {middle}, the inner ring "
+        "{inner} (it carries the airplane).": "R = {product}: vnější prstenec je {outer}, "
+        "prostřední {middle}, vnitřní {inner} (nese letadlo).",
+        "Extrinsic: first {first} about the fixed {a1}, then {second} about the fixed {a2}, "
+        "then {third} about the fixed {a3}; as a gimbal that is the intrinsic {intrinsic}.": (
+            "Vnější: nejdřív {first} kolem pevné osy {a1}, pak {second} kolem pevné {a2}, pak "
+            "{third} kolem pevné {a3}; jako kardan je to vnitřní {intrinsic}."
+        ),
+        "Intrinsic: {first} about {a1}, then {second} about the turned {a2}′, then {third} "
+        "about the twice-turned {a3}″.": "Vnitřní: {first} kolem {a1}, pak {second} kolem "
+        "otočené {a2}′, pak {third} kolem dvakrát otočené {a3}″.",
+    }
+)
+
+GREEK = ("α", "β", "γ")
+RING_WORDS = ("outer", "middle", "inner")
+AIRCRAFT = {"Z": "yaw", "Y": "pitch", "X": "roll"}
+SLIDER_SCALE = 10  # slider units per degree
+STEP_DEG = 1.0
+
+
+def _deg(x: float, decimals: int) -> str:
+    return f"{math.degrees(x):.{decimals}f}"
+
+
+def factor_name(axis: str, angle_index: int) -> str:
+    """Rz(α): the rotation about ``axis`` by the written angle ``angle_index``."""
+    return f"R{axis.lower()}({GREEK[angle_index]})"
+
+
+def factors_text(doc: Gimbal) -> str:
+    """The product R = R₁·R₂·R₃ with each ring's factor, and how the sequence reads."""
+    axes, order = doc.derived().intrinsic
+    factors = [factor_name(a, i) for a, i in zip(axes, order)]
+    seq = doc.sequence
+    line = tr(
+        "R = {product}: the outer ring is {outer}, the middle ring {middle}, the inner ring "
+        "{inner} (it carries the airplane).",
+        product="·".join(factors),
+        outer=factors[0],
+        middle=factors[1],
+        inner=factors[2],
+    )
+    letters = seq.upper()
+    names = dict(first=GREEK[0], second=GREEK[1], third=GREEK[2])
+    if seq.islower():
+        how = tr(
+            "Extrinsic: first {first} about the fixed {a1}, then {second} about the fixed {a2}, "
+            "then {third} about the fixed {a3}; as a gimbal that is the intrinsic {intrinsic}.",
+            a1=letters[0].lower(),
+            a2=letters[1].lower(),
+            a3=letters[2].lower(),
+            intrinsic=axes,
+            **names,
+        )
+    else:
+        how = tr(
+            "Intrinsic: {first} about {a1}, then {second} about the turned {a2}′, then {third} "
+            "about the twice-turned {a3}″.",
+            a1=letters[0].lower(),
+            a2=letters[1].lower(),
+            a3=letters[2].lower(),
+            **names,
+        )
+    return line + " " + how
+
+
+class QtFineSlider(QSlider):
+    """A slider that moves ten times finer while Shift is held during a drag."""
+
+    def __init__(self, parent=None):
+        super().__init__(Qt.Orientation.Horizontal, parent)
+        self._anchor: tuple[float, int] | None = None
+
+    def mousePressEvent(self, ev):  # noqa: N802
+        super().mousePressEvent(ev)
+        self._anchor = (ev.position().x(), self.sliderPosition())
+
+    def mouseMoveEvent(self, ev):  # noqa: N802
+        fine = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        if fine and self.isSliderDown() and self._anchor is not None:
+            x0, v0 = self._anchor
+            units_per_px = (self.maximum() - self.minimum()) / max(self.width(), 1)
+            self.setSliderPosition(round(v0 + (ev.position().x() - x0) * units_per_px / 10))
+            ev.accept()
+            return
+        super().mouseMoveEvent(ev)
+        self._anchor = (ev.position().x(), self.sliderPosition())
+
+    def mouseReleaseEvent(self, ev):  # noqa: N802
+        self._anchor = None
+        super().mouseReleaseEvent(ev)
+
+
+class QtAngleField(QLineEdit):
+    """One angle as text; arrows and the wheel step it."""
+
+    stepped = Signal(float)  # degrees to add
+
+    def keyPressEvent(self, ev):  # noqa: N802
+        if ev.key() in (Qt.Key.Key_Up, Qt.Key.Key_Down):
+            self.stepped.emit(_step(ev.modifiers()) * (1 if ev.key() == Qt.Key.Key_Up else -1))
+            ev.accept()
+            return
+        super().keyPressEvent(ev)
+
+    def wheelEvent(self, ev):  # noqa: N802
+        notches = ev.angleDelta().y() / 120.0
+        if notches:
+            self.stepped.emit(_step(ev.modifiers()) * notches)
+        ev.accept()
+
+
+def _step(mods) -> float:
+    if mods & Qt.KeyboardModifier.ShiftModifier:
+        return 10 * STEP_DEG
+    if mods & (Qt.KeyboardModifier.AltModifier | Qt.KeyboardModifier.ControlModifier):
+        return 0.1 * STEP_DEG
+    return STEP_DEG
+
+
+class QtAngleControls(QWidget):
+    """The sequence, the frame, three angle rows, the E text and the product line."""
+
+    status = Signal(str)  # an error to show in the status bar ("" clears it)
+
+    def __init__(self, document: Gimbal, parent=None):
+        super().__init__(parent)
+        self.doc = document
+        self.setObjectName("eulerAngles")
+        self._drag_serial = 0
+        outer = QVBoxLayout(self)
+        outer.setContentsMargins(6, 6, 6, 6)
+
+        top = QHBoxLayout()
+        self.sequence = QComboBox()
+        self.sequence.setObjectName("eulerSequence")
+        self.sequence.setAccessibleName(tr("Sequence"))
+        for seq in euler.TAIT_BRYAN + euler.PROPER:
+            family = tr("Tait–Bryan") if seq in euler.TAIT_BRYAN else tr("proper Euler")
+            self.sequence.addItem(f"{seq}  ({family})", seq)
+        self.frame = QComboBox()
+        self.frame.setObjectName("eulerFrame")
+        self.frame.addItem(tr("intrinsic (turning axes)"), "intrinsic")
+        self.frame.addItem(tr("extrinsic (fixed axes)"), "extrinsic")
+        seq_label = QLabel(tr("Sequence:"))
+        seq_label.setBuddy(self.sequence)
+        frame_label = QLabel(tr("Frame:"))
+        frame_label.setBuddy(self.frame)
+        top.addWidget(seq_label)
+        top.addWidget(self.sequence)
+        top.addSpacing(8)
+        top.addWidget(frame_label)
+        top.addWidget(self.frame, 1)
+        self.frame.setSizeAdjustPolicy(
+            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
+        )
+        self.frame.setMinimumContentsLength(12)
+        outer.addLayout(top)
+
+        grid = QGridLayout()
+        grid.setColumnStretch(2, 1)
+        self.labels, self.fields, self.sliders = [], [], []
+        for i in range(3):
+            label = QLabel()
+            label.setObjectName(f"eulerAngle{i}Label")
+            label.setWordWrap(True)
+            label.setMinimumWidth(150)
+            field = QtAngleField()
+            field.setObjectName(f"eulerAngle{i}")
+            field.setAccessibleName(GREEK[i])
+            field.setToolTip(
+                tr(
+                    "Type an angle (degrees unless a unit: 45, 90/2, pi/4, 30deg); Up/Down step "
+                    "1°, Shift 10°, Alt or Ctrl 0.1°"
+                )
+            )
+            field.setMaximumWidth(90)
+            field.setMinimumWidth(70)
+            field.setAlignment(Qt.AlignmentFlag.AlignRight)
+            label.setBuddy(field)
+            slider = QtFineSlider()
+            slider.setObjectName(f"eulerAngle{i}Slider")
+            slider.setAccessibleName(GREEK[i])
+            slider.setRange(-180 * SLIDER_SCALE, 180 * SLIDER_SCALE)
+            slider.setSingleStep(SLIDER_SCALE)
+            slider.setPageStep(10 * SLIDER_SCALE)
+            slider.setToolTip(tr("Drag to turn the ring; hold Shift for fine control"))
+            slider.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+            slider.setMinimumWidth(80)
+            grid.addWidget(label, i, 0)
+            grid.addWidget(field, i, 1)
+            grid.addWidget(slider, i, 2)
+            self.labels.append(label)
+            self.fields.append(field)
+            self.sliders.append(slider)
+            field.editingFinished.connect(lambda i=i: self._on_field(i))
+            field.stepped.connect(lambda deg, i=i: self._on_step(i, deg))
+            slider.sliderPressed.connect(self._on_slider_press)
+            slider.valueChanged.connect(lambda v, i=i: self._on_slider(i, v))
+            slider.sliderReleased.connect(self.doc.end_drag)
+        outer.addLayout(grid)
+
+        text_row = QHBoxLayout()
+        text_label = QLabel(tr("Euler angles:"))
+        self.text = QLineEdit()
+        self.text.setObjectName("eulerText")
+        self.text.setToolTip(tr("The whole pose in the notation, e.g. E(ZYX, 40, 90, 10)"))
+        text_label.setBuddy(self.text)
+        text_row.addWidget(text_label)
+        text_row.addWidget(self.text, 1)
+        outer.addLayout(text_row)
+        self.text.editingFinished.connect(self._on_text)
+
+        self.factors = QLabel()
+        self.factors.setObjectName("eulerFactors")
+        self.factors.setWordWrap(True)
+        self.factors.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        outer.addWidget(self.factors)
+        outer.addStretch(1)
+
+        self.sequence.activated.connect(self._on_sequence)
+        self.frame.activated.connect(self._on_frame)
+        subscribe(
+            self,
+            [
+                (document.pose_changed, self._on_pose_change),
+                (document.settings_changed, self._on_settings_change),
+            ],
+        )
+        self.refresh()
+
+    # -- from the document --
+
+    def refresh(self) -> None:
+        doc = self.doc
+        decimals = doc.settings.decimals
+        self.sequence.setCurrentIndex(self.sequence.findData(doc.sequence.upper()))
+        self.frame.setCurrentIndex(0 if doc.frame == "intrinsic" else 1)
+        axes, order = doc.derived().intrinsic
+        seq = doc.sequence.upper()
+        tait_bryan = euler.is_tait_bryan(doc.sequence)
+        for i in range(3):
+            ring = order.index(i)
+            axis = seq[i]
+            text = f"<b>{GREEK[i]}</b> " + tr(
+                "about {axis}, {ring} ring", axis=axis.lower(), ring=tr(RING_WORDS[ring])
+            )
+            if tait_bryan:
+                text += f" · {tr(AIRCRAFT[axis])}"
+            color = style.COLORS[f"frame_{axis.lower()}"]
+            self.labels[i].setText(f"<span style='color:{color}'>■</span> {text}")
+            value = doc.angles[i]
+            field = self.fields[i]
+            field.setText(_deg(value, decimals).replace("-", "−") + "°")
+            field.setStyleSheet("")
+            slider = self.sliders[i]
+            wrapped = math.degrees(math.remainder(value, 2 * math.pi))
+            slider.blockSignals(True)
+            if not slider.isSliderDown():
+                slider.setValue(round(wrapped * SLIDER_SCALE))
+            slider.blockSignals(False)
+        self.text.setText(doc.pose.text())
+        self.text.setStyleSheet("")
+        self.factors.setText(factors_text(doc))
+
+    def _on_pose_change(self, old, new) -> None:
+        self.refresh()
+
+    def _on_settings_change(self, old, new) -> None:
+        if old.decimals != new.decimals:
+            self.refresh()
+
+    # -- to the document --
+
+    def _error(self, widget: QWidget, exc: GimbalError) -> None:
+        widget.setStyleSheet(f"border: 2px solid {style.COLORS['error']};")
+        widget.setToolTip(str(exc))
+        self.status.emit(str(exc))
+
+    def _on_field(self, i: int) -> None:
+        field = self.fields[i]
+        text = field.text().replace("−", "-").replace("°", "deg").strip()
+        shown = _deg(self.doc.angles[i], self.doc.settings.decimals)
+        if text in (shown + "deg", shown):
+            return
+        try:
+            self.doc.set_angle_text(i, text)
+        except GimbalError as exc:
+            self._error(field, exc)
+            return
+        self.status.emit("")
+        self.refresh()
+
+    def _on_step(self, i: int, degrees: float) -> None:
+        value = self.doc.angles[i] + math.radians(degrees)
+        self.doc.set_angle(i, value, merge_key=("angle keys", i))
+
+    def _on_slider_press(self) -> None:
+        self._drag_serial += 1
+        self.doc.end_drag()
+
+    def _on_slider(self, i: int, value: int) -> None:
+        slider = self.sliders[i]
+        key = ("slider", i, self._drag_serial) if slider.isSliderDown() else ("slider keys", i)
+        current = math.degrees(math.remainder(self.doc.angles[i], 2 * math.pi))
+        if round(current * SLIDER_SCALE) == value:
+            return
+        self.doc.set_angle(i, math.radians(value / SLIDER_SCALE), merge_key=key)
+
+    def _on_text(self) -> None:
+        text = self.text.text()
+        if text == self.doc.pose.text():
+            return
+        try:
+            self.doc.set_euler_text(text)
+        except GimbalError as exc:
+            self._error(self.text, exc)
+            return
+        self.status.emit("")
+
+    def _on_sequence(self, index: int) -> None:
+        letters = self.sequence.itemData(index)
+        seq = letters if self.doc.frame == "intrinsic" else letters.lower()
+        self.doc.set_sequence(seq)
+        self.refresh()
+
+    def _on_frame(self, index: int) -> None:
+        self.doc.set_frame(self.frame.itemData(index))
+        self.refresh()

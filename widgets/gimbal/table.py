@@ -1,0 +1,157 @@
+"""One orientation, many names: the current orientation in all 24 sequences, the lock flag
+and the other solution; a click on a row switches the gimbal to that sequence, a click on
+its other solution switches to that triple.
+
+The 24 extractions are refreshed only while the table is shown (a drag elsewhere does not
+pay for them).
+"""
+
+from __future__ import annotations
+
+import math
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QColor, QFont
+from PySide6.QtWidgets import (
+    QAbstractItemView,
+    QHeaderView,
+    QLabel,
+    QTableWidget,
+    QTableWidgetItem,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state import i18n
+from state.gimbal.document import Gimbal, euler_text
+from state.i18n import tr
+from widgets import style
+from widgets.common.binding import subscribe
+
+i18n.register(
+    {
+        "One orientation, many names": "Jedno natočení, mnoho jmen",
+        "Sequence": "Posloupnost",
+        "Frame": "Soustava",
+        "Lock": "Zámek",
+        "Other solution (α, β, γ)": "Druhé řešení (α, β, γ)",
+        "intrinsic": "vnitřní",
+        "extrinsic": "vnější",
+        "exact": "přesně",
+        "near": "blízko",
+        "Click a row to use that sequence (same orientation); click its other solution to "
+        "switch to that triple.": "Klepnutím na řádek použijete tuto posloupnost (stejné "
+        "natočení); klepnutím na druhé řešení přepnete na tuto trojici.",
+        "Switch to the other solution": "Přepnout na druhé řešení",
+    }
+)
+
+COLUMNS = ("Sequence", "Frame", "α", "β", "γ", "Lock", "Other solution (α, β, γ)")
+OTHER_COLUMN = 6
+
+
+def _deg(x: float) -> str:
+    return f"{math.degrees(x):.1f}".replace("-", "−")
+
+
+class QtEulerTable(QWidget):
+    """objectName ``eulerTable`` (the QTableWidget inside is ``eulerTableView``)."""
+
+    def __init__(self, document: Gimbal, parent=None):
+        super().__init__(parent)
+        self.doc = document
+        self.setObjectName("eulerTable")
+        self.setAccessibleName(tr("One orientation, many names"))
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        hint = QLabel(
+            tr(
+                "Click a row to use that sequence (same orientation); click its other solution "
+                "to switch to that triple."
+            )
+        )
+        hint.setWordWrap(True)
+        layout.addWidget(hint)
+        self.view = QTableWidget(24, len(COLUMNS))
+        self.view.setObjectName("eulerTableView")
+        self.view.setHorizontalHeaderLabels([tr(c) for c in COLUMNS])
+        self.view.verticalHeader().hide()
+        self.view.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
+        self.view.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        self.view.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+        header = self.view.horizontalHeader()
+        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        header.setStretchLastSection(True)
+        for r in range(24):
+            for c in range(len(COLUMNS)):
+                item = QTableWidgetItem()
+                if 2 <= c <= 4:
+                    item.setTextAlignment(
+                        Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter
+                    )
+                self.view.setItem(r, c, item)
+        layout.addWidget(self.view, 1)
+        self.view.cellClicked.connect(self._on_click)
+        self.view.cellActivated.connect(self._on_click)
+        self._dirty = True
+        subscribe(
+            self,
+            [
+                (document.pose_changed, self._on_change),
+                (document.settings_changed, self._on_change),
+            ],
+        )
+        self.refresh()
+
+    def _on_change(self, *_):
+        self._dirty = True
+        if self.isVisible():
+            self.refresh()
+
+    def showEvent(self, ev):  # noqa: N802
+        if self._dirty:
+            self.refresh()
+        super().showEvent(ev)
+
+    def rows(self):
+        return self.doc.derived().names
+
+    def refresh(self) -> None:
+        self._dirty = False
+        current = self.doc.sequence
+        bold = QFont(self.font())
+        bold.setBold(True)
+        normal = QFont(self.font())
+        lock_color = QColor(style.COLORS["highlight"])
+        for r, row in enumerate(self.rows()):
+            texts = [
+                row.sequence,
+                tr("intrinsic") if row.sequence.isupper() else tr("extrinsic"),
+                *(_deg(a) for a in row.angles),
+                tr("exact") if row.exactly_locked else (tr("near") if row.near else ""),
+                ", ".join(_deg(a) for a in row.other),
+            ]
+            for c, text in enumerate(texts):
+                item = self.view.item(r, c)
+                item.setText(text)
+                item.setFont(bold if row.sequence == current else normal)
+                item.setData(Qt.ItemDataRole.UserRole, row.sequence)
+                if c == 5:
+                    item.setForeground(lock_color)
+                if c == OTHER_COLUMN:
+                    item.setToolTip(
+                        tr("Switch to the other solution")
+                        + ": "
+                        + euler_text(row.sequence, row.other)
+                    )
+        index = next(i for i, row in enumerate(self.rows()) if row.sequence == current)
+        self.view.blockSignals(True)
+        self.view.selectRow(index)
+        self.view.blockSignals(False)
+
+    def _on_click(self, r: int, c: int) -> None:
+        row = self.rows()[r]
+        if c == OTHER_COLUMN:
+            self.doc.set_pose(row.sequence, row.other, "Switch to the other solution")
+        elif row.sequence != self.doc.sequence:
+            self.doc.set_sequence(row.sequence)
