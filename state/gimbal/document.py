@@ -279,9 +279,7 @@ class Derived:
     def factors(self) -> list[tuple[str, int, np.ndarray]]:
         """The product R = R₁·R₂·R₃ from the outer ring in: (axis, written angle, 3x3)."""
         axes, order = self.intrinsic
-        return [
-            (a, i, euler.axis_rotation(a, self.pose.angles[i])) for a, i in zip(axes, order)
-        ]
+        return [(a, i, euler.axis_rotation(a, self.pose.angles[i])) for a, i in zip(axes, order)]
 
     @cached_property
     def frames(self) -> list[np.ndarray]:

@@ -94,3 +94,10 @@ def build_scene(derived: Derived) -> Scene:
 def ring_points_world(derived: Derived, ring: int, n: int = 96) -> np.ndarray:
     """(n, 3) world points round ring ``ring`` (picking it under the mouse)."""
     return ring_circle(RING_RADII[ring], n) @ ring_placement(derived, ring).T
+
+
+def orientation_matrix(q) -> np.ndarray:
+    """The 4x4 pose of an airplane at orientation ``q`` (w, x, y, z): a lesson's target."""
+    from transforms import quaternion as Q
+
+    return _embed(Q.to_matrix(q), AIRPLANE_SCALE)

@@ -165,7 +165,10 @@ def parse_answer(answer: Answer, text: str) -> tuple[tuple[float, ...], ...]:
         return (_quaternion(text),)
     dim = answer.dim
     if answer.kind == "numbers":
-        flat = _numbers(_GROUP.sub(lambda m: m.group(1), text), "the answer")
+        body = _GROUP.sub(lambda m: m.group(1), text)
+        if len(answer.values) == 1 and ";" not in body and re.fullmatch(r"[-+]?\d+,\d+", body):
+            body = body.replace(",", ".")  # one number asked for: "5,76" is the Czech 5.76
+        flat = _numbers(body, "the answer")
         return tuple((x,) for x in flat)
     groups = _GROUP.findall(text)
     if groups:

@@ -65,6 +65,12 @@ COPY_FORMATS = {
 PERSISTENT = ("lock_tolerance", "decimals", "show_axes", "show_labels", "path")
 
 
+def target_matrix(q):
+    from state.gimbal.scene import orientation_matrix
+
+    return orientation_matrix(q)
+
+
 class QtGimbalLab(QtLab):
     def __init__(self, info=None, parent=None, document=None) -> None:
         if info is None:
@@ -153,6 +159,24 @@ class QtGimbalLab(QtLab):
             if name in panels:
                 self.side.setCurrentWidget(self.panel_widgets()[name][0])
                 break
+
+    def apply_step(self, step, *, base_settings=None, label=None) -> None:
+        super().apply_step(step, base_settings=base_settings, label=label)
+        self.show_target(step)
+
+    def show_target(self, step) -> None:
+        """The see-through airplane at the orientation an exercise asks for (else hidden)."""
+        if self.gl is None:
+            return
+        ex = getattr(step, "exercise", None)
+        goal = getattr(ex, "goal", None) if ex is not None and not ex.typed else None
+        q = getattr(goal, "orientation", None)
+        self.gl.set_target(None if q is None else target_matrix(q))
+
+    def reset_document(self) -> None:
+        super().reset_document()
+        if self.gl is not None:
+            self.gl.set_target(None)
 
     def copy_formats(self) -> dict[str, str]:
         return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}

@@ -119,6 +119,9 @@ class QtGimbalGLView(QtGLView):
         )
         self.addItem(self.stand)
         self.airplane = self.add_mesh(meshes.airplane(), AIRPLANE_COLOR, edges=True)
+        # An exercise's target orientation, see-through (shown only while a step asks for one).
+        self.target = self.add_mesh(meshes.airplane(), (0.3, 0.55, 0.95, 0.35), edges=False)
+        self.target.setVisible(False)
         arrow = meshes.arrow(1.0, 0.012, 0.09, 0.035)
         self.axis_items = [
             self.add_mesh(arrow, (0.5, 0.5, 0.5, 1.0), edges=False) for _ in range(3)
@@ -187,6 +190,15 @@ class QtGimbalGLView(QtGLView):
             if locked:
                 labels.append((scene.lost_label_point, tr("lost"), LOST_COLOR))
         self.labels.set_labels(labels)
+        self.update()
+
+    def set_target(self, matrix) -> None:
+        """Show the see-through target airplane at this 4x4 pose, or hide it (None)."""
+        if matrix is None:
+            self.target.setVisible(False)
+        else:
+            self.target.set_matrix(matrix)
+            self.target.setVisible(True)
         self.update()
 
     def _paint_overlay(self, painter: QPainter, size) -> None:
