@@ -47,21 +47,29 @@ def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray
 
 
 def pick(derived: Derived, camera: Camera, width, height, x, y):
-    """("ring", k) for the ring under the pointer, ("airplane", None), or None."""
+    """("ring", k) for the ring under the pointer, ("airplane", None), or None.
+
+    Where a ring and the airplane are both under the pointer, the one nearer the camera wins
+    (a ring seen edge-on crosses the airplane in the middle of the view).
+    """
     p = np.array([float(x), float(y)])
-    best, best_d = None, PICK_PIXELS
+    best, best_d, best_depth = None, PICK_PIXELS, math.inf
     for k in range(3):
-        px = camera.project(ring_points_world(derived, k), width, height)
+        world = ring_points_world(derived, k)
+        px = camera.project(world, width, height)
         d = _segment_distance(np.broadcast_to(p, px.shape), px, np.roll(px, -1, axis=0))
-        if float(d.min()) < best_d:
-            best, best_d = ("ring", k), float(d.min())
-    if best is not None:
-        return best
+        i = int(np.argmin(d))
+        if float(d[i]) < best_d:
+            best, best_d = ("ring", k), float(d[i])
+            best_depth = float((world[i] - camera.eye) @ camera.forward)
     centre = camera.project([0.0, 0.0, 0.0], width, height)
     edge = camera.project(camera.right * _AIRPLANE_HALF, width, height)
-    if np.linalg.norm(p - centre) <= AIRPLANE_PICK * np.linalg.norm(edge - centre):
-        return ("airplane", None)
-    return None
+    on_airplane = np.linalg.norm(p - centre) <= AIRPLANE_PICK * np.linalg.norm(edge - centre)
+    if on_airplane:
+        depth = float((np.zeros(3) - camera.eye) @ camera.forward)
+        if best is None or best_depth > depth:
+            return ("airplane", None)
+    return best
 
 
 class RingDrag:

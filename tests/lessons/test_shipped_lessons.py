@@ -36,10 +36,12 @@ def all_lessons() -> list[Lesson]:
 
 
 def all_exercises():
+    """The workbench's exercises (the gimbal's are tests/lessons/test_gimbal_lessons.py's)."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
         for step in lesson.exercises
+        if step.lab.startswith("workbench") and not step.exercise.typed
     ]
 
 
@@ -74,7 +76,7 @@ def test_the_course_outline():
     assert orders == sorted(orders) and len(set(orders)) == len(orders)
     assert len({e.id for e in entries}) == len(entries)
     chapters = [e.chapter for e in entries]
-    assert chapters == sorted(chapters) and set(chapters) == {1, 2}
+    assert chapters == sorted(chapters) and set(chapters) == {1, 2, 3}
     ids = [e.id for e in entries]
     # The lecture's order: introduction, linear/affine, homogeneous coordinates, the basic
     # transformations, composition, window-to-viewport, normals.
@@ -83,6 +85,7 @@ def test_the_course_outline():
     assert ids.index("scale-mirror-shear") < ids.index("composing-transformations")
     assert ids.index("composing-transformations") < ids.index("window-to-viewport")
     assert ids.index("window-to-viewport") < ids.index("normals")
+    assert ids.index("normals") < ids.index("euler-angles") < ids.index("gimbal-lock")
 
 
 @pytest.mark.parametrize("lesson, step", all_exercises())
@@ -134,6 +137,8 @@ def test_texts_in_both_languages_and_without_latex(path):
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_every_step_state_fits_the_workbench(path):
     for step in load_lesson(path).steps:
+        if not step.lab.startswith("workbench"):
+            continue
         s = step.state
         WorkbenchSettings(
             angle_unit=s.angle_unit,
@@ -647,7 +652,9 @@ _ITEM = (
     r"(?:\s*[-−+·/*]\s*(?:\d+(?:[.,]\d+)?|[A-Za-z√]\w{0,5}))*\s*"
 )
 _GROUP = re.compile(rf"([(\[])({_ITEM}(?:[,;]{_ITEM}){{1,3}})[)\]]")
-_NOT_COORDINATES = re.compile(r"(?:\b(?:Ref|Sh|T|R|S|M|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$")
+_NOT_COORDINATES = re.compile(
+    r"(?:\b(?:Ref|Sh|T|R|Rx|Ry|Rz|S|M|E|Q|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
+)
 
 
 def coordinate_groups(text: str):
