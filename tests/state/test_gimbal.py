@@ -300,9 +300,9 @@ def test_the_symbolic_matrix_is_the_numeric_one():
 
 def test_sympy_is_not_imported_by_the_app_s_start():
     code = (
-        "import sys; sys.path.insert(0, %r); import state.labs as L; L.labs();"
+        f"import sys; sys.path.insert(0, {str(ROOT)!r}); import state.labs as L; L.labs();"
         "import state.gimbal.lab, state.gimbal.lesson, state.gimbal.scene;"
-        "print('sympy' in sys.modules)" % str(ROOT)
+        "print('sympy' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

@@ -1,0 +1,160 @@
+"""The gimbal lab's shipped lessons: every exercise's answer checked against scipy, every step
+applied to a document, and the feedback a student meets on the way."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from state.gimbal import Gimbal
+from state.gimbal.lesson import GimbalLessonKind, GimbalWork
+from state.lessons import LANGUAGES, SHIPPED_LESSONS_DIR, check_step, load_lesson
+from state.lessons.answers import answer_text
+from transforms import gimbal as G
+from transforms import quaternion as Q
+
+IDS = ("euler-angles", "gimbal-lock")
+
+
+def lesson(id_):
+    return load_lesson(SHIPPED_LESSONS_DIR / f"{id_}.toml")
+
+
+def gimbal_exercises():
+    return [
+        pytest.param(lesson(i), s, id=f"{i}-{s.index}") for i in IDS for s in lesson(i).exercises
+    ]
+
+
+def test_the_gimbal_lessons_have_at_least_ten_exercises_in_chapter_3():
+    lessons = [lesson(i) for i in IDS]
+    assert all(les.chapter == 3 for les in lessons)
+    assert sum(len(les.exercises) for les in lessons) >= 10
+    assert all(s.lab == "gimbal" for les in lessons for s in les.steps)
+
+
+@pytest.mark.parametrize("les, step", gimbal_exercises())
+def test_every_answer_is_right_by_scipy(les, step):
+    ex = step.exercise
+    if ex.typed:
+        for lang in LANGUAGES:
+            assert check_step(step, answer_text(ex.answer, lang)).solved
+        return
+    work: GimbalWork = ex.solution_work
+    got = Rotation.from_euler(work.sequence, work.angles)
+    goal = ex.goal
+    if goal.orientation is not None:
+        w, x, y, z = goal.orientation
+        miss = (Rotation.from_quat([x, y, z, w]).inv() * got).magnitude()
+        assert math.degrees(miss) <= goal.tolerance_deg
+    if goal.sequence is not None:
+        assert work.sequence == goal.sequence
+    if goal.lock:
+        b = work.angles[1]
+        pole = (math.pi / 2, -math.pi / 2) if work.sequence[0] != work.sequence[2] else (0, math.pi)
+        assert min(abs(math.remainder(b - p, 2 * math.pi)) for p in pole) < 1e-9
+    assert check_step(step, work).solved
+    start = GimbalLessonKind().initial_work(step.state)
+    assert not check_step(step, start).solved
+
+
+def test_the_issue_s_worked_answers_by_scipy():
+    # E(xyz, 10°, 20°, 30°) as one E(ZYX, …) is (30°, 20°, 10°).
+    r = Rotation.from_euler("xyz", [10, 20, 30], degrees=True)
+    np.testing.assert_allclose(r.as_euler("ZYX", degrees=True), [30, 20, 10], atol=1e-12)
+    # The ZYX angles of Rz(60°)·Ry(30°)·Rx(45°) are (60°, 30°, 45°).
+    p = (
+        Rotation.from_euler("z", 60, degrees=True)
+        * Rotation.from_euler("y", 30, degrees=True)
+        * Rotation.from_euler("x", 45, degrees=True)
+    )
+    np.testing.assert_allclose(p.as_euler("ZYX", degrees=True), [60, 30, 45], atol=1e-12)
+    step = next(s for s in lesson("euler-angles").exercises if s.exercise.typed)
+    assert step.exercise.answer.values == ((60.0,), (30.0,), (45.0,))
+    nose = next(s for s in lesson("euler-angles").exercises if s.exercise.answer and
+                s.exercise.answer.kind == "points")  # fmt: skip
+    r = Rotation.from_euler("x", 90, degrees=True) * Rotation.from_euler("z", 90, degrees=True)
+    np.testing.assert_allclose(r.apply([1, 0, 0]), nose.exercise.answer.values[0], atol=1e-12)
+    rate = next(s for s in lesson("gimbal-lock").exercises if s.exercise.answer and
+                s.exercise.answer.labels == ("×",))  # fmt: skip
+    assert rate.exercise.answer.values[0][0] == pytest.approx(
+        G.rate_factor("ZYX", [0, math.radians(80), 0]), abs=1e-4
+    )
+    lock = next(s for s in lesson("gimbal-lock").exercises if s.exercise.answer and
+                s.exercise.answer.labels == ("α",))  # fmt: skip
+    a = Rotation.from_euler("ZYX", [50, 90, 20], degrees=True)
+    b = Rotation.from_euler("ZYX", [lock.exercise.answer.values[0][0], 90, 0], degrees=True)
+    assert (a.inv() * b).magnitude() < 1e-9
+
+
+def test_every_step_applies_to_a_document_and_its_lab():
+    kind = GimbalLessonKind()
+    for i in IDS:
+        for step in lesson(i).steps:
+            g = Gimbal()
+            kind.apply_state(g, step.state)
+            assert g.sequence == step.state.sequence and len(g.undo_stack) == 0
+            np.testing.assert_allclose(g.angles, step.state.angles)
+            assert set(step.state.panels) <= set(("view", "angles", "lock", "matrix", "plot",
+                                                   "table"))  # fmt: skip
+            if step.exercise is not None and not step.exercise.typed:
+                kind.apply_work(g, step.exercise.solution_work, "Show solution")
+                assert check_step(step, kind.work_of(g)).solved
+                text = kind.work_to_text(kind.work_of(g))
+                assert check_step(step, text).solved  # progress and grade read it back
+
+
+def test_feedback_on_the_mistakes_euler_angles_invite():
+    les = lesson("euler-angles")
+    xyz = next(s for s in les.exercises if s.exercise.solution == "E(ZYX, 30, 20, 10)")
+    assert check_step(xyz, "E(ZYX, 10, 20, 30)").key == "wrong_order"
+    assert "Rx stands on the right" in check_step(xyz, "E(ZYX, 10, 20, 30)").message("en")
+    assert check_step(xyz, "E(xyz, 10, 20, 30)").key == "wrong_sequence"
+    assert check_step(xyz, "E(ZYX, 31, 20, 10)").key == "close"
+    assert check_step(xyz, "E(ZYX, 0, 0, 0)").key == "not_yet"
+    assert "off" in check_step(xyz, "E(ZYX, 0, 0, 0)").message("en")
+    frame = next(s for s in les.exercises if s.exercise.solution == "E(xyz, 90, 0, 90)")
+    assert check_step(frame, "E(xyz, 90, 90, 0)").key == "wrong_frame"
+    gl = lesson("gimbal-lock")
+    second = next(s for s in gl.exercises if s.exercise.solution == "E(ZYX, -150, 140, -130)")
+    assert check_step(second, "E(ZYX, 30, 40, 50)").key == "same_triple"
+    locked = next(s for s in gl.exercises if s.exercise.solution == "E(ZYX, 20, 90, 30)")
+    result = check_step(locked, "E(ZYX, 20, 80, 30)")
+    assert result.key == "not_locked" and "10.0° from lock" in result.message("en")
+    assert "10,0° od zámku" in result.message("cs")
+    for step in les.exercises + gl.exercises:
+        if not step.exercise.typed:
+            for lang in LANGUAGES:
+                assert step.kind.goal_text(step, lang).startswith(("Goal:", "Cíl:"))
+
+
+def test_bad_goals_are_clear_errors(tmp_path):
+    from state.lessons import LessonError
+
+    text = (SHIPPED_LESSONS_DIR / "gimbal-lock.toml").read_text(encoding="utf-8")
+    bad = text.replace('sequence = "ZXZ"', 'sequence = "ZXX"', 1).replace(
+        "lock = true\n", "lock = 1\n", 1
+    )
+    path = tmp_path / "gimbal-lock.toml"
+    path.write_text(bad, encoding="utf-8")
+    with pytest.raises(LessonError) as info:
+        load_lesson(path)
+    messages = [str(p) for p in info.value.problems]
+    assert any("exercise.goal.sequence: unknown Euler sequence 'ZXX'" in m and "did you mean" in m
+               for m in messages)  # fmt: skip
+    assert any("exercise.goal.lock: must be true or false" in m for m in messages)
+    bad = text.replace('euler = "E(ZYX, 20, 10, 30)"', 'euler = "E(ZYX, 20, inf, 30)"')
+    path.write_text(bad, encoding="utf-8")
+    with pytest.raises(LessonError, match="state.euler"):
+        load_lesson(path)
+
+
+def test_the_target_quaternion_is_the_solution_s_orientation():
+    step = next(s for s in lesson("euler-angles").exercises if not s.exercise.typed)
+    q = np.array(step.exercise.goal.orientation)
+    work = step.exercise.solution_work
+    r = Q.from_matrix(Rotation.from_euler(work.sequence, work.angles).as_matrix())
+    assert math.degrees(G.geodesic_angle(q, r)) < 0.05

@@ -1,0 +1,250 @@
+"""The gimbal lab's widgets: fields, sliders, sequence and frame, the lock indicator, the
+matrix in numbers and symbols, the plot, the table, the mouse on the rings and the airplane,
+and pixels where the rings and the lock highlight must be. GL tests skip only offscreen."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtGui import QColor, QGuiApplication, QImage
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QApplication
+
+from state.gimbal.scene import ring_points_world
+from state.labs import lab_info
+from widgets import style
+
+deg = math.radians
+
+
+def needs_gl():
+    if QGuiApplication.platformName() == "offscreen":
+        pytest.skip("the offscreen platform has no OpenGL")
+
+
+@pytest.fixture
+def lab(qtbot):
+    info = lab_info("gimbal")
+    widget = info.widget_class()(info)
+    widget.resize(1024, 680)
+    widget.show()
+    qtbot.waitExposed(widget)
+    yield widget
+    widget.plot.stop()
+    widget.close()
+    widget.deleteLater()
+    QApplication.processEvents()
+
+
+def grab(view) -> np.ndarray:
+    image = view.grabFramebuffer().convertToFormat(QImage.Format.Format_RGB32)
+    h, w = image.height(), image.width()
+    buf = np.frombuffer(image.constBits(), dtype=np.uint8, count=image.sizeInBytes())
+    return buf.reshape(h, image.bytesPerLine() // 4, 4)[:, :w, [2, 1, 0]].astype(int)
+
+
+def near(img, point, color, radius=3, tol=70) -> bool:
+    x, y = int(round(point[0])), int(round(point[1]))
+    patch = img[max(0, y - radius) : y + radius + 1, max(0, x - radius) : x + radius + 1]
+    c = np.array(QColor(color).getRgb()[:3])
+    return bool((np.abs(patch - c).max(axis=2) < tol).any())
+
+
+def test_fields_take_expressions_and_keep_the_last_good_angle(lab, qtbot):
+    doc = lab.document
+    field = lab.controls.fields[1]
+    field.setText("90/3")
+    field.editingFinished.emit()
+    assert math.degrees(doc.angles[1]) == pytest.approx(30)
+    assert field.text() == "30.0°"
+    field.setText("1e400")
+    field.editingFinished.emit()
+    assert math.degrees(doc.angles[1]) == pytest.approx(30)
+    assert "2px solid" in field.styleSheet() and "angle 2" in field.toolTip()
+    field.setFocus()
+    QTest.keyClick(field, Qt.Key.Key_Up)
+    QTest.keyClick(field, Qt.Key.Key_Up, Qt.KeyboardModifier.ShiftModifier)
+    QTest.keyClick(field, Qt.Key.Key_Down, Qt.KeyboardModifier.AltModifier)
+    assert math.degrees(doc.angles[1]) == pytest.approx(30 + 1 + 10 - 0.1)
+    lab.controls.text.setText("E(XYY, 1, 2, 3)")
+    lab.controls.text.editingFinished.emit()
+    assert "did you mean" in lab.controls.text.toolTip() and doc.sequence == "ZYX"
+
+
+def test_a_slider_drag_is_one_undo_step(lab, qtbot):
+    doc = lab.document
+    slider = lab.controls.sliders[0]
+    slider.setSliderDown(True)
+    lab.controls._on_slider_press()
+    for v in range(0, 600, 25):
+        slider.setSliderPosition(v)
+    slider.setSliderDown(False)
+    doc.end_drag()
+    assert math.degrees(doc.angles[0]) == pytest.approx(57.5)
+    assert len(doc.undo_stack) == 1
+    doc.undo_stack.undo()
+    assert doc.angles[0] == 0.0
+    assert slider.value() == 0
+
+
+def test_sequence_and_frame_rebuild_the_rings_and_keep_the_airplane(lab):
+    doc = lab.document
+    doc.set_euler_text("E(ZYX, 40, 30, 10)")
+    before = doc.derived().matrix.copy()
+    combo = lab.controls.sequence
+    combo.setCurrentIndex(combo.findData("ZXZ"))
+    combo.activated.emit(combo.currentIndex())
+    assert doc.sequence == "ZXZ"
+    np.testing.assert_allclose(doc.derived().matrix, before, atol=1e-9)
+    lab.controls.frame.setCurrentIndex(1)
+    lab.controls.frame.activated.emit(1)
+    assert doc.sequence == "zxz"
+    assert "Extrinsic" in lab.controls.factors.text()
+    assert "the outer ring is Rz(γ)" in lab.controls.factors.text()
+    np.testing.assert_allclose(doc.derived().matrix, before, atol=1e-9)
+
+
+def test_the_lock_indicator_and_the_symbols(lab, qtbot):
+    doc = lab.document
+    panel = lab.lock_panel
+    doc.set_euler_text("E(ZYX, 40, 30, 10)")
+    assert "No lock" in panel.banner.text() and panel.explain.isHidden()
+    doc.set_euler_text("E(ZYX, 40, 85, 10)")
+    assert "Near gimbal lock" in panel.banner.text()
+    assert "11.5×" in panel.rates.text()  # 1/cos 85°
+    doc.set_euler_text("E(ZYX, 40, 90, 10)")
+    assert "GIMBAL LOCK" in panel.banner.text()
+    assert "only on α − γ" in panel.explain.text() and "Lost direction" in panel.explain.text()
+    assert "γ = 0" in panel.exact.text() and not panel.exact.isHidden()
+    panel.tolerance.setValue(0.01)
+    assert doc.settings.lock_tolerance == pytest.approx(0.01)
+    matrix = lab.matrix_view
+    qtbot.waitUntil(lambda: matrix.symbolic_ready, timeout=60000)
+    assert matrix.symbolic_texts()[0] == ["0", "−sin(α − γ)", "cos(α − γ)"]
+    assert "depends only on α − γ" in matrix.lock_note.text()
+    assert matrix.result_texts()[2] == ["-1", "0", "0"]
+    assert "\\sin" in lab.copy("latex_symbolic")
+    assert lab.copy("euler") == "E(ZYX, 40°, 90°, 10°)"
+
+
+def test_the_plot_scrubs_the_airplane_along_the_path(lab):
+    doc = lab.document
+    plot = lab.plot
+    x, y = plot.angle_curves[0].getData()
+    assert len(x) == 361 and np.isfinite(y).all()
+    plot.scrub.setSliderDown(True)
+    plot._on_scrub_press()
+    for v in (100, 500, 1000):
+        plot.scrub.setValue(v)
+    plot.scrub.setSliderDown(False)
+    doc.end_drag()
+    assert len(doc.undo_stack) == 1
+    np.testing.assert_allclose(np.degrees(doc.angles), [150, 50, -160], atol=1e-6)
+    plot.kind.setCurrentIndex(1)
+    plot.kind.activated.emit(1)
+    assert doc.settings.path == "spin" and plot.axis.isVisibleTo(plot)
+    plot.axis.setText("0, 0, 0")
+    plot.axis.editingFinished.emit()
+    assert "2px solid" in plot.axis.styleSheet() and doc.settings.path == "spin"
+
+
+def test_the_table_switches_sequence_and_solution(lab):
+    doc = lab.document
+    doc.set_euler_text("E(ZYX, 30, 40, 50)")
+    lab.side.setCurrentWidget(lab.table)
+    table = lab.table.view
+    row = [table.item(r, 0).text() for r in range(24)].index("zxz")
+    lab.table._on_click(row, 0)
+    assert doc.sequence == "zxz"
+    row = [table.item(r, 0).text() for r in range(24)].index("ZYX")
+    lab.table._on_click(row, 6)
+    np.testing.assert_allclose(np.degrees(doc.angles), [-150, 140, -130], atol=1e-9)
+    # The table names the orientation by its principal angles, whatever triple made it.
+    assert [table.item(row, c).text() for c in (2, 3, 4)] == ["30.0", "40.0", "50.0"]
+
+
+def test_the_rings_are_drawn_in_their_axis_colours_and_lock_lights_them(lab):
+    needs_gl()
+    doc = lab.document
+    doc.set_euler_text("E(ZYX, 40, 30, 10)")
+    view = lab.gl
+    img = grab(view)
+    d = doc.derived()
+    colors = (style.COLORS["frame_z"], style.COLORS["frame_y"], style.COLORS["frame_x"])
+    for k in range(3):
+        px = view.project(ring_points_world(d, k, 48))
+        hits = sum(near(img, p, colors[k]) for p in px)
+        assert hits > 10, (k, hits)
+    doc.set_euler_text("E(ZYX, 40, 90, 10)")
+    img = grab(view)
+    d = doc.derived()
+    for k in (0, 2):  # the two rings that now turn about one line
+        px = view.project(ring_points_world(d, k, 48))
+        assert sum(near(img, p, style.COLORS["highlight"], radius=1) for p in px) > 10, k
+    px = view.project(ring_points_world(d, 1, 48))  # the middle ring keeps its colour
+    assert sum(near(img, p, style.COLORS["frame_y"], radius=1) for p in px) > 10
+    assert lab.gl.lost_item.visible()
+    # the "GIMBAL LOCK" banner in the top-left corner
+    assert near(img, (20, 20), style.COLORS["highlight"], radius=12, tol=90)
+
+
+def test_dragging_a_ring_turns_its_angle_and_dragging_the_airplane_turns_it(lab, qtbot):
+    needs_gl()
+    from state.camera import Camera
+
+    doc = lab.document
+    view = lab.gl
+    view.set_camera(Camera.preset("top", distance=7.0))
+    doc.set_euler_text("E(ZYX, 0, 0, 0)")
+    # The outer (yaw) ring stands in the yz-plane: from above it is a line along y; turning
+    # it by 30° about z takes its end (0, 1.55, 0) round to (−1.55·sin 30°, 1.55·cos 30°, 0).
+    start = view.project([0, 1.55, 0])
+    end = view.project([-1.55 * math.sin(deg(30)), 1.55 * math.cos(deg(30)), 0])
+    QTest.mousePress(view, Qt.MouseButton.LeftButton, pos=QPoint(*map(round, start)))
+    for t in np.linspace(0, 1, 6)[1:]:
+        p = start + t * (end - start)
+        QTest.mouseMove(view, QPoint(*map(round, p)))
+    QTest.mouseRelease(view, Qt.MouseButton.LeftButton, pos=QPoint(*map(round, end)))
+    assert math.degrees(doc.angles[0]) == pytest.approx(30, abs=1.5)
+    assert len(doc.undo_stack) == 1 and doc.undo_stack.undo_label == "Turn the outer ring"
+    # On the airplane, between its nose and its wing: from above the outer and the inner ring
+    # are lines along the wing and along the nose.
+    a = deg(75)
+    centre = view.project([0.3 * math.cos(a), 0.3 * math.sin(a), 0.05])
+    QTest.mousePress(view, Qt.MouseButton.LeftButton, pos=QPoint(*map(round, centre)))
+    QTest.mouseMove(view, QPoint(round(centre[0]) + 10, round(centre[1]) + 40))
+    QTest.mouseRelease(view, Qt.MouseButton.LeftButton,
+                       pos=QPoint(round(centre[0]) + 10, round(centre[1]) + 40))  # fmt: skip
+    assert len(doc.undo_stack) == 2 and doc.undo_stack.undo_label == "Rotate the airplane"
+    assert abs(doc.angles[1]) > deg(5)
+
+
+def test_pictures_keep_the_labels_and_the_lock_banner(lab, tmp_path):
+    needs_gl()
+    from widgets.common.export import write_png
+
+    lab.document.set_euler_text("E(ZYX, 40, 90, 10)")
+    path = write_png(lab.export_widget(), tmp_path / "lock.png")
+    img = QImage(str(path)).convertToFormat(QImage.Format.Format_RGB32)
+    top_left = lab.gl.mapTo(lab, QPoint(20, 20))
+    c = QColor(img.pixel(top_left))
+    assert c.red() - c.blue() > 25  # the banner's orange, not the grey background
+    assert lab.matrix_view.symbolic_ready  # a picture never shows "computing…"
+
+
+def test_lesson_steps_show_their_panels_and_targets(lab):
+    from state.lessons import SHIPPED_LESSONS_DIR, load_lesson
+
+    les = load_lesson(SHIPPED_LESSONS_DIR / "euler-angles.toml")
+    for step in les.steps:
+        lab.apply_step(step)
+        assert set(lab.visible_panels()) == set(step.state.panels)
+    target = les.step(2)
+    lab.apply_step(target)
+    if lab.gl is not None:
+        assert lab.gl.target.visible()
+        lab.apply_step(les.step(1))
+        assert not lab.gl.target.visible()
