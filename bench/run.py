@@ -434,7 +434,9 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("-n", type=int, default=100, help="samples per figure (default 100)")
     parser.add_argument("--startup-runs", type=int, default=9)
-    parser.add_argument("--only", choices=("canvas", "window", "startup", "notation", "gl"))
+    parser.add_argument(
+        "--only", choices=("canvas", "window", "startup", "notation", "gl", "gimbal")
+    )
     args = parser.parse_args(argv)
 
     QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
@@ -468,6 +470,10 @@ def main(argv=None) -> int:
             print(line(row["name"], row["text"], row["ratio"], row["goal"], row["ok"]) if ok
                   else f"{row['name']:<24}{row['text']}" if row["name"] else row["text"],
                   flush=True)  # fmt: skip
+    if args.only in (None, "gimbal"):  # the gimbal lab, on its own Xvfb: bench/gimbal.py
+        __import__("bench.gimbal", fromlist=["_print"])._print(
+            __import__("bench.gimbal", fromlist=["figures"]).figures(args.n)
+        )
     print(f"    (total {time.perf_counter() - started:.1f} s)")
     return 0
 
