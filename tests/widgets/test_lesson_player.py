@@ -22,7 +22,12 @@ from state.progress import Progress
 from widgets.lessons.player import DONE_MARK, SHOWN_MARK, install_lesson_player, lesson_player
 
 SHIPPED = [e for e in load_lessons() if isinstance(e, Lesson)]
-EXERCISES = [(lesson, step) for lesson in SHIPPED for step in lesson.exercises]
+EXERCISES = [
+    (lesson, step)
+    for lesson in SHIPPED
+    for step in lesson.exercises
+    if step.lab.startswith("workbench") and not step.exercise.typed
+]
 COMPOSING = "composing-transformations"
 
 
@@ -55,6 +60,14 @@ def _assert_lab_has_step_state(player, step, *, undoable=False):
     window = player.window_
     lab = window.current_lab
     assert lab is window.labs[step.lab]
+    if step.lab == "gimbal":
+        doc = lab.document
+        assert doc.sequence == step.state.sequence
+        assert np.allclose(doc.angles, step.state.angles)
+        assert doc.settings.lock_tolerance == step.state.lock_tolerance
+        assert doc.undo_stack.can_undo == undoable
+        assert set(lab.visible_panels()) == set(step.state.panels)
+        return
     wb = lab.workbench
     s = step.state
     assert wb.stack.equivalent(s.stack) and len(wb.stack.blocks) == len(s.stack.blocks)

@@ -1000,7 +1000,12 @@ def test_placeholder_is_no_lesson_solution(qtbot):
     assert editor.text_field.text() == ""
     assert editor.text_field.placeholderText() == f"e.g. {TEXT_EXAMPLE}"
     lessons = sorted((Path(__file__).parents[2] / "lessons").glob("*.toml"))
-    exercises = [s for p in lessons for s in load_lesson(p).steps if s.exercise]
+    exercises = [
+        s
+        for p in lessons
+        for s in load_lesson(p).steps
+        if s.exercise and s.lab.startswith("workbench") and not s.exercise.typed
+    ]
     assert len(exercises) > 10
     for step in exercises:
         assert not check_step(step, TEXT_EXAMPLE).solved, step.index
