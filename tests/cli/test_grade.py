@@ -24,7 +24,12 @@ from state.undo import UndoStack
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 SHIPPED = [e for e in load_lessons() if isinstance(e, Lesson)]
-EXERCISES = [(lesson, step) for lesson in SHIPPED for step in lesson.exercises]
+EXERCISES = [
+    (lesson, step)
+    for lesson in SHIPPED
+    for step in lesson.exercises
+    if not step.exercise.typed  # typed answers are graded with --answer, not files
+]
 COMPOSING = "composing-transformations"
 ABOUT_P = "T(3, 2) R(90deg) T(-3, -2)"
 
@@ -69,7 +74,10 @@ def run_json(capsys, *argv):
 )
 def test_every_shipped_solution_passes_and_the_start_fails(capsys, tmp_path, lesson, step):
     solved = save_work(tmp_path / "solved.tlab", step, step.exercise.solution)
-    start = save_work(tmp_path / "start.tlab", step, step.state.stack.to_text())
+    kind = step.kind
+    start = save_work(
+        tmp_path / "start.tlab", step, kind.work_to_text(kind.initial_work(step.state))
+    )
     code, rows = run_json(capsys, lesson.id, "--step", step.index, solved, start)
     assert code == grade.EXIT_FAILED
     assert [r["passed"] for r in rows] == [True, False]

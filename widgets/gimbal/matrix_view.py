@@ -9,6 +9,7 @@ takes over a second, which a slider drag must never wait for.
 
 from __future__ import annotations
 
+import gc
 import math
 import threading
 
@@ -62,6 +63,8 @@ def _get_relay() -> _Relay:
     global _relay
     if _relay is None:
         _relay = _Relay(QApplication.instance())
+        # Queued into the GUI thread, whether or not any view still listens.
+        _relay.done.connect(lambda payload: _finished(payload[0]))
     return _relay
 
 
@@ -70,10 +73,28 @@ def _compute(key) -> None:
         result = symbolic.symbolic_matrix(*key)
     except Exception:  # noqa: BLE001 - a failure shows no symbols, never a traceback
         result = None
-    _pending.discard(key)
     relay = _relay
     if relay is not None:
         relay.done.emit((key, result))
+    else:
+        _pending.discard(key)
+
+
+def _start(key) -> None:
+    # Python's cyclic garbage collector runs in whichever thread allocates: in the worker it
+    # would free views of the GUI thread (Qt objects and OpenGL items held in cycles) off
+    # that thread, which crashes. So it waits while a worker runs, and is turned back on in
+    # the GUI thread when the result arrives (_finished).
+    if not _pending:
+        gc.disable()
+    _pending.add(key)
+    threading.Thread(target=_compute, args=(key,), daemon=True).start()
+
+
+def _finished(key) -> None:
+    _pending.discard(key)
+    if not _pending:
+        gc.enable()
 
 
 class QtGimbalMatrix(QWidget):
@@ -146,8 +167,7 @@ class QtGimbalMatrix(QWidget):
             return
         self._show_placeholder()
         if key not in _pending:
-            _pending.add(key)
-            threading.Thread(target=_compute, args=(key,), daemon=True).start()
+            _start(key)
 
     def _show_placeholder(self) -> None:
         self._shown = None

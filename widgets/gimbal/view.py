@@ -135,7 +135,7 @@ class QtGimbalGLView(QtGLView):
             )
         )
         self.setMouseTracking(True)
-        self.set_overlay(self._paint_overlay)
+        self.set_overlay(self._draw_labels_overlay)
         subscribe(
             self,
             [
@@ -201,7 +201,7 @@ class QtGimbalGLView(QtGLView):
             self.target.setVisible(True)
         self.update()
 
-    def _paint_overlay(self, painter: QPainter, size) -> None:
+    def _draw_labels_overlay(self, painter: QPainter, size) -> None:
         d = self.doc.derived()
         if not d.locked:
             return
