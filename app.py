@@ -3,9 +3,11 @@
 ``python app.py`` opens the GUI; sub-commands work on the command line:
 
     python app.py compose "T(3,2) R(90deg) T(-3,-2)" --points "(2,2) (4,2) (2,3)"
+    python app.py quat "rotate(R(120, 1, 1, 1), V(1, 2, 3))"
     python app.py check-lessons [PATH ...]
     python app.py lesson lessons/<file>.toml [--step N]
     python app.py screenshot [LESSON ...] [--out DIR]
+    python app.py grade LESSON [--step N] FILE.tlab ... | --answer TEXT
 """
 
 from __future__ import annotations
@@ -20,9 +22,11 @@ from about import APP_NAME, version
 # Imported only when used, so the GUI does not pay for the command line.
 SUBCOMMANDS = {
     "compose": "cli.compose",
+    "quat": "cli.quat",
     "check-lessons": "cli.check_lessons",
     "lesson": "cli.lesson",
     "screenshot": "cli.screenshot",
+    "grade": "cli.grade",
 }
 
 
@@ -46,13 +50,25 @@ def _gui_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--open", metavar="FILE", help="open a saved workbench (.tlab)")
 
 
+class _VersionAction(argparse.Action):
+    """--version, looked up only when asked for (reading the package metadata is slow)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, **kwargs):
+        kwargs.setdefault("help", "show the program's version number and exit")
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"{APP_NAME} {version()}")  # on stdout, as argparse's own version action
+        parser.exit()
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="transformlab",
         description="Geometric transformations in 2D and 3D: matrices, composition, "
         "Euler angles, quaternions.",
     )
-    parser.add_argument("--version", action="version", version=f"{APP_NAME} {version()}")
+    parser.add_argument("--version", action=_VersionAction)
     _gui_arguments(parser)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, module_name in SUBCOMMANDS.items():
@@ -64,10 +80,25 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+# Options of the GUI that take a value: "--lang cs quat ..." names the command after them.
+_VALUED_OPTIONS = ("--lab", "--stack", "--lang", "--open")
+
+
+def _command(argv: list[str]) -> str | None:
+    skip = False
+    for arg in argv:
+        if skip:
+            skip = False
+        elif arg in _VALUED_OPTIONS:
+            skip = True
+        elif not arg.startswith("-"):
+            return arg if arg in SUBCOMMANDS else None
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    first = next((a for a in argv if not a.startswith("-")), None)
-    command = first if first in SUBCOMMANDS else None
+    command = _command(argv)
     parser = build_parser(only=command or "")
     args = parser.parse_args(argv)
     if args.command:

@@ -14,7 +14,9 @@ same run (these machines are noisy, so absolute times from another day mean litt
     panel and the canvas have all run a paint event, for 10 and 100 blocks; goal: one 60 Hz
     frame.
 (d) startup: ``python app.py`` until its window is painted (TRANSFORMLAB_EXIT_AFTER_PAINT=1)
-    against ``bench/bare_window.py``, a bare PySide6 + pyqtgraph window that quits the same way.
+    against ``bench/bare_window.py``, a bare PySide6 + pyqtgraph window that quits the same way;
+    then cli_startup: ``python app.py quat "..."`` until it answers, against
+    ``python -c "import numpy"`` (bench/cli_startup.py, which also runs alone).
 (e) notation_*: a 100-block stack parsed and its matrix built, against numpy multiplying 100
     4×4 matrices (``bench/notation.py``, which also runs alone).
 
@@ -45,6 +47,7 @@ sys.path.insert(0, str(ROOT))
 from PySide6.QtCore import QCoreApplication, QEvent, QObject, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QWidget  # noqa: E402
 
+from bench import cli_startup  # noqa: E402
 from bench.notation import figure_notation  # noqa: E402
 
 FRAME_MS = 1000.0 / 60.0
@@ -434,7 +437,9 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("-n", type=int, default=100, help="samples per figure (default 100)")
     parser.add_argument("--startup-runs", type=int, default=9)
-    parser.add_argument("--only", choices=("canvas", "window", "startup", "notation"))
+    parser.add_argument(
+        "--only", choices=("canvas", "window", "startup", "notation", "gl", "gimbal")
+    )
     args = parser.parse_args(argv)
 
     QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
@@ -458,8 +463,21 @@ def main(argv=None) -> int:
     if args.only in (None, "startup"):
         for text in figure_startup(args.startup_runs):
             print(text, flush=True)
+        print(*(line(*row) for row in cli_startup.figure(args.startup_runs)), sep="\n")
     if args.only in (None, "notation"):
         print(*figure_notation(args.n), sep="\n", flush=True)
+    if args.only in (None, "gl"):  # in a child process on its own Xvfb: see bench/gl.py
+        from bench import gl
+
+        for row in gl.figures(args.n):
+            ok = "ratio" in row
+            print(line(row["name"], row["text"], row["ratio"], row["goal"], row["ok"]) if ok
+                  else f"{row['name']:<24}{row['text']}" if row["name"] else row["text"],
+                  flush=True)  # fmt: skip
+    if args.only in (None, "gimbal"):  # the gimbal lab, on its own Xvfb: bench/gimbal.py
+        __import__("bench.gimbal", fromlist=["_print"])._print(
+            __import__("bench.gimbal", fromlist=["figures"]).figures(args.n)
+        )
     print(f"    (total {time.perf_counter() - started:.1f} s)")
     return 0
 

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from state import analysis_i18n, i18n, notation
-from state.analysis_i18n import translate, translate_label
+from state.analysis_i18n import translate
+from state.decomposition import factor_text
 from state.notation import NotationError, parse_stack
 from state.workbench import Workbench
 from transforms import analysis
@@ -240,12 +241,11 @@ def test_full_stop_and_spaces_are_kept():
     )
 
 
-def test_rotation_label():
+def test_decomposition_captions_are_notation_in_both_languages():
+    # The captions have no words left to translate: they are blocks of the notation.
     d = analysis.decompose3d(parse_stack("Rz(90deg)", dim=3).matrix)
-    label = d.factors()[1][0]
-    assert label == "R(90° about (0, 0, 1))"
-    assert translate_label(label) == "R(90° kolem (0, 0, 1))"
-    assert translate_label("T(1, 2, 3)") == "T(1, 2, 3)"
+    i18n.set_language("cs")
+    assert factor_text(d.factors()[1], 3) == "R(90°, 0, 0, 1)"
 
 
 def test_notation_errors_use_it():
