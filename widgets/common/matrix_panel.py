@@ -50,6 +50,7 @@ from state.formatting import format_matrix, format_number
 from state.i18n import register, tr
 from widgets import style
 from widgets.common.binding import subscribe, updating
+from widgets.common.flow_layout import FlowLayout
 
 register(
     {
@@ -530,6 +531,10 @@ class QtMatrixPanel(QWidget):
         self._convention.addItem(tr("Column vectors: P' = M·P"), "column")
         self._convention.addItem(tr("Row vectors: P' = P·Mᵀ"), "row")
         self._convention.currentIndexChanged.connect(self._on_convention_pick)
+        self._convention.setSizeAdjustPolicy(
+            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
+        )
+        self._convention.setMinimumContentsLength(10)
         convention_label = QLabel(tr("Convention:"), self)
         convention_label.setBuddy(self._convention)
 
@@ -575,13 +580,21 @@ class QtMatrixPanel(QWidget):
         self._status_timer.setInterval(2500)
         self._status_timer.timeout.connect(self._status.clear)
 
-        top = QHBoxLayout()
-        top.addWidget(convention_label)
-        top.addWidget(self._convention)
-        top.addSpacing(12)
-        top.addWidget(self._copy_button)
-        top.addWidget(self._status)
-        top.addStretch(1)
+        # A flow, so a narrow centre column wraps the controls instead of holding the window
+        # wide; each label stays with its control.
+        top = FlowLayout(spacing=12)
+        convention_box = QWidget(self)
+        convention_row = QHBoxLayout(convention_box)
+        convention_row.setContentsMargins(0, 0, 0, 0)
+        convention_row.addWidget(convention_label)
+        convention_row.addWidget(self._convention)
+        copy_box = QWidget(self)
+        copy_row = QHBoxLayout(copy_box)
+        copy_row.setContentsMargins(0, 0, 0, 0)
+        copy_row.addWidget(self._copy_button)
+        copy_row.addWidget(self._status)
+        top.addWidget(convention_box)
+        top.addWidget(copy_box)
         top.addWidget(self._show_all_box)
 
         self._note = QLabel(
@@ -638,7 +651,11 @@ class QtMatrixPanel(QWidget):
         self._disabled_note.setWordWrap(True)
         self._disabled_note.setForegroundRole(QPalette.ColorRole.PlaceholderText)
 
-        layout = QVBoxLayout(self)
+        # Everything sits in a scroll area: a short window (1024×680 with the lesson dock) then
+        # scrolls the panel instead of cutting off the product under the canvas.
+        self._body = QWidget()
+        self._body.setObjectName("matrixPanelBody")
+        layout = QVBoxLayout(self._body)
         layout.addLayout(top)
         layout.addWidget(self._note)
         layout.addWidget(self._formula)
@@ -646,6 +663,23 @@ class QtMatrixPanel(QWidget):
         layout.addWidget(self._product_frame)
         layout.addWidget(self._disabled_note)
         layout.addStretch(1)
+        self._body_scroll = QScrollArea(self)
+        self._body_scroll.setObjectName("matrixPanelScroll")
+        self._body_scroll.setFrameShape(QFrame.Shape.NoFrame)
+        self._body_scroll.setWidgetResizable(True)
+        self._body_scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self._body_scroll.setWidget(self._body)
+        outer = QVBoxLayout(self)
+        outer.setContentsMargins(0, 0, 0, 0)
+        outer.addWidget(self._body_scroll)
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        return self._body.sizeHint()
+
+    def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        bar = self._body_scroll.verticalScrollBar().sizeHint().width()
+        body = self._body.minimumSizeHint()
+        return QSize(body.width() + bar, min(body.height(), 120))
 
     def _connect_state(self) -> None:
         wb = self._wb

@@ -31,12 +31,14 @@ from PySide6.QtCore import (
 from PySide6.QtGui import QAction, QDrag, QKeySequence, QPainter, QPalette
 from PySide6.QtWidgets import (
     QAbstractItemView,
+    QFrame,
     QGroupBox,
     QHBoxLayout,
     QLabel,
     QLineEdit,
     QListView,
     QMenu,
+    QScrollArea,
     QStyledItemDelegate,
     QToolButton,
     QVBoxLayout,
@@ -85,6 +87,19 @@ BUTTON_GLYPHS = {
     "up": "▲",
     "down": "▼",
 }
+
+PARAMETER_ROWS = 3  # shown without scrolling: T, S, Sh, R about a point; M scrolls
+
+
+def params_height(widget: QWidget) -> int:
+    """The fixed height of the parameter pane: a title and PARAMETER_ROWS fields with their
+    value lines, in the widget's font."""
+    fm = widget.fontMetrics()
+    field = QLineEdit().sizeHint().height()
+    small = int(fm.lineSpacing() * 0.85) + 4  # the "= 90° = 1.571 rad" line under a field
+    title = fm.lineSpacing() + 6
+    return title + PARAMETER_ROWS * (field + small + 2) + 4
+
 
 TEXT_PAUSE_MS = 700  # the stack text is applied after this pause in typing (or on Enter)
 # The empty text field's example: no lesson's solution (tests check), so hand-outs and the
@@ -341,7 +356,7 @@ class QtStackEditor(QWidget):
         self.model = StackItemModel(workbench, self)
         self.view = QtStackView(self)
         self.view.setModel(self.model)
-        self.view.setMinimumHeight(120)
+        self.view.setMinimumHeight(3 * 28 + 8)  # three blocks
 
         self.actions_by_name: dict[str, QAction] = {}
         self._build_actions()
@@ -365,18 +380,30 @@ class QtStackEditor(QWidget):
             row.addWidget(button)
         row.addStretch(1)
 
+        # The message and the parameters have room of their own, a fixed height whatever they
+        # show: a refused action, a block with six parameters or a field marked with its error
+        # never moves the buttons, the fields or the text below (the parameters scroll).
         self.message_label = QLabel(self)
         self.message_label.setObjectName("stackMessage")
         self.message_label.setWordWrap(True)
+        self.message_label.setAlignment(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop)
         wrap_without_widening(self.message_label)
         self.message_label.setStyleSheet(f"color: {COLORS['error']};")
-        self.message_label.hide()
+        self.message_label.setFixedHeight(2 * self.message_label.fontMetrics().lineSpacing() + 2)
 
         self.block_editor = QtBlockEditor(workbench, self)
         params = QGroupBox(tr("Parameters"), self)
         params.setObjectName("parametersBox")
         params_layout = QVBoxLayout(params)
-        params_layout.addWidget(self.block_editor)
+        params_layout.setContentsMargins(6, 4, 2, 4)
+        self.params_scroll = QScrollArea(params)
+        self.params_scroll.setObjectName("parametersScroll")
+        self.params_scroll.setFrameShape(QFrame.Shape.NoFrame)
+        self.params_scroll.setWidgetResizable(True)
+        self.params_scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.params_scroll.setWidget(self.block_editor)
+        self.params_scroll.setFixedHeight(params_height(self))
+        params_layout.addWidget(self.params_scroll)
 
         text_label = QLabel(tr("Stack as text"), self)
         text_label.setObjectName("stackTextLabel")
@@ -403,7 +430,12 @@ class QtStackEditor(QWidget):
         text_hint.setWordWrap(True)
         text_hint.setEnabled(False)
 
-        layout = QVBoxLayout(self)
+        # In a scroll area: a short window scrolls the editor rather than squashing its fields
+        # (the list takes whatever height is left over when there is room).
+        self._body = QWidget(self)
+        self._body.setObjectName("stackEditorBody")
+        layout = QVBoxLayout(self._body)
+        layout.setContentsMargins(6, 4, 6, 4)
         layout.addWidget(self.header)
         layout.addWidget(self.view, 1)
         layout.addWidget(buttons)
@@ -413,6 +445,15 @@ class QtStackEditor(QWidget):
         layout.addWidget(self.text_field)
         layout.addWidget(self.text_error)
         layout.addWidget(text_hint)
+        self._body_scroll = QScrollArea(self)
+        self._body_scroll.setObjectName("stackEditorScroll")
+        self._body_scroll.setFrameShape(QFrame.Shape.NoFrame)
+        self._body_scroll.setWidgetResizable(True)
+        self._body_scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self._body_scroll.setWidget(self._body)
+        outer = QVBoxLayout(self)
+        outer.setContentsMargins(0, 0, 0, 0)
+        outer.addWidget(self._body_scroll)
 
         self._text_timer = QTimer(self)
         self._text_timer.setSingleShot(True)
@@ -439,6 +480,14 @@ class QtStackEditor(QWidget):
         if workbench.stack.blocks:
             self.select_rows([0])
         self._update_actions()
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        return self._body.sizeHint()
+
+    def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        bar = self._body_scroll.verticalScrollBar().sizeHint().width()
+        body = self._body.minimumSizeHint()
+        return QSize(body.width() + bar, min(body.height(), 200))
 
     # -- public --
 
@@ -622,9 +671,14 @@ class QtStackEditor(QWidget):
             self._run([start], self._workbench.collapse_blocks, start)
 
     def _show_message(self, text: str) -> None:
-        self.message_label.setText(elide_literals(text))
+        # Two lines at most (the slot keeps its height); the whole text is in the tooltip and
+        # in the status bar.
+        shown = elide_literals(text)
+        fm = self.message_label.fontMetrics()
+        room = 2 * max(40, self.message_label.width()) - fm.averageCharWidth() * 4
+        shown = fm.elidedText(shown, Qt.TextElideMode.ElideRight, room)
+        self.message_label.setText(shown)
         self.message_label.setToolTip(text)
-        self.message_label.setVisible(bool(text))
         if text:
             self.message.emit(text)
 

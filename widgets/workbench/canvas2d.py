@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, QTimer
+from PySide6.QtCore import QEvent, QPointF, QRectF, QSize, Qt, QTimer
 from PySide6.QtGui import (
     QBrush,
     QColor,
@@ -56,6 +56,7 @@ from transforms.analysis import inverse
 from transforms.errors import SingularMatrixError
 from widgets import style
 from widgets.common.binding import subscribe, updating
+from widgets.common.flow_layout import FlowLayout
 from widgets.workbench.canvas_layers import (
     FIT_MARGIN,
     HIT_RADIUS_PX,
@@ -182,7 +183,9 @@ class QtCanvas2D(QWidget):
     # -- construction --
 
     def _build_toolbar(self) -> None:
-        bar = QHBoxLayout()
+        # A flow, not a row: in a narrow centre column (1024 px with the lesson dock open) the
+        # controls wrap onto a second line instead of being cut ("Tri…", "Gh…").
+        bar = FlowLayout(spacing=8)
         bar.setContentsMargins(4, 2, 4, 0)
         label = QLabel(tr("Shape:"))
         self.shape_chooser = QComboBox()
@@ -192,11 +195,19 @@ class QtCanvas2D(QWidget):
         for name, shape in SHAPES.items():
             self.shape_chooser.addItem(shape.title(lang), name)
         self.shape_chooser.addItem(tr("Edited shape"), None)
+        # As wide as its longest title when there is room, elided when there is not.
+        self.shape_chooser.setSizeAdjustPolicy(
+            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
+        )
+        self.shape_chooser.setMinimumContentsLength(14)
         label.setBuddy(self.shape_chooser)
         self.shape_chooser.currentIndexChanged.connect(self._on_shape_chosen)
-        bar.addWidget(label)
-        bar.addWidget(self.shape_chooser)
-        bar.addSpacing(8)
+        shape_box = QWidget()
+        shape_row = QHBoxLayout(shape_box)
+        shape_row.setContentsMargins(0, 0, 0, 0)
+        shape_row.addWidget(label)
+        shape_row.addWidget(self.shape_chooser)
+        bar.addWidget(shape_box)
 
         self._toggles: dict[str, QCheckBox] = {}
         for setting, text, tip, name in (
@@ -212,7 +223,6 @@ class QtCanvas2D(QWidget):
             button.toggled.connect(lambda on, s=setting: self._on_toggle(s, on))
             bar.addWidget(button)
             self._toggles[setting] = button
-        bar.addStretch(1)
         self.reset_button = QToolButton()
         self.reset_button.setObjectName("resetViewButton")
         self.reset_button.setText(tr("Reset view"))
@@ -300,6 +310,21 @@ class QtCanvas2D(QWidget):
         shortcut = QShortcut(QKeySequence(Qt.Key.Key_Home), self.plot)
         shortcut.setContext(Qt.ShortcutContext.WidgetShortcut)
         shortcut.activated.connect(self.fit_view)
+
+    def minimumSizeHint(self):  # noqa: N802 - Qt override
+        # The toolbar wraps in a narrow column; a box layout asks only for its one-row
+        # height, so the rows it wrapped into are added here.
+        hint = super().minimumSizeHint()
+        rows = self._toolbar.heightForWidth(max(self.width(), hint.width()))
+        need = rows + self.plot.minimumHeight() + self.layout().spacing()
+        return hint.expandedTo(QSize(hint.width(), need))
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        rows = self._toolbar.heightForWidth(self.width())
+        if rows != getattr(self, "_toolbar_rows", None):
+            self._toolbar_rows = rows
+            self.updateGeometry()  # the column asks for the new minimum height
 
     def eventFilter(self, obj, event) -> bool:
         if (
