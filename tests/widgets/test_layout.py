@@ -119,7 +119,12 @@ def small_window(qtbot, tmp_path, monkeypatch):
 @pytest.mark.parametrize("lang", ["en", "cs"])
 @pytest.mark.parametrize(
     "stack, row",
-    [("T(3, 2) R(90deg) T(-3, -2)", 1), ("R(90deg, 3, 2)", 0), ("M(1, 2, 3, 4, 5, 6)", 0)],
+    [
+        ("T(3, 2) R(90deg) T(-3, -2)", 1),
+        ("R(90deg, 3, 2)", 0),
+        ("M(1, 2, 3, 4, 5, 6)", 0),
+        ("R(30deg) S(1.5, 0.5)", 1),  # √3/2 entries make a wide product
+    ],
 )
 def test_usable_at_1024_by_680(qtbot, small_window, lang, stack, row):
     window = small_window(lang)
@@ -131,6 +136,10 @@ def test_usable_at_1024_by_680(qtbot, small_window, lang, stack, row):
     lab.workbench.set_stack_text(stack)
     lab.stack_editor.select_rows([row])
     qtbot.wait(50)
+    # The first field of the selected block is in sight without scrolling.
+    editor = lab.stack_editor.block_editor
+    first = editor.field(editor.names()[0])
+    assert _visible_rect(first, window).size() == first.size()
     problems = layout_problems(window)
     assert problems == [], "\n".join(problems)
     # An invalid value shows its reason: still nothing on top of anything.

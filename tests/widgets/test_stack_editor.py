@@ -1076,3 +1076,54 @@ def test_3d_workbench_and_stack_do_not_crash(qtbot):
     assert not editor.action("expand").isEnabled()
     grab = editor.grab()
     assert not grab.isNull()
+
+
+# ---- scrubbing a field: fine control of an angle -------------------------------------------
+
+
+def _scrub(field, steps, modifiers=Qt.KeyboardModifier.NoModifier):
+    """Press on the field, move sideways by ``steps`` (px each), release: as a hand does."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QMouseEvent
+    from PySide6.QtWidgets import QApplication
+
+    left = Qt.MouseButton.LeftButton
+    pos = QPointF(field.width() / 2, field.height() / 2)
+
+    def send(kind, at, buttons, button):
+        event = QMouseEvent(kind, at, field.mapToGlobal(at), button, buttons, modifiers)
+        QApplication.sendEvent(field, event)
+
+    send(QMouseEvent.Type.MouseButtonPress, pos, left, left)
+    for dx in steps:
+        pos = QPointF(pos.x() + dx, pos.y())
+        send(QMouseEvent.Type.MouseMove, pos, left, Qt.MouseButton.NoButton)
+    send(QMouseEvent.Type.MouseButtonRelease, pos, Qt.MouseButton.NoButton, left)
+
+
+def test_dragging_an_angle_field_sideways_scrubs_it_finely(editor, wb):
+    editor.select_rows([1])  # R(90deg)
+    field = editor.block_editor.field("a")
+    before = len(wb.undo_stack)
+    _scrub(field, [2] * 20)  # 40 px to the right
+    assert math.degrees(wb.stack.blocks[1].params[0]) == pytest.approx(110)
+    assert field.text() == "110deg"
+    assert len(wb.undo_stack) == before + 1  # one drag, one undo step
+    _scrub(field, [-2] * 20, Qt.KeyboardModifier.ShiftModifier)  # finer: a tenth
+    assert math.degrees(wb.stack.blocks[1].params[0]) == pytest.approx(108)
+    _scrub(field, [3] * 5, Qt.KeyboardModifier.ControlModifier)  # 7.5° → snapped to 5° steps
+    assert math.degrees(wb.stack.blocks[1].params[0]) == pytest.approx(115)
+    wb.undo_stack.undo()
+    wb.undo_stack.undo()
+    wb.undo_stack.undo()
+    assert math.degrees(wb.stack.blocks[1].params[0]) == pytest.approx(90)
+    # A click without moving is a click: the cursor goes into the text, nothing changes.
+    _scrub(field, [1])
+    assert math.degrees(wb.stack.blocks[1].params[0]) == pytest.approx(90)
+    assert "Drag sideways" in field.toolTip()
+
+
+def test_scrubbing_a_number_field(editor, wb):
+    editor.select_rows([0])  # T(-3, -2)
+    _scrub(editor.block_editor.field("dx"), [5] * 10)  # 50 px: +0.5
+    assert wb.stack.blocks[0].params[0] == pytest.approx(-2.5)

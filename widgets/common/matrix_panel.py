@@ -667,7 +667,6 @@ class QtMatrixPanel(QWidget):
         self._body_scroll.setObjectName("matrixPanelScroll")
         self._body_scroll.setFrameShape(QFrame.Shape.NoFrame)
         self._body_scroll.setWidgetResizable(True)
-        self._body_scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self._body_scroll.setWidget(self._body)
         outer = QVBoxLayout(self)
         outer.setContentsMargins(0, 0, 0, 0)
@@ -677,9 +676,10 @@ class QtMatrixPanel(QWidget):
         return self._body.sizeHint()
 
     def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        # Narrower than the product (√3/2 entries, a long M) scrolls sideways too.
         bar = self._body_scroll.verticalScrollBar().sizeHint().width()
         body = self._body.minimumSizeHint()
-        return QSize(body.width() + bar, min(body.height(), 120))
+        return QSize(min(body.width() + bar, 200), min(body.height(), 120))
 
     def _connect_state(self) -> None:
         wb = self._wb

@@ -13,8 +13,12 @@ in force again. Esc brings back the value the field had when it got focus (undoi
 live edits of this visit). The document refuses values it cannot draw (beyond ±1e12 for
 translations, scales, shears, matrix entries and centres); the field shows its reason.
 
-Undo: each visit of a field (focus in .. focus out or Enter) and each slider drag
-(press .. release) carries its own merge key, so it is one undo step however many
+Scrubbing: dragging a field sideways changes its value by SCRUB_DEG_PER_PX degrees (or
+SCRUB_UNITS_PER_PX) per pixel, a tenth of that with Shift, in whole 5° (0.1) steps with
+Ctrl: the fine control a 75 px slider for 720° cannot give.
+
+Undo: each visit of a field (focus in .. focus out or Enter), each slider drag and each
+scrub (press .. release) carries its own merge key, so it is one undo step however many
 live edits it made.
 """
 
@@ -45,6 +49,11 @@ ANGLE_STEP_DEG = 5.0
 NUMBER_STEP = 0.1
 FINE = 0.1  # Shift
 COARSE = 10.0  # Page Up / Page Down
+# Scrubbing a field: degrees (or units) per pixel dragged; Shift is FINE times that, Ctrl
+# snaps to ANGLE_STEP_DEG (or NUMBER_STEP). 360° is then 720 px, far more than the slider's.
+SCRUB_DEG_PER_PX = 0.5
+SCRUB_UNITS_PER_PX = 0.01
+SCRUB_THRESHOLD_PX = 4
 SESSION_IDLE_MS = 800  # a wheel or keyboard run on a slider ends after this pause
 FIELD_PAUSE_MS = 350  # typed text is applied after this pause in typing (or on Enter)
 
@@ -71,6 +80,9 @@ register(
             "Page Up/Down: ±{coarse}."
         ),
         "Esc restores the value in force.": "Esc vrátí platnou hodnotu.",
+        "Drag sideways to change it: {rate} per pixel, with Shift finer, with Ctrl in steps "
+        "of {step}.": "Tažením do stran hodnotu měníte: {rate} na pixel, se Shiftem jemněji, "
+        "s Ctrl po {step}.",
         "in force: {value}": "platí: {value}",
     }
 )
@@ -127,9 +139,13 @@ def format_number(x: float) -> str:
 
 
 class ParamField(QLineEdit):
-    """A line edit that also steps its value with the arrow keys and the mouse wheel."""
+    """A line edit that also steps its value with the arrow keys and the mouse wheel, and
+    scrubs it when dragged sideways (a slider of any length: the whole screen)."""
 
     stepped = Signal(float)  # signed number of steps (fine steps are 0.1, coarse 10)
+    scrub_started = Signal()
+    scrubbed = Signal(float, bool)  # pixels moved since the last report, snap to coarse steps
+    scrub_finished = Signal()
     focus_entered = Signal()
     focus_left = Signal()
     escape_pressed = Signal()
@@ -137,6 +153,52 @@ class ParamField(QLineEdit):
     def __init__(self, parent=None) -> None:
         super().__init__(parent)
         self._wheel_rest = 0
+        self._press_x: float | None = None  # where the left button went down
+        self._last_x = 0.0
+        self._scrubbing = False
+
+    @property
+    def scrubbing(self) -> bool:
+        return self._scrubbing
+
+    # A press and release without moving is a click (the cursor goes there); a sideways
+    # drag of a few pixels turns into scrubbing, and selecting text by dragging gives way.
+    def mousePressEvent(self, event) -> None:
+        if event.button() == Qt.MouseButton.LeftButton:
+            self._press_x = self._last_x = event.position().x()
+        super().mousePressEvent(event)
+
+    def mouseMoveEvent(self, event) -> None:
+        if self._press_x is None or not event.buttons() & Qt.MouseButton.LeftButton:
+            super().mouseMoveEvent(event)
+            return
+        x = event.position().x()
+        if not self._scrubbing:
+            if abs(x - self._press_x) < SCRUB_THRESHOLD_PX:
+                return
+            self._scrubbing = True
+            self._last_x = self._press_x
+            self.deselect()
+            self.setCursor(Qt.CursorShape.SizeHorCursor)
+            self.scrub_started.emit()
+        mods = event.modifiers()
+        dx = x - self._last_x
+        self._last_x = x
+        if mods & Qt.KeyboardModifier.ShiftModifier:
+            dx *= FINE
+        self.scrubbed.emit(dx, bool(mods & Qt.KeyboardModifier.ControlModifier))
+        event.accept()
+
+    def mouseReleaseEvent(self, event) -> None:
+        if event.button() == Qt.MouseButton.LeftButton:
+            self._press_x = None
+            if self._scrubbing:
+                self._scrubbing = False
+                self.unsetCursor()
+                self.scrub_finished.emit()
+                event.accept()
+                return
+        super().mouseReleaseEvent(event)
 
     def keyPressEvent(self, event) -> None:
         key = event.key()
@@ -197,6 +259,8 @@ class _ParamRow:
         self.field_key = None
         self.slider_key = None
         self.wheel_key = None
+        self.scrub_key = None
+        self.scrub_value = 0.0  # the unsnapped value while scrubbing (degrees for angles)
         self.invalid: str | None = None
         self.help = ""
         # The block when the field got focus (or Enter was last pressed): what Esc restores.
@@ -245,6 +309,7 @@ class QtBlockEditor(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self._title)
         layout.addWidget(self._grid_host)
+        layout.addStretch(1)  # in a taller pane the fields stay under the title
 
         self._idle = QTimer(self)
         self._idle.setSingleShot(True)
@@ -361,6 +426,12 @@ class QtBlockEditor(QWidget):
                     coarse=coarse,
                 ),
                 tr("Esc restores the value in force."),
+                tr(
+                    "Drag sideways to change it: {rate} per pixel, with Shift finer, with Ctrl "
+                    "in steps of {step}.",
+                    rate=f"{SCRUB_DEG_PER_PX:g}°" if row.is_angle else f"{SCRUB_UNITS_PER_PX:g}",
+                    step=step,
+                ),
             )
         )
         field.setToolTip(row.help)
@@ -371,6 +442,9 @@ class QtBlockEditor(QWidget):
         field.returnPressed.connect(lambda r=row: self._on_field_enter(r))
         field.stepped.connect(lambda steps, r=row: self._on_field_step(r, steps))
         field.escape_pressed.connect(lambda r=row: self._on_field_escape(r))
+        field.scrub_started.connect(lambda r=row: self._on_scrub_start(r))
+        field.scrubbed.connect(lambda dx, snap, r=row: self._on_scrub(r, dx, snap))
+        field.scrub_finished.connect(lambda r=row: self._on_scrub_end(r))
         row.field = field
 
         row.value = QLabel(host)
@@ -646,6 +720,43 @@ class QtBlockEditor(QWidget):
             self._idle.start()
         row.field.setText(text)
         self._apply(row, text, key, "field")
+
+    # -- scrubbing a field --
+
+    def _on_scrub_start(self, row: _ParamRow) -> None:
+        if row.dead:
+            return
+        block = self._block()
+        if block is None:
+            return
+        self._cancel_typing(row)
+        value = block.params[row.index]
+        row.scrub_value = math.degrees(value) if row.is_angle else value
+        row.scrub_key = self._new_key("scrub", row)  # one drag, one undo step
+
+    def _on_scrub(self, row: _ParamRow, dx: float, snap: bool) -> None:
+        if row.dead or row.scrub_key is None:
+            return
+        rate = SCRUB_DEG_PER_PX if row.is_angle else SCRUB_UNITS_PER_PX
+        row.scrub_value += dx * rate
+        value = row.scrub_value
+        step = ANGLE_STEP_DEG if row.is_angle else NUMBER_STEP
+        if snap:
+            value = round(value / step) * step
+        else:
+            # Whole fine steps: the field shows 30.5deg, not 30.4999999deg.
+            value = round(value / (step * FINE * FINE)) * (step * FINE * FINE)
+        text = f"{format_number(value)}deg" if row.is_angle else format_number(value)
+        if text == row.field.text():
+            return
+        row.field.setText(text)
+        self._apply(row, text, row.scrub_key, "field")
+
+    def _on_scrub_end(self, row: _ParamRow) -> None:
+        if row.dead:
+            return
+        self._workbench.undo_stack.end_merge()
+        row.scrub_key = None
 
     def _slider_text(self, row: _ParamRow, position: int) -> str:
         ticks = row.range[2]

@@ -220,6 +220,12 @@ class QtStackView(QListView):
             )
             painter.end()
 
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        # No taller than its minimum: in a short window the parameters below stay in sight,
+        # and in a tall one the list takes the rest (it has the stretch).
+        hint = super().sizeHint()
+        return QSize(hint.width(), self.minimumHeight())
+
     def drop_row(self, pos) -> int:
         """The insertion row for a drop at viewport position ``pos``: above or below the
         middle of the row under it, and at the end below the last row."""
@@ -385,11 +391,10 @@ class QtStackEditor(QWidget):
         # never moves the buttons, the fields or the text below (the parameters scroll).
         self.message_label = QLabel(self)
         self.message_label.setObjectName("stackMessage")
-        self.message_label.setWordWrap(True)
         self.message_label.setAlignment(Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop)
         wrap_without_widening(self.message_label)
         self.message_label.setStyleSheet(f"color: {COLORS['error']};")
-        self.message_label.setFixedHeight(2 * self.message_label.fontMetrics().lineSpacing() + 2)
+        self.message_label.setFixedHeight(self.message_label.fontMetrics().lineSpacing() + 2)
 
         self.block_editor = QtBlockEditor(workbench, self)
         params = QGroupBox(tr("Parameters"), self)
@@ -671,11 +676,11 @@ class QtStackEditor(QWidget):
             self._run([start], self._workbench.collapse_blocks, start)
 
     def _show_message(self, text: str) -> None:
-        # Two lines at most (the slot keeps its height); the whole text is in the tooltip and
-        # in the status bar.
+        # One line (the slot keeps its height); the whole text is in the tooltip and in the
+        # status bar.
         shown = elide_literals(text)
         fm = self.message_label.fontMetrics()
-        room = 2 * max(40, self.message_label.width()) - fm.averageCharWidth() * 4
+        room = max(40, self.message_label.width()) - 2
         shown = fm.elidedText(shown, Qt.TextElideMode.ElideRight, room)
         self.message_label.setText(shown)
         self.message_label.setToolTip(text)
