@@ -755,15 +755,24 @@ class QtLessonPlayer(QWidget):
         }
         border, background = colors[kind]
         self.status.setProperty("state", kind)
+        # The text colour is named too: a label with a style sheet keeps the palette it was
+        # polished with, so after Dark → Light its text stayed white on the light tint.
+        text_color = self.palette().color(QPalette.ColorRole.WindowText).name()
         sheet = (
             f"QLabel#exerciseStatus {{ border: 1px solid {border}; border-radius: 4px;"
-            f" background: {background}; padding: 6px; }}"
+            f" background: {background}; color: {text_color}; padding: 6px; }}"
         )
         # The live check runs on every edit; setting even the same style sheet re-polishes
         # the label and lays out the dock again, so only a change of state restyles it.
         if self.status.styleSheet() != sheet:
             self.status.setStyleSheet(sheet)
         self.status.setText(text)
+
+    def changeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().changeEvent(event)
+        if event.type() == QEvent.Type.PaletteChange and self.status.property("state"):
+            # A new theme: the status box is styled again in the new palette's colours.
+            self._set_status(self.status.property("state"), self.status.text())
 
     def _update_hints(self) -> None:
         step = self.step

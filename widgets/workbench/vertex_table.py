@@ -25,6 +25,7 @@ from PySide6.QtWidgets import (
     QLineEdit,
     QListWidget,
     QPushButton,
+    QStyledItemDelegate,
     QTableWidget,
     QTableWidgetItem,
     QVBoxLayout,
@@ -122,6 +123,23 @@ def _mark(widget_or_item, error: str | None, palette: QPalette) -> None:
         widget_or_item.setToolTip("")
 
 
+class _ReadOnlyColumns(QStyledItemDelegate):
+    """x′, y′: computed, not typed, so a quieter colour, taken from the palette at paint time
+    (a colour fixed when the cell was made vanished after a switch to the dark theme)."""
+
+    def initStyleOption(self, option, index) -> None:  # noqa: N802 - Qt override
+        super().initStyleOption(option, index)
+        pal = option.palette
+        text, base = pal.color(QPalette.ColorRole.Text), pal.color(QPalette.ColorRole.Base)
+        quiet = QColor(
+            (2 * text.red() + base.red()) // 3,
+            (2 * text.green() + base.green()) // 3,
+            (2 * text.blue() + base.blue()) // 3,
+        )
+        pal.setColor(QPalette.ColorRole.Text, quiet)
+        option.palette = pal
+
+
 class QtVertexTable(QWidget):
     """The shape's vertices as numbers (x, y editable; x', y' after M), and points/vectors."""
 
@@ -136,6 +154,9 @@ class QtVertexTable(QWidget):
         self.table.setAccessibleName(tr("Vertices"))
         self.table.setHorizontalHeaderLabels(["x", "y", "x'", "y'"])
         self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
+        quiet_columns = _ReadOnlyColumns(self.table)
+        for col in (2, 3):
+            self.table.setItemDelegateForColumn(col, quiet_columns)
         self.table.itemChanged.connect(self._on_item_changed)
         # Why the last typed value was refused, in words under the table (not only a tooltip).
         self.vertex_error = _error_label("vertexError")
@@ -253,7 +274,6 @@ class QtVertexTable(QWidget):
                     if item is None:
                         item = QTableWidgetItem()
                         item.setFlags(item.flags() & ~Qt.ItemFlag.ItemIsEditable)
-                        item.setForeground(self.palette().color(QPalette.ColorRole.PlaceholderText))
                         self.table.setItem(row, col, item)
                     item.setText(self._fmt(value))
 
