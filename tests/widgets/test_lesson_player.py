@@ -658,3 +658,33 @@ def test_the_unsaved_changes_question_fits_the_action(player, tmp_path, monkeypa
         "Save your changes to Untitled before the lesson step replaces them?",
     ]
     wb.undo_stack.set_clean()
+
+
+# ---- formulas that fit the pane ------------------------------------------------------------
+
+
+def test_every_formula_fits_the_lesson_pane(player, qtbot):
+    from widgets.lessons.player import CODE_FONT_FLOOR
+
+    window = player.window_
+    window.resize(1400, 900)
+    window.show()
+    qtbot.waitExposed(window)
+    base = player.text.font().pointSizeF()
+    bar = player.text.horizontalScrollBar()
+    for lesson in SHIPPED:
+        for step in lesson.steps:
+            if "```" not in step.text("en"):
+                continue
+            player.open_step(lesson.id, step.index)
+            qtbot.wait(1)
+            # No formula line is cut at the pane's edge: nothing to scroll sideways to, and
+            # the formulas are no smaller than they need to be.
+            assert bar.maximum() == 0, (lesson.id, step.index)
+            assert player.code_font_size() >= CODE_FONT_FLOOR * base
+    # At the narrowest dock the rotation's derivation still fits (it is written in lines
+    # short enough for it).
+    window.resizeDocks([window.lesson_dock], [320], Qt.Orientation.Horizontal)
+    player.open_step("rotation", 1)
+    qtbot.wait(20)
+    assert bar.maximum() == 0

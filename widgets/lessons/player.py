@@ -15,7 +15,17 @@ from pathlib import Path
 
 import shiboken6
 from PySide6.QtCore import QEvent, QObject, QSize, Qt, QTimer, Signal
-from PySide6.QtGui import QBrush, QColor, QFont, QKeySequence, QPalette, QShortcut
+from PySide6.QtGui import (
+    QBrush,
+    QColor,
+    QFont,
+    QKeySequence,
+    QPalette,
+    QShortcut,
+    QTextCharFormat,
+    QTextCursor,
+    QTextFormat,
+)
 from PySide6.QtWidgets import (
     QFrame,
     QHBoxLayout,
@@ -140,6 +150,20 @@ class _PageKeys(QObject):
         return False
 
 
+class _Resized(QObject):
+    def __init__(self, callback, parent=None) -> None:
+        super().__init__(parent)
+        self._callback = callback
+
+    def eventFilter(self, obj, event) -> bool:  # noqa: N802 - Qt override
+        if event.type() == QEvent.Type.Resize:
+            self._callback()
+        return False
+
+
+CODE_FONT_FLOOR = 0.7  # formulas shrink to fit the pane, down to this part of the text size
+
+
 class QtLessonPlayer(QWidget):
     """Browse lessons, read a step, solve its exercise in the lab it configures."""
 
@@ -221,6 +245,8 @@ class QtLessonPlayer(QWidget):
         self.text.setAccessibleName(tr("Lesson text"))
         self.text.setOpenExternalLinks(True)
         self.text.installEventFilter(_PageKeys(self))
+        self.text.viewport().installEventFilter(_Resized(self._fit_code_blocks, self))
+        self._code_size: float | None = None
 
         self.status = QLabel()
         self.status.setObjectName("exerciseStatus")
@@ -606,7 +632,69 @@ class QtLessonPlayer(QWidget):
             )
             text = f"{missing}\n\n{text}"
         self.text.setMarkdown(text)
+        self._code_size = None
+        self._code_fit_key = None
+        self._fit_code_blocks()
         self.text.verticalScrollBar().setValue(0)
+
+    def _fit_code_blocks(self) -> None:
+        """Shrink the formulas (the text's code blocks, which never wrap) until their widest
+        line fits the pane, down to CODE_FONT_FLOOR; beyond that the pane scrolls sideways.
+        A derivation cut off at the pane's edge reads as a different formula."""
+        doc = self.text.document()
+        room = self.text.viewport().width() - 2 * doc.documentMargin() - 4
+        key = (id(doc), doc.revision(), room)
+        if key == getattr(self, "_code_fit_key", None):
+            return
+        blocks = []
+        block = doc.begin()
+        while block.isValid():
+            if block.blockFormat().hasProperty(QTextFormat.Property.BlockCodeFence):
+                blocks.append(block)
+            block = block.next()
+        if not blocks:
+            self._code_size = None
+            return
+        base = self.text.font().pointSizeF()
+        floor = base * CODE_FONT_FLOOR
+        # From the full size down in half points, measured as laid out: font sizes snap to
+        # whole pixels, so a width does not scale smoothly with the point size.
+        size = base
+        self._set_code_size(blocks, size)
+        while self._code_width(blocks) > room and size > floor:
+            size = max(floor, size - 0.5)
+            self._set_code_size(blocks, size)
+        self._code_fit_key = (id(doc), doc.revision(), room)
+
+    def _code_width(self, blocks) -> float:
+        layout = self.text.document().documentLayout()
+        widest = 0.0
+        for b in blocks:
+            layout.blockBoundingRect(b)  # lays the block out if it is not yet
+            lines = b.layout()
+            for i in range(lines.lineCount()):
+                widest = max(
+                    widest, lines.lineAt(i).naturalTextWidth() + b.blockFormat().leftMargin()
+                )
+        return widest
+
+    def _set_code_size(self, blocks, size: float) -> None:
+        if size == self._code_size:
+            return
+        self._code_size = size
+        fmt = QTextCharFormat()
+        fmt.setFontPointSize(size)
+        cursor = QTextCursor(self.text.document())
+        cursor.beginEditBlock()
+        for b in blocks:
+            cursor.setPosition(b.position())
+            cursor.setPosition(b.position() + b.length() - 1, QTextCursor.MoveMode.KeepAnchor)
+            cursor.mergeCharFormat(fmt)
+        cursor.endEditBlock()
+
+    def code_font_size(self) -> float | None:
+        """The point size the step's formulas are shown at (None: the text has none)."""
+        return self._code_size
 
     def _show_failure(self, path: str) -> None:
         failure = next((f for f in self.failures() if str(f.path) == path), None)
