@@ -750,26 +750,42 @@ class QtMainWindow(QMainWindow):
 
     def shortcut_rows(self) -> list[tuple[str, str]]:
         rows = []
-        for menu_action in self.menuBar().actions():
-            menu = menu_action.menu()
-            if menu is None:
-                continue
+        native = QKeySequence.SequenceFormat.NativeText
+
+        def walk(menu, prefix: str = "") -> None:
             for act in menu.actions():
-                if act.shortcut().toString():
-                    rows.append(
-                        (
-                            act.text().replace("&", ""),
-                            act.shortcut().toString(QKeySequence.SequenceFormat.NativeText),
-                        )
-                    )
+                if act.menu() is not None:  # Edit → Copy matrix as → Text
+                    walk(act.menu(), act.text().replace("&", "") + ": ")
+                    continue
+                keys = [
+                    seq.toString(native)
+                    for seq in act.shortcuts()
+                    # The dedicated Undo/Redo/Copy keys of some keyboards are no keys to learn.
+                    if not seq.isEmpty() and seq[0].key().value < Qt.Key.Key_Back.value
+                ]
+                if keys:
+                    rows.append((prefix + act.text().replace("&", ""), ", ".join(keys)))
+
+        for menu_action in self.menuBar().actions():
+            if menu_action.menu() is not None:
+                head = len(rows)
+                walk(menu_action.menu())
+                if len(rows) > head:  # a menu without keys gets no heading
+                    rows.insert(head, (f"<b>{menu_action.text().replace('&', '')}</b>", ""))
         lab = self.current_lab
         if lab is not None:
             rows.extend(lab.shortcut_rows())
+        player = self.lesson_dock.widget()
+        if hasattr(player, "shortcut_rows"):
+            rows.extend(player.shortcut_rows())
         return rows
 
     def show_shortcuts(self):
-        rows = "".join(f"<tr><td>{a}</td><td><b>{k}</b></td></tr>" for a, k in self.shortcut_rows())
-        QMessageBox.information(self, tr("Shortcuts"), f"<table cellspacing=6>{rows}</table>")
+        """Help → Keyboard shortcuts (F1): every key, in a table that scrolls."""
+        from widgets.common.shortcuts_dialog import QtShortcutsDialog
+
+        dialog = QtShortcutsDialog(self.shortcut_rows(), self)
+        dialog.exec()
 
     # ---- closing ----
 

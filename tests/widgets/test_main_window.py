@@ -173,7 +173,13 @@ def test_autosave_recovery_after_the_process_is_killed(qtbot, tmp_path, monkeypa
 def test_about_and_shortcuts_do_not_crash(window, monkeypatch):
     seen = []
     monkeypatch.setattr(mw.QMessageBox, "about", lambda *a: seen.append(a[2]))
-    monkeypatch.setattr(mw.QMessageBox, "information", lambda *a: seen.append(a[2]))
+    from widgets.common import shortcuts_dialog
+
+    def shown(dialog):
+        table = dialog.table
+        seen.append(" ".join(table.item(r, 1).text() for r in range(table.rowCount())))
+
+    monkeypatch.setattr(shortcuts_dialog.QtShortcutsDialog, "exec", shown)
     window.show_about()
     window.show_shortcuts()
     assert "TransformLab" in seen[0]

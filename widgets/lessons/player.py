@@ -115,6 +115,11 @@ i18n.register(
             "Otevřeli jste jiný dokument, takže tato úloha laboratoř už nekontroluje."
         ),
         "Back to the step": "Zpět ke kroku",
+        "Previous / next step": "Předchozí / další krok",
+        "Scroll the text, then turn the page": "Posunout text, pak otočit stránku",
+        "Page Up / Page Down": "Page Up / Page Down",
+        "Check a typed answer": "Zkontrolovat napsanou odpověď",
+        "Enter": "Enter",
         "Put the step's state back into the lab (your document is offered for saving first)": (
             "Vrátit do laboratoře stav kroku (váš dokument se nejprve nabídne k uložení)"
         ),
@@ -691,6 +696,17 @@ class QtLessonPlayer(QWidget):
             cursor.setPosition(b.position() + b.length() - 1, QTextCursor.MoveMode.KeepAnchor)
             cursor.mergeCharFormat(fmt)
         cursor.endEditBlock()
+
+    def shortcut_rows(self) -> list[tuple[str, str]]:
+        """The player's keys, for Help → Keyboard shortcuts."""
+        native = QKeySequence.SequenceFormat.NativeText
+        prev, nxt = (sc.key().toString(native) for sc in self._shortcuts)
+        return [
+            (f"<b>{tr('Lessons')}</b>", ""),
+            (tr("Previous / next step"), f"{prev} / {nxt}"),
+            (tr("Scroll the text, then turn the page"), tr("Page Up / Page Down")),
+            (tr("Check a typed answer"), tr("Enter")),
+        ]
 
     def code_font_size(self) -> float | None:
         """The point size the step's formulas are shown at (None: the text has none)."""

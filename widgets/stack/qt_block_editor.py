@@ -401,6 +401,11 @@ class QtBlockEditor(QWidget):
             row = _ParamRow(i, name, is_angle, slider_range(block, i, name, is_angle))
             self._build_row(row, block_title(block), 2 * i)
             self._rows.append(row)
+        # Tab goes from value field to value field; the sliders follow the last field, so
+        # they are reachable from the keyboard without standing in between.
+        chain = [r.field for r in self._rows] + [r.slider for r in self._rows if r.slider]
+        for a, b in zip(chain, chain[1:]):
+            QWidget.setTabOrder(a, b)
         self._refresh(block)
 
     def _build_row(self, row: _ParamRow, block_name: str, grid_row: int) -> None:

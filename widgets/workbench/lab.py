@@ -11,7 +11,7 @@ import dataclasses
 import html
 
 from PySide6.QtCore import QSettings, Qt
-from PySide6.QtGui import QAction, QActionGroup
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
 from state import i18n
@@ -38,6 +38,47 @@ i18n.register(
         "Vertices": "Vrcholy",
         "Analysis": "Rozbor",
         "Workbench": "Pracoviště",
+    }
+)
+
+i18n.register(
+    {
+        "In the palette": "V paletě",
+        "Add the selected block to the stack": "Přidat vybraný blok do zásobníku",
+        "Enter": "Enter",
+        "In the stack (the list of blocks)": "V zásobníku (seznamu bloků)",
+        "The block's context menu": "Místní nabídka bloku",
+        "In a value field": "V poli hodnoty",
+        "Next / previous value field": "Další / předchozí pole hodnoty",
+        "Tab / Shift+Tab": "Tab / Shift+Tab",
+        "Step by 5° (0.1)": "Krok o 5° (0,1)",
+        "Up / Down, mouse wheel": "Šipka nahoru / dolů, kolečko myši",
+        "Step by 0.5° (0.01)": "Krok o 0,5° (0,01)",
+        "Shift+Up / Shift+Down": "Shift+šipka nahoru / dolů",
+        "Step by 50° (1)": "Krok o 50° (1)",
+        "Page Up / Page Down": "Page Up / Page Down",
+        "Change by dragging": "Změna tažením",
+        "Drag sideways (Shift finer, Ctrl in 5° steps)": (
+            "Táhněte do stran (se Shiftem jemněji, s Ctrl po 5°)"
+        ),
+        "Apply the typed value": "Použít napsanou hodnotu",
+        "Back to the value in force": "Zpět na platnou hodnotu",
+        "Esc": "Esc",
+        "In the stack as text": "V zásobníku jako textu",
+        "Apply the text": "Použít text",
+        "Back to the stack in force": "Zpět na platný zásobník",
+        "On the canvas": "Na plátně",
+        "Fit the view to the shapes": "Přizpůsobit pohled tvarům",
+        "Home, double-click": "Home, dvojklik",
+        "Pan / zoom": "Posun / přiblížení pohledu",
+        "Drag / mouse wheel": "Tažení / kolečko myši",
+        "Move a vertex": "Posunout vrchol",
+        "Drag the vertex": "Táhnout vrchol",
+        "Step-through": "Krokování",
+        "Previous / next block": "Předchozí / další blok",
+        "Step on the slider": "Krok na posuvníku",
+        "Left / Right, Home, End": "Šipka vlevo / vpravo, Home, End",
+        "Remove the selected point or vector": "Odebrat vybraný bod nebo vektor",
     }
 )
 
@@ -174,6 +215,41 @@ class QtWorkbenchLab(QtLab):
 
     def show_target(self, target) -> None:
         self.canvas.set_target(target)
+
+    def shortcut_rows(self) -> list[tuple[str, str]]:
+        """Every key of the workbench beyond the menus, grouped by where it works (Help →
+        Keyboard shortcuts); the stack's are read from its actions, so they cannot drift."""
+        native = QKeySequence.SequenceFormat.NativeText
+        rows: list[tuple[str, str]] = [(f"<b>{tr('In the palette')}</b>", "")]
+        rows.append((tr("Add the selected block to the stack"), tr("Enter")))
+        rows.append((f"<b>{tr('In the stack (the list of blocks)')}</b>", ""))
+        for name in ("delete", "duplicate", "invert", "toggle", "up", "down", "expand", "collapse"):
+            action = self.stack_editor.action(name)
+            rows.append((action.text(), action.shortcut().toString(native)))
+        rows.append((tr("The block's context menu"), "Shift+F10"))
+        rows += [
+            (f"<b>{tr('In a value field')}</b>", ""),
+            (tr("Next / previous value field"), tr("Tab / Shift+Tab")),
+            (tr("Step by 5° (0.1)"), tr("Up / Down, mouse wheel")),
+            (tr("Step by 0.5° (0.01)"), tr("Shift+Up / Shift+Down")),
+            (tr("Step by 50° (1)"), tr("Page Up / Page Down")),
+            (tr("Change by dragging"), tr("Drag sideways (Shift finer, Ctrl in 5° steps)")),
+            (tr("Apply the typed value"), tr("Enter")),
+            (tr("Back to the value in force"), tr("Esc")),
+            (f"<b>{tr('In the stack as text')}</b>", ""),
+            (tr("Apply the text"), tr("Enter")),
+            (tr("Back to the stack in force"), tr("Esc")),
+            (f"<b>{tr('On the canvas')}</b>", ""),
+            (tr("Fit the view to the shapes"), tr("Home, double-click")),
+            (tr("Pan / zoom"), tr("Drag / mouse wheel")),
+            (tr("Move a vertex"), tr("Drag the vertex")),
+            (f"<b>{tr('Step-through')}</b>", ""),
+            (tr("Previous / next block"), "[ / ]"),
+            (tr("Step on the slider"), tr("Left / Right, Home, End")),
+            (f"<b>{tr('Vertices')}</b>", ""),
+            (tr("Remove the selected point or vector"), QKeySequence("Del").toString(native)),
+        ]
+        return rows
 
     def save_settings(self, s: QSettings) -> None:
         for name in PERSISTENT:

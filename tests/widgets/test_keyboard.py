@@ -1,0 +1,97 @@
+"""Everything reachable from the keyboard, and F1 saying how."""
+
+from __future__ import annotations
+
+import pytest
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtGui import QAction, QKeySequence, QShortcut
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QApplication, QDialog
+
+import app
+from widgets.lessons.player import install_lesson_player
+
+
+@pytest.fixture
+def window(qtbot, tmp_path, monkeypatch):
+    monkeypatch.setenv("TRANSFORMLAB_DATA_DIR", str(tmp_path / "data"))
+    win = app.build_main_window(["--lang", "en", "--stack", "T(3, 2) R(90deg) T(-3, -2)"])
+    qtbot.addWidget(win)
+    install_lesson_player(win, restore=False, show=True, progress_dir=tmp_path / "progress")
+    win.show()
+    qtbot.waitExposed(win)
+    yield win
+    for lab in win.labs.values():
+        lab.undo_stack.set_clean()
+
+
+def _native(seq: QKeySequence) -> str:
+    return seq.toString(QKeySequence.SequenceFormat.NativeText)
+
+
+def test_f1_lists_every_shortcut(qtbot, window):
+    rows = window.shortcut_rows()
+    keys = " | ".join(k for _, k in rows)
+    # Every key the window answers to: menu actions, the stack's actions, window shortcuts.
+    expected = set()
+    for action in window.findChildren(QAction):
+        for seq in action.shortcuts():
+            # Not the dedicated Undo/Redo keys some keyboards have (StandardKey adds them).
+            if not seq.isEmpty() and seq[0].key().value < Qt.Key.Key_Back.value:
+                expected.add(_native(seq))
+    for shortcut in window.findChildren(QShortcut):
+        if not shortcut.key().isEmpty():
+            expected.add(_native(shortcut.key()))
+    missing = sorted(k for k in expected if k not in keys)
+    assert not missing, missing
+    for key in ("Del", "Space", "Ctrl+I", "Alt+Up", "Alt+Down", "Enter", "Tab", "Home"):
+        assert key in keys, key
+    assert any("palette" in what.lower() for what, _ in rows)
+    # F1 opens them, in a window that fits the screen and scrolls.
+    shown = []
+
+    def close():
+        dialog = next(
+            w for w in QApplication.topLevelWidgets() if isinstance(w, QDialog) and w.isVisible()
+        )
+        shown.append(dialog)
+        dialog.accept()
+
+    QTimer.singleShot(300, close)
+    window.activateWindow()
+    qtbot.waitUntil(window.isActiveWindow, timeout=2000)
+    QTest.keyClick(window, Qt.Key.Key_F1)
+    qtbot.waitUntil(lambda: bool(shown), timeout=3000)
+    table = shown[0].findChild(object, "shortcutTable")
+    assert table is not None and table.rowCount() >= len(rows)
+    assert shown[0].height() <= window.screen().availableGeometry().height()
+
+
+def test_tab_goes_from_value_field_to_value_field(qtbot, window):
+    lab = window.current_lab
+    editor = lab.stack_editor
+    editor.select_rows([0])  # T(-3, -2): dx, dy
+    block = editor.block_editor
+    window.activateWindow()
+    qtbot.waitUntil(window.isActiveWindow, timeout=2000)
+    block.field("dx").setFocus()
+    qtbot.waitUntil(lambda: block.field("dx").hasFocus())
+    QTest.keyClick(QApplication.focusWidget(), Qt.Key.Key_Tab)
+    assert QApplication.focusWidget() is block.field("dy"), QApplication.focusWidget()
+    # The sliders come after the fields, still reachable.
+    QTest.keyClick(QApplication.focusWidget(), Qt.Key.Key_Tab)
+    assert QApplication.focusWidget() is block.slider("dx")
+    QTest.keyClick(QApplication.focusWidget(), Qt.Key.Key_Tab)
+    assert QApplication.focusWidget() is block.slider("dy")
+    QTest.keyClick(QApplication.focusWidget(), Qt.Key.Key_Backtab)
+    QTest.keyClick(QApplication.focusWidget(), Qt.Key.Key_Backtab)
+    QTest.keyClick(QApplication.focusWidget(), Qt.Key.Key_Backtab)
+    assert QApplication.focusWidget() is block.field("dx")
+    # A block with three parameters: the same from the first field to the last.
+    lab.workbench.set_stack_text("R(90deg, 3, 2)")
+    editor.select_rows([0])
+    block.field("a").setFocus()
+    qtbot.waitUntil(lambda: block.field("a").hasFocus())
+    for name in ("px", "py"):
+        QTest.keyClick(QApplication.focusWidget(), Qt.Key.Key_Tab)
+        assert QApplication.focusWidget() is block.field(name)
