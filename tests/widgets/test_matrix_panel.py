@@ -148,18 +148,23 @@ def test_every_copy_format_puts_the_matrix_on_the_clipboard(panel, wb, conventio
     parsed = [[float(x) for x in line.rstrip("\\ ").split("&")] for line in body]
     assert parsed == shown.tolist()
 
-    # Code is always the column-vector M, whatever the panel shows.
+    # Code too is what the panel shows (Mᵀ for row vectors), and says so in a comment.
+    status = panel.findChild(QWidget, "copyStatus")
+    what = "Mᵀ" if convention == "row" else "M"
+    assert status.text() == f"Copied {what} as LaTeX (bmatrix)"
     code = panel.copy_matrix("numpy")
     assert clipboard.text() == code
     value = eval(code, {"np": np, "numpy": np})  # noqa: S307 - our own output, in a test
-    np.testing.assert_allclose(value, M_ABOUT_P, atol=1e-12)
+    np.testing.assert_allclose(value, shown, atol=1e-12)
+    assert code.startswith(f"# {what}") and ("p @ " in code) == (convention == "row")
+    assert status.text() == f"Copied {what} as NumPy"
 
     glm = panel.copy_matrix("glm")
     assert clipboard.text() == glm
     assert "glm::mat3" in glm
-    np.testing.assert_allclose(_glm_columns(glm), M_ABOUT_P.T, atol=1e-12)  # rows = columns
-
-    assert panel.findChild(QWidget, "copyStatus").text().startswith("Copied")
+    np.testing.assert_allclose(_glm_columns(glm), shown.T, atol=1e-12)  # rows = columns
+    assert glm.startswith(f"// {what}")
+    assert status.text() == f"Copied {what} as GLM (C++)"
 
 
 def test_copy_actions_and_menu_button(panel, wb):

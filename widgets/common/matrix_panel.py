@@ -9,8 +9,9 @@ Column vectors (P' = M·P) show M = Bₙ···B₂·B₁; row vectors (P' = P·M
 transposed and the product reversed, Mᵀ = B₁ᵀ·B₂ᵀ···Bₙᵀ, which reads left to right in the
 order the blocks are applied. Both are views of the same column-vector state (docs/architecture.md).
 
-Copying: text and LaTeX follow the shown convention (Mᵀ for row vectors); NumPy and GLM code
-is always the column-vector M, because that is what ``M @ p`` and ``glm::mat * vec`` expect.
+Copying: every format copies what is shown (Mᵀ for row vectors), and says which: the status
+line names M or Mᵀ, NumPy and GLM code starts with a comment on how to use it (``p @ Mt`` for
+a row vector, GLM's ``p * Mt``).
 """
 
 from __future__ import annotations
@@ -74,9 +75,9 @@ register(
         "Copy M as NumPy code": "Kopírovat M jako kód NumPy",
         "Copy M as GLM (C++) code": "Kopírovat M jako kód GLM (C++)",
         "Copied {what} as {fmt}": "Matice {what} zkopírována jako {fmt}",
-        "NumPy and GLM code is always the column-vector M; text and LaTeX follow the shown "
-        "convention.": "Kód NumPy a GLM je vždy matice M pro sloupcové vektory; text a LaTeX "
-        "odpovídají zobrazené konvenci.",
+        "Every format copies the matrix as shown: Mᵀ for row vectors; code says which in a "
+        "comment.": "Každý formát kopíruje matici tak, jak je zobrazená: u řádkových vektorů Mᵀ; "
+        "kód to uvádí v komentáři.",
         "Show all factors": "Zobrazit všechny činitele",
         "Draw every block's matrix instead of eliding the middle of a long product": "Vykreslit "
         "matici každého bloku místo vynechání středu dlouhého součinu",
@@ -559,8 +560,8 @@ class QtMatrixPanel(QWidget):
             tr("Copy the composed matrix M to the clipboard")
             + "\n"
             + tr(
-                "NumPy and GLM code is always the column-vector M; text and LaTeX follow the "
-                "shown convention."
+                "Every format copies the matrix as shown: Mᵀ for row vectors; code says which "
+                "in a comment."
             )
         )
         self._copy_button.setMenu(self._copy_menu)
@@ -930,25 +931,47 @@ class QtMatrixPanel(QWidget):
         """The four "Copy M as ..." actions, for the main window's Edit menu."""
         return [self._actions[fmt] for fmt in FORMATS]
 
+    def shown_name(self) -> str:
+        """The name of the matrix the panel shows: M, or Mᵀ for row vectors."""
+        return "Mᵀ" if self._wb.settings.convention == "row" else "M"
+
     def matrix_text(self, fmt: str) -> str:
-        """M (the shown result) in ``fmt``: text/LaTeX in the shown convention, code as M."""
+        """The shown result in ``fmt``: M, or Mᵀ for row vectors, in every format (what the
+        student sees is what is pasted); code says in a comment which and how to use it."""
         if fmt not in FORMATS:
             raise ValueError(f"unknown format {fmt!r}; use one of {', '.join(FORMATS)}")
         wb = self._wb
         settings = wb.settings
         m = wb.shown_matrix() if wb.step is not None else wb.matrix
-        if fmt in ("text", "latex") and settings.convention == "row":
+        row = settings.convention == "row"
+        if row:
             m = m.T
         # NumPy code can say np.sqrt(2) / 2; GLM's exact literal would be the full double, where
         # cos 90° shows up as 6.123e-17, so GLM gets the shown decimals instead.
         exact = settings.exact and fmt != "glm"
-        return format_matrix(m, fmt, decimals=settings.decimals, exact=exact)
+        text = format_matrix(m, fmt, decimals=settings.decimals, exact=exact)
+        if fmt == "numpy":
+            note = (
+                "# Mᵀ, for row vectors: p_new = p @ Mt (p a row [x, y, 1])"
+                if row
+                else "# M, for column vectors: p_new = M @ p (p a column [x, y, 1])"
+            )
+            text = f"{note}\n{text}"
+        elif fmt == "glm":
+            # GLM's vec * mat treats the vector as a row, so Mᵀ is used as p * Mt.
+            note = (
+                "// Mᵀ, for row vectors: p_new = p * Mt (GLM's vec * mat)"
+                if row
+                else "// M, for column vectors: p_new = M * p"
+            )
+            text = f"{note}\n{text}"
+        return text
 
     def copy_matrix(self, fmt: str) -> str:
-        """Put M on the clipboard in ``fmt`` (one of FORMATS) and return the text."""
+        """Put the shown matrix on the clipboard in ``fmt`` (one of FORMATS); the text."""
         text = self.matrix_text(fmt)
         QGuiApplication.clipboard().setText(text)
-        what = "Mᵀ" if fmt in ("text", "latex") and self._wb.settings.convention == "row" else "M"
+        what = self.shown_name()
         self._status.setText(tr("Copied {what} as {fmt}", what=what, fmt=tr(_FORMAT_TITLES[fmt])))
         self._status_timer.start()
         self.copied.emit(fmt)
