@@ -485,9 +485,11 @@ class QtMainWindow(QMainWindow):
         lab = self.current_lab
         if lab is None or fmt not in lab.copy_formats():
             return None
+        # First the generic line, so that a lab's own (which matrix: M or Mᵀ) can replace it.
+        self._show_status(tr("Copy matrix as") + f" {lab.copy_formats()[fmt]}", 2000)
         text = lab.copy(fmt)
-        if text is not None:
-            self._show_status(tr("Copy matrix as") + f" {lab.copy_formats()[fmt]}", 2000)
+        if text is None:
+            self.statusBar().clearMessage()
         return text
 
     # ---- files ----

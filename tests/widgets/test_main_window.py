@@ -220,3 +220,15 @@ def test_switching_the_language_applies_at_once_and_keeps_the_work(qtbot, tmp_pa
     win.set_language("en")
     assert [a.text().replace("&", "") for a in win.menuBar().actions()][0] == "File"
     wb.undo_stack.set_clean()
+
+
+def test_edit_copy_says_which_matrix_it_copied(window):
+    lab = window.current_lab
+    lab.workbench.set_stack_text("T(3, 2)")
+    lab.workbench.update_settings(convention="row")
+    code = window.copy_matrix("numpy")
+    assert code.startswith("# Mᵀ")
+    assert window.statusBar().currentMessage() == "Copied Mᵀ as NumPy"
+    lab.workbench.update_settings(convention="column")
+    window.copy_matrix("text")
+    assert window.statusBar().currentMessage() == "Copied M as Text"

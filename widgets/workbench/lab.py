@@ -91,6 +91,7 @@ i18n.register(
         "Use at most {n}.": "Použijte nejvýše {n}.",
         "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
         "Text": "Text",
+        "Copied {what} as {fmt}": "Matice {what} zkopírována jako {fmt}",
     }
 )
 
@@ -202,7 +203,16 @@ class QtWorkbenchLab(QtLab):
         return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
 
     def copy(self, fmt: str) -> str | None:
-        return self.matrix_panel.copy_matrix(fmt)
+        text = self.matrix_panel.copy_matrix(fmt)
+        self.status_message.emit(
+            tr(
+                "Copied {what} as {fmt}",
+                what=self.matrix_panel.shown_name(),
+                fmt=tr(COPY_FORMATS[fmt]),
+            ),
+            3000,
+        )
+        return text
 
     def copy_matrix(self, fmt: str):
         return self.copy(fmt)
