@@ -17,6 +17,7 @@ import importlib
 import sys
 
 from about import APP_NAME, version
+from cli import SUMMARIES
 
 # Sub-command name -> module with add_parser(subparsers) and run(args) -> int.
 # Imported only when used, so the GUI does not pay for the command line.
@@ -67,6 +68,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         prog="transformlab",
         description="Geometric transformations in 2D and 3D: matrices, composition, "
         "Euler angles, quaternions.",
+        epilog="Without a COMMAND the app opens its window, which needs a display (a desktop "
+        "session, or xvfb-run -a). 'transformlab COMMAND --help' describes a command.",
     )
     parser.add_argument("--version", action=_VersionAction)
     _gui_arguments(parser)
@@ -74,7 +77,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     for name, module_name in SUBCOMMANDS.items():
         if only is not None and name != only:
             # Still list it in --help, without importing its module.
-            sub.add_parser(name, add_help=False)
+            sub.add_parser(name, add_help=False, help=SUMMARIES[name])
             continue
         importlib.import_module(module_name).add_parser(sub)
     return parser

@@ -12,6 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from cli import SUMMARIES
 from state.lessons import (
     SHIPPED_LESSONS_DIR,
     Lesson,
@@ -33,7 +34,7 @@ DESCRIPTION = (
 def add_parser(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "check-lessons",
-        help="validate lesson files and their exercises",
+        help=SUMMARIES["check-lessons"],
         description=DESCRIPTION,
     )
     _arguments(parser)

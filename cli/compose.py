@@ -20,6 +20,7 @@ from dataclasses import fields, is_dataclass
 
 import numpy as np
 
+from cli import SUMMARIES
 from state.decomposition import factor_texts
 from state.formatting import format_matrix, format_number, format_vector
 from state.notation import SEQUENCES, NotationError, evaluate_expression, parse_stack
@@ -104,7 +105,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     """Register the "compose" sub-command (all its options) on an argparse subparsers object."""
     p = subparsers.add_parser(
         "compose",
-        help="print the matrix of a stack (points, steps, Euler angles, analysis)",
+        help=SUMMARIES["compose"],
         description=_DESCRIPTION,
         epilog=_EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,

@@ -33,6 +33,7 @@ import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
+from cli import SUMMARIES
 from state import files, i18n
 from state.i18n import tr
 from state.lessons import (
@@ -102,7 +103,7 @@ class Grade:
 def add_parser(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "grade",
-        help="check students' saved files or typed work against an exercise",
+        help=SUMMARIES["grade"],
         description=_wrapped(DESCRIPTION),
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,

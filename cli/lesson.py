@@ -13,15 +13,15 @@ import os
 import sys
 from pathlib import Path
 
+from cli import SUMMARIES
+
 EXIT_BAD_INPUT = 2
 
 DESCRIPTION = "Open TransformLab at a step of a lesson file."
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
-    parser = subparsers.add_parser(
-        "lesson", help="open the GUI at a step of a lesson file", description=DESCRIPTION
-    )
+    parser = subparsers.add_parser("lesson", help=SUMMARIES["lesson"], description=DESCRIPTION)
     _arguments(parser)
     parser.set_defaults(func=run)
     return parser
@@ -75,6 +75,12 @@ def run(args: argparse.Namespace) -> int:
     lesson, problem = load(args)
     if problem:
         print(f"transformlab lesson: {problem}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    from widgets.application import no_display_message
+
+    message = no_display_message("transformlab lesson")
+    if message:
+        print(message, file=sys.stderr)
         return EXIT_BAD_INPUT
     try:
         window, _player = open_window(args, lesson)

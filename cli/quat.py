@@ -39,6 +39,7 @@ import sys
 
 import numpy as np
 
+from cli import SUMMARIES
 from state import i18n
 from state.formatting import format_matrix, format_number, format_quaternion, format_vector
 from state.notation import NotationError
@@ -135,7 +136,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     """Register the "quat" sub-command on an argparse subparsers object."""
     p = subparsers.add_parser(
         "quat",
-        help="evaluate a quaternion expression (product, rotate, slerp, ...)",
+        help=SUMMARIES["quat"],
         description=_DESCRIPTION,
         epilog=_EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,

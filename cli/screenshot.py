@@ -42,6 +42,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from cli import SUMMARIES
 from state import i18n
 
 i18n.register(
@@ -79,7 +80,7 @@ class BadInput(Exception):
 def add_parser(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "screenshot",
-        help="render exercises as images or PDF hand-outs",
+        help=SUMMARIES["screenshot"],
         description=DESCRIPTION,
     )
     _arguments(parser)

@@ -1,7 +1,8 @@
 """Numbers and matrices as text: for panels, the clipboard and the command line.
 
-``format_number`` shows the exact forms a student meets in the lecture (½, √2/2, √3/2) when a
-value is within 1e-12 of one, so R(45°) reads as √2/2 and not 0.707. ``format_matrix`` writes
+``format_number`` shows the exact forms a student meets in the lecture when a value is within
+1e-12 of one: rational multiples of 1, √2 and √3 (½, -¼, ⅔, √2/2, √2, 3√2/2, √3/3), so R(45°)
+reads as √2/2 and not 0.707, and its product with S(2) as √2, not 1.414. ``format_matrix`` writes
 plain text, LaTeX, NumPy or GLM code; GLM stores matrices by columns, so its constructor takes
 the entries column after column (the code says so in a comment).
 """
@@ -16,17 +17,31 @@ __all__ = ["EXACT_TOL", "format_matrix", "format_number", "format_quaternion", "
 
 EXACT_TOL = 1e-12
 
-_SQRT2_2 = math.sqrt(2) / 2
-_SQRT3_2 = math.sqrt(3) / 2
-
-# value, unicode, LaTeX, NumPy
-_EXACT = (
-    (0.5, "½", r"\tfrac{1}{2}", "0.5"),
-    (_SQRT2_2, "√2/2", r"\tfrac{\sqrt{2}}{2}", "np.sqrt(2) / 2"),
-    (_SQRT3_2, "√3/2", r"\tfrac{\sqrt{3}}{2}", "np.sqrt(3) / 2"),
-)
+# Rational multiples p/q of 1, √2 and √3 a student meets in the lecture's matrices: ½ and ¼ of a
+# scale, √2/2 and √3/2 of a rotation, √2 and 3√2/2 of their products. One rule for all, so
+# where √2/2 is exact, √2 and -¼ are exact too (not 1.414 and -0.250).
+_ROOTS = (1, 2, 3)
+_DENOMINATORS = (1, 2, 3, 4, 6)
+_MAX_NUMERATOR = 24
+_GLYPHS = {(1, 2): "½", (1, 3): "⅓", (2, 3): "⅔", (1, 4): "¼", (3, 4): "¾"}
 
 FORMATS = ("text", "latex", "numpy", "glm")
+
+
+def _rational_multiple(x: float) -> tuple[int, int, int] | None:
+    """(p, q, r) with x = p/q·√r within EXACT_TOL, q > 0 smallest, or None."""
+    for r in _ROOTS:
+        root = math.sqrt(r)
+        for q in _DENOMINATORS:
+            if r == 1 and q == 6:
+                continue  # sixths of plain numbers are no form the lecture writes
+            p = round(x * q / root)
+            if p == 0 or abs(p) > _MAX_NUMERATOR:
+                continue
+            if abs(x - p * root / q) <= EXACT_TOL:
+                g = math.gcd(p, q)
+                return p // g, q // g, r
+    return None
 
 
 def _exact_form(x: float) -> tuple[str, str, str] | None:
@@ -35,13 +50,27 @@ def _exact_form(x: float) -> tuple[str, str, str] | None:
     if abs(x - r) <= EXACT_TOL and abs(r) < 1e15:
         text = str(int(r))
         return text, text, f"{int(r)}.0"
-    for value, uni, tex, code in _EXACT:
-        for sign in (1, -1):
-            if abs(x - sign * value) <= EXACT_TOL:
-                if sign == 1:
-                    return uni, tex, code
-                return "-" + uni, "-" + tex, "-" + code
-    return None
+    found = _rational_multiple(x)
+    if found is None:
+        return None
+    p, q, root = found
+    sign = "-" if p < 0 else ""
+    p = abs(p)
+    if root == 1:
+        if (p, q) in _GLYPHS:
+            uni = _GLYPHS[(p, q)]
+        elif q in (2, 4):
+            uni = f"{p / q:g}"  # 1.5, 2.25: the exact decimal reads better than 9/4
+        else:
+            uni = f"{p}/{q}"
+        tex = f"\\tfrac{{{p}}}{{{q}}}" if q in (3, 6) or p < q else f"{p / q:g}"
+        code = f"{p / q!r}" if q in (2, 4) else f"{p} / {q}"
+        return sign + uni, sign + tex, sign + code
+    coef = "" if p == 1 else str(p)
+    uni = f"{coef}√{root}" + (f"/{q}" if q > 1 else "")
+    tex = f"{coef}\\sqrt{{{root}}}" if q == 1 else f"\\tfrac{{{coef}\\sqrt{{{root}}}}}{{{q}}}"
+    code = (f"{p} * " if p > 1 else "") + f"np.sqrt({root})" + (f" / {q}" if q > 1 else "")
+    return sign + uni, sign + tex, sign + code
 
 
 def _fixed(x: float, decimals: int | None) -> str:
@@ -60,8 +89,9 @@ def _check_decimals(decimals):
 
 
 def format_number(x: float, decimals: int | None = 3, exact: bool = True) -> str:
-    """x as text: an exact form (0, 1, -1, ½, -½, √2/2, √3/2, ..., integers) when ``exact``
-    and within 1e-12, otherwise fixed ``decimals`` (None: shortest round-trip), never -0."""
+    """x as text: an exact form (integers, ½, -¼, 1.5, 4/3, √2/2, √2, 3√2/2, √3/3 ...) when
+    ``exact`` and within 1e-12, otherwise fixed ``decimals`` (None: shortest round-trip),
+    never -0."""
     _check_decimals(decimals)
     x = float(x)
     if not math.isfinite(x):
@@ -70,7 +100,17 @@ def format_number(x: float, decimals: int | None = 3, exact: bool = True) -> str
         form = _exact_form(x)
         if form is not None:
             return form[0]
+        return _short(x, decimals)
     return _fixed(x, decimals)
+
+
+def _short(x: float, decimals) -> str:
+    """Fixed decimals, without the trailing zeros of a value they show exactly (1.2, not
+    1.200: the zeros would say it was rounded)."""
+    text = _fixed(x, decimals)
+    if decimals and "." in text and "e" not in text and abs(float(text) - x) <= EXACT_TOL:
+        text = text.rstrip("0").rstrip(".")
+    return text
 
 
 def format_vector(v, decimals: int | None = 3, exact: bool = True) -> str:
@@ -96,6 +136,7 @@ def _latex_number(x: float, decimals, exact: bool) -> str:
         form = _exact_form(x)
         if form is not None:
             return form[1]
+        return _short(x, decimals)
     return _fixed(x, decimals)
 
 

@@ -28,6 +28,33 @@ def _configure_settings_path() -> None:
         QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, config)
 
 
+NO_DISPLAY = (
+    "{prog}: there is no display to open the window on (neither DISPLAY nor WAYLAND_DISPLAY "
+    "is set).\n"
+    "Start it in a desktop session, or on a machine without a screen under a virtual one:\n"
+    "    xvfb-run -a python app.py\n"
+    "The commands (compose, quat, check-lessons, screenshot, grade) need no display: "
+    "python app.py --help"
+)
+
+
+def no_display_message(prog: str = "transformlab", environ=None, platform: str | None = None):
+    """The message to print instead of starting the GUI where it cannot start, or None.
+
+    Qt itself aborts with "could not connect to display" and a misleading hint that the
+    xcb-cursor0 library is needed; this is checked before a QApplication exists. On Linux and
+    the BSDs a window needs X11 or Wayland, unless QT_QPA_PLATFORM names another platform
+    (offscreen, vnc ...); Windows and macOS always have their own.
+    """
+    env = os.environ if environ is None else environ
+    platform = sys.platform if platform is None else platform
+    if platform.startswith(("win", "darwin", "cygwin")):
+        return None
+    if env.get("DISPLAY") or env.get("WAYLAND_DISPLAY") or env.get("QT_QPA_PLATFORM"):
+        return None
+    return NO_DISPLAY.format(prog=prog)
+
+
 def ensure_application() -> QApplication:
     app = QApplication.instance()
     if app is None:
@@ -173,6 +200,10 @@ class _FirstFrame(QObject):
 
 
 def run_gui(args) -> int:
+    message = no_display_message()
+    if message:
+        print(message, file=sys.stderr)
+        return 2
     # The first frame goes without the lesson player unless it has a step to reopen: its
     # module, and reading and checking every lesson file, come right after the first paint.
     ensure_application()

@@ -93,13 +93,13 @@ def test_every_shipped_solution_passes_and_the_start_fails(capsys, tmp_path, les
 @pytest.mark.parametrize(
     ("lesson_id", "number", "stack", "key", "start"),
     [
-        (COMPOSING, 4, "T(-3, -2) R(90deg) T(3, 2)", "wrong_order", "Right blocks, wrong order"),
+        (COMPOSING, 5, "T(-3, -2) R(90deg) T(3, 2)", "wrong_order", "Right blocks, wrong order"),
         (COMPOSING, 3, "T(1, 1) R(90deg)", "wrong_order", "Right blocks, wrong order"),
-        (COMPOSING, 4, "T(3, 2) R(-90deg) T(-3, -2)", "wrong_direction", "Rotation in the wrong"),
-        (COMPOSING, 4, "R(90deg)", "wrong_centre", "Right rotation, wrong centre"),
-        (COMPOSING, 8, "R(-90deg) T(-3, -1)", "inverse", "You built the inverse"),
+        (COMPOSING, 5, "T(3, 2) R(-90deg) T(-3, -2)", "wrong_direction", "Rotation in the wrong"),
+        (COMPOSING, 5, "R(90deg)", "wrong_centre", "Right rotation, wrong centre"),
+        (COMPOSING, 9, "R(-90deg) T(-3, -1)", "inverse", "You built the inverse"),
         ("translation", 2, "T(2, -1)", "inverse", "You built the inverse"),
-        ("rotation", 2, "R(-90deg)", "wrong_direction", "Rotation in the wrong direction"),
+        ("rotation", 4, "R(-90deg)", "wrong_direction", "Rotation in the wrong direction"),
     ],
 )
 def test_near_misses_get_the_players_feedback(
@@ -122,12 +122,12 @@ def test_near_misses_get_the_players_feedback(
 
 
 def test_text_lines_are_aligned_and_summed_up(capsys, tmp_path):
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     alice = save_work(tmp_path / "alice.tlab", step, ABOUT_P)
     bob = save_work(tmp_path / "bob.tlab", step, "T(-3, -2) R(90deg) T(3, 2)")
     carol = save_work(tmp_path / "carol-long-name.tlab", step, "R(90deg)")
     dave = save_work(tmp_path / "dave.tlab", step, "R(pi/2, 3, 2)")
-    code, out, err = run(capsys, COMPOSING, "--step", "4", alice, bob, carol, dave)
+    code, out, err = run(capsys, COMPOSING, "--step", "5", alice, bob, carol, dave)
     assert code == grade.EXIT_FAILED and not err
     lines = out.splitlines()
     assert lines[0] == f"PASS  {alice}"
@@ -146,13 +146,13 @@ def test_the_feedback_is_the_one_the_player_shows(qtbot, tmp_path, capsys):
     window = app.build_main_window([])
     qtbot.addWidget(window)
     player = install_lesson_player(window, restore=False, show=True, progress_dir=tmp_path / "p")
-    player.open_step(COMPOSING, 4)
+    player.open_step(COMPOSING, 5)
     lab = window.current_lab
     lab.document.set_stack_text("T(-3, -2) R(90deg) T(3, 2)")
     assert player.result.key == "wrong_order"
     path = tmp_path / "bob.tlab"
     assert window.save_to(path)
-    code, rows = run_json(capsys, COMPOSING, "--step", "4", path, "--lang", "cs")
+    code, rows = run_json(capsys, COMPOSING, "--step", "5", path, "--lang", "cs")
     assert code == grade.EXIT_FAILED
     assert rows[0]["key"] == player.result.key
     assert rows[0]["feedback"] == player.result.message("cs")
@@ -163,11 +163,11 @@ def test_the_feedback_is_the_one_the_player_shows(qtbot, tmp_path, capsys):
 
 
 def test_csv_parses_back(capsys, tmp_path):
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     # A comma, quotes and non-ASCII in a name: the CSV must still parse back.
     alice = save_work(tmp_path / 'Alice, "Ali" Nováková.tlab', step, ABOUT_P)
     bob = save_work(tmp_path / "bob.tlab", step, "T(-3, -2) R(90deg) T(3, 2)")
-    code, out, err = run(capsys, COMPOSING, "--step", "4", alice, bob, "--format", "csv")
+    code, out, err = run(capsys, COMPOSING, "--step", "5", alice, bob, "--format", "csv")
     assert code == grade.EXIT_FAILED and not err
     rows = list(csv.DictReader(io.StringIO(out)))
     assert list(rows[0]) == ["file", "passed", "key", "feedback"]
@@ -201,10 +201,10 @@ def test_json_parses_back_with_details(capsys, tmp_path):
 
 
 def test_czech_feedback(capsys, tmp_path):
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     alice = save_work(tmp_path / "alice.tlab", step, ABOUT_P)
     bob = save_work(tmp_path / "bob.tlab", step, "T(-3, -2) R(90deg) T(3, 2)")
-    code, out, _ = run(capsys, COMPOSING, "--step", "4", alice, bob, "--lang", "cs")
+    code, out, _ = run(capsys, COMPOSING, "--step", "5", alice, bob, "--lang", "cs")
     assert code == grade.EXIT_FAILED
     lines = out.splitlines()
     assert lines[0] == f"PASS  {alice}"
@@ -214,12 +214,12 @@ def test_czech_feedback(capsys, tmp_path):
 
 def test_the_default_language_is_the_systems(capsys, tmp_path, monkeypatch):
     monkeypatch.setenv("LC_ALL", "cs_CZ.UTF-8")
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     bob = save_work(tmp_path / "bob.tlab", step, "T(-3, -2) R(90deg) T(3, 2)")
-    code, rows = run_json(capsys, COMPOSING, "--step", "4", bob)
+    code, rows = run_json(capsys, COMPOSING, "--step", "5", bob)
     assert rows[0]["feedback"].startswith("Správné bloky")
     monkeypatch.setenv("LC_ALL", "en_GB.UTF-8")
-    code, rows = run_json(capsys, COMPOSING, "--step", "4", bob)
+    code, rows = run_json(capsys, COMPOSING, "--step", "5", bob)
     assert rows[0]["feedback"].startswith("Right blocks")
 
 
@@ -227,36 +227,49 @@ def test_the_default_language_is_the_systems(capsys, tmp_path, monkeypatch):
 
 
 def test_the_step_shape_is_judged_not_the_students(capsys, tmp_path):
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     # The right stack on a shape the student dragged elsewhere still passes...
     moved = save_work(tmp_path / "moved.tlab", step, ABOUT_P, vertices=[(0, 0), (5, 0), (0, 5)])
     # ...and a wrong stack does not pass because the student moved the shape to fit it.
     fitted = save_work(tmp_path / "fitted.tlab", step, "T(1, 0)", vertices=[(2, 1), (2, 3), (1, 1)])
-    code, rows = run_json(capsys, COMPOSING, "--step", "4", moved, fitted)
+    code, rows = run_json(capsys, COMPOSING, "--step", "5", moved, fitted)
     assert [r["passed"] for r in rows] == [True, False]
 
 
 def test_a_version_1_file_is_migrated_and_graded(capsys, tmp_path):
     # The frozen v1 file holds the lecture's rotation about P = (3, 2).
-    code, out, _ = run(capsys, COMPOSING, "--step", "4", DATA / "workbench_v1.tlab")
+    code, out, _ = run(capsys, COMPOSING, "--step", "5", DATA / "workbench_v1.tlab")
     assert code == grade.EXIT_OK
     assert out.splitlines() == [f"PASS  {DATA / 'workbench_v1.tlab'}", "1 of 1 passed"]
-    code, out, _ = run(capsys, COMPOSING, "--step", "4", DATA / "workbench_v0.tlab")
+    code, out, _ = run(capsys, COMPOSING, "--step", "5", DATA / "workbench_v0.tlab")
     assert code == grade.EXIT_OK
 
 
 def test_a_lesson_file_path_works_like_its_id(capsys, tmp_path):
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     path = save_work(tmp_path / "a.tlab", step, ABOUT_P)
     lesson_file = Path(_lesson(COMPOSING).path)
-    assert run(capsys, lesson_file, "--step", "4", path)[0] == grade.EXIT_OK
+    assert run(capsys, lesson_file, "--step", "5", path)[0] == grade.EXIT_OK
 
 
 def test_a_lesson_with_one_exercise_needs_no_step(capsys, tmp_path):
-    lesson = next(lesson for lesson in SHIPPED if len(lesson.exercises) == 1)
+    # Every shipped lesson has a predict-first step besides its built exercises: a lesson of
+    # one exercise is written here.
+    source = Path(_lesson(COMPOSING).path).read_text(encoding="utf-8")
+    head, *steps = source.split("[[steps]]")
+    one = tmp_path / "one-exercise.toml"
+    body = next(s for s in steps if 'solution = "T(3, 2) R(90deg) T(-3, -2)"' in s)
+    one.write_text(
+        head.replace('id = "composing-transformations"', 'id = "one-exercise"')
+        + "[[steps]]"
+        + body,
+        encoding="utf-8",
+    )
+    lesson = load_lesson(one)
+    assert len(lesson.exercises) == 1
     step = lesson.exercises[0]
     path = save_work(tmp_path / "a.tlab", step, step.exercise.solution)
-    code, out, _ = run(capsys, lesson.id, path)
+    code, out, _ = run(capsys, one, path)
     assert code == grade.EXIT_OK and out.startswith("PASS")
 
 
@@ -273,7 +286,7 @@ def _v2(document, lab="workbench2d") -> str:
 
 
 def test_damaged_files_fail_with_the_reason_and_the_rest_is_graded(capsys, tmp_path):
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     good = save_work(tmp_path / "good.tlab", step, ABOUT_P)
     section = json.loads(good.read_text())["document"]
     nan_vertex = dict(section, shape={"name": None, "vertices": [[2, 2], [4, 2], [2, "NaN"]]})
@@ -317,7 +330,7 @@ def test_damaged_files_fail_with_the_reason_and_the_rest_is_graded(capsys, tmp_p
         else:
             _file(path, text)
         paths.append(path)
-    code, rows = run_json(capsys, COMPOSING, "--step", "4", good, *paths)
+    code, rows = run_json(capsys, COMPOSING, "--step", "5", good, *paths)
     assert code == grade.EXIT_FAILED
     assert rows[0]["passed"] and rows[0]["file"] == str(good)
     for row, (name, (_text, reason)) in zip(rows[1:], damaged.items()):
@@ -328,7 +341,7 @@ def test_damaged_files_fail_with_the_reason_and_the_rest_is_graded(capsys, tmp_p
         if reason is not None:
             assert reason in row["feedback"], (name, row["feedback"])
         assert row["details"] == []
-    code, out, err = run(capsys, COMPOSING, "--step", "4", *paths, "--lang", "cs")
+    code, out, err = run(capsys, COMPOSING, "--step", "5", *paths, "--lang", "cs")
     assert "Traceback" not in out + err
     assert all(
         line.startswith("FAIL") and "Soubor nelze ohodnotit" in line
@@ -365,19 +378,19 @@ def tiny_lab():
 
 
 def test_a_file_from_another_lab_is_a_failure_line(capsys, tmp_path, tiny_lab):
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     good = save_work(tmp_path / "good.tlab", step, ABOUT_P)
     other = tmp_path / "other.tlab"
     files.save_document(other, tiny_lab, _TinyDocument())
-    code, out, err = run(capsys, COMPOSING, "--step", "4", other, good)
+    code, out, err = run(capsys, COMPOSING, "--step", "5", other, good)
     assert code == grade.EXIT_FAILED and not err
     lines = out.splitlines()
     assert lines[0] == (
-        f"FAIL  {other}: The file is from the Tiny lab, but step 4 is an exercise in the "
+        f"FAIL  {other}: The file is from the Tiny lab, but step 5 is an exercise in the "
         "2D workbench."
     )
     assert lines[1] == f"PASS  {good}"
-    code, rows = run_json(capsys, COMPOSING, "--step", "4", other, "--lang", "cs")
+    code, rows = run_json(capsys, COMPOSING, "--step", "5", other, "--lang", "cs")
     assert rows[0]["key"] == "wrong_lab"
     assert rows[0]["feedback"].endswith("úloha pro laboratoř 2D pracoviště.")
 
@@ -470,7 +483,7 @@ def test_an_unreadable_typed_stack_fails_in_the_chosen_language(capsys, typed_le
 
 
 def test_bad_command_lines(capsys, tmp_path, typed_lesson):
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     good = save_work(tmp_path / "good.tlab", step, ABOUT_P)
     text_file = tmp_path / "bob.txt"
     shutil.copy(good, text_file)
@@ -480,9 +493,9 @@ def test_bad_command_lines(capsys, tmp_path, typed_lesson):
     numbers = ", ".join(str(s.index) for s in lesson.exercises)
     text_step = next(s.index for s in lesson.steps if s.exercise is None)
     cases = [
-        ([COMPOSING, "--step", "4", good, tmp_path / "missing.tlab"], "missing.tlab: no such file"),
-        ([COMPOSING, "--step", "4", good, text_file], "bob.txt: not a .tlab file"),
-        ([COMPOSING, "--step", "4", folder], "homework: is a folder"),
+        ([COMPOSING, "--step", "5", good, tmp_path / "missing.tlab"], "missing.tlab: no such file"),
+        ([COMPOSING, "--step", "5", good, text_file], "bob.txt: not a .tlab file"),
+        ([COMPOSING, "--step", "5", folder], "homework: is a folder"),
         (
             [COMPOSING, good],
             f"has {len(lesson.exercises)} exercises (steps {numbers}); choose one with --step N",
@@ -493,10 +506,10 @@ def test_bad_command_lines(capsys, tmp_path, typed_lesson):
             f"steps {numbers}",
         ),
         ([COMPOSING, "--step", "40", good], f"has steps 1 to {len(lesson.steps)}, not 40"),
-        ([COMPOSING, "--step", "4"], "nothing to grade"),
+        ([COMPOSING, "--step", "5"], "nothing to grade"),
         (["no-such-lesson", "--step", "4", good], "unknown lesson 'no-such-lesson'"),
         ([tmp_path / "nope.toml", "--step", "4", good], "nope.toml: no such lesson file"),
-        ([COMPOSING, "--step", "4", good, "--format", "xml"], "invalid choice: 'xml'"),
+        ([COMPOSING, "--step", "5", good, "--format", "xml"], "invalid choice: 'xml'"),
         ([COMPOSING, "--step", "four", good], "invalid int value"),
     ]
     for argv, message in cases:
@@ -516,11 +529,11 @@ def test_a_broken_lesson_file_is_bad_input(capsys, tmp_path):
 
 
 def test_the_module_runs_on_its_own(capsys, tmp_path):
-    step = _lesson(COMPOSING).step(4)
+    step = _lesson(COMPOSING).step(5)
     path = save_work(tmp_path / "a.tlab", step, ABOUT_P)
     # Options may come before, between and after the positionals.
-    assert grade.main([COMPOSING, "--step", "4", str(path)]) == grade.EXIT_OK
-    assert grade.main(["--step", "4", COMPOSING, str(path)]) == grade.EXIT_OK
-    assert grade.main(["grade", COMPOSING, str(path), "--step", "4"]) == grade.EXIT_OK
-    assert grade.main([COMPOSING, "--step", "4"]) == grade.EXIT_BAD_INPUT
+    assert grade.main([COMPOSING, "--step", "5", str(path)]) == grade.EXIT_OK
+    assert grade.main(["--step", "5", COMPOSING, str(path)]) == grade.EXIT_OK
+    assert grade.main(["grade", COMPOSING, str(path), "--step", "5"]) == grade.EXIT_OK
+    assert grade.main([COMPOSING, "--step", "5"]) == grade.EXIT_BAD_INPUT
     capsys.readouterr()

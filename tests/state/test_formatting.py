@@ -38,9 +38,23 @@ S2, S3 = math.sqrt(2) / 2, math.sqrt(3) / 2
         (123456.0, "123456"),
         (0.5 + 1e-13, "½"),
         (0.5 + 1e-9, "0.500"),
-        (1.5, "1.500"),
-        (-2.25, "-2.250"),
-        (1 / 3, "0.333"),
+        # One rule for every exact form: where √2/2 is exact, so are √2, -¼, 3√2/2 ...
+        (math.sqrt(2), "√2"),
+        (-0.25, "-¼"),
+        (0.75, "¾"),
+        (1 / 3, "⅓"),
+        (-2 / 3, "-⅔"),
+        (4 / 3, "4/3"),
+        (3 * S2, "3√2/2"),
+        (2 * math.sqrt(2), "2√2"),
+        (math.sqrt(3), "√3"),
+        (math.sqrt(3) / 3, "√3/3"),  # tan 30°
+        (math.sqrt(2) * math.sqrt(3) / 2 * math.sqrt(2), "√3"),  # a product's rounding
+        (1.5, "1.5"),  # a short decimal is exact as it is, without zeros that say "rounded"
+        (-2.25, "-2.25"),
+        (1.2, "1.2"),
+        (0.1 + 0.2, "0.3"),
+        (2 / 7, "0.286"),  # no form: rounded, and its three decimals say so
         (-0.0004, "0.000"),  # never "-0.000"
     ],
 )
@@ -74,7 +88,8 @@ def test_format_number_bad_decimals():
 def test_format_vector():
     assert format_vector([3.0, 1.0000000000001]) == "(3, 1)"
     assert format_vector(np.array([-0.5, 1, 0])) == "(-½, 1, 0)"
-    assert format_vector([1.25, 0], decimals=1) == "(1.2, 0)"
+    assert format_vector([1.25, 0], decimals=1, exact=False) == "(1.2, 0)"
+    assert format_vector([1.25, 0], decimals=1) == "(1.25, 0)"  # exact: as it is
 
 
 def r45():
@@ -169,3 +184,13 @@ def test_unknown_format_and_bad_matrix():
         format_matrix(np.zeros(3))
     with pytest.raises(ValueError):
         format_matrix(np.eye(5), "glm")
+
+
+def test_exact_forms_in_latex_and_numpy():
+    m = np.array([[math.sqrt(2), -0.25, 4 / 3], [3 * S2, 1.5, math.sqrt(3) / 3], [0, 0, 1]])
+    latex = format_matrix(m, "latex", exact=True)
+    for part in (r"\sqrt{2}", r"-\tfrac{1}{4}", r"\tfrac{4}{3}", r"\tfrac{3\sqrt{2}}{2}", "1.5"):
+        assert part in latex, part
+    code = format_matrix(m, "numpy", exact=True)
+    assert "np.sqrt(2)" in code and "3 * np.sqrt(2) / 2" in code and "4 / 3" in code
+    np.testing.assert_allclose(_eval_numpy(code), m, atol=1e-15, rtol=0)

@@ -232,3 +232,14 @@ def test_edit_copy_says_which_matrix_it_copied(window):
     lab.workbench.update_settings(convention="column")
     window.copy_matrix("text")
     assert window.statusBar().currentMessage() == "Copied M as Text"
+
+
+def test_the_untitled_title_shows_unsaved_changes(qtbot, window):
+    window.show()
+    qtbot.waitExposed(window)
+    handle = window.windowHandle()
+    assert handle.title() == "Untitled — TransformLab"
+    window.current_lab.workbench.set_stack_text("T(1, 2)")
+    assert handle.title() == "Untitled* — TransformLab"
+    window.current_lab.undo_stack.undo()
+    assert handle.title() == "Untitled — TransformLab"
