@@ -43,14 +43,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from state import i18n
-
-i18n.register(
-    {
-        "Step {n}": "Krok {n}",
-        "Solution: {stack}": "Řešení: {stack}",
-        "Your solution:": "Vaše řešení:",
-    }
-)
+from state.i18n import tr_ctx
 
 PROG = "transformlab screenshot"
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -512,7 +505,9 @@ def configure_step(lab, step, solved: bool) -> None:
     lab.apply_step(step)
     exercise = step.exercise
     if solved and exercise is not None and not exercise.typed:
-        lab.lesson_kind.apply_work(lab.document, exercise.solution_work, "Show solution")
+        lab.lesson_kind.apply_work(
+            lab.document, exercise.solution_work, tr_ctx("undo", "Show solution")
+        )
         lab.undo_stack.clear()
 
 

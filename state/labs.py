@@ -37,7 +37,7 @@ class Document(Protocol):
 @dataclass(frozen=True)
 class LabInfo:
     lab_id: str
-    title: str  # English; shown through tr()
+    title: str  # English, marked with N_ where written; shown through tr()
     new_document: Callable[[], Any]
     lesson_kind: Any  # a state.lessons.kinds.LessonKind
     widget: str  # "package.module:Class"

@@ -43,6 +43,10 @@ def _english_ui():
     i18n.set_language("en")
     yield
     i18n.set_language("en")
+    # A Czech window installs Qt's own Czech (qtbase_cs); the next test starts in English.
+    application = sys.modules.get("widgets.application")
+    if application is not None:
+        application.install_qt_translation("en")
 
 
 @pytest.fixture(autouse=True)

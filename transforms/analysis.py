@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from transforms.errors import SingularMatrixError, TransformError, finite_matrix
+from transforms.errors import Reason, SingularMatrixError, TransformError, finite_matrix
 from transforms.matrices2d import _fmt, _fmt_deg, rotate2d, scale2d, shear2d, translate2d
 from transforms.matrices3d import scale3d, translate3d
 
@@ -95,32 +95,56 @@ def _orientation_sign(A: np.ndarray) -> float:
     return 0.0 if R is None else math.copysign(1.0, _det(R))
 
 
-def _combo(target: int, coeffs: dict[int, float]) -> str:
+def _combo(target: int, coeffs: dict[int, float]) -> Reason:
+    # The reasons are Reasons (template and fields), so state/ can word them in Czech.
     terms = []
     for i, k in coeffs.items():
         if abs(k) < 1e-12:
             continue
         kk = _fmt(abs(k))
-        term = f"row {i}" if kk == "1" else f"{kk}·row {i}"
+        term = Reason("row {i}", i=i) if kk == "1" else Reason("{k}·row {i}", k=kk, i=i)
         sign = "−" if k < 0 else "+"
         terms.append((sign, term))
     if not terms:
-        return f"row {target} = 0"
+        return Reason("row {i} = 0", i=target)
     first_sign, first = terms[0]
-    text = ("−" if first_sign == "−" else "") + first
+    parts: tuple = (("−",) if first_sign == "−" else ()) + (first,)
     for sign, term in terms[1:]:
-        text += f" {sign} {term}"
-    return f"row {target} = {text}"
+        parts += (f" {sign} ", term)
+    return Reason("row {i} = {terms}", i=target, terms=parts)
 
 
-def _collapse(d: int, image_dim: int, projective: bool) -> str:
-    where = "the plane" if d == 2 else "space"
-    onto = {0: "a single point", 1: "a line", 2: "a plane"}[max(image_dim, 0)]
-    verb = "is projected onto" if projective else "collapses onto"
-    return f"{where} {verb} {onto}"
+# Whole sentences rather than "{where} {verb} {onto}": another language declines the parts
+# differently in each (Czech "do přímky" after one verb, "na přímku" after the other).
+_COLLAPSES = {
+    (2, False, 0): Reason("the plane collapses onto a single point"),
+    (2, False, 1): Reason("the plane collapses onto a line"),
+    (2, False, 2): Reason("the plane collapses onto a plane"),
+    (3, False, 0): Reason("space collapses onto a single point"),
+    (3, False, 1): Reason("space collapses onto a line"),
+    (3, False, 2): Reason("space collapses onto a plane"),
+    (2, True, 0): Reason("the plane is projected onto a single point"),
+    (2, True, 1): Reason("the plane is projected onto a line"),
+    (2, True, 2): Reason("the plane is projected onto a plane"),
+    (3, True, 0): Reason("space is projected onto a single point"),
+    (3, True, 1): Reason("space is projected onto a line"),
+    (3, True, 2): Reason("space is projected onto a plane"),
+}
 
 
-def _singular_reason(A: np.ndarray, projective: bool = False) -> str:
+def _collapse(d: int, image_dim: int, projective: bool) -> Reason:
+    return _COLLAPSES[(2 if d == 2 else 3, projective, max(image_dim, 0))]
+
+
+def _and(parts: list) -> Reason:
+    """ "a and b and c" as nested Reasons, each "and" translatable."""
+    out = parts[0]
+    for part in parts[1:]:
+        out = Reason("{first} and {second}", first=out, second=part)
+    return out
+
+
+def _singular_reason(A: np.ndarray, projective: bool = False) -> Reason:
     """Why the square matrix A has no inverse, in words a student can check by hand.
 
     A is the linear part of an affine matrix, or the whole matrix when it is projective.
@@ -129,7 +153,7 @@ def _singular_reason(A: np.ndarray, projective: bool = False) -> str:
     d = n - 1 if projective else n
     scale = float(np.max(np.abs(A)))
     if scale == 0.0:
-        return f"det = 0: every entry is 0, so {_collapse(d, 0, projective)}"
+        return _det0(Reason("every entry is 0"), _collapse(d, 0, projective))
     # Relations between rows do not change with the overall size, which could underflow.
     shear_form = A
     A = A / scale
@@ -143,47 +167,57 @@ def _singular_reason(A: np.ndarray, projective: bool = False) -> str:
     if not projective and zeros and np.all(np.abs(off) <= 1e-12):
         names = [f"s{_AXES[i]}" for i in zeros]
         if len(names) == 1:
-            cause = f"the scale factor {names[0]} is 0"
+            cause = Reason("the scale factor {name} is 0", name=names[0])
         else:
-            cause = f"the scale factors {', '.join(names[:-1])} and {names[-1]} are 0"
-        return f"det = 0: {cause}, so {collapse}"
+            cause = Reason(
+                "the scale factors {names} and {last} are 0",
+                names=", ".join(names[:-1]),
+                last=names[-1],
+            )
+        return _det0(cause, collapse)
 
     S = shear_form
     if not projective and n == 2 and abs(S[0, 0] - 1) <= 1e-12 and abs(S[1, 1] - 1) <= 1e-12:
         shx, shy = float(S[0, 1]), float(S[1, 0])
-        return (
-            "det = 0: the shear factors satisfy shx*shy = 1 "
-            f"({_fmt(shx)} × {_fmt(shy)} = 1), so {collapse}"
+        cause = Reason(
+            "the shear factors satisfy shx*shy = 1 ({shx} × {shy} = 1)",
+            shx=_fmt(shx),
+            shy=_fmt(shy),
         )
+        return _det0(cause, collapse)
 
     row_norms = np.linalg.norm(A, axis=1)
     zero_rows = [i for i in range(n) if row_norms[i] <= 1e-12]
     if zero_rows:
         i = zero_rows[0]
         if projective and i == n - 1:
-            cause = "the last row is all zeros (every point gets w = 0)"
+            cause = Reason("the last row is all zeros (every point gets w = 0)")
         elif projective:
-            cause = f"row {i} is all zeros"
+            cause = Reason("row {i} is all zeros", i=i)
         else:
-            cause = f"row {i} is all zeros (every point gets the same {_AXES[i]})"
-        return f"det = 0: {cause}, so {collapse}"
+            cause = Reason(
+                "row {i} is all zeros (every point gets the same {axis})", i=i, axis=_AXES[i]
+            )
+        return _det0(cause, collapse)
 
     col_norms = np.linalg.norm(A, axis=0)
     zero_cols = [j for j in range(n) if col_norms[j] <= 1e-12]
     if zero_cols and not projective:
         j = zero_cols[0]
-        return (
-            f"det = 0: column {j} is all zeros (the {_AXES[j]} direction is squashed to "
-            f"nothing), so {collapse}"
+        cause = Reason(
+            "column {j} is all zeros (the {axis} direction is squashed to nothing)",
+            j=j,
+            axis=_AXES[j],
         )
+        return _det0(cause, collapse)
 
     if rank <= 1:
         # No row is zero here, so every row is a multiple of row 0.
         r = 0
         base = A[r]
         parts = [_combo(i, {r: float(A[i] @ base / (base @ base))}) for i in range(n) if i != r]
-        rows = " and ".join(parts)
-        return f"det = 0: the rows are multiples of each other ({rows}), so {collapse}"
+        cause = Reason("the rows are multiples of each other ({rows})", rows=_and(parts))
+        return _det0(cause, collapse)
 
     # Rank n - 1: a left null vector y (yᵀA = 0) says which rows depend on which.
     u, _, _ = np.linalg.svd(A)
@@ -198,7 +232,11 @@ def _singular_reason(A: np.ndarray, projective: bool = False) -> str:
     else:
         t = max(support, key=lambda k: (round(float(rel[k]), 9), k))
     relation = _combo(t, {i: float(-y[i] / y[t]) for i in support if i != t})
-    return f"det = 0: the rows are dependent ({relation}), so {collapse}"
+    return _det0(Reason("the rows are dependent ({relation})", relation=relation), collapse)
+
+
+def _det0(cause: Reason, collapse: Reason) -> Reason:
+    return Reason("det = 0: {cause}, so {collapse}", cause=cause, collapse=collapse)
 
 
 def _dim_of(M: np.ndarray) -> int:
@@ -235,8 +273,10 @@ def inverse(M) -> np.ndarray:
 def _finite_inverse(out: np.ndarray) -> np.ndarray:
     if not np.all(np.isfinite(out)):
         raise SingularMatrixError(
-            "the matrix is invertible in principle, but its entries are so tiny that the "
-            "inverse is too large for floating-point numbers"
+            Reason(
+                "the matrix is invertible in principle, but its entries are so tiny that the "
+                "inverse is too large for floating-point numbers"
+            )
         )
     return out
 
@@ -320,14 +360,21 @@ def _check_decomposable(M: np.ndarray, d: int) -> None:
         last = ", ".join(_fmt(x) for x in M[-1])
         want = ", ".join(["0"] * d + ["1"])
         raise TransformError(
-            f"the last row is ({last}), not ({want}): a projective matrix has no "
-            "T·R·Sh·S decomposition"
+            Reason(
+                "the last row is ({last}), not ({want}): a projective matrix has no "
+                "T·R·Sh·S decomposition",
+                last=last,
+                want=want,
+            )
         )
     A = M[:d, :d]
     if _is_singular(A):
         raise SingularMatrixError(
-            f"{_singular_reason(A)}; a collapsed map has no T·R·Sh·S decomposition "
-            "(one scale factor would be 0 and the rotation undefined)"
+            Reason(
+                "{reason}; a collapsed map has no T·R·Sh·S decomposition (one scale factor "
+                "would be 0 and the rotation undefined)",
+                reason=_singular_reason(A),
+            )
         )
 
 
@@ -391,8 +438,10 @@ def decompose2d(M) -> Decomposition2D:
 def _check_finite_decomposition(values) -> None:
     if not all(math.isfinite(v) for v in values):
         raise SingularMatrixError(
-            "the matrix is so close to singular that its shear factor is too large for "
-            "floating-point numbers; no T·R·Sh·S decomposition can be shown"
+            Reason(
+                "the matrix is so close to singular that its shear factor is too large for "
+                "floating-point numbers; no T·R·Sh·S decomposition can be shown"
+            )
         )
 
 
@@ -454,7 +503,7 @@ class Decomposition3D:
         if angle == 0.0:
             return "R(0°)"
         ax = ", ".join(_fmt(c) for c in axis)
-        return f"R({_fmt_deg(angle)} about ({ax}))"
+        return Reason("R({angle} about ({axis}))", angle=_fmt_deg(angle), axis=ax)
 
     def factors(self) -> list[tuple[str, np.ndarray]]:
         """(label, matrix) pairs in written order: T, R, Sh, S."""
@@ -514,10 +563,10 @@ class Analysis:
 
     det: float
     inverse: np.ndarray | None
-    inverse_reason: str | None
+    inverse_reason: Reason | None
     classification: Classification
     decomposition: Decomposition2D | Decomposition3D | None
-    decomposition_reason: str | None
+    decomposition_reason: Reason | str | None
 
 
 def analyze(M) -> Analysis:
@@ -531,7 +580,7 @@ def analyze(M) -> Analysis:
         dec = decompose2d(M) if M.shape[0] == 3 else decompose3d(M)
         dec_reason = None
     except TransformError as e:
-        dec, dec_reason = None, str(e)
+        dec, dec_reason = None, e.reason
     return Analysis(
         det=determinant(M),
         inverse=inv,

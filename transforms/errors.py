@@ -14,6 +14,7 @@ from numbers import Real
 import numpy as np
 
 __all__ = [
+    "Reason",
     "SingularMatrixError",
     "TransformError",
     "finite_matrix",
@@ -25,16 +26,50 @@ __all__ = [
 _AXES = "xyzw"
 
 
+class Reason(str):
+    """An English sentence that keeps its template and fields, so that the layer above can
+    word it in another language (transforms/ itself knows only English).
+
+    ``Reason("the scale factor {name} is 0", name="sx")`` is the string "the scale factor sx
+    is 0" with ``template`` and ``fields``. A field may be a Reason itself (translated too),
+    or a tuple of parts written one after another ("−row 0 + 2·row 1"); anything else is
+    printed as it is.
+    """
+
+    template: str
+    fields: dict[str, object]
+
+    def __new__(cls, template: str, /, **fields):
+        self = super().__new__(cls, template.format(**{k: _text(v) for k, v in fields.items()}))
+        self.template = template
+        self.fields = fields
+        return self
+
+    def __reduce__(self):
+        return (_reason, (self.template, self.fields))
+
+
+def _reason(template: str, fields: dict) -> Reason:
+    return Reason(template, **fields)
+
+
+def _text(value) -> str:
+    if isinstance(value, tuple):
+        return "".join(_text(v) for v in value)
+    return str(value)
+
+
 class TransformError(ValueError):
-    """Bad input to a transformation, with a message meant for the student."""
-
-
-class SingularMatrixError(TransformError):
-    """The matrix has no inverse; ``reason`` says why in words."""
+    """Bad input to a transformation, with a message meant for the student; ``reason`` is
+    the message (a :class:`Reason` where it can be put into other languages)."""
 
     def __init__(self, reason: str):
         super().__init__(reason)
         self.reason = reason
+
+
+class SingularMatrixError(TransformError):
+    """The matrix has no inverse; ``reason`` says why in words."""
 
 
 def _bad_value_word(x: float) -> str:

@@ -5,7 +5,17 @@ from __future__ import annotations
 import os
 import sys
 
-from PySide6.QtCore import QCoreApplication, QEvent, QObject, QSettings, QSize, Qt, QTimer
+from PySide6.QtCore import (
+    QCoreApplication,
+    QEvent,
+    QLibraryInfo,
+    QObject,
+    QSettings,
+    QSize,
+    Qt,
+    QTimer,
+    QTranslator,
+)
 from PySide6.QtWidgets import QApplication, QWidget
 
 from state import i18n
@@ -49,6 +59,38 @@ def choose_language(requested: str | None) -> str:
     return stored if stored in i18n.LANGUAGES else i18n.system_language()
 
 
+# Qt's own texts (the standard buttons Yes/No, Save/Discard/Cancel, the file dialog) come
+# from the qtbase translation PySide6 ships; the one installed now, if any.
+_qt_translator: QTranslator | None = None
+
+
+def install_qt_translation(lang: str) -> bool:
+    """Qt's own dialogs and buttons in ``lang``: installs qtbase_<lang> (removing the one
+    installed before); English needs none. Call again when the language changes. False when
+    the translation is not there (Qt then stays English)."""
+    global _qt_translator
+    app = QCoreApplication.instance()
+    if app is None:
+        return False
+    if _qt_translator is not None:
+        app.removeTranslator(_qt_translator)
+        _qt_translator = None
+    if lang == "en":
+        return True
+    translator = QTranslator(app)
+    folder = QLibraryInfo.path(QLibraryInfo.LibraryPath.TranslationsPath)
+    if not translator.load(f"qtbase_{lang}", folder):
+        return False
+    app.installTranslator(translator)
+    _qt_translator = translator
+    return True
+
+
+def qt_translation() -> QTranslator | None:
+    """The qtbase translator installed now (tests)."""
+    return _qt_translator
+
+
 def apply_theme(app: QApplication, theme: str) -> None:
     from widgets import style
 
@@ -77,6 +119,7 @@ def build_main_window(args, *, lessons: bool = True):
     ``run_gui``), with its place kept so the layout does not move when the player comes."""
     app = ensure_application()
     i18n.set_language(choose_language(getattr(args, "lang", None)))
+    install_qt_translation(i18n.language())
     apply_theme(app, settings().value("ui/theme", "system", type=str))
     from widgets.main_window import QtMainWindow
 

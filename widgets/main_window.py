@@ -26,83 +26,8 @@ from PySide6.QtWidgets import (
 
 import about
 from state import files, i18n
-from state.i18n import tr
+from state.i18n import N_, tr
 from state.labs import lab_info, labs
-
-i18n.register(
-    {
-        "&File": "&Soubor",
-        "&Edit": "Úp&ravy",
-        "&View": "&Zobrazení",
-        "&Lab": "&Laboratoř",
-        "&Help": "&Nápověda",
-        "&New": "&Nový",
-        "&Open…": "&Otevřít…",
-        "Open &Recent": "Otevřít &nedávné",
-        "&Save": "&Uložit",
-        "Save &As…": "Uložit &jako…",
-        "E&xport screenshot…": "E&xportovat snímek…",
-        "&Quit": "&Konec",
-        "Undo": "Zpět",
-        "Redo": "Znovu",
-        "Undo {label}": "Zpět: {label}",
-        "Redo {label}": "Znovu: {label}",
-        "Copy matrix as": "Kopírovat matici jako",
-        "Text": "Text",
-        "Theme": "Vzhled",
-        "System": "Systémový",
-        "Light": "Světlý",
-        "Dark": "Tmavý",
-        "Language": "Jazyk",
-        "&About TransformLab": "&O aplikaci TransformLab",
-        "&Keyboard shortcuts": "&Klávesové zkratky",
-        "Lessons": "Lekce",
-        "Ready": "Připraveno",
-        "Saved {path}": "Uloženo {path}",
-        "Opened {path}": "Otevřeno {path}",
-        "Cannot open file": "Soubor nelze otevřít",
-        "Cannot save file": "Soubor nelze uložit",
-        "TransformLab workbench (*.tlab)": "Pracoviště TransformLab (*.tlab)",
-        "Unsaved changes": "Neuložené změny",
-        "Save your changes before closing?": "Uložit změny před zavřením?",
-        "Restore unsaved work?": "Obnovit neuloženou práci?",
-        "TransformLab was not closed properly. Restore the work autosaved at {time}?": (
-            "TransformLab nebyl řádně ukončen. Obnovit práci automaticky uloženou v {time}?"
-        ),
-        "Restored unsaved work from {time}": "Obnovena neuložená práce z {time}",
-        "about_text": (
-            "<h3>TransformLab {version}</h3><p>Geometrické transformace ve 2D a 3D: "
-            "homogenní souřadnice, matice posunutí, otočení, změny měřítka a zkosení, "
-            "skládání transformací, Eulerovy úhly a kvaterniony.</p>"
-            "<p>Podle přednášky <i>Základy počítačové grafiky — Geometrické transformace "
-            "ve 2D a 3D</i> (Brno 2023).</p><p>Konvence: sloupcové vektory P' = M·P, "
-            "pravotočivá soustava, jako GLM.</p>"
-        ),
-        "Shortcuts": "Zkratky",
-    }
-)
-
-i18n.register(
-    {
-        "Untitled": "Bez názvu",
-        "Save your changes to {name} before opening another file?": (
-            "Uložit změny v {name} před otevřením jiného souboru?"
-        ),
-        "Save your changes to {name} before starting a new document?": (
-            "Uložit změny v {name} před založením nového dokumentu?"
-        ),
-        "Save your changes to {name} before the lesson step replaces them?": (
-            "Uložit změny v {name}, než je nahradí krok lekce?"
-        ),
-        "Save your changes to {name} before closing?": "Uložit změny v {name} před zavřením?",
-        "Copied {what}": "Zkopírováno: {what}",
-        "Language: {lang}": "Jazyk: {lang}",
-        "Restored work is not saved yet: save it to keep it.": (
-            "Obnovená práce zatím není uložená: uložte ji, chcete-li ji zachovat."
-        ),
-        "The file belongs to the {lab}; opened there.": "Soubor patří do: {lab}; otevřen tam.",
-    }
-)
 
 ABOUT_EN = (
     "<h3>TransformLab {version}</h3><p>Geometric transformations in 2D and 3D: homogeneous "
@@ -115,10 +40,10 @@ ABOUT_EN = (
 AUTOSAVE_INTERVAL_MS = 3000
 MAX_RECENT = 8
 _QUESTIONS = {
-    "open": "Save your changes to {name} before opening another file?",
-    "new": "Save your changes to {name} before starting a new document?",
-    "lesson": "Save your changes to {name} before the lesson step replaces them?",
-    "close": "Save your changes to {name} before closing?",
+    "open": N_("Save your changes to {name} before opening another file?"),
+    "new": N_("Save your changes to {name} before starting a new document?"),
+    "lesson": N_("Save your changes to {name} before the lesson step replaces them?"),
+    "close": N_("Save your changes to {name} before closing?"),
 }
 
 
@@ -281,7 +206,8 @@ class QtMainWindow(QMainWindow):
     # ---- menus ----
 
     def _action(self, text, slot=None, shortcut=None, name=None, checkable=False):
-        action = QAction(tr(text), self)
+        """An action with ``text`` (translated already)."""
+        action = QAction(text, self)
         if shortcut is not None:
             if isinstance(shortcut, (list, tuple)):
                 action.setShortcuts([QKeySequence(s) for s in shortcut])
@@ -299,36 +225,40 @@ class QtMainWindow(QMainWindow):
         file_menu = bar.addMenu(tr("&File"))
         file_menu.setObjectName("fileMenu")
         file_menu.addAction(
-            self._action("&New", self.new_document, QKeySequence.StandardKey.New, "actionNew")
+            self._action(tr("&New"), self.new_document, QKeySequence.StandardKey.New, "actionNew")
         )
         file_menu.addAction(
-            self._action("&Open…", self.open_dialog, QKeySequence.StandardKey.Open, "actionOpen")
+            self._action(
+                tr("&Open…"), self.open_dialog, QKeySequence.StandardKey.Open, "actionOpen"
+            )
         )
         self.recent_menu = file_menu.addMenu(tr("Open &Recent"))
         self.recent_menu.setObjectName("recentMenu")
         self.recent_menu.aboutToShow.connect(self._fill_recent)
         file_menu.addAction(
-            self._action("&Save", self.save, QKeySequence.StandardKey.Save, "actionSave")
+            self._action(tr("&Save"), self.save, QKeySequence.StandardKey.Save, "actionSave")
         )
         file_menu.addAction(
-            self._action("Save &As…", self.save_as, QKeySequence.StandardKey.SaveAs, "actionSaveAs")
-        )
-        file_menu.addSeparator()
-        file_menu.addAction(
-            self._action("E&xport screenshot…", self.export_dialog, "Ctrl+E", "actionExport")
+            self._action(
+                tr("Save &As…"), self.save_as, QKeySequence.StandardKey.SaveAs, "actionSaveAs"
+            )
         )
         file_menu.addSeparator()
         file_menu.addAction(
-            self._action("&Quit", self.close, QKeySequence.StandardKey.Quit, "actionQuit")
+            self._action(tr("E&xport screenshot…"), self.export_dialog, "Ctrl+E", "actionExport")
+        )
+        file_menu.addSeparator()
+        file_menu.addAction(
+            self._action(tr("&Quit"), self.close, QKeySequence.StandardKey.Quit, "actionQuit")
         )
 
         edit = bar.addMenu(tr("&Edit"))
         edit.setObjectName("editMenu")
         self.undo_action = self._action(
-            "Undo", self.undo, QKeySequence.StandardKey.Undo, "actionUndo"
+            tr("Undo"), self.undo, QKeySequence.StandardKey.Undo, "actionUndo"
         )
         self.redo_action = self._action(
-            "Redo",
+            tr("Redo"),
             self.redo,
             [QKeySequence.StandardKey.Redo, "Ctrl+Shift+Z", "Ctrl+Y"],
             "actionRedo",
@@ -352,9 +282,9 @@ class QtMainWindow(QMainWindow):
         theme_menu = view.addMenu(tr("Theme"))
         group = QActionGroup(self)
         current_theme = self._settings.value("ui/theme", "system", type=str)
-        for key, text in (("system", "System"), ("light", "Light"), ("dark", "Dark")):
+        for key, text in (("system", N_("System")), ("light", N_("Light")), ("dark", N_("Dark"))):
             act = self._action(
-                text,
+                tr(text),
                 lambda _=False, k=key: self.set_theme(k),
                 name=f"actionTheme_{key}",
                 checkable=True,
@@ -382,7 +312,7 @@ class QtMainWindow(QMainWindow):
         lab_menu.setObjectName("labMenu")
         for i, info in enumerate(labs()):
             act = self._action(
-                info.title,
+                info.title_text(),
                 lambda _=False, k=info.lab_id: self.show_lab(k),
                 f"Ctrl+{i + 1}" if i < 9 else None,
                 f"actionLab_{info.lab_id}",
@@ -395,14 +325,14 @@ class QtMainWindow(QMainWindow):
         self.help_menu = help_menu
         help_menu.addAction(
             self._action(
-                "&Keyboard shortcuts",
+                tr("&Keyboard shortcuts"),
                 self.show_shortcuts,
                 QKeySequence.StandardKey.HelpContents,
                 "actionShortcuts",
             )
         )
         help_menu.addAction(
-            self._action("&About TransformLab", self.show_about, None, "actionAbout")
+            self._action(tr("&About TransformLab"), self.show_about, None, "actionAbout")
         )
 
     def _fill_copy_menu(self, lab) -> None:
@@ -424,11 +354,12 @@ class QtMainWindow(QMainWindow):
         stack = lab.undo_stack
         self.undo_action.setEnabled(stack.can_undo)
         self.redo_action.setEnabled(stack.can_redo)
+        # The labels were translated when their commands were pushed.
         self.undo_action.setText(
-            tr("Undo {label}", label=tr(stack.undo_label)) if stack.can_undo else tr("Undo")
+            tr("Undo {label}", label=stack.undo_label) if stack.can_undo else tr("Undo")
         )
         self.redo_action.setText(
-            tr("Redo {label}", label=tr(stack.redo_label)) if stack.can_redo else tr("Redo")
+            tr("Redo {label}", label=stack.redo_label) if stack.can_redo else tr("Redo")
         )
         self._update_title()
 
@@ -688,17 +619,19 @@ class QtMainWindow(QMainWindow):
         apply_theme(QApplication.instance(), theme)
 
     def set_language(self, lang: str):
+        from widgets.application import install_qt_translation
+
         self._settings.setValue("ui/language", lang)
         i18n.set_language(lang)
+        install_qt_translation(lang)
         self.language_changed.emit(lang)
         self._show_status(tr("Language: {lang}", lang={"cs": "čeština", "en": "English"}[lang]))
 
     def show_about(self):
-        text = tr("about_text") if i18n.language() == "cs" else ABOUT_EN
         QMessageBox.about(
             self,
             tr("&About TransformLab").replace("&", ""),
-            text.format(version=about.version()),
+            tr(ABOUT_EN, version=about.version()),
         )
 
     def shortcut_rows(self) -> list[tuple[str, str]]:

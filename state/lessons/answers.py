@@ -17,15 +17,21 @@ from __future__ import annotations
 
 import math
 import re
+from typing import NamedTuple
 
+from state import i18n
 from state.formatting import vertex_name
+from state.i18n import NC_
 from state.lessons.model import (
     Answer,
     CheckResult,
     Exercise,
     GoalDetail,
+    LocalizedText,
     message,
     solved_message,
+    translated,
+    translated_n,
 )
 from state.lessons.reader import Invalid, Reader, type_name
 from state.notation import NotationError, evaluate_expression
@@ -37,14 +43,41 @@ MAX_ENTRIES = 32
 
 
 class AnswerError(ValueError):
-    """The typed text cannot be read; ``cs`` and ``en`` say why."""
+    """The typed text cannot be read; ``localized(lang)`` says why (an English template with
+    fields, its Czech in the catalogue)."""
 
-    def __init__(self, en: str, cs: str) -> None:
-        super().__init__(en)
-        self.en, self.cs = en, cs
+    def __init__(self, template: str, /, **fields) -> None:
+        self.template, self.fields = template, fields
+        super().__init__(self.localized("en"))
 
     def localized(self, lang: str) -> str:
-        return self.cs if lang == "cs" else self.en
+        return i18n.tr_lang(
+            lang,
+            self.template,
+            **{k: i18n.localized_field(v, lang) for k, v in self.fields.items()},
+        )
+
+    @property
+    def en(self) -> str:
+        return self.localized("en")
+
+    @property
+    def cs(self) -> str:
+        return self.localized("cs")
+
+
+class _Place(NamedTuple):
+    """Where in the typed text a number is missing ("in the answer"): a msgid of the context
+    "in", because Czech puts the place after "v" in the locative ("v odpovědi")."""
+
+    msgid: str
+
+    def localized(self, lang: str) -> str:
+        return i18n.tr_ctx_lang(lang, "in", self.msgid)
+
+
+_THE_ANSWER = _Place(NC_("in", "the answer"))
+_THE_QUATERNION = _Place(NC_("in", "the quaternion"))
 
 
 # ---- reading the lesson file ------------------------------------------------------------------
@@ -128,7 +161,7 @@ _GROUP = re.compile(r"\(([^()]*)\)")
 _LEADING_NAME = re.compile(r"^\s*[A-Za-z][\w′']*\s*(?:=\s*)?")
 
 
-def _numbers(text: str, where: str) -> list[float]:
+def _numbers(text: str, where) -> list[float]:
     """Numbers in ``text``: separated by ';' (then ',' is a decimal comma) or by ',' and spaces."""
     text = text.strip()
     if not text:
@@ -142,13 +175,12 @@ def _numbers(text: str, where: str) -> list[float]:
     out = []
     for part in parts:
         if not part:
-            raise AnswerError(f"an empty number in {where}", f"prázdné číslo v {where}")
+            raise AnswerError("an empty number in {where}", where=where)
         try:
             value = evaluate_expression(part)
         except NotationError as exc:
             raise AnswerError(
-                f"{part!r} is not a number ({exc.text.localized('en')})",
-                f"{part!r} není číslo ({exc.text.localized('cs')})",
+                "{part} is not a number ({reason})", part=repr(part), reason=exc.text
             ) from None
         out.append(value)
     return out
@@ -157,15 +189,15 @@ def _numbers(text: str, where: str) -> list[float]:
 def parse_answer(answer: Answer, text: str) -> tuple[tuple[float, ...], ...]:
     """The values the student typed, in the shape of ``answer``; AnswerError if unreadable."""
     if not isinstance(text, str) or not text.strip():
-        raise AnswerError("type your answer first", "nejdřív napište odpověď")
+        raise AnswerError("type your answer first")
     if len(text) > 2000:
-        raise AnswerError("the answer is too long", "odpověď je příliš dlouhá")
+        raise AnswerError("the answer is too long")
     text = text.replace("−", "-").strip()
     if answer.kind == "quaternion":
         return (_quaternion(text),)
     dim = answer.dim
     if answer.kind == "numbers":
-        flat = _numbers(_GROUP.sub(lambda m: m.group(1), text), "the answer")
+        flat = _numbers(_GROUP.sub(lambda m: m.group(1), text), _THE_ANSWER)
         return tuple((x,) for x in flat)
     groups = _GROUP.findall(text)
     if groups:
@@ -173,15 +205,18 @@ def parse_answer(answer: Answer, text: str) -> tuple[tuple[float, ...], ...]:
         for g, p in zip(groups, points):
             if len(p) != dim:
                 raise AnswerError(
-                    f"({g}) has {len(p)} coordinates; a point here has {dim}",
-                    f"({g}) má souřadnic: {len(p)}; bod zde má {dim}",
+                    "({group}) has {count} coordinates; a point here has {dim}",
+                    group=g,
+                    count=len(p),
+                    dim=dim,
                 )
         return tuple(tuple(p) for p in points)
-    flat = _numbers(text, "the answer")
+    flat = _numbers(text, _THE_ANSWER)
     if len(flat) % dim:
         raise AnswerError(
-            f"{len(flat)} numbers do not make points of {dim} coordinates; write them as (x, y)",
-            f"{len(flat)} čísel nedává body o {dim} souřadnicích; pište je jako (x; y)",
+            "{count} numbers do not make points of {dim} coordinates; write them as (x, y)",
+            count=len(flat),
+            dim=dim,
         )
     return tuple(tuple(flat[i : i + dim]) for i in range(0, len(flat), dim))
 
@@ -197,11 +232,10 @@ def _quaternion(text: str) -> tuple[float, ...]:
         if m:
             factor = _numbers(m.group(1), m.group(1))[0]
             body = m.group(2)
-    values = _numbers(body, "the quaternion")
+    values = _numbers(body, _THE_QUATERNION)
     if len(values) != 4:
         raise AnswerError(
-            f"a quaternion has 4 components (w, x, y, z), you typed {len(values)}",
-            f"kvaternion má 4 složky (w, x, y, z), napsali jste jich {len(values)}",
+            "a quaternion has 4 components (w, x, y, z), you typed {count}", count=len(values)
         )
     return tuple(factor * v for v in values)
 
@@ -215,11 +249,8 @@ def check_answer(exercise: Exercise, text: str) -> CheckResult:
     try:
         typed = parse_answer(answer, text)
     except AnswerError as exc:
-        msg = message(
-            exercise,
-            "unreadable",
-            f"Odpověď nelze přečíst: {exc.cs}.",
-            f"The answer cannot be read: {exc.en}.",
+        msg = _message(
+            exercise, "unreadable", translated("The answer cannot be read: {reason}.", reason=exc)
         )
         return CheckResult(
             False, "unreadable", (msg,), (GoalDetail("answer", False, math.inf, tol),)
@@ -227,11 +258,15 @@ def check_answer(exercise: Exercise, text: str) -> CheckResult:
     want = answer.values
     if len(typed) != len(want):
         n, m = len(typed), len(want)
-        msg = message(
+        msg = _message(
             exercise,
             "wrong_count",
-            f"Napsali jste {n} hodnot, úloha jich chce {m}.",
-            f"You typed {n} {'value' if n == 1 else 'values'}; the exercise asks for {m}.",
+            translated_n(
+                "You typed {n} value; the exercise asks for {m}.",
+                "You typed {n} values; the exercise asks for {m}.",
+                n,
+                m=m,
+            ),
         )
         return CheckResult(
             False, "wrong_count", (msg,), (GoalDetail("answer", False, math.inf, tol),)
@@ -242,23 +277,31 @@ def check_answer(exercise: Exercise, text: str) -> CheckResult:
     if worst <= tol:
         return CheckResult(True, "solved", (solved_message(exercise),), (detail,))
     if answer.kind == "quaternion" and _distance(tuple(-x for x in typed[0]), want[0]) <= tol:
-        msg = message(
+        msg = _message(
             exercise,
             "negated",
-            "To je −q: stejné otočení (q a −q otáčejí stejně), ale úloha chce kvaternion s "
-            "opačným znaménkem.",
-            "That is −q: the same rotation (q and −q rotate alike), but the exercise asks for the "
-            "quaternion of the other sign.",
+            translated(
+                "That is −q: the same rotation (q and −q rotate alike), but the exercise asks for "
+                "the quaternion of the other sign."
+            ),
         )
         return CheckResult(False, "negated", (msg,), (detail,))
     wrong = [label for label, d in zip(answer.labels, misses) if d > tol]
     right = len(misses) - len(wrong)
     if answer.kind == "quaternion":
-        cs, en = "Kvaternion zatím nesedí.", "The quaternion is not right yet."
+        text = translated("The quaternion is not right yet.")
     else:
-        cs = f"Správně: {right} z {len(misses)}; zatím ne: {', '.join(wrong)}."
-        en = f"Right: {right} of {len(misses)}; not yet: {', '.join(wrong)}."
-    return CheckResult(False, "not_yet", (message(exercise, "not_yet", cs, en),), (detail,))
+        text = translated(
+            "Right: {right} of {n}; not yet: {wrong}.",
+            right=right,
+            n=len(misses),
+            wrong=", ".join(wrong),
+        )
+    return CheckResult(False, "not_yet", (_message(exercise, "not_yet", text),), (detail,))
+
+
+def _message(exercise: Exercise, key: str, text: LocalizedText):
+    return message(exercise, key, text.cs, text.en)
 
 
 def _distance(a, b) -> float:

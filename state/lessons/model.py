@@ -11,6 +11,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from state import i18n
+from state.i18n import N_
+
 LANGUAGES = ("cs", "en")
 LANGUAGE_NAMES = {"cs": "Czech", "en": "English"}
 DEFAULT_TOLERANCE = 1e-6
@@ -33,12 +36,39 @@ class LocalizedText:
         return self(lang)
 
 
-CHAPTERS: dict[int, LocalizedText] = {
-    1: LocalizedText("Úvod", "Introduction"),
-    2: LocalizedText("Geometrické transformace ve 2D", "Geometric transformations in 2D"),
-    3: LocalizedText("Transformace ve 3D", "Transformations in 3D"),
-    4: LocalizedText("Úvod do kvaternionů", "Introduction to quaternions"),
+def translated(msgid: str, /, **fields) -> LocalizedText:
+    """A text of the code (an English literal, its Czech in the catalogue) in both languages
+    at once, as the lessons' own texts are: a check result is shown in the lesson's language,
+    whatever the interface's."""
+    return LocalizedText(*(i18n.tr_lang(lang, msgid, **_fields(fields, lang)) for lang in _CS_EN))
+
+
+def translated_n(singular: str, plural: str, n: int, /, **fields) -> LocalizedText:
+    """``translated`` with the form for the count ``n`` (``i18n.tr_n``)."""
+    return LocalizedText(
+        *(i18n.tr_n_lang(lang, singular, plural, n, **_fields(fields, lang)) for lang in _CS_EN)
+    )
+
+
+_CS_EN = ("cs", "en")  # LocalizedText's order
+
+
+def _fields(fields: dict, lang: str) -> dict:
+    # A field may be a message itself (a notation error's text): it is put into each language.
+    return {k: i18n.localized_field(v, lang) for k, v in fields.items()}
+
+
+# The lecture's chapters (their titles are translated where shown: chapter_title).
+CHAPTERS: dict[int, str] = {
+    1: N_("Introduction"),
+    2: N_("Geometric transformations in 2D"),
+    3: N_("Transformations in 3D"),
+    4: N_("Introduction to quaternions"),
 }
+
+
+def chapter_title(chapter: int) -> LocalizedText:
+    return translated(CHAPTERS[chapter])
 
 
 @dataclass(frozen=True)
@@ -273,4 +303,5 @@ def message(exercise: Exercise, key: str, cs: str, en: str) -> Message:
 
 
 def solved_message(exercise: Exercise) -> Message:
-    return message(exercise, "solved", "Vyřešeno!", "Solved!")
+    text = translated("Solved!")
+    return message(exercise, "solved", text.cs, text.en)

@@ -16,8 +16,9 @@ is described in README.md ("The stack notation").
 The modules, by concept: ``lexer`` (tokens), ``expressions`` (the arithmetic, units, pi),
 ``parser`` (blocks and stacks), ``registry`` (``KindSpec`` and the functions over the kinds),
 ``kinds`` (one entry per built-in kind), ``blocks`` (``Block``, ``Stack``), ``messages``
-(``NotationError``, the templates and their Czech), ``numbers`` (numbers as text). A new kind
-is one ``KindSpec`` given to ``register_kind`` (docs/architecture.md, "The stack notation").
+(``NotationError`` and its templates; their Czech is in the translation catalogue),
+``numbers`` (numbers as text). A new kind is one ``KindSpec`` given to ``register_kind``
+(docs/architecture.md, "The stack notation").
 """
 
 from __future__ import annotations
@@ -26,11 +27,8 @@ from state.notation import kinds  # noqa: F401  (registers the built-in kinds)
 from state.notation.blocks import Block, Stack
 from state.notation.expressions import ANGLE_UNITS, evaluate_expression
 from state.notation.messages import (
-    _CS,  # noqa: F401  (tests/state/test_notation_cs.py reads the Czech table)
     NotationError,
-    _reason_translators,  # noqa: F401  (and the registered translators)
-    _Text,  # noqa: F401  (and walks messages' templates)
-    register_reason_translator,
+    _Text,  # noqa: F401  (tests/state/test_notation_cs.py walks messages' templates)
 )
 from state.notation.parser import parse_block, parse_stack
 from state.notation.registry import (
@@ -61,6 +59,5 @@ __all__ = [
     "parse_block",
     "parse_stack",
     "register_kind",
-    "register_reason_translator",
     "unregister_kind",
 ]

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from state.notation.expressions import _analyze_expr
-from state.notation.messages import NotationError, _Choices, _Reason, _suggest, _t, _Text
+from state.notation.messages import NotationError, _Choices, _suggest, _t, _Text
 from state.notation.numbers import _close, _degrees_text, _float_text, _short, _with_unit
 from state.notation.registry import (
     KINDS,
@@ -54,12 +54,13 @@ class Block:
             object.__setattr__(self, "_fwd", self.spec.forward(self))
             object.__setattr__(self, "_mat", self._inverse() if self.inverted else self._fwd)
         except SingularMatrixError as e:
+            # e.reason is a transforms.errors.Reason: the message words it in either language.
             raise NotationError.build(
-                1, "{block} has no inverse: {reason}", block=self.plain, reason=_Reason(e.reason)
+                1, "{block} has no inverse: {reason}", block=self.plain, reason=e.reason
             ) from None
         except TransformError as e:
             raise NotationError.build(
-                1, "{block}: {error}", block=self.plain, error=_Reason(str(e))
+                1, "{block}: {error}", block=self.plain, error=e.reason
             ) from None
 
     # -- checks --
@@ -109,12 +110,13 @@ class Block:
             )
         for i, (name, x) in enumerate(zip(self.names, self.params)):
             if not math.isfinite(x):
-                template = (
+                return i, _t(
                     "{name} of {kind} is not a number (NaN); give a finite number"
                     if math.isnan(x)
-                    else "{name} of {kind} is infinite; give a finite number"
+                    else "{name} of {kind} is infinite; give a finite number",
+                    name=name,
+                    kind=self.kind,
                 )
-                return i, _t(template, name=name, kind=self.kind)
         return spec.check(self) if spec.check is not None else None
 
     @property

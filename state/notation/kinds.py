@@ -1,7 +1,8 @@
 """The built-in kinds of block, one ``KindSpec`` entry each (fields: ``registry.KindSpec``).
 
 The matrices come from transforms/; a kind's own value checks say what is wrong in the
-student's words, before any matrix is computed, and bring their Czech with them.
+student's words, before any matrix is computed. Titles, nouns and messages are English
+literals; their Czech is in the translation catalogue.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import math
 
 import numpy as np
 
+from state.i18n import N_
 from state.notation.messages import _t
 from state.notation.numbers import _short
 from state.notation.registry import KindSpec, Variant, register_kind
@@ -80,10 +82,8 @@ register_kind(
     KindSpec(
         kind="T",
         arities={2: (("dx", "dy"),), 3: (("dx", "dy", "dz"),)},
-        title_en="Translate",
-        title_cs="Posunutí",
-        noun_en="the translation",
-        noun_cs="posunutí",
+        title_en=N_("Translate"),
+        noun_en=N_("the translation"),
         forward=_translate,
         inverse_values=_negated,
         interpolate=_all_times,
@@ -122,16 +122,14 @@ register_kind(
             3: (("a", "ax", "ay", "az"), ("a", "ax", "ay", "az", "px", "py", "pz")),
         },
         angle_params={"a"},
-        title_en="Rotate",
-        title_cs="Rotace",
-        noun_en="the rotation",
-        noun_cs="otočení",
+        title_en=N_("Rotate"),
+        noun_en=N_("the rotation"),
         forward=_rotate,
         inverse_values=_angle_negated,
         check=_rotate_check,
         interpolate=_angle_times,
         identity_at_zero=True,
-        variants=(Variant("Rp", {2: 3, 3: 7}, "Rotate about point", "Rotace kolem bodu"),),
+        variants=(Variant("Rp", {2: 3, 3: 7}, N_("Rotate about point")),),
         formulas={
             2: _m("cos·a −sin·a 0; sin·a cos·a 0; 0 0 1")
             + "\nR(a, px, py) = T(px, py) · R(a) · T(−px, −py)",
@@ -139,10 +137,6 @@ register_kind(
             "\nR(a, ax, ay, az, px, py, pz) = T(p) · R(a, u) · T(−p)",
         },
         examples={2: "R(30deg)", 3: "R(30deg, 0, 0, 1)"},
-        messages={
-            "the rotation axis is the zero vector ({axis}); give a direction": "osa otočení je "
-            "nulový vektor ({axis}); zadejte směr",
-        },
     )
 )
 
@@ -163,12 +157,12 @@ def _scale_inverse_values(b) -> tuple[float, ...]:
 
 def _scale_check(b):
     if b.inverted and any(x == 0 for x in b.params):
-        template = (
+        return None, _t(
             "{block} has no inverse: a zero scale factor flattens the plane"
             if b.dim == 2
-            else "{block} has no inverse: a zero scale factor flattens space"
+            else "{block} has no inverse: a zero scale factor flattens space",
+            block=b.plain,
         )
-        return None, _t(template, block=b.plain)
     return None
 
 
@@ -185,10 +179,8 @@ register_kind(
     KindSpec(
         kind="S",
         arities={2: (("sx", "sy"), ("k",)), 3: (("sx", "sy", "sz"),)},
-        title_en="Scale",
-        title_cs="Změna měřítka",
-        noun_en="the scaling",
-        noun_cs="změna měřítka",
+        title_en=N_("Scale"),
+        noun_en=N_("the scaling"),
         forward=_scale,
         inverse_values=_scale_inverse_values,
         check=_scale_check,
@@ -198,12 +190,6 @@ register_kind(
             3: _m("sx 0 0 0; 0 sy 0 0; 0 0 sz 0; 0 0 0 1"),
         },
         examples={2: "S(2, 1)", 3: "S(2, 1, 1)"},
-        messages={
-            "{block} has no inverse: a zero scale factor flattens the plane": "{block} nemá "
-            "inverzi: nulový faktor měřítka zploští rovinu",
-            "{block} has no inverse: a zero scale factor flattens space": "{block} nemá "
-            "inverzi: nulový faktor měřítka zploští prostor",
-        },
     )
 )
 
@@ -232,10 +218,8 @@ register_kind(
     KindSpec(
         kind="Sh",
         arities={2: (("shx", "shy"),)},
-        title_en="Shear",
-        title_cs="Zkosení",
-        noun_en="the shear",
-        noun_cs="zkosení",
+        title_en=N_("Shear"),
+        noun_en=N_("the shear"),
         latex="S_H",
         forward=lambda b: matrices2d.shear2d(*b.params),
         # No closed form: the inverse of a shear in both directions is no shear (erratum 2).
@@ -244,10 +228,6 @@ register_kind(
         identity_at_zero=True,
         formulas={2: _m("1 shx 0; shy 1 0; 0 0 1") + "\nx' = x + shx·y,  y' = y + shy·x"},
         examples={2: "Sh(1, 0)"},
-        messages={
-            "{block} has no inverse: shx·shy = 1, so the plane collapses onto a line": "{block} "
-            "nemá inverzi: shx·shy = 1, takže se rovina zploští do přímky",
-        },
     )
 )
 
@@ -256,10 +236,8 @@ register_kind(
         kind="Ref",
         arities={2: (("a",),)},
         angle_params={"a"},
-        title_en="Reflect",
-        title_cs="Zrcadlení",
-        noun_en="the reflection",
-        noun_cs="zrcadlení",
+        title_en=N_("Reflect"),
+        noun_en=N_("the reflection"),
         latex=r"\mathrm{Ref}",
         forward=lambda b: matrices2d.reflect2d(b.params[0]),
         inverse=lambda b: b.forward_matrix,  # a mirror undoes itself
@@ -282,10 +260,8 @@ register_kind(
     KindSpec(
         kind="M",
         arities={2: (tuple("abcdef"),), 3: (tuple("abcdefghijkl"),)},
-        title_en="General affine matrix",
-        title_cs="Obecná afinní matice",
-        noun_en="the matrix",
-        noun_cs="matice",
+        title_en=N_("General affine matrix"),
+        noun_en=N_("the matrix"),
         forward=_general,
         formulas={
             2: _m("a b c; d e f; 0 0 1"),
@@ -298,15 +274,13 @@ register_kind(
 # ---- the 3D kinds -----------------------------------------------------------------------------
 
 
-def _about_axis(kind, fn, title_en, title_cs, latex, formula) -> KindSpec:
+def _about_axis(kind, fn, title_en, latex, formula) -> KindSpec:
     return KindSpec(
         kind=kind,
         arities={3: (("a",),)},
         angle_params={"a"},
         title_en=title_en,
-        title_cs=title_cs,
-        noun_en="the rotation",
-        noun_cs="otočení",
+        noun_en=N_("the rotation"),
         latex=latex,
         forward=lambda b: fn(b.params[0]),
         inverse_values=_angle_negated,
@@ -321,8 +295,7 @@ register_kind(
     _about_axis(
         "Rx",
         matrices3d.rotate_x,
-        "Rotate about X",
-        "Rotace kolem osy x",
+        N_("Rotate about X"),
         "R_x",
         "1 0 0 0; 0 cos·a −sin·a 0; 0 sin·a cos·a 0; 0 0 0 1",
     )
@@ -331,8 +304,7 @@ register_kind(
     _about_axis(
         "Ry",
         matrices3d.rotate_y,
-        "Rotate about Y",
-        "Rotace kolem osy y",
+        N_("Rotate about Y"),
         "R_y",
         "cos·a 0 sin·a 0; 0 1 0 0; −sin·a 0 cos·a 0; 0 0 0 1",
     )
@@ -341,24 +313,21 @@ register_kind(
     _about_axis(
         "Rz",
         matrices3d.rotate_z,
-        "Rotate about Z",
-        "Rotace kolem osy z",
+        N_("Rotate about Z"),
         "R_z",
         "cos·a −sin·a 0 0; sin·a cos·a 0 0; 0 0 1 0; 0 0 0 1",
     )
 )
 
 
-def _along_axis(kind, fn, names, title_en, title_cs, latex, formula) -> KindSpec:
+def _along_axis(kind, fn, names, title_en, latex, formula) -> KindSpec:
     # The lecture's S_HX, S_HY, S_HZ: a shear that changes one coordinate only, so the
     # opposite shear undoes it.
     return KindSpec(
         kind=kind,
         arities={3: (names,)},
         title_en=title_en,
-        title_cs=title_cs,
-        noun_en="the shear",
-        noun_cs="zkosení",
+        noun_en=N_("the shear"),
         latex=latex,
         forward=lambda b: fn(*b.params),
         inverse_values=_negated,
@@ -374,8 +343,7 @@ register_kind(
         "ShX",
         matrices3d.shear_x,
         ("hy", "hz"),
-        "Shear along X (S_HX)",
-        "Zkosení ve směru x (S_HX)",
+        N_("Shear along X (S_HX)"),
         "S_{HX}",
         "1 hy hz 0; 0 1 0 0; 0 0 1 0; 0 0 0 1",
     )
@@ -385,8 +353,7 @@ register_kind(
         "ShY",
         matrices3d.shear_y,
         ("hx", "hz"),
-        "Shear along Y (S_HY)",
-        "Zkosení ve směru y (S_HY)",
+        N_("Shear along Y (S_HY)"),
         "S_{HY}",
         "1 0 0 0; hx 1 hz 0; 0 0 1 0; 0 0 0 1",
     )
@@ -396,8 +363,7 @@ register_kind(
         "ShZ",
         matrices3d.shear_z,
         ("hx", "hy"),
-        "Shear along Z (S_HZ)",
-        "Zkosení ve směru z (S_HZ)",
+        N_("Shear along Z (S_HZ)"),
         "S_{HZ}",
         "1 0 0 0; 0 1 0 0; hx hy 1 0; 0 0 0 1",
     )
@@ -423,10 +389,8 @@ register_kind(
     KindSpec(
         kind="Q",
         arities={3: (("w", "x", "y", "z"),)},
-        title_en="Rotate by a quaternion",
-        title_cs="Rotace kvaternionem",
-        noun_en="the quaternion rotation",
-        noun_cs="otočení kvaternionem",
+        title_en=N_("Rotate by a quaternion"),
+        noun_en=N_("the quaternion rotation"),
         # Stored as written; the matrix is the normalised quaternion's.
         forward=lambda b: quaternion.to_matrix4(quaternion.normalize(np.array(b.params))),
         inverse=_transposed,
@@ -443,12 +407,6 @@ register_kind(
             + "\nq = w + xi + yj + zk, normalised first"
         },
         examples={3: "Q(1, 0, 0, 0)"},
-        messages={
-            "{block} is the zero quaternion, which is no rotation; give a nonzero (w, x, y, z)": (
-                "{block} je nulový kvaternion, který není žádným otočením; zadejte nenulové "
-                "(w, x, y, z)"
-            ),
-        },
     )
 )
 
@@ -457,10 +415,8 @@ register_kind(
         kind="E",
         arities={3: (("a", "b", "c"),)},
         angle_params={"a", "b", "c"},
-        title_en="Euler angles",
-        title_cs="Eulerovy úhly",
-        noun_en="the rotation by Euler angles",
-        noun_cs="otočení Eulerovými úhly",
+        title_en=N_("Euler angles"),
+        noun_en=N_("the rotation by Euler angles"),
         takes_sequence=True,
         forward=lambda b: _embed3(euler.euler_to_matrix(b.seq, np.array(b.params))),
         inverse=_transposed,

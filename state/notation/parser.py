@@ -14,13 +14,12 @@ from state.notation.blocks import Block, Stack
 from state.notation.expressions import _Arg, _ExpressionParser, _too_deep
 from state.notation.lexer import _describe, _Tok
 from state.notation.messages import (
-    _EULER_RULE,
     NotationError,
-    _cs_plural,
     _decimal_hint,
     _suggest,
     _t,
     _Text,
+    _tn,
 )
 from state.notation.registry import KINDS, SEQUENCES, KindSpec, _arity_message
 
@@ -150,23 +149,25 @@ class _Parser(_ExpressionParser):
                         dim=block_dim,
                     )
                     if len(spec.dims) == 1
-                    else _t(
+                    else _tn(
+                        "{kind} at column {column} has {count} number",
                         "{kind} at column {column} has {count} numbers",
+                        count,
                         kind=kind,
                         column=tok.col,
                         count=count,
-                        numbers_cs=_cs_plural(count, "číslo", "čísla", "čísel"),
                     )
                 )
             elif dim_ref[0] != block_dim:
                 what = (
                     kind
                     if len(spec.dims) == 1
-                    else _t(
+                    else _tn(
+                        "{kind} with {count} number",
                         "{kind} with {count} numbers",
+                        count,
                         kind=kind,
                         count=count,
-                        numbers_cs=_cs_plural(count, "číslem", "čísly", "čísly"),
                     )
                 )
                 message = _t(
@@ -242,15 +243,20 @@ class _Parser(_ExpressionParser):
         seq = tok.text
         if seq not in SEQUENCES:
             hint = _suggest_sequence(seq)
-            rule = _EULER_RULE
             if hint:
                 raise NotationError.build(
                     tok.col,
-                    "unknown Euler sequence '{seq}'; did you mean {hint}?" + rule,
+                    "unknown Euler sequence '{seq}'; did you mean {hint}? (three axes from X, "
+                    "Y, Z, no axis twice in a row: upper case intrinsic, lower case extrinsic)",
                     seq=seq,
                     hint=hint,
                 )
-            raise NotationError.build(tok.col, "unknown Euler sequence '{seq}'" + rule, seq=seq)
+            raise NotationError.build(
+                tok.col,
+                "unknown Euler sequence '{seq}' (three axes from X, Y, Z, no axis twice in a "
+                "row: upper case intrinsic, lower case extrinsic)",
+                seq=seq,
+            )
         self.advance()
         if self.at("op", ")"):
             raise NotationError(self.tok.col, _arity_message(spec, 0))

@@ -16,7 +16,7 @@ import numpy as np
 
 from state import i18n
 from state.notation.lexer import _NAME, EXPRESSION_NAMES
-from state.notation.messages import _Counts, _cs_plural, _t, _Text, register_messages
+from state.notation.messages import _Counts, _Text, _tn, register_messages
 
 if TYPE_CHECKING:
     from state.notation.blocks import Block
@@ -39,10 +39,16 @@ class Variant:
     name: str
     counts: Mapping[int, int]
     title_en: str
-    title_cs: str
+    title_cs: str = ""  # deprecated: the catalogue has the Czech of title_en
 
     def title(self, lang: str = "en") -> str:
-        return self.title_cs if lang == "cs" else self.title_en
+        return _translated(self.title_en, self.title_cs, lang)
+
+
+def _translated(en: str, cs: str, lang: str) -> str:
+    out = i18n.tr_lang(lang, en)
+    # A kind registered with its Czech inline (before the catalogue) still shows it.
+    return cs if lang == "cs" and cs and out == en else out
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -60,7 +66,8 @@ class KindSpec:
       R(−a), S(1/k)); or ``inverse(block)``, the inverse matrix itself (Rᵀ of a quaternion);
       with neither, the numeric inverse of transforms.analysis.
     - ``check(block)``: the kind's own value checks, None or (index of the parameter at fault
-      or None, message); the message's Czech goes into ``messages`` (template -> Czech).
+      or None, message), the message built with ``messages._t`` from a literal template
+      (its Czech is in the catalogue; ``messages``, template -> Czech, is deprecated).
     - ``interpolate(block, t)``: the block a fraction t of the way from the identity, or None
       to interpolate the matrix (as a general matrix M); so is a kind without one.
     - ``identity_at_zero``: zero values give the identity (T, R), so an animation may scale
@@ -70,18 +77,20 @@ class KindSpec:
       in the notation (the palette's default, and it must parse).
     - ``takes_sequence``: an Euler axis sequence comes first, ``E(ZYX, a, b, c)``, and the
       parameters are its angles.
-    - ``title_en``/``title_cs``: the palette's name; ``noun_en``/``noun_cs``: the noun in
-      feedback sentences. Czech needs the nominative only, thanks to the phrasing "X se
-      provede dříve než Y" ("X is done earlier than Y") chosen to avoid declension.
+    - ``title_en``: the palette's name; ``noun_en``: the noun in feedback sentences ("the
+      rotation"), both English literals marked with ``N_`` and translated where shown. The
+      Czech feedback needs the nominative only, thanks to the phrasing "X is done earlier
+      than Y" chosen to avoid declension. ``title_cs``/``noun_cs`` are deprecated (the
+      catalogue has the Czech).
     - ``variants``: signatures that lessons name as kinds of their own (R about a point).
     """
 
     kind: str
     arities: dict[int, tuple[tuple[str, ...], ...]]
     title_en: str
-    title_cs: str
     noun_en: str
-    noun_cs: str
+    title_cs: str = ""
+    noun_cs: str = ""
     forward: Callable[[Block], np.ndarray] = field(compare=False)
     formulas: dict[int, str] = field(compare=False)
     examples: dict[int, str] = field(compare=False)
@@ -128,10 +137,10 @@ class KindSpec:
         return tuple(d for d in self.dims if count in self.counts(d))
 
     def title(self, lang: str = "en") -> str:
-        return self.title_cs if lang == "cs" else self.title_en
+        return _translated(self.title_en, self.title_cs, lang)
 
     def noun(self, lang: str = "en") -> str:
-        return self.noun_cs if lang == "cs" else self.noun_en
+        return _translated(self.noun_en, self.noun_cs, lang)
 
     def goal_kind(self, dim: int, count: int) -> str:
         """The kind an exercise sees in a block of this kind with ``count`` parameters."""
@@ -145,8 +154,8 @@ KINDS: dict[str, KindSpec] = {}
 
 
 def register_kind(spec: KindSpec) -> KindSpec:
-    """Add a kind to the notation (and its messages' Czech to i18n); ValueError when the
-    entry is inconsistent or its name is taken."""
+    """Add a kind to the notation; ValueError when the entry is inconsistent or its name is
+    taken."""
     problems = []
     name = spec.kind
     if not _NAME.fullmatch(name) or name in EXPRESSION_NAMES:
@@ -174,7 +183,7 @@ def register_kind(spec: KindSpec) -> KindSpec:
 
 
 def unregister_kind(kind: str) -> KindSpec:
-    """Remove a kind (tests that add one of their own); its Czech messages stay registered."""
+    """Remove a kind (tests that add one of their own)."""
     return KINDS.pop(kind)
 
 
@@ -213,67 +222,64 @@ def kind_title(block: Block | str, lang: str | None = None) -> str:
 
 
 def kind_noun(block: Block | str, lang: str | None = None) -> str:
-    """The noun for a block's kind in feedback sentences: "the translation" / "posunutí"."""
+    """The noun for a block's kind in feedback sentences: "the translation"."""
     lang = lang or i18n.language()
     spec = KINDS.get(block if isinstance(block, str) else block.kind)
     if spec is None:
-        return "blok" if lang == "cs" else "the block"
+        return i18n.tr_lang(lang, "the block")
     return spec.noun(lang)
 
 
-_NUMBERS = (("number", "numbers"), ("číslo", "čísla", "čísel"))
-_ANGLES = (("angle", "angles"), ("úhel", "úhly", "úhlů"))
-
-
-def _nouns(counts: tuple[int, ...], words) -> tuple[str, str]:
-    # English by the counts ("1 number", "1 or 3 numbers"), Czech by the last one.
-    (one, many), cs = words
-    return (one if counts == (1,) else many), _cs_plural(max(counts), *cs)
-
-
 def _arity_message(spec: KindSpec, count: int) -> _Text:
-    """Why ``count`` parameters fit no signature of ``spec``, with the counts that do."""
+    """Why ``count`` parameters fit no signature of ``spec``, with the counts that do.
+
+    The noun's form follows the largest allowed count: "1 number", "1 or 3 numbers", and in
+    Czech "1 číslo", "1 nebo 3 čísla", "6 čísel"."""
     if spec.takes_sequence:
         counts = tuple(sorted({c for d in spec.dims for c in spec.counts(d)}))
-        en, cs = _nouns(counts, _ANGLES)
-        template = (
-            "{kind} takes an axis sequence and {counts} {noun}, for example {example}; "
-            "got {count} angle"
-            if count == 1
-            else "{kind} takes an axis sequence and {counts} {noun}, for example {example}; "
-            "got {count} angles"
-        )
-        return _t(
-            template,
+        fields = dict(
             kind=spec.kind,
             counts=_Counts(counts),
-            noun=en,
-            noun_cs=cs,
             example=spec.examples[spec.dims[0]],
             count=count,
+        )
+        if count == 1:
+            return _tn(
+                "{kind} takes an axis sequence and {counts} angle, for example {example}; got "
+                "{count} angle",
+                "{kind} takes an axis sequence and {counts} angles, for example {example}; got "
+                "{count} angle",
+                max(counts),
+                **fields,
+            )
+        return _tn(
+            "{kind} takes an axis sequence and {counts} angle, for example {example}; got "
+            "{count} angles",
+            "{kind} takes an axis sequence and {counts} angles, for example {example}; got "
+            "{count} angles",
+            max(counts),
+            **fields,
         )
     if len(spec.dims) == 1:
         d = spec.dims[0]
         c = spec.counts(d)
-        en, cs = _nouns(c, _NUMBERS)
-        return _t(
-            "{kind} takes {counts} {noun} ({dim}D only), got {count}",
+        return _tn(
+            "{kind} takes {counts} number ({dim}D only), got {count}",
+            "{kind} takes {counts} numbers ({dim}D only), got {count}",
+            max(c),
             kind=spec.kind,
             counts=_Counts(c),
-            noun=en,
-            noun_cs=cs,
             dim=d,
             count=count,
         )
     # "T takes 2 numbers in 2D or 3 in 3D": the noun once reads better.
     (d1, d2) = spec.dims
-    en, cs = _nouns(spec.counts(d1), _NUMBERS)
-    return _t(
-        "{kind} takes {counts1} {noun} in {dim1}D or {counts2} in {dim2}D, got {count}",
+    return _tn(
+        "{kind} takes {counts1} number in {dim1}D or {counts2} in {dim2}D, got {count}",
+        "{kind} takes {counts1} numbers in {dim1}D or {counts2} in {dim2}D, got {count}",
+        max(spec.counts(d1)),
         kind=spec.kind,
         counts1=_Counts(spec.counts(d1)),
-        noun=en,
-        noun_cs=cs,
         dim1=d1,
         counts2=_Counts(spec.counts(d2)),
         dim2=d2,

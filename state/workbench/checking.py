@@ -9,9 +9,11 @@ writes, and an author can replace the text of any of them with
 from __future__ import annotations
 
 import itertools
+from functools import partial
 
 import numpy as np
 
+from state.i18n import tr_lang, tr_n_lang
 from state.lessons.model import (
     CheckResult,
     Exercise,
@@ -329,149 +331,97 @@ def _vec(v, lang: str) -> str:
     return "(" + sep.join(_num(c, lang) for c in v) + ")"
 
 
-def _blocks_word(n: int) -> str:
-    if n == 1:
-        return "1 blok"
-    if 2 <= n <= 4:
-        return f"{n} bloky"
-    return f"{n} bloků"
-
-
 def _labels(blocks) -> str:
     return ", ".join(b.label for b in blocks)
 
 
 def _text(key: str, lang: str, kw: dict) -> str:
-    cs = lang == "cs"
+    # Both languages are built for every message (the lesson's language decides which is
+    # shown), so ``tr`` here is tr_lang in ``lang``; the msgids are literals all the same.
+    tr = partial(tr_lang, lang)
     if key == "solved":
-        return "Vyřešeno!" if cs else "Solved!"
+        return tr("Solved!")
     if key == "empty":
-        if cs:
-            return "Zásobník je prázdný: přidejte bloky z palety nebo je napište do zásobníku."
-        return "The stack is empty: add blocks from the palette or type them into the stack."
+        return tr("The stack is empty: add blocks from the palette or type them into the stack.")
     if key == "wrong_order":
         first, second = kw["pair"]
-        if cs:
-            rule = (
-                "Se sloupcovými vektory (P′ = M·P) se blok, který se provede první, píše "
-                "úplně vpravo."
-                if kw["convention"] == "column"
-                else "V řádkovém zápisu P′ = P·Mᵀ se matice, která se provede první, píše "
-                "úplně vlevo (v zápisu zásobníku je stále vpravo)."
-            )
-            return (
-                f"Správné bloky, špatné pořadí: {_noun(first, lang)} se provede dříve než "
-                f"{_noun(second, lang)}, má to být naopak. {rule}"
-            )
         rule = (
-            "With column vectors (P′ = M·P) the block applied first is written rightmost."
+            tr("With column vectors (P′ = M·P) the block applied first is written rightmost.")
             if kw["convention"] == "column"
-            else "In the row-vector form P′ = P·Mᵀ the matrix applied first is written "
-            "leftmost (in the stack notation it is still the rightmost block)."
+            else tr(
+                "In the row-vector form P′ = P·Mᵀ the matrix applied first is written "
+                "leftmost (in the stack notation it is still the rightmost block)."
+            )
         )
-        return (
-            f"Right blocks, wrong order: {_noun(first, lang)} is applied before "
-            f"{_noun(second, lang)}; it should be the other way round. {rule}"
+        return tr(
+            "Right blocks, wrong order: {first} is applied before {second}; it should be the "
+            "other way round. {rule}",
+            first=_noun(first, lang),
+            second=_noun(second, lang),
+            rule=rule,
         )
     if key == "wrong_direction":
-        labels = _labels(kw["blocks"])
-        if cs:
-            return (
-                f"Otočení na opačnou stranu: {labels} otáčí špatným směrem. Kladný úhel otáčí "
-                "proti směru hodinových ručiček (od osy +x k ose +y)."
-            )
-        return (
-            f"Rotation in the wrong direction: {labels} turns the wrong way. A positive angle "
-            "turns counter-clockwise (from the +x axis towards +y)."
+        return tr(
+            "Rotation in the wrong direction: {blocks} turns the wrong way. A positive angle "
+            "turns counter-clockwise (from the +x axis towards +y).",
+            blocks=_labels(kw["blocks"]),
         )
     if key == "inverse":
-        if cs:
-            return (
-                "Sestavili jste inverzní transformaci: váš zásobník cílovou transformaci "
-                "ruší. Pro inverzi platí (A·B)⁻¹ = B⁻¹·A⁻¹: invertujte bloky a obraťte "
-                "jejich pořadí."
-            )
-        return (
+        return tr(
             "You built the inverse: your stack undoes the goal transformation. Remember "
             "(A·B)⁻¹ = B⁻¹·A⁻¹: invert the blocks and reverse their order."
         )
     if key == "wrong_centre":
         off = _vec(kw["offset"], lang)
         if kw["rotation"]:
-            if cs:
-                return (
-                    f"Správné otočení, špatný střed: obrazec je natočený správně, ale od cíle je "
-                    f"posunutý o {off}. Samotné R(a) otáčí kolem počátku; chcete-li otáčet kolem "
-                    "středu c, posuňte c do počátku, otočte a posuňte zpět: T(c)·R·T(−c)."
-                )
-            return (
-                f"Right rotation, wrong centre: the shape is turned correctly but lies {off} "
+            return tr(
+                "Right rotation, wrong centre: the shape is turned correctly but lies {offset} "
                 "off target. R(a) alone rotates about the origin; to rotate about a centre c, "
-                "move c to the origin, rotate and move it back: T(c)·R·T(−c)."
+                "move c to the origin, rotate and move it back: T(c)·R·T(−c).",
+                offset=off,
             )
-        if cs:
-            return (
-                f"Lineární část je správně, poloha ne: obrazec má správný tvar, velikost i "
-                f"natočení, ale od cíle je posunutý o {off}. Opravte posunutí; má-li "
-                "transformace nechat na místě bod c, použijte T(c)·…·T(−c)."
-            )
-        return (
-            f"Right linear part, wrong position: the shape has the right form, size and turn "
-            f"but lies {off} off target. Fix the translation; if the transformation must keep "
-            "a point c fixed, use T(c)·…·T(−c)."
+        return tr(
+            "Right linear part, wrong position: the shape has the right form, size and turn "
+            "but lies {offset} off target. Fix the translation; if the transformation must "
+            "keep a point c fixed, use T(c)·…·T(−c).",
+            offset=off,
         )
     if key == "wrong_position":
-        off = _vec(kw["offset"], lang)
-        if cs:
-            return (
-                f"Velikost i natočení sedí, poloha ne: obrazec je od cíle posunutý o {off}. "
-                "Opravte posunutí."
-            )
-        return (
-            f"Right size and orientation, wrong place: the shape lies {off} off target. "
-            "Fix the translation."
+        return tr(
+            "Right size and orientation, wrong place: the shape lies {offset} off target. "
+            "Fix the translation.",
+            offset=_vec(kw["offset"], lang),
         )
     if key == "too_many_blocks":
         n, limit = kw["n"], kw["limit"]
-        if cs:
-            return (
-                f"Výsledek je správný, ale použili jste {_blocks_word(n)}; v této úloze "
-                f"smíte použít nejvýše {_blocks_word(limit)}."
-            )
-        plural = "block" if limit == 1 else "blocks"
-        return (
-            f"The result is right, but you used {n} blocks; this exercise allows at most "
-            f"{limit} {plural}."
+        return tr(
+            "The result is right, but you used {used}; this exercise allows at most {allowed}.",
+            used=tr_n_lang(lang, "{n} block", "{n} blocks", n),
+            allowed=tr_n_lang(lang, "{n} block", "{n} blocks", limit),
         )
     if key == "forbidden_kind":
-        kinds = ", ".join(kw["kinds"])
-        labels = _labels(kw["blocks"])
-        if cs:
-            return (
-                f"V této úloze jsou povoleny jen bloky {kinds}; odstraňte nebo nahraďte {labels}."
-            )
-        return f"This exercise allows only the blocks {kinds}; remove or replace {labels}."
+        return tr(
+            "This exercise allows only the blocks {kinds}; remove or replace {blocks}.",
+            kinds=", ".join(kw["kinds"]),
+            blocks=_labels(kw["blocks"]),
+        )
     if key == "not_yet":
         ctx: _Context = kw["ctx"]
         matrix = kw["matrix"]
-        parts = []
         if ctx.goal.points is not None:
             dists = np.linalg.norm(ctx.images(matrix) - ctx.targets, axis=1)
-            hit = int(np.sum(dists <= ctx.tol))
-            worst = _num(float(dists.max()), lang)
-            if cs:
-                parts.append(f"Bodů v cíli: {hit}/{len(dists)}, největší odchylka: {worst}.")
-            else:
-                parts.append(f"Points on target: {hit}/{len(dists)}, largest miss: {worst}.")
-        elif ctx.target_matrix is not None:
-            worst = _num(float(np.max(np.abs(matrix - ctx.target_matrix))), lang)
-            if cs:
-                parts.append(f"Matice se od cílové liší, největší rozdíl v prvku: {worst}.")
-            else:
-                parts.append(f"The matrix differs from the target; largest difference: {worst}.")
-        else:
-            parts.append(
-                "Natočení zatím neodpovídá cíli." if cs else "The orientation is not there yet."
+            part = tr(
+                "Points on target: {hit}/{n}, largest miss: {worst}.",
+                hit=int(np.sum(dists <= ctx.tol)),
+                n=len(dists),
+                worst=_num(float(dists.max()), lang),
             )
-        return ("Zatím ne. " if cs else "Not yet. ") + " ".join(parts)
+        elif ctx.target_matrix is not None:
+            part = tr(
+                "The matrix differs from the target; largest difference: {worst}.",
+                worst=_num(float(np.max(np.abs(matrix - ctx.target_matrix))), lang),
+            )
+        else:
+            part = tr("The orientation is not there yet.")
+        return tr("Not yet. {details}", details=part)
     raise KeyError(key)

@@ -2,10 +2,12 @@
 
 Everything a student changes goes through an intent method here (``add_block``,
 ``move_blocks``, ``set_block_param`` ...) that pushes an undoable command with a translated
-label; the low-level ``_set_*`` setters validate, store and announce the change only when the
-value really changed. Views subscribe to one signal per kind of change and never compute
-mathematics themselves: they ask the derived accessors below (matrices, prefixes, frames, the
-step-through state of each block, the analysis), which are computed once per stack.
+label (the catalogue's context "undo": the Undo menu shows "Undo <label>"; a caller that
+passes a label passes it translated); the low-level ``_set_*`` setters validate, store and
+announce the change only when the value really changed. Views subscribe to one signal per
+kind of change and never compute mathematics themselves: they ask the derived accessors below
+(matrices, prefixes, frames, the step-through state of each block, the analysis), which are
+computed once per stack.
 
 The same code serves ``dim`` 2 and 3: coordinates are tuples of ``dim`` numbers.
 
@@ -23,9 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from state import i18n
 from state.events import Signal
-from state.i18n import tr
+from state.i18n import NC_, tr_ctx
 from state.notation import Block, NotationError, Stack, parse_block, parse_stack
 from state.undo import SetValueCommand, UndoStack
 from state.workbench.edits import (
@@ -39,59 +40,6 @@ from state.workbench.edits import (
 from state.workbench.shapes import DEFAULT_SHAPES, shapes_for, vertex_name
 from transforms import homogeneous
 from transforms.analysis import analyze
-
-i18n.register(
-    {
-        "Add {kind}": "Přidat: {kind}",
-        "Delete {kind}": "Smazat: {kind}",
-        "Delete {n} blocks": "Smazat bloky ({n})",
-        "Move {kind} up": "Posunout nahoru: {kind}",
-        "Move {kind} down": "Posunout dolů: {kind}",
-        "Duplicate {kind}": "Zdvojit: {kind}",
-        "Enable {kind}": "Zapnout: {kind}",
-        "Disable {kind}": "Vypnout: {kind}",
-        "Invert {kind}": "Invertovat: {kind}",
-        "Change {kind}": "Změnit: {kind}",
-        "Move vertex {name}": "Posunout vrchol {name}",
-        "Edit stack": "Úprava zásobníku",
-        "Edit stack text": "Úprava textu zásobníku",
-        "Expand rotation": "Rozložit otočení",
-        "Collapse rotation": "Složit otočení",
-        "Change shape": "Změnit tvar",
-        "Edit vertices": "Upravit vrcholy",
-        "Add point": "Přidat bod",
-        "Add vector": "Přidat vektor",
-        "Delete point": "Smazat bod",
-        "Delete vector": "Smazat vektor",
-        "Edit points": "Upravit body",
-        "Change settings": "Změna nastavení",
-        "Open file": "Otevření souboru",
-        "Open lesson step": "Otevření kroku lekce",
-        "Show solution": "Zobrazit řešení",
-        "the product of these blocks overflows (an entry becomes infinite); use smaller values": (
-            "součin těchto bloků přeteče (některý prvek je nekonečný); použijte menší hodnoty"
-        ),
-    }
-)
-
-i18n.register(
-    {
-        "Add {n} blocks": "Přidat bloky ({n})",
-        "Duplicate {n} blocks": "Zdvojit bloky ({n})",
-        "Invert {n} blocks": "Invertovat bloky ({n})",
-        "Enable {n} blocks": "Zapnout bloky ({n})",
-        "Disable {n} blocks": "Vypnout bloky ({n})",
-        "Move {n} blocks up": "Posunout bloky nahoru ({n})",
-        "Move {n} blocks down": "Posunout bloky dolů ({n})",
-        "Move {n} blocks": "Přesunout bloky ({n})",
-        "Copy {n} blocks": "Zkopírovat bloky ({n})",
-        "Reset step": "Obnovení kroku",
-        "New document": "Nový dokument",
-        "{name} of {kind} is too large to draw; use a value up to 1e12": (
-            "{name} bloku {kind} je příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"
-        ),
-    }
-)
 
 CONVENTIONS = ("column", "row")
 READINGS = ("fixed", "moving")
@@ -213,10 +161,12 @@ class _Derived:
     shown_analysis: object = None
 
 
-def _blocks_label(template_one: str, template_many: str, blocks) -> str:
+def _blocks_label(blocks, one: str, many: str) -> str:
+    """The undo label for ``blocks``: ``one`` names the kind of a single block, ``many`` counts
+    several (msgids of the context "undo", marked with NC_ by the caller)."""
     if len(blocks) == 1:
-        return tr(template_one, kind=kind_title(blocks[0]))
-    return tr(template_many, n=len(blocks))
+        return tr_ctx("undo", one, kind=kind_title(blocks[0]))
+    return tr_ctx("undo", many, n=len(blocks))
 
 
 # ---- the document -------------------------------------------------------------------------
@@ -310,13 +260,17 @@ class Workbench:
     def _push(self, setter, old, new, label, merge_key=None) -> None:
         if old == new:
             return
-        label = tr(label)  # fixed labels; composed ones arrive translated already
         self.undo_stack.push(SetValueCommand(setter, old, new, label=label, merge_key=merge_key))
 
     def check_stack(self, stack: Stack) -> Stack:
         """``stack`` as this document takes it, or NotationError saying what is wrong."""
         if stack.blocks and stack.dim != self.dim:
-            raise NotationError(1, f"this workbench is {self.dim}D but the stack is {stack.dim}D")
+            raise NotationError.build(
+                1,
+                "this workbench is {dim}D but the stack is {stack_dim}D",
+                dim=self.dim,
+                stack_dim=stack.dim,
+            )
         stack = dataclasses.replace(stack, dim=self.dim)
         for block in stack.blocks:
             index = too_large_param(block)
@@ -332,21 +286,22 @@ class Workbench:
             finite = all(np.all(np.isfinite(m)) for m in stack.prefix_matrices())
         if stack.blocks and not finite:
             # Each block is finite, but e.g. S(1e12, 1) a few times overflows: nothing to draw.
-            raise NotationError(
+            raise NotationError.build(
                 1,
                 "the product of these blocks overflows (an entry becomes infinite); "
                 "use smaller values",
             )
         return stack
 
-    def set_stack(self, stack: Stack, label: str = "Edit stack", merge_key=None) -> None:
+    def set_stack(self, stack: Stack, label: str | None = None, merge_key=None) -> None:
         stack = self.check_stack(stack)
+        label = label or tr_ctx("undo", "Edit stack")
         self._push(self._set_stack, self.stack, stack, label, merge_key)
 
     def set_stack_text(self, text: str, merge_key=None) -> None:
         """Parse and apply; a NotationError leaves the stack as it was."""
         stack = parse_stack(text, dim=self.dim, angle_unit=self.settings.angle_unit)
-        self.set_stack(stack, "Edit stack text", merge_key)
+        self.set_stack(stack, tr_ctx("undo", "Edit stack text"), merge_key)
 
     def add_block(self, block: Block, index: int | None = None) -> None:
         self.insert_blocks(len(self.stack.blocks) if index is None else index, [block])
@@ -359,7 +314,9 @@ class Workbench:
         stack = self.stack
         for offset, block in enumerate(blocks):
             stack = stack_insert(stack, index + offset, block)
-        label = label or _blocks_label("Add {kind}", "Add {n} blocks", blocks)
+        label = label or _blocks_label(
+            blocks, NC_("undo", "Add {kind}"), NC_("undo", "Add {n} blocks")
+        )
         self.set_stack(stack, label)
 
     def remove_blocks(self, indices) -> None:
@@ -367,15 +324,20 @@ class Workbench:
         if not indices:
             return
         label = _blocks_label(
-            "Delete {kind}", "Delete {n} blocks", [self.stack.blocks[i] for i in indices]
+            [self.stack.blocks[i] for i in indices],
+            NC_("undo", "Delete {kind}"),
+            NC_("undo", "Delete {n} blocks"),
         )
         self.set_stack(stack_remove(self.stack, indices), label)
 
     def move_block(self, src: int, dst: int) -> None:
         if src == dst or not 0 <= src < len(self.stack.blocks):
             return
-        template = "Move {kind} up" if dst < src else "Move {kind} down"
-        label = tr(template, kind=kind_title(self.stack.blocks[src]))
+        label = tr_ctx(
+            "undo",
+            "Move {kind} up" if dst < src else "Move {kind} down",
+            kind=kind_title(self.stack.blocks[src]),
+        )
         self.set_stack(stack_move(self.stack, src, dst), label)
 
     def move_blocks(self, indices, dst: int) -> list[int]:
@@ -393,11 +355,11 @@ class Workbench:
         dst = max(0, min(dst, len(rest)))
         rest[dst:dst] = moved
         if dst < rows[0]:
-            label = tr("Move {n} blocks up", n=len(rows))
+            label = tr_ctx("undo", "Move {n} blocks up", n=len(rows))
         elif dst > rows[0]:
-            label = tr("Move {n} blocks down", n=len(rows))
+            label = tr_ctx("undo", "Move {n} blocks down", n=len(rows))
         else:
-            label = tr("Move {n} blocks", n=len(rows))
+            label = tr_ctx("undo", "Move {n} blocks", n=len(rows))
         self.set_stack(dataclasses.replace(self.stack, blocks=tuple(rest)), label)
         return list(range(dst, dst + len(moved)))
 
@@ -412,7 +374,9 @@ class Workbench:
             return []
         copies = [blocks[r] for r in rows]
         at = rows[-1] + 1
-        label = _blocks_label("Duplicate {kind}", "Duplicate {n} blocks", copies)
+        label = _blocks_label(
+            copies, NC_("undo", "Duplicate {kind}"), NC_("undo", "Duplicate {n} blocks")
+        )
         self.insert_blocks(at, copies, label)
         return list(range(at, at + len(copies)))
 
@@ -427,11 +391,11 @@ class Workbench:
         for r in rows:
             blocks[r] = dataclasses.replace(blocks[r], enabled=enabled)
         one, many = (
-            ("Enable {kind}", "Enable {n} blocks")
+            (NC_("undo", "Enable {kind}"), NC_("undo", "Enable {n} blocks"))
             if enabled
-            else ("Disable {kind}", "Disable {n} blocks")
+            else (NC_("undo", "Disable {kind}"), NC_("undo", "Disable {n} blocks"))
         )
-        label = _blocks_label(one, many, [self.stack.blocks[r] for r in rows])
+        label = _blocks_label([self.stack.blocks[r] for r in rows], one, many)
         self.set_stack(dataclasses.replace(self.stack, blocks=tuple(blocks)), label)
 
     def toggle_blocks(self, indices) -> None:
@@ -452,13 +416,15 @@ class Workbench:
             blocks[r] = dataclasses.replace(blocks[r], inverted=not blocks[r].inverted)
             blocks[r].matrix  # noqa: B018 - a singular block refuses inversion here, before the change
         label = _blocks_label(
-            "Invert {kind}", "Invert {n} blocks", [self.stack.blocks[r] for r in rows]
+            [self.stack.blocks[r] for r in rows],
+            NC_("undo", "Invert {kind}"),
+            NC_("undo", "Invert {n} blocks"),
         )
         self.set_stack(dataclasses.replace(self.stack, blocks=tuple(blocks)), label)
 
     def set_block(self, index: int, block: Block, merge_key=None) -> None:
         """Replace block ``index`` (a parameter edit); a drag passes a merge_key."""
-        label = tr("Change {kind}", kind=kind_title(block))
+        label = tr_ctx("undo", "Change {kind}", kind=kind_title(block))
         self.set_stack(stack_replace(self.stack, index, block), label, merge_key)
 
     def set_block_param(self, index: int, param: int, text: str, merge_key=None) -> Block:
@@ -478,7 +444,10 @@ class Workbench:
             return False
         blocks = list(self.stack.blocks)
         blocks[index : index + 1] = parts
-        self.set_stack(dataclasses.replace(self.stack, blocks=tuple(blocks)), "Expand rotation")
+        self.set_stack(
+            dataclasses.replace(self.stack, blocks=tuple(blocks)),
+            tr_ctx("undo", "Expand rotation"),
+        )
         return True
 
     def collapse_start(self, index: int) -> int | None:
@@ -504,19 +473,22 @@ class Workbench:
             if merged is not None:
                 blocks[start : start + size] = [merged]
                 self.set_stack(
-                    dataclasses.replace(self.stack, blocks=tuple(blocks)), "Collapse rotation"
+                    dataclasses.replace(self.stack, blocks=tuple(blocks)),
+                    tr_ctx("undo", "Collapse rotation"),
                 )
                 return True
         return False
 
-    def set_shape_name(self, name: str, label: str = "Change shape") -> None:
+    def set_shape_name(self, name: str, label: str | None = None) -> None:
+        label = label or tr_ctx("undo", "Change shape")
         self._push(self._set_shape, self.shape, shape_from_name(name, self.dim), label)
 
-    def set_vertices(self, vertices, label: str = "Edit vertices", merge_key=None) -> None:
+    def set_vertices(self, vertices, label: str | None = None, merge_key=None) -> None:
         verts = tuple(tuple(float(c) for c in v) for v in vertices)
         if not verts or not all(len(v) == self.dim and _finite(*v) for v in verts):
             raise ValueError(f"every vertex needs {self.dim} finite coordinates")
         name = self.shape.name if verts == self.shape.vertices else None
+        label = label or tr_ctx("undo", "Edit vertices")
         self._push(self._set_shape, self.shape, Shape(name, verts), label, merge_key)
 
     def move_vertex(self, index: int, *coords: float, merge_key=None) -> None:
@@ -524,7 +496,8 @@ class Workbench:
             raise ValueError(f"a vertex needs {self.dim} finite coordinates")
         verts = list(self.shape.vertices)
         verts[index] = tuple(float(c) for c in coords)
-        self.set_vertices(verts, tr("Move vertex {name}", name=vertex_name(index)), merge_key)
+        label = tr_ctx("undo", "Move vertex {name}", name=vertex_name(index))
+        self.set_vertices(verts, label, merge_key)
 
     def add_point(self, *coords: float, vector: bool = False) -> None:
         if len(coords) != self.dim or not _finite(*coords):
@@ -534,7 +507,7 @@ class Workbench:
             self._set_points,
             self.points,
             (*self.points, p),
-            "Add vector" if vector else "Add point",
+            tr_ctx("undo", "Add vector" if vector else "Add point"),
         )
 
     def remove_point(self, index: int) -> None:
@@ -544,10 +517,11 @@ class Workbench:
             self._set_points,
             self.points,
             tuple(pts),
-            "Delete vector" if p.is_vector else "Delete point",
+            tr_ctx("undo", "Delete vector" if p.is_vector else "Delete point"),
         )
 
-    def set_points(self, points, label: str = "Edit points") -> None:
+    def set_points(self, points, label: str | None = None) -> None:
+        label = label or tr_ctx("undo", "Edit points")
         self._push(self._set_points, self.points, tuple(points), label)
 
     def update_settings(self, **changes) -> None:
@@ -574,13 +548,14 @@ class Workbench:
             "step": self.step,
         }
 
-    def load_dict(self, data: dict, *, undoable: bool = True, label: str = "Open file") -> None:
+    def load_dict(self, data: dict, *, undoable: bool = True, label: str | None = None) -> None:
         """Load a file section; everything is validated before anything changes (ValueError
         whose message names the key)."""
         stack, shape, points, step = self._read_dict(data)
         new = (stack, shape, points)
         if undoable:
             # One intent, one undo step: Undo after Open brings back all of the previous work.
+            label = label or tr_ctx("undo", "Open file")
             self._push(self._set_document, (self.stack, self.shape, self.points), new, label)
         else:
             self._set_document(new)
@@ -645,9 +620,10 @@ class Workbench:
             self._set_document, (self.stack, self.shape, self.points), (stack, shape, points), label
         )
 
-    def reset(self, label: str = "New document") -> None:
+    def reset(self, label: str | None = None) -> None:
         """A fresh document (File → New) as one undo step; view settings stay."""
         fresh = Workbench(self.dim)
+        label = label or tr_ctx("undo", "New document")
         self._push(
             self._set_document,
             (self.stack, self.shape, self.points),

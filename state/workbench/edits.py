@@ -46,8 +46,12 @@ def stack_replace(stack: Stack, index: int, block: Block) -> Stack:
 
 def _check_dim(stack: Stack, block: Block) -> None:
     if stack.blocks and block.dim != stack.dim:
-        raise NotationError(
-            1, f"{block.kind} is a {block.dim}D block but the stack is {stack.dim}D"
+        raise NotationError.build(
+            1,
+            "{block} is a {dim}D block but the stack is {stack_dim}D",
+            block=block.kind,
+            dim=block.dim,
+            stack_dim=stack.dim,
         )
 
 

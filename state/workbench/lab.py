@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-from state import i18n
+from state.i18n import N_
 from state.labs import LabInfo
 from state.notation import NotationError
 from state.workbench.document import Workbench
 from state.workbench.lesson import PANELS, WorkbenchLessonKind
-
-i18n.register({"2D workbench": "2D pracoviště", "3D workbench": "3D pracoviště"})
 
 
 def _apply_stack(document: Workbench, args) -> None:
@@ -41,4 +39,4 @@ def _workbench(lab_id: str, title: str, dim: int) -> LabInfo:
     )
 
 
-LABS = (_workbench("workbench2d", "2D workbench", 2),)
+LABS = (_workbench("workbench2d", N_("2D workbench"), 2),)

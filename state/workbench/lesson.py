@@ -17,11 +17,13 @@ from typing import Any
 
 import numpy as np
 
+from state.i18n import tr_ctx
 from state.lessons.kinds import LessonKind
 from state.lessons.model import (
     CheckResult,
     LocalizedText,
     Step,
+    translated,
 )
 from state.lessons.reader import Invalid, Reader, type_name, unknown_value
 from state.notation import NotationError, Stack, goal_kinds, parse_stack
@@ -191,7 +193,7 @@ class WorkbenchLessonKind(LessonKind):
         points = tuple(ExtraPoint.at(p.at, False, p.name) for p in state.points) + tuple(
             ExtraPoint.at(v.dir, True, v.name) for v in state.vectors
         )
-        wb.replace_content(state.stack, shape, points, label or "Open lesson step")
+        wb.replace_content(state.stack, shape, points, label or tr_ctx("undo", "Open lesson step"))
         wb.set_step(None)
         if label is None:
             wb.undo_stack.clear()
@@ -226,10 +228,7 @@ class WorkbenchLessonKind(LessonKind):
         start = step.state.vertex_array()
         if now.shape == start.shape and np.allclose(now, start):
             return None
-        return LocalizedText(
-            "Kontrola používá původní tvar kroku; tlačítko Obnovit krok ho vrátí.",
-            "The check uses the step's original shape; Reset step brings it back.",
-        )
+        return translated("The check uses the step's original shape; Reset step brings it back.")
 
 
 def _state(index: int, raw, dim: int, r: Reader, panel_names) -> StepState:

@@ -4,7 +4,7 @@ Vertices are cartesian, (x, y) or (x, y, z); the views label them A, B, C, ... i
 shape's faces and edges for drawing come from ``transforms.meshes`` by the shape's name; its
 vertices here are the points the mathematics (and a lesson's goal) speaks of.
 The two triangles are the lecture's worked examples (erratum 5: the slides
-call them "čtverec ABC", but ABC is a triangle).
+call ABC a square, but it is a triangle).
 """
 
 from __future__ import annotations
@@ -13,29 +13,30 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from state import i18n
 from state.formatting import vertex_name  # noqa: F401 - where the views look for it
+from state.i18n import N_
 
 
 @dataclass(frozen=True)
 class Shape:
     name: str
     title_en: str
-    title_cs: str
     vertices: np.ndarray = field(compare=False)
     closed: bool = True
 
     def title(self, lang: str) -> str:
-        return self.title_cs if lang == "cs" else self.title_en
+        return i18n.tr_lang(lang, self.title_en)
 
     @property
     def dim(self) -> int:
         return int(self.vertices.shape[1])
 
 
-def _shape(name, en, cs, pts, closed=True):
+def _shape(name, en, pts, closed=True):
     arr = np.array(pts, dtype=float)
     arr.setflags(write=False)
-    return Shape(name, en, cs, arr, closed)
+    return Shape(name, en, arr, closed)
 
 
 SHAPES: dict[str, Shape] = {
@@ -43,22 +44,19 @@ SHAPES: dict[str, Shape] = {
     for s in (
         _shape(
             "triangle",
-            "Triangle A(2,2) B(4,2) C(2,3)",
-            "Trojúhelník A(2,2) B(4,2) C(2,3)",
+            N_("Triangle A(2,2) B(4,2) C(2,3)"),
             [(2, 2), (4, 2), (2, 3)],
         ),
         _shape(
             "triangle_shear",
-            "Triangle A(0,0) B(2,0) C(0,2)",
-            "Trojúhelník A(0,0) B(2,0) C(0,2)",
+            N_("Triangle A(0,0) B(2,0) C(0,2)"),
             [(0, 0), (2, 0), (0, 2)],
         ),
-        _shape("square", "Unit square", "Jednotkový čtverec", [(0, 0), (1, 0), (1, 1), (0, 1)]),
+        _shape("square", N_("Unit square"), [(0, 0), (1, 0), (1, 1), (0, 1)]),
         # An F has no symmetry, so every mirror image and rotation of it is distinguishable.
         _shape(
             "letter_f",
-            "Letter F",
-            "Písmeno F",
+            N_("Letter F"),
             [
                 (0, 0),
                 (0.5, 0),
@@ -74,8 +72,7 @@ SHAPES: dict[str, Shape] = {
         ),
         _shape(
             "house",
-            "House",
-            "Domeček",
+            N_("House"),
             [(0, 0), (2, 0), (2, 1.5), (1, 2.5), (0, 1.5)],
         ),
     )
@@ -86,8 +83,7 @@ SHAPES_3D: dict[str, Shape] = {
     for s in (
         _shape(
             "cube",
-            "Unit cube",
-            "Jednotková krychle",
+            N_("Unit cube"),
             [(x, y, z) for z in (0, 1) for y in (0, 1) for x in (0, 1)],
         ),
     )

@@ -1,20 +1,34 @@
-"""Czech for transforms.analysis's reasons, fed with real analyze() output."""
+"""Czech for transforms.analysis's reasons, fed with real analyze() output.
+
+transforms/ words its reasons as ``transforms.errors.Reason`` (an English template with
+fields, nested); state.i18n.localize puts them into Czech with the catalogue.
+"""
 
 from __future__ import annotations
 
 import math
+import pickle
 import re
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from state import analysis_i18n, i18n, notation
-from state.analysis_i18n import translate, translate_label
+from state import analysis_i18n, i18n
 from state.notation import NotationError, parse_stack
 from state.workbench import Workbench
 from transforms import analysis
 from transforms.analysis import analyze
-from transforms.errors import SingularMatrixError
+from transforms.errors import Reason, SingularMatrixError
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def translate(reason) -> str:
+    return i18n.localize(reason, "cs")
+
 
 # Words of analysis.py's English sentences; none may be left in the Czech.
 ENGLISH = {
@@ -222,21 +236,30 @@ def test_projective_wording():
     [
         "",
         "something transforms/ will say one day",
-        # A known frame around an unknown part: all English, never half translated.
+        # Plain text (not a Reason) is not parsed: it comes back whole, never half translated.
         "det = 0: a brand new cause, so the plane collapses onto a line",
-        "det = 0: the scale factor sx is 0, so the plane folds into a line",
-        "det = 0: the rows are dependent (row 1 is row 0), so the plane collapses onto a line",
-        "det = 0: every entry is 0, so the plane collapses onto a line; and more",
+        "det = 0: the scale factor sx is 0, so the plane collapses onto a line",
     ],
 )
-def test_unknown_text_stays_english(text):
+def test_plain_text_stays_as_it_is(text):
     assert translate(text) == text
 
 
-def test_full_stop_and_spaces_are_kept():
-    reason = "det = 0: the scale factor sx is 0, so the plane collapses onto a line"
-    assert translate(f" {reason}. ") == (
-        " det = 0: faktor měřítka sx je 0, takže se rovina zploští do přímky. "
+def test_a_reason_is_its_english_sentence():
+    a = analyze(parse_stack("S(0, 1)").matrix)
+    reason = a.inverse_reason
+    assert isinstance(reason, Reason) and isinstance(reason, str)
+    assert reason == "det = 0: the scale factor sx is 0, so the plane collapses onto a line"
+    assert reason.template == "det = 0: {cause}, so {collapse}"
+    assert reason.fields["cause"].template == "the scale factor {name} is 0"
+    back = pickle.loads(pickle.dumps(reason))
+    assert back == reason and translate(back) == translate(reason)
+    # The analysis panel's sentence: Czech, with the full stop.
+    from widgets.common.analysis_panel import _sentence
+
+    i18n.set_language("cs")
+    assert _sentence(reason) == (
+        "det = 0: faktor měřítka sx je 0, takže se rovina zploští do přímky."
     )
 
 
@@ -244,12 +267,11 @@ def test_rotation_label():
     d = analysis.decompose3d(parse_stack("Rz(90deg)", dim=3).matrix)
     label = d.factors()[1][0]
     assert label == "R(90° about (0, 0, 1))"
-    assert translate_label(label) == "R(90° kolem (0, 0, 1))"
-    assert translate_label("T(1, 2, 3)") == "T(1, 2, 3)"
+    assert translate(label) == "R(90° kolem (0, 0, 1))"
+    assert translate("T(1, 2, 3)") == "T(1, 2, 3)"
 
 
 def test_notation_errors_use_it():
-    assert translate in notation._reason_translators
     with pytest.raises(NotationError) as info:
         parse_stack("M(1, 2, 3, 2, 4, 6)^-1")
     e = info.value
@@ -261,9 +283,34 @@ def test_notation_errors_use_it():
     )
 
 
-def test_the_module_is_free_of_qt():
-    source = open(analysis_i18n.__file__, encoding="utf-8").read()
-    assert "PySide6" not in source and "from transforms" not in source
+def test_the_czech_does_not_depend_on_what_was_imported():
+    # Before the catalogue, a notation error said its reason in English until a widget
+    # module had been imported; the command line and a bare state/ import get the Czech now.
+    code = (
+        "from state import i18n\n"
+        "from state.notation import NotationError, parse_stack\n"
+        "i18n.set_language('cs')\n"
+        "try:\n"
+        "    parse_stack('M(1, 2, 3, 2, 4, 6)^-1')\n"
+        "except NotationError as e:\n"
+        "    print(e)\n"
+        "import sys\n"
+        "print(sorted(m for m in sys.modules if m.startswith(('widgets', 'PySide6'))))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
+    ).stdout.splitlines()
+    assert out == [
+        "sloupec 1: M(1, 2, 3, 2, 4, 6) nemá inverzi: det = 0: řádky jsou navzájem svými "
+        "násobky (řádek 1 = 2·řádek 0), takže se rovina zploští do přímky",
+        "[]",
+    ]
+
+
+def test_the_deprecated_module_still_translates():
+    a = analyze(parse_stack("S(0, 1)").matrix)
+    assert analysis_i18n.translate(a.inverse_reason) == translate(a.inverse_reason)
+    assert analysis_i18n.translate_label("T(1, 2)") == "T(1, 2)"
 
 
 # ---- in the panel ------------------------------------------------------------------------------

@@ -43,7 +43,8 @@ def test_kind_spec_fields(kind):
     spec = KINDS[kind]
     assert isinstance(spec, KindSpec)
     assert spec.kind == kind
-    assert spec.title_en and spec.title_cs and spec.formula
+    assert spec.title_en and spec.formula
+    assert spec.title("cs") and spec.title("cs") != spec.title_en  # the catalogue has it
     assert set(spec.dims) == set(spec.arities) == set(spec.formulas) == set(spec.examples)
     for dim in spec.dims:
         for sig in spec.arities[dim]:
@@ -62,7 +63,7 @@ def test_kind_spec_details():
     assert KINDS["M"].counts(2) == (6,) and KINDS["M"].counts(3) == (12,)
     assert KINDS["E"].angle_params == {"a", "b", "c"}
     assert KINDS["R"].angle_params == {"a"} and KINDS["T"].angle_params == frozenset()
-    assert KINDS["T"].title_cs == "Posunutí"
+    assert KINDS["T"].title("cs") == "Posunutí"
     assert "dx" in KINDS["T"].formulas[2] and "⎡" in KINDS["T"].formulas[2]
     assert KINDS["Sh"].dims == (2,) and KINDS["Q"].dims == (3,)
 

@@ -6,6 +6,7 @@ Also the decimal-comma hint: "Sh(1,5, 0)" is a Czech 1.5, and the error says so.
 from __future__ import annotations
 
 import ast
+import functools
 import math
 import pickle
 import re
@@ -23,9 +24,17 @@ from state.notation import (
     parse_stack,
 )
 from state.workbench import Workbench
+from tools.translations import read_catalogue
+from transforms.errors import Reason
 
 # Every module of the package: the parser's, the blocks' and each kind's own messages.
 NOTATION_SOURCES = sorted(Path(notation.__file__).parent.glob("*.py"))
+
+
+@functools.cache
+def catalogue_ids() -> frozenset[str]:
+    """The English texts the Czech catalogue has (a plural entry by its singular)."""
+    return frozenset(m.id if isinstance(m.id, str) else m.id[0] for m in read_catalogue() if m.id)
 
 
 @pytest.fixture
@@ -222,11 +231,10 @@ def test_every_message_has_czech(czech):
         text = str(e)
         assert text.startswith(f"sloupec {e.column}: "), text
         assert e.localized("en") == f"column {e.column}: {e.message}"
-        missing.update(t for t in templates(e.text) if t not in notation._CS)
+        missing.update(t for t in templates(e.text) if t not in catalogue_ids())
         words = english_words(text)
-        # A singular M's reason comes from transforms and is translated by widgets/ (tested
-        # in tests/widgets/test_analysis_i18n.py); here only the notation's own words count.
-        if words and "det = 0" not in text:
+        # A singular M's reason comes from transforms/: it is worded by the catalogue too.
+        if words:
             leftovers[text] = words
     assert not missing
     assert not leftovers
@@ -265,16 +273,21 @@ def test_every_template_in_the_source_is_registered():
             if isinstance(value, str):
                 found.add(value)
     assert len(found) > 60  # not vacuous
-    assert sorted(found - set(notation._CS)) == []
+    assert sorted(found - catalogue_ids()) == []
 
 
-def test_czech_templates_use_only_known_fields():
-    # A Czech template may leave an English-only field out ({noun}) and use a Czech-only one
-    # ({noun_cs}); it must not name a field the English side never passes.
+def test_czech_templates_use_the_english_fields():
     names = re.compile(r"\{(\w+)\}")
-    extra = {"noun_cs", "numbers_cs"}
-    for en, cs in notation._CS.items():
-        assert set(names.findall(cs)) <= set(names.findall(en)) | extra, en
+    checked = 0
+    for msg in read_catalogue():
+        if not msg.id or not any(str(p).startswith("state/notation/") for p, _ in msg.locations):
+            continue
+        english = msg.id if isinstance(msg.id, str) else msg.id[1]
+        forms = [msg.string] if isinstance(msg.string, str) else list(msg.string)
+        for cs in forms:
+            assert set(names.findall(cs)) == set(names.findall(english)), english
+        checked += 1
+    assert checked > 60
 
 
 def test_registered_with_i18n(czech):
@@ -285,7 +298,9 @@ def test_plain_messages_of_other_modules_still_work(czech):
     e = NotationError(3, "some other module's words")
     assert (e.message, e.template, e.fields) == ("some other module's words", e.message, {})
     assert str(e) == "sloupec 3: some other module's words"
-    i18n.register({"{kind} is busy": "{kind} je zaneprázdněn"})
+    # A module that still registers its Czech (deprecated) is still shown in Czech.
+    with pytest.warns(DeprecationWarning):
+        i18n.register({"{kind} is busy": "{kind} je zaneprázdněn"})
     e = NotationError.build(2, "{kind} is busy", kind="T")
     assert (e.message, str(e)) == ("T is busy", "sloupec 2: T je zaneprázdněn")
 
@@ -304,12 +319,11 @@ def test_block_errors_keep_their_template_when_the_parser_repoints_them(czech):
     assert str(e) == "sloupec 18: osa otočení je nulový vektor (0, 0, 0); zadejte směr"
 
 
-def test_reasons_from_transforms_use_the_registered_translator(czech, monkeypatch):
-    monkeypatch.setattr(notation.messages, "_reason_translators", [])
+def test_reasons_from_transforms_are_worded_by_the_catalogue(czech):
     e = error_of(parse_stack, "M(1, 2, 3, 2, 4, 6)^-1")
-    assert str(e).startswith("sloupec 1: M(1, 2, 3, 2, 4, 6) nemá inverzi: det = 0: the rows")
-    notation.register_reason_translator(lambda text: "«" + text[:7] + "»")
-    assert str(e) == "sloupec 1: M(1, 2, 3, 2, 4, 6) nemá inverzi: «det = 0»"
+    reason = e.fields["reason"]
+    assert isinstance(reason, Reason) and reason.template == "det = 0: {cause}, so {collapse}"
+    assert str(e).startswith("sloupec 1: M(1, 2, 3, 2, 4, 6) nemá inverzi: det = 0: řádky")
     assert e.message.startswith("M(1, 2, 3, 2, 4, 6) has no inverse: det = 0: the rows")
 
 

@@ -70,7 +70,10 @@ SQUEEZE = KindSpec(
 
 @pytest.fixture
 def squeeze():
-    register_kind(SQUEEZE)
+    # Its Czech comes inline, as kinds written before the catalogue had it (deprecated, but
+    # still shown).
+    with pytest.warns(DeprecationWarning, match="catalogue"):
+        register_kind(SQUEEZE)
     try:
         yield SQUEEZE
     finally:
@@ -108,7 +111,8 @@ def test_a_new_kind_brings_its_checks_and_their_czech(squeeze, czech):
     e = pytest.raises(NotationError, parse_stack, "T(1, 2) Sq(2 - 2)").value
     assert (e.column, e.message) == (12, "Sq(2 - 2) squeezes by 0; give a nonzero k")
     assert str(e) == "sloupec 12: Sq(2 - 2) stlačuje nulou; zadejte nenulové k"
-    assert notation._CS["{block} squeezes by 0; give a nonzero k"].startswith("{block} stlačuje")
+    czech = i18n.tr_lang("cs", "{block} squeezes by 0; give a nonzero k")
+    assert czech.startswith("{block} stlačuje")
     # the generic messages know it too
     e = pytest.raises(NotationError, parse_stack, "Sq(1, 2)").value
     assert e.message == "Sq takes 1 number (2D only), got 2"
@@ -153,7 +157,8 @@ def test_register_kind_refuses_an_inconsistent_entry(change, problem):
 @pytest.mark.parametrize("kind", sorted(KINDS))
 def test_every_builtin_spec_has_its_behaviour(kind):
     spec = KINDS[kind]
-    assert spec.noun_en.startswith("the ") and spec.noun_cs and spec.latex
+    assert spec.noun_en.startswith("the ") and spec.latex
+    assert spec.noun("cs") and spec.noun("cs") != spec.noun_en  # the catalogue has it
     assert callable(spec.forward)
     assert not (spec.inverse is not None and spec.inverse_values is not None)
     for dim in spec.dims:
@@ -220,17 +225,17 @@ def test_goal_kinds():
 def test_kind_title():
     rp = parse_block("R(90deg, 3, 2)")
     assert kind_title(rp, "en") == "Rotate about point"
-    assert kind_title(rp, "cs") == "Rotace kolem bodu"
+    assert kind_title(rp, "cs") == "Otočení kolem bodu"
     assert kind_title(parse_block("R(60deg, 1, 1, 0, 2, 0, 0)"), "en") == "Rotate about point"
     assert kind_title(parse_block("R(30deg)"), "en") == "Rotate"
     assert kind_title(parse_block("T(1, 2)"), "cs") == "Posunutí"
-    assert kind_title("Rp", "cs") == "Rotace kolem bodu"
+    assert kind_title("Rp", "cs") == "Otočení kolem bodu"
     assert kind_title("Rx", "en") == "Rotate about X"
     assert kind_title("Nope", "en") == "Nope"
     assert kind_title(rp) == "Rotate about point"
     i18n.set_language("cs")
     try:
-        assert kind_title(rp) == "Rotace kolem bodu"
+        assert kind_title(rp) == "Otočení kolem bodu"
     finally:
         i18n.set_language("en")
 

@@ -14,6 +14,7 @@ from state import i18n
 from state.formatting import format_number
 from state.notation import parse_stack
 from state.workbench import Workbench
+from tools import translations
 from transforms.analysis import analyze
 from widgets import style
 from widgets.common.analysis_panel import QtAnalysisPanel
@@ -305,22 +306,14 @@ def test_every_shown_string_has_a_czech_translation():
     found = set()
     tree = ast.parse(Path(analysis_panel.__file__).read_text(encoding="utf-8"))
     for node in ast.walk(tree):
-        if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "tr" and node.args:
+        # tr("...") and the sentences marked N_("...") that tr() sees later (from a dict).
+        if isinstance(node, ast.Call) and getattr(node.func, "id", None) in ("tr", "N_"):
             arg = node.args[0]
             options = [arg.body, arg.orelse] if isinstance(arg, ast.IfExp) else [arg]
             found |= {o.value for o in options if isinstance(o, ast.Constant)}
-        # Sentences a method picks from a dict before tr() sees them (not the module-level
-        # catalogue handed to register, whose values are the Czech side).
-        if isinstance(node, ast.FunctionDef):
-            for inner in ast.walk(node):
-                if isinstance(inner, ast.Dict):
-                    found |= {
-                        v.value
-                        for v in inner.values
-                        if isinstance(v, ast.Constant) and isinstance(v.value, str)
-                    }
     words = ["linear", "affine", "projective", "rigid", "similarity", "general", "degenerate"]
     found |= set(words) | {"orientation preserving", "orientation reversing"}
     assert len(found) > 30
-    missing = sorted(s for s in found if s not in i18n._catalog)
+    catalogue = translations.czech()
+    missing = sorted(s for s in found if not catalogue.get((None, s)))
     assert missing == []

@@ -16,6 +16,7 @@ from state import i18n
 from state.formatting import format_number
 from state.notation import parse_stack
 from state.workbench import Workbench
+from tools import translations
 from widgets import style
 from widgets.common.matrix_panel import FORMATS, QtMatrixPanel
 
@@ -435,9 +436,13 @@ def tr_literals(path):
 def test_every_shown_string_has_a_czech_translation():
     import widgets.common.matrix_panel as module
 
+    catalogue = translations.czech()
     strings = tr_literals(module.__file__)
-    strings |= set(module._FORMAT_TITLES.values())
     strings |= {text for _, text in module._FORMAT_ACTIONS.values()}
     assert len(strings) > 20
-    missing = sorted(s for s in strings if s not in i18n._catalog)
+    missing = sorted(s for s in strings if not catalogue.get((None, s)))
+    # The formats' names are of their own context: "Text" here is the copy format.
+    missing += sorted(
+        s for s in module._FORMAT_TITLES.values() if not catalogue.get(("copy format", s))
+    )
     assert missing == []

@@ -268,7 +268,7 @@ def test_czech_strings_are_registered_and_used(qtbot, czech):
     assert "Použije se shora dolů" in editor.header.text()
     assert editor.action("delete").text() == "Smazat"
     titles = [palette.item(i).text() for i in range(palette.count())]
-    assert "Posunutí" in titles and "Rotace kolem bodu" in titles and "Zkosení" in titles
+    assert "Posunutí" in titles and "Otočení kolem bodu" in titles and "Zkosení" in titles
     assert editor.text_field.accessibleName() == "Celý zásobník v notaci"
     assert i18n.tr(HEADER_EN) != HEADER_EN
 

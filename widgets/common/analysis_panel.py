@@ -23,9 +23,9 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state import analysis_i18n
+from state import i18n
 from state.formatting import format_number
-from state.i18n import language, register, tr
+from state.i18n import N_, tr
 from transforms.analysis import analyze
 from widgets import style
 from widgets.common.binding import subscribe
@@ -38,100 +38,6 @@ from widgets.common.matrix_panel import (
     product_items,
     transposed_label,
     typeset,
-)
-
-register(
-    {
-        "Analysis panel": "Panel rozboru",
-        "Analysis of M": "Rozbor matice M",
-        "Analysis of the partial product: {k} of {n} blocks applied": "Rozbor částečného "
-        "součinu: použito {k} z {n} bloků",
-        "Determinant": "Determinant",
-        "Inverse": "Inverze",
-        "Classification": "Klasifikace",
-        "Decomposition M = T·R·Sh·S": "Rozklad M = T·R·Sh·S",
-        "translate · rotate · shear · scale, applied right to left": "posunutí · otočení · "
-        "zkosení · změna měřítka, použité zprava doleva",
-        "Could not analyse this matrix: {error}": "Tuto matici nelze rozebrat: {error}",
-        "No inverse.": "Inverze neexistuje.",
-        "No decomposition.": "Rozklad neexistuje.",
-        # determinant meaning
-        "Areas are kept (|det| = 1).": "Obsahy se zachovávají (|det| = 1).",
-        "Volumes are kept (|det| = 1).": "Objemy se zachovávají (|det| = 1).",
-        "Areas are multiplied by |det| = {f}.": "Obsahy se násobí |det| = {f}.",
-        "Volumes are multiplied by |det| = {f}.": "Objemy se násobí |det| = {f}.",
-        "det > 0: the orientation is preserved (counter-clockwise stays counter-clockwise).": (
-            "det > 0: orientace se zachovává (proti směru hodinových ručiček zůstává proti směru)."
-        ),
-        "det > 0: the orientation is preserved (a right-handed frame stays right-handed).": (
-            "det > 0: orientace se zachovává (pravotočivá soustava zůstává pravotočivá)."
-        ),
-        "det < 0: the orientation is reversed, a mirror image (counter-clockwise becomes "
-        "clockwise).": "det < 0: orientace se obrací, vzniká zrcadlový obraz (proti směru "
-        "hodinových ručiček se mění na po směru).",
-        "det < 0: the orientation is reversed, a mirror image (right-handed becomes "
-        "left-handed).": "det < 0: orientace se obrací, vzniká zrcadlový obraz (pravotočivá "
-        "soustava se mění na levotočivou).",
-        "det = 0: the plane collapses onto a line or a point, so nothing can undo M.": "det = 0: "
-        "rovina se zhroutí do přímky nebo bodu, takže M nelze vrátit.",
-        "det = 0: space collapses onto a plane, a line or a point, so nothing can undo M.": (
-            "det = 0: prostor se zhroutí do roviny, přímky nebo bodu, takže M nelze vrátit."
-        ),
-        "M is projective: the area factor changes from point to point ({f} at the origin).": (
-            "M je projektivní: koeficient změny obsahu se mění bod od bodu (v počátku {f})."
-        ),
-        "M is projective: the volume factor changes from point to point ({f} at the origin).": (
-            "M je projektivní: koeficient změny objemu se mění bod od bodu (v počátku {f})."
-        ),
-        # classification
-        "linear": "lineární",
-        "affine": "afinní",
-        "projective": "projektivní",
-        "rigid": "shodnost",
-        "similarity": "podobnost",
-        "general": "obecná",
-        "orientation preserving": "zachovává orientaci",
-        "orientation reversing": "obrací orientaci",
-        "degenerate": "degenerovaná",
-        "area factor {f}": "koeficient obsahu {f}",
-        "volume factor {f}": "koeficient objemu {f}",
-        "Linear: the origin stays where it is.": "Lineární: počátek zůstává na místě.",
-        "Affine: lines stay lines and parallel lines stay parallel; the origin moves.": (
-            "Afinní: přímky zůstávají přímkami a rovnoběžky rovnoběžkami; počátek se posouvá."
-        ),
-        "Projective: the last row is not (0, 0, 1), so w changes and parallel lines may meet.": (
-            "Projektivní: poslední řádek není (0, 0, 1), takže se mění w a rovnoběžky se "
-            "mohou protínat."
-        ),
-        "Projective: the last row is not (0, 0, 0, 1), so w changes and parallel lines may "
-        "meet.": "Projektivní: poslední řádek není (0, 0, 0, 1), takže se mění w a rovnoběžky "
-        "se mohou protínat.",
-        "Rigid: lengths and angles are kept (rotations, translations, mirrors).": (
-            "Shodnost: délky i úhly se zachovávají (otočení, posunutí, zrcadlení)."
-        ),
-        "Similarity: angles are kept and every length is scaled by the same factor.": (
-            "Podobnost: úhly se zachovávají a všechny délky se násobí stejným koeficientem."
-        ),
-        "General: lengths and angles may change (a shear or an unequal scale).": (
-            "Obecná: délky i úhly se mohou měnit (zkosení nebo nestejná změna měřítka)."
-        ),
-        "Degenerate: M flattens the plane, so it has no inverse.": (
-            "Degenerovaná: M zploští rovinu, a proto nemá inverzi."
-        ),
-        "Degenerate: M flattens space, so it has no inverse.": (
-            "Degenerovaná: M zploští prostor, a proto nemá inverzi."
-        ),
-        # decomposition
-        "translation ({v})": "posunutí ({v})",
-        "rotation {deg}° = {rad} rad": "otočení {deg}° = {rad} rad",
-        "rotation {deg}° = {rad} rad about ({axis})": "otočení {deg}° = {rad} rad kolem ({axis})",
-        "shear {v}": "zkosení {v}",
-        "shear (xy, xz, yz) = ({v})": "zkosení (xy, xz, yz) = ({v})",
-        "scale ({v})": "měřítko ({v})",
-        "a negative scale factor carries the mirror": "záporný koeficient měřítka nese zrcadlení",
-        "Determinant of M and what it means": "Determinant M a jeho význam",
-        "The inverse matrix, or why there is none": "Inverzní matice, nebo proč neexistuje",
-    }
 )
 
 
@@ -384,12 +290,9 @@ class QtAnalysisPanel(QWidget):
 
         factor = _num(c.factor, settings) if math.isfinite(c.factor) else "∞"
         what = tr("volume factor {f}", f=factor) if three else tr("area factor {f}", f=factor)
-        orientation = (
-            tr("degenerate")
-            if c.orientation == "degenerate"
-            else tr("orientation " + c.orientation)
-        )
-        self._cls_summary.setText(" · ".join([tr(c.kind), tr(c.metric), orientation, what]))
+        orientation = tr(_ORIENTATIONS[c.orientation])
+        summary = [tr(_KINDS[c.kind]), tr(_METRICS[c.metric]), orientation, what]
+        self._cls_summary.setText(" · ".join(summary))
         self._cls_details.setText("\n".join(self._cls_detail_lines(c)))
 
         d = a.decomposition
@@ -431,14 +334,16 @@ class QtAnalysisPanel(QWidget):
         lines = []
         if c.kind == "projective":
             factor = _num(c.factor, settings) if math.isfinite(c.factor) else "∞"
-            text = (
-                "M is projective: the volume factor changes from point to point ({f} at the "
-                "origin)."
-                if three
-                else "M is projective: the area factor changes from point to point ({f} at the "
-                "origin)."
+            lines.append(
+                tr(
+                    "M is projective: the volume factor changes from point to point ({f} at the "
+                    "origin)."
+                    if three
+                    else "M is projective: the area factor changes from point to point ({f} at "
+                    "the origin).",
+                    f=factor,
+                )
             )
-            lines.append(tr(text, f=factor))
         elif c.orientation != "degenerate":
             factor = _num(c.factor, settings)
             if factor == _num(1.0, settings):
@@ -448,12 +353,14 @@ class QtAnalysisPanel(QWidget):
                     else tr("Areas are kept (|det| = 1).")
                 )
             else:
-                text = (
-                    "Volumes are multiplied by |det| = {f}."
-                    if three
-                    else "Areas are multiplied by |det| = {f}."
+                lines.append(
+                    tr(
+                        "Volumes are multiplied by |det| = {f}."
+                        if three
+                        else "Areas are multiplied by |det| = {f}.",
+                        f=factor,
+                    )
                 )
-                lines.append(tr(text, f=factor))
         if c.orientation == "preserving":
             lines.append(
                 tr(
@@ -495,11 +402,11 @@ class QtAnalysisPanel(QWidget):
     def _cls_detail_lines(c) -> list[str]:
         three = c.dim == 3
         kinds = {
-            "linear": "Linear: the origin stays where it is.",
-            "affine": (
+            "linear": N_("Linear: the origin stays where it is."),
+            "affine": N_(
                 "Affine: lines stay lines and parallel lines stay parallel; the origin moves."
             ),
-            "projective": (
+            "projective": N_(
                 "Projective: the last row is not (0, 0, 0, 1), so w changes and parallel lines "
                 "may meet."
                 if three
@@ -508,10 +415,11 @@ class QtAnalysisPanel(QWidget):
             ),
         }
         metrics = {
-            "rigid": "Rigid: lengths and angles are kept (rotations, translations, mirrors).",
-            "similarity": "Similarity: angles are kept and every length is scaled by the same "
-            "factor.",
-            "general": "General: lengths and angles may change (a shear or an unequal scale).",
+            "rigid": N_("Rigid: lengths and angles are kept (rotations, translations, mirrors)."),
+            "similarity": N_(
+                "Similarity: angles are kept and every length is scaled by the same factor."
+            ),
+            "general": N_("General: lengths and angles may change (a shear or an unequal scale)."),
         }
         lines = [tr(kinds[c.kind])]
         if c.orientation == "degenerate":
@@ -600,11 +508,20 @@ def _rotation_axis_angle(rotation: np.ndarray) -> tuple[np.ndarray, float]:
     return quaternion.to_axis_angle(quaternion.from_matrix(rotation))
 
 
-def _sentence(reason: str | None) -> str:
+def _sentence(reason) -> str:
+    """transforms' reason (a Reason: its words come from the catalogue) as a sentence."""
     if not reason:
         return ""
     # Not capitalised: the reasons start with "det = 0", which must stay lower case.
-    text = reason.strip()
-    if language() == "cs":
-        text = analysis_i18n.translate(text)
+    text = i18n.localize(reason).strip()
     return text if text.endswith(".") else text + "."
+
+
+# transforms.analysis.Classification's words, as the summary line shows them.
+_KINDS = {"linear": N_("linear"), "affine": N_("affine"), "projective": N_("projective")}
+_METRICS = {"rigid": N_("rigid"), "similarity": N_("similarity"), "general": N_("general")}
+_ORIENTATIONS = {
+    "preserving": N_("orientation preserving"),
+    "reversing": N_("orientation reversing"),
+    "degenerate": N_("degenerate"),
+}

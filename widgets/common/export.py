@@ -37,20 +37,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state import i18n
 from state.i18n import tr
 from widgets.common.vector_paint import render_vector
-
-i18n.register(
-    {
-        "Export screenshot": "Exportovat snímek",
-        "Images (*.png);;SVG drawings (*.svg);;PDF documents (*.pdf)": (
-            "Obrázky (*.png);;Kresby SVG (*.svg);;Dokumenty PDF (*.pdf)"
-        ),
-        "Exported {path}": "Exportováno {path}",
-        "Cannot export": "Nelze exportovat",
-    }
-)
 
 FORMATS = ("png", "svg", "pdf")
 

@@ -47,66 +47,23 @@ from PySide6.QtWidgets import (
 )
 
 from state.formatting import format_matrix, format_number
-from state.i18n import register, tr
+from state.i18n import N_, NC_, tr, tr_ctx
 from widgets import style
 from widgets.common.binding import subscribe
 
-register(
-    {
-        "Matrix panel": "Panel matic",
-        "Convention": "Konvence",
-        "Convention:": "Konvence:",
-        "Column vectors: P' = M·P": "Sloupcové vektory: P' = M·P",
-        "Row vectors: P' = P·Mᵀ": "Řádkové vektory: P' = P·Mᵀ",
-        "GLM and OpenGL use column vectors; DirectX and some textbooks use row vectors — "
-        "the same transformation, transposed.": "GLM a OpenGL používají sloupcové vektory; "
-        "DirectX a některé učebnice řádkové vektory — je to stejná transformace, "
-        "jen transponovaná.",
-        "Copy M as": "Kopírovat M jako",
-        "Copy the composed matrix M to the clipboard": "Zkopírovat složenou matici M do schránky",
-        "Text": "Text",
-        "LaTeX (bmatrix)": "LaTeX (bmatrix)",
-        "NumPy": "NumPy",
-        "GLM (C++)": "GLM (C++)",
-        "Copy M as text": "Kopírovat M jako text",
-        "Copy M as LaTeX (bmatrix)": "Kopírovat M jako LaTeX (bmatrix)",
-        "Copy M as NumPy code": "Kopírovat M jako kód NumPy",
-        "Copy M as GLM (C++) code": "Kopírovat M jako kód GLM (C++)",
-        "Copied {what} as {fmt}": "Matice {what} zkopírována jako {fmt}",
-        "NumPy and GLM code is always the column-vector M; text and LaTeX follow the shown "
-        "convention.": "Kód NumPy a GLM je vždy matice M pro sloupcové vektory; text a LaTeX "
-        "odpovídají zobrazené konvenci.",
-        "Show all factors": "Zobrazit všechny činitele",
-        "Draw every block's matrix instead of eliding the middle of a long product": "Vykreslit "
-        "matici každého bloku místo vynechání středu dlouhého součinu",
-        "{n} more": "dalších {n}",
-        "The stack is empty, so M is the identity matrix.": "Zásobník je prázdný, takže M je "
-        "jednotková matice.",
-        "Not in the product (disabled): {labels}": "Není v součinu (vypnuto): {labels}",
-        "Step-through: {k} of {n} blocks applied; dimmed factors are not applied yet.": (
-            "Krokování: použito {k} z {n} bloků; ztlumení činitelé ještě nejsou použiti."
-        ),
-        "Matrix product": "Součin matic",
-        "The blocks' matrices and their product M": "Matice bloků a jejich součin M",
-        "applied so far": "dosud použito",
-        "Choose how points are written: as columns (GLM, OpenGL) or as rows (DirectX)": "Zvolte, "
-        "jak se zapisují body: jako sloupce (GLM, OpenGL), nebo jako řádky (DirectX)",
-        "Change convention": "Změnit konvenci",
-    }
-)
-
 FORMATS = ("text", "latex", "numpy", "glm")
+# Msgids of the context "copy format": "Text" is one word here, whatever it is elsewhere.
 _FORMAT_TITLES = {
-    "text": "Text",
-    "latex": "LaTeX (bmatrix)",
-    "numpy": "NumPy",
-    "glm": "GLM (C++)",
+    "text": NC_("copy format", "Text"),
+    "latex": NC_("copy format", "LaTeX (bmatrix)"),
+    "numpy": NC_("copy format", "NumPy"),
+    "glm": NC_("copy format", "GLM (C++)"),
 }
 _FORMAT_ACTIONS = {
-    "text": ("copyAsText", "Copy M as text"),
-    "latex": ("copyAsLatex", "Copy M as LaTeX (bmatrix)"),
-    "numpy": ("copyAsNumpy", "Copy M as NumPy code"),
-    "glm": ("copyAsGlm", "Copy M as GLM (C++) code"),
+    "text": ("copyAsText", N_("Copy M as text")),
+    "latex": ("copyAsLatex", N_("Copy M as LaTeX (bmatrix)")),
+    "numpy": ("copyAsNumpy", N_("Copy M as NumPy code")),
+    "glm": ("copyAsGlm", N_("Copy M as GLM (C++) code")),
 }
 
 _SUBSCRIPTS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
@@ -538,7 +495,7 @@ class QtMatrixPanel(QWidget):
         self._copy_menu.setObjectName("copyMatrixMenu")
         for fmt in FORMATS:
             name, text = _FORMAT_ACTIONS[fmt]
-            action = QAction(tr(_FORMAT_TITLES[fmt]), self)
+            action = QAction(tr_ctx("copy format", _FORMAT_TITLES[fmt]), self)
             action.setObjectName(name)
             action.setToolTip(tr(text))
             action.setStatusTip(tr(text))
@@ -930,7 +887,8 @@ class QtMatrixPanel(QWidget):
         text = self.matrix_text(fmt)
         QGuiApplication.clipboard().setText(text)
         what = "Mᵀ" if fmt in ("text", "latex") and self._wb.settings.convention == "row" else "M"
-        self._status.setText(tr("Copied {what} as {fmt}", what=what, fmt=tr(_FORMAT_TITLES[fmt])))
+        title = tr_ctx("copy format", _FORMAT_TITLES[fmt])
+        self._status.setText(tr("Copied {what} as {fmt}", what=what, fmt=title))
         self._status_timer.start()
         self.copied.emit(fmt)
         return text

@@ -30,49 +30,14 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state import i18n
-from state.i18n import tr
+from state.i18n import N_, tr
 from widgets.common.binding import subscribe
 
 READING_TEXTS = {
-    "fixed": "The object moves in fixed axes (read M right to left)",
-    "moving": "The axes move with the object (read M left to right)",
+    "fixed": N_("The object moves in fixed axes (read M right to left)"),
+    "moving": N_("The axes move with the object (read M left to right)"),
 }
 
-i18n.register(
-    {
-        "Step-through": "Krokování",
-        "Step": "Krok",
-        "Play": "Přehrát",
-        "Pause": "Pozastavit",
-        "Play: animate each block in turn": "Přehrát: animovat bloky jeden po druhém",
-        "Speed": "Rychlost",
-        " s per block": " s na blok",
-        "Seconds each block takes when playing": "Kolik sekund trvá každý blok při přehrávání",
-        "Reading:": "Čtení:",
-        "Reading": "Čtení",
-        READING_TEXTS["fixed"]: "Objekt se pohybuje v pevných osách (M čteme zprava doleva)",
-        READING_TEXTS["moving"]: "Osy se pohybují s objektem (M čteme zleva doprava)",
-        "Both readings give the same M. Fixed axes: apply the rightmost block first. Moving "
-        "axes: apply the leftmost block first, each to the frame the previous ones left.": (
-            "Obě čtení dávají stejné M. Pevné osy: nejdřív se použije blok nejvíc vpravo. "
-            "Pohyblivé osy: nejdřív blok nejvíc vlevo, každý v soustavě, kterou zanechaly "
-            "předchozí."
-        ),
-        "Apply only the first k blocks (←/→ or [ and ], Home, End)": (
-            "Použít jen prvních k bloků (←/→ nebo [ a ], Home, End)"
-        ),
-        "Change speed": "Změna rychlosti",
-        "Change reading": "Změna čtení",
-        "no blocks yet: add one from the palette": "zatím žádné bloky: přidejte blok z palety",
-        "before block 1 of {n}: nothing applied (identity)": (
-            "před blokem 1 z {n}: nic nepoužito (identita)"
-        ),
-        "after block {k} of {n}: {label}": "po bloku {k} z {n}: {label}",
-        "block {k} of {n}: {label} — {percent} %": "blok {k} z {n}: {label} — {percent} %",
-        " (disabled)": " (vypnutý)",
-    }
-)
 
 FRAME_MS = 16  # about 60 Hz
 

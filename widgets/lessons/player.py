@@ -33,7 +33,7 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
-from state.i18n import tr
+from state.i18n import tr, tr_ctx
 from state.labs import lab_ids
 from state.lessons import (
     CheckResult,
@@ -50,66 +50,6 @@ from state.lessons.answers import answer_text
 from state.progress import Progress
 from widgets import style
 from widgets.common.binding import subscribe, unsubscribe
-
-i18n.register(
-    {
-        "Lesson outline": "Osnova lekcí",
-        "Lesson text": "Text lekce",
-        "Previous": "Předchozí",
-        "Next": "Další",
-        "Previous step (Alt+Left)": "Předchozí krok (Alt+←)",
-        "Next step (Alt+Right)": "Další krok (Alt+→)",
-        "Reset step": "Obnovit krok",
-        "Put the lab back as this step starts": "Vrátit laboratoř do stavu na začátku kroku",
-        "Show solution": "Zobrazit řešení",
-        "Put the solution on the stack (Undo takes it back); the step is marked as solution "
-        "shown, not as solved": "Vložit řešení do zásobníku (Zpět ho vrátí); krok se označí "
-        "jako „řešení zobrazeno“, ne jako vyřešený",
-        "Hint {k} of {n}": "Nápověda {k} z {n}",
-        "All {n} hints shown": "Zobrazeny všechny nápovědy ({n})",
-        "All hints shown": "Zobrazeny všechny nápovědy",
-        "Reveal the next hint": "Zobrazit další nápovědu",
-        "Hint {k}.": "Nápověda {k}.",
-        "Step {n}": "Krok {n}",
-        "Step {k} of {n}": "Krok {k} z {n}",
-        "Solved!": "Vyřešeno!",
-        "Solved with the shown solution. Reset the step to try it yourself.": (
-            "Vyřešeno zobrazeným řešením. Obnovte krok a zkuste to sami."
-        ),
-        "Solution: {stack}": "Řešení: {stack}",
-        "The check uses the step's original shape; Reset step brings it back.": (
-            "Kontrola počítá s původním tvarem kroku; Obnovit krok ho vrátí."
-        ),
-        "This step needs the {lab} lab, which this version does not have.": (
-            "Tento krok potřebuje laboratoř {lab}, kterou tato verze nemá."
-        ),
-        "Completed": "Hotovo",
-        "Solved": "Vyřešeno",
-        "Solution shown": "Řešení zobrazeno",
-        "{done} of {n} steps completed": "Hotovo {done} z {n} kroků",
-        "Could not load {file}": "Nelze načíst {file}",
-        "This lesson could not be loaded": "Tuto lekci nelze načíst",
-        "Choose a lesson in the outline above and a step to start.": (
-            "Vyberte lekci v osnově nahoře a začněte krokem."
-        ),
-        "Exercise solved: {title}": "Úloha vyřešena: {title}",
-        "Goal:": "Cíl:",
-        "Your answer": "Vaše odpověď",
-        "Check": "Zkontrolovat",
-        "Type {names} and press Enter.": "Napište {names} a stiskněte Enter.",
-        "Put the answer into the field (the step is marked as solution shown, not as "
-        "solved)": "Vložit odpověď do pole (krok se označí jako „řešení zobrazeno“, ne jako "
-        "vyřešený)",
-        "Answer: {answer}": "Odpověď: {answer}",
-        "You opened another document, so this exercise no longer checks the lab.": (
-            "Otevřeli jste jiný dokument, takže tato úloha laboratoř už nekontroluje."
-        ),
-        "Back to the step": "Zpět ke kroku",
-        "Put the step's state back into the lab (your document is offered for saving first)": (
-            "Vrátit do laboratoře stav kroku (váš dokument se nejprve nabídne k uložení)"
-        ),
-    }
-)
 
 DONE_MARK = "✓"
 SHOWN_MARK = "◐"  # half a mark: the student saw the solution, did not solve it
@@ -511,7 +451,7 @@ class QtLessonPlayer(QWidget):
             kind = lab.lesson_kind
             try:
                 value = kind.work_from_text(work, step)
-                kind.apply_work(lab.document, value, "Open lesson step")
+                kind.apply_work(lab.document, value, tr_ctx("undo", "Open lesson step"))
             except ValueError:
                 return  # an old work text the lab no longer accepts: keep the step's start
             lab.undo_stack.clear()
@@ -791,7 +731,8 @@ class QtLessonPlayer(QWidget):
             self.answer_edit.setText(answer_text(ex.answer, self.lang))
         else:
             # Undoable; the document's signal checks again.
-            self._lab.lesson_kind.apply_work(self._lab.document, ex.solution_work, "Show solution")
+            label = tr_ctx("undo", "Show solution")
+            self._lab.lesson_kind.apply_work(self._lab.document, ex.solution_work, label)
         self._refresh_exercise()
         self._update_marks(self.lesson)
         self._work_timer.start()
@@ -810,7 +751,7 @@ class QtLessonPlayer(QWidget):
         if self._lab is not None:
             self._applying = True
             try:
-                self._lab.apply_step(self.step, label="Reset step")
+                self._lab.apply_step(self.step, label=tr_ctx("undo", "Reset step"))
             finally:
                 self._applying = False
         self._credit_blocked = False

@@ -34,7 +34,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state.i18n import register, tr
+from state.i18n import tr
 from state.notation import NotationError, evaluate_expression
 from state.workbench import replace_param
 from widgets.stack.qt_stack_model import elide_literals, operation_message
@@ -55,29 +55,6 @@ TOO_LARGE = "too large to draw; use a value up to 1e12"
 _ANGLE_NAMES = {"a": "α", "alpha": "α", "angle": "α", "b": "β", "c": "γ"}
 
 _INVALID_CSS = f"QLineEdit {{ border: 2px solid {COLORS['error']}; border-radius: 3px; }}"
-
-register(
-    {
-        "Select a block in the stack to edit its parameters.": (
-            "Vyberte blok v zásobníku a upravte jeho parametry."
-        ),
-        "This block has no parameters.": "Tento blok nemá parametry.",
-        "Parameters": "Parametry",
-        "Parameter {name} of {block}": "Parametr {name} bloku {block}",
-        "Slider for {name} of {block} (one drag is one undo step)": (
-            "Posuvník pro {name} bloku {block} (jedno tažení je jeden krok zpět)"
-        ),
-        "sequence {seq}": "posloupnost {seq}",
-        "Accepts expressions: pi/4, 30deg, sqrt(2)/2.": "Přijímá výrazy: pi/4, 30deg, sqrt(2)/2.",
-        "Up/Down or the mouse wheel: ±{step}; with Shift ±{fine}; Page Up/Down: ±{coarse}.": (
-            "Šipky nahoru/dolů nebo kolečko myši: ±{step}; se Shiftem ±{fine}; "
-            "Page Up/Down: ±{coarse}."
-        ),
-        "Esc restores the value in force.": "Esc vrátí platnou hodnotu.",
-        "in force: {value}": "platí: {value}",
-        TOO_LARGE: "příliš velké na kreslení; zadejte hodnotu nejvýše 1e12",
-    }
-)
 
 
 def display_name(name: str, is_angle: bool) -> str:

@@ -13,7 +13,7 @@ from PySide6.QtCore import QEvent, QItemSelectionModel, QSize, Qt, Signal
 from PySide6.QtGui import QDrag, QPalette
 from PySide6.QtWidgets import QAbstractItemView, QListView, QListWidget, QListWidgetItem
 
-from state.i18n import register, tr
+from state.i18n import N_, tr
 from widgets.stack.icons import block_icon
 from widgets.stack.qt_stack_model import kind_formula, new_block_mime, operation_message
 from widgets.style import is_dark
@@ -22,10 +22,10 @@ from widgets.style import is_dark
 @dataclass(frozen=True)
 class PaletteEntry:
     key: str  # stable id, used in objectNames and tests
-    title: str  # English; translated with state.i18n.tr when the palette is built
+    title: str  # English (marked N_); translated with state.i18n.tr when the palette is built
     text: str  # the block it adds, in the stack notation
     icon: str  # a key of widgets.stack.icons.ICON_KEYS
-    note: str = ""  # one more line for the tooltip (English, translated)
+    note: str = ""  # one more line for the tooltip (English marked N_, or a formula)
     short: str = ""  # the list's label when the title is too long for a narrow column
 
     @property
@@ -38,98 +38,67 @@ class PaletteEntry:
 
 
 PALETTE_2D: tuple[PaletteEntry, ...] = (
-    PaletteEntry("translate", "Translate", "T(1, 1)", "T"),
-    PaletteEntry("rotate", "Rotate", "R(30deg)", "R", "about the origin, counter-clockwise"),
+    PaletteEntry("translate", N_("Translate"), "T(1, 1)", "T"),
+    PaletteEntry(
+        "rotate", N_("Rotate"), "R(30deg)", "R", N_("about the origin, counter-clockwise")
+    ),
     PaletteEntry(
         "rotate_about_point",
-        "Rotate about point",
+        N_("Rotate about point"),
         "R(90deg, 3, 2)",
         "Rp",
         "R(α, px, py) = T(px, py) · R(α) · T(−px, −py)",
     ),
-    PaletteEntry("scale", "Scale", "S(2, 1)", "S", "a negative factor mirrors"),
-    PaletteEntry("shear", "Shear", "Sh(1.5, 0)", "Sh", "x′ = x + shx·y,  y′ = y + shy·x"),
+    PaletteEntry("scale", N_("Scale"), "S(2, 1)", "S", N_("a negative factor mirrors")),
+    PaletteEntry("shear", N_("Shear"), "Sh(1.5, 0)", "Sh", "x′ = x + shx·y,  y′ = y + shy·x"),
     PaletteEntry(
-        "mirror_x", "Mirror about the x axis", "Ref(0)", "RefX", "Ref(0): y → −y", "Mirror (x axis)"
+        "mirror_x",
+        N_("Mirror about the x axis"),
+        "Ref(0)",
+        "RefX",
+        "Ref(0): y → −y",
+        N_("Mirror (x axis)"),
     ),
     PaletteEntry(
         "mirror_y",
-        "Mirror about the y axis",
+        N_("Mirror about the y axis"),
         "Ref(90deg)",
         "RefY",
         "Ref(90°): x → −x",
-        "Mirror (y axis)",
+        N_("Mirror (y axis)"),
     ),
     PaletteEntry(
         "mirror_line",
-        "Mirror about a line through the origin",
+        N_("Mirror about a line through the origin"),
         "Ref(30deg)",
         "Ref",
-        "the line at the angle α from the x axis",
-        "Mirror (line)",
+        N_("the line at the angle α from the x axis"),
+        N_("Mirror (line)"),
     ),
-    PaletteEntry("matrix", "Custom matrix", "M(1, 0, 0, 0, 1, 0)", "M", "M(a, b, c, d, e, f)"),
+    PaletteEntry("matrix", N_("General affine matrix"), "M(1, 0, 0, 0, 1, 0)", "M", "M(a, b, c, d, e, f)"),
 )
 
 PALETTE_3D: tuple[PaletteEntry, ...] = (
-    PaletteEntry("translate", "Translate", "T(1, 1, 1)", "T"),
-    PaletteEntry("rotate_x", "Rotate about x", "Rx(30deg)", "Rx"),
-    PaletteEntry("rotate_y", "Rotate about y", "Ry(30deg)", "Ry"),
-    PaletteEntry("rotate_z", "Rotate about z", "Rz(30deg)", "Rz"),
-    PaletteEntry("rotate_axis", "Rotate about an axis", "R(30deg, 1, 1, 0)", "R3"),
+    PaletteEntry("translate", N_("Translate"), "T(1, 1, 1)", "T"),
+    PaletteEntry("rotate_x", N_("Rotate about x"), "Rx(30deg)", "Rx"),
+    PaletteEntry("rotate_y", N_("Rotate about y"), "Ry(30deg)", "Ry"),
+    PaletteEntry("rotate_z", N_("Rotate about z"), "Rz(30deg)", "Rz"),
+    PaletteEntry("rotate_axis", N_("Rotate about an axis"), "R(30deg, 1, 1, 0)", "R3"),
     PaletteEntry(
         "rotate_axis_point",
-        "Rotate about an axis through a point",
+        N_("Rotate about an axis through a point"),
         "R(30deg, 1, 1, 0, 2, 0, 0)",
         "R3",
         "",
-        "Rotate about axis, point",
+        N_("Rotate about axis, point"),
     ),
-    PaletteEntry("scale", "Scale", "S(2, 1, 1)", "S"),
-    PaletteEntry("shear_x", "Shear along x", "ShX(1, 0)", "ShX"),
-    PaletteEntry("shear_y", "Shear along y", "ShY(1, 0)", "ShY"),
-    PaletteEntry("shear_z", "Shear along z", "ShZ(1, 0)", "ShZ"),
-    PaletteEntry("quaternion", "Quaternion", "Q(1, 0, 0, 0)", "Q", "q = w + xi + yj + zk"),
-    PaletteEntry("euler", "Euler angles", "E(ZYX, 30deg, 0, 0)", "E"),
-    PaletteEntry("matrix", "Custom matrix", "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)", "M"),
-)
-
-register(
-    {
-        "Translate": "Posunutí",
-        "Rotate": "Rotace",
-        "Rotate about point": "Rotace kolem bodu",
-        "Scale": "Změna měřítka",
-        "Shear": "Zkosení",
-        "Mirror about the x axis": "Zrcadlení podle osy x",
-        "Mirror about the y axis": "Zrcadlení podle osy y",
-        "Mirror about a line through the origin": "Zrcadlení podle přímky počátkem",
-        "Mirror (x axis)": "Zrcadlení (osa x)",
-        "Mirror (y axis)": "Zrcadlení (osa y)",
-        "Mirror (line)": "Zrcadlení (přímka)",
-        "Rotate about axis, point": "Rotace kolem osy a bodu",
-        "Custom matrix": "Vlastní matice",
-        "Rotate about x": "Rotace kolem osy x",
-        "Rotate about y": "Rotace kolem osy y",
-        "Rotate about z": "Rotace kolem osy z",
-        "Rotate about an axis": "Rotace kolem osy",
-        "Rotate about an axis through a point": "Rotace kolem osy procházející bodem",
-        "Shear along x": "Zkosení ve směru x",
-        "Shear along y": "Zkosení ve směru y",
-        "Shear along z": "Zkosení ve směru z",
-        "Quaternion": "Kvaternion",
-        "Euler angles": "Eulerovy úhly",
-        "about the origin, counter-clockwise": "kolem počátku, proti směru hodinových ručiček",
-        "a negative factor mirrors": "záporný faktor zrcadlí",
-        "the line at the angle α from the x axis": "přímka svírající s osou x úhel α",
-        "Blocks": "Bloky",
-        "Transformation blocks: Enter or double-click appends, drag inserts into the stack": (
-            "Transformační bloky: Enter nebo dvojklik přidá na konec, tažením vložíte do zásobníku"
-        ),
-        "Enter or double-click: append to the stack. Drag: insert anywhere in the stack.": (
-            "Enter nebo dvojklik: přidat na konec zásobníku. Tažení: vložit kamkoli do zásobníku."
-        ),
-    }
+    PaletteEntry("scale", N_("Scale"), "S(2, 1, 1)", "S"),
+    PaletteEntry("shear_x", N_("Shear along x"), "ShX(1, 0)", "ShX"),
+    PaletteEntry("shear_y", N_("Shear along y"), "ShY(1, 0)", "ShY"),
+    PaletteEntry("shear_z", N_("Shear along z"), "ShZ(1, 0)", "ShZ"),
+    PaletteEntry("quaternion", N_("Quaternion"), "Q(1, 0, 0, 0)", "Q", "q = w + xi + yj + zk"),
+    PaletteEntry("euler", N_("Euler angles"), "E(ZYX, 30deg, 0, 0)", "E"),
+    PaletteEntry("matrix", N_("General affine matrix"), "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)", "M"),
 )
 
 

@@ -44,7 +44,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state.i18n import register, tr
+from state.i18n import tr
 from widgets.stack.qt_block_editor import QtBlockEditor, wrap_without_widening
 from widgets.stack.qt_palette import (
     PALETTE_2D,
@@ -93,39 +93,6 @@ TEXT_EXAMPLE = "S(2, 1) R(30deg)"
 
 HEADER_EN = (
     "Applied top to bottom — first block first. The matrix is written in reverse: M = Bₙ···B₁"
-)
-
-register(
-    {
-        "Stack": "Zásobník",
-        HEADER_EN: (
-            "Použije se shora dolů — první blok jako první. "
-            "Matice se zapisuje obráceně: M = Bₙ···B₁"
-        ),
-        "Blocks of the stack in application order, first applied at the top": (
-            "Bloky zásobníku v pořadí použití, první použitý nahoře"
-        ),
-        "Delete": "Smazat",
-        "Duplicate": "Duplikovat",
-        "Invert": "Invertovat",
-        "Enable / disable": "Zapnout / vypnout",
-        "Move up": "Posunout nahoru",
-        "Move down": "Posunout dolů",
-        "Expand rotation about point into T·R·T⁻¹": "Rozložit rotaci kolem bodu na T·R·T⁻¹",
-        "Collapse T·R·T⁻¹ into rotation about point": "Složit T·R·T⁻¹ do rotace kolem bodu",
-        "Stack actions": "Akce zásobníku",
-        "Parameters": "Parametry",
-        "Stack as text": "Zásobník jako text",
-        "As the product is written: the rightmost block is applied first. "
-        "Enter applies the text.": (
-            "Jak se píše součin: nejpravější blok se použije první. Enter text použije."
-        ),
-        "The whole stack in the notation": "Celý zásobník v notaci",
-        "Drop blocks here from the palette (or press Enter on one)": (
-            "Sem přetáhněte bloky z palety (nebo v paletě stiskněte Enter)"
-        ),
-        "e.g. {example}": "např. {example}",
-    }
 )
 
 

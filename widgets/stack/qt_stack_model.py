@@ -19,19 +19,12 @@ from PySide6.QtCore import QAbstractListModel, QByteArray, QMimeData, QModelInde
 from PySide6.QtGui import QFont, QPalette
 from PySide6.QtWidgets import QApplication
 
-from state.i18n import register, tr
+from state.i18n import tr, tr_ctx
 from widgets.stack.icons import block_icon, icon_key
 
 MIME_TYPE = "application/x-transformlab-block"
 DROP_OPS = ("new", "move")
 
-register(
-    {
-        "disabled: left out of the product": "vypnuto: nezapočítá se do součinu",
-        "applied as block {i}": "použije se jako blok {i}",
-        "Rotate about point": "Rotace kolem bodu",
-    }
-)
 
 _SUBSCRIPTS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
 
@@ -56,7 +49,7 @@ def block_title(block) -> str:
         return block.kind
     from state.i18n import language
 
-    return spec.title_cs if language() == "cs" else spec.title_en
+    return spec.title(language())
 
 
 def kind_formula(kind: str) -> str:
@@ -346,7 +339,7 @@ class StackItemModel(QAbstractListModel):
             stack[row:row] = blocks
             wb.set_stack(
                 dataclasses.replace(wb.stack, blocks=tuple(stack)),
-                f"Add {len(blocks)} blocks",
+                tr_ctx("undo", "Add {n} blocks", n=len(blocks)),
             )
         return list(range(row, row + len(blocks)))
 
@@ -364,7 +357,7 @@ class StackItemModel(QAbstractListModel):
             else:
                 wb.set_stack(
                     dataclasses.replace(wb.stack, blocks=tuple(blocks)),
-                    f"Copy {len(copies)} blocks",
+                    tr_ctx("undo", "Copy {n} blocks", n=len(copies)),
                 )
             return list(range(row, row + len(copies)))
         # The insertion point, counted after the moved rows are taken out.
@@ -375,7 +368,8 @@ class StackItemModel(QAbstractListModel):
         moved = [blocks[r] for r in rows]
         rest = [b for i, b in enumerate(blocks) if i not in set(rows)]
         rest[dst:dst] = moved
-        wb.set_stack(dataclasses.replace(wb.stack, blocks=tuple(rest)), f"Move {len(rows)} blocks")
+        label = tr_ctx("undo", "Move {n} blocks", n=len(rows))
+        wb.set_stack(dataclasses.replace(wb.stack, blocks=tuple(rest)), label)
         return list(range(dst, dst + len(moved)))
 
     # -- following the document --

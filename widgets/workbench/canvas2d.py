@@ -47,8 +47,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state import analysis_i18n, i18n
-from state.i18n import tr
+from state import i18n
+from state.i18n import N_, tr
 from state.workbench.shapes import SHAPES, vertex_name
 from transforms import homogeneous
 from transforms.analysis import inverse
@@ -80,54 +80,6 @@ from widgets.workbench.canvas_layers import (
     pixel_pen,
     quiet,
     rect_of,
-)
-
-i18n.register(
-    {
-        "Canvas": "Plátno",
-        "2D canvas": "2D plátno",
-        "Shape:": "Tvar:",
-        "Shape": "Tvar",
-        "Edited shape": "Upravený tvar",
-        "Ghost": "Původní",
-        "Steps": "Mezikroky",
-        "Frame": "Soustava",
-        "Reset view": "Obnovit pohled",
-        "Fit the view to the shapes (Home, or double-click the canvas)": (
-            "Přizpůsobit pohled tvarům (Home nebo dvojklik na plátno)"
-        ),
-        "Show the original as a ghost": "Zobrazit původní tvar",
-        "Show intermediate shapes": "Zobrazit mezikroky",
-        "Show the moved coordinate frame": "Zobrazit posunutou soustavu souřadnic",
-        "Drag a vertex to move it; drag elsewhere to pan, wheel to zoom, "
-        "double-click or Home to fit": (
-            "Tažením vrcholu ho posunete; tažením jinde posunete pohled, kolečkem "
-            "přiblížíte, dvojklikem nebo klávesou Home přizpůsobíte"
-        ),
-        "Change settings": "Změna nastavení",
-        "Vertices": "Vrcholy",
-        "Vertex table": "Tabulka vrcholů",
-        "Add vertex": "Přidat vrchol",
-        "Remove vertex": "Odebrat vrchol",
-        "Add point": "Přidat bod",
-        "Add vector": "Přidat vektor",
-        "Remove": "Odebrat",
-        "Points and vectors": "Body a vektory",
-        "Point or vector x": "x bodu nebo vektoru",
-        "Point or vector y": "y bodu nebo vektoru",
-        "A point (w = 1) moves with every block; a vector (w = 0) ignores translation": (
-            "Bod (w = 1) se posouvá s každým blokem; vektor (w = 0) posunutí ignoruje"
-        ),
-        "not a number: {text}": "není číslo: {text}",
-        "{error} — the last valid value stays": "{error} — platí poslední platná hodnota",
-        "Edit vertices": "Úprava vrcholů",
-        "the transformed vertex cannot be dragged: {reason}": (
-            "transformovaný vrchol nelze táhnout: {reason}"
-        ),
-        "{cell}: {error} — the value in force ({value}) stays": (
-            "{cell}: {error} — platí dosavadní hodnota ({value})"
-        ),
-    }
 )
 
 
@@ -196,9 +148,14 @@ class QtCanvas2D(QWidget):
 
         self._toggles: dict[str, QCheckBox] = {}
         for setting, text, tip, name in (
-            ("show_ghost", "Ghost", "Show the original as a ghost", "showGhostButton"),
-            ("show_intermediates", "Steps", "Show intermediate shapes", "showIntermediatesButton"),
-            ("show_frame", "Frame", "Show the moved coordinate frame", "showFrameButton"),
+            ("show_ghost", N_("Ghost"), N_("Show the original as a ghost"), "showGhostButton"),
+            (
+                "show_intermediates",
+                N_("Steps"),
+                N_("Show intermediate shapes"),
+                "showIntermediatesButton",
+            ),
+            ("show_frame", N_("Frame"), N_("Show the moved coordinate frame"), "showFrameButton"),
         ):
             # Check boxes, not tool buttons: their state reads at a glance in every style.
             button = QCheckBox(tr(text))
@@ -695,9 +652,7 @@ class QtCanvas2D(QWidget):
             try:
                 value = inverse(m)
             except SingularMatrixError as exc:
-                value = exc.reason or str(exc)
-                if i18n.language() == "cs":
-                    value = analysis_i18n.translate(value)
+                value = i18n.localize(exc.reason or str(exc))
             self._inverse_cache = (key, value)
         return self._inverse_cache[1]
 

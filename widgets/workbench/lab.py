@@ -14,44 +14,11 @@ from PySide6.QtCore import QSettings, Qt
 from PySide6.QtGui import QAction, QActionGroup
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
-from state import i18n
 from state.formatting import vertex_name
-from state.i18n import tr
+from state.i18n import NC_, tr, tr_ctx, tr_n_lang
 from state.workbench import WorkbenchSettings
 from widgets.common.binding import subscribe
 from widgets.common.lab import QtLab
-
-i18n.register(
-    {
-        "Angle unit": "Jednotka úhlu",
-        "Degrees": "Stupně",
-        "Radians": "Radiány",
-        "Decimals": "Desetinná místa",
-        "Exact forms (½, √2/2)": "Přesné tvary (½, √2/2)",
-        "Column vectors (P' = M·P)": "Sloupcové vektory (P' = M·P)",
-        "Row vectors (P' = P·Mᵀ)": "Řádkové vektory (P' = P·Mᵀ)",
-        "Object moves in fixed axes": "Objekt se pohybuje v pevných osách",
-        "Axes move with the object": "Osy se pohybují s objektem",
-        "Show intermediate shapes": "Zobrazit mezikroky",
-        "Show the moved coordinate frame": "Zobrazit posunutou soustavu souřadnic",
-        "Show the original as a ghost": "Zobrazit původní tvar",
-        "Vertices": "Vrcholy",
-        "Analysis": "Rozbor",
-        "Workbench": "Pracoviště",
-    }
-)
-
-i18n.register(
-    {
-        "Goal:": "Cíl:",
-        "move {names} to {targets}": "přesuňte {names} do {targets}",
-        "build the matrix": "sestavte matici",
-        "reach the orientation q = {q}": "dosáhněte natočení q = {q}",
-        "Use at most {n}.": "Použijte nejvýše {n}.",
-        "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
-        "Text": "Text",
-    }
-)
 
 # Settings remembered between runs; the step-through speed and the toggles too: they are
 # how this user likes to look at things, not part of any document.
@@ -66,7 +33,13 @@ PERSISTENT = (
     "show_ghost",
     "seconds_per_block",
 )
-COPY_FORMATS = {"text": "Text", "latex": "LaTeX", "numpy": "NumPy", "glm": "GLM (C++)"}
+# The formats' names are msgids of the context "copy format".
+COPY_FORMATS = {
+    "text": NC_("copy format", "Text"),
+    "latex": NC_("copy format", "LaTeX"),
+    "numpy": NC_("copy format", "NumPy"),
+    "glm": NC_("copy format", "GLM (C++)"),
+}
 
 
 class QtWorkbenchLab(QtLab):
@@ -158,7 +131,7 @@ class QtWorkbenchLab(QtLab):
         }
 
     def copy_formats(self) -> dict[str, str]:
-        return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
+        return {fmt: tr_ctx("copy format", text) for fmt, text in COPY_FORMATS.items()}
 
     def copy(self, fmt: str) -> str | None:
         return self.matrix_panel.copy_matrix(fmt)
@@ -209,37 +182,44 @@ class QtWorkbenchLab(QtLab):
     def _build_view_actions(self) -> list[QAction]:
         out: list[QAction] = []
         unit = QMenu(tr("Angle unit"), self)
-        self._radio(unit, "angle_unit", (("deg", "Degrees"), ("rad", "Radians")))
+        self._radio(unit, "angle_unit", (("deg", tr("Degrees")), ("rad", tr("Radians"))))
         decimals = QMenu(tr("Decimals"), self)
         self._radio(decimals, "decimals", tuple((n, str(n)) for n in (0, 1, 2, 3, 4, 6)))
         out += [
             unit.menuAction(),
             decimals.menuAction(),
-            self._toggle("exact", "Exact forms (½, √2/2)"),
+            self._toggle("exact", tr("Exact forms (½, √2/2)")),
         ]
         out.append(_separator(self))
         out += self._radio(
             None,
             "convention",
-            (("column", "Column vectors (P' = M·P)"), ("row", "Row vectors (P' = P·Mᵀ)")),
+            (
+                ("column", tr("Column vectors (P' = M·P)")),
+                ("row", tr("Row vectors (P' = P·Mᵀ)")),
+            ),
         )
         out.append(_separator(self))
         out += self._radio(
             None,
             "reading",
-            (("fixed", "Object moves in fixed axes"), ("moving", "Axes move with the object")),
+            (
+                ("fixed", tr("Object moves in fixed axes")),
+                ("moving", tr("Axes move with the object")),
+            ),
         )
         out.append(_separator(self))
-        out.append(self._toggle("show_intermediates", "Show intermediate shapes"))
-        out.append(self._toggle("show_frame", "Show the moved coordinate frame"))
-        out.append(self._toggle("show_ghost", "Show the original as a ghost"))
+        out.append(self._toggle("show_intermediates", tr("Show intermediate shapes")))
+        out.append(self._toggle("show_frame", tr("Show the moved coordinate frame")))
+        out.append(self._toggle("show_ghost", tr("Show the original as a ghost")))
         return out
 
     def _radio(self, menu, name, options) -> list[QAction]:
+        """Exclusive actions for ``options``, (value, translated text) pairs."""
         group = QActionGroup(self)
         actions = []
         for value, text in options:
-            act = QAction(tr(text), self)
+            act = QAction(text, self)
             act.setCheckable(True)
             act.setObjectName(f"action_{name}_{value}")
             act.setChecked(getattr(self.workbench.settings, name) == value)
@@ -252,7 +232,7 @@ class QtWorkbenchLab(QtLab):
         return actions
 
     def _toggle(self, name, text) -> QAction:
-        act = QAction(tr(text), self)
+        act = QAction(text, self)
         act.setCheckable(True)
         act.setObjectName(f"action_{name}")
         act.setChecked(bool(getattr(self.workbench.settings, name)))
@@ -297,12 +277,6 @@ def _vec(v, lang: str) -> str:
     return "(" + sep.join(_num(c, lang) for c in v) + ")"
 
 
-def _blocks(n: int, lang: str) -> str:
-    if lang == "cs":
-        return f"{n} blok" if n == 1 else f"{n} bloky" if 2 <= n <= 4 else f"{n} bloků"
-    return f"{n} block" if n == 1 else f"{n} blocks"
-
-
 def goal_html(step, lang: str) -> str:
     """What the exercise asks for, in words and numbers (rich text for the status label)."""
     ex = step.exercise
@@ -336,7 +310,8 @@ def goal_html(step, lang: str) -> str:
     text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
     limits = []
     if goal.max_blocks is not None:
-        limits.append(tr("Use at most {n}.", n=_blocks(goal.max_blocks, lang)))
+        blocks = tr_n_lang(lang, "{n} block", "{n} blocks", goal.max_blocks)
+        limits.append(tr("Use at most {n}.", n=blocks))
     if goal.kinds is not None:
         limits.append(tr("Use only the blocks {kinds}.", kinds=", ".join(goal.kinds)))
     if limits:

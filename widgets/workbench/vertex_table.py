@@ -32,7 +32,7 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
-from state.i18n import tr
+from state.i18n import tr, tr_ctx
 from state.workbench.shapes import vertex_name
 from widgets import style
 from widgets.common.binding import subscribe
@@ -315,7 +315,9 @@ class QtVertexTable(QWidget):
         verts = self.workbench.shape.array()
         # Halfway back to the first vertex, so the new vertex sits on the closing edge.
         new = (verts[-1] + verts[0]) / 2 if len(verts) > 1 else verts[-1] + 1.0
-        self.workbench.set_vertices([*verts.tolist(), new.tolist()], label="Add vertex")
+        self.workbench.set_vertices(
+            [*verts.tolist(), new.tolist()], label=tr_ctx("undo", "Add vertex")
+        )
 
     def _remove_vertex(self) -> None:
         verts = self.workbench.shape.array().tolist()
@@ -324,7 +326,7 @@ class QtVertexTable(QWidget):
         row = self.table.currentRow()
         row = row if 0 <= row < len(verts) else len(verts) - 1
         del verts[row]
-        self.workbench.set_vertices(verts, label="Remove vertex")
+        self.workbench.set_vertices(verts, label=tr_ctx("undo", "Remove vertex"))
 
     def _check_point_fields(self) -> list[float] | None:
         """Both fields read as numbers, or None; a bad one is marked and explained."""
