@@ -9,10 +9,9 @@ the ``.mo`` is missing (and by ``tools/translations.py``, which compiles it).
 
 - ``tr(msgid, **fields)``: the text in the interface language, ``{field}`` filled in;
 - ``tr_n(singular, plural, n, **fields)``: the form for the count ``n`` (Czech has three:
-  1 blok, 2–4 bloky, 0 and 5+ bloků); ``n`` is a field too;
-- ``tr_ctx(context, msgid, **fields)``: where one English text needs two Czech ones (an
-  undo label "Edit vertices" is "Upravit vrcholy", a check box of that name "Úprava
-  vrcholů");
+  for 1, for 2-4, for 0 and 5+); ``n`` is a field too;
+- ``tr_ctx(context, msgid, **fields)``: where one English text needs two Czech ones (the
+  button "Reset step" says what it does, the undo label of that name what was done);
 - ``tr_lang``, ``tr_n_lang``, ``tr_ctx_lang``: the same in a given language, for texts that
   are needed in both at once (a check result is shown in the lesson's language);
 - ``N_(msgid)``, ``NC_(context, msgid)``: mark a literal that is translated later, where it
@@ -212,11 +211,17 @@ def register(cs: dict[str, str]) -> None:
     Kept so that modules written before the catalogue still show their Czech; the
     catalogue wins where both have a text, and tests/test_translations.py lists every caller.
     """
+    deprecated_czech(cs, stacklevel=3)
+
+
+def deprecated_czech(cs: dict[str, str], stacklevel: int = 2) -> None:
+    """Czech handed over in the code (``register``, a kind's ``messages``): shown, with a
+    warning to move it into the catalogue."""
     warnings.warn(
         "state.i18n.register is deprecated: put the Czech into the catalogue, "
         "state/locale/cs/LC_MESSAGES/transformlab.po (docs/translations.md)",
         DeprecationWarning,
-        stacklevel=2,
+        stacklevel=stacklevel,
     )
     _registered.update(cs)
 

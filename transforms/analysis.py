@@ -115,7 +115,8 @@ def _combo(target: int, coeffs: dict[int, float]) -> Reason:
 
 
 # Whole sentences rather than "{where} {verb} {onto}": another language declines the parts
-# differently in each (Czech "do přímky" after one verb, "na přímku" after the other).
+# differently in each (Czech puts "a line" in one case after one verb, in another after the
+# other).
 _COLLAPSES = {
     (2, False, 0): Reason("the plane collapses onto a single point"),
     (2, False, 1): Reason("the plane collapses onto a line"),

@@ -68,7 +68,7 @@ class AnswerError(ValueError):
 
 class _Place(NamedTuple):
     """Where in the typed text a number is missing ("in the answer"): a msgid of the context
-    "in", because Czech puts the place after "v" in the locative ("v odpovědi")."""
+    "in", because Czech puts the place after its "in" in the locative case."""
 
     msgid: str
 

@@ -131,7 +131,7 @@ class NotationError(ValueError):
 def register_messages(cs: dict[str, str]) -> None:
     """Deprecated (a kind's ``messages``): the Czech belongs in the catalogue."""
     if cs:
-        i18n.register(cs)
+        i18n.deprecated_czech(cs, stacklevel=4)
 
 
 def _suggest(name: str, choices) -> str | None:

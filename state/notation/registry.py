@@ -233,8 +233,8 @@ def kind_noun(block: Block | str, lang: str | None = None) -> str:
 def _arity_message(spec: KindSpec, count: int) -> _Text:
     """Why ``count`` parameters fit no signature of ``spec``, with the counts that do.
 
-    The noun's form follows the largest allowed count: "1 number", "1 or 3 numbers", and in
-    Czech "1 číslo", "1 nebo 3 čísla", "6 čísel"."""
+    The noun's form follows the largest allowed count: "1 number", "1 or 3 numbers" (and so
+    in Czech, whose three forms are for 1, for 2-4 and for 5 or more)."""
     if spec.takes_sequence:
         counts = tuple(sorted({c for d in spec.dims for c in spec.counts(d)}))
         fields = dict(

@@ -75,7 +75,9 @@ PALETTE_2D: tuple[PaletteEntry, ...] = (
         N_("the line at the angle α from the x axis"),
         N_("Mirror (line)"),
     ),
-    PaletteEntry("matrix", N_("General affine matrix"), "M(1, 0, 0, 0, 1, 0)", "M", "M(a, b, c, d, e, f)"),
+    PaletteEntry(
+        "matrix", N_("General affine matrix"), "M(1, 0, 0, 0, 1, 0)", "M", "M(a, b, c, d, e, f)"
+    ),
 )
 
 PALETTE_3D: tuple[PaletteEntry, ...] = (
@@ -98,7 +100,9 @@ PALETTE_3D: tuple[PaletteEntry, ...] = (
     PaletteEntry("shear_z", N_("Shear along z"), "ShZ(1, 0)", "ShZ"),
     PaletteEntry("quaternion", N_("Quaternion"), "Q(1, 0, 0, 0)", "Q", "q = w + xi + yj + zk"),
     PaletteEntry("euler", N_("Euler angles"), "E(ZYX, 30deg, 0, 0)", "E"),
-    PaletteEntry("matrix", N_("General affine matrix"), "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)", "M"),
+    PaletteEntry(
+        "matrix", N_("General affine matrix"), "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)", "M"
+    ),
 )
 
 
