@@ -7,14 +7,9 @@ from __future__ import annotations
 
 from state import i18n
 
-__all__ = ["translate", "translate_label"]
+__all__ = ["translate"]
 
 
 def translate(reason) -> str:
     """The Czech of a Reason (other text comes back as it is)."""
     return i18n.localize(reason, "cs")
-
-
-def translate_label(label) -> str:
-    """The Czech of a decomposition factor's label."""
-    return i18n.localize(label, "cs")

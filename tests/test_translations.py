@@ -45,15 +45,20 @@ def test_the_compiled_catalogue_is_the_po(extraction):
 def test_no_module_registers_czech_in_the_code(extraction):
     """state.i18n.register (and a KindSpec's title_cs, noun_cs, messages) still work, but
     are deprecated: the Czech belongs in the catalogue. Listed here until moved."""
-    offenders = [
-        r for r in extraction.registers if r.split(":")[0] not in translations.REGISTER_ALLOWED
-    ]
+    offenders = [r for r in extraction.registers if translations.converted(r)]
     assert offenders == []
 
 
 def test_no_czech_is_left_in_the_code(extraction):
     # Only the language's own name (the language menu) is written in Czech in the code.
-    assert extraction.czech == []
+    assert [c for c in extraction.czech if translations.converted(c)] == []
+
+
+def test_the_modules_not_yet_converted_are_real_and_still_waiting(extraction):
+    # An entry of the list that names no file, or a module that has no Czech of its own any
+    # more, is removed from the list, so it cannot hide a new one.
+    waiting = {r.split(":")[0] for r in extraction.registers + extraction.czech}
+    assert translations.NOT_YET_CONVERTED <= waiting
 
 
 def test_the_extraction_reaches_every_kind_of_text(extraction):

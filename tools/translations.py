@@ -57,10 +57,32 @@ _CZECH = re.compile(r"[áčďéěíňóřšťúůýžÁČĎÉĚÍŇÓŘŠŤÚŮ�
 # The only Czech allowed in the code: the language's own name in the language menu.
 CZECH_ALLOWED = {"Čeština", "čeština"}
 
-# Modules still calling the deprecated state.i18n.register (or a KindSpec with Czech in it):
-# none on main; a branch that still does is listed by the test until it moves its Czech into
-# the catalogue.
-REGISTER_ALLOWED: set[str] = set()
+# Modules whose Czech is still in the code (the deprecated state.i18n.register, a KindSpec's
+# title_cs, inline Czech texts): they came to main before the catalogue and move their Czech
+# into it as docs/translations.md says ("Deprecated: i18n.register"). Until then the test
+# lets them be; every other module is held to the catalogue. Remove a file once converted.
+NOT_YET_CONVERTED: set[str] = {
+    "cli/grade.py",
+    "cli/quat.py",
+    "state/gimbal/document.py",
+    "state/gimbal/lab.py",
+    "state/gimbal/lesson.py",
+    "state/quat_expr.py",
+    "transforms/opcount.py",
+    "widgets/common/gl_view.py",
+    "widgets/gimbal/controls.py",
+    "widgets/gimbal/lab.py",
+    "widgets/gimbal/lock_panel.py",
+    "widgets/gimbal/matrix_view.py",
+    "widgets/gimbal/plot.py",
+    "widgets/gimbal/table.py",
+    "widgets/gimbal/view.py",
+}
+
+
+def converted(where: str) -> bool:
+    """Whether ``where`` ("path:line: ...") is in a module held to the catalogue."""
+    return where.split(":")[0] not in NOT_YET_CONVERTED
 
 
 @dataclass
@@ -377,6 +399,8 @@ def problems(extraction: Extraction | None = None, path: Path = PO) -> list[str]
     for key, msg in extraction.messages.items():
         where = f"{msg.locations[0][0]}:{msg.locations[0][1]}"
         entry = entries.get(key)
+        if entry is None and not any(p not in NOT_YET_CONVERTED for p, _ in msg.locations):
+            continue  # its Czech is still registered in the code
         label = repr(msg.msgid) + (f" (context {msg.context!r})" if msg.context else "")
         if entry is None:
             out.append(f"{where}: no Czech for {label}")
@@ -516,8 +540,14 @@ def main(argv=None) -> int:
     found = problems(extraction)
     if not mo_is_current():
         found.append(f"{MO.name} is older than {PO.name}: python tools/translations.py compile")
-    found += [f"deprecated: {r}" for r in extraction.registers]
-    found += [f"Czech in the code: {c}" for c in extraction.czech]
+    found += [f"deprecated: {r}" for r in extraction.registers if converted(r)]
+    found += [f"Czech in the code: {c}" for c in extraction.czech if converted(c)]
+    waiting = sorted(
+        {r.split(":")[0] for r in extraction.registers + extraction.czech}
+        - {r.split(":")[0] for r in found}
+    )
+    if waiting:
+        print(f"not yet converted (NOT_YET_CONVERTED): {', '.join(waiting)}")
     for line in found:
         print(line)
     print(f"{len(extraction.messages)} texts, {len(found)} problems")

@@ -28,6 +28,7 @@ import about
 from state import files, i18n
 from state.i18n import N_, tr
 from state.labs import lab_info, labs
+from widgets.common.binding import updating
 
 ABOUT_EN = (
     "<h3>TransformLab {version}</h3><p>Geometric transformations in 2D and 3D: homogeneous "
@@ -65,8 +66,9 @@ class _LabPlaceholder(QWidget):
 
 
 class QtMainWindow(QMainWindow):
-    # A lab's document was replaced by File → New or Open (not by an edit): a lesson exercise
-    # that was judging it lets go.
+    # A lab's document is about to be / was replaced by File → New or Open (not by an edit): a
+    # lesson exercise that was judging it saves the work it had and lets go.
+    document_replacing = Signal(str)
     document_replaced = Signal(str)
     lab_created = Signal(str)
     language_changed = Signal(str)
@@ -147,13 +149,10 @@ class QtMainWindow(QMainWindow):
         lab.status_message.connect(self._show_status)
         placeholder = self.tabs.widget(index)
         current = self.tabs.currentIndex()
-        self.tabs.blockSignals(True)
-        try:
+        with updating(self.tabs):
             self.tabs.removeTab(index)
             self.tabs.insertTab(index, lab, info.title_text())
             self.tabs.setCurrentIndex(current)
-        finally:
-            self.tabs.blockSignals(False)
         placeholder.deleteLater()
         self.lab_created.emit(lab_id)
         if current == index:
@@ -428,6 +427,7 @@ class QtMainWindow(QMainWindow):
         lab = self.current_lab
         if lab is None or not self.confirm_discard(lab.lab_id, "new"):
             return
+        self.document_replacing.emit(lab.lab_id)
         lab.reset_document()
         lab.undo_stack.set_clean()
         self.detach_document(lab.lab_id)
@@ -453,6 +453,7 @@ class QtMainWindow(QMainWindow):
         lab = self.lab(lab_id)
         if not self.confirm_discard(lab_id, "open"):
             return False
+        self.document_replacing.emit(lab_id)
         try:
             files.load_document(lab.document, data, where=Path(path).name)
         except files.FileFormatError as exc:
@@ -619,13 +620,54 @@ class QtMainWindow(QMainWindow):
         apply_theme(QApplication.instance(), theme)
 
     def set_language(self, lang: str):
+        """Switch the language now: the documents stay, every view is built again in it."""
         from widgets.application import install_qt_translation
 
         self._settings.setValue("ui/language", lang)
+        if lang == i18n.language():
+            return
         i18n.set_language(lang)
         install_qt_translation(lang)
+        self.retranslate()
         self.language_changed.emit(lang)
         self._show_status(tr("Language: {lang}", lang={"cs": "čeština", "en": "English"}[lang]))
+
+    def retranslate(self) -> None:
+        """Build the menus, the labs' views and the lesson player again in the current
+        language. The documents, their undo histories, files and the open lesson step stay:
+        only the widgets are new (their view settings go through QSettings)."""
+        current = self._current_id()
+        for lab_id in list(self.labs):
+            old = self.labs[lab_id]
+            old.save_settings(self._settings)
+            info = old.info
+            new = info.widget_class()(info, parent=self.tabs, document=old.document)
+            new.restore_settings(self._settings)
+            new.status_message.connect(self._show_status)
+            index = self.tabs.indexOf(old)
+            with updating(self.tabs):
+                self.tabs.removeTab(index)
+                self.tabs.insertTab(index, new, info.title_text())
+            self.labs[lab_id] = new
+            old.setParent(None)
+            old.deleteLater()
+        for i in range(self.tabs.count()):
+            lab_id = getattr(self.tabs.widget(i), "lab_id", None)
+            if lab_id is not None:
+                self.tabs.setTabText(i, lab_info(lab_id).title_text())
+        self.menuBar().clear()
+        self._lab_menu_actions, self._lab_view_actions = [], []
+        self._build_menus()
+        self.lesson_dock.setWindowTitle(tr("Lessons"))
+        self._shown_lab = None
+        if current is not None:
+            with updating(self.tabs):
+                self.tabs.setCurrentIndex(self._tab_index(current))
+            self._show_lab_ui(self.lab(current))
+        from widgets.lessons.player import install_lesson_player, lesson_player
+
+        if lesson_player(self) is not None:
+            install_lesson_player(self, restore=False, show=self.lesson_dock.isVisible())
 
     def show_about(self):
         QMessageBox.about(

@@ -37,6 +37,7 @@ FEEDBACK_KEYS = (
     "wrong_position",
     "too_many_blocks",
     "forbidden_kind",
+    "inverted_block",
     "not_yet",
 )
 
@@ -101,9 +102,12 @@ def check_exercise(
     forbidden = [b for b in blocks if goal.kinds is not None and goal_kind(b) not in goal.kinds]
     if goal.kinds is not None:
         details.append(GoalDetail("kinds", not forbidden, len(forbidden), 0))
+    inverted = [] if goal.allow_inverted else [b for b in blocks if b.inverted]
+    if not goal.allow_inverted:
+        details.append(GoalDetail("inverted", not inverted, len(inverted), 0))
 
     messages: list[Message] = []
-    if geometric_ok and not too_many and not forbidden:
+    if geometric_ok and not too_many and not forbidden and not inverted:
         messages.append(_message(exercise, "solved"))
     else:
         if not geometric_ok:
@@ -112,6 +116,8 @@ def check_exercise(
             messages.append(
                 _message(exercise, "forbidden_kind", kinds=goal.kinds, blocks=forbidden)
             )
+        if inverted:
+            messages.append(_message(exercise, "inverted_block", blocks=inverted))
         if too_many and geometric_ok:
             messages.append(
                 _message(exercise, "too_many_blocks", n=len(blocks), limit=goal.max_blocks)
@@ -398,6 +404,12 @@ def _text(key: str, lang: str, kw: dict) -> str:
             "The result is right, but you used {used}; this exercise allows at most {allowed}.",
             used=tr_n_lang(lang, "{n} block", "{n} blocks", n),
             allowed=tr_n_lang(lang, "{n} block", "{n} blocks", limit),
+        )
+    if key == "inverted_block":
+        return tr(
+            "Build the inverse yourself: the Invert button (^-1) does not count here. Replace "
+            "{blocks} with a block whose own parameters make the inverse.",
+            blocks=_labels(kw["blocks"]),
         )
     if key == "forbidden_kind":
         return tr(

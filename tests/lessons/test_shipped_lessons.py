@@ -36,10 +36,12 @@ def all_lessons() -> list[Lesson]:
 
 
 def all_exercises():
+    """The workbench's exercises (the gimbal's are tests/lessons/test_gimbal_lessons.py's)."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
         for step in lesson.exercises
+        if step.lab.startswith("workbench") and not step.exercise.typed
     ]
 
 
@@ -74,7 +76,7 @@ def test_the_course_outline():
     assert orders == sorted(orders) and len(set(orders)) == len(orders)
     assert len({e.id for e in entries}) == len(entries)
     chapters = [e.chapter for e in entries]
-    assert chapters == sorted(chapters) and set(chapters) == {1, 2}
+    assert chapters == sorted(chapters) and set(chapters) == {1, 2, 3}
     ids = [e.id for e in entries]
     # The lecture's order: introduction, linear/affine, homogeneous coordinates, the basic
     # transformations, composition, window-to-viewport, normals.
@@ -83,6 +85,7 @@ def test_the_course_outline():
     assert ids.index("scale-mirror-shear") < ids.index("composing-transformations")
     assert ids.index("composing-transformations") < ids.index("window-to-viewport")
     assert ids.index("window-to-viewport") < ids.index("normals")
+    assert ids.index("normals") < ids.index("euler-angles") < ids.index("gimbal-lock")
 
 
 @pytest.mark.parametrize("lesson, step", all_exercises())
@@ -134,6 +137,8 @@ def test_texts_in_both_languages_and_without_latex(path):
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_every_step_state_fits_the_workbench(path):
     for step in load_lesson(path).steps:
+        if not step.lab.startswith("workbench"):
+            continue
         s = step.state
         WorkbenchSettings(
             angle_unit=s.angle_unit,
@@ -491,17 +496,32 @@ def test_analysis_of_the_initial_stack_does_not_solve_the_exercise(lesson, step)
 
 def test_the_matrix_panel_and_inverted_blocks_in_the_shear_inverse():
     # The matrix panel draws every block, forbidden kinds and inverted ones included: typing
-    # Sh(1, 0.5)^-1 prints the matrix the student is asked to write as M. Hiding the panel
-    # helps only once the goal can refuse inverted blocks; until then M(1, 1, 0, 0.5, 1, 0)^-1
-    # (an M block) passes outright. When it no longer does, hide "matrix" in this step too.
+    # Sh(1, 0.5)^-1 prints the matrix the student is asked to write as M. So the panel is
+    # hidden, and the inverted M block, which is the same matrix, does not count.
     from state.notation import parse_stack
 
     step = find_exercise(lesson("scale-mirror-shear"), "M(2, -2, 0, -1, 2, 0)")
     shown = parse_stack("Sh(1, 0.5)^-1", 2).matrix
     np.testing.assert_allclose(shown, step.exercise.goal.matrix, atol=1e-12)
     assert "analysis" not in step.state.panels
-    if not check_step(step, "M(1, 1, 0, 0.5, 1, 0)^-1").solved:
-        assert "matrix" not in step.state.panels
+    result = check_step(step, "M(1, 1, 0, 0.5, 1, 0)^-1")
+    assert not result.solved and result.key == "inverted_block"
+    assert "matrix" not in step.state.panels
+
+
+@pytest.mark.parametrize(
+    "lesson_id, solution, inverted",
+    [
+        ("translation", "T(-3, -2)", "T(3, 2)^-1"),
+        ("normals", "S(0.5, 1)", "S(2, 1)^-1"),
+        ("normals", "Sh(0, -1)", "Sh(0, 1)^-1"),
+    ],
+)
+def test_inverse_exercises_cannot_be_passed_with_the_invert_button(lesson_id, solution, inverted):
+    step = find_exercise(lesson(lesson_id), solution)
+    assert check_step(step, solution).solved
+    result = check_step(step, inverted)
+    assert not result.solved and result.key == "inverted_block"
 
 
 # ---- feedback that is true where it is shown -------------------------------------------------
@@ -647,7 +667,9 @@ _ITEM = (
     r"(?:\s*[-−+·/*]\s*(?:\d+(?:[.,]\d+)?|[A-Za-z√]\w{0,5}))*\s*"
 )
 _GROUP = re.compile(rf"([(\[])({_ITEM}(?:[,;]{_ITEM}){{1,3}})[)\]]")
-_NOT_COORDINATES = re.compile(r"(?:\b(?:Ref|Sh|T|R|S|M|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$")
+_NOT_COORDINATES = re.compile(
+    r"(?:\b(?:Ref|Sh|T|R|Rx|Ry|Rz|S|M|E|Q|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
+)
 
 
 def coordinate_groups(text: str):
@@ -681,3 +703,15 @@ def test_the_coordinate_scanner():
     assert list(coordinate_groups("[[1, −1], [−1/2, 1]] i [6; 4; 2]")) == ["[6; 4; 2]"]
     assert list(coordinate_groups("(koule, židle …) a (1, 5)")) == ["(1, 5)"]
     assert list(coordinate_groups("„A=(0, 0)“")) == []
+
+
+@pytest.mark.parametrize("lesson, step", all_exercises())
+def test_no_palette_block_as_it_comes_solves_an_exercise(lesson, step):
+    # One drag from the palette must not be the answer: its defaults are neutral examples.
+    from widgets.stack.qt_palette import palette_entries
+
+    dim = step.dim or 2
+    if step.exercise.typed:
+        return
+    for entry in palette_entries(dim):
+        assert not check_step(step, entry.text).solved, (lesson.id, step.index, entry.text)

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from state import analysis_i18n, i18n
+from state.decomposition import factor_text
 from state.notation import NotationError, parse_stack
 from state.workbench import Workbench
 from transforms import analysis
@@ -263,12 +264,11 @@ def test_a_reason_is_its_english_sentence():
     )
 
 
-def test_rotation_label():
+def test_decomposition_captions_are_notation_in_both_languages():
+    # The captions have no words left to translate: they are blocks of the notation.
     d = analysis.decompose3d(parse_stack("Rz(90deg)", dim=3).matrix)
-    label = d.factors()[1][0]
-    assert label == "R(90° about (0, 0, 1))"
-    assert translate(label) == "R(90° kolem (0, 0, 1))"
-    assert translate("T(1, 2, 3)") == "T(1, 2, 3)"
+    i18n.set_language("cs")
+    assert factor_text(d.factors()[1], 3) == "R(90°, 0, 0, 1)"
 
 
 def test_notation_errors_use_it():
@@ -310,7 +310,6 @@ def test_the_czech_does_not_depend_on_what_was_imported():
 def test_the_deprecated_module_still_translates():
     a = analyze(parse_stack("S(0, 1)").matrix)
     assert analysis_i18n.translate(a.inverse_reason) == translate(a.inverse_reason)
-    assert analysis_i18n.translate_label("T(1, 2)") == "T(1, 2)"
 
 
 # ---- in the panel ------------------------------------------------------------------------------

@@ -198,6 +198,11 @@ def test_3d_analysis_speaks_of_volume_and_axis(qtbot):
     assert "shear (xy, xz, yz) = (0, 0, 0)" in t["decompositionValue"]
     assert "scale (2, 2, 2)" in t["decompositionValue"]
     assert len(panel.inverse_texts()) == 4
+    # The captions under the factors are blocks of the notation, and read back.
+    labels = [plain(x) for x in panel.decomposition_labels()]
+    assert labels == ["T(1, 2, 3)", "R(60°, 1, 1, 0)", "ShY(0, 0)", "ShX(0, 0)", "S(2, 2, 2)", "M"]
+    back = parse_stack(" ".join(labels[:-1]), dim=3).matrix
+    np.testing.assert_allclose(back, wb.matrix, atol=1e-12)
 
     wb.set_stack(parse_stack("S(1, 0, 1)", dim=3))
     t = shown(panel)
@@ -237,9 +242,12 @@ def test_an_unexpected_error_becomes_a_sentence(panel, wb, monkeypatch):
     def broken(matrix):
         raise RuntimeError("the analysis is broken")
 
-    monkeypatch.setattr(analysis_panel, "analyze", broken)
+    from state.workbench import document
+
+    # The document computes the analysis once for every view; the panel asks it.
+    monkeypatch.setattr(document, "analyze", broken)
     wb.set_stack_text("R(10deg)")
-    wb.set_step(0.5)  # the step-through path calls analyze directly
+    wb.set_step(0.5)
     t = shown(panel)
     assert t["analysisError"] == "Could not analyse this matrix: the analysis is broken"
     assert panel.analysis() is None

@@ -24,9 +24,9 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
+from state.decomposition import factor_text
 from state.formatting import format_number
 from state.i18n import N_, tr
-from transforms.analysis import analyze
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.common.matrix_panel import (
@@ -236,7 +236,7 @@ class QtAnalysisPanel(QWidget):
         try:
             if self._stepping():
                 self._matrix = np.array(wb.shown_matrix(), dtype=float)
-                self._analysis = analyze(self._matrix)
+                self._analysis = wb.shown_analysis()
                 k = wb.step
                 k_text = str(int(k)) if float(k).is_integer() else f"{k:.2f}".rstrip("0")
                 heading = tr(
@@ -308,9 +308,10 @@ class QtAnalysisPanel(QWidget):
         self._dec_value.setText(typeset("\n".join(self._decomposition_lines(d, three, settings))))
         self._dec_value.setVisible(True)
         factors = []
-        # factors() is in written order T, R, Sh, S; row vectors read them transposed and
+        # factors() is in written order T, R, Sh, S (3D: T, R, ShY, ShX, S), each captioned in
+        # the notation at the panel's decimals; row vectors read them transposed and
         # reversed, exactly like the matrix panel reads the stack.
-        pairs = list(d.factors())
+        pairs = [(factor_text(f, settings.decimals), f.matrix) for f in d.factors()]
         if row:
             pairs = [(transposed_label(lab), m.T) for lab, m in reversed(pairs)]
         for lab, m in pairs:

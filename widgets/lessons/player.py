@@ -126,6 +126,9 @@ class QtLessonPlayer(QWidget):
         self._build()
         self._fill_tree()
         self._show_welcome()
+        replacing = getattr(window, "document_replacing", None)
+        if replacing is not None:
+            replacing.connect(self._on_document_replacing)
         replaced = getattr(window, "document_replaced", None)
         if replaced is not None:
             replaced.connect(self._on_document_replaced)
@@ -486,21 +489,20 @@ class QtLessonPlayer(QWidget):
         self._refresh_exercise()
         self._work_timer.start()
 
-    def _on_document_replaced(self, lab_id: str) -> None:
-        """File → New or Open replaced the lab's document: the exercise lets go of it."""
+    def _on_document_replacing(self, lab_id: str) -> None:
+        """File → New or Open is about to replace the lab's document: the work done for the
+        step so far is saved, and the exercise lets go (it judges nothing it did not set)."""
         if self.step is None or self.step.lab != lab_id or not self._attached:
             return
         self._flush_work()
         self._attached = False
+
+    def _on_document_replaced(self, lab_id: str) -> None:
+        if self.step is None or self.step.lab != lab_id:
+            return
+        self._attached = False
         self._refresh_exercise()
         self._update_nav()
-
-    def back_to_step(self) -> bool:
-        """Bring the step's state (and the saved work) back after another document was
-        opened; the opened document is offered for saving first."""
-        if self.step is None:
-            return False
-        return self.open_step(self.lesson.id, self.step.index)
 
     # ---- the step text ----
 
@@ -740,23 +742,48 @@ class QtLessonPlayer(QWidget):
     def reset_step(self) -> None:
         """Put the lab back as the step starts, as one undo step. A document the student
         opened since is never overwritten: it is offered for saving and let go first."""
-        if self.step is None:
-            return
-        if not self._attached and self._lab is not None:
-            self.progress.set_work(self.lesson.id, self.step.index, None)
-            self.open_step(self.lesson.id, self.step.index, restore_work=False)
-            return
+        self._reapply(restore_work=False)
+
+    def back_to_step(self) -> bool:
+        """After another document was opened: the step's state and the work saved for it come
+        back (the opened document is offered for saving first), as an undo step."""
+        return self._reapply(restore_work=True)
+
+    def _reapply(self, *, restore_work: bool) -> bool:
+        step = self.step
+        if step is None:
+            return False
         self._work_timer.stop()
+        lab = self._lab
+        if lab is not None and not self._attached and not self._leave_document(lab):
+            return False
+        work = self.progress.step(self.lesson.id, step.index).work if restore_work else None
         self.answer_edit.clear()
-        if self._lab is not None:
+        if lab is not None:
+            label = tr_ctx("undo", "Return to the step" if restore_work else "Reset step")
             self._applying = True
             try:
-                self._lab.apply_step(self.step, label=tr_ctx("undo", "Reset step"))
+                lab.apply_step(step, label=label)
+                self._attached = True
+                self._owned.add(step.lab)
+                if work and step.exercise is not None and not step.exercise.typed:
+                    kind = lab.lesson_kind
+                    try:
+                        kind.apply_work(lab.document, kind.work_from_text(work, step), label)
+                    except ValueError:
+                        pass  # an old work text the lab no longer accepts: the step's start
             finally:
                 self._applying = False
-        self._credit_blocked = False
-        self.progress.set_work(self.lesson.id, self.step.index, None)
+        if work and step.exercise is not None and step.exercise.typed:
+            self.answer_edit.setText(work)
+        if restore_work:
+            self._credit_blocked = self.progress.step(self.lesson.id, step.index).solution_shown
+        else:
+            self._credit_blocked = False
+            self.progress.set_work(self.lesson.id, step.index, None)
         self._refresh_exercise()
+        self._update_nav()
+        return True
 
     def _flush_work(self) -> None:
         if self._work_timer.isActive():
@@ -855,6 +882,30 @@ class QtLessonPlayer(QWidget):
         if callable(bar):
             bar().showMessage(text, 6000)
 
+    # ---- a new language ----
+
+    def resume_from(self, old: QtLessonPlayer) -> None:
+        """Take over the step ``old`` had open (the window was rebuilt in another language):
+        the lab keeps its document, so nothing is applied again."""
+        self.progress = old.progress
+        self._owned = set(old._owned)
+        self._attached = old._attached
+        self._credit_blocked = old._credit_blocked
+        if old.lesson is None or old.step is None:
+            return
+        self.lesson = self.find_lesson(old.lesson.id)
+        if self.lesson is None:
+            return
+        self.step = self.lesson.step(old.step.index)
+        self.answer_edit.setText(old.answer_edit.text())
+        lab = self._lab_for(self.step)
+        self._connect_lab(lab)
+        self._show_step_text(lab is not None)
+        self._update_marks(self.lesson)
+        self._select_current()
+        self._refresh_exercise()
+        self._update_nav()
+
     # ---- the dock ----
 
     def on_dock_visibility(self, visible: bool) -> None:
@@ -910,6 +961,15 @@ def install_lesson_player(
     student left it (shown the first time).
     """
     player = lesson_player(window)
+    if player is not None and player.lang != i18n.language():
+        # The window changed its language: a player in the new one takes over the step.
+        old = player
+        player = QtLessonPlayer(window, entries=old.entries, progress_dir=None)
+        player.resume_from(old)
+        _put_in_dock(window, player)
+        old._flush_work()
+        old.setParent(None)
+        old.deleteLater()
     if player is not None and (lessons_dir is not None or progress_dir is not None):
         # Asked for other lessons or another progress file (tests, a teacher's folder):
         # replace the player the window was built with.
@@ -918,17 +978,7 @@ def install_lesson_player(
         player = None
     if player is None:
         player = QtLessonPlayer(window, lessons_dir=lessons_dir, progress_dir=progress_dir)
-        dock = window.lesson_dock
-        dock.setWidget(player)
-        dock.setMinimumWidth(320)
-        action = dock.toggleViewAction()
-        action.toggled.connect(player.on_dock_visibility)
-        action.toggled.connect(player._remember_dock_visible)
-        from PySide6.QtWidgets import QApplication
-
-        app = QApplication.instance()
-        if app is not None:
-            app.aboutToQuit.connect(player._flush_work)
+        _put_in_dock(window, player)
     if show is None:
         from widgets.application import settings
 
@@ -937,6 +987,20 @@ def install_lesson_player(
     if restore:
         player.restore()
     return player
+
+
+def _put_in_dock(window, player: QtLessonPlayer) -> None:
+    dock = window.lesson_dock
+    dock.setWidget(player)
+    dock.setMinimumWidth(320)
+    action = dock.toggleViewAction()
+    action.toggled.connect(player.on_dock_visibility)
+    action.toggled.connect(player._remember_dock_visible)
+    from PySide6.QtWidgets import QApplication
+
+    app = QApplication.instance()
+    if app is not None:
+        app.aboutToQuit.connect(player._flush_work)
 
 
 __all__ = ["QtLessonPlayer", "install_lesson_player", "lesson_player"]

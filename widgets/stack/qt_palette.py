@@ -45,12 +45,12 @@ PALETTE_2D: tuple[PaletteEntry, ...] = (
     PaletteEntry(
         "rotate_about_point",
         N_("Rotate about point"),
-        "R(90deg, 3, 2)",
+        "R(45deg, 1, 1)",
         "Rp",
         "R(α, px, py) = T(px, py) · R(α) · T(−px, −py)",
     ),
     PaletteEntry("scale", N_("Scale"), "S(2, 1)", "S", N_("a negative factor mirrors")),
-    PaletteEntry("shear", N_("Shear"), "Sh(1.5, 0)", "Sh", "x′ = x + shx·y,  y′ = y + shy·x"),
+    PaletteEntry("shear", N_("Shear"), "Sh(0.5, 0)", "Sh", "x′ = x + shx·y,  y′ = y + shy·x"),
     PaletteEntry(
         "mirror_x",
         N_("Mirror about the x axis"),

@@ -17,7 +17,7 @@ from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 from state.formatting import vertex_name
 from state.i18n import NC_, tr, tr_ctx, tr_n_lang
 from state.workbench import WorkbenchSettings
-from widgets.common.binding import subscribe
+from widgets.common.binding import subscribe, updating
 from widgets.common.lab import QtLab
 
 # Settings remembered between runs; the step-through speed and the toggles too: they are
@@ -250,9 +250,8 @@ class QtWorkbenchLab(QtLab):
             current = getattr(new, name)
             checked = (str(current) == value) if value else bool(current)
             if act.isChecked() != checked:
-                act.blockSignals(True)
-                act.setChecked(checked)
-                act.blockSignals(False)
+                with updating(act):
+                    act.setChecked(checked)
 
 
 def _separator(parent) -> QAction:
