@@ -295,13 +295,16 @@ SAME_IN_BOTH = {"LaTeX", "NumPy", "GLM (C++)", "Text", "Čeština", "English"}
 
 def test_a_czech_window_has_no_english_in_its_menus(qtbot):
     import app
+    from state.labs import lab_ids
 
     windows = {}
     for lang in ("en", "cs"):
         win = app.build_main_window(["--lang", lang])
         qtbot.addWidget(win)
-        win.show_lab("workbench2d")  # the lab's menus and View actions
-        windows[lang] = _menu_texts(win)
+        windows[lang] = []
+        for lab_id in lab_ids():  # each lab's own menus and View actions
+            win.show_lab(lab_id)
+            windows[lang] += _menu_texts(win)
     english, czech = windows["en"], windows["cs"]
     assert len(english) == len(czech) > 40
     same = [

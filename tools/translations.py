@@ -492,6 +492,8 @@ def update(path: Path = PO) -> tuple[int, int]:
     added = 0
     for key, msg in sorted(extraction.messages.items(), key=lambda kv: kv[1].locations[0]):
         entry = old_entries.get(key)
+        if entry is None and not any(p not in NOT_YET_CONVERTED for p, _ in msg.locations):
+            continue  # its Czech is still in its module
         msgid = msg.msgid if msg.plural is None else (msg.msgid, msg.plural)
         if entry is not None and entry.pluralizable == (msg.plural is not None):
             string = entry.string
