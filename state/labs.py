@@ -4,7 +4,8 @@ One entry per lab: its id, title, document, lesson kind, panels and the widget c
 shows it (named as a string, so the registry stays free of Qt and the widget is imported only
 when its tab is first shown). The main window, the lesson player, files, ``screenshot`` and
 ``grade`` know labs only through these entries. A new lab adds its module to
-``BUILTIN_LABS``; a test may ``register`` a throwaway lab and ``unregister`` it.
+``BUILTIN_LABS``; a test may ``register`` a throwaway lab and ``unregister`` it. The lab's
+module is imported only when the lab is first needed, so showing the tabs costs nothing.
 """
 
 from __future__ import annotations
@@ -17,8 +18,13 @@ from typing import Any, Protocol
 from state.events import Signal
 from state.undo import UndoStack
 
-# Modules whose ``LABS`` tuple holds their LabInfo entries, in tab order.
-BUILTIN_LABS = ("state.workbench.lab", "state.gimbal.lab")
+# The labs, in tab order: (id, English title, the module whose ``LABS`` tuple holds its
+# LabInfo). The id and title are here so that the window can show its tabs without importing
+# any lab; a lab's module is imported when the lab is first needed.
+BUILTIN_LABS = (
+    ("workbench2d", "2D workbench", "state.workbench.lab"),
+    ("gimbal", "Euler gimbal", "state.gimbal.lab"),
+)
 
 
 class Document(Protocol):
@@ -60,38 +66,57 @@ class LabInfo:
 
 
 _registry: dict[str, LabInfo] = {}
-_loaded = False
+_extra: list[str] = []  # labs registered by hand (tests), after the built-in ones
 
 
-def _load_builtin() -> None:
-    global _loaded
-    if _loaded:
-        return
-    _loaded = True
-    for module_name in BUILTIN_LABS:
-        for info in importlib.import_module(module_name).LABS:
-            _registry.setdefault(info.lab_id, info)
+def _manifest() -> list[tuple[str, str, str]]:
+    return [entry for entry in BUILTIN_LABS if entry[0] not in _extra]
+
+
+def _load(module_name: str) -> None:
+    for info in importlib.import_module(module_name).LABS:
+        _registry.setdefault(info.lab_id, info)
 
 
 def register(info: LabInfo) -> None:
-    _load_builtin()
-    if info.lab_id in _registry:
+    if info.lab_id in lab_ids():
         raise ValueError(f"a lab with the id {info.lab_id!r} is already registered")
     _registry[info.lab_id] = info
+    _extra.append(info.lab_id)
 
 
 def unregister(lab_id: str) -> None:
-    _registry.pop(lab_id, None)
-
-
-def labs() -> list[LabInfo]:
-    """Every lab, in tab order."""
-    _load_builtin()
-    return list(_registry.values())
+    if lab_id in _extra:
+        _extra.remove(lab_id)
+        _registry.pop(lab_id, None)
 
 
 def lab_ids() -> tuple[str, ...]:
-    return tuple(info.lab_id for info in labs())
+    """Every lab's id, in tab order, without importing any lab."""
+    return tuple(entry[0] for entry in _manifest()) + tuple(_extra)
+
+
+def lab_entries() -> list[tuple[str, str]]:
+    """(id, English title) of every lab, in tab order, without importing any lab."""
+    out = [(lab_id, title) for lab_id, title, _module in _manifest()]
+    return out + [(lab_id, _registry[lab_id].title) for lab_id in _extra]
+
+
+def labs() -> list[LabInfo]:
+    """Every lab's entry, in tab order (this imports every lab's state package)."""
+    return [lab_info(lab_id) for lab_id in lab_ids()]
+
+
+def lab_info(lab_id: str) -> LabInfo:
+    info = _registry.get(lab_id)
+    if info is not None:
+        return info
+    for entry_id, _title, module_name in _manifest():
+        if entry_id == lab_id:
+            _load(module_name)
+            return _registry[lab_id]
+    known = ", ".join(lab_ids())
+    raise KeyError(f"unknown lab {lab_id!r}; the labs are {known}")
 
 
 CLI_OPTIONS = ("stack", "shape", "euler", "quat")
@@ -114,12 +139,3 @@ def cli_lab(lab_id: str | None, args) -> str | None:
             accepted = ", ".join(f"--{o}" for o in info.cli_options) or "no state options"
             raise ValueError(f"--{name} does not apply to the lab {lab_id} (it takes {accepted})")
     return lab_id
-
-
-def lab_info(lab_id: str) -> LabInfo:
-    _load_builtin()
-    try:
-        return _registry[lab_id]
-    except KeyError:
-        known = ", ".join(_registry)
-        raise KeyError(f"unknown lab {lab_id!r}; the labs are {known}") from None

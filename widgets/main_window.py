@@ -27,7 +27,7 @@ from PySide6.QtWidgets import (
 import about
 from state import files, i18n
 from state.i18n import tr
-from state.labs import lab_info, labs
+from state.labs import lab_entries, lab_info
 from widgets.common.binding import updating
 
 i18n.register(
@@ -167,8 +167,8 @@ class QtMainWindow(QMainWindow):
         self.tabs.setAccessibleName("Labs")
         self.tabs.setDocumentMode(True)
         self.setCentralWidget(self.tabs)
-        for info in labs():
-            self.tabs.addTab(_LabPlaceholder(info.lab_id), info.title_text())
+        for lab_id, title in lab_entries():  # no lab is imported for its tab
+            self.tabs.addTab(_LabPlaceholder(lab_id), tr(title))
 
         self.lesson_dock = QDockWidget(tr("Lessons"), self)
         self.lesson_dock.setObjectName("lessonDock")
@@ -379,12 +379,12 @@ class QtMainWindow(QMainWindow):
 
         lab_menu = bar.addMenu(tr("&Lab"))
         lab_menu.setObjectName("labMenu")
-        for i, info in enumerate(labs()):
+        for i, (lab_id, title) in enumerate(lab_entries()):
             act = self._action(
-                info.title,
-                lambda _=False, k=info.lab_id: self.show_lab(k),
+                title,
+                lambda _=False, k=lab_id: self.show_lab(k),
                 f"Ctrl+{i + 1}" if i < 9 else None,
-                f"actionLab_{info.lab_id}",
+                f"actionLab_{lab_id}",
             )
             lab_menu.addAction(act)
         self.lab_menu = lab_menu
@@ -725,7 +725,7 @@ class QtMainWindow(QMainWindow):
         for i in range(self.tabs.count()):
             lab_id = getattr(self.tabs.widget(i), "lab_id", None)
             if lab_id is not None:
-                self.tabs.setTabText(i, lab_info(lab_id).title_text())
+                self.tabs.setTabText(i, tr(dict(lab_entries())[lab_id]))
         self.menuBar().clear()
         self._lab_menu_actions, self._lab_view_actions = [], []
         self._build_menus()

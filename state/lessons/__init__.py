@@ -7,35 +7,35 @@ state, goals and near-miss feedback are ``state.workbench.lesson`` and
 ``state.workbench.checking``.
 """
 
-from state.lessons.checking import check_step
-from state.lessons.loader import (
-    SCHEMA_VERSION,
-    SHIPPED_LESSONS_DIR,
-    LessonNotFound,
-    check_lesson,
-    find_lessons,
-    load_lesson,
-    load_lesson_files,
-    load_lessons,
-)
-from state.lessons.model import (
-    CHAPTERS,
-    DEFAULT_TOLERANCE,
-    LANGUAGES,
-    Answer,
-    CheckResult,
-    Exercise,
-    Feedback,
-    GoalDetail,
-    Lesson,
-    LessonError,
-    LessonLoadFailure,
-    LocalizedText,
-    Message,
-    Step,
-    WorkError,
-    display_path,
-)
+# Imported on first use, so that a lab's lesson kind (state.lessons.kinds) can be imported at
+# startup without the loader, the checker and the answers.
+_PUBLIC = {
+    "check_step": "state.lessons.checking",
+    "SCHEMA_VERSION": "state.lessons.loader",
+    "SHIPPED_LESSONS_DIR": "state.lessons.loader",
+    "check_lesson": "state.lessons.loader",
+    "find_lessons": "state.lessons.loader",
+    "LessonNotFound": "state.lessons.loader",
+    "load_lesson": "state.lessons.loader",
+    "load_lesson_files": "state.lessons.loader",
+    "load_lessons": "state.lessons.loader",
+    "CHAPTERS": "state.lessons.model",
+    "DEFAULT_TOLERANCE": "state.lessons.model",
+    "LANGUAGES": "state.lessons.model",
+    "Answer": "state.lessons.model",
+    "CheckResult": "state.lessons.model",
+    "Exercise": "state.lessons.model",
+    "Feedback": "state.lessons.model",
+    "GoalDetail": "state.lessons.model",
+    "Lesson": "state.lessons.model",
+    "LessonError": "state.lessons.model",
+    "LessonLoadFailure": "state.lessons.model",
+    "LocalizedText": "state.lessons.model",
+    "Message": "state.lessons.model",
+    "Step": "state.lessons.model",
+    "WorkError": "state.lessons.model",
+    "display_path": "state.lessons.model",
+}
 
 # The workbench's names, where code written before the lesson kinds looks for them.
 _WORKBENCH = {
@@ -56,7 +56,7 @@ _WORKBENCH = {
 
 
 def __getattr__(name: str):
-    target = _WORKBENCH.get(name)
+    target = _PUBLIC.get(name) or _WORKBENCH.get(name)
     if target is None:
         raise AttributeError(f"module 'state.lessons' has no attribute {name!r}")
     import importlib

@@ -214,3 +214,34 @@ def test_switching_the_language_applies_at_once_and_keeps_the_work(qtbot, tmp_pa
     win.set_language("en")
     assert [a.text().replace("&", "") for a in win.menuBar().actions()][0] == "File"
     wb.undo_stack.set_clean()
+
+
+def test_the_window_shows_every_tab_but_builds_only_the_first_lab():
+    # Startup pays for the lab on screen only: the others' state and views load when shown
+    # (the lesson player, which reads every lesson, comes after the first frame).
+    script = (
+        "import sys, app\n"
+        "from widgets.application import build_main_window\n"
+        "win = build_main_window(app.build_parser(only='').parse_args([]), lessons=False)\n"
+        "print(win.tabs.count(), sorted(win.labs))\n"
+        "print(sorted(m for m in sys.modules if m.startswith(('state.gimbal', 'widgets.gimbal',"
+        " 'pyqtgraph.opengl', 'sympy'))))\n"
+    )
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    proc = subprocess.run(
+        [sys.executable, "-c", script], cwd=ROOT, env=env, capture_output=True, text=True,
+        timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    tabs, loaded = proc.stdout.strip().splitlines()[-2:]
+    from state.labs import lab_ids
+
+    assert tabs == f"{len(lab_ids())} ['workbench2d']"
+    assert loaded == "[]"
+
+
+def test_the_manifest_titles_are_the_labs_own():
+    from state.labs import BUILTIN_LABS, lab_info
+
+    for lab_id, title, _module in BUILTIN_LABS:
+        assert lab_info(lab_id).title == title
