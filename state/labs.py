@@ -46,7 +46,7 @@ class LabInfo:
     title: str  # English; shown through tr()
     new_document: Callable[[], Any]
     lesson_kind: Any  # a state.lessons.kinds.LessonKind
-    widget: str  # "package.module:Class"
+    widget: Any  # "package.module:Class", imported when the tab is first shown (or the class)
     panels: tuple[str, ...]
     dim: int | None = None
     # The command-line options (--stack, --euler, --quat) this lab understands, and how they
@@ -61,6 +61,10 @@ class LabInfo:
         return tr(self.title)
 
     def widget_class(self):
+        """The QtLab subclass; ``widget`` names it "module:Class" (imported on first use) or
+        is the class itself (a lab defined in a test)."""
+        if not isinstance(self.widget, str):
+            return self.widget
         module, _, name = self.widget.partition(":")
         return getattr(importlib.import_module(module), name)
 

@@ -63,7 +63,8 @@ i18n.register(
         "Opened {path}": "Otevřeno {path}",
         "Cannot open file": "Soubor nelze otevřít",
         "Cannot save file": "Soubor nelze uložit",
-        "TransformLab workbench (*.tlab)": "Pracoviště TransformLab (*.tlab)",
+        "TransformLab files (*.tlab)": "Soubory TransformLab (*.tlab)",
+        "Copy as": "Kopírovat jako",
         "Unsaved changes": "Neuložené změny",
         "Save your changes before closing?": "Uložit změny před zavřením?",
         "Restore unsaved work?": "Obnovit neuloženou práci?",
@@ -343,7 +344,7 @@ class QtMainWindow(QMainWindow):
         edit.addAction(self.undo_action)
         edit.addAction(self.redo_action)
         edit.addSeparator()
-        self.copy_menu = edit.addMenu(tr("Copy matrix as"))
+        self.copy_menu = edit.addMenu(tr("Copy as"))
         self.copy_menu.setObjectName("copyMenu")
 
         view = bar.addMenu(tr("&View"))
@@ -406,6 +407,7 @@ class QtMainWindow(QMainWindow):
 
     def _fill_copy_menu(self, lab) -> None:
         self.copy_menu.clear()
+        self.copy_menu.setTitle(lab.copy_menu_title())
         formats = lab.copy_formats()
         for i, (fmt, text) in enumerate(formats.items()):
             act = QAction(text, self)
@@ -487,7 +489,7 @@ class QtMainWindow(QMainWindow):
             return None
         text = lab.copy(fmt)
         if text is not None:
-            self._show_status(tr("Copy matrix as") + f" {lab.copy_formats()[fmt]}", 2000)
+            self._show_status(f"{lab.copy_menu_title()} {lab.copy_formats()[fmt]}", 2000)
         return text
 
     # ---- files ----
@@ -507,7 +509,7 @@ class QtMainWindow(QMainWindow):
             self,
             tr("&Open…").replace("&", ""),
             str(self._last_dir()),
-            tr("TransformLab workbench (*.tlab)"),
+            tr("TransformLab files (*.tlab)"),
         )
         if path:
             self.open_file(path)
@@ -543,9 +545,10 @@ class QtMainWindow(QMainWindow):
         return self.save_to(self.document_path)
 
     def save_as(self) -> bool:
-        start = str(self.document_path or self._last_dir() / "workbench.tlab")
+        lab_id = self._current_id() or "document"
+        start = str(self.document_path or self._last_dir() / f"{lab_id}{files.SUFFIX}")
         path, _ = QFileDialog.getSaveFileName(
-            self, tr("Save &As…").replace("&", ""), start, tr("TransformLab workbench (*.tlab)")
+            self, tr("Save &As…").replace("&", ""), start, tr("TransformLab files (*.tlab)")
         )
         if not path:
             return False

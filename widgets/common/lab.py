@@ -9,10 +9,13 @@ what it has; the defaults are what a lab without that feature needs.
 
 from __future__ import annotations
 
+import html
+
 from PySide6.QtCore import QSettings, Qt, Signal
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QWidget
 
+from state.i18n import tr
 from state.labs import LabInfo
 
 
@@ -66,6 +69,10 @@ class QtLab(QWidget):
 
     # ---- copy, export, hand-outs ----
 
+    def copy_menu_title(self) -> str:
+        """Edit → Copy …'s title: what is copied ("Copy matrix as" in the workbench)."""
+        return tr("Copy as")
+
     def copy_formats(self) -> dict[str, str]:
         """Format id → menu text ("text": "Text", "latex": "LaTeX" ...) for Edit → Copy."""
         return {}
@@ -83,21 +90,16 @@ class QtLab(QWidget):
         return self.export_widget()
 
     def goal_html(self, step, lang: str) -> str:
-        """The exercise's goal as rich text for the player and hand-outs."""
-        text = self.lesson_kind.goal_text(step, lang)
-        return text
+        """The exercise's goal as rich text for the player and hand-outs (the kind's plain
+        goal text, escaped, unless the lab words it itself)."""
+        return html.escape(self.lesson_kind.goal_text(step, lang))
 
     # ---- lessons ----
 
-    def apply_step(self, step, *, base_settings=None, label: str | None = None) -> None:
+    def apply_step(self, step, *, label: str | None = None) -> None:
         """Put a lesson step's state into the lab: its undo stack is cleared, or, with a
         ``label`` (Reset step), the change is one undo step."""
-        kwargs = {}
-        if base_settings is not None:
-            kwargs["base_settings"] = base_settings
-        if label is not None:
-            kwargs["label"] = label
-        self.lesson_kind.apply_state(self.document, step.state, **kwargs)
+        self.lesson_kind.apply_state(self.document, step.state, label=label)
         self.set_visible_panels(step.state.panels)
 
     def apply_cli(self, args) -> None:

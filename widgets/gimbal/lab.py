@@ -160,8 +160,8 @@ class QtGimbalLab(QtLab):
                 self.side.setCurrentWidget(self.panel_widgets()[name][0])
                 break
 
-    def apply_step(self, step, *, base_settings=None, label=None) -> None:
-        super().apply_step(step, base_settings=base_settings, label=label)
+    def apply_step(self, step, *, label=None) -> None:
+        super().apply_step(step, label=label)
         self.show_target(step)
 
     def show_target(self, step) -> None:

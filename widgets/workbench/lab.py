@@ -50,6 +50,7 @@ i18n.register(
         "Use at most {n}.": "Použijte nejvýše {n}.",
         "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
         "Text": "Text",
+        "Copy matrix as": "Kopírovat matici jako",
     }
 )
 
@@ -156,6 +157,9 @@ class QtWorkbenchLab(QtLab):
             "matrix": (self.matrix_panel,),
             "analysis": (self.analysis_panel,),
         }
+
+    def copy_menu_title(self) -> str:
+        return tr("Copy matrix as")
 
     def copy_formats(self) -> dict[str, str]:
         return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
