@@ -27,7 +27,7 @@ from PySide6.QtWidgets import (
 import about
 from state import files, i18n
 from state.i18n import N_, tr
-from state.labs import lab_info, labs
+from state.labs import lab_entries, lab_info
 from widgets.common.binding import updating
 
 ABOUT_EN = (
@@ -92,8 +92,8 @@ class QtMainWindow(QMainWindow):
         self.tabs.setAccessibleName("Labs")
         self.tabs.setDocumentMode(True)
         self.setCentralWidget(self.tabs)
-        for info in labs():
-            self.tabs.addTab(_LabPlaceholder(info.lab_id), info.title_text())
+        for lab_id, title in lab_entries():  # no lab is imported for its tab
+            self.tabs.addTab(_LabPlaceholder(lab_id), tr(title))
 
         self.lesson_dock = QDockWidget(tr("Lessons"), self)
         self.lesson_dock.setObjectName("lessonDock")
@@ -273,7 +273,7 @@ class QtMainWindow(QMainWindow):
         edit.addAction(self.undo_action)
         edit.addAction(self.redo_action)
         edit.addSeparator()
-        self.copy_menu = edit.addMenu(tr("Copy matrix as"))
+        self.copy_menu = edit.addMenu(tr("Copy as"))
         self.copy_menu.setObjectName("copyMenu")
 
         view = bar.addMenu(tr("&View"))
@@ -309,12 +309,12 @@ class QtMainWindow(QMainWindow):
 
         lab_menu = bar.addMenu(tr("&Lab"))
         lab_menu.setObjectName("labMenu")
-        for i, info in enumerate(labs()):
+        for i, (lab_id, title) in enumerate(lab_entries()):
             act = self._action(
-                info.title_text(),
-                lambda _=False, k=info.lab_id: self.show_lab(k),
+                tr(title),
+                lambda _=False, k=lab_id: self.show_lab(k),
                 f"Ctrl+{i + 1}" if i < 9 else None,
-                f"actionLab_{info.lab_id}",
+                f"actionLab_{lab_id}",
             )
             lab_menu.addAction(act)
         self.lab_menu = lab_menu
@@ -336,6 +336,7 @@ class QtMainWindow(QMainWindow):
 
     def _fill_copy_menu(self, lab) -> None:
         self.copy_menu.clear()
+        self.copy_menu.setTitle(lab.copy_menu_title())
         formats = lab.copy_formats()
         for i, (fmt, text) in enumerate(formats.items()):
             act = QAction(text, self)
@@ -418,7 +419,7 @@ class QtMainWindow(QMainWindow):
             return None
         text = lab.copy(fmt)
         if text is not None:
-            self._show_status(tr("Copy matrix as") + f" {lab.copy_formats()[fmt]}", 2000)
+            self._show_status(f"{lab.copy_menu_title()} {lab.copy_formats()[fmt]}", 2000)
         return text
 
     # ---- files ----
@@ -438,7 +439,7 @@ class QtMainWindow(QMainWindow):
             self,
             tr("&Open…").replace("&", ""),
             str(self._last_dir()),
-            tr("TransformLab workbench (*.tlab)"),
+            tr("TransformLab files (*.tlab)"),
         )
         if path:
             self.open_file(path)
@@ -474,9 +475,10 @@ class QtMainWindow(QMainWindow):
         return self.save_to(self.document_path)
 
     def save_as(self) -> bool:
-        start = str(self.document_path or self._last_dir() / "workbench.tlab")
+        lab_id = self._current_id() or "document"
+        start = str(self.document_path or self._last_dir() / f"{lab_id}{files.SUFFIX}")
         path, _ = QFileDialog.getSaveFileName(
-            self, tr("Save &As…").replace("&", ""), start, tr("TransformLab workbench (*.tlab)")
+            self, tr("Save &As…").replace("&", ""), start, tr("TransformLab files (*.tlab)")
         )
         if not path:
             return False
@@ -654,7 +656,7 @@ class QtMainWindow(QMainWindow):
         for i in range(self.tabs.count()):
             lab_id = getattr(self.tabs.widget(i), "lab_id", None)
             if lab_id is not None:
-                self.tabs.setTabText(i, lab_info(lab_id).title_text())
+                self.tabs.setTabText(i, tr(dict(lab_entries())[lab_id]))
         self.menuBar().clear()
         self._lab_menu_actions, self._lab_view_actions = [], []
         self._build_menus()

@@ -130,6 +130,9 @@ class QtWorkbenchLab(QtLab):
             "analysis": (self.analysis_panel,),
         }
 
+    def copy_menu_title(self) -> str:
+        return tr("Copy matrix as")
+
     def copy_formats(self) -> dict[str, str]:
         return {fmt: tr_ctx("copy format", text) for fmt, text in COPY_FORMATS.items()}
 
