@@ -31,8 +31,10 @@ def cosine(a, b):
 
 
 def well_conditioned(M):
+    # A condition number says nothing of the scale: entries near 1e-308 are subnormal floats
+    # with a few bits of precision left, where no product of them keeps an angle to 1e-9.
     d = M.shape[0] - 1
-    return np.linalg.cond(M[:d, :d]) < 1e6
+    return np.linalg.cond(M[:d, :d]) < 1e6 and np.max(np.abs(M[:d, :d])) > 1e-100
 
 
 def test_to_homogeneous_points_and_vectors():
