@@ -52,20 +52,6 @@ EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 # The keys of the lines grade gives itself, beside the lesson kinds' feedback keys.
 UNREADABLE, WRONG_LAB, ERROR = "unreadable", "wrong_lab", "error"
 
-i18n.register(
-    {
-        "The file cannot be graded: {reason}": "Soubor nelze ohodnotit: {reason}",
-        "The answer cannot be read: {reason}.": "Odpověď nelze přečíst: {reason}.",
-        "The file is from the {lab}, but step {n} is an exercise in the {step_lab}.": (
-            "Soubor je z laboratoře {lab}, ale krok {n} je úloha pro laboratoř {step_lab}."
-        ),
-        "Internal error while checking ({error}); please report it.": (
-            "Vnitřní chyba při kontrole ({error}); nahlaste ji prosím."
-        ),
-        "{passed} of {total} passed": "Vyhovuje: {passed}, nevyhovuje: {failed}, celkem: {total}",
-    }
-)
-
 DESCRIPTION = (
     "Check students' saved files (.tlab) or typed work against an exercise of a lesson and "
     "print one line per file: PASS or FAIL with the feedback the lesson player gives. LESSON "
@@ -358,7 +344,7 @@ def render(grades: list[Grade], fmt: str, lang: str) -> str:
     passed = sum(g.passed for g in grades)
     lines.append(
         tr(
-            "{passed} of {total} passed",
+            "{passed} of {total} passed, {failed} failed",
             passed=passed,
             failed=len(grades) - passed,
             total=len(grades),

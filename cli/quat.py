@@ -63,30 +63,6 @@ _EPILOG = """examples:
   transformlab quat -- "-i * j"          (an expression that starts with '-' goes after --)
 """
 
-i18n.register(
-    {
-        "(w, x, y, z) = {q}": "(w, x, y, z) = {q}",
-        "|q| = {norm}: a unit quaternion, so a rotation": "|q| = {norm}: jednotkový kvaternion, "
-        "tedy otočení",
-        "|q| = {norm}: not a unit quaternion, so no rotation by itself (normalize it for one)": (
-            "|q| = {norm}: není jednotkový, takže sám o sobě otočením není (otočením je po "
-            "normalizaci)"
-        ),
-        "axis = {axis}": "osa = {axis}",
-        "axis = any (no rotation)": "osa = libovolná (žádné otočení)",
-        "angle = {deg}° ({rad} rad)": "úhel = {deg}° ({rad} rad)",
-        "matrix (column vectors, v' = R·v):": "matice (sloupcové vektory, v' = R·v):",
-        "v = {v}": "v = {v}",
-        "as a quaternion: {q}": "jako kvaternion: {q}",
-        "|v| = {norm}": "|v| = {norm}",
-        "note: {note}": "poznámka: {note}",
-        "w < 0: −q is the same rotation; the axis and angle are those of −q": "w < 0: −q je "
-        "totéž otočení; osa a úhel jsou ty z −q",
-        "internal error ({error}); please report it": "vnitřní chyba ({error}); nahlaste ji prosím",
-        "--decimals must be from 0 to 15, not {n}": "--decimals musí být od 0 do 15, ne {n}",
-    }
-)
-
 
 class CliError(Exception):
     """Bad input found by the command line itself (not by the expression language)."""

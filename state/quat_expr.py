@@ -57,6 +57,7 @@ from typing import NamedTuple
 import numpy as np
 
 from state import i18n
+from state.i18n import N_
 from state.notation import SEQUENCES, NotationError, evaluate_expression, parse_block
 from transforms import euler, quaternion
 from transforms.errors import TransformError
@@ -80,7 +81,7 @@ _PURE_TOL = 1e-12
 @dataclass(frozen=True)
 class FunctionSpec:
     """A name of the language that is called: its parameters and a one-line English summary
-    (the Czech summary is registered with ``state.i18n``)."""
+    (``tr(spec.summary)`` is the summary in the interface language)."""
 
     name: str
     params: tuple[str, ...]
@@ -92,22 +93,26 @@ class FunctionSpec:
 
 
 _SPECS = (
-    ("Q", ("w", "x", "y", "z"), "the quaternion w + xi + yj + zk"),
-    ("R", ("angle", "ax", "ay", "az"), "the rotation by angle about the axis (ax, ay, az)"),
-    ("E", ("SEQ", "a", "b", "c"), "the rotation of the Euler angles a, b, c in the sequence SEQ"),
-    ("V", ("x", "y", "z"), "the vector (x, y, z) as the pure quaternion xi + yj + zk"),
-    ("conj", ("q",), "the conjugate q* = w − xi − yj − zk"),
-    ("inv", ("q",), "the inverse q⁻¹ = q* / |q|²"),
-    ("norm", ("q",), "the length |q| (a number)"),
-    ("normalize", ("q",), "q / |q|, the unit quaternion in the same direction"),
-    ("rotate", ("q", "v"), "q·v·q*: the vector v rotated by q (also scaled by |q|²)"),
-    ("slerp", ("q", "r", "t"), "spherical interpolation from q to r, the short way"),
-    ("slerp_long", ("q", "r", "t"), "the slerp formula without the sign flip"),
-    ("nlerp", ("q", "r", "t"), "normalize((1 − t)·q + t·r), the short way"),
-    ("sqrt", ("x",), "the square root of a number"),
-    ("sin", ("x",), "the sine of a number (radians, or with a unit)"),
-    ("cos", ("x",), "the cosine of a number (radians, or with a unit)"),
-    ("tan", ("x",), "the tangent of a number (radians, or with a unit)"),
+    ("Q", ("w", "x", "y", "z"), N_("the quaternion w + xi + yj + zk")),
+    ("R", ("angle", "ax", "ay", "az"), N_("the rotation by angle about the axis (ax, ay, az)")),
+    (
+        "E",
+        ("SEQ", "a", "b", "c"),
+        N_("the rotation of the Euler angles a, b, c in the sequence SEQ"),
+    ),
+    ("V", ("x", "y", "z"), N_("the vector (x, y, z) as the pure quaternion xi + yj + zk")),
+    ("conj", ("q",), N_("the conjugate q* = w − xi − yj − zk")),
+    ("inv", ("q",), N_("the inverse q⁻¹ = q* / |q|²")),
+    ("norm", ("q",), N_("the length |q| (a number)")),
+    ("normalize", ("q",), N_("q / |q|, the unit quaternion in the same direction")),
+    ("rotate", ("q", "v"), N_("q·v·q*: the vector v rotated by q (also scaled by |q|²)")),
+    ("slerp", ("q", "r", "t"), N_("spherical interpolation from q to r, the short way")),
+    ("slerp_long", ("q", "r", "t"), N_("the slerp formula without the sign flip")),
+    ("nlerp", ("q", "r", "t"), N_("normalize((1 − t)·q + t·r), the short way")),
+    ("sqrt", ("x",), N_("the square root of a number")),
+    ("sin", ("x",), N_("the sine of a number (radians, or with a unit)")),
+    ("cos", ("x",), N_("the cosine of a number (radians, or with a unit)")),
+    ("tan", ("x",), N_("the tangent of a number (radians, or with a unit)")),
 )
 
 #: Every name that is called, in the order of the help text.
@@ -120,151 +125,6 @@ _UNITS = ("deg", "rad")
 _BUILTIN_NAMES = (*FUNCTIONS, *_CONSTANTS, *_PI, *_UNITS)
 # What students type for numbers that are not numbers.
 _NOT_FINITE = ("nan", "NaN", "inf", "Inf", "infinity", "Infinity", "∞")
-
-i18n.register(
-    {
-        # summaries
-        "the quaternion w + xi + yj + zk": "kvaternion w + xi + yj + zk",
-        "the rotation by angle about the axis (ax, ay, az)": "otočení o úhel angle kolem osy "
-        "(ax, ay, az)",
-        "the rotation of the Euler angles a, b, c in the sequence SEQ": "otočení daného "
-        "Eulerovými úhly a, b, c v posloupnosti os SEQ",
-        "the vector (x, y, z) as the pure quaternion xi + yj + zk": "vektor (x, y, z) jako ryzí "
-        "kvaternion xi + yj + zk",
-        "the conjugate q* = w − xi − yj − zk": "sdružený kvaternion q* = w − xi − yj − zk",
-        "the inverse q⁻¹ = q* / |q|²": "inverze q⁻¹ = q* / |q|²",
-        "the length |q| (a number)": "velikost |q| (číslo)",
-        "q / |q|, the unit quaternion in the same direction": "q / |q|, jednotkový kvaternion "
-        "stejného směru",
-        "q·v·q*: the vector v rotated by q (also scaled by |q|²)": "q·v·q*: vektor v otočený "
-        "kvaternionem q (a zvětšený |q|²krát)",
-        "spherical interpolation from q to r, the short way": "sférická interpolace z q do r "
-        "kratší cestou",
-        "the slerp formula without the sign flip": "vzorec slerp bez otočení znaménka",
-        "normalize((1 − t)·q + t·r), the short way": "normalize((1 − t)·q + t·r), kratší cestou",
-        "the square root of a number": "druhá odmocnina čísla",
-        "the sine of a number (radians, or with a unit)": "sinus čísla (v radiánech, nebo s "
-        "jednotkou)",
-        "the cosine of a number (radians, or with a unit)": "kosinus čísla (v radiánech, nebo "
-        "s jednotkou)",
-        "the tangent of a number (radians, or with a unit)": "tangens čísla (v radiánech, nebo "
-        "s jednotkou)",
-        # what a token is
-        "the end of the text": "konec textu",
-        # errors: reading
-        "unexpected character '{char}'": "nečekaný znak '{char}'",
-        "unexpected character '{char}'; {hint}": "nečekaný znak '{char}'; {hint}",
-        "write * for the product (of numbers, or the Hamilton product of quaternions)": "součin "
-        "(čísel i Hamiltonův součin kvaternionů) pište *",
-        "use / for division": "pro dělení pište /",
-        "use ( ) around arguments": "argumenty pište do kulatých závorek ( )",
-        "separate arguments with ','": "argumenty oddělujte čárkou ','",
-        "use ** for powers": "pro mocniny pište **",
-        "write inv(q) for the inverse q⁻¹": "inverzi q⁻¹ pište inv(q)",
-        "expected an expression, found nothing": "očekáván výraz, nenalezeno nic",
-        "expected a value, found {found}": "očekávána hodnota; nalezeno: {found}",
-        "unexpected {found} after the expression": "za výrazem nečekaně následuje {found}",
-        "expected an operator before {found}: write * for a product (only a number before pi, "
-        "i, j or k multiplies without it, as in 3i)": "před {found} chybí operátor: součin "
-        "pište * (bez něj násobí jen číslo před pi, i, j nebo k, například 3i)",
-        "expected ')' to close the '(' at column {column}, found {found}": "očekávána ')', "
-        "která uzavře '(' ze sloupce {column}; nalezeno: {found}",
-        "expected ')' to close {name}( at column {column}, found {found}": "očekávána ')', "
-        "která uzavře {name}( ze sloupce {column}; nalezeno: {found}",
-        "expected ',' or ')' after argument {n} of {name}, found {found}": "očekávána ',' "
-        "nebo ')' po argumentu {n} funkce {name}; nalezeno: {found}",
-        "empty argument {n} of {name}": "prázdný argument {n} funkce {name}",
-        "expected ',' between the sequence {seq} and the angles, found {found}": "mezi "
-        "posloupností {seq} a úhly očekávána ','; nalezeno: {found}",
-        "expected '(' after {name}: {signature}": "za {name} očekávána '(': {signature}",
-        "unknown name '{name}'; did you mean {hint}?": "neznámý název '{name}'; měli jste na "
-        "mysli {hint}?",
-        "unknown name '{name}'; the names are {names}": "neznámý název '{name}'; názvy jsou "
-        "{names}",
-        "'{name}' is not a finite number; the calculator works with finite numbers only": "'{name}'"
-        " není konečné číslo; kalkulačka pracuje jen s konečnými čísly",
-        "the unit '{unit}' must follow a number": "jednotka '{unit}' musí stát za číslem",
-        "{name} takes 1 argument ({params}), got {count}": "{name} potřebuje 1 argument "
-        "({params}), zadáno: {count}",
-        "{name} takes {n} arguments ({params}), got {count}": "{name} potřebuje {n} argumenty "
-        "({params}), zadáno: {count}",
-        "{message} — the decimal point is '.', write {fix}": "{message} — desetinná místa se "
-        "oddělují tečkou: napište {fix}",
-        "the expression is nested too deeply to read; simplify it": "výraz je vnořený příliš "
-        "hluboko; zjednodušte ho",
-        # errors: values
-        "the angle of {name} must be a number expression such as 30deg or pi/6, so that its "
-        "unit is clear": "úhel v {name} musí být číselný výraz, například 30deg nebo pi/6, aby "
-        "byla jasná jeho jednotka",
-        "{param} of {name} must be a number, got a quaternion": "{param} v {name} musí být "
-        "číslo, zadán kvaternion",
-        "{param} of {name} must be a number, got a vector": "{param} v {name} musí být číslo, "
-        "zadán vektor",
-        "the rotation axis of R is the zero vector (0, 0, 0); give a direction": "osa otočení v R "
-        "je nulový vektor (0, 0, 0); zadejte směr",
-        "{name} needs a rotation for {param}, got the number {value}; a rotation is a "
-        "non-zero quaternion such as R(90, 0, 0, 1)": "{name} potřebuje jako {param} otočení, "
-        "zadáno číslo {value}; otočení je nenulový kvaternion, například R(90, 0, 0, 1)",
-        "{name} needs a rotation for {param}, got the vector {vector}; a vector is the pure "
-        "quaternion xi + yj + zk, write Q(0, x, y, z) to use it as the half turn it is": "{name} "
-        "potřebuje jako {param} otočení, zadán vektor {vector}; vektor je ryzí kvaternion "
-        "xi + yj + zk, jako otočení o 180° ho zapište Q(0, x, y, z)",
-        "{name} needs a rotation for {param}, got the zero quaternion, which is no rotation": (
-            "{name} potřebuje jako {param} otočení, zadán nulový kvaternion, který žádným "
-            "otočením není"
-        ),
-        "rotate turns a vector: its second argument must be V(x, y, z), got the number "
-        "{value}": "rotate otáčí vektor: druhý argument musí být V(x, y, z), zadáno číslo {value}",
-        "rotate turns a vector: its second argument must be V(x, y, z) (a quaternion with real "
-        "part 0), got a quaternion with w = {w}": "rotate otáčí vektor: druhý argument musí být "
-        "V(x, y, z) (kvaternion s nulovou reálnou částí), zadán kvaternion s w = {w}",
-        "the zero quaternion has no inverse": "nulový kvaternion nemá inverzi",
-        "0 has no inverse": "0 nemá inverzi",
-        "the zero quaternion has no direction, so it cannot be normalised": "nulový kvaternion "
-        "nemá směr, a proto ho nelze normalizovat",
-        "0 has no direction, so it cannot be normalised": "0 nemá směr, a proto ji nelze "
-        "normalizovat",
-        "division by zero": "dělení nulou",
-        "dividing by a quaternion is ambiguous (q·r⁻¹ and r⁻¹·q differ); write q * inv(r) or "
-        "inv(r) * q": "dělení kvaternionem není jednoznačné (q·r⁻¹ a r⁻¹·q se liší); pište "
-        "q * inv(r) nebo inv(r) * q",
-        "the exponent must be a number, got a quaternion": "exponent musí být číslo, zadán "
-        "kvaternion",
-        "a quaternion to a power needs a whole exponent (q ** 2 = q * q, q ** -1 = inv(q)), "
-        "got {exponent}": "mocnina kvaternionu potřebuje celočíselný exponent (q ** 2 = q * q, "
-        "q ** -1 = inv(q)), zadáno {exponent}",
-        "the zero quaternion to a negative power has no inverse": "nulový kvaternion nelze "
-        "umocnit na zápornou mocninu, nemá inverzi",
-        "0 to a negative power is a division by zero": "0 na zápornou mocninu je dělení nulou",
-        "a negative number to a fractional power is not a real number": "záporné číslo na "
-        "neceločíselnou mocninu není reálné číslo",
-        "{name} of a negative number ({value}) is not a real number (NaN)": "{name} záporného "
-        "čísla ({value}) není reálné číslo (NaN)",
-        "{name} takes a number, got a quaternion": "{name} potřebuje číslo, zadán kvaternion",
-        "the value at '{op}' is too large (infinite)": "hodnota u '{op}' je příliš velká "
-        "(nekonečno)",
-        "the value at '{op}' is not a number (NaN)": "hodnota u '{op}' není číslo (NaN)",
-        "{name}: {error}": "{name}: {error}",
-        # notes
-        "|q| = {norm}, not 1: q·v·q* rotates v and also scales it by |q|² = {scale}; "
-        "rotate(normalize(q), v) only rotates": "|q| = {norm}, ne 1: q·v·q* vektor v otočí a "
-        "navíc zvětší |q|² = {scale}krát; rotate(normalize(q), v) jen otáčí",
-        "{name} uses the unit quaternions normalize(q) and normalize(r) (|q| = {nq}, |r| = "
-        "{nr})": "{name} počítá s jednotkovými kvaterniony normalize(q) a normalize(r) "
-        "(|q| = {nq}, |r| = {nr})",
-        "t = {t} < 0: {name} extrapolates back beyond q": "t = {t} < 0: {name} extrapoluje "
-        "zpět za q",
-        "t = {t} > 1: {name} extrapolates on beyond r": "t = {t} > 1: {name} extrapoluje dál za r",
-        "q·r = {dot} < 0: {name} uses −r, the same orientation, so that it turns the short way": (
-            "q·r = {dot} < 0: {name} použije −r, stejnou orientaci, aby se otáčel kratší cestou"
-        ),
-        "q·r = {dot} < 0: without the sign flip the path turns the long way round, {long}° "
-        "instead of {short}°": "q·r = {dot} < 0: bez otočení znaménka vede cesta delší "
-        "stranou, {long}° místo {short}°",
-        "q·r = {dot} ≥ 0: slerp_long takes the same path as slerp": "q·r = {dot} ≥ 0: "
-        "slerp_long jde stejnou cestou jako slerp",
-    }
-)
 
 
 # ---- results ---------------------------------------------------------------------------------
@@ -361,12 +221,12 @@ _ALIASES = str.maketrans({"−": "-", "·": "*", "⋅": "*", "∙": "*"})
 
 
 _HINTS = {
-    "×": "write * for the product (of numbers, or the Hamilton product of quaternions)",
-    "÷": "use / for division",
-    "[": "use ( ) around arguments",
-    "]": "use ( ) around arguments",
-    ";": "separate arguments with ','",
-    "^": "use ** for powers",
+    "×": N_("write * for the product (of numbers, or the Hamilton product of quaternions)"),
+    "÷": N_("use / for division"),
+    "[": N_("use ( ) around arguments"),
+    "]": N_("use ( ) around arguments"),
+    ";": N_("separate arguments with ','"),
+    "^": N_("use ** for powers"),
 }
 
 
@@ -408,18 +268,14 @@ class _Words(NamedTuple):
     text: str
 
     def localized(self, lang: str = "en") -> str:
-        return i18n.tr(self.text) if lang == "cs" else self.text
+        return i18n.tr_lang(lang, self.text)
 
     def __str__(self) -> str:
         return self.text
 
 
 def _describe(tok: _Tok) -> str | _Words:
-    return _Words("the end of the text") if tok.kind == "end" else f"'{tok.text}'"
-
-
-def _error(col: int, template: str, /, **fields) -> NotationError:
-    return NotationError.build(col, template, **fields)
+    return _Words(N_("the end of the text")) if tok.kind == "end" else f"'{tok.text}'"
 
 
 # ---- the syntax tree -------------------------------------------------------------------------
@@ -454,21 +310,21 @@ class _Parser:
         tok = self.toks[self.pos]
         if tok.kind == "bad":
             if tok.text == "⁻¹":
-                raise _error(
+                raise NotationError.build(
                     tok.col,
                     "unexpected character '{char}'; {hint}",
                     char=tok.text,
-                    hint=_Words("write inv(q) for the inverse q⁻¹"),
+                    hint=_Words(N_("write inv(q) for the inverse q⁻¹")),
                 )
             hint = _HINTS.get(tok.text)
             if hint:
-                raise _error(
+                raise NotationError.build(
                     tok.col,
                     "unexpected character '{char}'; {hint}",
                     char=tok.text,
                     hint=_Words(hint),
                 )
-            raise _error(tok.col, "unexpected character '{char}'", char=tok.text)
+            raise NotationError.build(tok.col, "unexpected character '{char}'", char=tok.text)
         return tok
 
     def advance(self) -> _Tok:
@@ -485,7 +341,7 @@ class _Parser:
 
     def whole(self) -> _Node:
         if self.at("end"):
-            raise _error(self.tok.col, "expected an expression, found nothing")
+            raise NotationError.build(self.tok.col, "expected an expression, found nothing")
         node = self.expression()
         if not self.at("end"):
             self.trailing(node)
@@ -493,7 +349,9 @@ class _Parser:
 
     def trailing(self, node: _Node):
         tok = self.tok
-        message = _error(tok.col, "unexpected {found} after the expression", found=_describe(tok))
+        message = NotationError.build(
+            tok.col, "unexpected {found} after the expression", found=_describe(tok)
+        )
         after = self.toks[self.pos + 1]
         typed = self.text[node.start - 1 : node.end - 1]
         if (
@@ -549,7 +407,9 @@ class _Parser:
             if not is_unit:
                 break
             if node.op != "num":
-                raise _error(tok.col, "the unit '{unit}' must follow a number", unit=tok.text)
+                raise NotationError.build(
+                    tok.col, "the unit '{unit}' must follow a number", unit=tok.text
+                )
             self.advance()
             node = _num(node.start, tok.end)
         self.no_juxtaposition(node)
@@ -563,7 +423,7 @@ class _Parser:
         if glued and (tok.text in _NUMBER_FUNCTIONS or _suggest(tok.text, _UNITS)):
             # "90degrees", "2sqrt(2)": the notation words these mistakes.
             self.check_numbers(_num(node.start, tok.end))
-        raise _error(
+        raise NotationError.build(
             tok.col,
             "expected an operator before {found}: write * for a product (only a number before "
             "pi, i, j or k multiplies without it, as in 3i)",
@@ -589,7 +449,7 @@ class _Parser:
             self.advance()
             inner = self.expression()
             if not self.at("op", ")"):
-                raise _error(
+                raise NotationError.build(
                     self.tok.col,
                     "expected ')' to close the '(' at column {column}, found {found}",
                     column=tok.col,
@@ -600,8 +460,8 @@ class _Parser:
                 return _num(tok.col, close.end)
             return inner._replace(start=tok.col, end=close.end)
         if tok.kind == "op" and tok.text == "°":
-            raise _error(tok.col, "the unit '{unit}' must follow a number", unit="°")
-        raise _error(tok.col, "expected a value, found {found}", found=_describe(tok))
+            raise NotationError.build(tok.col, "the unit '{unit}' must follow a number", unit="°")
+        raise NotationError.build(tok.col, "expected a value, found {found}", found=_describe(tok))
 
     def named(self, tok: _Tok) -> _Node:
         name = tok.text
@@ -613,21 +473,21 @@ class _Parser:
         if name in self.names:
             return _Node("name", tok.col, tok.end, tok.col, name=name)
         if name in _UNITS:
-            raise _error(tok.col, "the unit '{unit}' must follow a number", unit=name)
+            raise NotationError.build(tok.col, "the unit '{unit}' must follow a number", unit=name)
         if name in FUNCTIONS:
             return self.call(tok)
         if name in _NOT_FINITE:
-            raise _error(
+            raise NotationError.build(
                 tok.col,
                 "'{name}' is not a finite number; the calculator works with finite numbers only",
                 name=name,
             )
         hint = _suggest(name, [*_BUILTIN_NAMES, *self.names])
         if hint:
-            raise _error(
+            raise NotationError.build(
                 tok.col, "unknown name '{name}'; did you mean {hint}?", name=name, hint=hint
             )
-        raise _error(
+        raise NotationError.build(
             tok.col,
             "unknown name '{name}'; the names are {names}",
             name=name,
@@ -638,7 +498,7 @@ class _Parser:
         name = tok.text
         spec = FUNCTIONS[name]
         if not self.at("op", "("):
-            raise _error(
+            raise NotationError.build(
                 self.tok.col,
                 "expected '(' after {name}: {signature}",
                 name=name,
@@ -651,7 +511,7 @@ class _Parser:
         if not self.at("op", ")") or name == "E":
             while True:
                 if self.at("op", ",") or self.at("op", ")"):
-                    raise _error(
+                    raise NotationError.build(
                         self.tok.col, "empty argument {n} of {name}", n=len(args) + 1, name=name
                     )
                 if self.at("end"):
@@ -662,7 +522,7 @@ class _Parser:
                     continue
                 if self.at("op", ")") or self.at("end"):
                     break
-                raise _error(
+                raise NotationError.build(
                     self.tok.col,
                     "expected ',' or ')' after argument {n} of {name}, found {found}",
                     n=len(args),
@@ -670,7 +530,7 @@ class _Parser:
                     found=_describe(self.tok),
                 )
         if not self.at("op", ")"):
-            raise _error(
+            raise NotationError.build(
                 self.tok.col,
                 "expected ')' to close {name}( at column {column}, found {found}",
                 name=name,
@@ -692,7 +552,7 @@ class _Parser:
         if tok.kind == "name" and tok.text in SEQUENCES:
             self.advance()
             if not self.at("op", ","):
-                raise _error(
+                raise NotationError.build(
                     self.tok.col,
                     "expected ',' between the sequence {seq} and the angles, found {found}",
                     seq=tok.text,
@@ -703,7 +563,7 @@ class _Parser:
         # Not a sequence: the notation explains the 24 names (and suggests one) at this column.
         probe = " " * (tok.col - 3) + "E(" + (tok.text if tok.kind == "name" else "1")
         parse_block(probe + ", 0, 0, 0)", dim=3)
-        raise _error(tok.col, "expected a value, found {found}", found=_describe(tok))
+        raise NotationError.build(tok.col, "expected a value, found {found}", found=_describe(tok))
 
     # -- numbers --
 
@@ -735,7 +595,7 @@ def _arity_error(node: _Node, spec: FunctionSpec) -> NotationError:
         if n == 1
         else "{name} takes {n} arguments ({params}), got {count}"
     )
-    message = _error(
+    message = NotationError.build(
         node.col, template, name=spec.name, n=n, params=", ".join(spec.params), count=count
     )
     if count == n + 1:
@@ -750,7 +610,7 @@ def _arity_error(node: _Node, spec: FunctionSpec) -> NotationError:
 
 
 def _decimal_hint(error: NotationError, fixes: list[str]) -> NotationError:
-    return _error(
+    return NotationError.build(
         error.column,
         "{message} — the decimal point is '.', write {fix}",
         message=_Nested(error),
@@ -764,10 +624,7 @@ class _Nested(NamedTuple):
     error: NotationError
 
     def localized(self, lang: str = "en") -> str:
-        if lang != "cs":
-            return self.error.message
-        fields = {k: _localize(v, lang) for k, v in self.error.fields.items()}
-        return i18n.tr(self.error.template, **fields)
+        return self.error.text.localized(lang)
 
 
 class _Choices(NamedTuple):
@@ -776,11 +633,10 @@ class _Choices(NamedTuple):
     items: tuple[str, ...]
 
     def localized(self, lang: str = "en") -> str:
-        return (" nebo " if lang == "cs" else " or ").join(self.items)
-
-
-def _localize(value, lang: str) -> str:
-    return value.localized(lang) if hasattr(value, "localized") else str(value)
+        out = self.items[0]
+        for item in self.items[1:]:
+            out = i18n.tr_lang(lang, "{items} or {last}", items=out, last=item)
+        return out
 
 
 # ---- evaluation ------------------------------------------------------------------------------
@@ -820,7 +676,7 @@ class _Evaluator:
                 if np.any(np.isnan(val.q))
                 else "the value at '{op}' is too large (infinite)"
             )
-            raise _error(node.col, template, op=op)
+            raise NotationError.build(node.col, template, op=op)
         return _Val(val.kind, val.q + 0.0)
 
     def value(self, node: _Node) -> _Val:
@@ -842,7 +698,9 @@ class _Evaluator:
             try:
                 out = getattr(self, "_call_" + node.name)(node)
             except TransformError as e:
-                raise _error(node.col, "{name}: {error}", name=node.name, error=str(e)) from None
+                raise NotationError.build(
+                    node.col, "{name}: {error}", name=node.name, error=e.reason
+                ) from None
             return self.finite(out, node)
         raise AssertionError(op)
 
@@ -867,26 +725,26 @@ class _Evaluator:
     @staticmethod
     def _div(a: _Val, b: _Val, node) -> _Val:
         if b.kind != "scalar":
-            raise _error(
+            raise NotationError.build(
                 node.col,
                 "dividing by a quaternion is ambiguous (q·r⁻¹ and r⁻¹·q differ); write "
                 "q * inv(r) or inv(r) * q",
             )
         if b.q[0] == 0:
-            raise _error(node.col, "division by zero")
+            raise NotationError.build(node.col, "division by zero")
         return _Val(a.kind, a.q / b.q[0])
 
     @staticmethod
     def _pow(a: _Val, b: _Val, node) -> _Val:
         if b.kind != "scalar":
-            raise _error(node.col, "the exponent must be a number, got a quaternion")
+            raise NotationError.build(node.col, "the exponent must be a number, got a quaternion")
         e = float(b.q[0])
         if a.kind == "scalar":
             x = float(a.q[0])
             if x == 0 and e < 0:
-                raise _error(node.col, "0 to a negative power is a division by zero")
+                raise NotationError.build(node.col, "0 to a negative power is a division by zero")
             if x < 0 and not e.is_integer():
-                raise _error(
+                raise NotationError.build(
                     node.col, "a negative number to a fractional power is not a real number"
                 )
             try:
@@ -894,7 +752,7 @@ class _Evaluator:
             except OverflowError:
                 return _scalar(math.inf)
         if not e.is_integer():
-            raise _error(
+            raise NotationError.build(
                 node.col,
                 "a quaternion to a power needs a whole exponent (q ** 2 = q * q, "
                 "q ** -1 = inv(q)), got {exponent}",
@@ -903,7 +761,9 @@ class _Evaluator:
         q = a.q
         if e < 0:
             if not np.any(q):
-                raise _error(node.col, "the zero quaternion to a negative power has no inverse")
+                raise NotationError.build(
+                    node.col, "the zero quaternion to a negative power has no inverse"
+                )
             q = quaternion.inverse(q)
         n = abs(int(e))
         out = np.array([1.0, 0.0, 0.0, 0.0])
@@ -922,7 +782,7 @@ class _Evaluator:
 
     def numbers_only(self, node: _Node, fn: str, angle: bool) -> float:
         if node.op != "num":
-            raise _error(
+            raise NotationError.build(
                 node.start,
                 "the angle of {name} must be a number expression such as 30deg or pi/6, so that "
                 "its unit is clear",
@@ -938,13 +798,13 @@ class _Evaluator:
                 if v.kind == "vector"
                 else "{param} of {name} must be a number, got a quaternion"
             )
-            raise _error(node.start, template, param=param, name=fn)
+            raise NotationError.build(node.start, template, param=param, name=fn)
         return float(v.q[0])
 
     def rotation(self, node: _Node, fn: str, param: str) -> np.ndarray:
         v = self.value(node)
         if v.kind == "scalar":
-            raise _error(
+            raise NotationError.build(
                 node.start,
                 "{name} needs a rotation for {param}, got the number {value}; a rotation is a "
                 "non-zero quaternion such as R(90, 0, 0, 1)",
@@ -953,7 +813,7 @@ class _Evaluator:
                 value=_short(v.q[0]),
             )
         if v.kind == "vector":
-            raise _error(
+            raise NotationError.build(
                 node.start,
                 "{name} needs a rotation for {param}, got the vector {vector}; a vector is the "
                 "pure quaternion xi + yj + zk, write Q(0, x, y, z) to use it as the half turn it "
@@ -963,7 +823,7 @@ class _Evaluator:
                 vector=_vector_text(v.q),
             )
         if not np.any(v.q):
-            raise _error(
+            raise NotationError.build(
                 node.start,
                 "{name} needs a rotation for {param}, got the zero quaternion, which is no "
                 "rotation",
@@ -975,7 +835,7 @@ class _Evaluator:
     def pure_vector(self, node: _Node) -> np.ndarray:
         v = self.value(node)
         if v.kind == "scalar":
-            raise _error(
+            raise NotationError.build(
                 node.start,
                 "rotate turns a vector: its second argument must be V(x, y, z), got the number "
                 "{value}",
@@ -983,7 +843,7 @@ class _Evaluator:
             )
         size = max(1.0, float(np.max(np.abs(v.q))))
         if v.kind == "quaternion" and abs(v.q[0]) > _PURE_TOL * size:
-            raise _error(
+            raise NotationError.build(
                 node.start,
                 "rotate turns a vector: its second argument must be V(x, y, z) (a quaternion "
                 "with real part 0), got a quaternion with w = {w}",
@@ -1010,7 +870,7 @@ class _Evaluator:
         params = FUNCTIONS["R"].params[1:]
         axis = [self.number(a, "R", p) for a, p in zip(axis_nodes, params)]
         if not any(axis):
-            raise _error(
+            raise NotationError.build(
                 axis_nodes[0].start,
                 "the rotation axis of R is the zero vector (0, 0, 0); give a direction",
             )
@@ -1035,7 +895,7 @@ class _Evaluator:
             template = (
                 "0 has no inverse" if v.kind == "scalar" else "the zero quaternion has no inverse"
             )
-            raise _error(node.col, template)
+            raise NotationError.build(node.col, template)
         return _Val(v.kind, quaternion.inverse(v.q))
 
     def _call_norm(self, node: _Node) -> _Val:
@@ -1049,7 +909,7 @@ class _Evaluator:
                 if v.kind == "scalar"
                 else "the zero quaternion has no direction, so it cannot be normalised"
             )
-            raise _error(node.col, template)
+            raise NotationError.build(node.col, template)
         return _Val(v.kind, quaternion.normalize(v.q))
 
     def _call_rotate(self, node: _Node) -> _Val:
@@ -1058,8 +918,10 @@ class _Evaluator:
         n2 = float(q @ q)
         if abs(n2 - 1.0) > 1e-12:
             self.note(
-                "|q| = {norm}, not 1: q·v·q* rotates v and also scales it by |q|² = {scale}; "
-                "rotate(normalize(q), v) only rotates",
+                N_(
+                    "|q| = {norm}, not 1: q·v·q* rotates v and also scales it by |q|² = {scale}; "
+                    "rotate(normalize(q), v) only rotates"
+                ),
                 norm=_short(math.sqrt(n2)),
                 scale=_short(n2),
             )
@@ -1074,16 +936,18 @@ class _Evaluator:
         nq, nr = quaternion.norm(q), quaternion.norm(r)
         if abs(nq - 1.0) > UNIT_TOL or abs(nr - 1.0) > UNIT_TOL:
             self.note(
-                "{name} uses the unit quaternions normalize(q) and normalize(r) (|q| = {nq}, "
-                "|r| = {nr})",
+                N_(
+                    "{name} uses the unit quaternions normalize(q) and normalize(r) (|q| = {nq}, "
+                    "|r| = {nr})"
+                ),
                 name=fn,
                 nq=_short(nq),
                 nr=_short(nr),
             )
         if t < 0:
-            self.note("t = {t} < 0: {name} extrapolates back beyond q", t=_short(t), name=fn)
+            self.note(N_("t = {t} < 0: {name} extrapolates back beyond q"), t=_short(t), name=fn)
         elif t > 1:
-            self.note("t = {t} > 1: {name} extrapolates on beyond r", t=_short(t), name=fn)
+            self.note(N_("t = {t} > 1: {name} extrapolates on beyond r"), t=_short(t), name=fn)
         dot = float(quaternion.normalize(q) @ quaternion.normalize(r))
         return fn, q, r, t, dot
 
@@ -1091,8 +955,10 @@ class _Evaluator:
         fn, q, r, t, dot = self._interpolation(node)
         if dot < 0:
             self.note(
-                "q·r = {dot} < 0: {name} uses −r, the same orientation, so that it turns the "
-                "short way",
+                N_(
+                    "q·r = {dot} < 0: {name} uses −r, the same orientation, so that it turns the "
+                    "short way"
+                ),
                 dot=_short(dot),
                 name=fn,
             )
@@ -1102,8 +968,10 @@ class _Evaluator:
         fn, q, r, t, dot = self._interpolation(node)
         if dot < 0:
             self.note(
-                "q·r = {dot} < 0: {name} uses −r, the same orientation, so that it turns the "
-                "short way",
+                N_(
+                    "q·r = {dot} < 0: {name} uses −r, the same orientation, so that it turns the "
+                    "short way"
+                ),
                 dot=_short(dot),
                 name=fn,
             )
@@ -1115,25 +983,29 @@ class _Evaluator:
             # The angle the path turns from q to r: 2θ with cos θ = q·r, against the short 2θ'.
             long_turn = math.degrees(2 * math.acos(max(-1.0, dot)))
             self.note(
-                "q·r = {dot} < 0: without the sign flip the path turns the long way round, "
-                "{long}° instead of {short}°",
+                N_(
+                    "q·r = {dot} < 0: without the sign flip the path turns the long way round, "
+                    "{long}° instead of {short}°"
+                ),
                 dot=_short(dot),
                 long=_short(long_turn),
                 short=_short(360.0 - long_turn),
             )
         else:
-            self.note("q·r = {dot} ≥ 0: slerp_long takes the same path as slerp", dot=_short(dot))
+            self.note(
+                N_("q·r = {dot} ≥ 0: slerp_long takes the same path as slerp"), dot=_short(dot)
+            )
         return _Val("quaternion", quaternion.slerp_unflipped(q, r, t))
 
     def _number_function(self, node: _Node) -> _Val:
         fn = node.name
         v = self.value(node.args[0])
         if v.kind != "scalar":
-            raise _error(node.col, "{name} takes a number, got a quaternion", name=fn)
+            raise NotationError.build(node.col, "{name} takes a number, got a quaternion", name=fn)
         x = float(v.q[0])
         if fn == "sqrt":
             if x < 0:
-                raise _error(
+                raise NotationError.build(
                     node.col,
                     "{name} of a negative number ({value}) is not a real number (NaN)",
                     name=fn,
@@ -1202,5 +1074,7 @@ def evaluate(
         with np.errstate(all="ignore"):
             val = ev.value(tree)
     except RecursionError:
-        raise _error(1, "the expression is nested too deeply to read; simplify it") from None
+        raise NotationError.build(
+            1, "the expression is nested too deeply to read; simplify it"
+        ) from None
     return Result(val.kind, val.q + 0.0, tuple(ev.notes))

@@ -378,7 +378,7 @@ def test_a_registered_lab_goes_everywhere_a_lab_goes(
     # ---- grade: the saved file, a typed answer, a file of another lab, a damaged one ----
     lesson_file = lesson_dir / "counting.toml"
     assert grade.main([str(lesson_file), str(path)]) == grade.EXIT_OK
-    assert capsys.readouterr().out.splitlines() == [f"PASS  {path}", "1 of 1 passed"]
+    assert capsys.readouterr().out.splitlines() == [f"PASS  {path}", "1 of 1 passed, 0 failed"]
     short = tmp_path / "short.tlab"
     lab.spin.setValue(3)
     assert window.save_to(short)

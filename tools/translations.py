@@ -62,14 +62,9 @@ CZECH_ALLOWED = {"Čeština", "čeština"}
 # into it as docs/translations.md says ("Deprecated: i18n.register"). Until then the test
 # lets them be; every other module is held to the catalogue. Remove a file once converted.
 NOT_YET_CONVERTED: set[str] = {
-    "cli/grade.py",
-    "cli/quat.py",
     "state/gimbal/document.py",
     "state/gimbal/lab.py",
     "state/gimbal/lesson.py",
-    "state/quat_expr.py",
-    "transforms/opcount.py",
-    "widgets/common/gl_view.py",
     "widgets/gimbal/controls.py",
     "widgets/gimbal/lab.py",
     "widgets/gimbal/lock_panel.py",

@@ -28,6 +28,7 @@ from numbers import Number
 import numpy as np
 
 from transforms import quaternion
+from transforms.errors import Reason
 
 __all__ = [
     "LECTURE_COUNTS",
@@ -247,17 +248,17 @@ def count_operations() -> dict[str, tuple[int, int]]:
 @dataclass(frozen=True)
 class OperationRow:
     """One line of :func:`operation_table`: what is computed, what it cost when it ran, and the
-    lecture's figure for it (None where the lecture gives none). ``name``/``note`` are English,
-    ``name_cs``/``note_cs`` Czech; a note quotes only measured counts."""
+    lecture's figure for it (None where the lecture gives none). ``name`` and ``note`` are
+    :class:`transforms.errors.Reason` sentences, English with their template and fields
+    (``state.i18n.localize`` words them in the interface language); a note quotes only
+    measured counts."""
 
     key: str
-    name: str
-    name_cs: str
+    name: Reason
     muls: int
     adds: int
     lecture: tuple[int, int] | None
-    note: str
-    note_cs: str
+    note: Reason
 
     @property
     def matches_lecture(self) -> bool | None:
@@ -281,79 +282,74 @@ def operation_table() -> list[OperationRow]:
     doublings = constant_multiplications("quaternion_to_matrix")
     general, written = c["quaternion_rotate_vector_general"], c["quaternion_to_matrix_as_written"]
 
-    def row(key, measured, lecture, name, name_cs, note, note_cs) -> OperationRow:
-        return OperationRow(key, name, name_cs, *c[measured], lecture, note, note_cs)
+    def row(key, measured, lecture, name: Reason, note: Reason) -> OperationRow:
+        return OperationRow(key, name, *c[measured], lecture, note)
 
     return [
         row(
             "compose_matrices",
             "matrix3_product",
             lec["matrix3_product"],
-            "compose two rotations as 3×3 matrices",
-            "složení dvou otočení jako matic 3×3",
-            "each of the 9 entries is a row times a column",
-            "každý z 9 prvků je součin řádku a sloupce",
+            Reason("compose two rotations as 3×3 matrices"),
+            Reason("each of the 9 entries is a row times a column"),
         ),
         row(
             "compose_quaternions",
             "quaternion_product",
             lec["quaternion_product"],
-            "compose two rotations as quaternions",
-            "složení dvou otočení jako kvaternionů",
-            "the Hamilton product r·q; the scalar-vector form costs the same "
-            f"({_pair(c['quaternion_product_sv'])})",
-            "Hamiltonův součin r·q; tvar skalár-vektor stojí stejně "
-            f"({_pair(c['quaternion_product_sv'])})",
+            Reason("compose two rotations as quaternions"),
+            Reason(
+                "the Hamilton product r·q; the scalar-vector form costs the same ({cost})",
+                cost=_pair(c["quaternion_product_sv"]),
+            ),
         ),
         row(
             "rotate_matrix",
             "matrix3_vector",
             lec["matrix3_vector"],
-            "rotate a vector with a 3×3 matrix",
-            "otočení vektoru maticí 3×3",
-            "M·v: three rows times the vector",
-            "M·v: tři řádky krát vektor",
+            Reason("rotate a vector with a 3×3 matrix"),
+            Reason("M·v: three rows times the vector"),
         ),
         row(
             "rotate_qvq",
             "quaternion_rotate_vector_naive",
             None,
-            "rotate a vector by q·v·q* written out",
-            "otočení vektoru výpočtem q·v·q*",
-            "two products without the terms that are 0 (v's real part, the result's real "
-            f"part); through two general products it would be {_pair(general)}",
-            "dva součiny bez členů, které jsou 0 (reálná část v i výsledku); přes dva obecné "
-            f"součiny by to bylo {_pair(general)}",
+            Reason("rotate a vector by q·v·q* written out"),
+            Reason(
+                "two products without the terms that are 0 (v's real part, the result's real "
+                "part); through two general products it would be {cost}",
+                cost=_pair(general),
+            ),
         ),
         row(
             "rotate_optimised",
             "quaternion_rotate_vector",
             None,
-            "rotate a vector by v + w·t + u×t, t = 2(u×v)",
-            "otočení vektoru jako v + w·t + u×t, t = 2(u×v)",
-            "the form the app uses for one vector (quaternion.rotate_vector)",
-            "tvar, kterým aplikace otáčí jeden vektor (quaternion.rotate_vector)",
+            Reason("rotate a vector by v + w·t + u×t, t = 2(u×v)"),
+            Reason("the form the app uses for one vector (quaternion.rotate_vector)"),
         ),
         row(
             "rotate_via_matrix",
             "quaternion_rotate_vector_via_matrix",
             lec["quaternion_rotate_vector"],
-            "rotate a vector: quaternion → matrix, then M·v",
-            "otočení vektoru: kvaternion → matice, pak M·v",
-            f"the lecture's figure: the matrix ({_pair(qm)}) plus M·v ({_pair(mv)}); for many "
-            f"vectors the matrix is made once and each vector costs {_pair(mv)}",
-            f"číslo z přednášky: matice ({_pair(qm)}) a k tomu M·v ({_pair(mv)}); pro mnoho "
-            f"vektorů se matice sestaví jednou a každý vektor stojí {_pair(mv)}",
+            Reason("rotate a vector: quaternion → matrix, then M·v"),
+            Reason(
+                "the lecture's figure: the matrix ({matrix}) plus M·v ({product}); for many "
+                "vectors the matrix is made once and each vector costs {product}",
+                matrix=_pair(qm),
+                product=_pair(mv),
+            ),
         ),
         row(
             "quaternion_to_matrix",
             "quaternion_to_matrix",
             None,
-            "quaternion → 3×3 matrix",
-            "kvaternion → matice 3×3",
-            f"{doublings} of the multiplications are the doublings 2x, 2y, 2z "
-            f"(quaternion.to_matrix); each entry written as 2(xy − wz) costs {_pair(written)}",
-            f"{doublings} z násobení jsou zdvojení 2x, 2y, 2z (quaternion.to_matrix); každý "
-            f"prvek zvlášť jako 2(xy − wz) stojí {_pair(written)}",
+            Reason("quaternion → 3×3 matrix"),
+            Reason(
+                "{doublings} of the multiplications are the doublings 2x, 2y, 2z "
+                "(quaternion.to_matrix); each entry written as 2(xy − wz) costs {cost}",
+                doublings=doublings,
+                cost=_pair(written),
+            ),
         ),
     ]

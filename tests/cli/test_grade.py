@@ -114,7 +114,7 @@ def test_near_misses_get_the_players_feedback(
     line, summary = out.splitlines()
     assert line.startswith(f"FAIL  {path}: ")
     assert line.endswith(expected.message("en")) and start in line
-    assert summary == "0 of 1 passed"
+    assert summary == "0 of 1 passed, 1 failed"
     # Typed as --answer, the same stack gets the same verdict.
     code, rows = run_json(capsys, lesson_id, "--step", number, "--answer", stack)
     assert code == grade.EXIT_FAILED
@@ -137,7 +137,7 @@ def test_text_lines_are_aligned_and_summed_up(capsys, tmp_path):
     assert lines[1].index("Right blocks") == lines[2].index("Right rotation")
     # R about a point is not among the allowed kinds of this exercise.
     assert lines[3].startswith(f"FAIL  {dave}: ")
-    assert lines[4] == "1 of 4 passed"
+    assert lines[4] == "1 of 4 passed, 3 failed"
 
 
 def test_the_feedback_is_the_one_the_player_shows(qtbot, tmp_path, capsys):
@@ -240,7 +240,7 @@ def test_a_version_1_file_is_migrated_and_graded(capsys, tmp_path):
     # The frozen v1 file holds the lecture's rotation about P = (3, 2).
     code, out, _ = run(capsys, COMPOSING, "--step", "4", DATA / "workbench_v1.tlab")
     assert code == grade.EXIT_OK
-    assert out.splitlines() == [f"PASS  {DATA / 'workbench_v1.tlab'}", "1 of 1 passed"]
+    assert out.splitlines() == [f"PASS  {DATA / 'workbench_v1.tlab'}", "1 of 1 passed, 0 failed"]
     code, out, _ = run(capsys, COMPOSING, "--step", "4", DATA / "workbench_v0.tlab")
     assert code == grade.EXIT_OK
 

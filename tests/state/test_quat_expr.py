@@ -476,6 +476,28 @@ def test_every_message_is_also_czech():
     assert "konec textu" in str(err("Q(1, 2"))
 
 
+def test_a_message_asked_for_in_czech_is_czech_in_every_part_whatever_the_interface():
+    # A lesson check words an error in the lesson's language, not the interface's: the nested
+    # parts (the end of the text, a hint, an inner message, the alternatives) follow it.
+    assert i18n.language() == "en"
+    assert err("Q(1, 2").localized("cs").endswith("nalezeno: konec textu")
+    assert (
+        err("i × j")
+        .localized("cs")
+        .endswith("součin (čísel i Hamiltonův součin kvaternionů) pište *")
+    )
+    assert err("2 ⁻¹").localized("cs").endswith("inverzi q⁻¹ pište inv(q)")
+    assert err("V(1,5,2,0)").localized("cs") == (
+        "sloupec 1: V potřebuje 3 argumenty (x, y, z), zadáno: 4 — desetinná místa se oddělují "
+        "tečkou: napište 1.5 nebo 5.2 nebo 2.0"
+    )
+    assert err("V(1,5,2,0)").message == (
+        "V takes 3 arguments (x, y, z), got 4 — the decimal point is '.', write 1.5 or 5.2 or 2.0"
+    )
+    i18n.set_language("cs")
+    assert err("Q(1, 2").localized("en").endswith("found the end of the text")
+
+
 def test_functions_describe_themselves():
     assert FUNCTIONS["slerp"].signature == "slerp(q, r, t)"
     assert set(FUNCTIONS) >= {"Q", "R", "E", "V", "conj", "inv", "norm", "normalize", "rotate"}

@@ -5,8 +5,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from state.i18n import localize
 from transforms import opcount as O
 from transforms import quaternion as Q
+from transforms.errors import Reason
 
 SETTINGS = settings(max_examples=100, deadline=None)
 
@@ -109,14 +111,25 @@ def test_operation_table_rows_are_measured_and_compared():
     }
     assert all(r.matches_lecture in (True, None) for r in rows.values())
     for r in rows.values():
-        for text in (r.name, r.name_cs, r.note, r.note_cs):
-            assert text and "\n" not in text
-        assert r.name != r.name_cs and r.note != r.note_cs
+        for text in (r.name, r.note):
+            # English here; its Czech is the catalogue's (transforms/ knows no languages).
+            assert isinstance(text, Reason) and text.template
+            english, czech = localize(text, "en"), localize(text, "cs")
+            assert english == text
+            for shown in (english, czech):
+                assert shown and "\n" not in shown
+            assert czech != english, text.template
+            for value in text.fields.values():  # the measured figures, in both languages
+                assert str(value) in english and str(value) in czech
     # The notes quote measured counts, not typed ones.
-    assert "12/12" in rows["rotate_via_matrix"].note and "9/6" in rows["rotate_via_matrix"].note
-    assert "32/27" in rows["rotate_qvq"].note_cs
-    assert "27/12" in rows["quaternion_to_matrix"].note
+    for lang in ("en", "cs"):
+        via = localize(rows["rotate_via_matrix"].note, lang)
+        assert "12/12" in via and "9/6" in via
+        assert "32/27" in localize(rows["rotate_qvq"].note, lang)
+        assert "16/12" in localize(rows["compose_quaternions"].note, lang)
+        assert "27/12" in localize(rows["quaternion_to_matrix"].note, lang)
     assert rows["quaternion_to_matrix"].note.startswith("3 of the multiplications")
+    assert localize(rows["quaternion_to_matrix"].note, "cs").startswith("3 z násobení")
 
 
 def test_operation_table_follows_the_code(monkeypatch):
@@ -130,6 +143,7 @@ def test_operation_table_follows_the_code(monkeypatch):
     assert (rows["rotate_matrix"].muls, rows["rotate_matrix"].adds) == (12, 9)
     assert rows["rotate_matrix"].matches_lecture is False
     assert "12/9" in rows["rotate_via_matrix"].note
+    assert "12/9" in localize(rows["rotate_via_matrix"].note, "cs")
 
 
 def test_counted_counts_each_operation():

@@ -40,7 +40,6 @@ from PySide6.QtGui import (
 )
 from PySide6.QtWidgets import QLabel, QSizePolicy, QVBoxLayout, QWidget
 
-from state import i18n
 from state.camera import Camera, CameraDrag, CameraError
 from state.i18n import tr
 from transforms.meshes import Mesh, arrow_matrix, combine, cone, grid_segments
@@ -73,42 +72,6 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
-
-i18n.register(
-    {
-        "3D view": "3D pohled",
-        "Drag to orbit, right-drag or Shift+drag to pan, wheel to zoom; "
-        "keys 1, 3, 7 and 0 choose a view.": "Táhněte pro otáčení, pravým tlačítkem nebo "
-        "s Shiftem pro posun, kolečkem pro přiblížení; klávesy 1, 3, 7 a 0 volí pohled.",
-        "This view needs OpenGL, which is not available here: {reason}.": "Tento pohled "
-        "potřebuje OpenGL, které tu není k dispozici: {reason}.",
-        "Run TransformLab on a desktop, or without a screen under Xvfb with Mesa: "
-        "xvfb-run -a python app.py": "Spusťte TransformLab na ploše, nebo bez obrazovky pod "
-        "Xvfb s Mesou: xvfb-run -a python app.py",
-        "no Qt application is running": "neběží žádná aplikace Qt",
-        "the Qt platform “{name}” has no OpenGL": "platforma Qt „{name}“ nemá OpenGL",
-        "PyOpenGL could not be loaded ({error})": "PyOpenGL nelze načíst ({error})",
-        "no OpenGL context could be created": "nelze vytvořit kontext OpenGL",
-        "OpenGL {version} is too old (2.1 or newer is needed)": "OpenGL {version} je příliš "
-        "staré (je potřeba 2.1 nebo novější)",
-        "Orbit the view": "Otáčet pohledem",
-        "Pan the view": "Posouvat pohled",
-        "Zoom": "Přiblížit / oddálit",
-        "Front view (again: back)": "Pohled zepředu (znovu: zezadu)",
-        "Right view (again: left)": "Pohled zprava (znovu: zleva)",
-        "Top view (again: bottom)": "Pohled shora (znovu: zdola)",
-        "Isometric view": "Izometrický pohled",
-        "Perspective / orthographic": "Perspektiva / pravoúhlé promítání",
-        "Zoom in / out": "Přiblížit / oddálit",
-        "Turn the view by 15°": "Otočit pohled o 15°",
-        "Reset the view": "Výchozí pohled",
-        "Cancel the drag": "Zrušit tažení",
-        "Left drag": "Tažení levým",
-        "Right or middle drag, Shift+left drag": "Tažení pravým nebo prostředním, Shift+levým",
-        "Wheel": "Kolečko",
-        "Arrows": "Šipky",
-    }
-)
 
 #: One arrow key turns the view by this much.
 TURN_STEP = math.radians(15.0)
