@@ -4,6 +4,7 @@
     python app.py screenshot rotation lessons/translation.toml --out out --lang cs
     python app.py screenshot composing-transformations --step 4 --solved --format svg
     python app.py screenshot --sheet --out handouts            one PDF per lesson
+    python app.py screenshot rotation --step 2 --with-text     the task above the picture
     python app.py screenshot --stack "T(3,2) R(90deg) T(-3,-2)" --shape triangle --out fig.png
 
 File names are deterministic: ``<lesson-id>-<NN>.<format>``, where NN is the 1-based number of
@@ -17,10 +18,14 @@ PDF are vectors clipped like the screen (``widgets.common.export``), and an SVG 
 in pixels. A lab whose panels need more room than ``--size`` is scaled down to fit (a warning
 says so), never distorted.
 
-A hand-out (``--sheet``) is laid out for paper instead: A4 portrait, one page per exercise,
-the lesson's title, the exercise's text (Markdown, in the chosen language), then what the
-student works with — the canvas across the page and the matrix panel under it when the step
-shows one — at a scale that prints the lab's text at 10 pt or more, and room for the answer.
+``--with-text`` sets the step's title and task text above each picture (the picture grows by
+their height; what is under them is the same picture as without).
+
+A hand-out (``--sheet``) is laid out for paper instead (``cli/handout.py``): A4 portrait, one
+page per exercise, the lesson's and the exercise's title, the task and its goal (in the chosen
+language), the matrices the step shows typeset, the lab's figure alone at a scale that prints
+its text at 10 pt or more, and a box for the answer (with ``--solved``: the solution and its
+matrices). One progress line per file written.
 
 With no DISPLAY and no QT_QPA_PLATFORM the command starts its own virtual X server (Xvfb through
 PyVirtualDisplay) so OpenGL labs render; without Xvfb it falls back to Qt's offscreen platform
@@ -42,15 +47,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from cli.handout import SHEET_DPI, SHEET_MARGINS_MM
 from state import i18n
-
-i18n.register(
-    {
-        "Step {n}": "Krok {n}",
-        "Solution: {stack}": "Řešení: {stack}",
-        "Your solution:": "Vaše řešení:",
-    }
-)
 
 PROG = "transformlab screenshot"
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -111,6 +109,11 @@ def _arguments(p: argparse.ArgumentParser) -> None:
         help="write one PDF hand-out per lesson: each exercise's text and picture, one a page",
     )
     p.add_argument(
+        "--with-text",
+        action="store_true",
+        help="set the step's title and task text above each picture",
+    )
+    p.add_argument(
         "--lab",
         metavar="LAB",
         help="render this lab in the state the options below give, instead of lessons",
@@ -142,6 +145,7 @@ class Plan:
     out: Path  # a folder, or the image file in --stack mode
     solved: bool = False
     sheet: bool = False
+    with_text: bool = False  # the step's title and task above each picture
     jobs: list[Job] = field(default_factory=list)
     lab: str | None = None  # the lab in "state" mode
     args: object = None  # the command line whose --stack, --euler ... set that lab
@@ -178,10 +182,21 @@ def make_plan(args: argparse.Namespace) -> Plan:
         raise BadInput("--shape goes with --stack; a lesson step names its own shape")
     if args.sheet and args.format not in (None, "pdf"):
         raise BadInput("--sheet writes PDF hand-outs; leave out --format")
+    with_text = getattr(args, "with_text", False)
+    if args.sheet and with_text:
+        raise BadInput("--sheet hand-outs always print the task; leave out --with-text")
     fmt = "pdf" if args.sheet else (args.format or "png")
     out = Path(args.out or DEFAULT_OUT)
     mode = "sheet" if args.sheet else "images"
-    plan = Plan(size=size, fmt=fmt, out=out, solved=args.solved, sheet=args.sheet, mode=mode)
+    plan = Plan(
+        size=size,
+        fmt=fmt,
+        out=out,
+        solved=args.solved,
+        sheet=args.sheet,
+        with_text=with_text,
+        mode=mode,
+    )
     lessons = _select_lessons(args.lessons, plan)
     for lesson in lessons:
         if args.step is not None:
@@ -237,6 +252,7 @@ def _state_plan(args: argparse.Namespace, size: tuple[int, int]) -> Plan:
         ("--step", args.step is not None),
         ("--solved", args.solved),
         ("--sheet", args.sheet),
+        ("--with-text", getattr(args, "with_text", False)),
     ):
         if given:
             raise BadInput(f"--lab and --stack render one lab state; it does not take {flag}")
@@ -460,8 +476,11 @@ def _target(lab):
     return lab.export_widget()
 
 
-def write_image(lab, path: Path, fmt: str, size: tuple[int, int], too_small=None) -> Path:
-    """The whole lab as it shows on a screen of ``size``: PNG pixels, or SVG/PDF vectors.
+def write_image(
+    lab, path: Path, fmt: str, size: tuple[int, int], too_small=None, caption=None
+) -> Path:
+    """The whole lab as it shows on a screen of ``size``: PNG pixels, or SVG/PDF vectors;
+    with a ``caption`` (``widgets.common.export.Caption``) its text above them.
 
     A lab whose panels need more room than ``size`` stays at its minimum size and the picture
     shows it scaled down to fit (``too_small(lab, needed)`` hears of it), never distorted."""
@@ -476,18 +495,18 @@ def write_image(lab, path: Path, fmt: str, size: tuple[int, int], too_small=None
     if widget.size() != QSize(*size) and too_small is not None:
         too_small(lab, widget.size())
     if fmt == "svg":
-        return write_svg(widget, path, QSize(*size))
+        return write_svg(widget, path, QSize(*size), caption=caption)
     if fmt == "pdf":
-        return write_pdf(widget, path)
-    return write_png(widget, path, QSize(*size))
+        return write_pdf(widget, path, caption=caption)
+    return write_png(widget, path, QSize(*size), caption=caption)
 
 
-def render_widget(painter, widget, target=None) -> float:
-    """Paint ``widget`` as vectors, each child clipped as on the screen (``widgets.common.export``),
-    scaled uniformly into ``target``; returns the scale."""
-    from widgets.common.export import render_vector
+def step_caption(lesson, step, lang: str):
+    """The step's title (after its lesson's) and its task text, for ``--with-text``."""
+    from widgets.common.export import Caption
 
-    return render_vector(painter, widget, target)
+    title = step.title(lang) if step.title else i18n.tr("Step {n}", n=step.index)
+    return Caption(f"{lesson.title(lang)} — {title}", step.text(lang))
 
 
 def configure_step(lab, step, solved: bool) -> None:
@@ -510,300 +529,51 @@ def configure_state(lab, args) -> None:
 
 # ---- hand-outs ------------------------------------------------------------------------------
 
-# A hand-out page is A4 portrait. Its figure is not the whole lab shrunk to a page (that prints
-# the lab's 9 pt text at about 6 pt) but what a student works with: the canvas, full width, and
-# the matrix panel under it when the step shows one. The lab is resized so that the canvas is
-# SHEET_FIGURE_PX screen pixels wide, or as narrow as its toolbar allows (620 px in Czech);
-# drawn 186 mm wide, the lab's 9 pt text prints at 11.1 pt (10.2 pt), its 8.25 pt vertex
-# labels at 10.2 pt (9.4 pt).
-SHEET_MARGINS_MM = (12.0, 14.0, 12.0, 14.0)  # left, top, right, bottom
-SHEET_DPI = 300
-SHEET_FIGURE_PX = 570
-SHEET_CANVAS_ASPECT = (0.5, 0.8)  # the canvas' height / width, at least and at most
-SHEET_BODY_PT, SHEET_TITLE_PT, SHEET_HEADING_PT, SHEET_SMALL_PT = 11.0, 16.0, 13.0, 10.0
-SHEET_ANSWER_MM = 30.0  # at least this much room for the student's working, when it fits
-SHEET_PARTS = ("canvas2d", "matrixPanel")
-
-
-@dataclass
-class SheetPage:
-    """Where things went on one hand-out page, in millimetres from the page's top-left corner
-    (for the tests: the figure must be large and its text readable)."""
-
-    page_mm: tuple[float, float]
-    figure_mm: tuple[float, float, float, float]  # x, y, width, height (all parts together)
-    parts: tuple[str, ...]  # the objectNames drawn, top to bottom
-    text_pt: float  # the lab's smallest font as printed
-    answer_mm: float  # height of the "Your solution" box (0: none)
-
-
-def _sheet_parts(lab) -> list:
-    """The canvas, and the matrix panel if the step shows it: (widget, the part of it to draw)."""
-    from PySide6.QtCore import QRect
-    from PySide6.QtWidgets import QWidget
-
-    parts = []
-    for name in SHEET_PARTS:
-        widget = lab.findChild(QWidget, name)
-        if widget is None or not widget.isVisibleTo(lab) or widget.width() <= 0:
-            continue
-        source = widget.rect()
-        if parts:  # a panel under the canvas: down to its last child, not its empty bottom
-            used = widget.childrenRect()
-            if used.isValid():
-                source = QRect(0, 0, widget.width(), min(widget.height(), used.bottom() + 7))
-        parts.append((widget, source))
-    if not parts:  # a lab without these parts: the whole lab, as in the screenshots
-        widget = _target(lab)
-        parts.append((widget, widget.rect()))
-    return parts
-
-
-def _hide_beside_canvas(lab) -> list:
-    """Hide what shares the canvas' box (the step-through controls: not on paper, and as wide
-    as their longest label); return them, to be shown again after the page."""
-    from PySide6.QtCore import Qt
-    from PySide6.QtWidgets import QSplitter, QWidget
-
-    canvas = lab.findChild(QWidget, SHEET_PARTS[0])
-    box = canvas.parentWidget() if canvas is not None else None
-    if box is None or box is lab or isinstance(box, QSplitter):
-        return []
-    hidden = [
-        w
-        for w in box.findChildren(QWidget, options=Qt.FindChildOption.FindDirectChildrenOnly)
-        if w is not canvas and w.objectName() not in SHEET_PARTS and w.isVisibleTo(lab)
-    ]
-    for w in hidden:
-        w.hide()
-    return hidden
-
-
-def _fit_canvas(lab, width_px: int, height_px: int) -> None:
-    """Make the lab's canvas ``width_px`` x ``height_px``: its column of the lab's splitter gets
-    the width (the panels beside it take up the difference, or the lab grows), and the lab's
-    height changes by what the canvas' height must (the panels under it do not stretch)."""
-    from PySide6.QtCore import Qt
-    from PySide6.QtWidgets import QSplitter, QWidget
-
-    canvas = lab.findChild(QWidget, SHEET_PARTS[0])
-    if canvas is None:
-        return
-    column, splitter = canvas, None
-    while column.parentWidget() is not None and column is not lab:
-        parent = column.parentWidget()
-        if isinstance(parent, QSplitter) and parent.orientation() == Qt.Orientation.Horizontal:
-            splitter = parent
-            break
-        column = parent
-    for _ in range(4):  # a splitter rounds, and holds its panels' minimum sizes: measure again
-        settle(lab)
-        dw, dh = width_px - canvas.width(), height_px - canvas.height()
-        if dw == 0 and dh == 0:
-            break
-        grow = dw
-        if splitter is not None and dw < 0:
-            sizes = splitter.sizes()
-            i = splitter.indexOf(column)
-            others = [j for j, n in enumerate(sizes) if j != i and n > 0]
-            if others:
-                sizes[i] += dw
-                for j in others:
-                    sizes[j] -= dw // len(others)
-                sizes[others[0]] -= dw % len(others)
-                splitter.setSizes(sizes)
-                grow = 0
-        lab.resize(max(lab.width() + grow, 200), max(lab.height() + dh, 200))
-    settle(lab)
-
-
-def _smallest_font_pt(widgets) -> float:
-    """The smallest font size, in points on the screen, among ``widgets`` and their children."""
-    from PySide6.QtWidgets import QWidget
-
-    sizes = []
-    for top in widgets:
-        for w in (top, *top.findChildren(QWidget)):
-            if w.isVisibleTo(top) or w is top:
-                f = w.font()
-                pt = f.pointSizeF() if f.pointSizeF() > 0 else f.pixelSize() * 72 / w.logicalDpiY()
-                sizes.append(pt)
-    return min(sizes) if sizes else 0.0
-
-
-def _draw_figure(painter, lab, y: float, width: float, room: float, answer: float, mm: float):
-    """Draw the hand-out's figure at ``y``: the canvas SHEET_FIGURE_PX wide scaled to ``width``
-    and as tall as ``room`` less ``answer`` allows, the matrix panel under it. Returns the y
-    below it, the figure's rectangle, the scale (device units per screen pixel) and the parts."""
-    from PySide6.QtCore import QRectF, Qt
-    from PySide6.QtGui import QColor, QPen
-
-    from widgets.common.export import render_vector
-
-    scale = width / SHEET_FIGURE_PX  # device units per screen pixel
-    parts = _sheet_parts(lab)
-    gap_px = 8
-    if parts[0][0].objectName() == SHEET_PARTS[0]:
-        others = sum(src.height() + gap_px for _w, src in parts[1:])
-        lo, hi = (round(SHEET_FIGURE_PX * a) for a in SHEET_CANVAS_ASPECT)
-        canvas_h = int((room - answer) / scale) - others
-        if canvas_h < lo:  # a long text: the figure stays readable, the box shrinks
-            left = room - (lo + others) * scale
-            answer = left if left >= 24 * mm else 0.0
-            canvas_h = int((room - answer) / scale) - others
-        _fit_canvas(lab, SHEET_FIGURE_PX, max(lo, min(hi, canvas_h)))
-        parts = _sheet_parts(lab)
-    widest = max(src.width() for _w, src in parts)
-    heights = sum(src.height() for _w, src in parts) + gap_px * (len(parts) - 1)
-    fit = min(scale, width / widest, (room - answer) / heights)
-    if fit < scale * 0.999 and answer:
-        answer = 0.0
-        fit = min(scale, width / widest, room / heights)
-    top = y
-    for part, source in parts:
-        target = QRectF(0, y, source.width() * fit, source.height() * fit)
-        render_vector(painter, part, target, source=source, paper=QColor("white"))
-        painter.setPen(QPen(QColor(150, 150, 150), 0.25 * mm))
-        painter.setBrush(Qt.BrushStyle.NoBrush)
-        painter.drawRect(target)
-        y = target.bottom() + gap_px * fit
-    figure = QRectF(0, top, widest * fit, y - gap_px * fit - top)
-    return y, figure, fit, parts
-
 
 def write_sheet(
     path: Path, lesson, jobs: list[Job], session, plan: Plan, lang: str, layout=None
 ) -> int:
-    """One PDF hand-out: one A4 page per exercise with the lesson's title, the exercise's text
-    and a readable figure of the canvas (and the matrix panel). ``layout``, a list, receives a
-    :class:`SheetPage` per page."""
-    from PySide6.QtCore import QMarginsF, QRectF, Qt
-    from PySide6.QtGui import QColor, QFont, QPageLayout, QPageSize, QPainter, QPdfWriter, QPen
+    """One PDF hand-out: an A4 page per exercise (``cli.handout``). ``layout``, a list,
+    receives a ``cli.handout.SheetPage`` per page. Returns the number of pages."""
+    from widgets.common.export import atomically
 
-    tr = i18n.tr
+    return atomically(path, lambda tmp: _write_sheet_to(tmp, lesson, jobs, session, plan, lang,
+                                                         layout))  # fmt: skip
+
+
+def _write_sheet_to(path: Path, lesson, jobs, session, plan: Plan, lang: str, layout) -> int:
+    from PySide6.QtCore import QMarginsF
+    from PySide6.QtGui import QPageLayout, QPageSize, QPainter, QPdfWriter
+
+    from cli.handout import Sheet, draw_page
+
     writer = QPdfWriter(str(path))
     writer.setPageSize(QPageSize(QPageSize.PageSizeId.A4))
     writer.setPageOrientation(QPageLayout.Orientation.Portrait)
-    margins = QMarginsF(*SHEET_MARGINS_MM)
-    writer.setPageMargins(margins, QPageLayout.Unit.Millimeter)
+    writer.setPageMargins(QMarginsF(*SHEET_MARGINS_MM), QPageLayout.Unit.Millimeter)
     writer.setResolution(SHEET_DPI)
     writer.setTitle(lesson.title(lang))
     writer.setCreator("TransformLab")
-    mm = SHEET_DPI / 25.4  # device units per millimetre
     painter = QPainter(writer)
     if not painter.isActive():
         raise OSError(f"could not write {path}")
+    pages = []
     try:
-        page = painter.viewport()
-        width, bottom = page.width(), page.height()
-        base = QFont(painter.font())
-        base.setPointSizeF(SHEET_BODY_PT)
-        small = QFont(base)
-        small.setPointSizeF(SHEET_SMALL_PT)
-        title_font = QFont(base)
-        title_font.setPointSizeF(SHEET_TITLE_PT)
-        title_font.setBold(True)
-        heading = QFont(base)
-        heading.setPointSizeF(SHEET_HEADING_PT)
-        heading.setBold(True)
-        grey = QColor(100, 100, 100)
-        footer_h = 8 * mm
-        page_mm = writer.pageLayout().fullRectPoints().size().toSizeF() * (25.4 / 72)
-        for k, job in enumerate(jobs):
-            if k:
+        sheet = Sheet(painter, writer)
+        for k, job in enumerate(jobs, 1):
+            if k > 1:
                 writer.newPage()
-            step = job.step
-            y = _draw_text(painter, writer, lesson.title(lang), title_font, width, 0)
-            if k == 0 and lesson.summary(lang):
-                y += 1.5 * mm
-                y = _draw_text(painter, writer, lesson.summary(lang), base, width, y, grey, True)
-            y += 4 * mm
-            step_title = step.title(lang) if step.title else tr("Step {n}", n=step.index)
-            y = _draw_text(painter, writer, f"{k + 1}. {step_title}", heading, width, y)
-            y = _draw_text(painter, writer, step.text(lang), base, width, y + 2 * mm, None, True)
-            if plan.solved and step.exercise is not None:
-                text = tr("Solution: {stack}", stack=step.exercise.solution)
-                y = _draw_text(painter, writer, f"**{text}**", base, width, y + 2 * mm, None, True)
-            y += 5 * mm
-            room = bottom - footer_h - y  # for the figure and the answer box
-            answer = 0.0 if plan.solved else (SHEET_ANSWER_MM + 4) * mm
-
-            lab = session.lab(step.lab, plan.size)
-            configure_step(lab, step, plan.solved)
+            lab = session.lab(job.step.lab, plan.size)
+            configure_step(lab, job.step, plan.solved)
             settle(lab)
-            hidden = _hide_beside_canvas(lab)
-            try:
-                y, figure, fit, parts = _draw_figure(painter, lab, y, width, room, answer, mm)
-            finally:
-                for w in hidden:
-                    w.show()
-
-            answer_h = 0.0
-            if not plan.solved and bottom - footer_h - y - 4 * mm >= 20 * mm:
-                # The rest of the page is for the student's working, as on a paper hand-out.
-                box = QRectF(0, y + 2 * mm, width, bottom - footer_h - y - 4 * mm)
-                answer_h = box.height() / mm
-                painter.setPen(QPen(QColor(170, 170, 170), 0.3 * mm))
-                painter.setBrush(Qt.BrushStyle.NoBrush)
-                painter.drawRoundedRect(box, 2 * mm, 2 * mm)
-                painter.save()
-                painter.translate(box.left() + 3 * mm, 0)
-                _draw_text(painter, writer, tr("Your solution:"), base, width, box.top() + 2 * mm,
-                           grey)  # fmt: skip
-                painter.restore()
-            painter.setFont(small)
-            painter.setPen(grey)
-            foot = QRectF(0, bottom - footer_h, width, footer_h)
-            align = Qt.AlignmentFlag.AlignBottom
-            left, right = f"{lesson.title(lang)} · TransformLab", f"{k + 1} / {len(jobs)}"
-            painter.drawText(foot, align | Qt.AlignmentFlag.AlignLeft, left)
-            painter.drawText(foot, align | Qt.AlignmentFlag.AlignRight, right)
-            if layout is not None:
-                widgets = [w for w, _source in parts]
-                printed = _smallest_font_pt(widgets) * fit * widgets[0].logicalDpiY() / SHEET_DPI
-                layout.append(
-                    SheetPage(
-                        page_mm=(page_mm.width(), page_mm.height()),
-                        figure_mm=(
-                            SHEET_MARGINS_MM[0] + figure.x() / mm,
-                            SHEET_MARGINS_MM[1] + figure.y() / mm,
-                            figure.width() / mm,
-                            figure.height() / mm,
-                        ),
-                        parts=tuple(w.objectName() for w in widgets),
-                        text_pt=printed,
-                        answer_mm=answer_h,
-                    )
-                )
+            pages.append(
+                draw_page(sheet, lesson, job.step, k, len(jobs), lab, solved=plan.solved, lang=lang)
+            )
     finally:
         painter.end()
+    if layout is not None:
+        layout.extend(pages)
     return len(jobs)
-
-
-def _draw_text(
-    painter, device, text: str, font, width: float, y: float, colour=None, markdown=False
-) -> float:
-    """Typeset ``text`` (Markdown or plain) at ``y``, ``width`` wide, at the font's size;
-    return the y below it."""
-    from PySide6.QtGui import QAbstractTextDocumentLayout, QPalette, QTextDocument
-
-    doc = QTextDocument()
-    doc.documentLayout().setPaintDevice(device)
-    doc.setDefaultFont(font)
-    doc.setDocumentMargin(0)
-    if markdown:
-        doc.setMarkdown(text)
-    else:
-        doc.setPlainText(text)
-    doc.setTextWidth(width)
-    context = QAbstractTextDocumentLayout.PaintContext()
-    if colour is not None:
-        context.palette.setColor(QPalette.ColorRole.Text, colour)
-    painter.save()
-    painter.translate(0, y)
-    doc.documentLayout().draw(painter, context)
-    painter.restore()
-    return y + doc.size().height()
 
 
 # ---- the command ----------------------------------------------------------------------------
@@ -870,14 +640,13 @@ def _render(plan: Plan, session: _Session, lang: str) -> str:
         by_lesson: dict[str, list[Job]] = {}
         for job in plan.jobs:
             by_lesson.setdefault(job.lesson.id, []).append(job)
-        bar = _ProgressBar(len(plan.jobs))
-        done = pages = 0
-        for lesson_id, jobs in by_lesson.items():
+        # One line a file, when it is written: [1/11] … [11/11].
+        bar = _ProgressBar(len(by_lesson))
+        pages = 0
+        for i, (lesson_id, jobs) in enumerate(by_lesson.items(), 1):
             path = plan.out / sheet_name(lesson_id, plan.solved)
-            bar.update(done, display_path(path))
             pages += write_sheet(path, jobs[0].lesson, jobs, session, plan, lang)
-            done += len(jobs)
-            bar.update(done, display_path(path))
+            bar.update(i, display_path(path))
         bar.finish()
         n = len(by_lesson)
         noun = "hand-out" if n == 1 else "hand-outs"
@@ -886,7 +655,8 @@ def _render(plan: Plan, session: _Session, lang: str) -> str:
     for i, job in enumerate(plan.jobs, 1):
         lab = session.lab(job.step.lab, plan.size)
         configure_step(lab, job.step, plan.solved)
-        write_image(lab, job.path, plan.fmt, plan.size, too_small)
+        caption = step_caption(job.lesson, job.step, lang) if plan.with_text else None
+        write_image(lab, job.path, plan.fmt, plan.size, too_small, caption)
         bar.update(i, job.path.name)
     bar.finish()
     report()

@@ -417,3 +417,34 @@ def mw_data_dir():
     from widgets.main_window import data_dir
 
     return data_dir()
+
+
+def test_a_registered_lab_gets_hand_outs_from_the_contract_defaults(
+    counter_lab, lesson_dir, qapp, tmp_path, capsys
+):
+    """No hand-out method of its own: the page prints the lab (its export_widget()), the task,
+    the goal line (goal_text) and the box to write in, and no matrices."""
+    import subprocess
+    import unicodedata
+
+    from cli import screenshot
+
+    layout: list = []
+    write_sheet = screenshot.write_sheet
+
+    def recording(path, lesson, *args, **kwargs):
+        return write_sheet(path, lesson, *args, layout=layout, **kwargs)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(screenshot, "write_sheet", recording)
+        out = tmp_path / "sheets"
+        rc = screenshot.main([str(lesson_dir / "counting.toml"), "--sheet", "--out", str(out),
+                              "--lang", "en"])  # fmt: skip
+    assert rc == 0, capsys.readouterr().err
+    (page,) = layout
+    assert page.figure == LAB and page.matrices == () and page.answer_mm >= 40
+    text = subprocess.run(["pdftotext", str(out / "counting.pdf"), "-"], capture_output=True,
+                          text=True, check=True).stdout  # fmt: skip
+    text = unicodedata.normalize("NFKC", text)  # "ﬁ" is "fi"
+    assert "Count to five." in text and "Count to at least 5." in text
+    assert "Your solution:" in text

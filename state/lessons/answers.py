@@ -271,11 +271,27 @@ def _distance(a, b) -> float:
 def answer_text(answer: Answer, lang: str) -> str:
     """The expected answer written as a student would type it (solutions, hand-outs)."""
     sep = "; " if lang == "cs" else ", "
+    values = [text for _label, text in answer_entries(answer, lang)]
+    return sep.join(values) if answer.kind == "numbers" else " ".join(values)
+
+
+def answer_entries(answer: Answer, lang: str) -> list[tuple[str, str]]:
+    """(label, value) for each entry of the expected answer: ("A′", "(3, 1)"), ("α", "30")."""
+    sep = "; " if lang == "cs" else ", "
 
     def num(x: float) -> str:
         text = f"{x:.6g}"
         return text.replace(".", ",") if lang == "cs" else text
 
+    texts = [
+        num(v[0]) if answer.kind == "numbers" else "(" + sep.join(num(c) for c in v) + ")"
+        for v in answer.values
+    ]
+    return list(zip(answer.labels, texts))
+
+
+def answer_blanks(answer: Answer) -> list[tuple[str, int]]:
+    """(label, how many numbers) for each entry of the answer form: ("A′", 2), ("α", 1)."""
     if answer.kind == "numbers":
-        return sep.join(num(v[0]) for v in answer.values)
-    return " ".join("(" + sep.join(num(c) for c in v) + ")" for v in answer.values)
+        return [(label, 1) for label in answer.labels]
+    return [(label, len(v)) for label, v in zip(answer.labels, answer.values)]

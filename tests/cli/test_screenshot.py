@@ -20,9 +20,10 @@ import numpy as np
 import pytest
 from PySide6.QtGui import QColor, QImage, QPainter
 
-from cli import screenshot
+from cli import handout, screenshot
 from state import i18n
 from state.lessons import Lesson, load_lessons
+from state.lessons.answers import answer_entries
 from widgets import style
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -89,6 +90,11 @@ def _pdf_text(path: Path, page: int) -> str:
     return " ".join(unicodedata.normalize("NFKC", out.stdout).split())  # "ﬁ" is "fi"
 
 
+def _squeezed(text: str) -> str:
+    """``text`` as pdftotext gives it back, without spaces: NFKC ("½" is "1⁄2", "B₂" is "B2")."""
+    return "".join(unicodedata.normalize("NFKC", text).split())
+
+
 def _pdf_words(path: Path, page: int) -> list[tuple[float, float, float, float, str]]:
     """The words on a page with their boxes, in points from the top-left corner."""
     out = subprocess.run(
@@ -99,6 +105,17 @@ def _pdf_words(path: Path, page: int) -> list[tuple[float, float, float, float, 
     )
     pattern = r'<word xMin="([\d.]+)" yMin="([\d.]+)" xMax="([\d.]+)" yMax="([\d.]+)">(.*?)</word>'
     return [(*map(float, m.groups()[:4]), m.group(5)) for m in re.finditer(pattern, out.stdout)]
+
+
+def _pdf_images(path: Path) -> list[dict]:
+    """``pdfimages -list``: each image's page, pixel size and resolution."""
+    out = subprocess.run(["pdfimages", "-list", str(path)], capture_output=True, text=True,
+                         check=True)  # fmt: skip
+    lines = out.stdout.splitlines()
+    head = lines[0].split()
+    rows = [dict(zip(head, line.split())) for line in lines[2:] if line.strip()]
+    keys = ("page", "width", "height", "x-ppi", "y-ppi")
+    return [{k: int(r[k]) for k in keys} for r in rows]
 
 
 def _svg_raster(path: Path, size) -> QImage:
@@ -127,7 +144,7 @@ def _bad_blocks(a: QImage, b: QImage, block: int = 16, tolerance: float = 24) ->
 
 
 needs_poppler = pytest.mark.skipif(
-    not all(shutil.which(t) for t in ("pdfinfo", "pdftoppm", "pdftotext")),
+    not all(shutil.which(t) for t in ("pdfinfo", "pdftoppm", "pdftotext", "pdfimages")),
     reason="needs poppler-utils",
 )
 
@@ -197,10 +214,8 @@ def test_solved_renders_the_solution_state(capsys, qapp, tmp_path):
     assert plain != solved
 
 
-@pytest.fixture(scope="module")
-def sheets(qapp, tmp_path_factory):
-    """Every hand-out in Czech, once, with where write_sheet put things on each page."""
-    out = tmp_path_factory.mktemp("sheets")
+def _record_sheets(argv):
+    """Run ``screenshot`` with ``argv`` in-process, recording where write_sheet put things."""
     layouts: dict[str, list] = {}
     write_sheet = screenshot.write_sheet
 
@@ -211,8 +226,68 @@ def sheets(qapp, tmp_path_factory):
     with pytest.MonkeyPatch.context() as mp, contextlib.redirect_stdout(stdout), \
             contextlib.redirect_stderr(stderr):  # fmt: skip
         mp.setattr(screenshot, "write_sheet", recording)
-        rc = screenshot.main(["--sheet", "--out", str(out), "--size", SIZE_ARG, "--lang", "cs"])
-    return rc, out, stdout.getvalue(), stderr.getvalue(), layouts
+        rc = screenshot.main([*argv, "--size", SIZE_ARG])
+    return rc, stdout.getvalue(), stderr.getvalue(), layouts
+
+
+@pytest.fixture(scope="module")
+def sheets(qapp, tmp_path_factory):
+    """Every hand-out in Czech, once, with where write_sheet put things on each page."""
+    out = tmp_path_factory.mktemp("sheets")
+    rc, stdout, stderr, layouts = _record_sheets(["--sheet", "--out", str(out), "--lang", "cs"])
+    return rc, out, stdout, stderr, layouts
+
+
+@pytest.fixture(scope="module")
+def solved_sheets(qapp, tmp_path_factory):
+    """Two lessons' keys in English: a workbench lesson and the gimbal's first."""
+    out = tmp_path_factory.mktemp("solved")
+    argv = ["composing-transformations", "euler-angles", "normals", "--sheet", "--solved"]
+    rc, stdout, stderr, layouts = _record_sheets([*argv, "--out", str(out), "--lang", "en"])
+    return rc, out, stdout, stderr, layouts
+
+
+@pytest.fixture(scope="module")
+def labs(qapp):
+    """One lab of each kind, to ask the lab contract what a page should hold."""
+    from state.labs import lab_info
+
+    made = {}
+
+    def lab(lab_id):
+        if lab_id not in made:
+            info = lab_info(lab_id)
+            widget = info.widget_class()(info)
+            widget.resize(*SIZE)
+            widget.show()
+            made[lab_id] = widget
+        return made[lab_id]
+
+    yield lab
+    for widget in made.values():
+        widget.close()
+        widget.deleteLater()
+
+
+def _contract_matrices(lab, step, solved, lang):
+    """What the lab contract says a page of ``step`` holds, in ``lang``."""
+    before = i18n.language()
+    i18n.set_language(lang)
+    try:
+        screenshot.configure_step(lab, step, solved)
+        rows = lab.sheet_matrices(step, solved, lang)
+        return tuple((r.solution, tuple(r.texts())) for r in rows)
+    finally:
+        i18n.set_language(before)
+
+
+def _tr_cs(text):
+    before = i18n.language()
+    i18n.set_language("cs")
+    try:
+        return i18n.tr(text)
+    finally:
+        i18n.set_language(before)
 
 
 @needs_poppler
@@ -231,23 +306,88 @@ def test_sheet_is_one_pdf_per_lesson_with_one_page_per_exercise(sheets):
     assert f"({pages} pages)" in stdout
 
 
-def test_sheet_figure_is_the_canvas_large_and_readable(sheets):
+def test_sheet_progress_is_one_line_per_file_counting_up(sheets):
+    _rc, out, _stdout, err, _layouts = sheets
+    lines = [line for line in err.splitlines() if line.startswith("[")]
+    files = sorted(p.name for p in out.iterdir())
+    assert len(lines) == len(files)  # never a file twice
+    n = len(files)
+    for i, line in enumerate(lines, 1):
+        assert line.startswith(f"[{i}/{n}] "), line
+    assert sorted(Path(line.split("] ", 1)[1]).name for line in lines) == files
+
+
+def test_sheet_page_parts_come_from_the_lab_contract(sheets, labs):
+    """The figure is the lab's figure_widget(), the matrices its sheet_matrices()."""
     _rc, _out, _stdout, _err, layouts = sheets
+    figures = set()
     for lesson in (le for le in SHIPPED if le.exercises):
         pages = layouts[lesson.id]
         assert len(pages) == len(lesson.exercises)
-        for k, page in enumerate(pages, 1):
+        for k, (step, page) in enumerate(zip(lesson.exercises, pages), 1):
+            where = f"{lesson.id} page {k}"
+            lab = labs(step.lab)
+            assert page.figure == lab.figure_widget().objectName(), where
+            assert page.matrices == _contract_matrices(lab, step, False, "cs"), where
+            typed = step.exercise.answer
+            assert page.blanks == (typed.labels if typed is not None else ()), where
+            figures.add((step.lab, page.figure))
+    # The workbench prints its plot without the toolbar, the gimbal its 3D view alone.
+    assert ("workbench2d", "canvasPlot") in figures and ("gimbal", "gimbalGL") in figures
+
+
+def test_sheet_figure_is_large_readable_and_nothing_runs_off_the_page(sheets):
+    _rc, _out, _stdout, _err, layouts = sheets
+    for lesson in (le for le in SHIPPED if le.exercises):
+        for k, page in enumerate(layouts[lesson.id], 1):
             where = f"{lesson.id} page {k}"
             assert page.page_mm == pytest.approx((210, 297), abs=0.5), where  # A4 portrait
-            # The canvas, and the matrix panel under it when the step shows it: not the
-            # palette, stack or analysis.
-            step = lesson.exercises[k - 1]
-            want = ("canvas2d", "matrixPanel") if "matrix" in step.state.panels else ("canvas2d",)
-            assert page.parts == want, where
-            x, _y, w, h = page.figure_mm
-            assert w >= 0.6 * page.page_mm[0], where
-            assert h >= 0.3 * page.page_mm[1], where
+            x, y, w, h = page.figure_mm
+            assert w >= 0.55 * page.page_mm[0], where
+            assert h >= 0.28 * page.page_mm[1], where
+            assert x >= 11.9 and x + w <= page.page_mm[0] - 11.9, where
             assert page.text_pt >= 10, f"{where}: the figure's text prints at {page.text_pt} pt"
+            # Room to write, and the box ends above the footer.
+            assert page.answer_mm >= 40 if not page.blanks else page.answer_mm >= 50, where
+            assert page.content_bottom_mm <= page.footer_top_mm + 0.01, where
+
+
+@needs_poppler
+def test_no_control_of_the_lab_is_on_paper(sheets):
+    _rc, out, _stdout, _err, layouts = sheets
+    # Anywhere on the page: what only a control says.
+    controls = [
+        _tr_cs(t)
+        for t in (
+            "Reset view",
+            "Copy M as",
+            "Shape:",
+            "Convention:",
+            " s per block",
+            "The stack is empty, so M is the identity matrix.",
+            "Drop blocks here from the palette (or press Enter on one)",
+            "Sequence:",
+            "Euler angles:",
+        )
+    ]
+    assert "Obnovit pohled" in controls  # the Czech names, as the hand-outs print them
+    # In the figure: no word of a check box or a tab (the task's prose may use the words).
+    labels = {_tr_cs(t) for t in ("Ghost", "Steps", "Frame", "Play", "Analysis", "Vertices")}
+    pt = 72 / 25.4
+    for lesson in (le for le in SHIPPED if le.exercises):
+        path = out / screenshot.sheet_name(lesson.id)
+        for k, page in enumerate(layouts[lesson.id], 1):
+            text = _pdf_text(path, k)
+            for control in controls:
+                assert control.strip() not in text, f"{lesson.id} page {k} prints {control!r}"
+            assert "M = I" not in text, f"{lesson.id} page {k}: an empty matrix panel"
+            x, y, w, h = (v * pt for v in page.figure_mm)
+            inside = {
+                word
+                for x0, y0, x1, y1, word in _pdf_words(path, k)
+                if x <= x0 and x1 <= x + w and y <= y0 and y1 <= y + h
+            }
+            assert not inside & labels, f"{lesson.id} page {k}: {inside & labels}"
 
 
 @needs_poppler
@@ -255,8 +395,10 @@ def test_sheet_pages_show_the_figure_and_the_text(sheets, tmp_path):
     _rc, out, _stdout, _err, layouts = sheets
     dpi = 50
     px_per_mm = dpi / 25.4
+    seen = {"vector": 0, "raster": 0}
     for lesson in (le for le in SHIPPED if le.exercises):
         path = out / screenshot.sheet_name(lesson.id)
+        images = _pdf_images(path)
         for k, (step, page) in enumerate(zip(lesson.exercises, layouts[lesson.id]), 1):
             where = f"{lesson.id} page {k}"
             image = _pdf_page_image(path, k, dpi, tmp_path)
@@ -267,6 +409,26 @@ def test_sheet_pages_show_the_figure_and_the_text(sheets, tmp_path):
             assert ink.mean() > 0.05, f"{where}: the figure region is nearly blank"
             cols, rows = np.nonzero(ink.any(axis=0))[0], np.nonzero(ink.any(axis=1))[0]
             assert cols[-1] - cols[0] >= 0.95 * w and rows[-1] - rows[0] >= 0.95 * h, where
+            text = _pdf_text(path, k)
+            assert lesson.title("cs") in text, where  # a title on every page
+            assert " ".join(step.title("cs").split()[:2]) in text, where
+            assert re.search(rf"\b{k}\s*/\s*{len(lesson.exercises)}\b", text), where
+            for label in page.blanks:  # a typed answer's line: "α = ____"
+                assert re.search(rf"{re.escape(label)}\s*=", text), f"{where}: no {label} ="
+            for _solution, texts in page.matrices:  # the known matrices, typeset
+                for t in texts:
+                    assert _squeezed(t) in _squeezed(text), f"{where}: no {t!r}"
+            if page.raster_px:
+                # An OpenGL figure: one image at print resolution, where the figure is.
+                seen["raster"] += 1
+                mine = [i for i in images if i["page"] == k]
+                assert [(i["width"], i["height"]) for i in mine] == list(page.raster_px), where
+                assert all(i["x-ppi"] >= 295 and i["y-ppi"] >= 295 for i in mine), where
+                assert _has_colour(image.copy(x, y, w, h), style.COLORS["frame_z"], tol=70,
+                                   min_pixels=40), f"{where}: no outer ring"  # fmt: skip
+                continue
+            seen["vector"] += 1
+            assert not [i for i in images if i["page"] == k], f"{where}: a raster in a vector page"
             assert _has_colour(image.copy(x, y, w, h), style.COLORS["shape"], min_pixels=20), (
                 f"{where}: no shape in the figure"
             )
@@ -276,7 +438,7 @@ def test_sheet_pages_show_the_figure_and_the_text(sheets, tmp_path):
             pt = 72 / 25.4
             top, bottom = page.figure_mm[1] * pt, (page.figure_mm[1] + page.figure_mm[3]) * pt
             footer = [b for b in words if b[1] > bottom + 10 and b[4] == "TransformLab"]
-            em = (footer[-1][3] - footer[-1][1]) / screenshot.SHEET_SMALL_PT
+            em = (footer[-1][3] - footer[-1][1]) / handout.SHEET_SMALL_PT
             sizes = np.array(
                 sorted(
                     (b[3] - b[1]) / em
@@ -289,15 +451,75 @@ def test_sheet_pages_show_the_figure_and_the_text(sheets, tmp_path):
             )
             assert len(sizes) >= 15, where
             assert np.median(sizes) >= 10, f"{where}: the figure's text is {np.median(sizes)} pt"
-            # The canvas' vertex names are a size smaller than the lab's text (in Czech, whose
-            # wider toolbar keeps the canvas at 620 px, they print at 9.3 pt), a matrix's index
-            # smaller still: nothing like the 6 pt of the whole lab shrunk onto the page.
-            assert np.mean(sizes >= 9.95) >= 0.75, where
-            assert sizes[0] >= 8, f"{where}: some of the figure's text is {sizes[0]:.1f} pt"
+            assert sizes[0] >= 9.95, f"{where}: some of the figure's text is {sizes[0]:.1f} pt"
+    assert seen["vector"] and seen["raster"]
+
+
+@needs_poppler
+def test_solved_sheets_add_the_solution_and_its_matrices(sheets, solved_sheets):
+    rc, out, _stdout, err, layouts = solved_sheets
+    assert rc == 0, err
+    plain_out, plain_layouts = sheets[1], sheets[4]
+    lessons = [le for le in SHIPPED if le.id in layouts]
+    assert {le.id for le in lessons} == {"composing-transformations", "euler-angles", "normals"}
+    for lesson in lessons:
+        path = out / screenshot.sheet_name(lesson.id, solved=True)
+        plain = plain_out / screenshot.sheet_name(lesson.id)
+        for k, (step, page) in enumerate(zip(lesson.exercises, layouts[lesson.id]), 1):
+            where = f"{lesson.id} page {k}"
+            ex = step.exercise
             text = _pdf_text(path, k)
-            assert lesson.title("cs") in text, where  # a title on every page
-            assert " ".join(step.title("cs").split()[:2]) in text, where
-            assert re.search(rf"\b{k}\s*/\s*{len(lesson.exercises)}\b", text), where
+            squeezed = _squeezed(text)
+            assert "Solution:" in text, where
+            assert page.answer_mm == 0 and page.content_bottom_mm <= page.footer_top_mm, where
+            if ex.typed:
+                for label, value in answer_entries(ex.answer, "en"):
+                    assert f"{label}={value}".replace(" ", "") in squeezed, where
+                    assert f"{label} = {value}" not in _pdf_text(plain, k), where
+                continue
+            assert ex.solution in text, where
+            assert ex.solution not in _pdf_text(plain, k), where
+            rows = [texts for solution, texts in page.matrices if solution]
+            assert len(rows) == 1, f"{where}: the solution's matrices"
+            for t in rows[0]:
+                assert _squeezed(t) in squeezed, f"{where}: no {t!r}"
+            # The known matrices of the plain page are on the key too.
+            known = [m for m in plain_layouts[lesson.id][k - 1].matrices]
+            assert [m[1][1:] for m in page.matrices if not m[0]] == [m[1][1:] for m in known]
+
+
+@pytest.mark.parametrize("fmt", ["png", "svg", "pdf"])
+def test_with_text_sets_the_step_above_the_picture(capsys, qapp, tmp_path, fmt):
+    lesson = next(le for le in SHIPPED if le.id == "rotation")
+    step = lesson.exercises[0]
+    base = [lesson.id, "--step", step.index, "--size", SIZE_ARG, "--format", fmt]
+    rc, _out, err = _run(capsys, *base, "--out", tmp_path / "plain")
+    assert rc == 0, err
+    rc, _out, err = _run(capsys, *base, "--with-text", "--out", tmp_path / "text")
+    assert rc == 0, err
+    name = screenshot.file_name(lesson.id, step.index, fmt)
+    plain, text = tmp_path / "plain" / name, tmp_path / "text" / name
+    if fmt == "png":
+        a, b = QImage(str(plain)), QImage(str(text))
+        assert b.width() == SIZE[0] and b.height() > SIZE[1] + 40
+        top = b.height() - SIZE[1]
+        # Under the text, the same picture; above it, dark text on the window colour.
+        assert b.copy(0, top, *SIZE).convertToFormat(a.format()) == a
+        head = _pixels(b.copy(0, 0, SIZE[0], top)).astype(int)
+        assert (head.max(axis=2) < 90).sum() > 500
+    elif fmt == "svg":
+        root = ET.parse(text).getroot()
+        height = int(root.get("height"))
+        assert int(root.get("width")) == SIZE[0] and height > SIZE[1] + 40
+        assert root.get("viewBox").split() == ["0", "0", str(SIZE[0]), str(height)]
+        words = "".join(el.text or "" for el in root.iter())
+        assert step.title("en").split(":")[0] in words
+    else:
+        assert _pdf_pages(text) == 1
+        got = _pdf_text(text, 1)
+        assert lesson.title("en") in got and step.title("en") in got
+        assert " ".join(step.text("en").split()[:6]) in got
+        assert step.title("en") not in _pdf_text(plain, 1)
 
 
 def test_svg_parses_has_paths_and_renders_the_shape(capsys, qapp, tmp_path):
@@ -396,6 +618,8 @@ def test_stack_mode_writes_a_figure_for_slides(capsys, qapp, tmp_path):
         (["rotation", "--step", "1", "--solved"], "not an exercise"),
         (["--sheet", "--format", "png"], "--sheet writes PDF"),
         (["--shape", "square"], "--shape goes with --stack"),
+        (["--sheet", "--with-text"], "leave out --with-text"),
+        (["--stack", "T(1,2)", "--with-text"], "does not take --with-text"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(capsys, tmp_path, argv, expected):

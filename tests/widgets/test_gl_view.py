@@ -283,6 +283,38 @@ def test_labels_are_drawn_centred_on_their_points(make_view):
     assert not ((grab(view)[..., 2] > 150) & (grab(view)[..., 0] < 100)).any()
 
 
+def test_render_scaled_is_the_frame_of_a_denser_screen(make_view):
+    """Hand-outs print a 3D view as render_scaled(k): k times the pixels, the same picture,
+    labels, overlays and line widths k times as large; the view itself is left as it was."""
+    view = make_view(Camera.preset("front", distance=4.0))
+    view.add_grid()
+    view.add_axes()
+    view.add_mesh(meshes.unit_cube(), RED, edges=True)
+    point = (0.8, 0.0, 0.6)
+    labels = view.add_labels([(point, "WWW", "#0000ff")], pixel_size=20)
+    view.set_overlay(lambda painter, size: painter.fillRect(5, 5, 20, 20, QColor("#ff00ff")))
+    k = 3
+    small = grab(view)
+    image = view.render_scaled(k).convertToFormat(QImage.Format.Format_RGB32)
+    assert (image.width(), image.height()) == (k * W, k * H)
+    assert (view.width(), view.height()) == (W, H) and labels.font.pixelSize() == 20
+    buf = np.frombuffer(image.constBits(), dtype=np.uint8, count=image.sizeInBytes())
+    big = buf.reshape(k * H, image.bytesPerLine() // 4, 4)[:, : k * W, [2, 1, 0]].astype(int)
+    # Averaged back to the screen's pixels, it is the screen's frame.
+    shrunk = big.reshape(H, k, W, k, 3).mean(axis=(1, 3))
+    assert np.abs(shrunk - small).mean() < 6
+    np.testing.assert_array_equal(big[k * 15, k * 15], [255, 0, 255])  # the overlay, scaled
+    assert not (big[k * 28, k * 28] == [255, 0, 255]).all()
+    # The label's pure blue, not the z axis' (#1f5fd6).
+    blue = (big[..., 2] > 150) & (big[..., 0] < 60) & (big[..., 1] < 50)
+    np.testing.assert_allclose(centroid(blue), k * view.project(point), atol=3 * k)
+    small_blue = (small[..., 2] > 150) & (small[..., 0] < 60) & (small[..., 1] < 50)
+    rows = np.nonzero(blue.any(axis=1))[0]
+    small_rows = np.nonzero(small_blue.any(axis=1))[0]
+    assert rows[-1] - rows[0] == pytest.approx(k * (small_rows[-1] - small_rows[0]), rel=0.25)
+    np.testing.assert_array_equal(grab(view), small)  # and the screen is as it was
+
+
 # ------------------------------------------------------------------------------------------
 # The mouse: arcball orbit, pan, zoom
 

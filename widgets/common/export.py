@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import re
+from dataclasses import dataclass
 from pathlib import Path
 
 from PySide6.QtCore import (
@@ -23,12 +24,19 @@ from PySide6.QtCore import (
     QSize,
 )
 from PySide6.QtGui import (
+    QAbstractTextDocumentLayout,
+    QColor,
+    QFont,
     QImage,
     QPageLayout,
     QPageSize,
     QPainter,
     QPalette,
     QPdfWriter,
+    QTextBlockFormat,
+    QTextCharFormat,
+    QTextCursor,
+    QTextDocument,
 )
 from PySide6.QtWidgets import (
     QApplication,
@@ -101,9 +109,62 @@ def _grab_with_gl(widget: QWidget) -> QImage:
     return image
 
 
-def _write_png_to(widget: QWidget, path, size: QSize | None = None) -> Path:
+# ---- a caption above the picture (the exercise's title and task) ----------------------------
+
+
+@dataclass(frozen=True)
+class Caption:
+    """Text set above a picture: a bold title and a Markdown body, at print sizes (points)."""
+
+    title: str
+    text: str = ""
+    title_pt: float = 13.0
+    body_pt: float = 11.0
+
+
+CAPTION_PAD_PT = 8.0  # around the caption and between it and the picture
+
+
+def caption_document(caption: Caption, width: float, device) -> QTextDocument:
+    """The caption laid out ``width`` device units wide for ``device`` (its resolution makes
+    the points points)."""
+    doc = QTextDocument()
+    doc.documentLayout().setPaintDevice(device)
+    font = QFont(QApplication.font())
+    font.setPointSizeF(caption.body_pt)
+    doc.setDefaultFont(font)
+    doc.setDocumentMargin(0)
+    cursor = QTextCursor(doc)
+    block = QTextBlockFormat()
+    block.setBottomMargin(0.4 * caption.body_pt * device.logicalDpiY() / 72)
+    cursor.setBlockFormat(block)
+    bold = QTextCharFormat()
+    bold.setFontWeight(QFont.Weight.Bold)
+    bold.setFontPointSize(caption.title_pt)
+    cursor.insertText(caption.title, bold)
+    if caption.text:
+        cursor.insertBlock()
+        cursor.setCharFormat(QTextCharFormat())
+        cursor.insertMarkdown(caption.text)
+    doc.setTextWidth(width)
+    return doc
+
+
+def paint_caption(painter: QPainter, doc: QTextDocument, x: float, y: float, colour) -> None:
+    context = QAbstractTextDocumentLayout.PaintContext()
+    context.palette.setColor(QPalette.ColorRole.Text, QColor(colour))
+    painter.save()
+    painter.translate(x, y)
+    doc.documentLayout().draw(painter, context)
+    painter.restore()
+
+
+def _write_png_to(
+    widget: QWidget, path, size: QSize | None = None, caption: Caption | None = None
+) -> Path:
     """The widget's pixels, ``size`` (default: the widget's size) large: a widget that could not
-    be made that small is scaled down to fit, on its window colour, never distorted."""
+    be made that small is scaled down to fit, on its window colour, never distorted. A
+    ``caption`` is set above them, the picture growing by its height."""
     path = Path(path)
     size = QSize(size or widget.size())
     image = _grab_with_gl(widget)
@@ -118,24 +179,63 @@ def _write_png_to(widget: QWidget, path, size: QSize | None = None) -> Path:
         painter.drawImage(fitted_rect(image.size(), size), image)
         painter.end()
         image = canvas
+    if caption is not None:
+        image = _captioned(widget, image, caption)
     if image.isNull() or not image.save(str(path), "PNG"):
         raise OSError(f"could not write {path}")
     return path
+
+
+def _captioned(widget: QWidget, image: QImage, caption: Caption) -> QImage:
+    dpm = round(widget.logicalDpiY() / 0.0254)
+    image.setDotsPerMeterX(dpm)
+    image.setDotsPerMeterY(dpm)
+    pad = round(CAPTION_PAD_PT * widget.logicalDpiY() / 72)
+    doc = caption_document(caption, image.width() - 2 * pad, image)
+    top = round(doc.size().height()) + 2 * pad
+    out = QImage(image.width(), image.height() + top, QImage.Format.Format_RGB32)
+    out.setDotsPerMeterX(dpm)
+    out.setDotsPerMeterY(dpm)
+    palette = widget.palette()
+    out.fill(palette.color(QPalette.ColorRole.Window))
+    painter = QPainter(out)
+    try:
+        painter.setRenderHint(QPainter.RenderHint.TextAntialiasing)
+        paint_caption(painter, doc, pad, pad, palette.color(QPalette.ColorRole.WindowText))
+        painter.drawImage(0, top, image)
+    finally:
+        painter.end()
+    return out
 
 
 _SVG_SIZE = re.compile(rb'(<svg\b[^>]*?)\swidth="[^"]*"\s+height="[^"]*"', re.S)
 
 
 def _write_svg_to(
-    widget: QWidget, path, size: QSize | None = None, title: str = "TransformLab"
+    widget: QWidget,
+    path,
+    size: QSize | None = None,
+    title: str = "TransformLab",
+    caption: Caption | None = None,
 ) -> Path:
     """The widget as an SVG drawing declared ``size`` pixels large (default: the widget's
-    size); a widget that could not be made that small is scaled down to fit, never distorted."""
+    size); a widget that could not be made that small is scaled down to fit, never distorted.
+    A ``caption`` is set above it, the drawing growing by its height."""
     from PySide6.QtSvg import QSvgGenerator
 
     path = Path(path)
     size = QSize(size or widget.size())
-    w, h = size.width(), size.height()
+    top = 0
+    doc = None
+    if caption is not None:
+        pad = round(CAPTION_PAD_PT * widget.logicalDpiY() / 72)
+        probe = QImage(1, 1, QImage.Format.Format_RGB32)
+        dpm = round(widget.logicalDpiY() / 0.0254)
+        probe.setDotsPerMeterX(dpm)
+        probe.setDotsPerMeterY(dpm)
+        doc = caption_document(caption, size.width() - 2 * pad, probe)
+        top = round(doc.size().height()) + 2 * pad
+    w, h = size.width(), size.height() + top
     data = QByteArray()
     buffer = QBuffer(data)
     buffer.open(QIODevice.OpenModeFlag.WriteOnly)
@@ -143,7 +243,7 @@ def _write_svg_to(
     gen.setOutputDevice(buffer)
     # The widget's fonts are sized for its screen; at the same resolution the drawing's are too.
     gen.setResolution(widget.logicalDpiY())
-    gen.setSize(size)
+    gen.setSize(QSize(w, h))
     gen.setViewBox(QRect(0, 0, w, h))
     gen.setTitle(title)
     gen.setDescription(widget.accessibleName() or widget.objectName())
@@ -151,11 +251,16 @@ def _write_svg_to(
     if not painter.isActive():
         raise OSError(f"could not write {path}")
     try:
+        palette = widget.palette()
+        if doc is not None:
+            painter.fillRect(QRect(0, 0, w, top), palette.color(QPalette.ColorRole.Window))
+            paint_caption(painter, doc, pad, pad, palette.color(QPalette.ColorRole.WindowText))
+            painter.translate(0, top)
         if widget.size() == size:
-            render_vector(painter, widget)
+            render_print(painter, widget, QRectF(0, 0, size.width(), size.height()))
         else:
-            painter.fillRect(QRect(0, 0, w, h), widget.palette().color(QPalette.ColorRole.Window))
-            render_vector(painter, widget, fitted_rect(widget.size(), size))
+            painter.fillRect(QRect(0, 0, *size.toTuple()), palette.color(QPalette.ColorRole.Window))
+            render_print(painter, widget, fitted_rect(widget.size(), size))
     finally:
         painter.end()
     buffer.close()
@@ -171,8 +276,10 @@ def _write_svg_to(
     return path
 
 
-def _write_pdf_to(widget: QWidget, path, title: str = "TransformLab") -> Path:
-    """The widget on one landscape A4 page, as large as fits."""
+def _write_pdf_to(
+    widget: QWidget, path, title: str = "TransformLab", caption: Caption | None = None
+) -> Path:
+    """The widget on one landscape A4 page, as large as fits (under the ``caption``)."""
     path = Path(path)
     writer = QPdfWriter(str(path))
     writer.setPageSize(QPageSize(QPageSize.PageSizeId.A4))
@@ -185,19 +292,26 @@ def _write_pdf_to(widget: QWidget, path, title: str = "TransformLab") -> Path:
     if not painter.isActive():
         raise OSError(f"could not write {path}")
     try:
-        render_vector(painter, widget, QRectF(painter.viewport()))
+        page = QRectF(painter.viewport())
+        if caption is not None:
+            doc = caption_document(caption, page.width(), writer)
+            paint_caption(painter, doc, 0, 0, QColor("black"))
+            top = doc.size().height() + CAPTION_PAD_PT * writer.resolution() / 72
+            page.setTop(top)
+        render_print(painter, widget, page)
     finally:
         painter.end()
     return path
 
 
-def _atomically(path, write) -> Path:
-    """Write through a temporary file beside ``path``: a crash or a full disk mid-write
-    leaves the old hand-out in place, never half of a new one."""
+def atomically(path, write):
+    """``write(tmp)`` to a temporary file beside ``path``, then put it in place: a crash or a
+    full disk mid-write leaves the old hand-out in place, never half of a new one. Returns
+    what ``write`` returned."""
     path = Path(path)
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
     try:
-        write(tmp)
+        result = write(tmp)
         os.replace(tmp, path)
     except OSError as exc:
         tmp.unlink(missing_ok=True)
@@ -206,19 +320,24 @@ def _atomically(path, write) -> Path:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
-    return path
+    return result
 
 
-def write_png(widget: QWidget, path, size: QSize | None = None) -> Path:
-    return _atomically(path, lambda tmp: _write_png_to(widget, tmp, size))
+def write_png(widget: QWidget, path, size: QSize | None = None, caption=None) -> Path:
+    atomically(path, lambda tmp: _write_png_to(widget, tmp, size, caption))
+    return Path(path)
 
 
-def write_svg(widget: QWidget, path, size: QSize | None = None, title: str = "TransformLab"):
-    return _atomically(path, lambda tmp: _write_svg_to(widget, tmp, size, title))
+def write_svg(
+    widget: QWidget, path, size: QSize | None = None, title: str = "TransformLab", caption=None
+) -> Path:
+    atomically(path, lambda tmp: _write_svg_to(widget, tmp, size, title, caption))
+    return Path(path)
 
 
-def write_pdf(widget: QWidget, path, title: str = "TransformLab") -> Path:
-    return _atomically(path, lambda tmp: _write_pdf_to(widget, tmp, title))
+def write_pdf(widget: QWidget, path, title: str = "TransformLab", caption=None) -> Path:
+    atomically(path, lambda tmp: _write_pdf_to(widget, tmp, title, caption))
+    return Path(path)
 
 
 def export_widget(widget: QWidget, path, fmt: str | None = None, size: QSize | None = None) -> Path:
@@ -239,6 +358,43 @@ def export_widget(widget: QWidget, path, fmt: str | None = None, size: QSize | N
 def render_fitted(painter: QPainter, widget: QWidget, target: QRect) -> None:
     """Paint ``widget`` scaled uniformly into ``target`` (PDF pages, hand-outs)."""
     render_vector(painter, widget, QRectF(target))
+
+
+def render_print(
+    painter: QPainter, widget: QWidget, target: QRectF, *, paper: QColor | None = None
+) -> tuple[float, list[QRectF]]:
+    """Paint ``widget`` into ``target`` for paper: as vectors (:func:`render_vector`), with
+    each OpenGL view in it as an image at the painter's resolution, one image pixel per
+    device unit. OpenGL has no vector form, and the frame a screen shows would print blurred;
+    a view that can draw itself larger (``render_scaled``) does so, labels and line widths
+    included. Returns the scale (device units per widget pixel) and the rectangles of the
+    images."""
+    from PySide6.QtOpenGLWidgets import QOpenGLWidget
+
+    target = QRectF(target)
+    scale = min(target.width() / max(widget.width(), 1), target.height() / max(widget.height(), 1))
+    views = [] if isinstance(widget, QOpenGLWidget) else [widget]
+    gl_views = [widget] if isinstance(widget, QOpenGLWidget) else []
+    gl_views += [w for w in widget.findChildren(QOpenGLWidget) if w.isVisibleTo(widget)]
+    for view in views:
+        render_vector(painter, view, target, paper=paper)
+    rects = []
+    for view in gl_views:
+        corner = view.mapTo(widget, view.rect().topLeft()) if view is not widget else None
+        x, y = (corner.x(), corner.y()) if corner is not None else (0, 0)
+        rect = QRectF(
+            target.left() + x * scale,
+            target.top() + y * scale,
+            view.width() * scale,
+            view.height() * scale,
+        )
+        render = getattr(view, "render_scaled", None)
+        frame = render(scale) if render is not None else view.grabFramebuffer()
+        if frame.isNull():
+            continue  # no OpenGL (offscreen): what render_vector drew stays
+        painter.drawImage(rect, frame)
+        rects.append(rect)
+    return scale, rects
 
 
 def export_dialog(window, lab) -> Path | None:

@@ -32,6 +32,7 @@ from PySide6.QtGui import (
     QFont,
     QFontMetricsF,
     QGuiApplication,
+    QImage,
     QMatrix4x4,
     QOffscreenSurface,
     QOpenGLContext,
@@ -627,6 +628,45 @@ class _GridItem(_LineBase):
             GL.glDepthMask(GL.GL_TRUE)  # or the next frame's glClear keeps the old depths
 
 
+def _all_items(view) -> list:
+    out, todo = [], list(view.items)
+    while todo:
+        item = todo.pop()
+        if item not in out:
+            out.append(item)
+            todo.extend(item.childItems())
+    return out
+
+
+def _scale_pixel_sizes(view, scale: float) -> Callable[[], None]:
+    """Multiply what the items of ``view`` measure in screen pixels (line widths, outline
+    widths, point sizes in pixel mode, label fonts) by ``scale``; returns the undo."""
+    undo: list[Callable[[], None]] = []
+    for item in _all_items(view):
+        if isinstance(item, _LabelsItem):
+            font = item.font
+            bigger = QFont(font)
+            bigger.setPixelSize(max(1, round(font.pixelSize() * scale)))
+            item.font = bigger
+            undo.append(lambda item=item, font=font: setattr(item, "font", font))
+        if isinstance(item, QtMeshItem):
+            width = item._edge_width
+            item._edge_width = width * scale
+            undo.append(lambda item=item, width=width: setattr(item, "_edge_width", width))
+        if isinstance(item, gl.GLLinePlotItem):
+            width = item.width
+            item.width = width * scale
+            undo.append(lambda item=item, width=width: setattr(item, "width", width))
+        if isinstance(item, gl.GLScatterPlotItem) and item.pxMode:
+            size = item.size
+            if isinstance(size, np.ndarray):
+                item.setData(size=size * np.float32(scale))
+            else:
+                item.setData(size=float(size) * scale)
+            undo.append(lambda item=item, size=size: item.setData(size=size))
+    return lambda: [u() for u in reversed(undo)]
+
+
 # --------------------------------------------------------------------------------------------
 # The view
 
@@ -673,6 +713,7 @@ class QtGLView(_GLBase):
         self._apply_palette()
         self._sync_opts()
         self._outline_batch: list = []
+        self._pixel_scale = 1.0  # > 1 only inside render_scaled()
         self._outline_pass = _OutlinePass()
         self.addItem(self._outline_pass)
         self._ready = True
@@ -726,7 +767,14 @@ class QtGLView(_GLBase):
 
     def project(self, points) -> np.ndarray:
         """World points → widget pixels (x right, y down), for overlays and tests."""
-        return self._camera.project(points, max(self.width(), 1), max(self.height(), 1))
+        w, h = self._logical_size()
+        return self._camera.project(points, w, h)
+
+    def _logical_size(self) -> tuple[float, float]:
+        # While render_scaled() draws a larger frame, overlays still work in the view's own
+        # pixels (their painter is scaled up), so world points project into those.
+        s = self._pixel_scale
+        return max(self.width(), 1) / s, max(self.height(), 1) / s
 
     # pyqtgraph's hooks: the two matrices come from the camera.
 
@@ -959,11 +1007,49 @@ class QtGLView(_GLBase):
         painter = QPainter(self)
         try:
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-            self._overlay(painter, self.size())
+            s = self._pixel_scale
+            painter.scale(s, s)
+            w, h = self._logical_size()
+            self._overlay(painter, QSize(round(w), round(h)))
         except Exception:  # an overlay bug must not stop the 3D view from painting
             log.exception("the overlay of the 3D view failed")
         finally:
             painter.end()
+
+    def render_scaled(self, scale: float) -> QImage:
+        """A frame of the view ``scale`` times as many pixels wide and high, drawn as a screen
+        of that pixel density would draw it: labels, overlays, line widths and point sizes
+        grow with it, so the picture is the screen's, only sharper.
+
+        Hand-outs print a 3D view as this image at the printer's resolution, because OpenGL
+        has no vector form a PDF could hold. The view is resized for the one frame (its
+        framebuffer follows) and put back; the layout around it never sees it.
+        """
+        scale = max(float(scale), 1.0)
+        if scale == 1.0 or not self.isVisible():
+            return self.grabFramebuffer()
+        size = self.size()
+        undo = _scale_pixel_sizes(self, scale)
+        self._pixel_scale = scale
+        try:
+            # A visible widget gets its resize event (and a framebuffer of the new size) at
+            # once; grabFramebuffer() then renders a frame of its own into it.
+            self.resize(round(size.width() * scale), round(size.height() * scale))
+            image = self.grabFramebuffer()
+        finally:
+            self._pixel_scale = 1.0
+            undo()
+            self.resize(size)
+        return image
+
+    def smallest_label_px(self) -> float:
+        """The pixel size of the smallest text the view draws over its scene (0: none)."""
+        sizes = [
+            item.font.pixelSize()
+            for item in _all_items(self)
+            if isinstance(item, _LabelsItem) and item.visible() and item.labels
+        ]
+        return float(min(sizes)) if sizes else 0.0
 
     def changeEvent(self, ev):  # noqa: N802
         if ev.type() == QEvent.Type.PaletteChange:

@@ -9,11 +9,14 @@ what it has; the defaults are what a lab without that feature needs.
 
 from __future__ import annotations
 
+import html
+
 from PySide6.QtCore import QSettings, Qt, Signal
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QWidget
 
 from state.labs import LabInfo
+from widgets.common.matrix_panel import SheetMatrices
 
 
 class QtLab(QWidget):
@@ -78,14 +81,40 @@ class QtLab(QWidget):
         """What File → Export screenshot writes."""
         return self
 
+    def goal_html(self, step, lang: str) -> str:
+        """The exercise's goal as rich text for the player."""
+        return html.escape(self.lesson_kind.goal_text(step, lang))
+
+    # A hand-out page (``screenshot --sheet``) is built from the four methods below and
+    # nothing else of the lab: its figure, the goal line, the known matrices, and the view
+    # settings it is drawn with (``reset_view_settings``). The page resizes the figure (the
+    # lab around it is hidden meanwhile) and then calls ``fit_figure``.
+
     def figure_widget(self) -> QWidget:
-        """The clean figure of a hand-out page (no controls)."""
+        """The clean figure of a hand-out page: what the student looks at, without a control
+        (a canvas without its toolbar and step-through buttons, a 3D view). A figure that is
+        or holds an OpenGL view is printed as a raster of its framebuffer at the printer's
+        resolution (OpenGL has no vector form); the rest is printed as vectors."""
         return self.export_widget()
 
-    def goal_html(self, step, lang: str) -> str:
-        """The exercise's goal as rich text for the player and hand-outs."""
-        text = self.lesson_kind.goal_text(step, lang)
-        return text
+    def fit_figure(self) -> None:
+        """Frame the figure's content for the size the page gave it (the shape and the
+        target in view); a lab whose picture keeps its framing on resize does nothing."""
+
+    def sheet_goal_html(self, step, lang: str) -> str:
+        """The exercise's goal as printed under the task (rich text; "" for none). Not a
+        matrix the exercise asks for: on paper, with no lab to build it in, it would often be
+        the answer itself ("build (M⁻¹)ᵀ")."""
+        if step.exercise is None or step.exercise.typed:
+            return ""
+        return self.goal_html(step, lang)
+
+    def sheet_matrices(self, step, solved: bool, lang: str) -> list[SheetMatrices]:
+        """The matrices a student knows from ``step`` (the starting stack's factors and
+        product, a starting pose's factors), typeset row by row; with ``solved`` also the
+        solution's (``SheetMatrices.solution``). Only what the step's own panels show: a
+        matrix a step hides on purpose is not printed either."""
+        return []
 
     # ---- lessons ----
 

@@ -478,6 +478,65 @@ def product_items(
     return items
 
 
+def stack_items(
+    stack, *, row: bool, decimals: int, exact: bool, result: str = "M"
+) -> list[MatrixFigure | Operator]:
+    """A stack's enabled blocks and their product as the panel paints them, [Bₙ]···[B₁] = [M]
+    (row vectors: every matrix transposed, the product reversed); one block is not repeated
+    as its own product."""
+    enabled = [(i, b) for i, b in enumerate(stack.blocks) if b.enabled]
+    order = enabled if row else enabled[::-1]
+    t = TRANSPOSE if row else ""
+    factors = [
+        MatrixFigure(
+            format_entries(b.matrix.T if row else b.matrix, decimals, exact),
+            label=transposed_label(b.label) if row else b.label,
+            sublabel=f"B{subscript(i + 1)}{t}",
+        )
+        for i, b in order
+    ]
+    m = stack.matrix.T if row else stack.matrix
+    product = MatrixFigure(format_entries(m, decimals, exact), label=result + t, bold=True)
+    if len(factors) == 1:
+        factors[0].sublabel = result + t
+        return factors
+    return product_items(factors, product)
+
+
+@dataclass
+class SheetMatrices:
+    """One row of typeset matrices on a hand-out page: what it is ("In the stack:"; "" for
+    none: a solution's row is printed under the solution) and the product, as a matrix
+    panel paints it."""
+
+    caption: str
+    items: list[MatrixFigure | Operator]
+    solution: bool = False  # part of the solution (printed with it, only with --solved)
+
+    def texts(self) -> list[str]:
+        """Every label and entry, as printed (tests look for them in the PDF's text)."""
+        out = [self.caption]
+        for item in self.items:
+            out += [item.label, item.sublabel]
+            if isinstance(item, MatrixFigure):
+                out += [typeset(t) for line in item.texts for t in line]
+            else:
+                out.append(item.text)
+        return [t for t in out if t]
+
+
+def print_view(items: list[MatrixFigure | Operator], point_size: float) -> QtProductView:
+    """A product view laid out for paper (not shown): ``items`` with the labels at
+    ``point_size``, the entries a little larger, the sub-labels a little smaller."""
+    view = QtProductView(pad_left=False, pad_right=False)
+    font = QFont(view.font())
+    font.setPointSizeF(point_size)
+    view.setFont(font)
+    view.set_items(items)
+    view.resize(view.sizeHint())
+    return view
+
+
 # ---- the panel -----------------------------------------------------------------------------
 
 

@@ -50,6 +50,7 @@ i18n.register(
         "Up/Down in its field (Shift, Alt)": "Nahoru/dolů v jeho poli (Shift, Alt)",
         "Fine slider": "Jemný posuvník",
         "Shift+drag": "Shift+tažení",
+        "At the start, {pose}:": "Na začátku, {pose}:",
     }
 )
 
@@ -205,6 +206,32 @@ class QtGimbalLab(QtLab):
     def export_widget(self) -> QWidget:
         self.matrix_view.wait_symbolic()  # a picture never shows "computing…"
         return self
+
+    # ---- hand-outs ----
+
+    def figure_widget(self) -> QWidget:
+        # The 3D gimbal alone (or the notice that there is no OpenGL).
+        return self.gl if self.gl is not None else self.gimbal_view
+
+    def sheet_matrices(self, step, solved: bool, lang: str) -> list:
+        from state.gimbal.document import Derived, Pose
+        from widgets.common.matrix_panel import SheetMatrices
+        from widgets.gimbal.matrix_view import pose_items
+
+        tolerance = self.document.settings.lock_tolerance
+        out = []
+        state = step.state
+        # The starting pose's product, where the step shows the matrix (at zero it is I).
+        if "matrix" in state.panels and any(state.angles):
+            pose = Pose(state.sequence, state.angles)
+            caption = tr("At the start, {pose}:", pose=pose.text())
+            out.append(SheetMatrices(caption, pose_items(Derived(pose, tolerance))))
+        ex = step.exercise
+        if solved and ex is not None and not ex.typed:
+            work = ex.solution_work
+            pose = Pose(work.sequence, work.angles)
+            out.append(SheetMatrices("", pose_items(Derived(pose, tolerance)), solution=True))
+        return out
 
     def shortcut_rows(self) -> list[tuple[str, str]]:
         return [

@@ -19,7 +19,7 @@ from PySide6.QtWidgets import QApplication, QLabel, QVBoxLayout, QWidget
 from state import i18n
 from state.formatting import format_matrix
 from state.gimbal import symbolic
-from state.gimbal.document import Gimbal
+from state.gimbal.document import Derived, Gimbal
 from state.i18n import tr
 from widgets.common.binding import subscribe
 from widgets.common.matrix_panel import (
@@ -97,6 +97,21 @@ def _finished(key) -> None:
         gc.enable()
 
 
+def pose_items(d: Derived) -> list:
+    """R = R₁·R₂·R₃ of a pose in numbers, one factor per ring from the outer one in."""
+    figures = []
+    for ring, (axis, i, m) in enumerate(d.factors):
+        figures.append(
+            MatrixFigure(
+                format_entries(m, DECIMALS, True),
+                label=f"R{axis.lower()}({GREEK[i]})",
+                sublabel=f"{tr(RING_WORDS[ring])} · {math.degrees(d.pose.angles[i]):.1f}°",
+            )
+        )
+    result = MatrixFigure(format_entries(d.matrix, DECIMALS, True), label="R", bold=True)
+    return product_items(figures, result)
+
+
 class QtGimbalMatrix(QWidget):
     """objectName ``gimbalMatrix``."""
 
@@ -142,18 +157,7 @@ class QtGimbalMatrix(QWidget):
         return (self.doc.sequence, None if pole is None else round(pole, 12))
 
     def refresh(self) -> None:
-        d = self.doc.derived()
-        figures = []
-        for ring, (axis, i, m) in enumerate(d.factors):
-            figures.append(
-                MatrixFigure(
-                    format_entries(m, DECIMALS, True),
-                    label=f"R{axis.lower()}({GREEK[i]})",
-                    sublabel=f"{tr(RING_WORDS[ring])} · {math.degrees(self.doc.angles[i]):.1f}°",
-                )
-            )
-        result = MatrixFigure(format_entries(d.matrix, DECIMALS, True), label="R", bold=True)
-        self.numeric.set_items(product_items(figures, result))
+        self.numeric.set_items(pose_items(self.doc.derived()))
         self.numeric_scroll.fit()
         key = self.symbolic_key()
         if key != self._symbolic_key:

@@ -603,6 +603,10 @@ class QtCanvas2D(QWidget):
             rect = rect_of(np.vstack(parts))
         return rect
 
+    def figure_widget(self) -> QWidget:
+        """The drawing without the toolbar (hand-outs print it)."""
+        return self.plot
+
     @quiet
     def fit_view(self) -> None:
         self._merge_timer.stop()

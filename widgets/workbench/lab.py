@@ -50,6 +50,7 @@ i18n.register(
         "Use at most {n}.": "Použijte nejvýše {n}.",
         "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
         "Text": "Text",
+        "In the stack:": "V zásobníku:",
     }
 )
 
@@ -171,6 +172,41 @@ class QtWorkbenchLab(QtLab):
 
     def goal_html(self, step, lang: str) -> str:
         return goal_html(step, lang)
+
+    # ---- hand-outs ----
+
+    def figure_widget(self) -> QWidget:
+        # The canvas' drawing without its toolbar (2D: the plot; 3D: the OpenGL view).
+        return self.canvas.figure_widget()
+
+    def fit_figure(self) -> None:
+        self.canvas.fit_view()
+
+    def sheet_goal_html(self, step, lang: str) -> str:
+        if step.exercise is None or step.exercise.typed:
+            return ""
+        return goal_html(step, lang, matrix=False)
+
+    def sheet_matrices(self, step, solved: bool, lang: str) -> list:
+        # Not the goal's matrix: in "build (M⁻¹)ᵀ" or "the real inverse of the shear" it is
+        # the answer. What the task gives, its text says.
+        from widgets.common.matrix_panel import SheetMatrices, stack_items
+
+        settings = self.workbench.settings
+        options = {
+            "row": step.state.convention == "row",
+            "decimals": settings.decimals,
+            "exact": settings.exact,
+        }
+        out = []
+        # The starting stack's matrices, where the step shows them (never an empty "M = I").
+        if "matrix" in step.state.panels and any(b.enabled for b in step.state.stack.blocks):
+            out.append(SheetMatrices(tr("In the stack:"), stack_items(step.state.stack, **options)))
+        ex = step.exercise
+        if solved and ex is not None and not ex.typed:
+            items = stack_items(ex.solution_stack, **options)
+            out.append(SheetMatrices("", items, solution=True))
+        return out
 
     def save_settings(self, s: QSettings) -> None:
         for name in PERSISTENT:
@@ -302,8 +338,9 @@ def _blocks(n: int, lang: str) -> str:
     return f"{n} block" if n == 1 else f"{n} blocks"
 
 
-def goal_html(step, lang: str) -> str:
-    """What the exercise asks for, in words and numbers (rich text for the status label)."""
+def goal_html(step, lang: str, matrix: bool = True) -> str:
+    """What the exercise asks for, in words and numbers (rich text for the status label);
+    without ``matrix`` a goal matrix is only named (a hand-out typesets it on its own)."""
     ex = step.exercise
     goal = ex.goal
     parts = []
@@ -318,18 +355,21 @@ def goal_html(step, lang: str) -> str:
         # Goals are stored for column vectors; a row-vector step shows Mᵀ, as its panel does,
         # so the goal never hands over the answer the student is asked to transpose.
         row_step = step.state.convention == "row"
-        matrix = [list(col) for col in zip(*goal.matrix)] if row_step else goal.matrix
-        cells = [[_num(x, lang) for x in row] for row in matrix]
-        rows = "".join(
-            "<tr>" + "".join(f"<td align='right'>&nbsp;{c}&nbsp;</td>" for c in row) + "</tr>"
-            for row in cells
-        )
-        parts.append(
-            tr("build the matrix")
-            + (" Mᵀ =" if row_step else " M =")
-            + "<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
-            " border-left: 1px solid gray; border-right: 1px solid gray'>" + rows + "</table>"
-        )
+        name = "Mᵀ" if row_step else "M"
+        if matrix:
+            shown = [list(col) for col in zip(*goal.matrix)] if row_step else goal.matrix
+            cells = [[_num(x, lang) for x in row] for row in shown]
+            rows = "".join(
+                "<tr>" + "".join(f"<td align='right'>&nbsp;{c}&nbsp;</td>" for c in row) + "</tr>"
+                for row in cells
+            )
+            parts.append(
+                f"{tr('build the matrix')} {name} ="
+                "<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
+                " border-left: 1px solid gray; border-right: 1px solid gray'>" + rows + "</table>"
+            )
+        else:
+            parts.append(f"{tr('build the matrix')} {name}")
     if goal.orientation is not None:
         parts.append(tr("reach the orientation q = {q}", q=_vec(goal.orientation, lang)))
     text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
