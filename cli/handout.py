@@ -20,18 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from state import i18n
 from state.i18n import tr
-
-i18n.register(
-    {
-        "Step {n}": "Krok {n}",
-        "Solution:": "Řešení:",
-        "Your solution:": "Vaše řešení:",
-        "Your answer:": "Vaše odpověď:",
-        "Answer:": "Odpověď:",
-    }
-)
 
 SHEET_MARGINS_MM = (12.0, 14.0, 12.0, 14.0)  # left, top, right, bottom
 SHEET_DPI = 300

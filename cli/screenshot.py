@@ -49,6 +49,7 @@ from pathlib import Path
 
 from cli.handout import SHEET_DPI, SHEET_MARGINS_MM
 from state import i18n
+from state.i18n import tr, tr_ctx
 
 PROG = "transformlab screenshot"
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -505,7 +506,7 @@ def step_caption(lesson, step, lang: str):
     """The step's title (after its lesson's) and its task text, for ``--with-text``."""
     from widgets.common.export import Caption
 
-    title = step.title(lang) if step.title else i18n.tr("Step {n}", n=step.index)
+    title = step.title(lang) if step.title else tr("Step {n}", n=step.index)
     return Caption(f"{lesson.title(lang)} — {title}", step.text(lang))
 
 
@@ -515,7 +516,9 @@ def configure_step(lab, step, solved: bool) -> None:
     lab.apply_step(step)
     exercise = step.exercise
     if solved and exercise is not None and not exercise.typed:
-        lab.lesson_kind.apply_work(lab.document, exercise.solution_work, "Show solution")
+        lab.lesson_kind.apply_work(
+            lab.document, exercise.solution_work, tr_ctx("undo", "Show solution")
+        )
         lab.undo_stack.clear()
 
 
