@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from state.decomposition import decomposition_text, factor_text, factor_texts
@@ -67,11 +67,14 @@ def test_the_printed_decomposition_parses_back_to_the_matrix(M):
 
 @SETTINGS
 @given(st.one_of(matrices2d(), matrices3d()))
+@example(np.array([[1.0, 1.75, 0.0], [0.625, 1.0, 0.0], [0.0, 0.0, 1.0]]))
 def test_rounded_captions_parse_to_a_matrix_that_close(M):
     dim = M.shape[0] - 1
     d = analysis.analyze(M).decomposition
     text = decomposition_text(d, decimals=3)
-    close(parse_stack(text, dim=dim).matrix, M, 5e-3)
+    # Each printed factor is off by half a unit in the last place (5e-4); the product of four
+    # factors carries that error times the other factors' sizes, so the bound grows with M.
+    close(parse_stack(text, dim=dim).matrix, M, 5e-3 * max(1.0, float(np.max(np.abs(M)))))
 
 
 def test_the_lectures_factors_read_as_written():
