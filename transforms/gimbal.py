@@ -122,14 +122,15 @@ def ring_frames(seq: str, angles) -> list[np.ndarray]:
     return frames
 
 
-def rotation_axes(seq: str, angles) -> np.ndarray:
+def rotation_axes(seq: str, angles, frames=None) -> np.ndarray:
     """Rows: the world directions the outer, middle and inner ring turn about now.
 
     The outer axis is fixed; the middle one is carried by the outer ring, the inner one by
     the middle ring. An angle's rate turns the object about its ring's axis (ω = Σ θ̇_k·w_k).
+    ``frames``: ``ring_frames(seq, angles)`` if the caller has them already.
     """
     axes, _ = intrinsic_form(seq)
-    frames = ring_frames(seq, angles)
+    frames = ring_frames(seq, angles) if frames is None else frames
     w1 = axis_vector(axes[0])
     w2 = frames[0] @ axis_vector(axes[1])
     w3 = frames[1] @ axis_vector(axes[2])
@@ -181,16 +182,17 @@ def rate_curve(seq: str, n: int = 361, cap: float = 60.0) -> tuple[np.ndarray, n
     return b, f
 
 
-def lost_direction(seq: str, angles) -> np.ndarray:
+def lost_direction(seq: str, angles, axes=None) -> np.ndarray:
     """The unit direction ω the gimbal follows worst: perpendicular to the outer and middle
     axes. At lock the inner axis lies along the outer one, so no small change of the three
     angles turns the object about this direction (the lost degree of freedom).
 
     Its sign is chosen so the largest component is positive (one answer on every machine).
+    ``axes``: ``rotation_axes(seq, angles)`` if the caller has them already.
     """
-    w = rotation_axes(seq, angles)
+    w = rotation_axes(seq, angles) if axes is None else np.asarray(axes, dtype=np.float64)
     d = np.cross(w[0], w[1])
-    d = d / np.linalg.norm(d)
+    d = d / math.hypot(*d.tolist())
     k = int(np.argmax(np.abs(d) + np.array([2e-12, 1e-12, 0.0])))  # ties: x before y before z
     return (d if d[k] > 0 else -d) + 0.0
 

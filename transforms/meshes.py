@@ -758,13 +758,26 @@ def rotation_from_z(direction) -> np.ndarray:
     n = math.hypot(*d.tolist())
     if n == 0.0:
         raise TransformError("the direction is the zero vector (0, 0, 0); give a direction")
-    d = d / n
-    axis = np.cross([0.0, 0.0, 1.0], d)
-    s = math.hypot(*axis.tolist())
+    x, y, z = (d / n).tolist()
+    if z > -0.9:
+        # Rodrigues about z × d in closed form: I + [a]× + [a]×²/(1 + cos). Arrows are placed
+        # every frame, and this is a handful of multiplications instead of a quaternion; away
+        # from the turn to −z the division by 1 + cos loses nothing.
+        k = 1.0 / (1.0 + z)
+        return np.array(
+            [
+                [1.0 - x * x * k, -x * y * k, x, 0.0],
+                [-x * y * k, 1.0 - y * y * k, y, 0.0],
+                [-x, -y, z, 0.0],
+                [0.0, 0.0, 0.0, 1.0],
+            ]
+        )
+    axis = np.array([-y, x, 0.0])
+    s = math.hypot(x, y)
     if s < 1e-12:
-        # Along ±z: no turn, or a half turn about x (any axis perpendicular to z would do).
-        return np.eye(4) if d[2] > 0 else to_matrix4(from_axis_angle((1, 0, 0), math.pi))
-    return to_matrix4(from_axis_angle(axis, math.atan2(s, float(d[2]))))
+        # Along −z: a half turn about x (any axis perpendicular to z would do).
+        return to_matrix4(from_axis_angle((1, 0, 0), math.pi))
+    return to_matrix4(from_axis_angle(axis, math.atan2(s, z)))
 
 
 def arrow_matrix(start, vector, length=1.0) -> np.ndarray:

@@ -287,7 +287,14 @@ class Derived:
 
     @cached_property
     def axes(self) -> np.ndarray:
-        return gimbal.rotation_axes(self.pose.sequence, self.pose.angles)
+        return gimbal.rotation_axes(self.pose.sequence, self.pose.angles, self.frames)
+
+    @cached_property
+    def scene(self):
+        """Where the view puts its items (``state.gimbal.scene.Scene``)."""
+        from state.gimbal.scene import build_scene  # the scene module builds on this one
+
+        return build_scene(self)
 
     @cached_property
     def lock_distance(self) -> float:
@@ -317,7 +324,7 @@ class Derived:
 
     @cached_property
     def lost_direction(self) -> np.ndarray:
-        return gimbal.lost_direction(self.pose.sequence, self.pose.angles)
+        return gimbal.lost_direction(self.pose.sequence, self.pose.angles, self.axes)
 
     @cached_property
     def extraction(self) -> euler.EulerAngles:

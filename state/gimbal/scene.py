@@ -3,12 +3,17 @@
 The meshes are built once in their own frames (a ring lies in its xy-plane with its pivots
 on x and the pivots of the ring it carries on y); a pose only moves them. So the view asks
 this module for matrices and never computes a rotation itself.
+
+:func:`place_labels` puts the rings' angle labels in screen space: each is pushed outward
+from the gimbal's centre, along the ray through its point on its ring, until it clears every
+ring, every arrow and the labels placed before it (a thin leader line joins it to its ring).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -16,8 +21,8 @@ from state.gimbal.document import RING_RADII, Derived
 from transforms import gimbal
 from transforms.meshes import arrow_matrix
 
-#: Where on each ring (degrees round its plane from its pivot axis) its label sits: apart
-#: from the pivots and from each other in the default view.
+#: Where on each ring (degrees round its plane from its pivot axis) its label's leader line
+#: starts: apart from the pivots and from each other in the default view.
 LABEL_ANGLES = (50.0, 140.0, 230.0)
 #: Lengths of the three rotation-axis arrows (outer, middle, inner): different, so that at
 #: lock the inner arrow lying along the outer one is still seen as two arrows.
@@ -25,6 +30,12 @@ AXIS_LENGTHS = (2.15, 1.85, 1.6)
 LOST_LENGTH = 2.0
 #: The airplane's size in the inner ring (its mesh is 1.6 long).
 AIRPLANE_SCALE = 1.0
+#: The stand's two bearings in the outer ring's own frame: on its pivot axis (its x), which
+#: the outer ring's own rotation leaves in place, so they ride on the ring and never change.
+STAND = np.array(
+    [[RING_RADII[0], 0, 0], [RING_RADII[0] + 0.35, 0, 0],
+     [-RING_RADII[0], 0, 0], [-RING_RADII[0] - 0.35, 0, 0]]
+)  # fmt: skip
 
 
 def _embed(m3: np.ndarray, scale: float = 1.0) -> np.ndarray:
@@ -42,7 +53,7 @@ class Scene:
     axis_letters: str  # the axis each ring turns about in its own frame, outer first
     lost: np.ndarray  # 4x4 of the lost-direction arrow
     lost_vector: np.ndarray
-    ring_label_points: tuple[np.ndarray, ...]  # world points for the rings' labels
+    ring_label_points: tuple[np.ndarray, ...]  # world points on the rings for their labels
     axis_label_points: tuple[np.ndarray, ...]  # at the tips of the axis arrows
     lost_label_point: np.ndarray
     stand: np.ndarray  # (4, 3) the two fixed bearings of the outer ring, as line segments
@@ -50,50 +61,241 @@ class Scene:
 
 def ring_circle(radius: float, n: int = 96) -> np.ndarray:
     """(n, 3) points round a ring of ``radius`` in its own frame (its xy-plane)."""
+    return radius * _unit_circle(int(n))
+
+
+@lru_cache(maxsize=8)
+def _unit_circle(n: int) -> np.ndarray:
     t = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
-    return np.stack([radius * np.cos(t), radius * np.sin(t), np.zeros(n)], axis=1)
+    out = np.stack([np.cos(t), np.sin(t), np.zeros(n)], axis=1)
+    out.flags.writeable = False
+    return out
+
+
+@lru_cache(maxsize=96)
+def _basis(seq: str, ring: int) -> np.ndarray:
+    out = gimbal.ring_basis(seq, ring)
+    out.flags.writeable = False
+    return out
 
 
 def ring_placement(derived: Derived, ring: int) -> np.ndarray:
     """3x3: the ring's own frame in the world (its frame times its plane's basis)."""
-    seq = derived.pose.sequence
-    return derived.frames[ring] @ gimbal.ring_basis(seq, ring)
+    return derived.frames[ring] @ _basis(derived.pose.sequence, ring)
+
+
+def _arrow(vector: np.ndarray) -> np.ndarray:
+    return arrow_matrix((0.0, 0.0, 0.0), vector, 1.0)
 
 
 def build_scene(derived: Derived) -> Scene:
+    """Everything the view places for this pose (``Derived.scene`` keeps it for the pose, so
+    the items, the mouse and the labels share one)."""
     axes_letters, _ = derived.intrinsic
     rings, labels = [], []
     for k in range(3):
         place = ring_placement(derived, k)
         rings.append(_embed(place))
         a = math.radians(LABEL_ANGLES[k])
-        r = RING_RADII[k] + 0.12
+        r = RING_RADII[k]
         labels.append(place @ np.array([r * math.cos(a), r * math.sin(a), 0.0]))
     w = derived.axes
-    axis_mats = tuple(arrow_matrix((0, 0, 0), w[k] * AXIS_LENGTHS[k], 1.0) for k in range(3))
+    axis_mats = tuple(_arrow(w[k] * AXIS_LENGTHS[k]) for k in range(3))
     tips = tuple(w[k] * (AXIS_LENGTHS[k] + 0.14) for k in range(3))
     lost = derived.lost_direction
-    a1 = gimbal.axis_vector(axes_letters[0])
-    r0 = RING_RADII[0]
-    stand = np.array([a1 * r0, a1 * (r0 + 0.35), -a1 * r0, -a1 * (r0 + 0.35)])
     return Scene(
         rings=tuple(rings),
         airplane=_embed(derived.matrix, AIRPLANE_SCALE),
         axes=axis_mats,
         axis_vectors=w,
         axis_letters=axes_letters,
-        lost=arrow_matrix((0, 0, 0), lost * LOST_LENGTH, 1.0),
+        lost=_arrow(lost * LOST_LENGTH),
         lost_vector=lost,
         ring_label_points=tuple(labels),
         axis_label_points=tips,
         lost_label_point=lost * (LOST_LENGTH + 0.16),
-        stand=stand,
+        stand=STAND @ rings[0][:3, :3].T,
     )
 
 
 def ring_points_world(derived: Derived, ring: int, n: int = 96) -> np.ndarray:
     """(n, 3) world points round ring ``ring`` (picking it under the mouse)."""
     return ring_circle(RING_RADII[ring], n) @ ring_placement(derived, ring).T
+
+
+def keep_out_points(scene: Scene, n: int = 72, arrows: bool = True) -> np.ndarray:
+    """World points (sampled) that labels must not cover: the three rings and, if shown, the
+    rotation-axis arrows."""
+    parts = [_unit_circle(n) * RING_RADII[k] @ scene.rings[k][:3, :3].T for k in range(3)]
+    if arrows:
+        t = np.linspace(0.15, 1.0, 12)[:, None]
+        for k in range(3):
+            parts.append(t * scene.axis_vectors[k] * AXIS_LENGTHS[k])
+    return np.concatenate(parts)
+
+
+def place_labels(
+    anchors,
+    sizes,
+    centre,
+    keep_out,
+    bounds,
+    obstacles=(),
+    gap: float = 6.0,
+    margin: float = 3.0,
+    keep=None,
+) -> np.ndarray:
+    """Screen boxes (n, 4: x0, y0, x1, y1) for texts of ``sizes`` (n, 2: w, h) labelling the
+    points ``anchors`` (n, 2), in pixels.
+
+    ``keep`` (n, 2), optional: each box's offset from its anchor last time (top-left minus
+    anchor; NaN for none). A box that is still free there, and still outward of its anchor,
+    stays: while the gimbal turns the labels ride with their rings instead of hopping about,
+    and the search below runs only for the ones that must move.
+
+    Each box starts against its anchor on the side away from ``centre`` and moves outward
+    along the ray from the centre through the anchor until no point of ``keep_out`` (m, 2:
+    the drawn rings and arrows, sampled) lies within ``gap`` of it and it overlaps neither
+    the boxes placed before it nor ``obstacles`` (k, 4). If that ray leaves ``bounds``
+    (w, h) first, rays turned by up to ±90° are tried and the nearest free place wins. When
+    no place is free (a tiny view), the box still stays clear of the other labels.
+
+    Along one ray the places each point or box forbids form an interval of the distance, so
+    the nearest free place is found exactly, without stepping.
+    """
+    anchors = np.asarray(anchors, dtype=np.float64).reshape(-1, 2)
+    sizes = np.asarray(sizes, dtype=np.float64).reshape(-1, 2)
+    pts = np.asarray(keep_out, dtype=np.float64).reshape(-1, 2)
+    c = np.asarray(centre, dtype=np.float64).reshape(2)
+    width, height = float(bounds[0]), float(bounds[1])
+    placed = [tuple(map(float, r)) for r in np.asarray(obstacles, dtype=np.float64).reshape(-1, 4)]
+    keep = None if keep is None else np.asarray(keep, dtype=np.float64).reshape(-1, 2)
+    out = []
+    for i, (anchor, (w, h)) in enumerate(zip(anchors, sizes)):
+        d0 = anchor - c
+        if keep is not None and i < len(keep) and np.isfinite(keep[i]).all():
+            x, y = anchor + keep[i]
+            if _still_free(x, y, w, h, anchor, d0, pts, placed, width, height, gap, margin):
+                box = (float(x), float(y), float(x + w), float(y + h))
+                placed.append(box)
+                out.append(box)
+                continue
+        base = math.atan2(d0[1], d0[0]) if math.hypot(*d0) > 1.0 else -0.25 * math.pi
+        # Things to keep clear of, as centres and half sizes (the points grown by the gap);
+        # the rays all go forward, so what lies well behind the anchor never matters.
+        ahead = (pts - anchor) @ np.array([math.cos(base), math.sin(base)]) > -(w + h + gap)
+        pts_here = pts[ahead]
+        rects = np.array(placed).reshape(-1, 4)
+        qx = np.concatenate([pts_here[:, 0], (rects[:, 0] + rects[:, 2]) / 2])
+        qy = np.concatenate([pts_here[:, 1], (rects[:, 1] + rects[:, 3]) / 2])
+        hx = np.concatenate(
+            [np.full(len(pts_here), w / 2 + gap), w / 2 + 2 + (rects[:, 2] - rects[:, 0]) / 2]
+        )
+        hy = np.concatenate(
+            [np.full(len(pts_here), h / 2 + gap), h / 2 + 2 + (rects[:, 3] - rects[:, 1]) / 2]
+        )
+        # Straight out and close is what a reader expects: it wins over a turned ray, and
+        # only when it is far or blocked are the turned rays tried.
+        for tried in (_TURNS[:1], _TURNS):
+            turns = np.radians(tried) + base
+            dx, dy = np.cos(turns), np.sin(turns)
+            # s: how far the box's centre is from the anchor; at ``reach`` its near side is
+            # ``gap`` from the anchor.
+            reach = gap + np.abs(dx) * w / 2 + np.abs(dy) * h / 2
+            lo, hi = reach, np.full(len(turns), math.inf)
+            for a, dk, half, size in (
+                (anchor[0], dx, w / 2, width),
+                (anchor[1], dy, h / 2, height),
+            ):
+                lo, hi = _clip(lo, hi, a, dk, margin + half, size - margin - half)
+            s = _first_free(lo, hi, anchor, dx, dy, qx, qy, hx, hy)
+            score = (s - reach) + 1.5 * np.abs(tried)
+            score[~np.isfinite(s)] = math.inf
+            k = int(np.argmin(score))
+            if score[k] < 40:
+                break
+        if np.isfinite(score[k]):
+            x, y = anchor[0] + dx[k] * s[k] - w / 2, anchor[1] + dy[k] * s[k] - h / 2
+        else:
+            x, y = _fallback(anchor, w, h, width, height, margin, placed)
+        box = (float(x), float(y), float(x + w), float(y + h))
+        placed.append(box)
+        out.append(box)
+    return np.array(out, dtype=np.float64).reshape(-1, 4)
+
+
+_TURNS = np.array([0, 15, -15, 30, -30, 45, -45, 60, -60, 75, -75, 90, -90], dtype=np.float64)
+
+
+def _clip(lo, hi, a, d, low, high):
+    """Narrow [lo, hi] (per ray) to the s where a + d·s lies in [low, high]."""
+    flat = np.abs(d) < 1e-12
+    safe = np.where(flat, 1.0, d)
+    s1, s2 = (low - a) / safe, (high - a) / safe
+    inside = low <= a <= high
+    lo = np.where(flat, lo if inside else math.inf, np.maximum(lo, np.minimum(s1, s2)))
+    hi = np.where(flat, hi if inside else -math.inf, np.minimum(hi, np.maximum(s1, s2)))
+    return lo, hi
+
+
+def _first_free(lo, hi, anchor, dx, dy, qx, qy, hx, hy):
+    """Per ray (rows of dx, dy): the smallest s in [lo, hi] at which the box centred at
+    anchor + d·s keeps every (qx, qy) at least (hx, hy) away on one axis; inf if none.
+
+    Each thing forbids an open interval of s (where both axes overlap); sorted by start, the
+    first start beyond the running end of the ones before it opens a gap."""
+    if not len(qx):
+        return np.where(lo <= hi, lo, math.inf)
+    # An axis-parallel ray: a tiny slope gives the limits (±huge) the exact formula tends to.
+    dx = np.where(np.abs(dx) < 1e-9, 1e-9, dx)[:, None]
+    dy = np.where(np.abs(dy) < 1e-9, 1e-9, dy)[:, None]
+    ax, ay = qx - anchor[0], qy - anchor[1]
+    x1, x2 = (ax - hx) / dx, (ax + hx) / dx
+    y1, y2 = (ay - hy) / dy, (ay + hy) / dy
+    starts = np.maximum(np.minimum(x1, x2), np.minimum(y1, y2))
+    ends = np.minimum(np.maximum(x1, x2), np.maximum(y1, y2))
+    ends[starts >= ends] = -math.inf  # forbids nothing
+    order = np.argsort(starts, axis=1)
+    starts = np.take_along_axis(starts, order, axis=1)
+    before = np.maximum.accumulate(np.take_along_axis(ends, order, axis=1), axis=1)
+    reached = np.empty_like(starts)
+    reached[:, 0] = lo
+    np.maximum(before[:, :-1], lo[:, None], out=reached[:, 1:])
+    opens = starts >= reached
+    rows = np.arange(len(lo))
+    first = opens.argmax(axis=1)
+    s = np.where(opens[rows, first], reached[rows, first], np.maximum(lo, before[:, -1]))
+    return np.where((s <= hi) & (lo <= hi), s, math.inf)
+
+
+def _still_free(x, y, w, h, anchor, outward, pts, placed, width, height, gap, margin) -> bool:
+    """Whether the box at (x, y) is inside the view, clear of ``pts`` and the placed boxes,
+    and still on the outer side of its anchor (a ring turning away would leave it inside)."""
+    if x < margin or y < margin or x + w > width - margin or y + h > height - margin:
+        return False
+    if (x + w / 2 - anchor[0]) * outward[0] + (y + h / 2 - anchor[1]) * outward[1] < 0:
+        return False
+    for r in placed:
+        if x < r[2] + 2 and x + w > r[0] - 2 and y < r[3] + 2 and y + h > r[1] - 2:
+            return False
+    if len(pts):
+        inside = (pts[:, 0] > x - gap) & (pts[:, 0] < x + w + gap)
+        inside &= (pts[:, 1] > y - gap) & (pts[:, 1] < y + h + gap)
+        if inside.any():
+            return False
+    return True
+
+
+def _fallback(anchor, w, h, width, height, margin, placed):
+    """Beside the anchor, inside the view, moved down past the labels it would cover."""
+    x = min(max(float(anchor[0]) + 6.0, margin), max(width - margin - w, margin))
+    y = min(max(float(anchor[1]) - h / 2, margin), max(height - margin - h, margin))
+    for _ in range(len(placed) + 1):
+        over = [r for r in placed if x < r[2] and x + w > r[0] and y < r[3] and y + h > r[1]]
+        if not over:
+            break
+        y = max(r[3] for r in over) + 2.0
+    return x, y
 
 
 def orientation_matrix(q) -> np.ndarray:

@@ -3,16 +3,25 @@ only when asked: importing sympy takes over a second, which the app's start must
 
 ``symbolic_matrix("ZYX")`` is R(α, β, γ) with the written angles α, β, γ; with a lock pole
 (``symbolic_matrix("ZYX", math.pi / 2)``) the middle angle is put in and each entry
-simplified, which shows that R then depends only on α − γ (or α + γ). The answers are cached:
-the lab asks from a worker thread and shows the result when it comes.
+simplified, which shows that R then depends only on α − γ (or α + γ).
+
+There are only 72 answers (24 sequences; the general matrix and two poles each), and sympy
+takes up to a second of CPU for each lock form while holding the GIL, which made a slider
+stutter whenever a new answer was being worked out in the background. So sympy's answers are
+shipped in ``symbolic_table.json`` (written by ``python -m state.gimbal.symbolic --write``;
+the tests check it against sympy and against the numeric matrices) and sympy is asked only
+for an answer the table lacks.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import re
+import sys
 import threading
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from pathlib import Path
 
 from transforms import euler
 
@@ -134,6 +143,55 @@ def _number(x: float) -> str:
 
 
 _cache: dict[tuple, SymbolicMatrix] = {}
+TABLE = Path(__file__).with_name("symbolic_table.json")
+_table_loaded = False
+
+
+def poles(seq: str) -> tuple[float, float]:
+    """The two lock poles of ``seq``: ±π/2 (Tait-Bryan) or 0 and π (proper Euler)."""
+    return (0.5 * math.pi, -0.5 * math.pi) if euler.is_tait_bryan(seq) else (0.0, math.pi)
+
+
+def _key(seq: str, pole: float | None) -> tuple:
+    return (seq, None if pole is None else round(float(pole), 12))
+
+
+def _load_table() -> None:
+    """The shipped answers into the cache, once; a missing or damaged table only means that
+    sympy computes them (slowly) instead."""
+    global _table_loaded
+    if _table_loaded:
+        return
+    _table_loaded = True
+    try:
+        rows = json.loads(TABLE.read_text(encoding="utf-8"))
+        for row in rows:
+            m = SymbolicMatrix(
+                row["sequence"],
+                row["pole"],
+                tuple(tuple(r) for r in row["entries"]),
+                row["latex"],
+                row["combination"],
+            )
+            _cache.setdefault(_key(m.sequence, m.pole), m)
+    except (OSError, ValueError, KeyError, TypeError):
+        pass
+
+
+def compute(seq: str, pole: float | None = None) -> SymbolicMatrix:
+    """The answer worked out by sympy now (never from the table): the table's source."""
+    return _compute(seq, None if pole is None else round(float(pole), 12))
+
+
+def write_table(path: Path = TABLE) -> int:
+    """Work out all 72 answers with sympy and write them to ``path``; returns the count."""
+    rows = []
+    for seq in euler.SEQUENCES:
+        for pole in (None, *poles(seq)):
+            rows.append(asdict(compute(seq, pole)))
+    lines = ",\n".join(json.dumps(row, ensure_ascii=False) for row in rows)
+    path.write_text("[\n" + lines + "\n]\n", encoding="utf-8")
+    return len(rows)
 
 
 def _compute(seq: str, pole: float | None) -> SymbolicMatrix:
@@ -154,23 +212,26 @@ def _compute(seq: str, pole: float | None) -> SymbolicMatrix:
 
 
 def symbolic_matrix(seq: str, pole: float | None = None) -> SymbolicMatrix:
-    """R of ``seq`` in symbols; with a lock ``pole`` (radians) the locked form. Cached."""
-    key = None if pole is None else round(float(pole), 12)
-    if key is not None and not any(
-        abs(key - p) < 1e-9 for p in (0.0, math.pi, 0.5 * math.pi, -0.5 * math.pi)
+    """R of ``seq`` in symbols; with a lock ``pole`` (radians) the locked form. From the
+    shipped table, else computed by sympy and kept."""
+    key = _key(seq, pole)
+    if key[1] is not None and not any(
+        abs(key[1] - p) < 1e-9 for p in (0.0, math.pi, 0.5 * math.pi, -0.5 * math.pi)
     ):
         raise ValueError(f"{pole!r} is not a gimbal-lock pole (±π/2, 0 or π)")
     with _lock:  # sympy's caches are not made for two threads at once
-        result = _cache.get((seq, key))
+        _load_table()
+        result = _cache.get(key)
         if result is None:
-            result = _cache[(seq, key)] = _compute(seq, key)
+            result = _cache[key] = _compute(*key)
         return result
 
 
 def cached_result(seq: str, pole: float | None = None) -> SymbolicMatrix | None:
-    """The answer if it was computed already, else None (never computes)."""
-    key = None if pole is None else round(float(pole), 12)
-    return _cache.get((seq, key))
+    """The answer if it is shipped or was computed already, else None (never computes)."""
+    with _lock:
+        _load_table()
+    return _cache.get(_key(seq, pole))
 
 
 def is_loaded() -> bool:
@@ -178,3 +239,9 @@ def is_loaded() -> bool:
     import sys
 
     return "sympy" in sys.modules
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] != ["--write"]:
+        sys.exit("usage: python -m state.gimbal.symbolic --write")
+    print(f"wrote {write_table()} matrices to {TABLE}")

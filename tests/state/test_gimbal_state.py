@@ -2,7 +2,9 @@
 the sympy matrix, the lesson kind's checks and feedback, the command line."""
 
 import argparse
+import json
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -296,6 +298,79 @@ def test_the_symbolic_matrix_is_the_numeric_one():
     assert symbolic.cached_result("ZYX") is m
     with pytest.raises(ValueError, match="not a gimbal-lock pole"):
         symbolic.symbolic_matrix("ZYX", 0.3)
+
+
+def _evaluate_entry(text: str, alpha: float, beta: float, gamma: float) -> float:
+    """A shown entry ("cα·sβ·cγ + sα·sγ", "−sin(α − γ)", "0") as a number: its own reading,
+    independent of sympy."""
+    names = {"α": alpha, "β": beta, "γ": gamma}
+    expr = text.replace("−", "-").replace("·", "*")
+    expr = re.sub(r"(sin|cos)\(([^)]*)\)", lambda m: f"math.{m[1]}({m[2]})", expr)
+    expr = re.sub(
+        r"([cs])([αβγ])", lambda m: f"math.{'cos' if m[1] == 'c' else 'sin'}({m[2]})", expr
+    )
+    for greek, value in names.items():
+        expr = expr.replace(greek, f"({float(value)!r})")
+    return float(eval(expr, {"math": math}))  # noqa: S307 - a test's own arithmetic
+
+
+def test_the_shipped_symbolic_table_names_every_matrix_rightly():
+    """All 72 shipped answers, read as arithmetic, are the numeric matrices; the lock forms
+    depend only on the combination they name (shifting α by t and γ by ∓t changes nothing)."""
+    from state.gimbal import symbolic
+    from transforms.gimbal import lock_combination
+
+    rows = json.loads(symbolic.TABLE.read_text(encoding="utf-8"))
+    keys = {(r["sequence"], None if r["pole"] is None else round(r["pole"], 9)) for r in rows}
+    expected = {(seq, None) for seq in E.SEQUENCES}
+    expected |= {(seq, round(p, 9)) for seq in E.SEQUENCES for p in symbolic.poles(seq)}
+    assert keys == expected and len(rows) == 72
+    rng = np.random.default_rng(11)
+    for row in rows:
+        seq = row["sequence"]
+        for _ in range(3):
+            a, b, c = rng.uniform(-3, 3, 3)
+            if row["pole"] is not None:
+                b = row["pole"]
+            shown = np.array([[_evaluate_entry(e, a, b, c) for e in r] for r in row["entries"]])
+            np.testing.assert_allclose(shown, E.euler_to_matrix(seq, [a, b, c]), atol=1e-12)
+            if row["pole"] is not None:
+                sign = lock_combination(seq, row["pole"])
+                assert row["combination"] == ("α + γ" if sign > 0 else "α − γ")
+                assert all("β" not in e for r in row["entries"] for e in r)
+                t = rng.uniform(-2, 2)
+                moved = E.euler_to_matrix(seq, [a + t, b, c - sign * t])
+                np.testing.assert_allclose(shown, moved, atol=1e-12)
+        assert "pmatrix" in row["latex"]
+
+
+def test_the_shipped_symbolic_table_is_what_sympy_says():
+    pytest.importorskip("sympy")
+    from state.gimbal import symbolic
+
+    rng = np.random.default_rng(5)
+    for seq in ("ZYX", "xzy", "YXY", "zxz"):
+        for pole in (None, *symbolic.poles(seq)):
+            shipped, fresh = symbolic.cached_result(seq, pole), symbolic.compute(seq, pole)
+            assert shipped is not None and shipped.combination == fresh.combination
+            a, b, c = rng.uniform(-3, 3, 3)
+            b = b if pole is None else pole
+            for r in range(3):
+                for k in range(3):
+                    assert _evaluate_entry(shipped.entries[r][k], a, b, c) == pytest.approx(
+                        _evaluate_entry(fresh.entries[r][k], a, b, c), abs=1e-12
+                    )
+
+
+def test_the_lab_shows_symbols_at_once_and_never_waits_for_sympy():
+    code = (
+        f"import sys; sys.path.insert(0, {str(ROOT)!r});"
+        "from state.gimbal import symbolic;"
+        "m = symbolic.symbolic_matrix('zxz', 0.0);"
+        "print(m.combination, 'sympy' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["α", "+", "γ", "False"]
 
 
 def test_sympy_is_not_imported_by_the_app_s_start():

@@ -186,7 +186,9 @@ def test_the_rings_are_drawn_in_their_axis_colours_and_lock_lights_them(lab):
         assert sum(near(img, p, style.COLORS["highlight"], radius=1) for p in px) > 10, k
     px = view.project(ring_points_world(d, 1, 48))  # the middle ring keeps its colour
     assert sum(near(img, p, style.COLORS["frame_y"], radius=1) for p in px) > 10
-    assert lab.gl.lost_item.visible()
+    assert lab.gl.lost_shown
+    tip = view.project(d.scene.lost_vector * 1.2)  # on the magenta shaft, outside the rings
+    assert near(img, tip, "#c2185b", radius=3, tol=80)
     # the "GIMBAL LOCK" banner in the top-left corner
     assert near(img, (20, 20), style.COLORS["highlight"], radius=12, tol=90)
 

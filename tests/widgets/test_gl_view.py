@@ -268,8 +268,8 @@ def test_grid_axes_and_labels_draw_in_a_small_view(make_view):
         mid = view.project(np.multiply(direction, 0.7))
         patch = img[int(mid[1]) - 2 : int(mid[1]) + 3, int(mid[0]) - 2 : int(mid[0]) + 3]
         assert (np.abs(patch - color).max(axis=2) < 60).any(), f"no {name} axis at {mid}"
-    assert len(items) == 3  # heads, shafts, labels: three items whatever the axes
-    assert [text for _, text, _ in items[2].labels] == ["x", "y", "z"]
+    assert len(items) == 2  # heads (carrying the shafts) and labels, whatever the axes
+    assert [text for _, text, _ in items[1].labels] == ["x", "y", "z"]
 
 
 def test_labels_are_drawn_centred_on_their_points(make_view):

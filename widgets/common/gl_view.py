@@ -345,13 +345,30 @@ def _upload(vbo, arr) -> None:
     vbo.release()
 
 
+class _LineSet:
+    """Line segments drawn with a mesh item's transform in the view's outline pass."""
+
+    __slots__ = ("pos", "color", "width", "visible", "vbo", "uploaded")
+
+    def __init__(self, pos, color, width: float) -> None:
+        self.pos = np.ascontiguousarray(pos, dtype=np.float32).reshape(-1, 3)
+        self.color = _rgba(color)
+        self.width = float(width)
+        self.visible = True
+        self.vbo = QtOpenGL.QOpenGLBuffer(QtOpenGL.QOpenGLBuffer.Type.VertexBuffer)
+        self.uploaded = False
+
+
 class QtMeshItem(_MeshBase):
     """A ``transforms.meshes.Mesh`` in a GL view: shaded faces and its outline edges.
 
     The GPU buffers are built once; :meth:`set_matrix` moves the item without touching them.
     The outline is drawn by the item itself, right after its faces, rather than by a child
     line item: on software OpenGL every pyqtgraph item costs about a millisecond a frame
-    whatever it draws, and an outline per mesh would double the scene's cost.
+    whatever it draws (measured: 0.5 ms a mesh, 0.7 ms a line item), and an outline per mesh
+    would double the scene's cost. For the same reason :meth:`add_lines` rides more line
+    segments on the item (a gimbal's axles, the shafts of the axes), and
+    :meth:`set_instances` draws the one mesh at several poses in several colours (arrows).
     """
 
     def __init__(
@@ -388,20 +405,25 @@ class QtMeshItem(_MeshBase):
         self._fixed_colors = fixed
         if rgba[3] < 1.0:
             self.setDepthValue(100)  # after the opaque meshes, before outlines and grid
-        self._edge_pos = mesh.edge_segments() if edges and len(mesh.edges) else None
         if edge_color is None:
             # A dark shade of the face: it outlines as well as black and is quieter on
             # curved things with many edges (a ring's rims).
             edge_color = (*(0.3 * c for c in rgba[:3]), 1.0) if faces else rgba
-        self._edge_color = _rgba(edge_color)
-        self._edge_width = float(edge_width)
-        self._edge_vbo = QtOpenGL.QOpenGLBuffer(QtOpenGL.QOpenGLBuffer.Type.VertexBuffer)
-        self._edges_uploaded = False
+        self._lines: list[_LineSet] = []
+        self._outline: _LineSet | None = None
+        if edges and len(mesh.edges):
+            self._outline = _LineSet(mesh.edge_segments(), edge_color, edge_width)
+            self._lines.append(self._outline)
+        self._instances: list | None = None
         self._vaos: dict = {}
 
     @property
     def has_edges(self) -> bool:
-        return self._edge_pos is not None
+        return self._outline is not None
+
+    @property
+    def _edge_pos(self):
+        return None if self._outline is None else self._outline.pos
 
     def set_matrix(self, matrix) -> None:
         """Place the mesh by a 4x4 matrix (column vectors, P' = M·P), relative to its parent."""
@@ -419,12 +441,41 @@ class QtMeshItem(_MeshBase):
         self.setColor(rgba)
 
     def set_edge_color(self, color) -> None:
-        self._edge_color = _rgba(color)
+        if self._outline is not None:
+            self._outline.color = _rgba(color)
+        self.update()
+
+    def add_lines(self, segments, color, width: float = 1.5) -> int:
+        """More line segments (pairs of points in the item's own frame) drawn with its
+        transform, after all faces; returns their index for :meth:`set_lines`."""
+        self._lines.append(_LineSet(segments, color, width))
+        self.update()
+        return len(self._lines) - 1
+
+    def set_lines(self, index: int, *, color=None, visible: bool | None = None) -> None:
+        """Recolour or show/hide the line set ``index`` (no upload)."""
+        lines = self._lines[index]
+        if color is not None:
+            lines.color = _rgba(color)
+        if visible is not None:
+            lines.visible = bool(visible)
+        self.update()
+
+    def set_instances(self, instances) -> None:
+        """Draw the mesh once per (4x4 matrix, colour) pair instead of once at the item's
+        transform (a colour None keeps the item's); None goes back to one copy. The buffers
+        stay; only the matrices change."""
+        if instances is None:
+            self._instances = None
+        else:
+            self._instances = [(qmatrix(m), None if c is None else _rgba(c)) for m, c in instances]
         self.update()
 
     def upload_edges(self) -> None:
-        _upload(self._edge_vbo, self._edge_pos)
-        self._edges_uploaded = True
+        for lines in self._lines:
+            if not lines.uploaded:
+                _upload(lines.vbo, lines.pos)
+                lines.uploaded = True
 
     def paint(self):
         # GLMeshItem.paint, leaner: vertex arrays recorded once in a VAO per program (so a
@@ -433,21 +484,26 @@ class QtMeshItem(_MeshBase):
         if dirty := self.parseMeshData():
             self.upload_vertex_buffers(dirty)
             self._vaos.clear()
-        if self._edge_pos is not None and not self._edges_uploaded:
+        if any(not lines.uploaded for lines in self._lines):
             self.upload_edges()
         view = self.view()
-        modelview = view.currentModelView()
-        mvp = np.array((view.currentProjection() * modelview).data(), dtype=np.float32)
+        base = view.currentModelView()
+        projection = view.currentProjection()
         context = QOpenGLContext.currentContext()
-        if self.opts["drawFaces"] and self.vertexes is not None:
-            self._paint_faces(mvp, modelview, context)
-            GL.glDepthMask(GL.GL_TRUE)  # a see-through surface turned it off
-        if self._edge_pos is not None:
-            batch = getattr(view, "_outline_batch", None)
-            if batch is None:  # in a plain GLViewWidget: draw the outline now
-                _OutlinePass.draw(context, [(mvp, self)])
-            else:
-                batch.append((mvp, self))
+        poses = [(base, None)] if self._instances is None else [
+            (base * m, c) for m, c in self._instances
+        ]  # fmt: skip
+        batch = getattr(view, "_outline_batch", None)
+        for modelview, color in poses:
+            mvp = np.array((projection * modelview).data(), dtype=np.float32)
+            if self.opts["drawFaces"] and self.vertexes is not None:
+                self._paint_faces(mvp, modelview, context, color)
+            if self._lines:
+                if batch is None:  # in a plain GLViewWidget: draw the outline now
+                    _OutlinePass.draw(context, [(mvp, self)])
+                else:
+                    batch.append((mvp, self))
+        GL.glDepthMask(GL.GL_TRUE)  # a see-through surface turned it off
 
     def _vao(self, key, record):
         # A VAO belongs to one context (unlike buffers, it is not shared between views): one
@@ -478,7 +534,7 @@ class QtMeshItem(_MeshBase):
         if self.faces is not None:
             self.m_ibo_faces.bind()  # the element buffer is part of the VAO: left bound
 
-    def _paint_faces(self, mvp, modelview, context) -> None:
+    def _paint_faces(self, mvp, modelview, context, color=None) -> None:
         shader = self.shader()
         program = shader.program(es2_compat=context.hasExtension(b"GL_ARB_ES2_compatibility"))
         locs = _program_locations(program)
@@ -487,10 +543,10 @@ class QtMeshItem(_MeshBase):
         if self.normals is None and locs["a_normal"] != -1:
             GL.glVertexAttrib3f(locs["a_normal"], 0, 0, 1)
         if self.colors is None and locs["a_color"] != -1:
-            color = self.opts["color"]
-            GL.glVertexAttrib4f(
-                locs["a_color"], *(color.getRgbF() if isinstance(color, QColor) else color)
-            )
+            if color is None:
+                color = self.opts["color"]
+                color = color.getRgbF() if isinstance(color, QColor) else color
+            GL.glVertexAttrib4f(locs["a_color"], *color)
         vao.bind()
         with shader:
             GL.glUniformMatrix4fv(locs["u_mvp"], 1, False, mvp)
@@ -503,19 +559,25 @@ class QtMeshItem(_MeshBase):
                 GL.glDrawElements(GL.GL_TRIANGLES, self.faces.size, GL.GL_UNSIGNED_INT, None)
         vao.release()
 
-    def _record_edges(self) -> None:
-        self._edge_vbo.bind()
-        GL.glVertexAttribPointer(0, 3, GL.GL_FLOAT, False, 0, None)
-        GL.glEnableVertexAttribArray(0)
-        self._edge_vbo.release()
+    def _line_vao(self, index: int):
+        lines = self._lines[index]
+
+        def record():
+            lines.vbo.bind()
+            GL.glVertexAttribPointer(0, 3, GL.GL_FLOAT, False, 0, None)
+            GL.glEnableVertexAttribArray(0)
+            lines.vbo.release()
+
+        return self._vao(("lines", index), record)
 
 
 class _OutlinePass(_GraphicsBase):
-    """Draws the outlines of every QtMeshItem of a view in one go, after all faces.
+    """Draws the outlines and line sets of every QtMeshItem of a view in one go, after all
+    faces.
 
     Each mesh item queues (its mvp, itself) while it paints its faces; this item, painted
     after them, sets the line state and the program once and then needs four GL calls per
-    outline instead of fifteen, which is most of what an outline costs on software OpenGL.
+    line set instead of fifteen, which is most of what an outline costs on software OpenGL.
     """
 
     def __init__(self):
@@ -544,17 +606,22 @@ class _OutlinePass(_GraphicsBase):
             GL.glEnable(GL.GL_LINE_SMOOTH)
         wide = _wide_lines(context)
         width = None
+        vao = None
         GL.glUseProgram(program)
         for mvp, item in batch:
-            vao = item._vao("edges", item._record_edges)
-            if wide and item._edge_width != width:
-                width = item._edge_width
-                GL.glLineWidth(width)
-            vao.bind()
-            GL.glVertexAttrib4f(1, *item._edge_color)
             GL.glUniformMatrix4fv(u_mvp, 1, False, mvp)
-            GL.glDrawArrays(GL.GL_LINES, 0, len(item._edge_pos))
-        vao.release()
+            for index, lines in enumerate(item._lines):
+                if not lines.visible or not len(lines.pos):
+                    continue
+                if wide and lines.width != width:
+                    width = lines.width
+                    GL.glLineWidth(width)
+                vao = item._line_vao(index)
+                vao.bind()
+                GL.glVertexAttrib4f(1, *lines.color)
+                GL.glDrawArrays(GL.GL_LINES, 0, len(lines.pos))
+        if vao is not None:
+            vao.release()
         GL.glUseProgram(0)
         if smooth:
             GL.glDisable(GL.GL_LINE_SMOOTH)
@@ -573,13 +640,16 @@ def _wide_lines(context) -> bool:
 
 
 class _LabelsItem(_GraphicsBase):
-    """Texts at 3D points, painted with one QPainter after the scene (GLTextItem opens a
-    painter per text, which costs a millisecond each on software OpenGL)."""
+    """Texts at 3D points, drawn over the scene. In a QtGLView every label item and the
+    overlay share one QPainter opened after the scene (a QPainter on a GL view costs about
+    half a millisecond to open on software OpenGL; GLTextItem opens one per text)."""
 
     def __init__(self, font: QFont):
         super().__init__()
         self.font = font
         self.labels: list[tuple[np.ndarray, str, QColor]] = []
+        self._metrics = QFontMetricsF(font)
+        self._boxes: dict[str, QRectF] = {}
         self.setDepthValue(1000)  # painted last, so no mesh hides a label
 
     def set_labels(self, labels) -> None:
@@ -594,18 +664,30 @@ class _LabelsItem(_GraphicsBase):
         to_pixels = QMatrix4x4()
         to_pixels.viewport(rect.left(), rect.bottom(), rect.width(), -rect.height())
         project = to_pixels * self.mvpMatrix()
-        metrics = QFontMetricsF(self.font)
+        batch = getattr(view, "_label_batch", None)
+        if batch is not None:
+            batch.append((self, project))
+            return
         painter = QPainter(view)
         try:
-            painter.setRenderHint(QPainter.RenderHint.TextAntialiasing)
-            painter.setFont(self.font)
-            for pos, text, color in self.labels:
-                p = project.map(QVector3D(*pos.tolist())).toPointF()
-                box = metrics.tightBoundingRect(text)
-                painter.setPen(color)
-                painter.drawText(QPointF(p.x() - box.width() / 2, p.y() + box.height() / 2), text)
+            self.draw(painter, project)
         finally:
             painter.end()
+
+    def _box(self, text: str) -> QRectF:
+        box = self._boxes.get(text)
+        if box is None:
+            box = self._boxes[text] = self._metrics.tightBoundingRect(text)
+        return box
+
+    def draw(self, painter: QPainter, project: QMatrix4x4) -> None:
+        painter.setRenderHint(QPainter.RenderHint.TextAntialiasing)
+        painter.setFont(self.font)
+        for pos, text, color in self.labels:
+            p = project.map(QVector3D(*pos.tolist())).toPointF()
+            box = self._box(text)
+            painter.setPen(color)
+            painter.drawText(QPointF(p.x() - box.width() / 2, p.y() + box.height() / 2), text)
 
 
 class _GridItem(_LineBase):
@@ -673,6 +755,7 @@ class QtGLView(_GLBase):
         self._apply_palette()
         self._sync_opts()
         self._outline_batch: list = []
+        self._label_batch: list = []
         self._outline_pass = _OutlinePass()
         self.addItem(self._outline_pass)
         self._ready = True
@@ -934,6 +1017,7 @@ class QtGLView(_GLBase):
 
     def paint(self, *, region, viewport, useItemNames=False):  # noqa: N803
         self._outline_batch.clear()  # what an interrupted frame left
+        self._label_batch.clear()
         super().paint(region=region, viewport=viewport, useItemNames=useItemNames)
 
     def clear(self):
@@ -949,20 +1033,26 @@ class QtGLView(_GLBase):
         gc.disable()
         try:
             super().paintGL()
-            if self._overlay is not None:
-                self._paint_overlay()
+            if self._label_batch or self._overlay is not None:
+                self._paint_over()
         finally:
             if collecting:
                 gc.enable()
 
-    def _paint_overlay(self) -> None:
+    def _paint_over(self) -> None:
+        # One painter for every label item and the overlay.
         painter = QPainter(self)
         try:
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-            self._overlay(painter, self.size())
-        except Exception:  # an overlay bug must not stop the 3D view from painting
-            log.exception("the overlay of the 3D view failed")
+            for item, project in self._label_batch:
+                item.draw(painter, project)
+            if self._overlay is not None:
+                painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+                try:
+                    self._overlay(painter, self.size())
+                except Exception:  # an overlay bug must not stop the 3D view from painting
+                    log.exception("the overlay of the 3D view failed")
         finally:
+            self._label_batch.clear()
             painter.end()
 
     def changeEvent(self, ev):  # noqa: N802
@@ -1000,9 +1090,9 @@ class QtGLView(_GLBase):
     def add_axes(self, length: float = 1.5, labels: bool = True) -> list:
         """The world axes x, y, z from the origin: red, green and blue arrows, labelled.
 
-        Three items whatever the axes: the heads (one mesh), the shafts (one line item, of a
-        fixed pixel width: a cylinder thin enough to look like an axis breaks up in a small
-        view) and the labels.
+        Two items whatever the axes: the heads (one mesh) carrying the shafts as its line sets
+        (of a fixed pixel width: a cylinder thin enough to look like an axis breaks up in a
+        small view), and the labels.
         """
         self._axes_length = float(length)
         if self._grid is not None:  # open the grid where the axes lie
@@ -1026,17 +1116,10 @@ class QtGLView(_GLBase):
             ],
             name="axis heads",
         )
-        items = [self.add_mesh(heads, colors[0], edges=False)]
-        shafts = gl.GLLinePlotItem(
-            pos=np.concatenate([[np.zeros(3), a * (length - 0.5 * head_length)] for a in axes]),
-            color=np.repeat(np.array(colors, dtype=np.float32), 2, axis=0),
-            mode="lines",
-            width=2.5,
-            antialias=True,
-            glOptions="translucent",
-        )
-        self.addItem(shafts)
-        items.append(shafts)
+        item = self.add_mesh(heads, colors[0], edges=False)
+        for a, c in zip(axes, colors):
+            item.add_lines([np.zeros(3), a * (length - 0.5 * head_length)], c, width=2.5)
+        items = [item]
         if labels:
             text = self.add_labels(
                 [(a * length * 1.1, n, AXIS_COLORS[n]) for a, n in zip(axes, "xyz")]

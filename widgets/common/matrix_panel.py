@@ -31,6 +31,7 @@ from PySide6.QtGui import (
     QPainter,
     QPalette,
     QPen,
+    QStaticText,
 )
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -184,12 +185,31 @@ class QtProductView(QWidget):
         self._layout: list[tuple[float, float, dict]] = []  # (x, width, geometry) per item
         self._size = QSize(0, 0)
         self._highlight_level = 0.0
+        self._reserve_sign = False
         self._metrics()
 
     # -- content --
 
     def set_items(self, items: list[MatrixFigure | Operator]) -> None:
+        old_items, old_layout = self._items, self._layout
         self._items = list(items)
+        self._relayout(repaint=False)
+        if len(old_items) == len(self._items) and [g[:2] for g in old_layout] == [
+            g[:2] for g in self._layout
+        ]:
+            # Same places: repaint only the figures whose numbers changed (a drag changes one
+            # factor and the result, not the whole product).
+            for index, (old, new) in enumerate(zip(old_items, self._items)):
+                if old != new:
+                    self.update(self.item_rect(index).toAlignedRect().adjusted(-2, 0, 2, 0))
+        else:
+            self.update()
+
+    def set_reserve_sign(self, on: bool) -> None:
+        """Columns as wide as their entries with a minus sign, whatever their sign: numbers
+        that change sign while a slider moves then never change the product's size (each
+        change of size is a relayout of the panels around it)."""
+        self._reserve_sign = bool(on)
         self._relayout()
 
     def set_padding(self, left: bool, right: bool) -> None:
@@ -222,7 +242,8 @@ class QtProductView(QWidget):
         self._op_font = QFont(base)
         self._op_font.setPointSizeF(size * 1.6)
         self._fm = QFontMetricsF(self._entry_font)
-        self._widths: dict[str, float] = {}
+        self._widths: dict = {}  # measured texts: entries by text, labels by a tuple
+        self._statics: dict[str, QStaticText] = {}
         self._lfm = QFontMetricsF(self._bold_font)
         self._sfm = QFontMetricsF(self._sub_font)
         self._ofm = QFontMetricsF(self._op_font)
@@ -239,10 +260,36 @@ class QtProductView(QWidget):
     def _entry_width(self, text: str) -> float:
         # A long product repeats the same few entries ("0", "1", "0.940"); measuring each
         # text once keeps a 100-factor relayout cheap.
+        if self._reserve_sign and not text.startswith("-"):
+            text = "-" + text
         width = self._widths.get(text)
         if width is None:
             width = self._widths[text] = self._fm.horizontalAdvance(typeset(text))
         return width
+
+    def _label_width(self, label: str, sublabel: str) -> float:
+        width = self._widths.get(("label", label, sublabel))
+        if width is None:
+            width = max(
+                self._lfm.horizontalAdvance(typeset(label)), self._sfm.horizontalAdvance(sublabel)
+            )
+            if len(self._widths) > 8192:  # angles in sub-labels: every drag brings new ones
+                self._widths.clear()
+            self._widths[("label", label, sublabel)] = width
+        return width
+
+    def _static(self, text: str) -> QStaticText:
+        # Entries repeat from frame to frame; a QStaticText keeps its laid-out glyphs, which
+        # drawText would lay out again on every paint.
+        st = self._statics.get(text)
+        if st is None:
+            st = QStaticText(typeset(text))
+            st.setTextFormat(Qt.TextFormat.PlainText)
+            st.prepare(font=self._entry_font)
+            if len(self._statics) > 4096:
+                self._statics.clear()
+            self._statics[text] = st
+        return st
 
     def _rows(self) -> int:
         return max((len(it.texts) for it in self._items if isinstance(it, MatrixFigure)), default=3)
@@ -250,14 +297,11 @@ class QtProductView(QWidget):
     def _matrix_height(self) -> float:
         return self._rows() * self._row_h + 2 * self._vpad
 
-    def _relayout(self) -> None:
+    def _relayout(self, repaint: bool = True) -> None:
         x = float(self._pad if self._pad_sides[0] else 0)
         self._layout = []
         for item in self._items:
-            label_w = max(
-                self._lfm.horizontalAdvance(typeset(item.label)),
-                self._sfm.horizontalAdvance(item.sublabel),
-            )
+            label_w = self._label_width(item.label, item.sublabel)
             if isinstance(item, MatrixFigure):
                 cols = max((len(r) for r in item.texts), default=0)
                 col_w = [
@@ -291,7 +335,8 @@ class QtProductView(QWidget):
             self._size = size
             self.setMinimumSize(size)
             self.updateGeometry()
-        self.update()
+        if repaint:
+            self.update()
 
     def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
         return self._size
@@ -401,7 +446,15 @@ class QtProductView(QWidget):
                     painter.drawRoundedRect(cell.adjusted(-m, 1, m, -1), 3, 3)
                     painter.setBrush(Qt.BrushStyle.NoBrush)
                 painter.setPen(color)
-                painter.drawText(cell, Qt.AlignmentFlag.AlignCenter, typeset(text))
+                st = self._static(text)
+                size = st.size()
+                painter.drawStaticText(
+                    QPointF(
+                        cell.x() + (cell.width() - size.width()) / 2,
+                        cell.y() + (cell.height() - size.height()) / 2,
+                    ),
+                    st,
+                )
         self._paint_labels(painter, item, x, w, bottom + ext + self._label_gap)
 
     def _paint_operator(self, painter, item: Operator, x, w, top, mat_h) -> None:

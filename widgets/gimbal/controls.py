@@ -34,6 +34,7 @@ i18n.register(
     {
         "Sequence": "Posloupnost",
         "Sequence:": "Posloupnost:",
+        "Frame": "Soustava",
         "Frame:": "Soustava:",
         "intrinsic (turning axes)": "vnitřní (otáčené osy)",
         "extrinsic (fixed axes)": "vnější (pevné osy)",
@@ -186,10 +187,13 @@ class QtAngleControls(QWidget):
         self.doc = document
         self.setObjectName("eulerAngles")
         self._drag_serial = 0
+        self._shown_sequence = None
+        self._errors: dict = {}  # widget → its error tooltip, while it shows an error
         outer = QVBoxLayout(self)
         outer.setContentsMargins(6, 6, 6, 6)
 
-        top = QHBoxLayout()
+        top = QGridLayout()
+        top.setColumnStretch(1, 1)
         self.sequence = QComboBox()
         self.sequence.setObjectName("eulerSequence")
         self.sequence.setAccessibleName(tr("Sequence"))
@@ -198,21 +202,21 @@ class QtAngleControls(QWidget):
             self.sequence.addItem(f"{seq}  ({family})", seq)
         self.frame = QComboBox()
         self.frame.setObjectName("eulerFrame")
+        self.frame.setAccessibleName(tr("Frame"))
         self.frame.addItem(tr("intrinsic (turning axes)"), "intrinsic")
         self.frame.addItem(tr("extrinsic (fixed axes)"), "extrinsic")
         seq_label = QLabel(tr("Sequence:"))
         seq_label.setBuddy(self.sequence)
         frame_label = QLabel(tr("Frame:"))
         frame_label.setBuddy(self.frame)
-        top.addWidget(seq_label)
-        top.addWidget(self.sequence)
-        top.addSpacing(8)
-        top.addWidget(frame_label)
-        top.addWidget(self.frame, 1)
-        self.frame.setSizeAdjustPolicy(
-            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
-        )
-        self.frame.setMinimumContentsLength(12)
+        # One row each, as wide as their longest item: a cut "intrinsic (turning axe" reads
+        # as a typo, in Czech as much as in English.
+        for row, (label, combo) in enumerate(
+            ((seq_label, self.sequence), (frame_label, self.frame))
+        ):
+            combo.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
+            top.addWidget(label, row, 0)
+            top.addWidget(combo, row, 1, Qt.AlignmentFlag.AlignLeft)
         outer.addLayout(top)
 
         grid = QGridLayout()
@@ -222,7 +226,7 @@ class QtAngleControls(QWidget):
             label = QLabel()
             label.setObjectName(f"eulerAngle{i}Label")
             label.setWordWrap(True)
-            label.setMinimumWidth(150)
+            label.setMinimumWidth(130)
             field = QtAngleField()
             field.setObjectName(f"eulerAngle{i}")
             field.setAccessibleName(GREEK[i])
@@ -276,6 +280,7 @@ class QtAngleControls(QWidget):
         outer.addWidget(self.factors)
         outer.addStretch(1)
 
+        self._tooltips = {w: w.toolTip() for w in (*self.fields, self.text)}
         self.sequence.activated.connect(self._on_sequence)
         self.frame.activated.connect(self._on_frame)
         subscribe(
@@ -287,39 +292,58 @@ class QtAngleControls(QWidget):
         )
         self.refresh()
 
+    def resizeEvent(self, ev):  # noqa: N802
+        # Word-wrapped labels need more lines when the column is narrow (and in Czech): ask
+        # the splitter for the height the text takes at this width, so nothing is cut off.
+        super().resizeEvent(ev)
+        height = self.layout().totalHeightForWidth(self.width())
+        if height > 0 and height != self.minimumHeight():
+            self.setMinimumHeight(height)
+
     # -- from the document --
 
     def refresh(self) -> None:
+        """Show the document. Only what changed is touched: a slider step sets one field, one
+        slider and the E text, not the sequence, the labels or the product line (a style
+        sheet set again, even to the same text, restyles the widget)."""
         doc = self.doc
         decimals = doc.settings.decimals
-        self.sequence.setCurrentIndex(self.sequence.findData(doc.sequence.upper()))
-        self.frame.setCurrentIndex(0 if doc.frame == "intrinsic" else 1)
-        axes, order = doc.derived().intrinsic
-        seq = doc.sequence.upper()
-        tait_bryan = euler.is_tait_bryan(doc.sequence)
+        seq = doc.sequence
+        if self._shown_sequence != (seq, i18n.language()):
+            self._shown_sequence = (seq, i18n.language())
+            self.sequence.setCurrentIndex(self.sequence.findData(seq.upper()))
+            self.frame.setCurrentIndex(0 if doc.frame == "intrinsic" else 1)
+            _, order = doc.derived().intrinsic
+            tait_bryan = euler.is_tait_bryan(seq)
+            for i in range(3):
+                axis = seq.upper()[i]
+                text = f"<b>{GREEK[i]}</b> " + tr(
+                    "about {axis}, {ring} ring",
+                    axis=axis.lower(),
+                    ring=tr(RING_WORDS[order.index(i)]),
+                )
+                if tait_bryan:
+                    text += f" · {tr(AIRCRAFT[axis])}"
+                color = style.COLORS[f"frame_{axis.lower()}"]
+                self.labels[i].setText(f"<span style='color:{color}'>■</span> {text}")
+            self.factors.setText(factors_text(doc))
         for i in range(3):
-            ring = order.index(i)
-            axis = seq[i]
-            text = f"<b>{GREEK[i]}</b> " + tr(
-                "about {axis}, {ring} ring", axis=axis.lower(), ring=tr(RING_WORDS[ring])
-            )
-            if tait_bryan:
-                text += f" · {tr(AIRCRAFT[axis])}"
-            color = style.COLORS[f"frame_{axis.lower()}"]
-            self.labels[i].setText(f"<span style='color:{color}'>■</span> {text}")
             value = doc.angles[i]
             field = self.fields[i]
-            field.setText(_deg(value, decimals).replace("-", "−") + "°")
-            field.setStyleSheet("")
+            shown = _deg(value, decimals).replace("-", "−") + "°"
+            if field.text() != shown:
+                field.setText(shown)
+            self._clear_error(field)
             slider = self.sliders[i]
-            wrapped = math.degrees(math.remainder(value, 2 * math.pi))
-            slider.blockSignals(True)
-            if not slider.isSliderDown():
-                slider.setValue(round(wrapped * SLIDER_SCALE))
-            slider.blockSignals(False)
-        self.text.setText(doc.pose.text())
-        self.text.setStyleSheet("")
-        self.factors.setText(factors_text(doc))
+            position = round(math.degrees(math.remainder(value, 2 * math.pi)) * SLIDER_SCALE)
+            if not slider.isSliderDown() and slider.value() != position:
+                slider.blockSignals(True)
+                slider.setValue(position)
+                slider.blockSignals(False)
+        text = doc.pose.text()
+        if self.text.text() != text:
+            self.text.setText(text)
+        self._clear_error(self.text)
 
     def _on_pose_change(self, old, new) -> None:
         self.refresh()
@@ -333,7 +357,14 @@ class QtAngleControls(QWidget):
     def _error(self, widget: QWidget, exc: GimbalError) -> None:
         widget.setStyleSheet(f"border: 2px solid {style.COLORS['error']};")
         widget.setToolTip(str(exc))
+        self._errors[widget] = True
         self.status.emit(str(exc))
+
+    def _clear_error(self, widget: QWidget) -> None:
+        if widget in self._errors:
+            del self._errors[widget]
+            widget.setStyleSheet("")
+            widget.setToolTip(self._tooltips[widget])
 
     def _on_field(self, i: int) -> None:
         field = self.fields[i]

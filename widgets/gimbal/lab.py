@@ -122,7 +122,7 @@ class QtGimbalLab(QtLab):
         self.splitter.addWidget(right)
         self.splitter.setStretchFactor(0, 1)
         self.splitter.setStretchFactor(1, 0)
-        self.splitter.setSizes([580, 440])
+        self.splitter.setSizes([700, 340])  # what is left goes to the 3D view
         self._splitters = (self.splitter, left, right)
 
         layout = QVBoxLayout(self)

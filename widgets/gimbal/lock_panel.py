@@ -141,6 +141,7 @@ class QtLockIndicator(QWidget):
         layout.addWidget(self.plot)
         layout.addStretch(1)
         self._curve_seq = None
+        self._dirty = True
         plot_theme.apply(self.plot, [self.plot.getPlotItem()], self.palette())
 
         self.tolerance.valueChanged.connect(self._on_tolerance)
@@ -165,9 +166,18 @@ class QtLockIndicator(QWidget):
             self.doc.update_settings(lock_tolerance=float(value))
 
     def _on_change(self, *_):
-        self.refresh()
+        # Behind another tab nobody reads it: a drag elsewhere does not pay for its texts.
+        self._dirty = True
+        if self.isVisible():
+            self.refresh()
+
+    def showEvent(self, ev):  # noqa: N802
+        if self._dirty:
+            self.refresh()
+        super().showEvent(ev)
 
     def refresh(self) -> None:
+        self._dirty = False
         doc = self.doc
         d = doc.derived()
         s = doc.settings

@@ -13,8 +13,9 @@ import gc
 import math
 import threading
 
-from PySide6.QtCore import QObject, Signal
-from PySide6.QtWidgets import QApplication, QLabel, QVBoxLayout, QWidget
+from PySide6.QtCore import QObject, QPoint, QRect, QSize, Signal
+from PySide6.QtGui import QPalette
+from PySide6.QtWidgets import QApplication, QFrame, QLabel, QLayout, QVBoxLayout, QWidget
 
 from state import i18n
 from state.formatting import format_matrix
@@ -24,6 +25,7 @@ from state.i18n import tr
 from widgets.common.binding import subscribe
 from widgets.common.matrix_panel import (
     MatrixFigure,
+    Operator,
     QtProductScroll,
     QtProductView,
     format_entries,
@@ -33,7 +35,7 @@ from widgets.common.matrix_panel import (
 i18n.register(
     {
         "Rotation matrix": "Matice otočení",
-        "In symbols (cα = cos α, sβ = sin β):": "V symbolech (cα = cos α, sβ = sin β):",
+        "in symbols: cα = cos α, sβ = sin β": "v symbolech: cα = cos α, sβ = sin β",
         "At lock, β = {pole}°: R depends only on {combination}.": "V zámku, β = {pole}°: R "
         "závisí jen na {combination}.",
         "computing the symbols…": "počítám symboly…",
@@ -47,6 +49,10 @@ i18n.register(
 GREEK = ("α", "β", "γ")
 RING_WORDS = ("outer", "middle", "inner")
 DECIMALS = 3
+
+
+def _symbols_note() -> str:
+    return tr("in symbols: cα = cos α, sβ = sin β")
 
 
 class _Relay(QObject):
@@ -97,6 +103,72 @@ def _finished(key) -> None:
         gc.enable()
 
 
+class _WrapLayout(QLayout):
+    """Its widgets side by side while they fit, else each further one on a new line, indented:
+    "R₁·R₂·R₃ = R" in one line on a wide panel, "= R" under the factors on a narrow one,
+    never a scroll bar for the two together."""
+
+    INDENT = 0  # the next line starts with its own sign ("= R") or label
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self._items = []
+        self.setContentsMargins(0, 0, 0, 0)
+
+    def addItem(self, item):  # noqa: N802 - Qt override
+        self._items.append(item)
+
+    def count(self):
+        return len(self._items)
+
+    def itemAt(self, index):  # noqa: N802
+        return self._items[index] if 0 <= index < len(self._items) else None
+
+    def takeAt(self, index):  # noqa: N802
+        return self._items.pop(index) if 0 <= index < len(self._items) else None
+
+    def hasHeightForWidth(self):  # noqa: N802
+        return True
+
+    def heightForWidth(self, width):  # noqa: N802
+        m = self.contentsMargins()
+        return self._arrange(QRect(0, 0, width, 0), move=False) + m.top() + m.bottom()
+
+    def setGeometry(self, rect):  # noqa: N802
+        super().setGeometry(rect)
+        self._arrange(rect, move=True)
+
+    def sizeHint(self):  # noqa: N802
+        hints = [it.sizeHint() for it in self._items]
+        m = self.contentsMargins()
+        return QSize(
+            sum(h.width() for h in hints) + m.left() + m.right(),
+            max((h.height() for h in hints), default=0) + m.top() + m.bottom(),
+        )
+
+    def minimumSize(self):  # noqa: N802
+        hints = [it.minimumSize() for it in self._items]
+        m = self.contentsMargins()
+        width = max((h.width() for h in hints), default=0) + self.INDENT
+        return QSize(
+            width + m.left() + m.right(), sum(h.height() for h in hints) + m.top() + m.bottom()
+        )
+
+    def _arrange(self, rect: QRect, move: bool) -> int:
+        rect = rect.marginsRemoved(self.contentsMargins())
+        x, y, line = rect.x(), rect.y(), 0
+        for k, item in enumerate(self._items):
+            hint = item.sizeHint()
+            if k and x + hint.width() > rect.right() + 1:
+                x, y, line = rect.x() + self.INDENT, y + line, 0
+            width = min(hint.width(), rect.right() + 1 - x)
+            if move:
+                item.setGeometry(QRect(QPoint(x, y), QSize(max(width, 1), hint.height())))
+            x += width
+            line = max(line, hint.height())
+        return y + line - rect.y()
+
+
 class QtGimbalMatrix(QWidget):
     """objectName ``gimbalMatrix``."""
 
@@ -107,16 +179,32 @@ class QtGimbalMatrix(QWidget):
         self.setAccessibleName(tr("Rotation matrix"))
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
-        self.numeric = QtProductView()
+        # The factors (scrolling only when even they do not fit), "= R" and R in symbols, in
+        # as few lines as the panel's width allows: side by side on a wide panel, each on a
+        # line of its own on a narrow one; the 3D view above gets the height that is saved.
+        self.numeric = QtProductView(pad_right=False)
         self.numeric.setObjectName("gimbalProduct")
-        self.numeric_scroll = QtProductScroll(self.numeric)
-        layout.addWidget(self.numeric_scroll)
-        self.symbol_title = QLabel(tr("In symbols (cα = cos α, sβ = sin β):"))
-        layout.addWidget(self.symbol_title)
+        self.numeric.set_reserve_sign(True)
+        self.numeric_scroll = QtProductScroll(self.numeric, snug=True)
+        self.result_view = QtProductView(pad_left=False)
+        self.result_view.setObjectName("gimbalResult")
+        self.result_view.set_reserve_sign(True)
+        row = QFrame()
+        row.setObjectName("gimbalProductRow")
+        row.setFrameShape(QFrame.Shape.StyledPanel)
+        row.setBackgroundRole(QPalette.ColorRole.Base)
+        row.setAutoFillBackground(True)
+        self.numeric_scroll.setFrameShape(QFrame.Shape.NoFrame)
+        wrap = _WrapLayout(row)
+        wrap.setContentsMargins(1, 1, 1, 1)
         self.symbolic_view = QtProductView()
         self.symbolic_view.setObjectName("gimbalSymbolic")
-        self.symbolic_scroll = QtProductScroll(self.symbolic_view)
-        layout.addWidget(self.symbolic_scroll)
+        self.symbolic_scroll = QtProductScroll(self.symbolic_view, snug=True)
+        self.symbolic_scroll.setFrameShape(QFrame.Shape.NoFrame)
+        wrap.addWidget(self.numeric_scroll)
+        wrap.addWidget(self.result_view)
+        wrap.addWidget(self.symbolic_scroll)
+        layout.addWidget(row)
         self.lock_note = QLabel()
         self.lock_note.setObjectName("gimbalLockForm")
         self.lock_note.setWordWrap(True)
@@ -153,8 +241,9 @@ class QtGimbalMatrix(QWidget):
                 )
             )
         result = MatrixFigure(format_entries(d.matrix, DECIMALS, True), label="R", bold=True)
-        self.numeric.set_items(product_items(figures, result))
+        self.numeric.set_items(product_items(figures, None))
         self.numeric_scroll.fit()
+        self.result_view.set_items([Operator("="), result])
         key = self.symbolic_key()
         if key != self._symbolic_key:
             self._symbolic_key = key
@@ -171,7 +260,9 @@ class QtGimbalMatrix(QWidget):
 
     def _show_placeholder(self) -> None:
         self._shown = None
-        self.symbolic_view.set_items([MatrixFigure([[tr("computing the symbols…")]], label="R")])
+        self.symbolic_view.set_items(
+            [MatrixFigure([[tr("computing the symbols…")]], label="R", sublabel=_symbols_note())]
+        )
         self.symbolic_scroll.fit()
         self.lock_note.hide()
 
@@ -187,7 +278,9 @@ class QtGimbalMatrix(QWidget):
         else:
             label = f"R · {tr('at β = {pole}°', pole=round(math.degrees(m.pole)))}"
         texts = [list(row) for row in m.entries]
-        self.symbolic_view.set_items([MatrixFigure(texts, label=label, bold=True)])
+        self.symbolic_view.set_items(
+            [MatrixFigure(texts, label=label, sublabel=_symbols_note(), bold=True)]
+        )
         self.symbolic_scroll.fit()
         if m.pole is not None and m.combination:
             self.lock_note.setText(
@@ -228,7 +321,7 @@ class QtGimbalMatrix(QWidget):
         return self._shown
 
     def result_texts(self) -> list[list[str]]:
-        return self.numeric.items()[-1].texts
+        return self.result_view.items()[-1].texts
 
     def symbolic_texts(self) -> list[list[str]]:
         return [list(r) for r in self._shown.entries] if self._shown else []

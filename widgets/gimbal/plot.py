@@ -13,8 +13,11 @@ import math
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QElapsedTimer, QEvent, Qt, QTimer
+from PySide6.QtGui import QBrush, QColor, QPen
 from PySide6.QtWidgets import (
     QComboBox,
+    QGraphicsEllipseItem,
+    QGraphicsItem,
     QHBoxLayout,
     QLabel,
     QLineEdit,
@@ -63,7 +66,8 @@ i18n.register(
 
 GREEK = ("α", "β", "γ")
 ANGLE_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
-QUAT_COLORS = ("#444444", style.COLORS["frame_x"], style.COLORS["frame_y"], style.COLORS["frame_z"])
+# w in the text colour of the theme (set with the theme); x, y, z in the axes' colours.
+QUAT_COLORS = (None, style.COLORS["frame_x"], style.COLORS["frame_y"], style.COLORS["frame_z"])
 SCRUB_STEPS = 1000
 PLAY_SECONDS = 8.0
 
@@ -86,6 +90,10 @@ class QtEulerPlot(QWidget):
         self.kind.addItem(tr("slerp from start to end"), "slerp")
         self.kind.addItem(tr("steady spin about an axis"), "spin")
         row.addWidget(self.kind, 1)
+        layout.addLayout(row)
+        # The path's ends on a line of their own: beside the combo they made the side panel
+        # too wide for the 3D view to get the room it needs.
+        ends = QHBoxLayout()
         self.start_button = QPushButton(tr("Start here"))
         self.start_button.setObjectName("eulerPathStart")
         self.start_button.setToolTip(tr("The current orientation becomes the path's start"))
@@ -98,8 +106,9 @@ class QtEulerPlot(QWidget):
         self.axis.setMaximumWidth(110)
         self.axis.setToolTip(tr("The spin axis (fixed in the world), e.g. 0, 1, 0"))
         for w in (self.start_button, self.end_button, self.axis_label, self.axis):
-            row.addWidget(w)
-        layout.addLayout(row)
+            ends.addWidget(w)
+        ends.addStretch(1)
+        layout.addLayout(ends)
 
         self.graphs = pg.GraphicsLayoutWidget()
         self.graphs.setObjectName("eulerPlotGraphs")
@@ -116,7 +125,7 @@ class QtEulerPlot(QWidget):
             p.setMouseEnabled(False, False)
             p.hideButtons()
             p.showGrid(x=True, y=True, alpha=0.2)
-            p.setXRange(0, 1, padding=0.01)
+            p.setXRange(0, 1, padding=0.025)  # room for the dots at t = 0 and t = 1
         self.angle_plot.addLegend(offset=(-4, 4), labelTextSize="8pt", colCount=3)
         self.quat_plot.addLegend(offset=(-4, 4), labelTextSize="8pt", colCount=4)
         self.lock_region = pg.PlotDataItem(
@@ -133,7 +142,9 @@ class QtEulerPlot(QWidget):
         ]
         self.angle_plot.addItem(self.lock_region)
         self.quat_curves = [
-            self.quat_plot.plot([], [], pen=pg.mkPen(c, width=2), name=n)
+            self.quat_plot.plot(
+                [], [], pen=pg.mkPen(c or style.fg(self.palette()), width=2), name=n
+            )
             for n, c in zip("wxyz", QUAT_COLORS)
         ]
         self.cursors = [
@@ -141,9 +152,18 @@ class QtEulerPlot(QWidget):
         ]
         self.angle_plot.addItem(self.cursors[0])
         self.quat_plot.addItem(self.cursors[1])
-        self._now_brushes = [pg.mkBrush(c) for c in ANGLE_COLORS]
-        self.now = pg.ScatterPlotItem(size=9, pen=pg.mkPen("k"))
-        self.angle_plot.addItem(self.now)
+        # Where the airplane is now, one dot per angle: plain items moved by setPos, drawn in
+        # pixels (a ScatterPlotItem rebuilds its points on every setData, a millisecond a
+        # slider step).
+        self.now = []
+        for c in ANGLE_COLORS:
+            dot = QGraphicsEllipseItem(-4.5, -4.5, 9.0, 9.0)
+            dot.setBrush(QBrush(QColor(c)))
+            dot.setPen(QPen(QColor("black"), 1.0))
+            dot.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
+            self.angle_plot.addItem(dot, ignoreBounds=True)
+            dot.setZValue(20)
+            self.now.append(dot)
         layout.addWidget(self.graphs, 1)
 
         note = QLabel(
@@ -197,6 +217,7 @@ class QtEulerPlot(QWidget):
             self, "graphs"
         ):
             plot_theme.apply(self.graphs, [self.angle_plot, self.quat_plot], self.palette())
+            self.quat_curves[0].setPen(pg.mkPen(style.fg(self.palette()), width=2))
         super().changeEvent(ev)
 
     # -- drawing --
@@ -225,8 +246,8 @@ class QtEulerPlot(QWidget):
             self.axis.setStyleSheet("")
         for c in self.cursors:
             c.setValue(self._t)
-        deg = [math.degrees(math.remainder(a, 2 * math.pi)) for a in self.doc.angles]
-        self.now.setData([self._t] * 3, deg, brush=self._now_brushes)
+        for dot, a in zip(self.now, self.doc.angles):
+            dot.setPos(self._t, math.degrees(math.remainder(a, 2 * math.pi)))
 
     def _on_pose_change(self, old, new) -> None:
         self.refresh()

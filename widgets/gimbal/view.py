@@ -9,10 +9,11 @@ angles follow), drag elsewhere to orbit the camera. Without OpenGL the lab shows
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
-from PySide6.QtCore import QRectF, Qt, Signal
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 
@@ -20,7 +21,7 @@ from state import i18n
 from state.camera import Camera
 from state.gimbal.document import RING_RADII, RING_TUBE, Gimbal
 from state.gimbal.interaction import ObjectDrag, RingDrag, pick
-from state.gimbal.scene import build_scene
+from state.gimbal.scene import STAND, keep_out_points, place_labels
 from state.i18n import tr
 from transforms import meshes
 from widgets import style
@@ -64,7 +65,9 @@ def default_camera() -> Camera:
 
 def _ring_mesh(ring: int) -> meshes.Mesh:
     r = RING_RADII[ring]
-    knob = meshes.sphere(RING_TUBE * 2.1, 12, 6)
+    # The pivots' knobs are outlined by their shading alone: their meridians would be noise
+    # (and three quarters of the ring's lines to draw).
+    knob = dataclasses.replace(meshes.sphere(RING_TUBE * 2.1, 12, 6), edges=np.zeros((0, 2)))
     parts = [(meshes.ring(r, RING_TUBE, 96, 12), "ring", None)]
     for p in ((r, 0, 0), (-r, 0, 0), (0, r, 0), (0, -r, 0)):
         m = np.eye(4)
@@ -81,7 +84,14 @@ def _axle_segments(ring: int) -> np.ndarray:
 
 
 class QtGimbalGLView(QtGLView):
-    """The GL view with the gimbal's items and its own mouse handling (rings, airplane)."""
+    """The GL view with the gimbal's items and its own mouse handling (rings, airplane).
+
+    Items (each costs about half a millisecond a frame on software OpenGL, so they are few):
+    the grid, the world axes, three rings carrying their axles (the outer one its stand too)
+    as line sets, the airplane, the see-through target, and one arrow mesh drawn at four
+    poses (the three rotation axes and the lost direction). The angle labels, the axis names
+    and the lock banner are painted over the scene in one QPainter.
+    """
 
     pose_dragged = Signal()
 
@@ -91,43 +101,35 @@ class QtGimbalGLView(QtGLView):
         self.setObjectName("gimbalGL")
         self._drag_tool = None
         self._lock_state = None
-        self._sequence = None
+        self._labels: list = []  # (world anchor, text, colour, leader?) for the overlay
+        self._label_cache = None
+        self._label_font = QFont(self.font())
+        self._label_font.setPixelSize(14)
+        self._label_font.setBold(True)
+        self._label_metrics = QFontMetricsF(self._label_font)
+        self._label_sizes: dict[str, tuple[float, float]] = {}
         self.add_grid(8.0, 0.5)
         self.add_axes(2.5)
-        import pyqtgraph.opengl as gl
+        self._world_axis_points = np.eye(3) * 2.5 * 1.1
+        self._world_axis_samples = np.concatenate(
+            [np.outer(np.linspace(0.4, 2.5, 8), a) for a in np.eye(3)]
+        )
+        self._label_offsets = None  # each label's last place relative to its anchor
+        self._label_offsets_for = None
 
         self.ring_items = []
-        self.axle_items = []
         for k in range(3):
             item = self.add_mesh(_ring_mesh(k), (0.5, 0.5, 0.5, 1.0), edges=True)
+            item.add_lines(_axle_segments(k), (0.45, 0.45, 0.5, 1.0), width=3.0)
             self.ring_items.append(item)
-            axle = gl.GLLinePlotItem(
-                parentItem=item,
-                pos=_axle_segments(k),
-                mode="lines",
-                width=3.0,
-                color=(0.45, 0.45, 0.5, 1.0),
-                antialias=True,
-            )
-            self.axle_items.append(axle)
-        self.stand = gl.GLLinePlotItem(
-            pos=np.zeros((4, 3), dtype=np.float32),
-            mode="lines",
-            width=5.0,
-            color=(0.45, 0.45, 0.5, 1.0),
-            antialias=True,
-        )
-        self.addItem(self.stand)
+        self.ring_items[0].add_lines(STAND, (0.45, 0.45, 0.5, 1.0), width=5.0)
         self.airplane = self.add_mesh(meshes.airplane(), AIRPLANE_COLOR, edges=True)
         # An exercise's target orientation, see-through (shown only while a step asks for one).
         self.target = self.add_mesh(meshes.airplane(), (0.3, 0.55, 0.95, 0.35), edges=False)
         self.target.setVisible(False)
-        arrow = meshes.arrow(1.0, 0.012, 0.09, 0.035)
-        self.axis_items = [
-            self.add_mesh(arrow, (0.5, 0.5, 0.5, 1.0), edges=False) for _ in range(3)
-        ]
-        self.lost_item = self.add_mesh(arrow, LOST_COLOR, edges=False)
-        self.labels = self.add_labels([], pixel_size=14)
+        self.arrows = self.add_mesh(
+            meshes.arrow(1.0, 0.012, 0.09, 0.035), (0.5, 0.5, 0.5, 1.0), edges=False
+        )
         self.setToolTip(
             tr(
                 "Drag a ring to turn its angle, drag the airplane to turn it freely (the angles "
@@ -135,7 +137,7 @@ class QtGimbalGLView(QtGLView):
             )
         )
         self.setMouseTracking(True)
-        self.set_overlay(self._draw_labels_overlay)
+        self.set_overlay(self._paint_overlay_labels)
         subscribe(
             self,
             [
@@ -147,49 +149,52 @@ class QtGimbalGLView(QtGLView):
 
     # -- drawing --
 
+    @property
+    def lost_shown(self) -> bool:
+        """Whether the lost-direction arrow is drawn (at lock)."""
+        return self._lost_shown
+
     def refresh(self) -> None:
         d = self.doc.derived()
-        scene = build_scene(d)
-        if self._sequence != self.doc.sequence:
-            self._sequence = self.doc.sequence
-            self.stand.setData(pos=scene.stand.astype(np.float32))
-            self._lock_state = None  # the colours depend on the sequence too
+        scene = d.scene
         for item, m in zip(self.ring_items, scene.rings):
             item.set_matrix(m)
         self.airplane.set_matrix(scene.airplane)
-        show_axes = self.doc.settings.show_axes
-        for item, m in zip(self.axis_items, scene.axes):
-            item.set_matrix(m)
-            item.setVisible(show_axes)
         locked = d.locked
-        self.lost_item.set_matrix(scene.lost)
-        self.lost_item.setVisible(locked)
         state = (locked, self.doc.sequence)
+        if self._lock_state is None or state[1] != self._lock_state[1]:
+            self._label_offsets = None  # new rings: the labels find new places
         if state != self._lock_state:
             self._lock_state = state
             for k, item in enumerate(self.ring_items):
                 hot = locked and k != 1
                 item.set_color(LOCK_COLOR if hot else axis_color(scene.axis_letters[k]))
-            for k, item in enumerate(self.axis_items):
-                item.set_color(axis_color(scene.axis_letters[k]))
+        settings = self.doc.settings
+        arrows = []
+        if settings.show_axes:
+            arrows = [(m, axis_color(scene.axis_letters[k])) for k, m in enumerate(scene.axes)]
+        if locked:
+            arrows.append((scene.lost, LOST_COLOR))
+        self._lost_shown = locked
+        self.arrows.set_instances(arrows)
         labels = []
-        if self.doc.settings.show_labels:
-            decimals = self.doc.settings.decimals
+        if settings.show_labels:
+            decimals = settings.decimals
             for k in range(3):
                 i = d.intrinsic[1][k]
                 value = math.degrees(self.doc.angles[i])
                 text = f"{GREEK[i]} = {value:.{decimals}f}°".replace("-", "−")
                 color = LOCK_COLOR if (locked and k != 1) else axis_color(scene.axis_letters[k])
-                labels.append((scene.ring_label_points[k], text, QColor(color).darker(115)))
-            if show_axes:
+                labels.append((scene.ring_label_points[k], text, QColor(color).darker(115), True))
+            if settings.show_axes:
                 for k in range(3):
                     name = scene.axis_letters[k].lower() + PRIMES[k]
-                    labels.append(
-                        (scene.axis_label_points[k], name, axis_color(scene.axis_letters[k]))
-                    )
+                    color = QColor(axis_color(scene.axis_letters[k]))
+                    labels.append((scene.axis_label_points[k], name, color, False))
             if locked:
-                labels.append((scene.lost_label_point, tr("lost"), LOST_COLOR))
-        self.labels.set_labels(labels)
+                labels.append((scene.lost_label_point, tr("lost"), QColor(LOST_COLOR), False))
+        self._labels = labels
+        self._label_cache = None
         self.update()
 
     def set_target(self, matrix) -> None:
@@ -201,32 +206,133 @@ class QtGimbalGLView(QtGLView):
             self.target.setVisible(True)
         self.update()
 
-    def _draw_labels_overlay(self, painter: QPainter, size) -> None:
-        d = self.doc.derived()
-        if not d.locked:
-            return
+    def label_boxes(self) -> list[tuple[str, QRectF, np.ndarray, bool]]:
+        """(text, box in pixels, its anchor in pixels, whether a leader line joins them) of
+        every label painted now, in the order of ``_labels``.
+
+        ``state.gimbal.scene.place_labels`` puts them: the angle labels first, each pushed
+        outward from its ring until it covers no ring, no arrow and no other label; then the
+        axis names beyond their arrows' tips, the same way.
+        """
+        w, h = max(self.width(), 1), max(self.height(), 1)
+        key = (self.camera, w, h)
+        if self._label_cache is not None and self._label_cache[0] == key:
+            return self._label_cache[1]
+        out = []
+        if self._labels:
+            d = self.doc.derived()
+            cam = self.camera
+            n = len(self._labels)
+            world = keep_out_points(d.scene, arrows=self.doc.settings.show_axes)
+            # One projection for everything: the anchors, the centre, the world axes' names
+            # and the points the labels keep clear of.
+            pix = cam.project(
+                np.concatenate(
+                    [
+                        np.array([p for p, *_ in self._labels]),
+                        np.zeros((1, 3)),
+                        self._world_axis_points,
+                        world,
+                        self._world_axis_samples,
+                    ]
+                ),
+                w,
+                h,
+            )
+            anchors, centre = pix[:n], pix[n]
+            names, keep_out = pix[n + 1 : n + 4], pix[n + 4 :]
+            obstacles = [(x - 7, y - 9, x + 7, y + 9) for x, y in names]
+            if d.locked:
+                obstacles.append(self._banner_rect().getCoords())
+            sizes = [self._label_size(t) for _, t, _, _ in self._labels]
+            keep = self._label_offsets
+            if keep is None or len(keep) != n or self._label_offsets_for != (w, h):
+                keep = None
+            boxes = place_labels(
+                anchors, sizes, centre, keep_out, (w, h), obstacles, gap=6.0, keep=keep
+            )
+            self._label_offsets = boxes[:, :2] - anchors
+            self._label_offsets_for = (w, h)
+            for (_, text, _, ring), a, b in zip(self._labels, anchors, boxes):
+                box = QRectF(b[0], b[1], b[2] - b[0], b[3] - b[1])
+                nearest = (min(max(a[0], b[0]), b[2]), min(max(a[1], b[1]), b[3]))
+                far = math.hypot(nearest[0] - a[0], nearest[1] - a[1]) > 10.0
+                out.append((text, box, a, ring or far))
+        self._label_cache = (key, out)
+        return out
+
+    def _label_size(self, text: str) -> tuple[float, float]:
+        size = self._label_sizes.get(text)
+        if size is None:
+            fm = self._label_metrics
+            size = self._label_sizes[text] = (fm.horizontalAdvance(text) + 8.0, fm.height())
+            if len(self._label_sizes) > 2048:
+                self._label_sizes.clear()
+        return size
+
+    def _banner_rect(self) -> QRectF:
+        font = self._banner_font()
+        fm = QFontMetricsF(font)
+        text = tr("GIMBAL LOCK")
+        return QRectF(10, 10, fm.horizontalAdvance(text) + 20, fm.height() + 10)
+
+    def _banner_font(self) -> QFont:
         font = QFont(self.font())
         font.setBold(True)
         font.setPixelSize(16)
-        painter.setFont(font)
-        text = tr("GIMBAL LOCK")
-        fm = QFontMetricsF(font)
-        w, h = fm.horizontalAdvance(text) + 20, fm.height() + 10
-        box = QRectF(10, 10, w, h)
+        return font
+
+    def _paint_overlay_labels(self, painter: QPainter, size) -> None:
+        dark = style.is_dark(self.palette())
+        back = QColor(26, 26, 30, 190) if dark else QColor(250, 250, 251, 200)
+        painter.setFont(self._label_font)
+        for (_, text, color, ring), (_, box, anchor, leader) in zip(
+            self._labels, self.label_boxes()
+        ):
+            shown = QColor(color).lighter(150) if dark else color
+            painter.setPen(Qt.PenStyle.NoPen)
+            painter.setBrush(back)
+            painter.drawRoundedRect(box, 4, 4)
+            if leader:
+                start = QPointF(anchor[0], anchor[1])
+                end = QPointF(
+                    min(max(anchor[0], box.left()), box.right()),
+                    min(max(anchor[1], box.top()), box.bottom()),
+                )
+                painter.setPen(QPen(shown, 1.2))
+                painter.drawLine(start, end)
+                if ring:
+                    painter.setBrush(shown)
+                    painter.drawEllipse(start, 2.5, 2.5)
+            painter.setPen(shown)
+            painter.drawText(box, Qt.AlignmentFlag.AlignCenter, text)
+        if self.doc.derived().locked:
+            self._paint_banner(painter)
+
+    def _paint_banner(self, painter: QPainter) -> None:
+        painter.setFont(self._banner_font())
+        box = self._banner_rect()
         painter.setPen(QPen(QColor(LOCK_COLOR), 2))
         back = QColor(LOCK_COLOR)
         back.setAlpha(40)
         painter.setBrush(back)
         painter.drawRoundedRect(box, 5, 5)
         painter.setPen(QColor(LOCK_COLOR).darker(130))
-        painter.drawText(box, Qt.AlignmentFlag.AlignCenter, text)
+        painter.drawText(box, Qt.AlignmentFlag.AlignCenter, tr("GIMBAL LOCK"))
 
     def _on_pose_change(self, old, new) -> None:
         self.refresh()
 
     def _on_settings_change(self, old, new) -> None:
-        self._lock_state = None
-        self.refresh()
+        if old.lock_tolerance != new.lock_tolerance:
+            self._lock_state = None
+        if (old.lock_tolerance, old.show_axes, old.show_labels, old.decimals) != (
+            new.lock_tolerance,
+            new.show_axes,
+            new.show_labels,
+            new.decimals,
+        ):
+            self.refresh()
 
     # -- the mouse --
 
