@@ -57,6 +57,7 @@ try:  # PyOpenGL is a dependency, but a broken libGL must not take the whole app
     _LineBase = gl.GLLinePlotItem
     from pyqtgraph.opengl.GLGraphicsItem import GLGraphicsItem as _GraphicsBase
     from PySide6 import QtOpenGL
+    from PySide6.QtOpenGLWidgets import QOpenGLWidget
 except Exception as exc:  # noqa: BLE001 - any failure to load GL means "no OpenGL"
     gl = GL = shaders = None
     _IMPORT_ERROR = f"{type(exc).__name__}: {exc}"
@@ -640,9 +641,13 @@ def _wide_lines(context) -> bool:
 
 
 class _LabelsItem(_GraphicsBase):
-    """Texts at 3D points, drawn over the scene. In a QtGLView every label item and the
-    overlay share one QPainter opened after the scene (a QPainter on a GL view costs about
-    half a millisecond to open on software OpenGL; GLTextItem opens one per text)."""
+    """Texts at 3D points, drawn over the scene.
+
+    In a QtGLView they are painted by the view's overlay widget with the raster engine, with
+    the overlay, after the frame: a QPainter on the GL surface itself costs several
+    milliseconds a frame on software OpenGL (its paint engine sets up and resets the GL state),
+    and GLTextItem opens one per text. In a plain GLViewWidget the item paints them itself.
+    """
 
     def __init__(self, font: QFont):
         super().__init__()
@@ -658,19 +663,16 @@ class _LabelsItem(_GraphicsBase):
 
     def paint(self):
         view = self.view()
-        if not self.labels or view is None:
+        if not self.labels or view is None or isinstance(view, QtGLView):
             return
         rect = QRectF(view.rect())
         to_pixels = QMatrix4x4()
         to_pixels.viewport(rect.left(), rect.bottom(), rect.width(), -rect.height())
         project = to_pixels * self.mvpMatrix()
-        batch = getattr(view, "_label_batch", None)
-        if batch is not None:
-            batch.append((self, project))
-            return
+        pixels = [project.map(QVector3D(*pos.tolist())).toPointF() for pos, _, _ in self.labels]
         painter = QPainter(view)
         try:
-            self.draw(painter, project)
+            self.draw(painter, [(p.x(), p.y()) for p in pixels])
         finally:
             painter.end()
 
@@ -680,14 +682,34 @@ class _LabelsItem(_GraphicsBase):
             box = self._boxes[text] = self._metrics.tightBoundingRect(text)
         return box
 
-    def draw(self, painter: QPainter, project: QMatrix4x4) -> None:
+    def draw(self, painter: QPainter, pixels) -> None:
+        """The texts centred on ``pixels`` (one (x, y) per label)."""
         painter.setRenderHint(QPainter.RenderHint.TextAntialiasing)
         painter.setFont(self.font)
-        for pos, text, color in self.labels:
-            p = project.map(QVector3D(*pos.tolist())).toPointF()
+        for (_, text, color), (x, y) in zip(self.labels, pixels):
             box = self._box(text)
             painter.setPen(color)
-            painter.drawText(QPointF(p.x() - box.width() / 2, p.y() + box.height() / 2), text)
+            painter.drawText(QPointF(x - box.width() / 2, y + box.height() / 2), text)
+
+
+class _OverlayWidget(QWidget):
+    """A transparent child covering its QtGLView: the labels and the overlay, painted by the
+    raster engine and composed over the GL frame by Qt (see :class:`_LabelsItem`)."""
+
+    def __init__(self, view: QtGLView):
+        super().__init__(view)
+        self._view = view
+        self.setObjectName("glOverlay")
+        self.setAttribute(Qt.WidgetAttribute.WA_TransparentForMouseEvents)
+        self.setAttribute(Qt.WidgetAttribute.WA_NoSystemBackground)
+        self.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+
+    def paintEvent(self, event) -> None:  # noqa: N802 - Qt override
+        painter = QPainter(self)
+        try:
+            self._view.paint_over(painter)
+        finally:
+            painter.end()
 
 
 class _GridItem(_LineBase):
@@ -735,6 +757,7 @@ class QtGLView(_GLBase):
         self._home = home or self._camera
         self._drag: CameraDrag | None = None
         self._drag_button = Qt.MouseButton.NoButton
+        self._scene_dirty = True
         self._overlay: Callable[[QPainter, QSize], None] | None = None
         self._grid = None
         self._grid_spec = (10.0, 1.0)
@@ -755,9 +778,11 @@ class QtGLView(_GLBase):
         self._apply_palette()
         self._sync_opts()
         self._outline_batch: list = []
-        self._label_batch: list = []
         self._outline_pass = _OutlinePass()
         self.addItem(self._outline_pass)
+        self._overlay_widget = _OverlayWidget(self)
+        # The frame buffer keeps the last frame, so a frame nothing changed is not drawn.
+        self.setUpdateBehavior(QOpenGLWidget.UpdateBehavior.PartialUpdate)
         self._ready = True
 
     # -- the camera ------------------------------------------------------------------------
@@ -889,8 +914,13 @@ class QtGLView(_GLBase):
             self._change(self._home)
 
     def resizeGL(self, w, h):  # noqa: N802
+        self._scene_dirty = True
         super().resizeGL(w, h)
         self._sync_opts()
+
+    def initializeGL(self):  # noqa: N802
+        self._scene_dirty = True  # a new context (first show, or another window)
+        super().initializeGL()
 
     # -- mouse and keys --------------------------------------------------------------------
 
@@ -1017,7 +1047,6 @@ class QtGLView(_GLBase):
 
     def paint(self, *, region, viewport, useItemNames=False):  # noqa: N803
         self._outline_batch.clear()  # what an interrupted frame left
-        self._label_batch.clear()
         super().paint(region=region, viewport=viewport, useItemNames=useItemNames)
 
     def clear(self):
@@ -1029,31 +1058,62 @@ class QtGLView(_GLBase):
         # and their views hold each other in cycles, and a dropped GL view collected in the
         # middle of this frame would make its own context current to clean up and leave this
         # frame with none (errors for every item, then a crash in the driver).
+        if not self._scene_dirty:
+            # Qt asks for a frame when only something over the view changed (the overlay
+            # widget is translucent, so the view is painted again beneath it): the frame
+            # buffer still holds this very scene (PartialUpdate), and drawing it again would
+            # double the cost of every change.
+            return
+        self._scene_dirty = False
         collecting = gc.isenabled()
         gc.disable()
         try:
             super().paintGL()
-            if self._label_batch or self._overlay is not None:
-                self._paint_over()
         finally:
             if collecting:
                 gc.enable()
 
-    def _paint_over(self) -> None:
-        # One painter for every label item and the overlay.
-        painter = QPainter(self)
-        try:
-            for item, project in self._label_batch:
-                item.draw(painter, project)
-            if self._overlay is not None:
-                painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-                try:
-                    self._overlay(painter, self.size())
-                except Exception:  # an overlay bug must not stop the 3D view from painting
-                    log.exception("the overlay of the 3D view failed")
-        finally:
-            self._label_batch.clear()
-            painter.end()
+    def update(self, *args) -> None:
+        # Every change of the scene (an item, the camera, the palette) comes here; it moves
+        # the labels and the overlay too.
+        self._scene_dirty = True
+        super().update(*args)
+        overlay = getattr(self, "_overlay_widget", None)
+        if overlay is not None:
+            overlay.update()
+
+    def resizeEvent(self, ev):  # noqa: N802
+        super().resizeEvent(ev)
+        self._overlay_widget.setGeometry(self.rect())
+
+    def paint_over(self, painter: QPainter) -> None:
+        """The label items and the overlay, in widget pixels (the overlay widget's paint, and
+        :meth:`grabFramebuffer`'s)."""
+        for item in self.items:
+            if isinstance(item, _LabelsItem) and item.labels and item.visible():
+                points = np.array([p for p, _, _ in item.labels])
+                if not item.transform().isIdentity():
+                    points = from_qmatrix(item.transform())[:3, :3] @ points.T
+                    points = points.T + from_qmatrix(item.transform())[:3, 3]
+                item.draw(painter, self.project(points).tolist())
+        if self._overlay is not None:
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            try:
+                self._overlay(painter, self.size())
+            except Exception:  # an overlay bug must not stop the 3D view from painting
+                log.exception("the overlay of the 3D view failed")
+
+    def grabFramebuffer(self):  # noqa: N802 - Qt override
+        """The frame with the labels and the overlay on it, as the student sees it."""
+        self._scene_dirty = True  # a grab renders a frame of its own
+        image = super().grabFramebuffer()
+        if not image.isNull():
+            painter = QPainter(image)
+            try:
+                self.paint_over(painter)
+            finally:
+                painter.end()
+        return image
 
     def changeEvent(self, ev):  # noqa: N802
         if ev.type() == QEvent.Type.PaletteChange:
