@@ -43,6 +43,7 @@ __all__ = [
     "is_intrinsic",
     "is_tait_bryan",
     "matrix_to_euler",
+    "quaternions_to_euler",
 ]
 
 TAIT_BRYAN = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
@@ -252,3 +253,71 @@ def matrix_to_euler(seq: str, R) -> EulerAngles:
         rev, locked = _intrinsic(s.upper()[::-1], m, q, zero_first=True)
         angles = rev[::-1].copy()
     return EulerAngles(s, angles, bool(locked))
+
+
+def quaternions_to_euler(seq: str, quaternions) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`matrix_to_euler` of many orientations at once: ``quaternions`` (n, 4) (w, x, y,
+    z, any sign, normalised here) → the angles (n, 3) and the lock flags (n,).
+
+    The same formulas as :func:`_intrinsic`, on arrays: a plotted path of 361 samples reads
+    in well under a millisecond instead of tens (the lab reads one per sequence switch).
+    """
+    s = _check_seq(seq)
+    q = np.asarray(quaternions, dtype=np.float64).reshape(-1, 4)
+    if not np.all(np.isfinite(q)):
+        raise TransformError("the quaternions must be finite numbers")
+    norm = np.linalg.norm(q, axis=1)
+    if np.any(norm < 1e-12):
+        raise TransformError("a zero quaternion is no rotation")
+    q = q / norm[:, None]
+    q = np.where(q[:, :1] < 0.0, -q, q)  # as from_matrix: w >= 0
+    w, x, y, z = q.T
+    # The matrix entries the lock test reads, as quaternion.to_matrix writes them.
+    r = np.empty((len(q), 3, 3))
+    r[:, 0] = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], 1)
+    r[:, 1] = np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], 1)
+    r[:, 2] = np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], 1)
+    if s.isupper():
+        return _intrinsic_many(s, r, q, zero_first=False)
+    angles, locked = _intrinsic_many(s.upper()[::-1], r, q, zero_first=True)
+    return angles[:, ::-1].copy(), locked
+
+
+def _wrap_many(a: np.ndarray) -> np.ndarray:
+    r = np.remainder(a + math.pi, 2.0 * math.pi) - math.pi
+    return np.where(r <= -math.pi, math.pi, r) + 0.0
+
+
+def _intrinsic_many(axes: str, R: np.ndarray, q: np.ndarray, zero_first: bool):
+    i, j, k = (_AXIS[c] for c in axes)
+    w = q[:, 0]
+    v = q[:, 1:]
+    if i != k:
+        sign = _parity(i, j, k)
+        x, y, z = v[:, i], v[:, j], sign * v[:, k]
+        plus = np.hypot(x + z, w + y)
+        minus = np.hypot(x - z, w - y)
+        b = 0.5 * math.pi - 2.0 * np.arctan2(minus, plus)
+        half_sum = np.arctan2(x + z, w + y)
+        half_diff = np.arctan2(x - z, w - y)
+        locked = np.hypot(R[:, i, i], R[:, i, j]) < LOCK_TOL
+        north = b > 0.0
+    else:
+        m = 3 - i - j
+        sign = 1
+        x, y, z = v[:, i], v[:, j], _parity(i, j, m) * v[:, m]
+        b = 2.0 * np.arctan2(np.hypot(y, z), np.hypot(w, x))
+        half_sum = np.arctan2(x, w)
+        half_diff = np.arctan2(z, y)
+        locked = np.hypot(R[:, i, j], R[:, i, m]) < LOCK_TOL
+        north = b < 0.5 * math.pi
+    a, c = half_sum + half_diff, half_sum - half_diff
+    at_lock = np.where(north, 2.0 * half_sum, 2.0 * half_diff)
+    at_lock_c = np.where(north, 2.0 * half_sum, -2.0 * half_diff)
+    if zero_first:
+        a = np.where(locked, 0.0, a)
+        c = np.where(locked, at_lock_c, c)
+    else:
+        a = np.where(locked, at_lock, a)
+        c = np.where(locked, 0.0, c)
+    return np.stack([_wrap_many(a), b, _wrap_many(sign * c)], axis=1), locked

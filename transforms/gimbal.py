@@ -39,6 +39,7 @@ __all__ = [
     "jumps",
     "lock_combination",
     "lock_distance",
+    "lock_distances",
     "lock_pole",
     "lost_direction",
     "other_solution",
@@ -276,16 +277,14 @@ def _samples(n) -> int:
 def angle_track(seq: str, quaternions) -> tuple[np.ndarray, np.ndarray]:
     """The written angles (n, 3) of each orientation as ``euler.matrix_to_euler`` reads them
     (principal values, so they wrap and jump), and whether each sample was at lock (n,)."""
-    from transforms.quaternion import to_matrix
+    return euler.quaternions_to_euler(seq, quaternions)
 
-    qs = np.asarray(quaternions, dtype=np.float64)
-    out = np.empty((len(qs), 3))
-    locked = np.zeros(len(qs), dtype=bool)
-    for i, q in enumerate(qs):
-        ea = euler.matrix_to_euler(seq, to_matrix(q))
-        out[i] = ea.angles
-        locked[i] = ea.locked
-    return out, locked
+
+def lock_distances(seq: str, angles) -> np.ndarray:
+    """:func:`lock_distance` of each row of ``angles`` (n, 3)."""
+    b = np.asarray(angles, dtype=np.float64).reshape(-1, 3)[:, 1]
+    d = [np.abs(np.remainder(b - p + math.pi, 2.0 * math.pi) - math.pi) for p in _poles(seq)]
+    return np.minimum(*d)
 
 
 def jumps(values, threshold: float = 0.5 * math.pi) -> np.ndarray:

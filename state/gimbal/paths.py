@@ -37,12 +37,20 @@ def path_quaternions(settings: GimbalSettings, n: int = SAMPLES) -> np.ndarray:
     return gimbal.slerp_path(start, _zyx(settings.path_end), n)
 
 
-@functools.lru_cache(maxsize=32)
-def _cached(seq, path, start, end, axis, n) -> PathData:
+@functools.lru_cache(maxsize=8)
+def _path(path, start, end, axis, n) -> np.ndarray:
+    # The same rotation whatever the sequence: sampled once, read once per sequence.
     s = GimbalSettings(path=path, path_start=start, path_end=end, spin_axis=axis)
     qs = path_quaternions(s, n)
+    qs.flags.writeable = False
+    return qs
+
+
+@functools.lru_cache(maxsize=32)
+def _cached(seq, path, start, end, axis, n) -> PathData:
+    qs = _path(path, start, end, axis, n)
     angles, locked = gimbal.angle_track(seq, qs)
-    distance = np.array([gimbal.lock_distance(seq, a) for a in angles])
+    distance = gimbal.lock_distances(seq, angles)
     return PathData(np.linspace(0.0, 1.0, n), qs, angles, locked, gimbal.jumps(angles), distance)
 
 

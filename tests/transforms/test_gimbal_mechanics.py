@@ -205,3 +205,26 @@ def test_rate_curve_and_bad_input():
         G.ring_basis("ZYX", 3)
     with pytest.raises(TransformError, match="unknown axis"):
         G.axis_vector("W")
+
+
+def test_many_orientations_read_at_once_as_one_by_one():
+    """The plotted path reads all its samples in one go: the same angles and lock flags as
+    matrix_to_euler sample by sample, at lock too, for every sequence and either sign of q."""
+    from transforms import euler
+    from transforms.quaternion import to_matrix
+
+    rng = np.random.default_rng(3)
+    qs = rng.normal(size=(200, 4))
+    for seq in euler.SEQUENCES:
+        poles = (math.pi / 2, -math.pi / 2) if euler.is_tait_bryan(seq) else (0.0, math.pi)
+        locked_qs = [euler.euler_to_quaternion(seq, [0.3, p, -0.7]) for p in poles]
+        samples = np.vstack([qs, locked_qs, -np.asarray(locked_qs)])
+        angles, locked = euler.quaternions_to_euler(seq, samples)
+        assert locked[-4:].all() and not locked[:200].any()
+        for q, a, flag in zip(samples, angles, locked):
+            one = euler.matrix_to_euler(seq, to_matrix(q))
+            assert one.locked == flag
+            np.testing.assert_allclose(np.cos(a - one.angles), 1.0, atol=1e-12)
+            np.testing.assert_allclose(np.sin(a - one.angles), 0.0, atol=1e-9)
+        distances = G.lock_distances(seq, angles)
+        np.testing.assert_allclose(distances, [G.lock_distance(seq, a) for a in angles], atol=1e-12)
