@@ -295,12 +295,8 @@ class QtAngleControls(QWidget):
     def resizeEvent(self, ev):  # noqa: N802
         # Word-wrapped labels need more lines when the column is narrow (and in Czech): ask
         # the splitter for the height the text takes at this width, so nothing is cut off.
-        # It only grows for one width: a sequence whose labels need a line less must not make
-        # the panels below jump (and the 3D view's frame buffer be built again) on every switch.
         super().resizeEvent(ev)
         height = self.layout().totalHeightForWidth(self.width())
-        if ev.oldSize().width() == self.width():
-            height = max(height, self.minimumHeight())
         if height > 0 and height != self.minimumHeight():
             self.setMinimumHeight(height)
 
@@ -331,9 +327,6 @@ class QtAngleControls(QWidget):
                 color = style.COLORS[f"frame_{axis.lower()}"]
                 self.labels[i].setText(f"<span style='color:{color}'>■</span> {text}")
             self.factors.setText(factors_text(doc))
-            height = self.layout().totalHeightForWidth(self.width())
-            if height > self.minimumHeight():
-                self.setMinimumHeight(height)
         for i in range(3):
             value = doc.angles[i]
             field = self.fields[i]

@@ -222,19 +222,6 @@ class QtGimbalMatrix(QWidget):
         )
         self.refresh()
 
-    def _hold_height(self) -> None:
-        # The panel only grows (for one width): a sequence or a lock form that needs a line
-        # less must not move the 3D view above it on every switch.
-        height = self.layout().totalHeightForWidth(self.width())
-        if height > self.minimumHeight():
-            self.setMinimumHeight(height)
-
-    def resizeEvent(self, ev):  # noqa: N802
-        super().resizeEvent(ev)
-        if ev.oldSize().width() != self.width():
-            self.setMinimumHeight(0)
-        self._hold_height()
-
     # -- what is shown --
 
     def symbolic_key(self):
@@ -257,7 +244,6 @@ class QtGimbalMatrix(QWidget):
         self.numeric.set_items(product_items(figures, None))
         self.numeric_scroll.fit()
         self.result_view.set_items([Operator("="), result])
-        self._hold_height()
         key = self.symbolic_key()
         if key != self._symbolic_key:
             self._symbolic_key = key
@@ -309,7 +295,6 @@ class QtGimbalMatrix(QWidget):
             self.lock_note.show()
         else:
             self.lock_note.hide()
-        self._hold_height()
 
     def _on_change(self, *_):
         self.refresh()
