@@ -64,19 +64,10 @@ CZECH_ALLOWED = {"Čeština", "čeština"}
 NOT_YET_CONVERTED: set[str] = {
     "cli/grade.py",
     "cli/quat.py",
-    "state/gimbal/document.py",
-    "state/gimbal/lab.py",
     "state/gimbal/lesson.py",
     "state/quat_expr.py",
     "transforms/opcount.py",
     "widgets/common/gl_view.py",
-    "widgets/gimbal/controls.py",
-    "widgets/gimbal/lab.py",
-    "widgets/gimbal/lock_panel.py",
-    "widgets/gimbal/matrix_view.py",
-    "widgets/gimbal/plot.py",
-    "widgets/gimbal/table.py",
-    "widgets/gimbal/view.py",
 }
 
 

@@ -24,43 +24,12 @@ import numpy as np
 
 from state import i18n
 from state.events import Signal
-from state.i18n import tr
+from state.i18n import N_, tr, tr_lang
 from state.notation import NotationError, evaluate_expression, parse_block
 from state.undo import SetValueCommand, UndoStack
 from transforms import euler, gimbal
 from transforms import quaternion as Q
 from transforms.errors import TransformError
-
-i18n.register(
-    {
-        "Turn the outer ring": "Otočit vnějším prstencem",
-        "Turn the middle ring": "Otočit prostředním prstencem",
-        "Turn the inner ring": "Otočit vnitřním prstencem",
-        "Change sequence": "Změnit posloupnost",
-        "Change frame": "Změnit soustavu",
-        "Rotate the airplane": "Otočit letadlem",
-        "Set Euler angles": "Nastavit Eulerovy úhly",
-        "Switch to the other solution": "Přepnout na druhé řešení",
-        "Follow the path": "Pohyb po dráze",
-        "Open file": "Otevření souboru",
-        "New document": "Nový dokument",
-        "Open lesson step": "Otevření kroku lekce",
-        "angle {n} is not a finite number (NaN or infinite); the angles stay as they were": (
-            "úhel {n} není konečné číslo (NaN nebo nekonečno); úhly zůstávají, jak byly"
-        ),
-        "angle {n}: {reason}": "úhel {n}: {reason}",
-        "give Euler angles as E(SEQ, a, b, c), e.g. E(ZYX, 40, 90, 10); got {kind}": (
-            "zadejte Eulerovy úhly jako E(POSL, a, b, c), např. E(ZYX, 40, 90, 10); zadáno {kind}"
-        ),
-        "unknown Euler sequence {seq}; did you mean {hint}? Use one of the twelve {names} "
-        "(upper case intrinsic, lower case extrinsic)": "neznámá posloupnost {seq}; měli "
-        "jste na mysli {hint}? Použijte jednu z dvanácti {names} (velká písmena vnitřní, "
-        "malá vnější)",
-        "unknown Euler sequence {seq}; use one of the twelve {names} (upper case intrinsic, "
-        "lower case extrinsic)": "neznámá posloupnost {seq}; použijte jednu z dvanácti "
-        "{names} (velká písmena vnitřní, malá vnější)",
-    }
-)
 
 FRAMES = ("intrinsic", "extrinsic")
 PATHS = ("slerp", "spin")
@@ -70,7 +39,20 @@ RING_RADII = (1.55, 1.3, 1.05)
 RING_TUBE = 0.035
 #: Beyond this many times the object's rate the angles are said to race (about 11.5° from lock).
 NEAR_LOCK_RATE = 5.0
-RING_LABELS = ("Turn the outer ring", "Turn the middle ring", "Turn the inner ring")
+RING_LABELS = (N_("Turn the outer ring"), N_("Turn the middle ring"), N_("Turn the inner ring"))
+# The other undo labels, given as literals where the intents are called (tr() in _push).
+UNDO_LABELS = (
+    N_("Set Euler angles"),
+    N_("Change sequence"),
+    N_("Change frame"),
+    N_("Rotate the airplane"),
+    N_("Switch to the other solution"),
+    N_("Follow the path"),
+    N_("Open file"),
+    N_("New document"),
+    N_("Open lesson step"),
+    N_("Go to gimbal lock"),
+)
 # A slerp that passes a tenth of a degree from lock: α and γ jump by about 180° on the way.
 DEFAULT_PATH_START = (-30.0, 45.0, 20.0)  # ZYX degrees
 DEFAULT_PATH_END = (150.0, 50.0, -160.0)
@@ -184,8 +166,10 @@ def parse_angle(text: str, index: int, angle_unit: str = "deg") -> float:
         value = evaluate_expression(str(text), angle=True, angle_unit=angle_unit)
     except NotationError as exc:
         raise GimbalError(
-            f"angle {index + 1}: {exc.localized('en')}",
-            f"úhel {index + 1}: {exc.localized('cs')}",
+            *(
+                tr_lang(lang, "angle {n}: {reason}", n=index + 1, reason=exc.localized(lang))
+                for lang in ("en", "cs")
+            )
         ) from None
     return check_angles([value, 0.0, 0.0])[0]
 

@@ -2,12 +2,9 @@
 
 from __future__ import annotations
 
-from state import i18n
 from state.gimbal.document import Gimbal, GimbalError
 from state.gimbal.lesson import PANELS, GimbalLessonKind
 from state.labs import LabInfo
-
-i18n.register({"Euler gimbal": "Eulerův kardanův závěs"})
 
 
 def apply_euler(document: Gimbal, args) -> None:

@@ -25,54 +25,14 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.gimbal.document import Gimbal, GimbalError
-from state.i18n import tr
+from state.i18n import N_, tr
 from transforms import euler
 from widgets import style
 from widgets.common.binding import subscribe
 
-i18n.register(
-    {
-        "Sequence": "Posloupnost",
-        "Sequence:": "Posloupnost:",
-        "Frame": "Soustava",
-        "Frame:": "Soustava:",
-        "intrinsic (turning axes)": "vnitřní (otáčené osy)",
-        "extrinsic (fixed axes)": "vnější (pevné osy)",
-        "Tait–Bryan": "Tait–Bryan",
-        "proper Euler": "vlastní Eulerovy",
-        "Euler angles:": "Eulerovy úhly:",
-        "about {axis}, {ring} ring": "kolem {axis}, {ring} prstenec",
-        "outer": "vnější",
-        "middle": "prostřední",
-        "inner": "vnitřní",
-        "yaw": "kurz (yaw)",
-        "pitch": "klopení (pitch)",
-        "roll": "klonění (roll)",
-        "Type an angle (degrees unless a unit: 45, 90/2, pi/4, 30deg); Up/Down step 1°, "
-        "Shift 10°, Alt or Ctrl 0.1°": "Zadejte úhel (ve stupních, není-li uvedena jednotka: "
-        "45, 90/2, pi/4, 30deg); šipky nahoru/dolů krok 1°, se Shiftem 10°, s Alt nebo Ctrl "
-        "0,1°",
-        "Drag to turn the ring; hold Shift for fine control": "Táhněte pro otočení prstence; "
-        "se Shiftem jemně",
-        "The whole pose in the notation, e.g. E(ZYX, 40, 90, 10)": "Celá poloha v zápisu, "
-        "např. E(ZYX, 40, 90, 10)",
-        "R = {product}: the outer ring is {outer}, the middle ring {middle}, the inner ring "
-        "{inner} (it carries the airplane).": "R = {product}: vnější prstenec je {outer}, "
-        "prostřední {middle}, vnitřní {inner} (nese letadlo).",
-        "Extrinsic: first {first} about the fixed {a1}, then {second} about the fixed {a2}, "
-        "then {third} about the fixed {a3}; as a gimbal that is the intrinsic {intrinsic}.": (
-            "Vnější: nejdřív {first} kolem pevné osy {a1}, pak {second} kolem pevné {a2}, pak "
-            "{third} kolem pevné {a3}; jako kardan je to vnitřní {intrinsic}."
-        ),
-        "Intrinsic: {first} about {a1}, then {second} about the turned {a2}′, then {third} "
-        "about the twice-turned {a3}″.": "Vnitřní: {first} kolem {a1}, pak {second} kolem "
-        "otočené {a2}′, pak {third} kolem dvakrát otočené {a3}″.",
-    }
-)
-
 GREEK = ("α", "β", "γ")
-RING_WORDS = ("outer", "middle", "inner")
-AIRCRAFT = {"Z": "yaw", "Y": "pitch", "X": "roll"}
+RING_WORDS = (N_("outer"), N_("middle"), N_("inner"))
+AIRCRAFT = {"Z": N_("yaw"), "Y": N_("pitch"), "X": N_("roll")}
 SLIDER_SCALE = 10  # slider units per degree
 STEP_DEG = 1.0
 

@@ -15,52 +15,21 @@ from PySide6.QtCore import QSettings, Qt
 from PySide6.QtGui import QAction, QActionGroup, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
-from state import i18n
 from state.camera import Camera, CameraError
 from state.gimbal.document import GimbalSettings
-from state.i18n import tr
+from state.i18n import N_, NC_, tr, tr_ctx
 from widgets.common.binding import subscribe
 from widgets.common.lab import QtLab
 
-i18n.register(
-    {
-        "Gimbal": "Kardan",
-        "Gimbal lock": "Zámek kardanu",
-        "Matrix": "Matice",
-        "Plot": "Graf",
-        "Names": "Jména",
-        "Show the rotation axes": "Zobrazit osy otáčení",
-        "Show the angle labels": "Zobrazit popisky úhlů",
-        "Angle decimals": "Desetinná místa úhlů",
-        "Switch to the other solution": "Přepnout na druhé řešení",
-        "Zero the angles": "Vynulovat úhly",
-        "Go to gimbal lock": "Do zámku kardanu",
-        "E notation": "Zápis E",
-        "Matrix as text": "Matice jako text",
-        "Matrix as LaTeX": "Matice jako LaTeX",
-        "Matrix in symbols (LaTeX)": "Matice v symbolech (LaTeX)",
-        "NumPy": "NumPy",
-        "GLM (C++)": "GLM (C++)",
-        "Quaternion (w, x, y, z)": "Kvaternion (w, x, y, z)",
-        "Turn a ring": "Otočit prstencem",
-        "Drag the ring": "Táhnout prstenec",
-        "Turn the airplane freely": "Volně otáčet letadlem",
-        "Drag the airplane": "Táhnout letadlo",
-        "Step an angle by 1° (10°, 0.1°)": "Změnit úhel o 1° (10°, 0,1°)",
-        "Up/Down in its field (Shift, Alt)": "Nahoru/dolů v jeho poli (Shift, Alt)",
-        "Fine slider": "Jemný posuvník",
-        "Shift+drag": "Shift+tažení",
-    }
-)
-
+# The formats' names are msgids of the context "copy format", as the workbench's.
 COPY_FORMATS = {
-    "euler": "E notation",
-    "text": "Matrix as text",
-    "latex": "Matrix as LaTeX",
-    "latex_symbolic": "Matrix in symbols (LaTeX)",
-    "numpy": "NumPy",
-    "glm": "GLM (C++)",
-    "quaternion": "Quaternion (w, x, y, z)",
+    "euler": NC_("copy format", "E notation"),
+    "text": NC_("copy format", "Matrix as text"),
+    "latex": NC_("copy format", "Matrix as LaTeX"),
+    "latex_symbolic": NC_("copy format", "Matrix in symbols (LaTeX)"),
+    "numpy": NC_("copy format", "NumPy"),
+    "glm": NC_("copy format", "GLM (C++)"),
+    "quaternion": NC_("copy format", "Quaternion (w, x, y, z)"),
 }
 PERSISTENT = ("lock_tolerance", "decimals", "show_axes", "show_labels", "path")
 
@@ -179,7 +148,7 @@ class QtGimbalLab(QtLab):
             self.gl.set_target(None)
 
     def copy_formats(self) -> dict[str, str]:
-        return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
+        return {fmt: tr_ctx("copy format", text) for fmt, text in COPY_FORMATS.items()}
 
     def copy(self, fmt: str) -> str | None:
         doc = self.document
@@ -292,8 +261,8 @@ class QtGimbalLab(QtLab):
 
     def _build_view_actions(self) -> list[QAction]:
         out = [
-            self._toggle("show_axes", "Show the rotation axes"),
-            self._toggle("show_labels", "Show the angle labels"),
+            self._toggle("show_axes", N_("Show the rotation axes")),
+            self._toggle("show_labels", N_("Show the angle labels")),
         ]
         decimals = QMenu(tr("Angle decimals"), self)
         group = QActionGroup(self)

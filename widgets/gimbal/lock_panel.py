@@ -28,43 +28,6 @@ from widgets import style
 from widgets.common.binding import subscribe
 from widgets.gimbal import plot_theme
 
-i18n.register(
-    {
-        "Gimbal lock": "Zámek kardanu",
-        "GIMBAL LOCK": "ZÁMEK KARDANU",
-        "Near gimbal lock: the outer and inner angles race": "Blízko zámku: vnější a vnitřní "
-        "úhel se honí",
-        "No lock: the three rings turn about three independent axes": "Žádný zámek: tři "
-        "prstence se otáčejí kolem tří nezávislých os",
-        "Lock tolerance:": "Tolerance zámku:",
-        "How close to the pole the middle angle must be to count as gimbal lock": "Jak blízko "
-        "pólu musí být prostřední úhel, aby se to počítalo jako zámek",
-        "β = {beta}°: {distance}° from the lock at {pole}° (counted as lock within "
-        "{tolerance}°).": "β = {beta}°: {distance}° od zámku v {pole}° (za zámek se počítá do "
-        "{tolerance}°).",
-        "The inner ring's axis lies along the outer ring's axis, so α and γ turn the airplane "
-        "about the same line and R depends only on {combination}; the middle ring lies in the "
-        "outer ring's plane.": "Osa vnitřního prstence leží v ose vnějšího, takže α i γ "
-        "otáčejí letadlem kolem téže přímky a R závisí jen na {combination}; prostřední "
-        "prstenec leží v rovině vnějšího.",
-        "Lost direction (magenta arrow) {vector}: no small change of the three angles rotates "
-        "the airplane about this axis.": "Ztracený směr (purpurová šipka) {vector}: žádná malá "
-        "změna tří úhlů neotočí letadlem kolem této osy.",
-        "To turn the airplane steadily at 10°/s about the direction it follows worst, the "
-        "outer ring must turn at {outer}°/s and the inner ring at {inner}°/s: {factor}× as "
-        "fast (1/{trig} β).": "Aby se letadlo otáčelo rovnoměrně 10°/s kolem směru, který "
-        "kardan sleduje nejhůř, musí se vnější prstenec točit {outer}°/s a vnitřní {inner}°/s: "
-        "{factor}× rychleji (1/{trig} β).",
-        "At lock no speed of the rings follows a turn about the lost direction.": "V zámku "
-        "žádná rychlost prstenců nesleduje otáčení kolem ztraceného směru.",
-        "Exactly at lock only {combination} is determined: reading the angles back sets γ = 0 "
-        "and puts the whole turn in α, as scipy does.": "Přesně v zámku je určeno jen "
-        "{combination}: zpětné čtení úhlů nastaví γ = 0 a celé otočení dá do α, stejně jako "
-        "scipy.",
-        "rate ×": "rychlost ×",
-    }
-)
-
 RATE_CAP = 40.0
 
 

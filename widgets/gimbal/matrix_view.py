@@ -17,11 +17,10 @@ from PySide6.QtCore import QObject, QPoint, QRect, QSize, Signal
 from PySide6.QtGui import QPalette
 from PySide6.QtWidgets import QApplication, QFrame, QLabel, QLayout, QVBoxLayout, QWidget
 
-from state import i18n
 from state.formatting import format_matrix
 from state.gimbal import symbolic
 from state.gimbal.document import Gimbal
-from state.i18n import tr
+from state.i18n import N_, tr
 from widgets.common.binding import subscribe
 from widgets.common.matrix_panel import (
     MatrixFigure,
@@ -32,22 +31,8 @@ from widgets.common.matrix_panel import (
     product_items,
 )
 
-i18n.register(
-    {
-        "Rotation matrix": "Matice otočení",
-        "in symbols: cα = cos α, sβ = sin β": "v symbolech: cα = cos α, sβ = sin β",
-        "At lock, β = {pole}°: R depends only on {combination}.": "V zámku, β = {pole}°: R "
-        "závisí jen na {combination}.",
-        "computing the symbols…": "počítám symboly…",
-        "outer": "vnější",
-        "middle": "prostřední",
-        "inner": "vnitřní",
-        "at β = {pole}°": "pro β = {pole}°",
-    }
-)
-
 GREEK = ("α", "β", "γ")
-RING_WORDS = ("outer", "middle", "inner")
+RING_WORDS = (N_("outer"), N_("middle"), N_("inner"))
 DECIMALS = 3
 
 

@@ -27,7 +27,6 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state import i18n
 from state.gimbal.document import Gimbal, GimbalError
 from state.gimbal.paths import path_data, quaternion_at, zyx_degrees
 from state.i18n import tr
@@ -35,34 +34,6 @@ from state.notation import NotationError, evaluate_expression
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.gimbal import plot_theme
-
-i18n.register(
-    {
-        "Angles along a rotation": "Úhly během otáčení",
-        "Path:": "Dráha:",
-        "slerp from start to end": "slerp od začátku do konce",
-        "steady spin about an axis": "rovnoměrné otáčení kolem osy",
-        "Start here": "Začít zde",
-        "End here": "Skončit zde",
-        "The current orientation becomes the path's start": "Současné natočení se stane "
-        "začátkem dráhy",
-        "The current orientation becomes the path's end": "Současné natočení se stane koncem dráhy",
-        "Axis:": "Osa:",
-        "The spin axis (fixed in the world), e.g. 0, 1, 0": "Osa otáčení (pevná ve světě), "
-        "např. 0, 1, 0",
-        "the spin axis must be three numbers such as 0, 1, 0, not all zero": "osa otáčení "
-        "musí být tři čísla, např. 0, 1, 0, ne všechna nulová",
-        "Play": "Přehrát",
-        "Pause": "Pozastavit",
-        "Move the airplane along the path": "Posunout letadlo po dráze",
-        "Euler angles (°)": "Eulerovy úhly (°)",
-        "quaternion": "kvaternion",
-        "The angles jump where the rotation is smooth; the quaternion (w, x, y, z) does not.": (
-            "Úhly skáčou, kde je otáčení plynulé; kvaternion (w, x, y, z) ne."
-        ),
-        "lock": "zámek",
-    }
-)
 
 GREEK = ("α", "β", "γ")
 ANGLE_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")

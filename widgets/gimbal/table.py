@@ -22,31 +22,12 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state import i18n
 from state.gimbal.document import Gimbal, euler_text
-from state.i18n import tr
+from state.i18n import N_, tr
 from widgets import style
 from widgets.common.binding import subscribe
 
-i18n.register(
-    {
-        "One orientation, many names": "Jedno natočení, mnoho jmen",
-        "Sequence": "Posloupnost",
-        "Frame": "Soustava",
-        "Lock": "Zámek",
-        "Other solution (α, β, γ)": "Druhé řešení (α, β, γ)",
-        "intrinsic": "vnitřní",
-        "extrinsic": "vnější",
-        "exact": "přesně",
-        "near": "blízko",
-        "Click a row to use that sequence (same orientation); click its other solution to "
-        "switch to that triple.": "Klepnutím na řádek použijete tuto posloupnost (stejné "
-        "natočení); klepnutím na druhé řešení přepnete na tuto trojici.",
-        "Switch to the other solution": "Přepnout na druhé řešení",
-    }
-)
-
-COLUMNS = ("Sequence", "Frame", "α", "β", "γ", "Lock", "Other solution (α, β, γ)")
+COLUMNS = (N_("Sequence"), N_("Frame"), "α", "β", "γ", N_("Lock"), N_("Other solution (α, β, γ)"))
 OTHER_COLUMN = 6
 
 
@@ -74,7 +55,7 @@ class QtEulerTable(QWidget):
         layout.addWidget(hint)
         self.view = QTableWidget(24, len(COLUMNS))
         self.view.setObjectName("eulerTableView")
-        self.view.setHorizontalHeaderLabels([tr(c) for c in COLUMNS])
+        self.view.setHorizontalHeaderLabels([tr(c) if c not in "αβγ" else c for c in COLUMNS])
         self.view.verticalHeader().hide()
         self.view.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.view.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)

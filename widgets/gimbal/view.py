@@ -17,7 +17,6 @@ from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 
-from state import i18n
 from state.camera import Camera
 from state.gimbal.document import RING_RADII, RING_TUBE, Gimbal
 from state.gimbal.interaction import ObjectDrag, RingDrag, pick
@@ -27,20 +26,6 @@ from transforms import meshes
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.common.gl_view import QtGLView, QtNoOpenGL, opengl_available
-
-i18n.register(
-    {
-        "Gimbal": "Kardanův závěs",
-        "Drag a ring to turn its angle, drag the airplane to turn it freely (the angles "
-        "follow), drag elsewhere to orbit the view.": "Táhněte prstencem pro změnu jeho "
-        "úhlu, letadlem pro volné otáčení (úhly ho sledují), jinde pro otáčení pohledu.",
-        "GIMBAL LOCK": "ZÁMEK KARDANU",
-        "lost": "ztracená",
-        "outer": "vnější",
-        "middle": "prostřední",
-        "inner": "vnitřní",
-    }
-)
 
 GREEK = ("α", "β", "γ")
 LOCK_COLOR = style.COLORS["highlight"]
