@@ -403,3 +403,27 @@ def test_the_gimbal_state_imports_no_other_lab():
         text = path.read_text(encoding="utf-8")
         assert "widgets.workbench" not in text and "widgets.quaternion" not in text, path.name
         assert "import sympy" not in text, path.name
+
+
+def test_labels_are_placed_off_the_rings_and_apart():
+    from state.gimbal.scene import place_labels
+
+    # A ring (a circle of radius 100 about (200, 150)) and three labels anchored on it.
+    t = np.linspace(0, 2 * math.pi, 90, endpoint=False)
+    ring = np.stack([200 + 100 * np.cos(t), 150 + 100 * np.sin(t)], axis=1)
+    anchors = ring[[0, 2, 45]]  # two of them close together
+    sizes = [(70, 16)] * 3
+    boxes = place_labels(anchors, sizes, (200, 150), ring, (400, 300), gap=5.0)
+    for x0, y0, x1, y1 in boxes:
+        assert 0 <= x0 < x1 <= 400 and 0 <= y0 < y1 <= 300
+        inside = (ring[:, 0] > x0 - 5) & (ring[:, 0] < x1 + 5)
+        inside &= (ring[:, 1] > y0 - 5) & (ring[:, 1] < y1 + 5)
+        assert not inside.any()
+    for i in range(3):
+        for j in range(i):
+            a, b = boxes[i], boxes[j]
+            assert a[0] >= b[2] or b[0] >= a[2] or a[1] >= b[3] or b[1] >= a[3]
+    # A label that is still free where it was stays there (no hopping while the ring turns).
+    again = place_labels(anchors, sizes, (200, 150), ring, (400, 300), gap=5.0,
+                         keep=boxes[:, :2] - anchors)  # fmt: skip
+    np.testing.assert_allclose(again, boxes)

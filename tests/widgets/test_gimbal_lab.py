@@ -250,3 +250,39 @@ def test_lesson_steps_show_their_panels_and_targets(lab):
         assert lab.gl.target.visible()
         lab.apply_step(les.step(1))
         assert not lab.gl.target.visible()
+
+
+def test_the_angle_labels_never_cover_a_ring_nor_each_other(lab):
+    needs_gl()
+    view = lab.gl
+    for text in ("E(ZYX, 40, 80, 10)", "E(ZYX, 40, 90, 10)", "E(zxz, 10, 20, 30)"):
+        lab.document.set_euler_text(text)
+        d = lab.document.derived()
+        rings = np.concatenate([view.project(ring_points_world(d, k, 180)) for k in range(3)])
+        boxes = [box for _, box, _, _ in view.label_boxes()]  # angles, then axis names
+        for box in boxes:
+            inside = (rings[:, 0] > box.left()) & (rings[:, 0] < box.right())
+            inside &= (rings[:, 1] > box.top()) & (rings[:, 1] < box.bottom())
+            assert not inside.any(), (text, box)
+        for i, a in enumerate(boxes):
+            assert not any(a.intersects(b) for b in boxes[:i]), text
+
+
+def test_the_combos_show_their_whole_text_and_the_product_needs_no_scroll_bar(qtbot):
+    from state import i18n
+
+    for lang in ("en", "cs"):
+        i18n.set_language(lang)
+        try:
+            info = lab_info("gimbal")
+            widget = info.widget_class()(info)
+            widget.resize(1024, 680)
+            widget.show()
+            qtbot.waitExposed(widget)
+            combo = widget.controls.frame
+            for i in range(combo.count()):
+                assert combo.fontMetrics().horizontalAdvance(combo.itemText(i)) < combo.width()
+            assert not widget.matrix_view.numeric_scroll.horizontalScrollBar().isVisible()
+            widget.close()
+        finally:
+            i18n.set_language("en")
