@@ -62,16 +62,7 @@ CZECH_ALLOWED = {"Čeština", "čeština"}
 # into it as docs/translations.md says ("Deprecated: i18n.register"). Until then the test
 # lets them be; every other module is held to the catalogue. Remove a file once converted.
 NOT_YET_CONVERTED: set[str] = {
-    "state/gimbal/document.py",
-    "state/gimbal/lab.py",
     "state/gimbal/lesson.py",
-    "widgets/gimbal/controls.py",
-    "widgets/gimbal/lab.py",
-    "widgets/gimbal/lock_panel.py",
-    "widgets/gimbal/matrix_view.py",
-    "widgets/gimbal/plot.py",
-    "widgets/gimbal/table.py",
-    "widgets/gimbal/view.py",
 }
 
 
