@@ -111,15 +111,19 @@ def check_sequence(seq) -> str:
         hint = close[0] if close else None
     if hint:
         return _raise(
-            "unknown Euler sequence {seq}; did you mean {hint}? Use one of the twelve {names} "
-            "(upper case intrinsic, lower case extrinsic)",
+            N_(
+                "unknown Euler sequence {seq}; did you mean {hint}? Use one of the twelve {names} "
+                "(upper case intrinsic, lower case extrinsic)"
+            ),
             seq=repr(text),
             hint=hint,
             names=names,
         )
     return _raise(
-        "unknown Euler sequence {seq}; use one of the twelve {names} (upper case intrinsic, "
-        "lower case extrinsic)",
+        N_(
+            "unknown Euler sequence {seq}; use one of the twelve {names} (upper case intrinsic, "
+            "lower case extrinsic)"
+        ),
         seq=repr(text),
         names=names,
     )
@@ -140,7 +144,9 @@ def check_angles(angles) -> tuple[float, float, float]:
     for i, v in enumerate(values, 1):
         if not math.isfinite(v):
             raise _both(
-                "angle {n} is not a finite number (NaN or infinite); the angles stay as they were",
+                N_(
+                    "angle {n} is not a finite number (NaN or infinite); the angles stay as they were"
+                ),
                 n=i,
             )
     return tuple(v + 0.0 for v in values)
@@ -154,7 +160,7 @@ def parse_euler(text: str, angle_unit: str = "deg") -> tuple[str, tuple[float, f
         raise GimbalError(exc.localized("en"), exc.localized("cs")) from None
     if block.kind != "E" or block.inverted or not block.enabled:
         raise _both(
-            "give Euler angles as E(SEQ, a, b, c), e.g. E(ZYX, 40, 90, 10); got {kind}",
+            N_("give Euler angles as E(SEQ, a, b, c), e.g. E(ZYX, 40, 90, 10); got {kind}"),
             kind=block.to_text(),
         )
     return block.seq, check_angles(block.params)
@@ -428,7 +434,9 @@ class Gimbal:
             raise GimbalError(f"there are angles 0, 1 and 2, not {index!r}")
         if not isinstance(value, (int, float)) or not math.isfinite(value):
             raise _both(
-                "angle {n} is not a finite number (NaN or infinite); the angles stay as they were",
+                N_(
+                    "angle {n} is not a finite number (NaN or infinite); the angles stay as they were"
+                ),
                 n=index + 1,
             )
         angles = list(self.pose.angles)

@@ -615,11 +615,20 @@ class _LabelsItem(_GraphicsBase):
 
     def __init__(self, font: QFont):
         super().__init__()
-        self.font = font
         self.labels: list[tuple[np.ndarray, str, QColor]] = []
+        self.font = font
+        self.setDepthValue(1000)  # painted last, so no mesh hides a label
+
+    @property
+    def font(self) -> QFont:
+        return self._font
+
+    @font.setter
+    def font(self, font: QFont) -> None:
+        # The boxes that centre each text belong to one font (render_scaled() swaps it).
+        self._font = font
         self._metrics = QFontMetricsF(font)
         self._boxes: dict[str, QRectF] = {}
-        self.setDepthValue(1000)  # painted last, so no mesh hides a label
 
     def set_labels(self, labels) -> None:
         self.labels = [(np.asarray(p, dtype=np.float64), str(t), QColor(c)) for p, t, c in labels]
@@ -717,9 +726,10 @@ def _scale_pixel_sizes(view, scale: float) -> Callable[[], None]:
             item.font = bigger
             undo.append(lambda item=item, font=font: setattr(item, "font", font))
         if isinstance(item, QtMeshItem):
-            width = item._edge_width
-            item._edge_width = width * scale
-            undo.append(lambda item=item, width=width: setattr(item, "_edge_width", width))
+            for lines in item._lines:  # the outline and the lines riding on the item
+                width = lines.width
+                lines.width = width * scale
+                undo.append(lambda lines=lines, width=width: setattr(lines, "width", width))
         if isinstance(item, gl.GLLinePlotItem):
             width = item.width
             item.width = width * scale
@@ -1106,7 +1116,9 @@ class QtGLView(_GLBase):
                 if not item.transform().isIdentity():
                     points = from_qmatrix(item.transform())[:3, :3] @ points.T
                     points = points.T + from_qmatrix(item.transform())[:3, 3]
-                item.draw(painter, self.project(points).tolist())
+                # project() gives the view's own pixels; inside render_scaled() the frame is
+                # _pixel_scale times larger (and the label fonts with it).
+                item.draw(painter, (self.project(points) * self._pixel_scale).tolist())
         if self._overlay is not None:
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
             # Inside render_scaled() the view is larger by _pixel_scale; the overlay draws in
