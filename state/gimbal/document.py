@@ -145,7 +145,8 @@ def check_angles(angles) -> tuple[float, float, float]:
         if not math.isfinite(v):
             raise _both(
                 N_(
-                    "angle {n} is not a finite number (NaN or infinite); the angles stay as they were"
+                    "angle {n} is not a finite number (NaN or infinite); "
+                    "the angles stay as they were"
                 ),
                 n=i,
             )
@@ -435,7 +436,8 @@ class Gimbal:
         if not isinstance(value, (int, float)) or not math.isfinite(value):
             raise _both(
                 N_(
-                    "angle {n} is not a finite number (NaN or infinite); the angles stay as they were"
+                    "angle {n} is not a finite number (NaN or infinite); "
+                    "the angles stay as they were"
                 ),
                 n=index + 1,
             )
