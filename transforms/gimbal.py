@@ -39,6 +39,7 @@ __all__ = [
     "jumps",
     "lock_combination",
     "lock_distance",
+    "lock_distances",
     "lock_pole",
     "lost_direction",
     "other_solution",
@@ -122,14 +123,15 @@ def ring_frames(seq: str, angles) -> list[np.ndarray]:
     return frames
 
 
-def rotation_axes(seq: str, angles) -> np.ndarray:
+def rotation_axes(seq: str, angles, frames=None) -> np.ndarray:
     """Rows: the world directions the outer, middle and inner ring turn about now.
 
     The outer axis is fixed; the middle one is carried by the outer ring, the inner one by
     the middle ring. An angle's rate turns the object about its ring's axis (ω = Σ θ̇_k·w_k).
+    ``frames``: ``ring_frames(seq, angles)`` if the caller has them already.
     """
     axes, _ = intrinsic_form(seq)
-    frames = ring_frames(seq, angles)
+    frames = ring_frames(seq, angles) if frames is None else frames
     w1 = axis_vector(axes[0])
     w2 = frames[0] @ axis_vector(axes[1])
     w3 = frames[1] @ axis_vector(axes[2])
@@ -181,16 +183,17 @@ def rate_curve(seq: str, n: int = 361, cap: float = 60.0) -> tuple[np.ndarray, n
     return b, f
 
 
-def lost_direction(seq: str, angles) -> np.ndarray:
+def lost_direction(seq: str, angles, axes=None) -> np.ndarray:
     """The unit direction ω the gimbal follows worst: perpendicular to the outer and middle
     axes. At lock the inner axis lies along the outer one, so no small change of the three
     angles turns the object about this direction (the lost degree of freedom).
 
     Its sign is chosen so the largest component is positive (one answer on every machine).
+    ``axes``: ``rotation_axes(seq, angles)`` if the caller has them already.
     """
-    w = rotation_axes(seq, angles)
+    w = rotation_axes(seq, angles) if axes is None else np.asarray(axes, dtype=np.float64)
     d = np.cross(w[0], w[1])
-    d = d / np.linalg.norm(d)
+    d = d / math.hypot(*d.tolist())
     k = int(np.argmax(np.abs(d) + np.array([2e-12, 1e-12, 0.0])))  # ties: x before y before z
     return (d if d[k] > 0 else -d) + 0.0
 
@@ -274,16 +277,14 @@ def _samples(n) -> int:
 def angle_track(seq: str, quaternions) -> tuple[np.ndarray, np.ndarray]:
     """The written angles (n, 3) of each orientation as ``euler.matrix_to_euler`` reads them
     (principal values, so they wrap and jump), and whether each sample was at lock (n,)."""
-    from transforms.quaternion import to_matrix
+    return euler.quaternions_to_euler(seq, quaternions)
 
-    qs = np.asarray(quaternions, dtype=np.float64)
-    out = np.empty((len(qs), 3))
-    locked = np.zeros(len(qs), dtype=bool)
-    for i, q in enumerate(qs):
-        ea = euler.matrix_to_euler(seq, to_matrix(q))
-        out[i] = ea.angles
-        locked[i] = ea.locked
-    return out, locked
+
+def lock_distances(seq: str, angles) -> np.ndarray:
+    """:func:`lock_distance` of each row of ``angles`` (n, 3)."""
+    b = np.asarray(angles, dtype=np.float64).reshape(-1, 3)[:, 1]
+    d = [np.abs(np.remainder(b - p + math.pi, 2.0 * math.pi) - math.pi) for p in _poles(seq)]
+    return np.minimum(*d)
 
 
 def jumps(values, threshold: float = 0.5 * math.pi) -> np.ndarray:

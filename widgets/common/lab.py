@@ -9,11 +9,18 @@ what it has; the defaults are what a lab without that feature needs.
 
 from __future__ import annotations
 
+import html
+from typing import TYPE_CHECKING
+
 from PySide6.QtCore import QSettings, Qt, Signal
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QWidget
 
+from state.i18n import tr
 from state.labs import LabInfo
+
+if TYPE_CHECKING:  # the matrix panel is loaded with the labs that print matrices
+    from widgets.common.matrix_panel import SheetMatrices
 
 
 class QtLab(QWidget):
@@ -66,6 +73,10 @@ class QtLab(QWidget):
 
     # ---- copy, export, hand-outs ----
 
+    def copy_menu_title(self) -> str:
+        """Edit → Copy …'s title: what is copied ("Copy matrix as" in the workbench)."""
+        return tr("Copy as")
+
     def copy_formats(self) -> dict[str, str]:
         """Format id → menu text ("text": "Text", "latex": "LaTeX" ...) for Edit → Copy."""
         return {}
@@ -78,26 +89,48 @@ class QtLab(QWidget):
         """What File → Export screenshot writes."""
         return self
 
+    def goal_html(self, step, lang: str) -> str:
+        """The exercise's goal as rich text for the player (the kind's plain goal text,
+        escaped, unless the lab words it itself)."""
+        return html.escape(self.lesson_kind.goal_text(step, lang))
+
+    # A hand-out page (``screenshot --sheet``) is built from the four methods below and
+    # nothing else of the lab: its figure, the goal line, the known matrices, and the view
+    # settings it is drawn with (``reset_view_settings``). The page resizes the figure (the
+    # lab around it is hidden meanwhile) and then calls ``fit_figure``.
+
     def figure_widget(self) -> QWidget:
-        """The clean figure of a hand-out page (no controls)."""
+        """The clean figure of a hand-out page: what the student looks at, without a control
+        (a canvas without its toolbar and step-through buttons, a 3D view). A figure that is
+        or holds an OpenGL view is printed as a raster of its framebuffer at the printer's
+        resolution (OpenGL has no vector form); the rest is printed as vectors."""
         return self.export_widget()
 
-    def goal_html(self, step, lang: str) -> str:
-        """The exercise's goal as rich text for the player and hand-outs."""
-        text = self.lesson_kind.goal_text(step, lang)
-        return text
+    def fit_figure(self) -> None:
+        """Frame the figure's content for the size the page gave it (the shape and the
+        target in view); a lab whose picture keeps its framing on resize does nothing."""
+
+    def sheet_goal_html(self, step, lang: str) -> str:
+        """The exercise's goal as printed under the task (rich text; "" for none). Not a
+        matrix the exercise asks for: on paper, with no lab to build it in, it would often be
+        the answer itself ("build (M⁻¹)ᵀ")."""
+        if step.exercise is None or step.exercise.typed:
+            return ""
+        return self.goal_html(step, lang)
+
+    def sheet_matrices(self, step, solved: bool, lang: str) -> list[SheetMatrices]:
+        """The matrices a student knows from ``step`` (the starting stack's factors and
+        product, a starting pose's factors), typeset row by row; with ``solved`` also the
+        solution's (``SheetMatrices.solution``). Only what the step's own panels show: a
+        matrix a step hides on purpose is not printed either."""
+        return []
 
     # ---- lessons ----
 
-    def apply_step(self, step, *, base_settings=None, label: str | None = None) -> None:
+    def apply_step(self, step, *, label: str | None = None) -> None:
         """Put a lesson step's state into the lab: its undo stack is cleared, or, with a
         ``label`` (Reset step), the change is one undo step."""
-        kwargs = {}
-        if base_settings is not None:
-            kwargs["base_settings"] = base_settings
-        if label is not None:
-            kwargs["label"] = label
-        self.lesson_kind.apply_state(self.document, step.state, **kwargs)
+        self.lesson_kind.apply_state(self.document, step.state, label=label)
         self.set_visible_panels(step.state.panels)
 
     def show_target(self, target) -> None:

@@ -32,6 +32,7 @@ from PySide6.QtGui import (
     QPainter,
     QPalette,
     QPen,
+    QStaticText,
 )
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -48,67 +49,24 @@ from PySide6.QtWidgets import (
 )
 
 from state.formatting import format_matrix, format_number
-from state.i18n import register, tr
+from state.i18n import N_, NC_, tr, tr_ctx
 from widgets import style
 from widgets.common.binding import subscribe, updating
 from widgets.common.flow_layout import FlowLayout
 
-register(
-    {
-        "Matrix panel": "Panel matic",
-        "Convention": "Konvence",
-        "Convention:": "Konvence:",
-        "Column vectors: P' = M·P": "Sloupcové vektory: P' = M·P",
-        "Row vectors: P' = P·Mᵀ": "Řádkové vektory: P' = P·Mᵀ",
-        "GLM and OpenGL use column vectors; DirectX and some textbooks use row vectors — "
-        "the same transformation, transposed.": "GLM a OpenGL používají sloupcové vektory; "
-        "DirectX a některé učebnice řádkové vektory — je to stejná transformace, "
-        "jen transponovaná.",
-        "Copy M as": "Kopírovat M jako",
-        "Copy the composed matrix M to the clipboard": "Zkopírovat složenou matici M do schránky",
-        "Text": "Text",
-        "LaTeX (bmatrix)": "LaTeX (bmatrix)",
-        "NumPy": "NumPy",
-        "GLM (C++)": "GLM (C++)",
-        "Copy M as text": "Kopírovat M jako text",
-        "Copy M as LaTeX (bmatrix)": "Kopírovat M jako LaTeX (bmatrix)",
-        "Copy M as NumPy code": "Kopírovat M jako kód NumPy",
-        "Copy M as GLM (C++) code": "Kopírovat M jako kód GLM (C++)",
-        "Copied {what} as {fmt}": "Matice {what} zkopírována jako {fmt}",
-        "Every format copies the matrix as shown: Mᵀ for row vectors; code says which in a "
-        "comment.": "Každý formát kopíruje matici tak, jak je zobrazená: u řádkových vektorů Mᵀ; "
-        "kód to uvádí v komentáři.",
-        "Show all factors": "Zobrazit všechny činitele",
-        "Draw every block's matrix instead of eliding the middle of a long product": "Vykreslit "
-        "matici každého bloku místo vynechání středu dlouhého součinu",
-        "{n} more": "dalších {n}",
-        "The stack is empty, so M is the identity matrix.": "Zásobník je prázdný, takže M je "
-        "jednotková matice.",
-        "Not in the product (disabled): {labels}": "Není v součinu (vypnuto): {labels}",
-        "Step-through: {k} of {n} blocks applied; dimmed factors are not applied yet.": (
-            "Krokování: použito {k} z {n} bloků; ztlumení činitelé ještě nejsou použiti."
-        ),
-        "Matrix product": "Součin matic",
-        "The blocks' matrices and their product M": "Matice bloků a jejich součin M",
-        "applied so far": "dosud použito",
-        "Choose how points are written: as columns (GLM, OpenGL) or as rows (DirectX)": "Zvolte, "
-        "jak se zapisují body: jako sloupce (GLM, OpenGL), nebo jako řádky (DirectX)",
-        "Change convention": "Změnit konvenci",
-    }
-)
-
 FORMATS = ("text", "latex", "numpy", "glm")
+# Msgids of the context "copy format": "Text" is one word here, whatever it is elsewhere.
 _FORMAT_TITLES = {
-    "text": "Text",
-    "latex": "LaTeX (bmatrix)",
-    "numpy": "NumPy",
-    "glm": "GLM (C++)",
+    "text": NC_("copy format", "Text"),
+    "latex": NC_("copy format", "LaTeX (bmatrix)"),
+    "numpy": NC_("copy format", "NumPy"),
+    "glm": NC_("copy format", "GLM (C++)"),
 }
 _FORMAT_ACTIONS = {
-    "text": ("copyAsText", "Copy M as text"),
-    "latex": ("copyAsLatex", "Copy M as LaTeX (bmatrix)"),
-    "numpy": ("copyAsNumpy", "Copy M as NumPy code"),
-    "glm": ("copyAsGlm", "Copy M as GLM (C++) code"),
+    "text": ("copyAsText", N_("Copy M as text")),
+    "latex": ("copyAsLatex", N_("Copy M as LaTeX (bmatrix)")),
+    "numpy": ("copyAsNumpy", N_("Copy M as NumPy code")),
+    "glm": ("copyAsGlm", N_("Copy M as GLM (C++) code")),
 }
 
 _SUBSCRIPTS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
@@ -186,12 +144,31 @@ class QtProductView(QWidget):
         self._layout: list[tuple[float, float, dict]] = []  # (x, width, geometry) per item
         self._size = QSize(0, 0)
         self._highlight_level = 0.0
+        self._reserve_sign = False
         self._metrics()
 
     # -- content --
 
     def set_items(self, items: list[MatrixFigure | Operator]) -> None:
+        old_items, old_layout = self._items, self._layout
         self._items = list(items)
+        self._relayout(repaint=False)
+        if len(old_items) == len(self._items) and [g[:2] for g in old_layout] == [
+            g[:2] for g in self._layout
+        ]:
+            # Same places: repaint only the figures whose numbers changed (a drag changes one
+            # factor and the result, not the whole product).
+            for index, (old, new) in enumerate(zip(old_items, self._items)):
+                if old != new:
+                    self.update(self.item_rect(index).toAlignedRect().adjusted(-2, 0, 2, 0))
+        else:
+            self.update()
+
+    def set_reserve_sign(self, on: bool) -> None:
+        """Columns as wide as their entries with a minus sign, whatever their sign: numbers
+        that change sign while a slider moves then never change the product's size (each
+        change of size is a relayout of the panels around it)."""
+        self._reserve_sign = bool(on)
         self._relayout()
 
     def set_padding(self, left: bool, right: bool) -> None:
@@ -224,7 +201,8 @@ class QtProductView(QWidget):
         self._op_font = QFont(base)
         self._op_font.setPointSizeF(size * 1.6)
         self._fm = QFontMetricsF(self._entry_font)
-        self._widths: dict[str, float] = {}
+        self._widths: dict = {}  # measured texts: entries by text, labels by a tuple
+        self._statics: dict[str, QStaticText] = {}
         self._lfm = QFontMetricsF(self._bold_font)
         self._sfm = QFontMetricsF(self._sub_font)
         self._ofm = QFontMetricsF(self._op_font)
@@ -241,10 +219,36 @@ class QtProductView(QWidget):
     def _entry_width(self, text: str) -> float:
         # A long product repeats the same few entries ("0", "1", "0.940"); measuring each
         # text once keeps a 100-factor relayout cheap.
+        if self._reserve_sign and not text.startswith("-"):
+            text = "-" + text
         width = self._widths.get(text)
         if width is None:
             width = self._widths[text] = self._fm.horizontalAdvance(typeset(text))
         return width
+
+    def _label_width(self, label: str, sublabel: str) -> float:
+        width = self._widths.get(("label", label, sublabel))
+        if width is None:
+            width = max(
+                self._lfm.horizontalAdvance(typeset(label)), self._sfm.horizontalAdvance(sublabel)
+            )
+            if len(self._widths) > 8192:  # angles in sub-labels: every drag brings new ones
+                self._widths.clear()
+            self._widths[("label", label, sublabel)] = width
+        return width
+
+    def _static(self, text: str) -> QStaticText:
+        # Entries repeat from frame to frame; a QStaticText keeps its laid-out glyphs, which
+        # drawText would lay out again on every paint.
+        st = self._statics.get(text)
+        if st is None:
+            st = QStaticText(typeset(text))
+            st.setTextFormat(Qt.TextFormat.PlainText)
+            st.prepare(font=self._entry_font)
+            if len(self._statics) > 4096:
+                self._statics.clear()
+            self._statics[text] = st
+        return st
 
     def _rows(self) -> int:
         return max((len(it.texts) for it in self._items if isinstance(it, MatrixFigure)), default=3)
@@ -252,14 +256,11 @@ class QtProductView(QWidget):
     def _matrix_height(self) -> float:
         return self._rows() * self._row_h + 2 * self._vpad
 
-    def _relayout(self) -> None:
+    def _relayout(self, repaint: bool = True) -> None:
         x = float(self._pad if self._pad_sides[0] else 0)
         self._layout = []
         for item in self._items:
-            label_w = max(
-                self._lfm.horizontalAdvance(typeset(item.label)),
-                self._sfm.horizontalAdvance(item.sublabel),
-            )
+            label_w = self._label_width(item.label, item.sublabel)
             if isinstance(item, MatrixFigure):
                 cols = max((len(r) for r in item.texts), default=0)
                 col_w = [
@@ -293,7 +294,8 @@ class QtProductView(QWidget):
             self._size = size
             self.setMinimumSize(size)
             self.updateGeometry()
-        self.update()
+        if repaint:
+            self.update()
 
     def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
         return self._size
@@ -403,7 +405,15 @@ class QtProductView(QWidget):
                     painter.drawRoundedRect(cell.adjusted(-m, 1, m, -1), 3, 3)
                     painter.setBrush(Qt.BrushStyle.NoBrush)
                 painter.setPen(color)
-                painter.drawText(cell, Qt.AlignmentFlag.AlignCenter, typeset(text))
+                st = self._static(text)
+                size = st.size()
+                painter.drawStaticText(
+                    QPointF(
+                        cell.x() + (cell.width() - size.width()) / 2,
+                        cell.y() + (cell.height() - size.height()) / 2,
+                    ),
+                    st,
+                )
         self._paint_labels(painter, item, x, w, bottom + ext + self._label_gap)
 
     def _paint_operator(self, painter, item: Operator, x, w, top, mat_h) -> None:
@@ -480,6 +490,65 @@ def product_items(
     return items
 
 
+def stack_items(
+    stack, *, row: bool, decimals: int, exact: bool, result: str = "M"
+) -> list[MatrixFigure | Operator]:
+    """A stack's enabled blocks and their product as the panel paints them, [Bₙ]···[B₁] = [M]
+    (row vectors: every matrix transposed, the product reversed); one block is not repeated
+    as its own product."""
+    enabled = [(i, b) for i, b in enumerate(stack.blocks) if b.enabled]
+    order = enabled if row else enabled[::-1]
+    t = TRANSPOSE if row else ""
+    factors = [
+        MatrixFigure(
+            format_entries(b.matrix.T if row else b.matrix, decimals, exact),
+            label=transposed_label(b.label) if row else b.label,
+            sublabel=f"B{subscript(i + 1)}{t}",
+        )
+        for i, b in order
+    ]
+    m = stack.matrix.T if row else stack.matrix
+    product = MatrixFigure(format_entries(m, decimals, exact), label=result + t, bold=True)
+    if len(factors) == 1:
+        factors[0].sublabel = result + t
+        return factors
+    return product_items(factors, product)
+
+
+@dataclass
+class SheetMatrices:
+    """One row of typeset matrices on a hand-out page: what it is ("In the stack:"; "" for
+    none: a solution's row is printed under the solution) and the product, as a matrix
+    panel paints it."""
+
+    caption: str
+    items: list[MatrixFigure | Operator]
+    solution: bool = False  # part of the solution (printed with it, only with --solved)
+
+    def texts(self) -> list[str]:
+        """Every label and entry, as printed (tests look for them in the PDF's text)."""
+        out = [self.caption]
+        for item in self.items:
+            out += [item.label, item.sublabel]
+            if isinstance(item, MatrixFigure):
+                out += [typeset(t) for line in item.texts for t in line]
+            else:
+                out.append(item.text)
+        return [t for t in out if t]
+
+
+def print_view(items: list[MatrixFigure | Operator], point_size: float) -> QtProductView:
+    """A product view laid out for paper (not shown): ``items`` with the labels at
+    ``point_size``, the entries a little larger, the sub-labels a little smaller."""
+    view = QtProductView(pad_left=False, pad_right=False)
+    font = QFont(view.font())
+    font.setPointSizeF(point_size)
+    view.setFont(font)
+    view.set_items(items)
+    view.resize(view.sizeHint())
+    return view
+
+
 # ---- the panel -----------------------------------------------------------------------------
 
 
@@ -544,7 +613,7 @@ class QtMatrixPanel(QWidget):
         self._copy_menu.setObjectName("copyMatrixMenu")
         for fmt in FORMATS:
             name, text = _FORMAT_ACTIONS[fmt]
-            action = QAction(tr(_FORMAT_TITLES[fmt]), self)
+            action = QAction(tr_ctx("copy format", _FORMAT_TITLES[fmt]), self)
             action.setObjectName(name)
             action.setToolTip(tr(text))
             action.setStatusTip(tr(text))
@@ -972,7 +1041,8 @@ class QtMatrixPanel(QWidget):
         text = self.matrix_text(fmt)
         QGuiApplication.clipboard().setText(text)
         what = self.shown_name()
-        self._status.setText(tr("Copied {what} as {fmt}", what=what, fmt=tr(_FORMAT_TITLES[fmt])))
+        title = tr_ctx("copy format", _FORMAT_TITLES[fmt])
+        self._status.setText(tr("Copied {what} as {fmt}", what=what, fmt=title))
         self._status_timer.start()
         self.copied.emit(fmt)
         return text

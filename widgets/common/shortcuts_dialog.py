@@ -16,10 +16,7 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
 )
 
-from state import i18n
 from state.i18n import tr
-
-i18n.register({"Keys": "Klávesy", "Action": "Akce", "Shortcuts": "Zkratky"})
 
 _BOLD = re.compile(r"^<b>(.*)</b>$")
 

@@ -15,52 +15,21 @@ from PySide6.QtCore import QSettings, Qt
 from PySide6.QtGui import QAction, QActionGroup, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
-from state import i18n
 from state.camera import Camera, CameraError
 from state.gimbal.document import GimbalSettings
-from state.i18n import tr
+from state.i18n import N_, NC_, tr, tr_ctx
 from widgets.common.binding import subscribe
 from widgets.common.lab import QtLab
 
-i18n.register(
-    {
-        "Gimbal": "Kardan",
-        "Gimbal lock": "Zámek kardanu",
-        "Matrix": "Matice",
-        "Plot": "Graf",
-        "Names": "Jména",
-        "Show the rotation axes": "Zobrazit osy otáčení",
-        "Show the angle labels": "Zobrazit popisky úhlů",
-        "Angle decimals": "Desetinná místa úhlů",
-        "Switch to the other solution": "Přepnout na druhé řešení",
-        "Zero the angles": "Vynulovat úhly",
-        "Go to gimbal lock": "Do zámku kardanu",
-        "E notation": "Zápis E",
-        "Matrix as text": "Matice jako text",
-        "Matrix as LaTeX": "Matice jako LaTeX",
-        "Matrix in symbols (LaTeX)": "Matice v symbolech (LaTeX)",
-        "NumPy": "NumPy",
-        "GLM (C++)": "GLM (C++)",
-        "Quaternion (w, x, y, z)": "Kvaternion (w, x, y, z)",
-        "Turn a ring": "Otočit prstencem",
-        "Drag the ring": "Táhnout prstenec",
-        "Turn the airplane freely": "Volně otáčet letadlem",
-        "Drag the airplane": "Táhnout letadlo",
-        "Step an angle by 1° (10°, 0.1°)": "Změnit úhel o 1° (10°, 0,1°)",
-        "Up/Down in its field (Shift, Alt)": "Nahoru/dolů v jeho poli (Shift, Alt)",
-        "Fine slider": "Jemný posuvník",
-        "Shift+drag": "Shift+tažení",
-    }
-)
-
+# The formats' names are msgids of the context "copy format", as the workbench's.
 COPY_FORMATS = {
-    "euler": "E notation",
-    "text": "Matrix as text",
-    "latex": "Matrix as LaTeX",
-    "latex_symbolic": "Matrix in symbols (LaTeX)",
-    "numpy": "NumPy",
-    "glm": "GLM (C++)",
-    "quaternion": "Quaternion (w, x, y, z)",
+    "euler": NC_("copy format", "E notation"),
+    "text": NC_("copy format", "Matrix as text"),
+    "latex": NC_("copy format", "Matrix as LaTeX"),
+    "latex_symbolic": NC_("copy format", "Matrix in symbols (LaTeX)"),
+    "numpy": NC_("copy format", "NumPy"),
+    "glm": NC_("copy format", "GLM (C++)"),
+    "quaternion": NC_("copy format", "Quaternion (w, x, y, z)"),
 }
 PERSISTENT = ("lock_tolerance", "decimals", "show_axes", "show_labels", "path")
 
@@ -122,7 +91,7 @@ class QtGimbalLab(QtLab):
         self.splitter.addWidget(right)
         self.splitter.setStretchFactor(0, 1)
         self.splitter.setStretchFactor(1, 0)
-        self.splitter.setSizes([580, 440])
+        self.splitter.setSizes([700, 340])  # what is left goes to the 3D view
         self._splitters = (self.splitter, left, right)
 
         layout = QVBoxLayout(self)
@@ -160,8 +129,8 @@ class QtGimbalLab(QtLab):
                 self.side.setCurrentWidget(self.panel_widgets()[name][0])
                 break
 
-    def apply_step(self, step, *, base_settings=None, label=None) -> None:
-        super().apply_step(step, base_settings=base_settings, label=label)
+    def apply_step(self, step, *, label=None) -> None:
+        super().apply_step(step, label=label)
         self.show_target(step)
 
     def show_target(self, step) -> None:
@@ -179,7 +148,7 @@ class QtGimbalLab(QtLab):
             self.gl.set_target(None)
 
     def copy_formats(self) -> dict[str, str]:
-        return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
+        return {fmt: tr_ctx("copy format", text) for fmt, text in COPY_FORMATS.items()}
 
     def copy(self, fmt: str) -> str | None:
         doc = self.document
@@ -205,6 +174,32 @@ class QtGimbalLab(QtLab):
     def export_widget(self) -> QWidget:
         self.matrix_view.wait_symbolic()  # a picture never shows "computing…"
         return self
+
+    # ---- hand-outs ----
+
+    def figure_widget(self) -> QWidget:
+        # The 3D gimbal alone (or the notice that there is no OpenGL).
+        return self.gl if self.gl is not None else self.gimbal_view
+
+    def sheet_matrices(self, step, solved: bool, lang: str) -> list:
+        from state.gimbal.document import Derived, Pose
+        from widgets.common.matrix_panel import SheetMatrices
+        from widgets.gimbal.matrix_view import pose_items
+
+        tolerance = self.document.settings.lock_tolerance
+        out = []
+        state = step.state
+        # The starting pose's product, where the step shows the matrix (at zero it is I).
+        if "matrix" in state.panels and any(state.angles):
+            pose = Pose(state.sequence, state.angles)
+            caption = tr("At the start, {pose}:", pose=pose.text())
+            out.append(SheetMatrices(caption, pose_items(Derived(pose, tolerance))))
+        ex = step.exercise
+        if solved and ex is not None and not ex.typed:
+            work = ex.solution_work
+            pose = Pose(work.sequence, work.angles)
+            out.append(SheetMatrices("", pose_items(Derived(pose, tolerance)), solution=True))
+        return out
 
     def shortcut_rows(self) -> list[tuple[str, str]]:
         return [
@@ -292,8 +287,8 @@ class QtGimbalLab(QtLab):
 
     def _build_view_actions(self) -> list[QAction]:
         out = [
-            self._toggle("show_axes", "Show the rotation axes"),
-            self._toggle("show_labels", "Show the angle labels"),
+            self._toggle("show_axes", N_("Show the rotation axes")),
+            self._toggle("show_labels", N_("Show the angle labels")),
         ]
         decimals = QMenu(tr("Angle decimals"), self)
         group = QActionGroup(self)

@@ -14,86 +14,11 @@ from PySide6.QtCore import QSettings, Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
-from state import i18n
 from state.formatting import vertex_name
-from state.i18n import tr
+from state.i18n import NC_, tr, tr_ctx, tr_n_lang
 from state.workbench import WorkbenchSettings
 from widgets.common.binding import subscribe, updating
 from widgets.common.lab import QtLab
-
-i18n.register(
-    {
-        "Angle unit": "Jednotka úhlu",
-        "Degrees": "Stupně",
-        "Radians": "Radiány",
-        "Decimals": "Desetinná místa",
-        "Exact forms (½, √2/2)": "Přesné tvary (½, √2/2)",
-        "Column vectors (P' = M·P)": "Sloupcové vektory (P' = M·P)",
-        "Row vectors (P' = P·Mᵀ)": "Řádkové vektory (P' = P·Mᵀ)",
-        "Object moves in fixed axes": "Objekt se pohybuje v pevných osách",
-        "Axes move with the object": "Osy se pohybují s objektem",
-        "Show intermediate shapes": "Zobrazit mezikroky",
-        "Show the moved coordinate frame": "Zobrazit posunutou soustavu souřadnic",
-        "Show the original as a ghost": "Zobrazit původní tvar",
-        "Vertices": "Vrcholy",
-        "Analysis": "Rozbor",
-        "Workbench": "Pracoviště",
-    }
-)
-
-i18n.register(
-    {
-        "In the palette": "V paletě",
-        "Add the selected block to the stack": "Přidat vybraný blok do zásobníku",
-        "Enter": "Enter",
-        "In the stack (the list of blocks)": "V zásobníku (seznamu bloků)",
-        "The block's context menu": "Místní nabídka bloku",
-        "In a value field": "V poli hodnoty",
-        "Next / previous value field": "Další / předchozí pole hodnoty",
-        "Tab / Shift+Tab": "Tab / Shift+Tab",
-        "Step by 5° (0.1)": "Krok o 5° (0,1)",
-        "Up / Down, mouse wheel": "Šipka nahoru / dolů, kolečko myši",
-        "Step by 0.5° (0.01)": "Krok o 0,5° (0,01)",
-        "Shift+Up / Shift+Down": "Shift+šipka nahoru / dolů",
-        "Step by 50° (1)": "Krok o 50° (1)",
-        "Page Up / Page Down": "Page Up / Page Down",
-        "Change by dragging": "Změna tažením",
-        "Drag sideways (Shift finer, Ctrl in 5° steps)": (
-            "Táhněte do stran (se Shiftem jemněji, s Ctrl po 5°)"
-        ),
-        "Apply the typed value": "Použít napsanou hodnotu",
-        "Back to the value in force": "Zpět na platnou hodnotu",
-        "Esc": "Esc",
-        "In the stack as text": "V zásobníku jako textu",
-        "Apply the text": "Použít text",
-        "Back to the stack in force": "Zpět na platný zásobník",
-        "On the canvas": "Na plátně",
-        "Fit the view to the shapes": "Přizpůsobit pohled tvarům",
-        "Home, double-click": "Home, dvojklik",
-        "Pan / zoom": "Posun / přiblížení pohledu",
-        "Drag / mouse wheel": "Tažení / kolečko myši",
-        "Move a vertex": "Posunout vrchol",
-        "Drag the vertex": "Táhnout vrchol",
-        "Step-through": "Krokování",
-        "Previous / next block": "Předchozí / další blok",
-        "Step on the slider": "Krok na posuvníku",
-        "Left / Right, Home, End": "Šipka vlevo / vpravo, Home, End",
-        "Remove the selected point or vector": "Odebrat vybraný bod nebo vektor",
-    }
-)
-
-i18n.register(
-    {
-        "Goal:": "Cíl:",
-        "move {names} to {targets}": "přesuňte {names} do {targets}",
-        "build the matrix": "sestavte matici",
-        "reach the orientation q = {q}": "dosáhněte natočení q = {q}",
-        "Use at most {n}.": "Použijte nejvýše {n}.",
-        "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
-        "Text": "Text",
-        "Copied {what} as {fmt}": "Matice {what} zkopírována jako {fmt}",
-    }
-)
 
 # Settings remembered between runs; the step-through speed and the toggles too: they are
 # how this user likes to look at things, not part of any document.
@@ -108,7 +33,13 @@ PERSISTENT = (
     "show_ghost",
     "seconds_per_block",
 )
-COPY_FORMATS = {"text": "Text", "latex": "LaTeX", "numpy": "NumPy", "glm": "GLM (C++)"}
+# The formats' names are msgids of the context "copy format".
+COPY_FORMATS = {
+    "text": NC_("copy format", "Text"),
+    "latex": NC_("copy format", "LaTeX"),
+    "numpy": NC_("copy format", "NumPy"),
+    "glm": NC_("copy format", "GLM (C++)"),
+}
 
 
 class QtWorkbenchLab(QtLab):
@@ -199,8 +130,11 @@ class QtWorkbenchLab(QtLab):
             "analysis": (self.analysis_panel,),
         }
 
+    def copy_menu_title(self) -> str:
+        return tr("Copy matrix as")
+
     def copy_formats(self) -> dict[str, str]:
-        return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
+        return {fmt: tr_ctx("copy format", text) for fmt, text in COPY_FORMATS.items()}
 
     def copy(self, fmt: str) -> str | None:
         text = self.matrix_panel.copy_matrix(fmt)
@@ -208,7 +142,7 @@ class QtWorkbenchLab(QtLab):
             tr(
                 "Copied {what} as {fmt}",
                 what=self.matrix_panel.shown_name(),
-                fmt=tr(COPY_FORMATS[fmt]),
+                fmt=self.copy_formats()[fmt],
             ),
             3000,
         )
@@ -261,6 +195,41 @@ class QtWorkbenchLab(QtLab):
         ]
         return rows
 
+    # ---- hand-outs ----
+
+    def figure_widget(self) -> QWidget:
+        # The canvas' drawing without its toolbar (2D: the plot; 3D: the OpenGL view).
+        return self.canvas.figure_widget()
+
+    def fit_figure(self) -> None:
+        self.canvas.fit_view()
+
+    def sheet_goal_html(self, step, lang: str) -> str:
+        if step.exercise is None or step.exercise.typed:
+            return ""
+        return goal_html(step, lang, matrix=False)
+
+    def sheet_matrices(self, step, solved: bool, lang: str) -> list:
+        # Not the goal's matrix: in "build (M⁻¹)ᵀ" or "the real inverse of the shear" it is
+        # the answer. What the task gives, its text says.
+        from widgets.common.matrix_panel import SheetMatrices, stack_items
+
+        settings = self.workbench.settings
+        options = {
+            "row": step.state.convention == "row",
+            "decimals": settings.decimals,
+            "exact": settings.exact,
+        }
+        out = []
+        # The starting stack's matrices, where the step shows them (never an empty "M = I").
+        if "matrix" in step.state.panels and any(b.enabled for b in step.state.stack.blocks):
+            out.append(SheetMatrices(tr("In the stack:"), stack_items(step.state.stack, **options)))
+        ex = step.exercise
+        if solved and ex is not None and not ex.typed:
+            items = stack_items(ex.solution_stack, **options)
+            out.append(SheetMatrices("", items, solution=True))
+        return out
+
     def save_settings(self, s: QSettings) -> None:
         for name in PERSISTENT:
             s.setValue(f"{self.lab_id}/{name}", getattr(self.workbench.settings, name))
@@ -298,37 +267,44 @@ class QtWorkbenchLab(QtLab):
     def _build_view_actions(self) -> list[QAction]:
         out: list[QAction] = []
         unit = QMenu(tr("Angle unit"), self)
-        self._radio(unit, "angle_unit", (("deg", "Degrees"), ("rad", "Radians")))
+        self._radio(unit, "angle_unit", (("deg", tr("Degrees")), ("rad", tr("Radians"))))
         decimals = QMenu(tr("Decimals"), self)
         self._radio(decimals, "decimals", tuple((n, str(n)) for n in (0, 1, 2, 3, 4, 6)))
         out += [
             unit.menuAction(),
             decimals.menuAction(),
-            self._toggle("exact", "Exact forms (½, √2/2)"),
+            self._toggle("exact", tr("Exact forms (½, √2/2)")),
         ]
         out.append(_separator(self))
         out += self._radio(
             None,
             "convention",
-            (("column", "Column vectors (P' = M·P)"), ("row", "Row vectors (P' = P·Mᵀ)")),
+            (
+                ("column", tr("Column vectors (P' = M·P)")),
+                ("row", tr("Row vectors (P' = P·Mᵀ)")),
+            ),
         )
         out.append(_separator(self))
         out += self._radio(
             None,
             "reading",
-            (("fixed", "Object moves in fixed axes"), ("moving", "Axes move with the object")),
+            (
+                ("fixed", tr("Object moves in fixed axes")),
+                ("moving", tr("Axes move with the object")),
+            ),
         )
         out.append(_separator(self))
-        out.append(self._toggle("show_intermediates", "Show intermediate shapes"))
-        out.append(self._toggle("show_frame", "Show the moved coordinate frame"))
-        out.append(self._toggle("show_ghost", "Show the original as a ghost"))
+        out.append(self._toggle("show_intermediates", tr("Show intermediate shapes")))
+        out.append(self._toggle("show_frame", tr("Show the moved coordinate frame")))
+        out.append(self._toggle("show_ghost", tr("Show the original as a ghost")))
         return out
 
     def _radio(self, menu, name, options) -> list[QAction]:
+        """Exclusive actions for ``options``, (value, translated text) pairs."""
         group = QActionGroup(self)
         actions = []
         for value, text in options:
-            act = QAction(tr(text), self)
+            act = QAction(text, self)
             act.setCheckable(True)
             act.setObjectName(f"action_{name}_{value}")
             act.setChecked(getattr(self.workbench.settings, name) == value)
@@ -341,7 +317,7 @@ class QtWorkbenchLab(QtLab):
         return actions
 
     def _toggle(self, name, text) -> QAction:
-        act = QAction(tr(text), self)
+        act = QAction(text, self)
         act.setCheckable(True)
         act.setObjectName(f"action_{name}")
         act.setChecked(bool(getattr(self.workbench.settings, name)))
@@ -385,14 +361,9 @@ def _vec(v, lang: str) -> str:
     return "(" + sep.join(_num(c, lang) for c in v) + ")"
 
 
-def _blocks(n: int, lang: str) -> str:
-    if lang == "cs":
-        return f"{n} blok" if n == 1 else f"{n} bloky" if 2 <= n <= 4 else f"{n} bloků"
-    return f"{n} block" if n == 1 else f"{n} blocks"
-
-
-def goal_html(step, lang: str) -> str:
-    """What the exercise asks for, in words and numbers (rich text for the status label)."""
+def goal_html(step, lang: str, matrix: bool = True) -> str:
+    """What the exercise asks for, in words and numbers (rich text for the status label);
+    without ``matrix`` a goal matrix is only named (a hand-out typesets it on its own)."""
     ex = step.exercise
     goal = ex.goal
     parts = []
@@ -407,24 +378,28 @@ def goal_html(step, lang: str) -> str:
         # Goals are stored for column vectors; a row-vector step shows Mᵀ, as its panel does,
         # so the goal never hands over the answer the student is asked to transpose.
         row_step = step.state.convention == "row"
-        matrix = [list(col) for col in zip(*goal.matrix)] if row_step else goal.matrix
-        cells = [[_num(x, lang) for x in row] for row in matrix]
-        rows = "".join(
-            "<tr>" + "".join(f"<td align='right'>&nbsp;{c}&nbsp;</td>" for c in row) + "</tr>"
-            for row in cells
-        )
-        parts.append(
-            tr("build the matrix")
-            + (" Mᵀ =" if row_step else " M =")
-            + "<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
-            " border-left: 1px solid gray; border-right: 1px solid gray'>" + rows + "</table>"
-        )
+        name = "Mᵀ" if row_step else "M"
+        if matrix:
+            shown = [list(col) for col in zip(*goal.matrix)] if row_step else goal.matrix
+            cells = [[_num(x, lang) for x in row] for row in shown]
+            rows = "".join(
+                "<tr>" + "".join(f"<td align='right'>&nbsp;{c}&nbsp;</td>" for c in row) + "</tr>"
+                for row in cells
+            )
+            parts.append(
+                f"{tr('build the matrix')} {name} ="
+                "<table cellspacing='2' cellpadding='2' style='margin-left:16px;"
+                " border-left: 1px solid gray; border-right: 1px solid gray'>" + rows + "</table>"
+            )
+        else:
+            parts.append(f"{tr('build the matrix')} {name}")
     if goal.orientation is not None:
         parts.append(tr("reach the orientation q = {q}", q=_vec(goal.orientation, lang)))
     text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
     limits = []
     if goal.max_blocks is not None:
-        limits.append(tr("Use at most {n}.", n=_blocks(goal.max_blocks, lang)))
+        blocks = tr_n_lang(lang, "{n} block", "{n} blocks", goal.max_blocks)
+        limits.append(tr("Use at most {n}.", n=blocks))
     if goal.kinds is not None:
         limits.append(tr("Use only the blocks {kinds}.", kinds=", ".join(goal.kinds)))
     if limits:
