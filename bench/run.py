@@ -434,7 +434,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("-n", type=int, default=100, help="samples per figure (default 100)")
     parser.add_argument("--startup-runs", type=int, default=9)
-    parser.add_argument("--only", choices=("canvas", "window", "startup", "notation"))
+    parser.add_argument("--only", choices=("canvas", "window", "startup", "notation", "gl"))
     args = parser.parse_args(argv)
 
     QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
@@ -460,6 +460,14 @@ def main(argv=None) -> int:
             print(text, flush=True)
     if args.only in (None, "notation"):
         print(*figure_notation(args.n), sep="\n", flush=True)
+    if args.only in (None, "gl"):  # in a child process on its own Xvfb: see bench/gl.py
+        from bench import gl
+
+        for row in gl.figures(args.n):
+            ok = "ratio" in row
+            print(line(row["name"], row["text"], row["ratio"], row["goal"], row["ok"]) if ok
+                  else f"{row['name']:<24}{row['text']}" if row["name"] else row["text"],
+                  flush=True)  # fmt: skip
     print(f"    (total {time.perf_counter() - started:.1f} s)")
     return 0
 
