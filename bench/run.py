@@ -14,7 +14,9 @@ same run (these machines are noisy, so absolute times from another day mean litt
     panel and the canvas have all run a paint event, for 10 and 100 blocks; goal: one 60 Hz
     frame.
 (d) startup: ``python app.py`` until its window is painted (TRANSFORMLAB_EXIT_AFTER_PAINT=1)
-    against ``bench/bare_window.py``, a bare PySide6 + pyqtgraph window that quits the same way.
+    against ``bench/bare_window.py``, a bare PySide6 + pyqtgraph window that quits the same way;
+    then cli_startup: ``python app.py quat "..."`` until it answers, against
+    ``python -c "import numpy"`` (bench/cli_startup.py, which also runs alone).
 (e) notation_*: a 100-block stack parsed and its matrix built, against numpy multiplying 100
     4×4 matrices (``bench/notation.py``, which also runs alone).
 
@@ -46,6 +48,7 @@ from PySide6.QtCore import QCoreApplication, QEvent, QObject, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QWidget  # noqa: E402
 
 from bench.notation import figure_notation  # noqa: E402
+from bench import cli_startup  # noqa: E402
 
 FRAME_MS = 1000.0 / 60.0
 BLOCKS10 = (
@@ -458,6 +461,7 @@ def main(argv=None) -> int:
     if args.only in (None, "startup"):
         for text in figure_startup(args.startup_runs):
             print(text, flush=True)
+        print(*(line(*row) for row in cli_startup.figure(args.startup_runs)), sep="\n")
     if args.only in (None, "notation"):
         print(*figure_notation(args.n), sep="\n", flush=True)
     if args.only in (None, "gl"):  # in a child process on its own Xvfb: see bench/gl.py
