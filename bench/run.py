@@ -47,8 +47,8 @@ sys.path.insert(0, str(ROOT))
 from PySide6.QtCore import QCoreApplication, QEvent, QObject, Qt  # noqa: E402
 from PySide6.QtWidgets import QApplication, QWidget  # noqa: E402
 
-from bench.notation import figure_notation  # noqa: E402
 from bench import cli_startup  # noqa: E402
+from bench.notation import figure_notation  # noqa: E402
 
 FRAME_MS = 1000.0 / 60.0
 BLOCKS10 = (

@@ -21,6 +21,7 @@ from dataclasses import fields, is_dataclass
 import numpy as np
 
 from state.decomposition import factor_texts
+from state.expansion import axis_runs, expanded_stack
 from state.formatting import format_matrix, format_number, format_vector
 from state.notation import SEQUENCES, NotationError, evaluate_expression, parse_stack
 from transforms import analysis, euler, homogeneous, quaternion
@@ -41,6 +42,7 @@ _EPILOG = """examples:
   transformlab compose "S(2,1,1)" --vectors "(1,1,0)" --normals "(-1,1,0)"
   transformlab compose "Rz(30) Ry(20) Rx(10)" --euler ZYX --quat
   transformlab compose "R(pi/2, 3, 2)" --analyze --format json
+  transformlab compose "R(120deg, 1,1,1, 1,2,3)" --expand --points "(2,2,3)"
 """
 
 
@@ -63,6 +65,12 @@ def _configure(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
     p.add_argument("--normals", metavar='"(x,y) ..."', help="normals, by the normal matrix (M⁻¹)ᵀ")
     p.add_argument(
         "--steps", action="store_true", help="each product in application order, block by block"
+    )
+    p.add_argument(
+        "--expand",
+        action="store_true",
+        help="write every shorthand block (rotation about a point or an axis, E(...), Q(...)) "
+        "as the lecture's factors",
     )
     p.add_argument(
         "--euler", metavar="SEQ", help="Euler angles of the rotation part (3D), e.g. ZYX"
@@ -362,6 +370,24 @@ def _compose(args: argparse.Namespace) -> str:
     head = stack.latex if fmt == "latex" else stack.label
     text.append(f"{_comment(fmt)}M = {head or 'I (empty stack)'}")
     text.append(matrix_text(M))
+
+    if args.expand:
+        expanded = expanded_stack(stack)
+        text.append("")
+        text.append("Expanded into the lecture's factors (the rightmost is applied first):")
+        text.append(f"  {expanded.to_text() or 'I (empty stack)'}")
+        text.append(f"  = {expanded.latex if fmt == 'latex' else expanded.label or 'I'}")
+        runs = axis_runs(expanded)
+        for run in runs:
+            f = run.note_fields()
+            text.append(
+                f"  rotation by {f['omega']} about v = {f['v']} through P = {f['p']}: "
+                f"α = {f['alpha']} (cos α = v_y/√(v_y² + v_z²)), "
+                f"β = {f['beta']} (cos β = v_x/|v|)"
+            )
+        if not np.allclose(expanded.matrix, M, atol=1e-9 * max(1.0, float(np.max(np.abs(M))))):
+            raise CliError("internal error: the expansion does not give the same matrix")
+        out["expanded"] = expanded.to_text()
 
     for option, kind in (("points", "points"), ("vectors", "vectors"), ("normals", "normals")):
         raw = getattr(args, option)

@@ -405,6 +405,7 @@ class _Session:
         self.app.setCursorFlashTime(0)  # a caret never blinks in a picture
         self._previous_handler = qInstallMessageHandler(_quiet_qt)
         self._labs: dict[str, object] = {}
+        self.no_opengl: list[str] = []  # labs drawn without their OpenGL view
 
     def lab(self, lab_id: str, size: tuple[int, int]):
         from PySide6.QtCore import QPoint
@@ -416,6 +417,8 @@ class _Session:
         lab = self._labs.get(lab_id)
         if lab is None:
             info = lab_info(lab_id)
+            if info.needs_opengl:
+                self._check_opengl(info)
             lab = info.widget_class()(info, parent=None)
             lab.resize(*size)
             lab.move(0, 0)
@@ -427,6 +430,20 @@ class _Session:
             QTest.qWaitForWindowExposed(lab, 3000)
             self._labs[lab_id] = lab
         return lab
+
+    def _check_opengl(self, info) -> None:
+        from widgets.common.gl_view import opengl_available
+
+        ok, reason = opengl_available()
+        if not ok:
+            self.no_opengl.append(info.lab_id)
+            _warn(
+                f"the {info.title} needs OpenGL, which is not available here ({reason}); its "
+                "pictures show a notice instead of the 3D view. To get OpenGL without a "
+                "screen, install Xvfb and Mesa (apt-get install xvfb xauth libgl1-mesa-dri) "
+                "and run this command without QT_QPA_PLATFORM and DISPLAY set (it then starts "
+                "its own X server), or under xvfb-run -a"
+            )
 
     def close(self) -> None:
         import gc
@@ -545,7 +562,18 @@ SHEET_FIGURE_PX = 570
 SHEET_CANVAS_ASPECT = (0.5, 0.8)  # the canvas' height / width, at least and at most
 SHEET_BODY_PT, SHEET_TITLE_PT, SHEET_HEADING_PT, SHEET_SMALL_PT = 11.0, 16.0, 13.0, 10.0
 SHEET_ANSWER_MM = 30.0  # at least this much room for the student's working, when it fits
-SHEET_PARTS = ("canvas2d", "matrixPanel")
+SHEET_PARTS = ("canvas2d", "canvas3d", "matrixPanel")
+CANVASES = ("canvas2d", "canvas3d")  # the first part of a figure: the lab's canvas
+
+
+def _canvas(lab):
+    from PySide6.QtWidgets import QWidget
+
+    for name in CANVASES:
+        canvas = lab.findChild(QWidget, name)
+        if canvas is not None:
+            return canvas
+    return None
 
 
 @dataclass
@@ -588,7 +616,7 @@ def _hide_beside_canvas(lab) -> list:
     from PySide6.QtCore import Qt
     from PySide6.QtWidgets import QSplitter, QWidget
 
-    canvas = lab.findChild(QWidget, SHEET_PARTS[0])
+    canvas = _canvas(lab)
     box = canvas.parentWidget() if canvas is not None else None
     if box is None or box is lab or isinstance(box, QSplitter):
         return []
@@ -607,9 +635,9 @@ def _fit_canvas(lab, width_px: int, height_px: int) -> None:
     the width (the panels beside it take up the difference, or the lab grows), and the lab's
     height changes by what the canvas' height must (the panels under it do not stretch)."""
     from PySide6.QtCore import Qt
-    from PySide6.QtWidgets import QSplitter, QWidget
+    from PySide6.QtWidgets import QSplitter
 
-    canvas = lab.findChild(QWidget, SHEET_PARTS[0])
+    canvas = _canvas(lab)
     if canvas is None:
         return
     column, splitter = canvas, None
@@ -666,7 +694,7 @@ def _draw_figure(painter, lab, y: float, width: float, room: float, answer: floa
     scale = width / SHEET_FIGURE_PX  # device units per screen pixel
     parts = _sheet_parts(lab)
     gap_px = 8
-    if parts[0][0].objectName() == SHEET_PARTS[0]:
+    if parts[0][0].objectName() in CANVASES:
         others = sum(src.height() + gap_px for _w, src in parts[1:])
         lo, hi = (round(SHEET_FIGURE_PX * a) for a in SHEET_CANVAS_ASPECT)
         canvas_h = int((room - answer) / scale) - others
@@ -863,7 +891,8 @@ def run(args: argparse.Namespace) -> int:
         display.stop()
     seconds = time.perf_counter() - started
     print(f"{summary} ({seconds:.1f} s)")
-    return EXIT_FAILED if plan.warnings else EXIT_OK
+    failed = plan.warnings or (session is not None and session.no_opengl)
+    return EXIT_FAILED if failed else EXIT_OK
 
 
 def _render(plan: Plan, session: _Session, lang: str) -> str:

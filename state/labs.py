@@ -47,6 +47,8 @@ class LabInfo:
     # set a document: apply_cli(document, args) -> None, raising ValueError for bad input.
     cli_options: tuple[str, ...] = ()
     apply_cli: Callable[[Any, Any], None] | None = None
+    # Whether the lab's main view is OpenGL (screenshot says how to get it when it is missing).
+    needs_opengl: bool = False
     extra: dict = field(default_factory=dict, compare=False)
 
     def title_text(self) -> str:
@@ -102,8 +104,10 @@ def cli_lab(lab_id: str | None, args) -> str | None:
     when it names none; ValueError with one clear sentence when they do not fit."""
     given = [n for n in CLI_OPTIONS if getattr(args, n, None) not in (None, "")]
     if lab_id is None and given:
-        # The first lab that understands the first option given (--stack: the 2D workbench).
-        lab_id = next((i for i in lab_ids() if given[0] in lab_info(i).cli_options), None)
+        # The first lab that understands the first option given and takes its value (--stack:
+        # the 2D workbench, or the 3D one for a 3D stack); else the first that understands it.
+        able = [i for i in lab_ids() if given[0] in lab_info(i).cli_options]
+        lab_id = next((i for i in able if _takes(lab_info(i), args)), able[0] if able else None)
     if lab_id is None:
         return None
     if lab_id not in lab_ids():
@@ -114,6 +118,16 @@ def cli_lab(lab_id: str | None, args) -> str | None:
             accepted = ", ".join(f"--{o}" for o in info.cli_options) or "no state options"
             raise ValueError(f"--{name} does not apply to the lab {lab_id} (it takes {accepted})")
     return lab_id
+
+
+def _takes(info: LabInfo, args) -> bool:
+    if info.apply_cli is None:
+        return True
+    try:
+        info.apply_cli(info.new_document(), args)
+    except ValueError:
+        return False
+    return True
 
 
 def lab_info(lab_id: str) -> LabInfo:

@@ -37,12 +37,15 @@ FEEDBACK_KEYS = (
     "forbidden_kind",
     "not_yet",
 )
+# The 3D labs also recognise a rotation about the wrong coordinate axis.
+FEEDBACK_KEYS_3D = ("wrong_axis",)
 
 # Permutations grow as n!; beyond this many blocks the order diagnosis is skipped so that the
 # live check while the student drags a slider stays instant (6! = 720 reorderings take about
 # 20 ms; 7! would take seven times as long).
 MAX_PERMUTED_BLOCKS = 6
 ROTATION_KINDS = ("R", "Rx", "Ry", "Rz")
+AXIS_KINDS = ("Rx", "Ry", "Rz")
 
 
 def goal_kind(block) -> str:
@@ -67,6 +70,7 @@ def check_step(step: Step, stack: Stack | str) -> CheckResult:
         step.state.vertex_array(),
         step.state.point_array(),
         convention=step.state.convention,
+        vectors=step.state.vector_array(),
     )
 
 
@@ -77,16 +81,18 @@ def check_exercise(
     points=None,
     *,
     convention: str = "column",
+    vectors=None,
 ) -> CheckResult:
     """Does ``stack`` meet the goal? If not, the most specific explanation of the miss.
 
-    ``vertices`` are the shape's (untransformed) vertices and ``points`` the step's extra
-    points, both cartesian (N, d). A string is parsed as the stack notation (it may raise
-    NotationError). Disabled blocks are ignored, as on the canvas.
+    ``vertices`` are the shape's (untransformed) vertices, ``points`` the step's extra
+    points, both cartesian (N, d), and ``vectors`` its vectors (w = 0). A string is parsed as
+    the stack notation (it may raise NotationError). Disabled blocks are ignored, as on the
+    canvas.
     """
     if isinstance(stack, str):
         stack = parse_stack(stack, dim=exercise.goal.dim, angle_unit=exercise.goal.angle_unit)
-    ctx = _Context(exercise, vertices, points)
+    ctx = _Context(exercise, vertices, points, vectors)
     blocks = [b for b in stack.blocks if b.enabled]
     matrix = _product(blocks, exercise.goal.dim)
     geometric = ctx.details(matrix)
@@ -123,7 +129,7 @@ def check_exercise(
 
 
 class _Context:
-    def __init__(self, exercise: Exercise, vertices, points) -> None:
+    def __init__(self, exercise: Exercise, vertices, points, vectors=None) -> None:
         self.exercise = exercise
         self.goal = exercise.goal
         self.dim = exercise.goal.dim
@@ -139,6 +145,17 @@ class _Context:
                     f"{len(self.sources)} {'vertices' if self.goal.of == 'shape' else 'points'}"
                     " were given"
                 )
+        self.vector_targets = None
+        if getattr(self.goal, "vectors", None) is not None:
+            self.vector_sources = np.asarray(
+                vectors if vectors is not None else [], dtype=float
+            ).reshape(-1, d)
+            self.vector_targets = np.array(self.goal.vectors, dtype=float).reshape(-1, d)
+            if self.vector_sources.shape != self.vector_targets.shape:
+                raise ValueError(
+                    f"the goal has {len(self.vector_targets)} target vectors but "
+                    f"{len(self.vector_sources)} vectors were given"
+                )
         self.target_matrix = self.goal.matrix_array()
         self.target_rotation = (
             None if self.goal.orientation is None else _quaternion_matrix(self.goal.orientation)
@@ -152,6 +169,11 @@ class _Context:
         if self.goal.points is not None:
             dist = float(np.max(np.linalg.norm(self.images(matrix) - self.targets, axis=1)))
             out.append(GoalDetail("points", dist <= self.tol, dist, self.tol))
+        if self.vector_targets is not None:
+            dist = float(
+                np.max(np.linalg.norm(self.vector_images(matrix) - self.vector_targets, axis=1))
+            )
+            out.append(GoalDetail("vectors", dist <= self.tol, dist, self.tol))
         if self.target_rotation is not None:
             dist = float(np.max(np.abs(matrix[:3, :3] - self.target_rotation)))
             out.append(GoalDetail("orientation", dist <= self.tol, dist, self.tol))
@@ -168,6 +190,10 @@ class _Context:
             diff = self.images(matrix) - self.targets
             if np.max(np.einsum("ij,ij->i", diff, diff)) > tol * tol:
                 return False
+        if self.vector_targets is not None:
+            diff = self.vector_images(matrix) - self.vector_targets
+            if np.max(np.einsum("ij,ij->i", diff, diff)) > tol * tol:
+                return False
         if self.target_rotation is not None:
             if np.max(np.abs(matrix[:3, :3] - self.target_rotation)) > tol:
                 return False
@@ -175,6 +201,10 @@ class _Context:
 
     def images(self, matrix: np.ndarray) -> np.ndarray:
         return _transform(matrix, self.sources)
+
+    def vector_images(self, matrix: np.ndarray) -> np.ndarray:
+        d = self.dim
+        return self.vector_sources @ matrix[:d, :d].T
 
     def offset(self, matrix: np.ndarray) -> np.ndarray | None:
         """The common displacement from the target when only the position is wrong."""
@@ -224,7 +254,10 @@ def _diagnose(ctx: _Context, blocks, matrix, convention: str) -> Message:
         return _message(ex, "wrong_order", pair=order, convention=convention)
     turned = _wrong_direction(ctx, blocks)
     if turned is not None:
-        return _message(ex, "wrong_direction", blocks=turned)
+        return _message(ex, "wrong_direction", blocks=turned, dim=ctx.dim)
+    swapped = _wrong_axis(ctx, blocks) if ctx.dim == 3 else None
+    if swapped is not None:
+        return _message(ex, "wrong_axis", block=swapped[0], axis=swapped[1])
     if abs(np.linalg.det(matrix)) > 1e-12 and ctx.met(np.linalg.inv(matrix)):
         return _message(ex, "inverse")
     offset = ctx.offset(matrix)
@@ -232,7 +265,9 @@ def _diagnose(ctx: _Context, blocks, matrix, convention: str) -> Message:
         linear = matrix[: ctx.dim, : ctx.dim]
         if np.max(np.abs(linear - np.eye(ctx.dim))) <= ctx.tol:
             return _message(ex, "wrong_position", offset=offset)
-        return _message(ex, "wrong_centre", offset=offset, rotation=_is_rotation(linear))
+        return _message(
+            ex, "wrong_centre", offset=offset, rotation=_is_rotation(linear), dim=ctx.dim
+        )
     return _message(ex, "not_yet", ctx=ctx, matrix=matrix)
 
 
@@ -306,6 +341,22 @@ def _wrong_direction(ctx: _Context, blocks):
     return None
 
 
+def _wrong_axis(ctx: _Context, blocks):
+    """(block, the axis it should turn about) when turning one Rx/Ry/Rz block about another
+    coordinate axis by the same angle meets the goal; None otherwise."""
+    for i, b in enumerate(blocks):
+        if b.kind not in AXIS_KINDS:
+            continue
+        for kind in AXIS_KINDS:
+            if kind == b.kind:
+                continue
+            trial = list(blocks)
+            trial[i] = type(b)(kind, b.params, b.dim, b.inverted, b.enabled, None, None)
+            if ctx.met(_product(trial, ctx.dim)):
+                return b, kind[1]
+    return None
+
+
 # ---- messages -------------------------------------------------------------------------------
 
 
@@ -373,6 +424,30 @@ def _text(key: str, lang: str, kw: dict) -> str:
             f"Right blocks, wrong order: {_noun(first, lang)} is applied before "
             f"{_noun(second, lang)}; it should be the other way round. {rule}"
         )
+    if key == "wrong_direction" and kw.get("dim") == 3:
+        labels = _labels(kw["blocks"])
+        if cs:
+            return (
+                f"Otočení na opačnou stranu: {labels} otáčí špatným směrem. Kladný úhel otáčí "
+                "podle pravidla pravé ruky: palec ve směru osy, prsty ukazují směr otáčení "
+                "(Rx: od +y k +z, Ry: od +z k +x, Rz: od +x k +y)."
+            )
+        return (
+            f"Rotation in the wrong direction: {labels} turns the wrong way. A positive angle "
+            "turns by the right-hand rule: thumb along the axis, fingers show the turn "
+            "(Rx: from +y towards +z, Ry: from +z towards +x, Rz: from +x towards +y)."
+        )
+    if key == "wrong_axis":
+        block, axis = kw["block"], kw["axis"]
+        if cs:
+            return (
+                f"Správný úhel, špatná osa: {block.label} otáčí kolem osy "
+                f"{block.kind[1]}, cíl je otočení o stejný úhel kolem osy {axis}."
+            )
+        return (
+            f"Right angle, wrong axis: {block.label} turns about the {block.kind[1]} axis; "
+            f"the goal turns by the same angle about the {axis} axis."
+        )
     if key == "wrong_direction":
         labels = _labels(kw["blocks"])
         if cs:
@@ -394,6 +469,21 @@ def _text(key: str, lang: str, kw: dict) -> str:
         return (
             "You built the inverse: your stack undoes the goal transformation. Remember "
             "(A·B)⁻¹ = B⁻¹·A⁻¹: invert the blocks and reverse their order."
+        )
+    if key == "wrong_centre" and kw["rotation"] and kw.get("dim") == 3:
+        off = _vec(kw["offset"], lang)
+        if cs:
+            return (
+                f"Správné otočení, špatná poloha osy: objekt je natočený správně, ale od cíle "
+                f"je posunutý o {off}. R(ω, v) samo otáčí kolem osy procházející počátkem; "
+                "osu bodem P dostanete tak, že P posunete do počátku, otočíte a posunete zpět: "
+                "T(P)·R·T(−P)."
+            )
+        return (
+            f"Right rotation, wrong place of the axis: the object is turned correctly but "
+            f"lies {off} off target. R(ω, v) alone turns about an axis through the origin; "
+            "for an axis through P, move P to the origin, rotate and move it back: "
+            "T(P)·R·T(−P)."
         )
     if key == "wrong_centre":
         off = _vec(kw["offset"], lang)
@@ -463,6 +553,14 @@ def _text(key: str, lang: str, kw: dict) -> str:
                 parts.append(f"Bodů v cíli: {hit}/{len(dists)}, největší odchylka: {worst}.")
             else:
                 parts.append(f"Points on target: {hit}/{len(dists)}, largest miss: {worst}.")
+        elif ctx.vector_targets is not None:
+            dists = np.linalg.norm(ctx.vector_images(matrix) - ctx.vector_targets, axis=1)
+            hit = int(np.sum(dists <= ctx.tol))
+            worst = _num(float(dists.max()), lang)
+            if cs:
+                parts.append(f"Vektorů v cíli: {hit}/{len(dists)}, největší odchylka: {worst}.")
+            else:
+                parts.append(f"Vectors on target: {hit}/{len(dists)}, largest miss: {worst}.")
         elif ctx.target_matrix is not None:
             worst = _num(float(np.max(np.abs(matrix - ctx.target_matrix))), lang)
             if cs:

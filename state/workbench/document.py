@@ -25,12 +25,11 @@ import numpy as np
 
 from state import i18n
 from state.events import Signal
+from state.expansion import COLLAPSE_SIZES, axis_runs, collapse_blocks, expand_block
 from state.i18n import tr
 from state.notation import Block, NotationError, Stack, parse_block, parse_stack
 from state.undo import SetValueCommand, UndoStack
 from state.workbench.edits import (
-    collapse_rotate_about_point,
-    expand_rotate_about_point,
     stack_insert,
     stack_move,
     stack_remove,
@@ -57,6 +56,8 @@ i18n.register(
         "Edit stack text": "Úprava textu zásobníku",
         "Expand rotation": "Rozložit otočení",
         "Collapse rotation": "Složit otočení",
+        "Expand Euler angles": "Rozložit Eulerovy úhly",
+        "Expand quaternion": "Rozložit kvaternion",
         "Change shape": "Změnit tvar",
         "Edit vertices": "Upravit vrcholy",
         "Add point": "Přidat bod",
@@ -90,6 +91,12 @@ i18n.register(
         "{name} of {kind} is too large to draw; use a value up to 1e12": (
             "{name} bloku {kind} je příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"
         ),
+        "M = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega} about v = {v} "
+        "through P = {p}; α = {alpha}, β = {beta}": "M = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·"
+        "Rx(α)·T: ω = {omega} kolem v = {v} bodem P = {p}; α = {alpha}, β = {beta}",
+        "{block}: a rotation about an axis; expand it (+) to see the lecture's seven factors": (
+            "{block}: otočení kolem osy; rozložte ho (+) na sedm matic z přednášky"
+        ),
     }
 )
 
@@ -118,6 +125,8 @@ class WorkbenchSettings:
     show_frame: bool = True
     show_ghost: bool = True
     seconds_per_block: float = 1.0
+    # 3D: the face whose normal is drawn both ways, M·n and (M⁻¹)ᵀ·n ("" draws none).
+    normal_face: str = ""
 
     def validated(self) -> WorkbenchSettings:
         problems = []
@@ -134,6 +143,8 @@ class WorkbenchSettings:
             and 0.05 <= self.seconds_per_block <= 60
         ):
             problems.append("seconds_per_block must be between 0.05 and 60")
+        if not isinstance(self.normal_face, str):
+            problems.append(f"normal_face must be a face's name, not {self.normal_face!r}")
         if problems:
             raise ValueError("; ".join(problems))
         return self
@@ -211,6 +222,7 @@ class _Derived:
     analysis: object = None
     shown_key: tuple | None = None
     shown_analysis: object = None
+    axis_runs: list | None = None
 
 
 def _blocks_label(template_one: str, template_many: str, blocks) -> str:
@@ -242,6 +254,7 @@ class Workbench:
         self.step_changed = Signal()
         self.changed = Signal()  # any change of content (stack, shape, points)
         self._derived = _Derived()
+        self._expanded: dict[tuple, Block] = {}  # factors -> the block they were expanded from
 
     # -- low-level setters: validate, store, announce real changes only --
 
@@ -469,45 +482,68 @@ class Workbench:
         return new
 
     def expandable(self, index: int) -> bool:
+        return self.expansion(index) is not None
+
+    def expansion(self, index: int) -> list | None:
+        """The factors block ``index`` expands into (application order), or None."""
         blocks = self.stack.blocks
-        return 0 <= index < len(blocks) and expand_rotate_about_point(blocks[index]) is not None
+        return expand_block(blocks[index]) if 0 <= index < len(blocks) else None
 
     def expand_block(self, index: int) -> bool:
-        parts = expand_rotate_about_point(self.stack.blocks[index])
+        block = self.stack.blocks[index] if 0 <= index < len(self.stack.blocks) else None
+        parts = self.expansion(index)
         if parts is None:
             return False
+        # Collapsing these very factors gives back the block as it was written (its axis as
+        # typed, not the direction read back from α and β).
+        self._expanded[tuple(parts)] = block
         blocks = list(self.stack.blocks)
         blocks[index : index + 1] = parts
-        self.set_stack(dataclasses.replace(self.stack, blocks=tuple(blocks)), "Expand rotation")
+        label = {"E": "Expand Euler angles", "Q": "Expand quaternion"}.get(
+            block.kind, "Expand rotation"
+        )
+        self.set_stack(dataclasses.replace(self.stack, blocks=tuple(blocks)), label)
         return True
+
+    def _collapsed(self, run) -> Block | None:
+        run = tuple(run)
+        remembered = self._expanded.get(run)
+        return remembered if remembered is not None else collapse_blocks(run)
 
     def collapse_start(self, index: int) -> int | None:
         """Where the expanded rotation that contains block ``index`` starts, or None."""
+        return (self._collapse_run(index) or (None, None))[0]
+
+    def _collapse_run(self, index: int):
         blocks = self.stack.blocks
         if not 0 <= index < len(blocks):
             return None
         for start in range(max(0, index - 6), index + 1):
-            for size in (7, 3):
+            for size in COLLAPSE_SIZES:
                 if start <= index < start + size and start + size <= len(blocks):
-                    if collapse_rotate_about_point(list(blocks[start : start + size])):
-                        return start
+                    merged = self._collapsed(blocks[start : start + size])
+                    if merged is not None:
+                        return start, size, merged
         return None
 
     def collapse_blocks(self, index: int) -> bool:
         """Collapse the expanded rotation containing block ``index`` back into one block."""
-        start = self.collapse_start(index)
-        if start is None:
+        found = self._collapse_run(index)
+        if found is None:
             return False
+        start, size, merged = found
         blocks = list(self.stack.blocks)
-        for size in (7, 3):
-            merged = collapse_rotate_about_point(blocks[start : start + size])
-            if merged is not None:
-                blocks[start : start + size] = [merged]
-                self.set_stack(
-                    dataclasses.replace(self.stack, blocks=tuple(blocks)), "Collapse rotation"
-                )
-                return True
-        return False
+        blocks[start : start + size] = [merged]
+        self.set_stack(dataclasses.replace(self.stack, blocks=tuple(blocks)), "Collapse rotation")
+        return True
+
+    def axis_runs(self):
+        """The rotations about an axis written as the lecture's factors (``state.expansion``),
+        cached per stack."""
+        d = self._refresh()
+        if d.axis_runs is None:
+            d.axis_runs = axis_runs(self.stack)
+        return d.axis_runs
 
     def set_shape_name(self, name: str, label: str = "Change shape") -> None:
         self._push(self._set_shape, self.shape, shape_from_name(name, self.dim), label)
@@ -668,6 +704,7 @@ class Workbench:
             d.analysis = None
             d.shown_key = None
             d.shown_analysis = None
+            d.axis_runs = None
         return d
 
     @property
@@ -773,6 +810,100 @@ class Workbench:
         number = sum(1 for q in self.points[: index + 1] if q.is_vector == p.is_vector)
         return f"{'v' if p.is_vector else 'P'}{number}"
 
+    # -- rotation axes (3D): what the view draws and the line it says per step --
+
+    def _current_block(self) -> int | None:
+        """The block being applied or last applied at the step (None: all, or none yet)."""
+        n = len(self.stack.blocks)
+        if self.step is None or self.step >= n:
+            return None
+        k = int(math.floor(self.step))
+        if self.step > k:
+            return self.reading_index(k)
+        return self.reading_index(k - 1) if k >= 1 else None
+
+    def _partial_run(self, run) -> np.ndarray:
+        """The product of the run's blocks applied so far at the step (fixed axes)."""
+        m = np.eye(4)
+        n = len(self.stack.blocks)
+        pos = float(n) if self.step is None else float(self.step)
+        for i in run.indices:
+            if pos <= i:
+                break
+            m = _partial(self.stack.blocks[i], min(pos - i, 1.0), 3) @ m
+        return m
+
+    def rotation_axes(self) -> list[ShownAxis]:
+        """The axes of the 3D rotations about an axis, for the view to draw.
+
+        A block R(ω, v[, p]) has its axis through p (the origin) along v. The seven (five)
+        factors of such a rotation carry their axis with them while the step-through applies
+        them, as the lecture draws it: to the origin, into the XY plane, onto +x, and back.
+        In the moving-axes reading an axis is drawn in the frame its block acts in.
+        """
+        if self.dim != 3:
+            return []
+        current = self._current_block()
+        moving = self.settings.reading == "moving"
+        out = []
+        runs = self.axis_runs()
+        in_run = {i for run in runs for i in run.indices}
+        for run in runs:
+            if moving:
+                frame = self.moving_frames()[len(self.stack.blocks) - run.start - run.size]
+            else:
+                frame = self._partial_run(run)
+            out.append(_shown_axis(frame, run.point, run.axis, current in run.indices))
+        for i, block in enumerate(self.stack.blocks):
+            if block.kind != "R" or i in in_run or not block.enabled:
+                continue
+            p = block.params
+            point = np.array(p[4:7] if len(p) == 7 else (0.0, 0.0, 0.0))
+            frame = self.moving_frames()[self.reading_position(i)] if moving else np.eye(4)
+            out.append(_shown_axis(frame, point, np.array(p[1:4]), current == i))
+        return out
+
+    def step_note(self) -> str:
+        """One line saying what the block at the step does, when it is a factor of a rotation
+        about an axis (or such a rotation): "" otherwise (translated)."""
+        if self.dim != 3:
+            return ""
+        current = self._current_block()
+        for run in self.axis_runs():
+            if current is None and self.step is None:
+                return tr(
+                    "M = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega} about v = {v} "
+                    "through P = {p}; α = {alpha}, β = {beta}",
+                    **run.note_fields(),
+                )
+            if current in run.indices:
+                return run.note(current)
+        if current is not None:
+            block = self.stack.blocks[current]
+            if block.kind == "R" and block.dim == 3:
+                return tr(
+                    "{block}: a rotation about an axis; expand it (+) to see the lecture's "
+                    "seven factors",
+                    block=block.label,
+                )
+        return ""
+
+    def shape_info(self):
+        """The shipped shape (``shapes.Shape``) the document's shape is, or None once edited."""
+        name = self.shape.name
+        return shapes_for(self.dim).get(name) if name else None
+
+    def face_normal(self, matrix: np.ndarray | None = None) -> FaceNormal | None:
+        """The chosen face's normal (settings.normal_face) after the shown matrix, or None."""
+        info = self.shape_info()
+        wanted = self.settings.normal_face
+        if self.dim != 3 or info is None or not wanted:
+            return None
+        face = next((f for f in info.faces if f.name == wanted), None)
+        if face is None:
+            return None
+        return face_normal(face, self.shown_matrix() if matrix is None else matrix)
+
     def transformed_points(self, matrix: np.ndarray | None = None) -> list[np.ndarray]:
         m = self.shown_matrix() if matrix is None else matrix
         out = []
@@ -783,6 +914,66 @@ class Workbench:
             else:
                 out.append(homogeneous.transform_points(m, xy)[0])
         return out
+
+
+@dataclass(frozen=True, eq=False)
+class ShownAxis:
+    """An axis of rotation as the 3D view draws it: a point on it, its unit direction, and
+    whether the step-through is applying its rotation now."""
+
+    point: np.ndarray
+    direction: np.ndarray
+    active: bool
+
+
+def _shown_axis(frame: np.ndarray, point, direction, active: bool) -> ShownAxis:
+    p = homogeneous.transform_points(frame, np.asarray(point, dtype=float)[None, :])[0]
+    d = homogeneous.transform_vectors(frame, np.asarray(direction, dtype=float)[None, :])[0]
+    n = float(np.linalg.norm(d))
+    return ShownAxis(p, d / n if n > 1e-12 else np.asarray(direction, dtype=float), active)
+
+
+@dataclass(frozen=True, eq=False)
+class FaceNormal:
+    """The normal of a face after the shown matrix M, both ways (3D).
+
+    ``at`` is the image of the face's point; ``wrong`` = M·n (n as a direction: wrong for a
+    normal unless M is a rotation times a uniform scale); ``right`` = (M⁻¹)ᵀ·n, None when M
+    has no inverse (``reason`` says why); ``angle`` between the two, radians (None without
+    ``right``). Both normals are scaled to unit length for drawing; a face flattened to a line
+    or a point has no ``wrong`` direction (None).
+    """
+
+    face: object
+    at: np.ndarray
+    wrong: np.ndarray | None
+    right: np.ndarray | None
+    angle: float | None
+    reason: str = ""
+
+
+def face_normal(face, matrix: np.ndarray) -> FaceNormal:
+    """``face`` (a ``shapes.Face``) carried by ``matrix``: see FaceNormal."""
+    from transforms.errors import SingularMatrixError, TransformError
+
+    n = np.asarray(face.normal, dtype=float)
+    at = homogeneous.transform_points(matrix, np.array([face.centre], dtype=float))[0]
+    wrong = homogeneous.transform_vectors(matrix, n[None, :])[0]
+    wrong = _unit(wrong)
+    try:
+        right = _unit(homogeneous.transform_normals(matrix, n[None, :])[0])
+        reason = ""
+    except (SingularMatrixError, TransformError, np.linalg.LinAlgError) as exc:
+        right, reason = None, getattr(exc, "reason", "") or str(exc)
+    angle = None
+    if right is not None and wrong is not None:
+        angle = math.atan2(float(np.linalg.norm(np.cross(wrong, right))), float(wrong @ right))
+    return FaceNormal(face, at, wrong, right, angle, reason)
+
+
+def _unit(v: np.ndarray) -> np.ndarray | None:
+    n = float(np.linalg.norm(v))
+    return None if not math.isfinite(n) or n <= 1e-12 else v / n
 
 
 def _partial(block: Block, t: float, dim: int) -> np.ndarray:

@@ -38,7 +38,8 @@ def _workbench(lab_id: str, title: str, dim: int) -> LabInfo:
         dim=dim,
         cli_options=("stack", "shape"),
         apply_cli=_apply_stack,
+        needs_opengl=dim == 3,
     )
 
 
-LABS = (_workbench("workbench2d", "2D workbench", 2),)
+LABS = (_workbench("workbench2d", "2D workbench", 2), _workbench("workbench3d", "3D workbench", 3))

@@ -25,7 +25,7 @@ from state.lessons.model import (
 )
 from state.lessons.reader import Invalid, Reader, type_name, unknown_value
 from state.notation import NotationError, Stack, goal_kinds, parse_stack
-from state.workbench.checking import FEEDBACK_KEYS, check_exercise
+from state.workbench.checking import FEEDBACK_KEYS, FEEDBACK_KEYS_3D, check_exercise
 from state.workbench.document import (
     ExtraPoint,
     Shape,
@@ -51,8 +51,12 @@ STATE_KEYS = (
     "show_intermediates",
     "panels",
     "angle_unit",
+    "camera",
+    "normal_face",
 )
-GOAL_KEYS = ("matrix", "points", "of", "max_blocks", "kinds", "orientation")
+GOAL_KEYS = ("matrix", "points", "of", "max_blocks", "kinds", "orientation", "vectors")
+# The camera presets a 3D step may start from ("side" is the view from +x, "right").
+CAMERA_PRESETS = ("front", "back", "left", "right", "side", "top", "bottom", "isometric")
 POINT_KEYS = ("name", "at")
 VECTOR_KEYS = ("name", "dir")
 
@@ -84,13 +88,21 @@ class StepState:
     show_intermediates: bool
     panels: tuple[str, ...]
     angle_unit: str
+    camera: str | None = None  # 3D: the camera preset the step starts from (None: keep)
+    normal_face: str = ""  # 3D: the face whose normal the view draws both ways
 
     def vertex_array(self) -> np.ndarray:
         return np.array(self.vertices, dtype=float)
 
+    @property
+    def dim(self) -> int:
+        return len(self.vertices[0]) if self.vertices else 2
+
     def point_array(self) -> np.ndarray:
-        dim = len(self.vertices[0]) if self.vertices else 2
-        return np.array([p.at for p in self.points], dtype=float).reshape(-1, dim)
+        return np.array([p.at for p in self.points], dtype=float).reshape(-1, self.dim)
+
+    def vector_array(self) -> np.ndarray:
+        return np.array([v.dir for v in self.vectors], dtype=float).reshape(-1, self.dim)
 
 
 @dataclass(frozen=True)
@@ -100,6 +112,7 @@ class Goal:
     matrix: tuple[tuple[float, ...], ...] | None = None  # column-vector form, (d+1)x(d+1)
     points: tuple[tuple[float, ...], ...] | None = None
     of: str = "shape"  # the points are the images of the shape's vertices, or of state.points
+    vectors: tuple[tuple[float, ...], ...] | None = None  # images of state.vectors (w = 0)
     max_blocks: int | None = None
     kinds: tuple[str, ...] | None = None
     orientation: tuple[float, float, float, float] | None = None  # (w, x, y, z), 3D labs
@@ -119,6 +132,7 @@ def step_settings(step: Step, base: WorkbenchSettings) -> WorkbenchSettings:
         reading=s.reading,
         show_intermediates=s.show_intermediates,
         angle_unit=s.angle_unit,
+        normal_face=s.normal_face,
     ).validated()
 
 
@@ -132,9 +146,10 @@ class WorkbenchLessonKind(LessonKind):
     def __init__(self, lab_id: str, dim: int) -> None:
         self.lab_id = lab_id
         self.dim = dim
-        self.solution_hint = (
-            'the stack that solves it, in the notation, e.g. "T(3, 2) R(90deg) T(-3, -2)"'
-        )
+        example = "T(3, 2) R(90deg) T(-3, -2)" if dim == 2 else "T(1, 0, 1) Ry(90deg) T(-1, 0, -1)"
+        self.solution_hint = f'the stack that solves it, in the notation, e.g. "{example}"'
+        if dim == 3:
+            self.feedback_keys = FEEDBACK_KEYS + FEEDBACK_KEYS_3D
 
     # -- reading --
 
@@ -165,6 +180,7 @@ class WorkbenchLessonKind(LessonKind):
             step.state.vertex_array(),
             step.state.point_array(),
             convention=convention,
+            vectors=step.state.vector_array(),
         )
 
     def initial_work(self, state: StepState) -> Stack:
@@ -285,6 +301,14 @@ def _state(index: int, raw, dim: int, r: Reader, panel_names) -> StepState:
     panels = get(
         "panels", lambda v: r.panels(v, index, "state.panels", panel_names), tuple(panel_names)
     )
+    camera = None
+    normal_face = ""
+    for key in ("camera", "normal_face"):
+        if key in raw and dim != 3:
+            r.error(index, f"state.{key}", f"`{key}` is for the 3D labs; this lab is {dim}D")
+    if dim == 3:
+        camera = get("camera", lambda v: r.choice(v, index, "state.camera", CAMERA_PRESETS), None)
+        normal_face = get("normal_face", lambda v: _face_name(v, index, shape_name, r), "")
     if len(r.errors) > before:
         raise Invalid()
     return StepState(
@@ -299,7 +323,27 @@ def _state(index: int, raw, dim: int, r: Reader, panel_names) -> StepState:
         show_intermediates=show,
         panels=panels,
         angle_unit=angle_unit,
+        camera=camera,
+        normal_face=normal_face,
     )
+
+
+def _face_name(value, index, shape_name, r: Reader) -> str:
+    key = "state.normal_face"
+    info = shapes_for(3).get(shape_name) if shape_name else None
+    faces = tuple(f.name for f in info.faces) if info is not None else ()
+    if not faces:
+        raise r.error(
+            index,
+            key,
+            f"the shape {shape_name or '(given by vertices)'} has no faces whose normal can be "
+            'shown; use a shipped solid such as "cube"',
+        )
+    if not isinstance(value, str):
+        raise r.error(index, key, f"must be one of {', '.join(faces)}, got {type_name(value)}")
+    if value not in faces:
+        raise r.error(index, key, unknown_value(value, faces))
+    return value
 
 
 def _shape_name(value, index, dim, r: Reader) -> str:
@@ -393,18 +437,38 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
     field("of", lambda v: r.choice(v, index, f"{key}.of", POINT_SOURCES))
     field("points", lambda v: r.coord_list(v, index, f"{key}.points", dim, "target points"))
     field(
+        "vectors",
+        lambda v: r.coord_list(v, index, f"{key}.vectors", dim, "target vectors (w = 0)"),
+    )
+    field(
         "max_blocks",
         lambda v: r.integer(v, index, f"{key}.max_blocks", "the most blocks allowed", 1),
     )
     field("kinds", lambda v: _kinds(v, index, dim, r))
     field("orientation", lambda v: _orientation(v, index, dim, lab_id, r))
-    if not any(k in raw for k in ("matrix", "points", "orientation")):
+    if not any(k in raw for k in ("matrix", "points", "vectors", "orientation")):
         r.error(
             index,
             key,
-            "the goal checks nothing about the result; give `matrix`, `points` or (in 3D labs) "
-            "`orientation` (max_blocks and kinds only restrict how it is reached)",
+            "the goal checks nothing about the result; give `matrix`, `points`, `vectors` or "
+            "(in 3D labs) `orientation` (max_blocks and kinds only restrict how it is reached)",
         )
+    if "vectors" in values:
+        if not state.vectors:
+            r.error(
+                index,
+                f"{key}.vectors",
+                "needs vectors in [steps.state] "
+                '(vectors = [{ name = "v", dir = [1, 0, 0] }]) whose images these are',
+            )
+        elif len(values["vectors"]) != len(state.vectors):
+            r.error(
+                index,
+                f"{key}.vectors",
+                f"gives {len(values['vectors'])} target vectors but there are "
+                f"{len(state.vectors)} vectors in state.vectors; give one target for each, "
+                "in order",
+            )
     of = values.get("of", "shape")
     if "of" in raw and "points" not in raw:
         r.error(
@@ -433,6 +497,7 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
         matrix=values.get("matrix"),
         points=values.get("points"),
         of=of,
+        vectors=values.get("vectors"),
         max_blocks=values.get("max_blocks"),
         kinds=values.get("kinds"),
         orientation=values.get("orientation"),

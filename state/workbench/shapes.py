@@ -14,6 +14,22 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from state.formatting import vertex_name  # noqa: F401 - where the views look for it
+from transforms import meshes
+
+
+@dataclass(frozen=True)
+class Face:
+    """A face of a 3D shape whose normal the 3D view can show: a point on it and its outward
+    unit normal, in the shape's own coordinates."""
+
+    name: str
+    title_en: str
+    title_cs: str
+    centre: tuple[float, float, float]
+    normal: tuple[float, float, float]
+
+    def title(self, lang: str) -> str:
+        return self.title_cs if lang == "cs" else self.title_en
 
 
 @dataclass(frozen=True)
@@ -23,6 +39,10 @@ class Shape:
     title_cs: str
     vertices: np.ndarray = field(compare=False)
     closed: bool = True
+    # 3D: the mesh of transforms.meshes that draws it (None: the vertices are points), and
+    # the faces whose normals the view can show.
+    mesh: str | None = None
+    faces: tuple[Face, ...] = ()
 
     def title(self, lang: str) -> str:
         return self.title_cs if lang == "cs" else self.title_en
@@ -32,10 +52,27 @@ class Shape:
         return int(self.vertices.shape[1])
 
 
-def _shape(name, en, cs, pts, closed=True):
+def _shape(name, en, cs, pts, closed=True, mesh=None, faces=()):
     arr = np.array(pts, dtype=float)
     arr.setflags(write=False)
-    return Shape(name, en, cs, arr, closed)
+    return Shape(name, en, cs, arr, closed, mesh, tuple(faces))
+
+
+def _cube_faces() -> tuple[Face, ...]:
+    sides = (
+        ("+x", "right side (+x)", "pravá stěna (+x)", (1, 0.5, 0.5), (1, 0, 0)),
+        ("-x", "left side (−x)", "levá stěna (−x)", (0, 0.5, 0.5), (-1, 0, 0)),
+        ("+y", "back side (+y)", "zadní stěna (+y)", (0.5, 1, 0.5), (0, 1, 0)),
+        ("-y", "front side (−y)", "přední stěna (−y)", (0.5, 0, 0.5), (0, -1, 0)),
+        ("+z", "top (+z)", "horní stěna (+z)", (0.5, 0.5, 1), (0, 0, 1)),
+        ("-z", "bottom (−z)", "spodní stěna (−z)", (0.5, 0.5, 0), (0, 0, -1)),
+    )
+    return tuple(Face(*side) for side in sides)
+
+
+# The letter F of transforms.meshes.letter_f (standing in the xz-plane, 0.6 wide, 1 tall and
+# 0.2 deep along +y): its vertices are the shape's, in the mesh's order.
+_F_VERTICES = meshes.letter_f().vertices.tolist()
 
 
 SHAPES: dict[str, Shape] = {
@@ -89,6 +126,53 @@ SHAPES_3D: dict[str, Shape] = {
             "Unit cube",
             "Jednotková krychle",
             [(x, y, z) for z in (0, 1) for y in (0, 1) for x in (0, 1)],
+            mesh="cube",
+            faces=_cube_faces(),
+        ),
+        # No symmetry: every mirror image and every turn of the F can be told apart.
+        _shape(
+            "letter_f",
+            "Letter F",
+            "Písmeno F",
+            _F_VERTICES,
+            mesh="letter_f",
+            faces=(
+                Face("front", "front (−y)", "přední strana (−y)", (0.1, 0.0, 0.5), (0, -1, 0)),
+                Face("back", "back (+y)", "zadní strana (+y)", (0.1, 0.2, 0.5), (0, 1, 0)),
+                Face("top", "top bar (+z)", "horní rameno (+z)", (0.3, 0.1, 1.0), (0, 0, 1)),
+            ),
+        ),
+        # The airplane of transforms.meshes.airplane: nose +x, left wing +y, fin +z. Its
+        # points are the ones that say where it points: nose, tail, wing tips, top of the fin.
+        _shape(
+            "airplane",
+            "Airplane (nose +x, left wing +y)",
+            "Letadlo (příď +x, levé křídlo +y)",
+            [
+                (0.8, 0, -0.025),
+                (-0.8, 0, 0.075),
+                (-0.03, 0.85, -0.015),
+                (-0.03, -0.85, -0.015),
+                (-0.76, 0, 0.4),
+            ],  # fmt: skip
+            mesh="airplane",
+            faces=(
+                Face(
+                    "wing",
+                    "top of the left wing (+z)",
+                    "horní strana levého křídla (+z)",
+                    (0.0, 0.4, 0.005),
+                    (0, 0, 1),
+                ),
+            ),
+        ),
+        # The points of the lecture's 3D examples: the tips of the unit axes.
+        _shape(
+            "axis_points",
+            "Points on the axes: A(1,0,0) B(0,1,0) C(0,0,1)",
+            "Body na osách: A(1,0,0) B(0,1,0) C(0,0,1)",
+            [(1, 0, 0), (0, 1, 0), (0, 0, 1)],
+            closed=False,
         ),
     )
 }

@@ -36,10 +36,21 @@ def all_lessons() -> list[Lesson]:
 
 
 def all_exercises():
+    """The exercises solved by building a stack (typed answers: ``typed_exercises``)."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
         for step in lesson.exercises
+        if not step.exercise.typed
+    ]
+
+
+def typed_exercises():
+    return [
+        pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
+        for lesson in all_lessons()
+        for step in lesson.exercises
+        if step.exercise.typed
     ]
 
 
@@ -74,7 +85,7 @@ def test_the_course_outline():
     assert orders == sorted(orders) and len(set(orders)) == len(orders)
     assert len({e.id for e in entries}) == len(entries)
     chapters = [e.chapter for e in entries]
-    assert chapters == sorted(chapters) and set(chapters) == {1, 2}
+    assert chapters == sorted(chapters) and set(chapters) == {1, 2, 3}
     ids = [e.id for e in entries]
     # The lecture's order: introduction, linear/affine, homogeneous coordinates, the basic
     # transformations, composition, window-to-viewport, normals.
@@ -83,6 +94,13 @@ def test_the_course_outline():
     assert ids.index("scale-mirror-shear") < ids.index("composing-transformations")
     assert ids.index("composing-transformations") < ids.index("window-to-viewport")
     assert ids.index("window-to-viewport") < ids.index("normals")
+    # Chapter 3: the 4×4 matrices, the rotations about the axes, the shears, the rotation
+    # about a general axis, the normals; at least 12 auto-checked exercises in the 3D lab.
+    assert ids.index("normals") < ids.index("homogeneous-3d") < ids.index("rotation-3d")
+    assert ids.index("rotation-3d") < ids.index("shear-3d") < ids.index("rotation-about-axis")
+    assert ids.index("rotation-about-axis") < ids.index("normals-3d")
+    three = [s for e in entries if e.chapter == 3 for s in e.exercises]
+    assert len(three) >= 12 and all(s.lab == "workbench3d" for s in three)
 
 
 @pytest.mark.parametrize("lesson, step", all_exercises())
@@ -96,16 +114,35 @@ def test_solution_solves_and_the_start_does_not(lesson, step):
             assert result.message(lang)
 
 
-@pytest.mark.parametrize(
-    "lesson, step",
-    [p for p in all_exercises() if len(p.values[1].exercise.solution_stack.blocks) > 1],
-)
+def _reorderable(param) -> bool:
+    # The checker tries reorderings of at most MAX_PERMUTED_BLOCKS blocks (the seven factors
+    # of a rotation about an axis are beyond it: 7! orders would slow the live check).
+    from state.workbench.checking import MAX_PERMUTED_BLOCKS
+
+    return 1 < len(param.values[1].exercise.solution_stack.blocks) <= MAX_PERMUTED_BLOCKS
+
+
+@pytest.mark.parametrize("lesson, step", [p for p in all_exercises() if _reorderable(p)])
 def test_reversing_the_solution_is_explained_as_an_order_mistake(lesson, step):
     blocks = step.exercise.solution_stack.blocks
     reversed_stack = "  ".join(b.to_text() for b in blocks)  # written order = reversed
     result = check_step(step, reversed_stack)
     if not result.solved:  # blocks that commute stay right
         assert result.key == "wrong_order", result.message("en")
+
+
+@pytest.mark.parametrize("lesson, step", typed_exercises())
+def test_typed_answers_are_accepted_and_a_blank_is_not(lesson, step):
+    from state.lessons.answers import check_answer
+
+    answer = step.exercise.answer
+    if answer.kind == "points":
+        text = " ".join("(" + ", ".join(repr(c) for c in p) + ")" for p in answer.values)
+    else:
+        text = " ".join(repr(c) for v in answer.values for c in v)
+    assert check_answer(step.exercise, text).solved, text
+    assert not check_answer(step.exercise, "0").solved
+    assert step.exercise.hints, "every exercise has at least one hint"
 
 
 @pytest.mark.parametrize("lesson, step", all_exercises())
@@ -342,7 +379,7 @@ def test_check_lessons_plugs_into_the_app_parser(capsys):
 # ---- exercises that cannot be passed by copying ---------------------------------------------
 
 # A run of blocks in the stack notation inside a text: "T(3, 2) R(90deg) T(-3, -2)".
-_BLOCK = r"(?:Ref|Sh|T|R|S|M)\([^()]*\)(?:\^-1|⁻¹)?"
+_BLOCK = r"(?:Ref|ShX|ShY|ShZ|Sh|Rx|Ry|Rz|T|R|S|M|Q|E)\([^()]*\)(?:\^-1|⁻¹)?"
 _STACK_RE = re.compile(rf"(?<![\w′]){_BLOCK}(?:[ ·]*{_BLOCK})*")
 
 
@@ -360,6 +397,8 @@ def stacks_in(text: str, dim: int = 2):
 
 
 def _solves(step, stack) -> bool:
+    if stack.dim != step.dim:
+        return False
     return check_step(step, stack).solved
 
 
@@ -410,7 +449,7 @@ def test_no_step_before_an_exercise_shows_its_solution(lesson, step):
         )
         for part in parts:
             for lang, text in _both(part):
-                for written, stack in stacks_in(text):
+                for written, stack in stacks_in(text, step.dim):
                     assert not _solves(step, stack), (earlier.index, lang, written)
 
 
@@ -420,9 +459,9 @@ def test_hints_are_graded_and_follow_the_goal(lesson, step):
     kinds = step.exercise.goal.kinds
     for i, hint in enumerate(hints, 1):
         for lang, text in _both(hint):
-            for written, stack in stacks_in(text):
+            for written, stack in stacks_in(text, step.dim):
                 if kinds is not None:
-                    bad = [b.label for b in stack.blocks if b.kind not in kinds]
+                    bad = [b.label for b in stack.blocks if b.goal_kind not in kinds]
                     assert not bad, (i, lang, written, "a hint offers a forbidden kind")
                 if i == 1 and len(hints) > 1:
                     assert not _solves(step, stack), (lang, "the first hint gives the answer")
@@ -518,7 +557,7 @@ def test_custom_feedback_does_not_guess_or_give_the_answer(lesson, step):
         for lang, text in _both(fb.text):
             if fb.when != "solved":
                 assert not any(g in text.lower() for g in _GUESSES), (fb.when, lang, text)
-                for written, stack in stacks_in(text):
+                for written, stack in stacks_in(text, step.dim):
                     assert not _solves(step, stack), (fb.when, lang, written)
                 task = step.text(lang)
                 for x, y in goal_points:
@@ -638,8 +677,12 @@ _OLD_CZECH = (
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_czech_wording(path):
     for where, text in texts(load_lesson(path)):
+        # Slides are cited by their own titles, in italics (*Rotace ve 3D, pokr.*), and
+        # quoted as they are (> …): the rule is for the lessons' own words.
+        own = re.sub(r"(?<!\*)\*[^*\n]+\*(?!\*)", "", text("cs"))
+        own = re.sub(r"^>.*$", "", own, flags=re.M)
         for old in _OLD_CZECH:
-            assert old not in text("cs"), (where, old)
+            assert old not in own, (where, old)
 
 
 _ITEM = (
@@ -647,7 +690,9 @@ _ITEM = (
     r"(?:\s*[-−+·/*]\s*(?:\d+(?:[.,]\d+)?|[A-Za-z√]\w{0,5}))*\s*"
 )
 _GROUP = re.compile(rf"([(\[])({_ITEM}(?:[,;]{_ITEM}){{1,3}})[)\]]")
-_NOT_COORDINATES = re.compile(r"(?:\b(?:Ref|Sh|T|R|S|M|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$")
+_NOT_COORDINATES = re.compile(
+    r"(?:\b(?:Ref|ShX|ShY|ShZ|Sh|Rx|Ry|Rz|T|R|S|M|Q|E|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
+)
 
 
 def coordinate_groups(text: str):

@@ -872,7 +872,9 @@ orientation = [{c}, {c}, 0, 0]
     assert check(step, "Rx(90deg)").solved
     assert check(step, "T(1, 2, 3) Rx(pi/2)").solved  # orientation ignores the position
     assert check(step, "Rx(-90deg)").key == "wrong_direction"
-    assert check(step, "Ry(90deg)").key == "not_yet"
+    # The same angle about another axis is the 3D labs' own near miss.
+    assert check(step, "Ry(90deg)").key == "wrong_axis"
+    assert check(step, "Ry(45deg)").key == "not_yet"
     assert not check_lesson(load_lesson(tmp_path / "lesson.toml"))
 
 

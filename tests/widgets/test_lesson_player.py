@@ -22,7 +22,9 @@ from state.progress import Progress
 from widgets.lessons.player import DONE_MARK, SHOWN_MARK, install_lesson_player, lesson_player
 
 SHIPPED = [e for e in load_lessons() if isinstance(e, Lesson)]
-EXERCISES = [(lesson, step) for lesson in SHIPPED for step in lesson.exercises]
+ALL_EXERCISES = [(lesson, step) for lesson in SHIPPED for step in lesson.exercises]
+EXERCISES = [(lesson, step) for lesson, step in ALL_EXERCISES if not step.exercise.typed]
+TYPED = [(lesson, step) for lesson, step in ALL_EXERCISES if step.exercise.typed]
 COMPOSING = "composing-transformations"
 
 
@@ -76,6 +78,22 @@ def test_the_shipped_lessons_are_enough_and_all_load():
     failures = [e for e in load_lessons() if not isinstance(e, Lesson)]
     assert not failures, [f.message for f in failures]
     assert len(SHIPPED) >= 5 and len(EXERCISES) >= 12
+
+
+@pytest.mark.parametrize(
+    "lesson, step", TYPED, ids=[f"{lesson.id}-{s.index}" for lesson, s in TYPED]
+)
+def test_each_typed_exercise_is_checked_when_the_student_types_it(player, qtbot, lesson, step):
+    from state.lessons.answers import answer_text
+
+    player.open_step(lesson.id, step.index)
+    assert not player.is_solved and player.answer_row.isVisibleTo(player)
+    player.answer_edit.setText("(9, 9, 9)")
+    player.check_answer()
+    assert not player.is_solved
+    player.answer_edit.setText(answer_text(step.exercise.answer, "en"))
+    player.check_answer()
+    assert player.is_solved
 
 
 def test_the_outline_lists_every_lesson_in_order_with_its_steps(player):

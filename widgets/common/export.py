@@ -39,7 +39,7 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.i18n import tr
-from widgets.common.vector_paint import render_vector
+from widgets.common.vector_paint import paint_gl_children, render_vector
 
 i18n.register(
     {
@@ -66,6 +66,20 @@ def _prepare(widget: QWidget, size: QSize | None) -> None:
     QApplication.processEvents()
 
 
+def grab_image(widget: QWidget) -> QImage:
+    """``widget.grab()`` as an image, with its OpenGL views painted from their framebuffers
+    (a plain grab leaves out the labels they paint over the scene)."""
+    image = widget.grab().toImage()
+    image.setDevicePixelRatio(1.0)
+    if image.width() == widget.width():  # a high-DPI grab has other pixels: leave it be
+        painter = QPainter(image)
+        try:
+            paint_gl_children(painter, widget)
+        finally:
+            painter.end()
+    return image
+
+
 def fitted_rect(inner: QSize, outer: QSize) -> QRectF:
     """``inner`` scaled uniformly to fit ``outer``, centred in it."""
     scale = min(outer.width() / max(inner.width(), 1), outer.height() / max(inner.height(), 1))
@@ -78,8 +92,7 @@ def _write_png_to(widget: QWidget, path, size: QSize | None = None) -> Path:
     be made that small is scaled down to fit, on its window colour, never distorted."""
     path = Path(path)
     size = QSize(size or widget.size())
-    image = widget.grab().toImage()
-    image.setDevicePixelRatio(1.0)
+    image = grab_image(widget)
     if image.size() != size:
         # A high-DPI screen grabs at its device pixel ratio (same aspect: a plain scale-down);
         # a widget held above ``size`` by its minimum size gets bands of its background.

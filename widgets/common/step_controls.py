@@ -128,6 +128,11 @@ class _StepLabel(QWidget):
         painter.end()
 
 
+# One line of text that relays nothing out when it changes: the 3D canvas says with it what
+# the step-through's current factor does.
+OneLineLabel = _StepLabel
+
+
 class QtStepControls(QWidget):
     def __init__(self, workbench, parent=None) -> None:
         super().__init__(parent)

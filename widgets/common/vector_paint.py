@@ -621,12 +621,50 @@ def render_vector(
                 QRegion(source),
                 QWidget.RenderFlag.DrawWindowBackground | QWidget.RenderFlag.DrawChildren,
             )
+            paint_gl_children(inner, widget, source.topLeft())
         finally:
             inner.end()
     finally:
         _restore_caches(uncached)
         painter.restore()
     return scale
+
+
+def paint_gl_children(painter: QPainter, widget: QWidget, origin: QPoint | None = None) -> int:
+    """Paint each visible OpenGL view under ``widget`` from its own framebuffer, where it is
+    (``origin``: the widget's point that is at the painter's (0, 0)); the count painted.
+
+    Rendering or grabbing a parent composes an OpenGL child from its last frame without what
+    the child painted over the scene with a QPainter (the 3D views' labels, drawn in
+    ``paintGL``); ``grabFramebuffer()`` renders a whole frame, labels included. A 3D view has
+    no vector form, so in SVG and PDF it is this image.
+    """
+    from PySide6.QtOpenGLWidgets import QOpenGLWidget
+
+    origin = QPoint(0, 0) if origin is None else origin
+    count = 0
+    for gl in widget.findChildren(QOpenGLWidget):
+        if not gl.isVisibleTo(widget) or gl.width() <= 0 or gl.height() <= 0:
+            continue
+        visible = gl.visibleRegion().boundingRect()
+        if visible.isEmpty():
+            continue
+        image = gl.grabFramebuffer()
+        if image.isNull():
+            continue
+        image.setDevicePixelRatio(1.0)
+        at = gl.mapTo(widget, QPoint(0, 0)) - origin
+        scale_x = image.width() / gl.width()
+        scale_y = image.height() / gl.height()
+        src = QRectF(
+            visible.x() * scale_x,
+            visible.y() * scale_y,
+            visible.width() * scale_x,
+            visible.height() * scale_y,
+        )
+        painter.drawImage(QRectF(visible.translated(at)), image, src)
+        count += 1
+    return count
 
 
 def _without_pixmap_caches(widget: QWidget) -> list:

@@ -72,26 +72,59 @@ PALETTE_2D: tuple[PaletteEntry, ...] = (
 )
 
 PALETTE_3D: tuple[PaletteEntry, ...] = (
-    PaletteEntry("translate", "Translate", "T(1, 1, 1)", "T"),
-    PaletteEntry("rotate_x", "Rotate about x", "Rx(30deg)", "Rx"),
-    PaletteEntry("rotate_y", "Rotate about y", "Ry(30deg)", "Ry"),
-    PaletteEntry("rotate_z", "Rotate about z", "Rz(30deg)", "Rz"),
-    PaletteEntry("rotate_axis", "Rotate about an axis", "R(30deg, 1, 1, 0)", "R3"),
+    PaletteEntry("translate", "Translate", "T(1, 0, 0)", "T"),
+    PaletteEntry("scale", "Scale", "S(2, 1, 1)", "S", "a negative factor mirrors"),
+    PaletteEntry("rotate_x", "Rotate about x", "Rx(30deg)", "Rx", "from +y towards +z"),
+    PaletteEntry(
+        "rotate_y",
+        "Rotate about y",
+        "Ry(30deg)",
+        "Ry",
+        "from +z towards +x: Ry(90°) takes +z to +x (the slide prints Ry(−α))",
+    ),
+    PaletteEntry("rotate_z", "Rotate about z", "Rz(30deg)", "Rz", "from +x towards +y"),
+    PaletteEntry(
+        "rotate_axis",
+        "Rotate about an axis",
+        "R(30deg, 1, 1, 0)",
+        "R3",
+        "R(ω, vx, vy, vz): about the axis v through the origin; + expands it into the "
+        "lecture's factors",
+        "Rotate about axis",
+    ),
     PaletteEntry(
         "rotate_axis_point",
         "Rotate about an axis through a point",
         "R(30deg, 1, 1, 0, 2, 0, 0)",
         "R3",
-        "",
-        "Rotate about axis, point",
+        "R(ω, v, P) = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T, T = T(−P); + expands it",
+        "Axis through a point",
     ),
-    PaletteEntry("scale", "Scale", "S(2, 1, 1)", "S"),
-    PaletteEntry("shear_x", "Shear along x", "ShX(1, 0)", "ShX"),
-    PaletteEntry("shear_y", "Shear along y", "ShY(1, 0)", "ShY"),
-    PaletteEntry("shear_z", "Shear along z", "ShZ(1, 0)", "ShZ"),
+    PaletteEntry(
+        "shear_x", "Shear S_HX (along x)", "ShX(1, 0)", "ShX", "x′ = x + hy·y + hz·z", "Shear S_HX"
+    ),
+    PaletteEntry(
+        "shear_y", "Shear S_HY (along y)", "ShY(1, 0)", "ShY", "y′ = hx·x + y + hz·z", "Shear S_HY"
+    ),
+    PaletteEntry(
+        "shear_z", "Shear S_HZ (along z)", "ShZ(1, 0)", "ShZ", "z′ = hx·x + hy·y + z", "Shear S_HZ"
+    ),
     PaletteEntry("quaternion", "Quaternion", "Q(1, 0, 0, 0)", "Q", "q = w + xi + yj + zk"),
-    PaletteEntry("euler", "Euler angles", "E(ZYX, 30deg, 0, 0)", "E"),
-    PaletteEntry("matrix", "Custom matrix", "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)", "M"),
+    PaletteEntry(
+        "euler",
+        "Euler angles",
+        "E(ZYX, 30deg, 0, 0)",
+        "E",
+        "E(sequence, a, b, c): upper case intrinsic, lower case extrinsic",
+    ),
+    PaletteEntry(
+        "matrix",
+        "Custom 4×4 matrix",
+        "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)",
+        "M",
+        "M(a, b, c, d, e, f, g, h, i, j, k, l): the top three rows",
+        "Custom 4×4",
+    ),
 )
 
 register(
@@ -114,9 +147,33 @@ register(
         "Rotate about z": "Rotace kolem osy z",
         "Rotate about an axis": "Rotace kolem osy",
         "Rotate about an axis through a point": "Rotace kolem osy procházející bodem",
-        "Shear along x": "Zkosení ve směru x",
-        "Shear along y": "Zkosení ve směru y",
-        "Shear along z": "Zkosení ve směru z",
+        "Shear S_HX (along x)": "Zkosení S_HX (ve směru x)",
+        "Shear S_HY (along y)": "Zkosení S_HY (ve směru y)",
+        "Shear S_HZ (along z)": "Zkosení S_HZ (ve směru z)",
+        "Rotate about axis": "Rotace kolem osy",
+        "Axis through a point": "Osa bodem",
+        "Shear S_HX": "Zkosení S_HX",
+        "Shear S_HY": "Zkosení S_HY",
+        "Shear S_HZ": "Zkosení S_HZ",
+        "Custom 4×4 matrix": "Vlastní matice 4×4",
+        "Custom 4×4": "Vlastní 4×4",
+        "from +y towards +z": "od +y k +z",
+        "from +z towards +x: Ry(90°) takes +z to +x (the slide prints Ry(−α))": (
+            "od +z k +x: Ry(90°) převede +z na +x (snímek uvádí Ry(−α))"
+        ),
+        "from +x towards +y": "od +x k +y",
+        "R(ω, vx, vy, vz): about the axis v through the origin; + expands it into the "
+        "lecture's factors": "R(ω, vx, vy, vz): kolem osy v procházející počátkem; + ji "
+        "rozloží na matice z přednášky",
+        "R(ω, v, P) = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T, T = T(−P); + expands it": (
+            "R(ω, v, P) = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T, T = T(−P); + ji rozloží"
+        ),
+        "E(sequence, a, b, c): upper case intrinsic, lower case extrinsic": (
+            "E(posloupnost, a, b, c): velká písmena vnitřní, malá vnější osy"
+        ),
+        "M(a, b, c, d, e, f, g, h, i, j, k, l): the top three rows": (
+            "M(a, b, c, d, e, f, g, h, i, j, k, l): horní tři řádky"
+        ),
         "Quaternion": "Kvaternion",
         "Euler angles": "Eulerovy úhly",
         "about the origin, counter-clockwise": "kolem počátku, proti směru hodinových ručiček",
@@ -173,6 +230,8 @@ class QtPalette(QListWidget):
         self.setGridSize(QSize(GRID_WIDTH, GRID_HEIGHT))
         self.setTextElideMode(Qt.TextElideMode.ElideRight)
         self._icon_colors = _icon_colors(self.palette())
+        # The 3D palette's tooltips show the 3D matrices only (the 2D ones keep every form).
+        self._formula_dim = 3 if workbench.dim == 3 else None
         for entry in self._entries:
             self.addItem(self._make_item(entry))
         if self.count():
@@ -190,17 +249,17 @@ class QtPalette(QListWidget):
         item.setData(self.EntryRole, entry)
         item.setData(self.TextRole, entry.text)
         item.setData(Qt.ItemDataRole.AccessibleTextRole, f"{title}, {entry.text}")
-        item.setToolTip(self.tooltip(entry))
+        item.setToolTip(self.tooltip(entry, self._formula_dim))
         item.setFlags(
             Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsDragEnabled
         )
         return item
 
     @staticmethod
-    def tooltip(entry: PaletteEntry) -> str:
+    def tooltip(entry: PaletteEntry, dim: int | None = None) -> str:
         title, text = html.escape(tr(entry.title)), html.escape(entry.text)
         parts = [f"<b>{title}</b> &nbsp; <code>{text}</code>"]
-        formula = kind_formula(entry.kind)
+        formula = kind_formula(entry.kind, dim)
         if formula:
             parts.append(f"<pre>{html.escape(formula)}</pre>")
         if entry.note:

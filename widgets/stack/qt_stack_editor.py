@@ -113,6 +113,12 @@ register(
         "Move down": "Posunout dolů",
         "Expand rotation about point into T·R·T⁻¹": "Rozložit rotaci kolem bodu na T·R·T⁻¹",
         "Collapse T·R·T⁻¹ into rotation about point": "Složit T·R·T⁻¹ do rotace kolem bodu",
+        "Expand into the lecture's factors (rotation about an axis, Euler angles, quaternion)": (
+            "Rozložit na matice z přednášky (otočení kolem osy, Eulerovy úhly, kvaternion)"
+        ),
+        "Collapse T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T into rotation about an axis": (
+            "Složit T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T do otočení kolem osy"
+        ),
         "Stack actions": "Akce zásobníku",
         "Parameters": "Parametry",
         "Stack as text": "Zásobník jako text",
@@ -496,14 +502,23 @@ class QtStackEditor(QWidget):
             ("down", tr("Move down"), QKeySequence("Alt+Down"), lambda: self.move(1)),
             (
                 "expand",
-                tr("Expand rotation about point into T·R·T⁻¹"),
+                tr("Expand rotation about point into T·R·T⁻¹")
+                if self._workbench.dim == 2
+                else tr(
+                    "Expand into the lecture's factors (rotation about an axis, Euler angles, "
+                    "quaternion)"
+                ),
                 # "+" and "-" as a tree view expands and collapses (Ctrl+E is Export).
                 QKeySequence(Qt.Key.Key_Plus),
                 self.expand,
             ),
             (
                 "collapse",
-                tr("Collapse T·R·T⁻¹ into rotation about point"),
+                tr("Collapse T·R·T⁻¹ into rotation about point")
+                if self._workbench.dim == 2
+                else tr(
+                    "Collapse T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T into rotation about an axis"
+                ),
                 QKeySequence(Qt.Key.Key_Minus),
                 self.collapse,
             ),
@@ -613,8 +628,9 @@ class QtStackEditor(QWidget):
 
     def expand(self) -> None:
         row = self.current_row()
-        if self._expandable(row):
-            self._run([row, row + 1, row + 2], self._workbench.expand_block, row)
+        parts = self._workbench.expansion(row) if self._expandable(row) else None
+        if parts:
+            self._run(list(range(row, row + len(parts))), self._workbench.expand_block, row)
 
     def collapse(self) -> None:
         start = self._collapse_start(self.current_row())

@@ -58,10 +58,15 @@ def block_title(block) -> str:
     return spec.title_cs if language() == "cs" else spec.title_en
 
 
-def kind_formula(kind: str) -> str:
+def kind_formula(kind: str, dim: int | None = None) -> str:
+    """The tooltip matrix of a kind: of one dimension, or (None) of every dimension it has."""
     from state.notation import KINDS
 
     spec = KINDS.get(kind)
+    if spec is None:
+        return ""
+    if dim is not None and dim in spec.formulas:
+        return spec.formulas[dim]
     return getattr(spec, "formula", "") or ""
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import html
+import json
 
 from PySide6.QtCore import QSettings, Qt
 from PySide6.QtGui import QAction, QActionGroup
@@ -38,6 +39,7 @@ i18n.register(
         "Vertices": "Vrcholy",
         "Analysis": "Rozbor",
         "Workbench": "Pracoviště",
+        "Camera": "Kamera",
     }
 )
 
@@ -45,6 +47,7 @@ i18n.register(
     {
         "Goal:": "Cíl:",
         "move {names} to {targets}": "přesuňte {names} do {targets}",
+        "turn {names} into {targets}": "změňte {names} na {targets}",
         "build the matrix": "sestavte matici",
         "reach the orientation q = {q}": "dosáhněte natočení q = {q}",
         "Use at most {n}.": "Použijte nejvýše {n}.",
@@ -80,14 +83,21 @@ class QtWorkbenchLab(QtLab):
         from widgets.common.matrix_panel import QtMatrixPanel
         from widgets.common.step_controls import QtStepControls
         from widgets.stack.qt_stack_editor import QtPalette, QtStackEditor
-        from widgets.workbench.canvas2d import QtCanvas2D
         from widgets.workbench.vertex_table import QtVertexTable
 
         self.workbench = self.document
 
         self.palette_view = QtPalette(self.workbench)
         self.stack_editor = QtStackEditor(self.workbench)
-        self.canvas = QtCanvas2D(self.workbench)
+        if self.workbench.dim == 3:
+            # OpenGL is loaded here, when the 3D tab is first shown, never at start-up.
+            from widgets.workbench.canvas3d import QtCanvas3D
+
+            self.canvas = QtCanvas3D(self.workbench)
+        else:
+            from widgets.workbench.canvas2d import QtCanvas2D
+
+            self.canvas = QtCanvas2D(self.workbench)
         self.step_controls = QtStepControls(self.workbench)
         self.matrix_panel = QtMatrixPanel(self.workbench)
         self.analysis_panel = QtAnalysisPanel(self.workbench)
@@ -172,16 +182,33 @@ class QtWorkbenchLab(QtLab):
     def goal_html(self, step, lang: str) -> str:
         return goal_html(step, lang)
 
+    def apply_step(self, step, *, base_settings=None, label=None) -> None:
+        super().apply_step(step, base_settings=base_settings, label=label)
+        camera = getattr(step.state, "camera", None)
+        if self.workbench.dim == 3:
+            if camera:
+                self.canvas.show_preset(camera)
+            else:
+                self.canvas.fit_view()
+
+    def shortcut_rows(self) -> list[tuple[str, str]]:
+        return self.canvas.shortcut_rows() if self.workbench.dim == 3 else []
+
     def save_settings(self, s: QSettings) -> None:
-        for name in PERSISTENT:
+        for name in self._persistent():
             s.setValue(f"{self.lab_id}/{name}", getattr(self.workbench.settings, name))
         for splitter in self._splitters:
             s.setValue(f"{self.lab_id}/splitter/{splitter.objectName()}", splitter.saveState())
+        if self.workbench.dim == 3:
+            s.setValue(f"{self.lab_id}/camera", json.dumps(self.canvas.camera.to_dict()))
+
+    def _persistent(self) -> tuple[str, ...]:
+        return PERSISTENT + (("normal_face",) if self.workbench.dim == 3 else ())
 
     def restore_settings(self, s: QSettings) -> None:
         defaults = WorkbenchSettings()
         values = {}
-        for name in PERSISTENT:
+        for name in self._persistent():
             default = getattr(defaults, name)
             raw = s.value(f"{self.lab_id}/{name}", default)
             try:
@@ -200,9 +227,28 @@ class QtWorkbenchLab(QtLab):
             state = s.value(f"{self.lab_id}/splitter/{splitter.objectName()}")
             if state is not None:
                 splitter.restoreState(state)
+        if self.workbench.dim == 3:
+            self._restore_camera(s.value(f"{self.lab_id}/camera"))
+
+    def _restore_camera(self, raw) -> None:
+        from state.camera import Camera, CameraError
+
+        if not raw:
+            return
+        try:
+            camera = Camera.from_dict(json.loads(str(raw)), self.canvas.camera)
+        except (CameraError, ValueError, TypeError):
+            return  # a damaged setting: keep the default camera rather than fail to start
+        self.canvas.restore_camera(camera)
 
     def reset_view_settings(self) -> None:
         self.workbench.update_settings(**dataclasses.asdict(WorkbenchSettings()))
+        if self.workbench.dim == 3:
+            # The same camera every time: screenshots and hand-outs are reproducible.
+            from widgets.workbench.canvas3d import DEFAULT_CAMERA
+
+            self.canvas.set_camera(DEFAULT_CAMERA)
+            self.canvas.fit_view()
 
     # ---- the View menu's part of this lab ----
 
@@ -233,7 +279,30 @@ class QtWorkbenchLab(QtLab):
         out.append(self._toggle("show_intermediates", "Show intermediate shapes"))
         out.append(self._toggle("show_frame", "Show the moved coordinate frame"))
         out.append(self._toggle("show_ghost", "Show the original as a ghost"))
+        if self.workbench.dim == 3:
+            out.append(_separator(self))
+            out.append(self._camera_menu().menuAction())
         return out
+
+    def _camera_menu(self) -> QMenu:
+        from widgets.workbench.canvas3d import PRESETS
+
+        menu = QMenu(tr("Camera"), self)
+        menu.setObjectName("cameraMenu")
+        for name, text in PRESETS:
+            act = menu.addAction(tr(text))
+            act.setObjectName(f"action_camera_{name}")
+            act.triggered.connect(lambda _=False, n=name: self.canvas.show_preset(n))
+        menu.addSeparator()
+        for projection, text in (("perspective", "Perspective"), ("orthographic", "Orthographic")):
+            act = menu.addAction(tr(text))
+            act.setObjectName(f"action_camera_{projection}")
+            act.triggered.connect(lambda _=False, p=projection: self.canvas.set_projection(p))
+        menu.addSeparator()
+        fit = menu.addAction(tr("Fit view"))
+        fit.setObjectName("action_camera_fit")
+        fit.triggered.connect(self.canvas.fit_view)
+        return menu
 
     def _radio(self, menu, name, options) -> list[QAction]:
         group = QActionGroup(self)
@@ -314,6 +383,10 @@ def goal_html(step, lang: str) -> str:
             names = [p.name or f"P{i + 1}" for i, p in enumerate(step.state.points)]
         targets = ", ".join(f"{n}′{_vec(p, lang)}" for n, p in zip(names, goal.points))
         parts.append(tr("move {names} to {targets}", names=", ".join(names), targets=targets))
+    if getattr(goal, "vectors", None) is not None:
+        names = [v.name or f"v{i + 1}" for i, v in enumerate(step.state.vectors)]
+        targets = ", ".join(f"{n}′{_vec(v, lang)}" for n, v in zip(names, goal.vectors))
+        parts.append(tr("turn {names} into {targets}", names=", ".join(names), targets=targets))
     if goal.matrix is not None:
         # Goals are stored for column vectors; a row-vector step shows Mᵀ, as its panel does,
         # so the goal never hands over the answer the student is asked to transpose.

@@ -1,5 +1,6 @@
-"""The Vertices tab: the shape's vertices as numbers (x, y editable; x′, y′ after M), and
-the points and vectors, each cell checked as it is typed."""
+"""The Vertices tab: the shape's vertices as numbers (x, y[, z] editable; x′, y′[, z′] after
+M), and the points and vectors, each cell checked as it is typed. The same table serves the
+2D and the 3D workbench: its columns follow the document's dimension."""
 
 from __future__ import annotations
 
@@ -37,6 +38,8 @@ from state.workbench.shapes import vertex_name
 from widgets import style
 from widgets.common.binding import subscribe, updating
 from widgets.workbench.canvas_layers import faded, label_number, quiet
+
+i18n.register({"Point or vector z": "z bodu nebo vektoru"})
 
 # ---- typed vertices, points and vectors ---------------------------------------------------
 
@@ -123,18 +126,21 @@ def _mark(widget_or_item, error: str | None, palette: QPalette) -> None:
 
 
 class QtVertexTable(QWidget):
-    """The shape's vertices as numbers (x, y editable; x', y' after M), and points/vectors."""
+    """The shape's vertices as numbers (x, y[, z] editable; x', y'[, z'] after M), and
+    points/vectors."""
 
     def __init__(self, workbench, parent=None) -> None:
         super().__init__(parent)
         self.workbench = workbench
         self.setObjectName("vertexTable")
         self.setAccessibleName(tr("Vertex table"))
+        self.dim = dim = workbench.dim
+        self._axes = "xyz"[:dim]
 
-        self.table = QTableWidget(0, 4)
+        self.table = QTableWidget(0, 2 * dim)
         self.table.setObjectName("vertexGrid")
         self.table.setAccessibleName(tr("Vertices"))
-        self.table.setHorizontalHeaderLabels(["x", "y", "x'", "y'"])
+        self.table.setHorizontalHeaderLabels([*self._axes, *(a + "'" for a in self._axes)])
         self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
         self.table.itemChanged.connect(self._on_item_changed)
         # Why the last typed value was refused, in words under the table (not only a tooltip).
@@ -151,14 +157,20 @@ class QtVertexTable(QWidget):
         vrow.addWidget(self.remove_vertex_button)
 
         points_label = QLabel(tr("Points and vectors"))
-        self.point_x = QLineEdit("1")
-        self.point_x.setObjectName("pointX")
-        self.point_x.setAccessibleName(tr("Point or vector x"))
-        self.point_y = QLineEdit("1")
-        self.point_y.setObjectName("pointY")
-        self.point_y.setAccessibleName(tr("Point or vector y"))
+        self.point_fields: list[QLineEdit] = []
+        names = {
+            "x": tr("Point or vector x"),
+            "y": tr("Point or vector y"),
+            "z": tr("Point or vector z"),
+        }
+        for axis in self._axes:
+            edit = QLineEdit("1")
+            edit.setObjectName(f"point{axis.upper()}")
+            edit.setAccessibleName(names[axis])
+            self.point_fields.append(edit)
+        self.point_x, self.point_y = self.point_fields[:2]
         self.point_error = _error_label("pointError")
-        for edit in (self.point_x, self.point_y):
+        for edit in self.point_fields:
             edit.textEdited.connect(self._recheck_point_fields)
         tip = tr("A point (w = 1) moves with every block; a vector (w = 0) ignores translation")
         self.add_point_button = QPushButton(tr("Add point"))
@@ -170,10 +182,9 @@ class QtVertexTable(QWidget):
         self.add_vector_button.setToolTip(tip)
         self.add_vector_button.clicked.connect(lambda: self._add_point(vector=True))
         prow = QHBoxLayout()
-        prow.addWidget(QLabel("x"))
-        prow.addWidget(self.point_x)
-        prow.addWidget(QLabel("y"))
-        prow.addWidget(self.point_y)
+        for axis, edit in zip(self._axes, self.point_fields):
+            prow.addWidget(QLabel(axis))
+            prow.addWidget(edit)
         brow = QHBoxLayout()
         brow.addWidget(self.add_point_button)
         brow.addWidget(self.add_vector_button)
@@ -236,8 +247,8 @@ class QtVertexTable(QWidget):
         with updating(self.table):
             self.table.setRowCount(len(verts))
             self.table.setVerticalHeaderLabels([vertex_name(i) for i in range(len(verts))])
-            for row, (x, y) in enumerate(verts):
-                for col, value in enumerate((x, y)):
+            for row, vertex in enumerate(verts):
+                for col, value in enumerate(vertex):
                     item = QTableWidgetItem(self._fmt(value))
                     item.setData(Qt.ItemDataRole.UserRole, float(value))
                     self.table.setItem(row, col, item)
@@ -246,9 +257,10 @@ class QtVertexTable(QWidget):
 
     def _fill_transformed(self) -> None:
         verts = self.workbench.transformed_vertices()
+        d = self.dim
         with updating(self.table):
-            for row, (x, y) in enumerate(verts):
-                for col, value in ((2, x), (3, y)):
+            for row, vertex in enumerate(verts):
+                for col, value in enumerate(vertex, start=d):
                     item = self.table.item(row, col)
                     if item is None:
                         item = QTableWidgetItem()
@@ -258,7 +270,7 @@ class QtVertexTable(QWidget):
                     item.setText(self._fmt(value))
 
     def _on_item_changed(self, item: QTableWidgetItem) -> None:
-        if item.column() > 1:
+        if item.column() >= self.dim:
             return
         row, col = item.row(), item.column()
         verts = self.workbench.shape.array()
@@ -273,7 +285,7 @@ class QtVertexTable(QWidget):
             with updating(self.table):
                 item.setText(in_force)
                 _mark(item, str(exc), self.palette())
-            cell = f"{vertex_name(row)}, {'xy'[col]}"
+            cell = f"{vertex_name(row)}, {self._axes[col]}"
             self._show_vertex_error(
                 tr(
                     "{cell}: {error} — the value in force ({value}) stays",
@@ -286,9 +298,9 @@ class QtVertexTable(QWidget):
         with updating(self.table):
             _mark(item, None, self.palette())
         self._show_vertex_error(None)
-        x, y = verts[row]
-        x, y = (value, y) if col == 0 else (x, value)
-        self.workbench.move_vertex(row, x, y)
+        coords = [float(c) for c in verts[row]]
+        coords[col] = value
+        self.workbench.move_vertex(row, *coords)
 
     def _show_vertex_error(self, message: str | None) -> None:
         self.vertex_error.setText(message or "")
@@ -316,7 +328,7 @@ class QtVertexTable(QWidget):
     def _check_point_fields(self) -> list[float] | None:
         """Both fields read as numbers, or None; a bad one is marked and explained."""
         values, errors = [], []
-        for axis, edit in (("x", self.point_x), ("y", self.point_y)):
+        for axis, edit in zip(self._axes, self.point_fields):
             try:
                 values.append(_parse_number(edit.text()))
                 _mark(edit, None, self.palette())
@@ -329,13 +341,13 @@ class QtVertexTable(QWidget):
 
     def _recheck_point_fields(self, *_) -> None:
         # Once a field is marked, typing re-checks it, so a fixed value loses its mark.
-        if any(e.property("invalid") for e in (self.point_x, self.point_y)):
+        if any(e.property("invalid") for e in self.point_fields):
             self._check_point_fields()
 
     def _add_point(self, vector: bool) -> None:
         values = self._check_point_fields()
         if values is not None:
-            self.workbench.add_point(values[0], values[1], vector=vector)
+            self.workbench.add_point(*values, vector=vector)
 
     def _remove_point(self) -> None:
         row = self.point_list.currentRow()
@@ -349,10 +361,9 @@ class QtVertexTable(QWidget):
         for i, (p, moved) in enumerate(zip(wb.points, wb.transformed_points())):
             name = wb.point_name(i)
             w = "0" if p.is_vector else "1"
-            self.point_list.addItem(
-                f"{name} = ({self._fmt(p.x)}, {self._fmt(p.y)}, w={w}) → "
-                f"{name}' = ({self._fmt(moved[0])}, {self._fmt(moved[1])})"
-            )
+            before = ", ".join(self._fmt(c) for c in p.coords(self.dim))
+            after = ", ".join(self._fmt(c) for c in moved)
+            self.point_list.addItem(f"{name} = ({before}, w={w}) → {name}' = ({after})")
         self.remove_point_button.setEnabled(bool(wb.points))
 
 

@@ -1,0 +1,100 @@
+"""What the 3D workbench's view shows and where its camera looks, without Qt.
+
+The view draws what these functions say: the points a picture must contain (the original,
+the result, every intermediate when shown, the extra points and their images, the world
+axes) and a camera that shows them all. The camera is view state (``state.camera.Camera``,
+kept in QSettings by the widget): fitting it is never an undo step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from state.camera import MAX_DISTANCE, MIN_DISTANCE, Camera, preset_orientation
+from transforms import homogeneous
+
+__all__ = ["AXES_LENGTH", "PRESET_NAMES", "content_points", "fitted_camera", "preset_camera"]
+
+#: The world axes are drawn this long; the view always shows them.
+AXES_LENGTH = 1.5
+#: The presets the view offers (the keys 1, 3, 7 and 0); "right" is the side view.
+PRESET_NAMES = ("front", "right", "top", "isometric")
+# A camera's target stays within this distance of the origin: beyond it single-precision
+# OpenGL coordinates lose the object (the document refuses values above 1e12 anyway).
+_MAX_TARGET = 1e4
+_MARGIN = 1.15
+
+
+def content_points(workbench) -> np.ndarray:
+    """(N, 3) points the picture must show: the origin and the axes' tips, the original shape
+    (when shown as a ghost), the shape as shown and after every prefix of the stack (so that
+    the whole step-through stays in the picture without the camera moving), the points and
+    vectors before and after."""
+    wb = workbench
+    parts = [np.zeros((1, 3)), np.eye(3) * AXES_LENGTH]
+    shape = wb.shape.array()
+    if wb.settings.show_ghost:
+        parts.append(shape)
+    parts.append(wb.transformed_vertices())
+    parts.extend(wb.intermediate_vertices())
+    for axis in wb.rotation_axes():
+        parts.append(np.array([axis.point, axis.point + axis.direction]))
+    for p, moved in zip(wb.points, wb.transformed_points()):
+        parts.append(np.asarray(moved, dtype=float).reshape(1, 3))
+        if wb.settings.show_ghost:
+            parts.append(np.array([p.coords(3)], dtype=float))
+    pts = np.vstack(parts)
+    with np.errstate(all="ignore"):
+        return pts[np.all(np.isfinite(pts), axis=1)]
+
+
+def fitted_camera(camera: Camera, points, aspect: float = 4 / 3) -> Camera:
+    """``camera`` turned as it is, moved so that all ``points`` fit in a view of ``aspect``
+    (width / height): the target at the centre of their box, the distance so that the sphere
+    around them fills the narrower field of view with a margin."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    if not len(pts):
+        pts = np.zeros((1, 3))
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = np.clip((lo + hi) / 2.0, -_MAX_TARGET, _MAX_TARGET)
+    radius = max(float(np.max(np.linalg.norm(pts - centre, axis=1))), 0.5)
+    half = 0.5 * camera.fov
+    if aspect < 1.0:
+        half = math.atan(math.tan(half) * max(aspect, 0.1))
+    distance = _MARGIN * radius / math.sin(half)
+    distance = min(max(distance, MIN_DISTANCE), MAX_DISTANCE)
+    return replace(camera, target=tuple(float(c) for c in centre), distance=distance)
+
+
+def preset_camera(name: str, camera: Camera | None = None) -> Camera:
+    """``camera`` (the default one if None) turned to the preset ``name``; "side" is "right"."""
+    base = camera or Camera()
+    return replace(base, orientation=preset_orientation("right" if name == "side" else name))
+
+
+def project_ok(camera: Camera, points, width: int, height: int) -> bool:
+    """Whether every point lands inside a view of ``width`` x ``height`` pixels."""
+    try:
+        px = camera.project(np.asarray(points, dtype=float).reshape(-1, 3), width, height)
+    except ValueError:
+        return False
+    with np.errstate(all="ignore"):
+        inside = (px[:, 0] >= 0) & (px[:, 0] <= width) & (px[:, 1] >= 0) & (px[:, 1] <= height)
+    return bool(np.all(inside))
+
+
+def frame_segments(matrices) -> np.ndarray:
+    """(6K, 3) end points of the x, y, z axes of K frames (the images of the unit axes from
+    the image of the origin), for one line item."""
+    mats = list(matrices)
+    if not mats:
+        return np.zeros((0, 3))
+    unit = np.vstack([np.zeros(3), np.eye(3)])
+    out = []
+    for m in mats:
+        o, x, y, z = homogeneous.transform_points(m, unit)
+        out.extend([o, x, o, y, o, z])
+    return np.asarray(out, dtype=float)

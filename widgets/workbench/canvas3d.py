@@ -1,0 +1,772 @@
+"""The 3D view of the workbench: the object before and after the stack, in OpenGL.
+
+What is drawn (each from the document's derived values; nothing is computed here):
+
+- the ground grid (the xy-plane: the world is z-up) and the labelled world axes;
+- the original object as a see-through ghost, the transformed object shaded with its edges,
+  and with "Steps" the object after every prefix of the stack in fading colours;
+- with "Frame" the moving frame: the object's axes x′, y′, z′ after the shown product (and
+  after each prefix with "Steps", or each frame of the moving-axes reading);
+- the extra points (dots) and vectors (arrows from the origin; a vector ignores translation);
+- the axis of each rotation about an axis, carried along while the step-through plays the
+  lecture's seven factors, with one line saying what the current factor does;
+- the normal of a chosen face both ways: M·n (wrong in general) and (M⁻¹)ᵀ·n (right), with
+  the angle between them.
+
+Meshes are built once per shape (``transforms.meshes``) and put in place by item
+transforms: an edit of the stack or a move of the camera never rebuilds one. The camera is
+view state: the lab keeps it in QSettings, never in undo or files.
+
+Without OpenGL (the offscreen platform, a broken driver) the view is ``QtNoOpenGL``, which
+says why and how to get it; the toolbar and the rest of the lab keep working.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from PySide6.QtCore import QEvent, Qt, Signal
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QSizePolicy,
+    QToolButton,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state import i18n
+from state.camera import Camera, CameraError, preset_orientation
+from state.i18n import tr
+from state.workbench import view3d
+from state.workbench.shapes import SHAPES_3D, vertex_name
+from transforms import meshes
+from widgets import style
+from widgets.common import gl_view
+from widgets.common.binding import subscribe, updating
+from widgets.common.step_controls import OneLineLabel
+from widgets.workbench.canvas_layers import label_number, merge_open, quiet
+
+i18n.register(
+    {
+        "3D canvas": "3D plátno",
+        "Shape:": "Tvar:",
+        "Shape": "Tvar",
+        "Edited shape (points)": "Upravený tvar (body)",
+        "Ghost": "Původní",
+        "Steps": "Mezikroky",
+        "Frame": "Soustava",
+        "Normals:": "Normály:",
+        "Normal of a face": "Normála stěny",
+        "none": "žádná",
+        "Show the normal of this face both ways: M·n (wrong) and (M⁻¹)ᵀ·n (right)": (
+            "Zobrazit normálu této stěny oběma způsoby: M·n (špatně) a (M⁻¹)ᵀ·n (správně)"
+        ),
+        "View:": "Pohled:",
+        "View preset": "Předvolba pohledu",
+        "Front (1)": "Zepředu (1)",
+        "Side (3)": "Z boku (3)",
+        "Top (7)": "Shora (7)",
+        "Isometric (0)": "Izometrický (0)",
+        "Custom": "Vlastní",
+        "Perspective": "Perspektiva",
+        "Orthographic": "Pravoúhlé promítání",
+        "Projection (P)": "Promítání (P)",
+        "Fit view": "Celý pohled",
+        "Fit the view to the objects (Home in the view)": (
+            "Přizpůsobit pohled objektům (Home v pohledu)"
+        ),
+        "Show the original as a ghost": "Zobrazit původní tvar",
+        "Show intermediate shapes": "Zobrazit mezikroky",
+        "Show the moved coordinate frame": "Zobrazit posunutou soustavu souřadnic",
+        "{face}: M·n (orange, wrong) and (M⁻¹)ᵀ·n (green, right) are {angle} apart": (
+            "{face}: M·n (oranžová, špatně) a (M⁻¹)ᵀ·n (zelená, správně) svírají {angle}"
+        ),
+        "{face}: M·n and (M⁻¹)ᵀ·n point the same way: M keeps right angles here": (
+            "{face}: M·n a (M⁻¹)ᵀ·n mají stejný směr: M tu zachovává pravé úhly"
+        ),
+        "{face}: no normal matrix: {reason}": "{face}: žádná matice normál: {reason}",
+        "v": "v",
+    }
+)
+
+# The toolbar's presets: (camera preset, label); the keys are the view's own (1, 3, 7, 0).
+PRESETS = (
+    ("front", "Front (1)"),
+    ("right", "Side (3)"),
+    ("top", "Top (7)"),
+    ("isometric", "Isometric (0)"),
+)
+DEFAULT_CAMERA = Camera.preset("isometric")
+_WRONG = "#ff7f0e"  # M·n: the colour of a mistake that looks plausible
+_RIGHT = "#2ca02c"
+_POINT_SIZE = 9.0
+_ARROW = meshes.arrow(1.0, 0.03, 0.16, 0.075)
+_DOT = meshes.sphere(0.045, 12, 6)
+
+
+def _rgba(color: str | QColor, alpha: float | None = None) -> tuple[float, float, float, float]:
+    c = QColor(color)
+    r, g, b, a = c.getRgbF()
+    return (r, g, b, a if alpha is None else alpha)
+
+
+def shape_mesh(name: str | None) -> meshes.Mesh | None:
+    """The mesh that draws a shipped 3D shape (None: its vertices are drawn as points)."""
+    info = SHAPES_3D.get(name) if name else None
+    mesh_name = info.mesh if info is not None else None
+    if mesh_name is None:
+        return None
+    if mesh_name not in _MESHES:
+        _MESHES[mesh_name] = {
+            "cube": meshes.unit_cube,
+            "letter_f": meshes.letter_f,
+            "airplane": meshes.airplane,
+        }[mesh_name]()
+    return _MESHES[mesh_name]
+
+
+_MESHES: dict[str, meshes.Mesh] = {}
+
+
+class QtCanvas3D(QWidget):
+    """The workbench's 3D view. Reads the document; writes back only through its intents
+    (the shape, the toggles); the camera is its own view state."""
+
+    camera_changed = Signal(object)
+
+    def __init__(self, workbench, parent=None, camera: Camera | None = None) -> None:
+        super().__init__(parent)
+        self.workbench = workbench
+        self.setObjectName("canvas3d")
+        self.setAccessibleName(tr("3D canvas"))
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self._camera = camera or DEFAULT_CAMERA
+        self._mesh_name: str | None = None
+        self._pool: list = []  # intermediate objects, reused from edit to edit
+        self._vector_items: list = []
+        self._ghost_vector_items: list = []
+        self._fitted_once = False
+        # Until the student moves the camera, it keeps fitting what is shown (a resize, a new
+        # shape, an edit that leaves the picture); a camera of their own is left alone.
+        self._auto_fit = True
+
+        self._build_toolbar()
+        self.note = OneLineLabel()
+        self.note.setObjectName("stepNote")
+        self.normal_note = OneLineLabel()
+        self.normal_note.setObjectName("normalNote")
+        available, reason = gl_view.opengl_available()
+        self.view = None
+        if available:
+            self.view = gl_view.QtGLView(self._camera, home=self._camera)
+            self.view.setObjectName("glView")
+            self.view.camera_changed.connect(self._on_view_camera)
+            self._build_scene()
+            body: QWidget = self.view
+        else:
+            body = gl_view.QtNoOpenGL(reason)
+        self.body = body
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.setSpacing(2)
+        layout.addLayout(self._toolbar)
+        layout.addLayout(self._toolbar2)
+        layout.addWidget(self.note)
+        layout.addWidget(self.normal_note)
+        # A GL view beside other widgets got 0 px width without a stretch (HEADLESS.md).
+        layout.addWidget(body, 1)
+
+        subscribe(
+            self,
+            [
+                (workbench.stack_changed, self._on_stack_change),
+                (workbench.step_changed, self._on_step_change),
+                (workbench.shape_changed, self._on_shape_change),
+                (workbench.points_changed, self._on_points_change),
+                (workbench.settings_changed, self._on_settings_change),
+            ],
+        )
+        self._sync_toolbar()
+        self._rebuild_shape()
+        self._update_all()
+
+    # -- construction ------------------------------------------------------------------------
+
+    def _build_toolbar(self) -> None:
+        bar = QHBoxLayout()
+        bar.setContentsMargins(4, 2, 4, 0)
+        label = QLabel(tr("Shape:"))
+        self.shape_chooser = QComboBox()
+        self.shape_chooser.setObjectName("shapeChooser")
+        self.shape_chooser.setAccessibleName(tr("Shape"))
+        lang = i18n.language()
+        for name, shape in SHAPES_3D.items():
+            self.shape_chooser.addItem(shape.title(lang), name)
+        self.shape_chooser.addItem(tr("Edited shape (points)"), None)
+        self.shape_chooser.setSizeAdjustPolicy(
+            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
+        )
+        self.shape_chooser.setMinimumContentsLength(10)
+        self.shape_chooser.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+        label.setBuddy(self.shape_chooser)
+        self.shape_chooser.currentIndexChanged.connect(self._on_shape_chosen)
+        bar.addWidget(label)
+        bar.addWidget(self.shape_chooser, 2)
+        bar.addSpacing(6)
+        normals = QLabel(tr("Normals:"))
+        self.face_chooser = QComboBox()
+        self.face_chooser.setObjectName("normalFaceChooser")
+        self.face_chooser.setAccessibleName(tr("Normal of a face"))
+        self.face_chooser.setToolTip(
+            tr("Show the normal of this face both ways: M·n (wrong) and (M⁻¹)ᵀ·n (right)")
+        )
+        self.face_chooser.setSizeAdjustPolicy(
+            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
+        )
+        self.face_chooser.setMinimumContentsLength(8)
+        self.face_chooser.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+        normals.setBuddy(self.face_chooser)
+        self.face_chooser.currentIndexChanged.connect(self._on_face_chosen)
+        bar.addWidget(normals)
+        bar.addWidget(self.face_chooser, 1)
+        self._toolbar = bar
+
+        bar2 = QHBoxLayout()
+        bar2.setContentsMargins(4, 0, 4, 0)
+        self._toggles: dict[str, QCheckBox] = {}
+        for setting, text, tip, name in (
+            ("show_ghost", "Ghost", "Show the original as a ghost", "showGhostButton"),
+            ("show_intermediates", "Steps", "Show intermediate shapes", "showIntermediatesButton"),
+            ("show_frame", "Frame", "Show the moved coordinate frame", "showFrameButton"),
+        ):
+            button = QCheckBox(tr(text))
+            button.setToolTip(tr(tip))
+            button.setAccessibleName(tr(tip))
+            button.setObjectName(name)
+            button.toggled.connect(lambda on, s=setting: self._on_toggle(s, on))
+            bar2.addWidget(button)
+            self._toggles[setting] = button
+        bar2.addStretch(1)
+        view_label = QLabel(tr("View:"))
+        self.preset_chooser = QComboBox()
+        self.preset_chooser.setObjectName("viewPreset")
+        self.preset_chooser.setAccessibleName(tr("View preset"))
+        for name, text in PRESETS:
+            self.preset_chooser.addItem(tr(text), name)
+        self.preset_chooser.addItem(tr("Custom"), None)
+        view_label.setBuddy(self.preset_chooser)
+        self.preset_chooser.activated.connect(self._on_preset_chosen)
+        self.projection_switch = QComboBox()
+        self.projection_switch.setObjectName("projectionSwitch")
+        self.projection_switch.setAccessibleName(tr("Projection (P)"))
+        self.projection_switch.setToolTip(tr("Projection (P)"))
+        self.projection_switch.addItem(tr("Perspective"), "perspective")
+        self.projection_switch.addItem(tr("Orthographic"), "orthographic")
+        self.projection_switch.activated.connect(self._on_projection_chosen)
+        self.fit_button = QToolButton()
+        self.fit_button.setObjectName("resetViewButton")
+        self.fit_button.setText(tr("Fit view"))
+        self.fit_button.setToolTip(tr("Fit the view to the objects (Home in the view)"))
+        self.fit_button.setAccessibleName(tr("Fit view"))
+        self.fit_button.clicked.connect(self.fit_view)
+        bar2.addWidget(view_label)
+        bar2.addWidget(self.preset_chooser)
+        bar2.addWidget(self.projection_switch)
+        bar2.addWidget(self.fit_button)
+        self._toolbar2 = bar2
+
+    def _build_scene(self) -> None:
+        v = self.view
+        gl = gl_view.gl
+        v.add_grid(10.0, 1.0)
+        v.add_axes(view3d.AXES_LENGTH)
+        # Lines whose points change with an edit (a handful of vertices, not a mesh).
+        self.frame_lines = gl.GLLinePlotItem(
+            pos=np.zeros((2, 3)), mode="lines", width=2.5, antialias=True
+        )
+        self.old_frame_lines = gl.GLLinePlotItem(
+            pos=np.zeros((2, 3)), mode="lines", width=1.2, antialias=True
+        )
+        self.axis_lines = gl.GLLinePlotItem(
+            pos=np.zeros((2, 3)), mode="lines", width=2.0, antialias=True
+        )
+        for item in (self.frame_lines, self.old_frame_lines, self.axis_lines):
+            item.setDepthValue(450)
+            v.addItem(item)
+        self.point_dots = gl.GLScatterPlotItem(pos=np.zeros((1, 3)), size=_POINT_SIZE)
+        self.ghost_dots = gl.GLScatterPlotItem(pos=np.zeros((1, 3)), size=_POINT_SIZE - 2)
+        for item in (self.point_dots, self.ghost_dots):
+            item.setGLOptions("translucent")
+            item.setDepthValue(460)
+            v.addItem(item)
+        self.wrong_arrow = v.add_mesh(_ARROW, _rgba(_WRONG), edges=False)
+        self.right_arrow = v.add_mesh(_ARROW, _rgba(_RIGHT), edges=False)
+        self.labels = v.add_labels([], pixel_size=13)
+        self.ghost_item = None
+        self.shown_item = None
+
+    # -- the shape's meshes --------------------------------------------------------------------
+
+    def _rebuild_shape(self) -> None:
+        """New items for a new shape (the only time meshes are made)."""
+        if self.view is None:
+            return
+        name = self.workbench.shape.name
+        mesh = shape_mesh(name)
+        mesh_name = mesh.name if mesh is not None else None
+        if mesh_name == self._mesh_name and (self.shown_item is not None or mesh is None):
+            return
+        for item in [self.ghost_item, self.shown_item, *self._pool]:
+            if item is not None:
+                self.view.removeItem(item)
+        self._pool = []
+        self.ghost_item = self.shown_item = None
+        self._mesh_name = mesh_name
+        if mesh is None:
+            return
+        ghost = _rgba(style.COLORS["ghost"], 0.22)
+        self.ghost_item = self.view.add_mesh(mesh, ghost, edge_color=_rgba("#8c8c8c", 0.8))
+        self.shown_item = self.view.add_mesh(mesh, _rgba(style.COLORS["shape"]))
+
+    def _intermediate_items(self, n: int) -> list:
+        mesh = shape_mesh(self.workbench.shape.name)
+        while len(self._pool) < n and mesh is not None:
+            item = self.view.add_mesh(mesh, (0.5, 0.5, 0.5, 0.3), edge_width=1.0)
+            self._pool.append(item)
+        return self._pool
+
+    # -- handlers: one per kind of change -------------------------------------------------------
+
+    @quiet
+    def _on_stack_change(self, old, new) -> None:
+        self._update_all()
+        if not merge_open(self.workbench.undo_stack):
+            self._keep_in_view()
+
+    @quiet
+    def _on_step_change(self) -> None:
+        self._update_shown()
+        self._update_intermediates()
+        self._update_note()
+
+    @quiet
+    def _on_shape_change(self) -> None:
+        self._sync_toolbar()
+        self._rebuild_shape()
+        self._update_all()
+        self.fit_view()
+
+    @quiet
+    def _on_points_change(self) -> None:
+        self._update_shown()
+        self._keep_in_view()
+
+    @quiet
+    def _on_settings_change(self, old, new) -> None:
+        self._sync_toolbar()
+        self._update_all()
+
+    def _sync_toolbar(self) -> None:
+        wb = self.workbench
+        for setting, button in self._toggles.items():
+            on = bool(getattr(wb.settings, setting))
+            if button.isChecked() != on:
+                with updating(button):
+                    button.setChecked(on)
+        name = wb.shape.name
+        index = self.shape_chooser.findData(name) if name else self.shape_chooser.count() - 1
+        if index != self.shape_chooser.currentIndex():
+            with updating(self.shape_chooser):
+                self.shape_chooser.setCurrentIndex(index)
+        info = wb.shape_info()
+        faces = info.faces if info is not None else ()
+        lang = i18n.language()
+        wanted = [("", tr("none"))] + [(f.name, f.title(lang)) for f in faces]
+        current = [
+            (self.face_chooser.itemData(i), self.face_chooser.itemText(i))
+            for i in range(self.face_chooser.count())
+        ]
+        with updating(self.face_chooser):
+            if current != wanted:
+                self.face_chooser.clear()
+                for data, text in wanted:
+                    self.face_chooser.addItem(text, data)
+            index = self.face_chooser.findData(wb.settings.normal_face)
+            self.face_chooser.setCurrentIndex(max(index, 0))
+        self.face_chooser.setEnabled(bool(faces))
+        self._sync_camera_controls()
+
+    def _sync_camera_controls(self) -> None:
+        cam = self._camera
+        preset = next(
+            (
+                i
+                for i, (name, _text) in enumerate(PRESETS)
+                if np.allclose(cam.orientation, preset_orientation(name), atol=1e-9)
+            ),
+            len(PRESETS),
+        )
+        with updating(self.preset_chooser):
+            self.preset_chooser.setCurrentIndex(preset)
+        with updating(self.projection_switch):
+            self.projection_switch.setCurrentIndex(self.projection_switch.findData(cam.projection))
+
+    def _on_toggle(self, setting: str, on: bool) -> None:
+        if getattr(self.workbench.settings, setting) != on:
+            self.workbench.update_settings(**{setting: on})
+
+    def _on_shape_chosen(self, index: int) -> None:
+        name = self.shape_chooser.itemData(index)
+        if name is None:
+            if self.workbench.shape.name is not None:
+                self._sync_toolbar()  # "Edited shape" is a state, not a choice
+            return
+        if name != self.workbench.shape.name:
+            self.workbench.set_shape_name(name)
+
+    def _on_face_chosen(self, index: int) -> None:
+        face = self.face_chooser.itemData(index) or ""
+        if face != self.workbench.settings.normal_face:
+            self.workbench.update_settings(normal_face=face)
+
+    # -- the camera ---------------------------------------------------------------------------
+
+    @property
+    def camera(self) -> Camera:
+        return self._camera
+
+    def set_camera(self, camera: Camera, *, home: bool = False) -> None:
+        """Show ``camera`` (view state: no undo step); ``home`` makes it the Home camera."""
+        if not isinstance(camera, Camera):
+            raise TypeError(f"expected a state.camera.Camera, got {type(camera).__name__}")
+        self._camera = camera
+        if self.view is not None:
+            self.view.set_camera(camera)
+            if home:
+                self.view.set_home(camera)
+        self._sync_camera_controls()
+        self.camera_changed.emit(camera)
+
+    def restore_camera(self, camera: Camera) -> None:
+        """The camera the student left last time (QSettings): shown as it was, not refitted."""
+        self.set_camera(camera, home=True)
+        self._fitted_once = True
+        self._auto_fit = False
+
+    def _on_view_camera(self, camera: Camera) -> None:
+        self._camera = camera
+        self._auto_fit = False
+        self._sync_camera_controls()
+        self.camera_changed.emit(camera)
+
+    def _aspect(self) -> float:
+        w = self.body.width() if self.body.width() > 1 else 640
+        h = self.body.height() if self.body.height() > 1 else 480
+        return w / h
+
+    def fit_view(self) -> None:
+        """Keep the camera's direction; move it so that everything shown fits."""
+        cam = view3d.fitted_camera(
+            self._camera, view3d.content_points(self.workbench), self._aspect()
+        )
+        self.set_camera(cam, home=True)
+        self._fitted_once = True
+        self._auto_fit = True
+
+    def show_preset(self, name: str) -> None:
+        """Turn the camera to a preset (front, right/side, top, isometric) and fit."""
+        cam = view3d.preset_camera(name, self._camera)
+        self._camera = cam
+        self.fit_view()
+
+    def set_projection(self, projection: str) -> None:
+        try:
+            cam = self._camera.with_projection(projection)
+        except CameraError:
+            return
+        self.set_camera(cam)
+
+    def _on_preset_chosen(self, index: int) -> None:
+        name = self.preset_chooser.itemData(index)
+        if name is not None:
+            self.show_preset(name)
+
+    def _on_projection_chosen(self, index: int) -> None:
+        self.set_projection(self.projection_switch.itemData(index))
+
+    def _keep_in_view(self) -> None:
+        """Refit after an edit when something left the picture (never during a drag); a
+        camera the student has not moved since the last fit follows the content anyway."""
+        if self.view is None or not self.isVisible():
+            return
+        if self._auto_fit:
+            self.fit_view()
+            return
+        w, h = max(self.body.width(), 1), max(self.body.height(), 1)
+        if not view3d.project_ok(self._camera, view3d.content_points(self.workbench), w, h):
+            self.fit_view()
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if not self._fitted_once:
+            self.fit_view()
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        if self._auto_fit and self._fitted_once:
+            self.fit_view()
+
+    # -- drawing -----------------------------------------------------------------------------
+
+    @quiet
+    def _update_all(self) -> None:
+        self._update_ghost()
+        self._update_intermediates()
+        self._update_shown()
+        self._update_note()
+
+    def _update_ghost(self) -> None:
+        if self.view is None or self.ghost_item is None:
+            return
+        self.ghost_item.setVisible(self.workbench.settings.show_ghost)
+
+    def _update_intermediates(self) -> None:
+        if self.view is None:
+            return
+        wb = self.workbench
+        prefixes = wb.prefix_matrices()[1:] if wb.settings.show_intermediates else []
+        hidden = self._coinciding()
+        if self.shown_item is None:  # a shape of points: no meshes to place
+            return
+        items = self._intermediate_items(len(prefixes))
+        n = len(prefixes)
+        for i, item in enumerate(items):
+            if i < n and i != hidden and np.all(np.isfinite(prefixes[i])):
+                color = style.intermediate_color(i, n)
+                item.set_color(_rgba(color, 0.12 + 0.28 * (i + 1) / n))
+                item.set_edge_color(_rgba(color, 0.9))
+                item.set_matrix(prefixes[i])
+                item.setVisible(True)
+            else:
+                item.setVisible(False)
+
+    def _coinciding(self) -> int | None:
+        """The intermediate that is the shown object itself (not drawn twice)."""
+        wb = self.workbench
+        n = len(wb.stack.blocks)
+        if wb.step is None:
+            return n - 1 if n else None
+        if wb.settings.reading == "fixed" and wb.step == int(wb.step) and wb.step >= 1:
+            return int(wb.step) - 1
+        return None
+
+    def _frames(self) -> tuple[np.ndarray | None, list[np.ndarray]]:
+        wb = self.workbench
+        if not wb.settings.show_frame:
+            return None, []
+        current = wb.shown_matrix()
+        old: list[np.ndarray] = []
+        if wb.settings.reading == "moving":
+            n = len(wb.stack.blocks)
+            k = n if wb.step is None else int(math.floor(wb.step))
+            old = [m for m in wb.moving_frames()[: k + 1] if not np.array_equal(m, current)]
+        elif wb.settings.show_intermediates:
+            old = [m for m in wb.prefix_matrices()[:-1] if not np.array_equal(m, current)]
+        return current, old
+
+    def _update_shown(self) -> None:
+        if self.view is None:
+            return
+        wb = self.workbench
+        shown = wb.shown_matrix()
+        labels = []
+        if self.shown_item is not None:
+            ok = bool(np.all(np.isfinite(shown)))
+            self.shown_item.setVisible(ok)
+            if ok:
+                self.shown_item.set_matrix(shown)
+        # A shape of points (or an edited shape): dots with their names.
+        dots, ghost_dots = [], []
+        if self.shown_item is None:
+            verts = wb.transformed_vertices()
+            for i, p in enumerate(verts):
+                dots.append((p, style.COLORS["shape"]))
+                labels.append((p + 0.08, vertex_name(i) + "′", style.fg(self.palette())))
+            if wb.settings.show_ghost:
+                for i, p in enumerate(wb.shape.array()):
+                    ghost_dots.append(p)
+                    labels.append((p - 0.08, vertex_name(i), style.COLORS["ghost"]))
+        # Extra points and vectors.
+        moved = wb.transformed_points()
+        vectors, ghost_vectors = [], []
+        for index, (p, m) in enumerate(zip(wb.points, moved)):
+            name = wb.point_name(index)
+            m = np.asarray(m, dtype=float)
+            if p.is_vector:
+                vectors.append(m)
+                if wb.settings.show_ghost:
+                    ghost_vectors.append(np.array(p.coords(3)))
+                labels.append((m * 1.08, name + "′", style.COLORS["vector"]))
+            else:
+                dots.append((m, style.COLORS["point"]))
+                labels.append((m + 0.1, f"{name}′", style.COLORS["point"]))
+                if wb.settings.show_ghost:
+                    ghost_dots.append(np.array(p.coords(3)))
+        for axis in wb.rotation_axes():
+            if np.linalg.norm(axis.point) > 1e-9:  # the axis' point P, where it is now
+                dots.append((axis.point, style.COLORS["highlight"]))
+                labels.append((axis.point + 0.12, "P", style.COLORS["highlight"]))
+        self._set_dots(self.point_dots, [d[0] for d in dots], [d[1] for d in dots])
+        self._set_dots(self.ghost_dots, ghost_dots, [style.COLORS["ghost"]] * len(ghost_dots))
+        self._vector_items = self._place_arrows(
+            self._vector_items, vectors, _rgba(style.COLORS["vector"])
+        )
+        self._ghost_vector_items = self._place_arrows(
+            self._ghost_vector_items, ghost_vectors, _rgba(style.COLORS["ghost"], 0.45)
+        )
+        # The frames.
+        current, old = self._frames()
+        self._set_frames(self.frame_lines, [current] if current is not None else [], 1.0)
+        self._set_frames(self.old_frame_lines, old, 0.45)
+        if current is not None and np.all(np.isfinite(current)):
+            tips = view3d.frame_segments([current])[[1, 3, 5]]
+            for tip, name, key in zip(tips, ("x′", "y′", "z′"), ("frame_x", "frame_y", "frame_z")):
+                labels.append((tip * 1.0, name, style.COLORS[key]))
+        # Rotation axes.
+        segs, colors = [], []
+        for axis in wb.rotation_axes():
+            half = 3.0 if axis.active else 2.0
+            segs += [axis.point - half * axis.direction, axis.point + half * axis.direction]
+            color = _rgba(style.COLORS["highlight"], 1.0 if axis.active else 0.55)
+            colors += [color, color]
+            labels.append((axis.point + half * axis.direction * 1.05, tr("v"), "#ff7f0e"))
+        self._set_lines(self.axis_lines, segs, colors)
+        # The normal of the chosen face.
+        self._update_normals(labels)
+        self.labels.set_labels([(p, t, c) for p, t, c in labels if np.all(np.isfinite(p))])
+
+    def _update_normals(self, labels: list) -> None:
+        wb = self.workbench
+        fn = wb.face_normal()
+        shown = fn is not None and np.all(np.isfinite(fn.at))
+        for item, direction in (
+            (self.wrong_arrow, fn.wrong if shown else None),
+            (self.right_arrow, fn.right if shown else None),
+        ):
+            if direction is None:
+                item.setVisible(False)
+                continue
+            item.set_matrix(meshes.arrow_matrix(fn.at, 0.6 * direction, 1.0))
+            item.setVisible(True)
+        if shown and fn.wrong is not None:
+            labels.append((fn.at + 0.66 * fn.wrong, "M·n", _WRONG))
+        if shown and fn.right is not None:
+            labels.append((fn.at + 0.66 * fn.right, "(M⁻¹)ᵀ·n", _RIGHT))
+        self._update_normal_note(fn)
+
+    def _update_normal_note(self, fn) -> None:
+        if fn is None:
+            self.normal_note.setText("")
+            self.normal_note.setVisible(False)
+            return
+        face = fn.face.title(i18n.language())
+        if fn.right is None:
+            text = tr("{face}: no normal matrix: {reason}", face=face, reason=fn.reason)
+        elif fn.angle is not None and fn.angle < 1e-9:
+            text = tr(
+                "{face}: M·n and (M⁻¹)ᵀ·n point the same way: M keeps right angles here",
+                face=face,
+            )
+        else:
+            angle = label_number(math.degrees(fn.angle or 0.0), 1, False) + "°"
+            text = tr(
+                "{face}: M·n (orange, wrong) and (M⁻¹)ᵀ·n (green, right) are {angle} apart",
+                face=face,
+                angle=angle,
+            )
+        self.normal_note.setText(text)
+        self.normal_note.setVisible(True)
+
+    def _update_note(self) -> None:
+        text = self.workbench.step_note()
+        self.note.setText(text)
+        self.note.setVisible(bool(text))
+
+    # -- helpers -----------------------------------------------------------------------------
+
+    def _fmt(self, x: float) -> str:
+        s = self.workbench.settings
+        return label_number(x, s.decimals, s.exact)
+
+    @staticmethod
+    def _set_dots(item, points, colors) -> None:
+        if not len(points):
+            item.setVisible(False)
+            return
+        pos = np.asarray(points, dtype=np.float32).reshape(-1, 3)
+        rgba = np.array([_rgba(c) for c in colors], dtype=np.float32)
+        item.setData(pos=pos, color=rgba)
+        item.setVisible(True)
+
+    @staticmethod
+    def _set_lines(item, segments, colors) -> None:
+        if not len(segments):
+            item.setVisible(False)
+            return
+        item.setData(
+            pos=np.asarray(segments, dtype=np.float32),
+            color=np.asarray(colors, dtype=np.float32),
+        )
+        item.setVisible(True)
+
+    def _set_frames(self, item, matrices, alpha: float) -> None:
+        mats = [m for m in matrices if np.all(np.isfinite(m))]
+        if not mats:
+            item.setVisible(False)
+            return
+        segs = view3d.frame_segments(mats)
+        axis_colors = [_rgba(style.COLORS[k], alpha) for k in ("frame_x", "frame_y", "frame_z")]
+        colors = [c for _ in mats for c in axis_colors for _ in (0, 1)]
+        self._set_lines(item, segs, colors)
+
+    def _place_arrows(self, items: list, vectors, color) -> list:
+        while len(items) < len(vectors):
+            items.append(self.view.add_mesh(_ARROW, color, edges=False))
+        for item, v in zip(items, [*vectors, *[None] * (len(items) - len(vectors))]):
+            length = float(np.linalg.norm(v)) if v is not None else 0.0
+            if v is None or not math.isfinite(length) or length < 1e-9:
+                item.setVisible(False)
+                continue
+            item.set_color(color)
+            item.set_matrix(meshes.arrow_matrix((0, 0, 0), v, 1.0))
+            item.setVisible(True)
+        return items
+
+    # -- Qt ----------------------------------------------------------------------------------
+
+    def changeEvent(self, event) -> None:
+        if event.type() in (QEvent.Type.PaletteChange, QEvent.Type.StyleChange):
+            self._update_all()
+        super().changeEvent(event)
+
+    def shortcut_rows(self) -> list[tuple[str, str]]:
+        return self.view.shortcut_rows() if self.view is not None else []
+
+    def keyPressEvent(self, event) -> None:
+        # The view's keys work from anywhere in the canvas (the toolbar, the note).
+        if self.view is not None and event.key() in (
+            Qt.Key.Key_1,
+            Qt.Key.Key_3,
+            Qt.Key.Key_7,
+            Qt.Key.Key_0,
+            Qt.Key.Key_P,
+            Qt.Key.Key_Home,
+        ):
+            self.view.keyPressEvent(event)
+            return
+        super().keyPressEvent(event)
