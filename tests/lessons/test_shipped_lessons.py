@@ -607,6 +607,8 @@ def _mistake_steps(les: Lesson):
         ("scale-mirror-shear", "čtverec ABC", "Sh(1, 5)"),
         ("scale-mirror-shear", "−S_hx", "M(1, -1, 0, -0.5, 1, 0)"),
         ("composing-transformations", "tento čtverec", "R(90deg)"),
+        # Erratum 3: the slide's Ry is Ry(−α); the slide's matrix at 90° is not accepted.
+        ("rotation-3d", "[ cos α  0  −sin α  0 ]", "M(0, 0, -1, 0, 0, 1, 0, 0, 1, 0, 0, 0)"),
     ],
 )
 def test_each_erratum_has_a_find_the_mistake_step(id_, quoted, wrong):

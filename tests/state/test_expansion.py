@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import math
 
-from pyglm import glm
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from pyglm import glm
 from scipy.spatial.transform import Rotation
 
 from state import i18n
