@@ -376,7 +376,7 @@ class AxisRun:
 
 def axis_runs(stack: Stack) -> list[AxisRun]:
     """The rotations about an axis written as factors in ``stack``, first come first."""
-    if stack.dim != 3:
+    if stack.dim != 3 or sum(b.kind == "Rx" for b in stack.blocks) < 2:
         return []
     blocks = stack.blocks
     runs: list[AxisRun] = []

@@ -93,8 +93,5 @@ def frame_segments(matrices) -> np.ndarray:
     if not mats:
         return np.zeros((0, 3))
     unit = np.vstack([np.zeros(3), np.eye(3)])
-    out = []
-    for m in mats:
-        o, x, y, z = homogeneous.transform_points(m, unit)
-        out.extend([o, x, o, y, o, z])
-    return np.asarray(out, dtype=float)
+    pts = homogeneous.transform_points_each(mats, unit)  # (K, 4, 3): o, x, y, z per frame
+    return pts[:, [0, 1, 0, 2, 0, 3], :].reshape(-1, 3)

@@ -66,7 +66,6 @@ i18n.register(
         "Show the normal of this face both ways: M·n (wrong) and (M⁻¹)ᵀ·n (right)": (
             "Zobrazit normálu této stěny oběma způsoby: M·n (špatně) a (M⁻¹)ᵀ·n (správně)"
         ),
-        "View:": "Pohled:",
         "View preset": "Předvolba pohledu",
         "Front (1)": "Zepředu (1)",
         "Side (3)": "Z boku (3)",
@@ -102,6 +101,7 @@ PRESETS = (
     ("isometric", "Isometric (0)"),
 )
 DEFAULT_CAMERA = Camera.preset("isometric")
+_PRESET_QUATERNIONS = tuple(preset_orientation(name) for name, _text in PRESETS)
 _WRONG = "#ff7f0e"  # M·n: the colour of a mistake that looks plausible
 _RIGHT = "#2ca02c"
 _POINT_SIZE = 9.0
@@ -252,14 +252,13 @@ class QtCanvas3D(QWidget):
             bar2.addWidget(button)
             self._toggles[setting] = button
         bar2.addStretch(1)
-        view_label = QLabel(tr("View:"))
         self.preset_chooser = QComboBox()
         self.preset_chooser.setObjectName("viewPreset")
         self.preset_chooser.setAccessibleName(tr("View preset"))
         for name, text in PRESETS:
             self.preset_chooser.addItem(tr(text), name)
         self.preset_chooser.addItem(tr("Custom"), None)
-        view_label.setBuddy(self.preset_chooser)
+        self.preset_chooser.setToolTip(tr("View preset"))
         self.preset_chooser.activated.connect(self._on_preset_chosen)
         self.projection_switch = QComboBox()
         self.projection_switch.setObjectName("projectionSwitch")
@@ -268,13 +267,19 @@ class QtCanvas3D(QWidget):
         self.projection_switch.addItem(tr("Perspective"), "perspective")
         self.projection_switch.addItem(tr("Orthographic"), "orthographic")
         self.projection_switch.activated.connect(self._on_projection_chosen)
+        # Narrow windows (1024 px, Czech) elide these rather than widen the window.
+        for combo in (self.preset_chooser, self.projection_switch):
+            combo.setSizeAdjustPolicy(
+                QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
+            )
+            combo.setMinimumContentsLength(7)
+            combo.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
         self.fit_button = QToolButton()
         self.fit_button.setObjectName("resetViewButton")
         self.fit_button.setText(tr("Fit view"))
         self.fit_button.setToolTip(tr("Fit the view to the objects (Home in the view)"))
         self.fit_button.setAccessibleName(tr("Fit view"))
         self.fit_button.clicked.connect(self.fit_view)
-        bar2.addWidget(view_label)
         bar2.addWidget(self.preset_chooser)
         bar2.addWidget(self.projection_switch)
         bar2.addWidget(self.fit_button)
@@ -406,15 +411,18 @@ class QtCanvas3D(QWidget):
         preset = next(
             (
                 i
-                for i, (name, _text) in enumerate(PRESETS)
-                if np.allclose(cam.orientation, preset_orientation(name), atol=1e-9)
+                for i, q in enumerate(_PRESET_QUATERNIONS)
+                if max(abs(a - b) for a, b in zip(cam.orientation, q)) <= 1e-9
             ),
             len(PRESETS),
         )
-        with updating(self.preset_chooser):
-            self.preset_chooser.setCurrentIndex(preset)
-        with updating(self.projection_switch):
-            self.projection_switch.setCurrentIndex(self.projection_switch.findData(cam.projection))
+        if self.preset_chooser.currentIndex() != preset:
+            with updating(self.preset_chooser):
+                self.preset_chooser.setCurrentIndex(preset)
+        index = 0 if cam.projection == "perspective" else 1
+        if self.projection_switch.currentIndex() != index:
+            with updating(self.projection_switch):
+                self.projection_switch.setCurrentIndex(index)
 
     def _on_toggle(self, setting: str, on: bool) -> None:
         if getattr(self.workbench.settings, setting) != on:
@@ -500,12 +508,8 @@ class QtCanvas3D(QWidget):
         self.set_projection(self.projection_switch.itemData(index))
 
     def _keep_in_view(self) -> None:
-        """Refit after an edit when something left the picture (never during a drag); a
-        camera the student has not moved since the last fit follows the content anyway."""
+        """Refit after an edit when something left the picture (never during a drag)."""
         if self.view is None or not self.isVisible():
-            return
-        if self._auto_fit:
-            self.fit_view()
             return
         w, h = max(self.body.width(), 1), max(self.body.height(), 1)
         if not view3d.project_ok(self._camera, view3d.content_points(self.workbench), w, h):
@@ -545,15 +549,31 @@ class QtCanvas3D(QWidget):
             return
         items = self._intermediate_items(len(prefixes))
         n = len(prefixes)
+        colors = self._intermediate_colors(n)
         for i, item in enumerate(items):
             if i < n and i != hidden and np.all(np.isfinite(prefixes[i])):
-                color = style.intermediate_color(i, n)
-                item.set_color(_rgba(color, 0.12 + 0.28 * (i + 1) / n))
-                item.set_edge_color(_rgba(color, 0.9))
+                # A new colour re-uploads a mesh with coloured groups (the F's front): set it
+                # only when the number of steps changed, never for a parameter edit.
+                face, edge = colors[i]
+                if getattr(item, "_step_colour", None) != face:
+                    item.set_color(face)
+                    item.set_edge_color(edge)
+                    item._step_colour = face
                 item.set_matrix(prefixes[i])
                 item.setVisible(True)
-            else:
+            elif item.visible():
                 item.setVisible(False)
+
+    def _intermediate_colors(self, n: int) -> list[tuple]:
+        """(face, edge) RGBA of the n fading intermediates; they depend only on n."""
+        cached = getattr(self, "_colors_cache", None)
+        if cached is None or cached[0] != n:
+            colors = []
+            for i in range(n):
+                color = style.intermediate_color(i, n)
+                colors.append((_rgba(color, 0.12 + 0.28 * (i + 1) / n), _rgba(color, 0.9)))
+            self._colors_cache = cached = (n, colors)
+        return cached[1]
 
     def _coinciding(self) -> int | None:
         """The intermediate that is the shown object itself (not drawn twice)."""
@@ -617,7 +637,8 @@ class QtCanvas3D(QWidget):
                 labels.append((m + 0.1, f"{name}′", style.COLORS["point"]))
                 if wb.settings.show_ghost:
                     ghost_dots.append(np.array(p.coords(3)))
-        for axis in wb.rotation_axes():
+        axes = wb.rotation_axes()
+        for axis in axes:
             if np.linalg.norm(axis.point) > 1e-9:  # the axis' point P, where it is now
                 dots.append((axis.point, style.COLORS["highlight"]))
                 labels.append((axis.point + 0.12, "P", style.COLORS["highlight"]))
@@ -639,7 +660,7 @@ class QtCanvas3D(QWidget):
                 labels.append((tip * 1.0, name, style.COLORS[key]))
         # Rotation axes.
         segs, colors = [], []
-        for axis in wb.rotation_axes():
+        for axis in axes:
             half = 3.0 if axis.active else 2.0
             segs += [axis.point - half * axis.direction, axis.point + half * axis.direction]
             color = _rgba(style.COLORS["highlight"], 1.0 if axis.active else 0.55)
@@ -663,10 +684,14 @@ class QtCanvas3D(QWidget):
                 continue
             item.set_matrix(meshes.arrow_matrix(fn.at, 0.6 * direction, 1.0))
             item.setVisible(True)
-        if shown and fn.wrong is not None:
-            labels.append((fn.at + 0.66 * fn.wrong, "M·n", _WRONG))
-        if shown and fn.right is not None:
-            labels.append((fn.at + 0.66 * fn.right, "(M⁻¹)ᵀ·n", _RIGHT))
+        together = fn is not None and fn.angle is not None and fn.angle < math.radians(8)
+        if shown and together:  # one arrow over the other: one label for both
+            labels.append((fn.at + 0.72 * fn.right, "M·n = (M⁻¹)ᵀ·n", _RIGHT))
+        else:
+            if shown and fn.wrong is not None:
+                labels.append((fn.at + 0.72 * fn.wrong, "M·n", _WRONG))
+            if shown and fn.right is not None:
+                labels.append((fn.at + 0.72 * fn.right, "(M⁻¹)ᵀ·n", _RIGHT))
         self._update_normal_note(fn)
 
     def _update_normal_note(self, fn) -> None:
