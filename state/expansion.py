@@ -53,28 +53,54 @@ __all__ = [
 AXIS_ROLES = ("to_origin", "into_plane", "onto_x", "rotate", "off_x", "out_of_plane", "back")
 _ROLES_5 = AXIS_ROLES[1:-1]
 
-_NOTES = {
-    "to_origin": "T: move the axis' point P = {p} to the origin; the object moves with it",
-    "into_plane": "Rx(α), α = {alpha}: turn about x until the axis lies in the XY plane "
-    "(cos α = v_y/√(v_y² + v_z²))",
-    "onto_x": "Rz(β), β = {beta}: turn about z until the axis lies along +x (cos β = v_x/|v|)",
-    "rotate": "Rx(ω), ω = {omega}: the rotation itself, about x, where the axis now lies",
-    "off_x": "Rz(β)⁻¹: turn back about z; the axis leaves +x and returns to the XY plane",
-    "out_of_plane": "Rx(α)⁻¹: turn back about x; the axis points along v = {v} again",
-    "back": "T⁻¹: move P back to {p}; the axis is where it was, the object turned about it",
-}
+
+def _note_text(role: str, f: dict) -> str:
+    """What the factor of ``role`` does, in one translated line (``f``: the run's numbers)."""
+    if role == "to_origin":
+        return tr("T: move the axis' point P = {p} to the origin; the object moves with it", **f)
+    if role == "into_plane":
+        return tr(
+            "Rx(α), α = {alpha}: turn about x until the axis lies in the XY plane "
+            "(cos α = v_y/√(v_y² + v_z²))",
+            **f,
+        )
+    if role == "onto_x":
+        return tr(
+            "Rz(β), β = {beta}: turn about z until the axis lies along +x (cos β = v_x/|v|)",
+            **f,
+        )
+    if role == "rotate":
+        return tr("Rx(ω), ω = {omega}: the rotation itself, about x, where the axis now lies", **f)
+    if role == "off_x":
+        return tr("Rz(β)⁻¹: turn back about z; the axis leaves +x and returns to the XY plane", **f)
+    if role == "out_of_plane":
+        return tr("Rx(α)⁻¹: turn back about x; the axis points along v = {v} again", **f)
+    return tr("T⁻¹: move P back to {p}; the axis is where it was, the object turned about it", **f)
+
 
 i18n.register(
     {
-        _NOTES["to_origin"]: "T: posunout bod osy P = {p} do počátku; objekt se posune s ním",
-        _NOTES["into_plane"]: "Rx(α), α = {alpha}: otočit kolem x, až osa leží v rovině XY "
-        "(cos α = v_y/√(v_y² + v_z²))",
-        _NOTES["onto_x"]: "Rz(β), β = {beta}: otočit kolem z, až osa leží na +x (cos β = v_x/|v|)",
-        _NOTES["rotate"]: "Rx(ω), ω = {omega}: samotné otočení, kolem x, kde teď leží osa",
-        _NOTES["off_x"]: "Rz(β)⁻¹: otočit zpět kolem z; osa opustí +x a vrátí se do roviny XY",
-        _NOTES["out_of_plane"]: "Rx(α)⁻¹: otočit zpět kolem x; osa má opět směr v = {v}",
-        _NOTES["back"]: "T⁻¹: posunout P zpět do {p}; osa je tam, kde byla, objekt se "
-        "kolem ní otočil",
+        "T: move the axis' point P = {p} to the origin; the object moves with it": (
+            "T: posunout bod osy P = {p} do počátku; objekt se posune s ním"
+        ),
+        "Rx(α), α = {alpha}: turn about x until the axis lies in the XY plane "
+        "(cos α = v_y/√(v_y² + v_z²))": "Rx(α), α = {alpha}: otočit kolem x, až osa leží "
+        "v rovině XY (cos α = v_y/√(v_y² + v_z²))",
+        "Rz(β), β = {beta}: turn about z until the axis lies along +x (cos β = v_x/|v|)": (
+            "Rz(β), β = {beta}: otočit kolem z, až osa leží na +x (cos β = v_x/|v|)"
+        ),
+        "Rx(ω), ω = {omega}: the rotation itself, about x, where the axis now lies": (
+            "Rx(ω), ω = {omega}: samotné otočení, kolem x, kde teď leží osa"
+        ),
+        "Rz(β)⁻¹: turn back about z; the axis leaves +x and returns to the XY plane": (
+            "Rz(β)⁻¹: otočit zpět kolem z; osa opustí +x a vrátí se do roviny XY"
+        ),
+        "Rx(α)⁻¹: turn back about x; the axis points along v = {v} again": (
+            "Rx(α)⁻¹: otočit zpět kolem x; osa má opět směr v = {v}"
+        ),
+        "T⁻¹: move P back to {p}; the axis is where it was, the object turned about it": (
+            "T⁻¹: posunout P zpět do {p}; osa je tam, kde byla, objekt se kolem ní otočil"
+        ),
         "(the axis passes through the origin, so no T is needed)": "(osa prochází počátkem, "
         "T tedy není potřeba)",
     }
@@ -368,7 +394,7 @@ class AxisRun:
         role = self.role(index)
         if role is None:
             return ""
-        text = tr(_NOTES[role], **self.note_fields())
+        text = _note_text(role, self.note_fields())
         if self.size == 5 and role == "into_plane":
             text += " " + tr("(the axis passes through the origin, so no T is needed)")
         return text

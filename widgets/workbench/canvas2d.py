@@ -106,26 +106,9 @@ i18n.register(
         ),
         "Change settings": "Změna nastavení",
         "Vertices": "Vrcholy",
-        "Vertex table": "Tabulka vrcholů",
-        "Add vertex": "Přidat vrchol",
-        "Remove vertex": "Odebrat vrchol",
-        "Add point": "Přidat bod",
-        "Add vector": "Přidat vektor",
-        "Remove": "Odebrat",
-        "Points and vectors": "Body a vektory",
-        "Point or vector x": "x bodu nebo vektoru",
-        "Point or vector y": "y bodu nebo vektoru",
-        "A point (w = 1) moves with every block; a vector (w = 0) ignores translation": (
-            "Bod (w = 1) se posouvá s každým blokem; vektor (w = 0) posunutí ignoruje"
-        ),
-        "not a number: {text}": "není číslo: {text}",
-        "{error} — the last valid value stays": "{error} — platí poslední platná hodnota",
         "Edit vertices": "Úprava vrcholů",
         "the transformed vertex cannot be dragged: {reason}": (
             "transformovaný vrchol nelze táhnout: {reason}"
-        ),
-        "{cell}: {error} — the value in force ({value}) stays": (
-            "{cell}: {error} — platí dosavadní hodnota ({value})"
         ),
     }
 )

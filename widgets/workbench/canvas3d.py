@@ -590,14 +590,20 @@ class QtCanvas3D(QWidget):
         if not wb.settings.show_frame:
             return None, []
         current = wb.shown_matrix()
+        if np.array_equal(current, np.eye(4)):
+            current = None  # the frame is the world's axes, which are drawn already
         old: list[np.ndarray] = []
         if wb.settings.reading == "moving":
             n = len(wb.stack.blocks)
             k = n if wb.step is None else int(math.floor(wb.step))
-            old = [m for m in wb.moving_frames()[: k + 1] if not np.array_equal(m, current)]
+            old = wb.moving_frames()[: k + 1]
         elif wb.settings.show_intermediates:
-            old = [m for m in wb.prefix_matrices()[:-1] if not np.array_equal(m, current)]
-        return current, old
+            old = wb.prefix_matrices()[:-1]
+        eye = np.eye(4)
+        keep = [m for m in old if not np.array_equal(m, eye)]
+        if current is not None:
+            keep = [m for m in keep if not np.array_equal(m, current)]
+        return current, keep
 
     def _update_shown(self) -> None:
         if self.view is None:

@@ -39,7 +39,29 @@ from widgets import style
 from widgets.common.binding import subscribe, updating
 from widgets.workbench.canvas_layers import faded, label_number, quiet
 
-i18n.register({"Point or vector z": "z bodu nebo vektoru"})
+# The table's words, here since the 3D workbench has no 2D canvas to bring them.
+i18n.register(
+    {
+        "Vertex table": "Tabulka vrcholů",
+        "Add vertex": "Přidat vrchol",
+        "Remove vertex": "Odebrat vrchol",
+        "Add point": "Přidat bod",
+        "Add vector": "Přidat vektor",
+        "Remove": "Odebrat",
+        "Points and vectors": "Body a vektory",
+        "Point or vector x": "x bodu nebo vektoru",
+        "Point or vector y": "y bodu nebo vektoru",
+        "A point (w = 1) moves with every block; a vector (w = 0) ignores translation": (
+            "Bod (w = 1) se posouvá s každým blokem; vektor (w = 0) posunutí ignoruje"
+        ),
+        "not a number: {text}": "není číslo: {text}",
+        "{error} — the last valid value stays": "{error} — platí poslední platná hodnota",
+        "Point or vector z": "z bodu nebo vektoru",
+        "{cell}: {error} — the value in force ({value}) stays": (
+            "{cell}: {error} — platí dosavadní hodnota ({value})"
+        ),
+    }
+)
 
 # ---- typed vertices, points and vectors ---------------------------------------------------
 
