@@ -191,7 +191,7 @@ def test_a_vector_ignores_translation_and_a_point_does_not(lab):
     wb.set_stack_text("T(0, 0, 2)")
     (arrow,) = [i for i in lab.canvas._vector_items if i.visible()]
     np.testing.assert_allclose(arrow.matrix()[:3, 3], [0, 0, 0], atol=1e-6)
-    dots = lab.canvas.point_dots.pos
+    dots = lab.canvas.dots.pos
     assert any(np.allclose(d, [1, 0, 2]) for d in dots)
 
 
@@ -236,13 +236,15 @@ def test_the_step_through_says_what_each_factor_does_and_carries_the_axis(lab):
     assert note.text().startswith("M = T⁻¹·Rx(α)⁻¹")
     lab.step_controls.set_position(2.5)
     assert note.text().startswith("Rz(β), β = -90°") and note.isVisibleTo(lab)
-    axis = lab.canvas.axis_lines
-    pos = np.asarray(axis.pos)
-    direction = pos[1] - pos[0]
-    np.testing.assert_allclose(np.cross(direction, [0.5**0.5, 0.5**0.5, 0]), 0, atol=1e-5)
+    lines = lab.canvas.lines
+
+    def axis_direction():  # the rotation axis is the last segment of the lines item
+        pos = np.asarray(lines.pos)
+        return pos[-1] - pos[-2]
+
+    np.testing.assert_allclose(np.cross(axis_direction(), [0.5**0.5, 0.5**0.5, 0]), 0, atol=1e-5)
     lab.step_controls.set_position(3.5)
-    pos = np.asarray(axis.pos)
-    np.testing.assert_allclose(np.cross(pos[1] - pos[0], [1, 0, 0]), 0, atol=1e-5)
+    np.testing.assert_allclose(np.cross(axis_direction(), [1, 0, 0]), 0, atol=1e-5)
     i18n.set_language("cs")
     lab.step_controls.set_position(0.5)
     assert note.text().startswith("T: posunout bod osy P = (1, 0, 1)")

@@ -50,6 +50,7 @@ from widgets.common import gl_view
 from widgets.common.binding import subscribe, updating
 from widgets.common.step_controls import OneLineLabel
 from widgets.workbench.canvas_layers import label_number, merge_open, quiet
+from widgets.workbench.gl_copies import MAX_COPIES, QtMeshCopies
 
 i18n.register(
     {
@@ -147,7 +148,7 @@ class QtCanvas3D(QWidget):
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self._camera = camera or DEFAULT_CAMERA
         self._mesh_name: str | None = None
-        self._pool: list = []  # intermediate objects, reused from edit to edit
+        self._pool: list = []  # the intermediate objects (QtMeshCopies), kept from edit to edit
         self._vector_items: list = []
         self._ghost_vector_items: list = []
         self._fitted_once = False
@@ -289,29 +290,22 @@ class QtCanvas3D(QWidget):
         v = self.view
         gl = gl_view.gl
         v.add_grid(10.0, 1.0)
-        v.add_axes(view3d.AXES_LENGTH)
-        # Lines whose points change with an edit (a handful of vertices, not a mesh).
-        self.frame_lines = gl.GLLinePlotItem(
-            pos=np.zeros((2, 3)), mode="lines", width=2.5, antialias=True
-        )
-        self.old_frame_lines = gl.GLLinePlotItem(
-            pos=np.zeros((2, 3)), mode="lines", width=1.2, antialias=True
-        )
-        self.axis_lines = gl.GLLinePlotItem(
+        # On software OpenGL every item costs about a millisecond a frame whatever it draws,
+        # so things of one kind share an item: the world axes' labels and ours, all lines
+        # whose points change with an edit (frames and rotation axes), all dots.
+        *_axes, self.labels = v.add_axes(view3d.AXES_LENGTH)
+        self._axis_labels = list(self.labels.labels)
+        self.lines = gl.GLLinePlotItem(
             pos=np.zeros((2, 3)), mode="lines", width=2.0, antialias=True
         )
-        for item in (self.frame_lines, self.old_frame_lines, self.axis_lines):
-            item.setDepthValue(450)
-            v.addItem(item)
-        self.point_dots = gl.GLScatterPlotItem(pos=np.zeros((1, 3)), size=_POINT_SIZE)
-        self.ghost_dots = gl.GLScatterPlotItem(pos=np.zeros((1, 3)), size=_POINT_SIZE - 2)
-        for item in (self.point_dots, self.ghost_dots):
-            item.setGLOptions("translucent")
-            item.setDepthValue(460)
-            v.addItem(item)
+        self.lines.setDepthValue(450)
+        v.addItem(self.lines)
+        self.dots = gl.GLScatterPlotItem(pos=np.zeros((1, 3)), size=_POINT_SIZE)
+        self.dots.setGLOptions("translucent")
+        self.dots.setDepthValue(460)
+        v.addItem(self.dots)
         self.wrong_arrow = v.add_mesh(_ARROW, _rgba(_WRONG), edges=False)
         self.right_arrow = v.add_mesh(_ARROW, _rgba(_RIGHT), edges=False)
-        self.labels = v.add_labels([], pixel_size=13)
         self.ghost_item = None
         self.shown_item = None
 
@@ -339,9 +333,12 @@ class QtCanvas3D(QWidget):
         self.shown_item = self.view.add_mesh(mesh, _rgba(style.COLORS["shape"]))
 
     def _intermediate_items(self, n: int) -> list:
+        """Items holding at least n copies of the shape (MAX_COPIES each; made as the stack
+        grows, for a new shape, and never for an edit)."""
         mesh = shape_mesh(self.workbench.shape.name)
-        while len(self._pool) < n and mesh is not None:
-            item = self.view.add_mesh(mesh, (0.5, 0.5, 0.5, 0.3), edge_width=1.0)
+        while len(self._pool) * MAX_COPIES < n and mesh is not None:
+            item = QtMeshCopies(mesh)
+            self.view.addItem(item)
             self._pool.append(item)
         return self._pool
 
@@ -547,31 +544,31 @@ class QtCanvas3D(QWidget):
         hidden = self._coinciding()
         if self.shown_item is None:  # a shape of points: no meshes to place
             return
-        items = self._intermediate_items(len(prefixes))
         n = len(prefixes)
+        items = self._intermediate_items(n)
         colors = self._intermediate_colors(n)
-        for i, item in enumerate(items):
-            if i < n and i != hidden and np.all(np.isfinite(prefixes[i])):
-                # A new colour re-uploads a mesh with coloured groups (the F's front): set it
-                # only when the number of steps changed, never for a parameter edit.
-                face, edge = colors[i]
-                if getattr(item, "_step_colour", None) != face:
-                    item.set_color(face)
-                    item.set_edge_color(edge)
-                    item._step_colour = face
-                item.set_matrix(prefixes[i])
-                item.setVisible(True)
-            elif item.visible():
-                item.setVisible(False)
+        for j, item in enumerate(items):
+            part = range(j * MAX_COPIES, min(n, (j + 1) * MAX_COPIES))
+            mats = [
+                prefixes[i] if i != hidden and np.all(np.isfinite(prefixes[i])) else None
+                for i in part
+            ]
+            item.set_copies(mats, [colors[i][0] for i in part], [colors[i][1] for i in part])
+            item.setVisible(bool(part))
 
     def _intermediate_colors(self, n: int) -> list[tuple]:
         """(face, edge) RGBA of the n fading intermediates; they depend only on n."""
         cached = getattr(self, "_colors_cache", None)
         if cached is None or cached[0] != n:
+            # Pale solid colours, paler the earlier the step (the 2D canvas fades them with
+            # alpha; in 3D see-through solids cost a third of a software-rendered frame and
+            # read worse where they overlap).
             colors = []
             for i in range(n):
-                color = style.intermediate_color(i, n)
-                colors.append((_rgba(color, 0.12 + 0.28 * (i + 1) / n), _rgba(color, 0.9)))
+                r, g, b, _a = _rgba(style.intermediate_color(i, n))
+                pale = 0.72 - 0.32 * (i + 1) / n
+                face = tuple(c + (1.0 - c) * pale for c in (r, g, b)) + (1.0,)
+                colors.append((face, (r * 0.7, g * 0.7, b * 0.7, 0.9)))
             self._colors_cache = cached = (n, colors)
         return cached[1]
 
@@ -648,34 +645,37 @@ class QtCanvas3D(QWidget):
             if np.linalg.norm(axis.point) > 1e-9:  # the axis' point P, where it is now
                 dots.append((axis.point, style.COLORS["highlight"]))
                 labels.append((axis.point + 0.12, "P", style.COLORS["highlight"]))
-        self._set_dots(self.point_dots, [d[0] for d in dots], [d[1] for d in dots])
-        self._set_dots(self.ghost_dots, ghost_dots, [style.COLORS["ghost"]] * len(ghost_dots))
+        self._set_dots(
+            [d[0] for d in dots] + ghost_dots,
+            [d[1] for d in dots] + [style.COLORS["ghost"]] * len(ghost_dots),
+            [_POINT_SIZE] * len(dots) + [_POINT_SIZE - 2] * len(ghost_dots),
+        )
         self._vector_items = self._place_arrows(
             self._vector_items, vectors, _rgba(style.COLORS["vector"])
         )
         self._ghost_vector_items = self._place_arrows(
             self._ghost_vector_items, ghost_vectors, _rgba(style.COLORS["ghost"], 0.45)
         )
-        # The frames.
+        # The frames (the current one strong, the others faint) and the rotation axes.
         current, old = self._frames()
-        self._set_frames(self.frame_lines, [current] if current is not None else [], 1.0)
-        self._set_frames(self.old_frame_lines, old, 0.45)
+        segs, colors = self._frame_lines([current] if current is not None else [], 1.0)
+        more, more_colors = self._frame_lines(old, 0.4)
+        segs, colors = [*segs, *more], [*colors, *more_colors]
         if current is not None and np.all(np.isfinite(current)):
             tips = view3d.frame_segments([current])[[1, 3, 5]]
             for tip, name, key in zip(tips, ("x′", "y′", "z′"), ("frame_x", "frame_y", "frame_z")):
                 labels.append((tip * 1.0, name, style.COLORS[key]))
-        # Rotation axes.
-        segs, colors = [], []
         for axis in axes:
             half = 3.0 if axis.active else 2.0
             segs += [axis.point - half * axis.direction, axis.point + half * axis.direction]
             color = _rgba(style.COLORS["highlight"], 1.0 if axis.active else 0.55)
             colors += [color, color]
             labels.append((axis.point + half * axis.direction * 1.05, tr("v"), "#ff7f0e"))
-        self._set_lines(self.axis_lines, segs, colors)
+        self._set_lines(segs, colors)
         # The normal of the chosen face.
         self._update_normals(labels)
-        self.labels.set_labels([(p, t, c) for p, t, c in labels if np.all(np.isfinite(p))])
+        labels = [(p, t, c) for p, t, c in labels if np.all(np.isfinite(p))]
+        self.labels.set_labels(self._axis_labels + labels)
 
     def _update_normals(self, labels: list) -> None:
         wb = self.workbench
@@ -734,18 +734,18 @@ class QtCanvas3D(QWidget):
         s = self.workbench.settings
         return label_number(x, s.decimals, s.exact)
 
-    @staticmethod
-    def _set_dots(item, points, colors) -> None:
+    def _set_dots(self, points, colors, sizes) -> None:
+        item = self.dots
         if not len(points):
             item.setVisible(False)
             return
         pos = np.asarray(points, dtype=np.float32).reshape(-1, 3)
         rgba = np.array([_rgba(c) for c in colors], dtype=np.float32)
-        item.setData(pos=pos, color=rgba)
+        item.setData(pos=pos, color=rgba, size=np.asarray(sizes, dtype=np.float32))
         item.setVisible(True)
 
-    @staticmethod
-    def _set_lines(item, segments, colors) -> None:
+    def _set_lines(self, segments, colors) -> None:
+        item = self.lines
         if not len(segments):
             item.setVisible(False)
             return
@@ -755,15 +755,15 @@ class QtCanvas3D(QWidget):
         )
         item.setVisible(True)
 
-    def _set_frames(self, item, matrices, alpha: float) -> None:
+    @staticmethod
+    def _frame_lines(matrices, alpha: float) -> tuple[list, list]:
+        """End points and colours of the x, y, z axes of ``matrices``' frames."""
         mats = [m for m in matrices if np.all(np.isfinite(m))]
         if not mats:
-            item.setVisible(False)
-            return
+            return [], []
         segs = view3d.frame_segments(mats)
         axis_colors = [_rgba(style.COLORS[k], alpha) for k in ("frame_x", "frame_y", "frame_z")]
-        colors = [c for _ in mats for c in axis_colors for _ in (0, 1)]
-        self._set_lines(item, segs, colors)
+        return list(segs), [c for _ in mats for c in axis_colors for _ in (0, 1)]
 
     def _place_arrows(self, items: list, vectors, color) -> list:
         while len(items) < len(vectors):
