@@ -27,7 +27,7 @@ from PySide6.QtWidgets import (
 import about
 from state import files, i18n
 from state.i18n import tr
-from state.labs import lab_info, labs
+from state.labs import lab_entries, lab_info
 from widgets.common.binding import updating
 
 i18n.register(
@@ -63,7 +63,8 @@ i18n.register(
         "Opened {path}": "Otevřeno {path}",
         "Cannot open file": "Soubor nelze otevřít",
         "Cannot save file": "Soubor nelze uložit",
-        "TransformLab workbench (*.tlab)": "Pracoviště TransformLab (*.tlab)",
+        "TransformLab files (*.tlab)": "Soubory TransformLab (*.tlab)",
+        "Copy as": "Kopírovat jako",
         "Unsaved changes": "Neuložené změny",
         "Save your changes before closing?": "Uložit změny před zavřením?",
         "Restore unsaved work?": "Obnovit neuloženou práci?",
@@ -141,8 +142,9 @@ class _LabPlaceholder(QWidget):
 
 
 class QtMainWindow(QMainWindow):
-    # A lab's document was replaced by File → New or Open (not by an edit): a lesson exercise
-    # that was judging it lets go.
+    # A lab's document is about to be / was replaced by File → New or Open (not by an edit): a
+    # lesson exercise that was judging it saves the work it had and lets go.
+    document_replacing = Signal(str)
     document_replaced = Signal(str)
     lab_created = Signal(str)
     language_changed = Signal(str)
@@ -166,8 +168,8 @@ class QtMainWindow(QMainWindow):
         self.tabs.setAccessibleName("Labs")
         self.tabs.setDocumentMode(True)
         self.setCentralWidget(self.tabs)
-        for info in labs():
-            self.tabs.addTab(_LabPlaceholder(info.lab_id), info.title_text())
+        for lab_id, title in lab_entries():  # no lab is imported for its tab
+            self.tabs.addTab(_LabPlaceholder(lab_id), tr(title))
 
         self.lesson_dock = QDockWidget(tr("Lessons"), self)
         self.lesson_dock.setObjectName("lessonDock")
@@ -342,7 +344,7 @@ class QtMainWindow(QMainWindow):
         edit.addAction(self.undo_action)
         edit.addAction(self.redo_action)
         edit.addSeparator()
-        self.copy_menu = edit.addMenu(tr("Copy matrix as"))
+        self.copy_menu = edit.addMenu(tr("Copy as"))
         self.copy_menu.setObjectName("copyMenu")
 
         view = bar.addMenu(tr("&View"))
@@ -378,12 +380,12 @@ class QtMainWindow(QMainWindow):
 
         lab_menu = bar.addMenu(tr("&Lab"))
         lab_menu.setObjectName("labMenu")
-        for i, info in enumerate(labs()):
+        for i, (lab_id, title) in enumerate(lab_entries()):
             act = self._action(
-                info.title,
-                lambda _=False, k=info.lab_id: self.show_lab(k),
+                title,
+                lambda _=False, k=lab_id: self.show_lab(k),
                 f"Ctrl+{i + 1}" if i < 9 else None,
-                f"actionLab_{info.lab_id}",
+                f"actionLab_{lab_id}",
             )
             lab_menu.addAction(act)
         self.lab_menu = lab_menu
@@ -405,6 +407,7 @@ class QtMainWindow(QMainWindow):
 
     def _fill_copy_menu(self, lab) -> None:
         self.copy_menu.clear()
+        self.copy_menu.setTitle(lab.copy_menu_title())
         formats = lab.copy_formats()
         for i, (fmt, text) in enumerate(formats.items()):
             act = QAction(text, self)
@@ -486,7 +489,7 @@ class QtMainWindow(QMainWindow):
             return None
         text = lab.copy(fmt)
         if text is not None:
-            self._show_status(tr("Copy matrix as") + f" {lab.copy_formats()[fmt]}", 2000)
+            self._show_status(f"{lab.copy_menu_title()} {lab.copy_formats()[fmt]}", 2000)
         return text
 
     # ---- files ----
@@ -495,6 +498,7 @@ class QtMainWindow(QMainWindow):
         lab = self.current_lab
         if lab is None or not self.confirm_discard(lab.lab_id, "new"):
             return
+        self.document_replacing.emit(lab.lab_id)
         lab.reset_document()
         lab.undo_stack.set_clean()
         self.detach_document(lab.lab_id)
@@ -505,7 +509,7 @@ class QtMainWindow(QMainWindow):
             self,
             tr("&Open…").replace("&", ""),
             str(self._last_dir()),
-            tr("TransformLab workbench (*.tlab)"),
+            tr("TransformLab files (*.tlab)"),
         )
         if path:
             self.open_file(path)
@@ -520,6 +524,7 @@ class QtMainWindow(QMainWindow):
         lab = self.lab(lab_id)
         if not self.confirm_discard(lab_id, "open"):
             return False
+        self.document_replacing.emit(lab_id)
         try:
             files.load_document(lab.document, data, where=Path(path).name)
         except files.FileFormatError as exc:
@@ -540,9 +545,10 @@ class QtMainWindow(QMainWindow):
         return self.save_to(self.document_path)
 
     def save_as(self) -> bool:
-        start = str(self.document_path or self._last_dir() / "workbench.tlab")
+        lab_id = self._current_id() or "document"
+        start = str(self.document_path or self._last_dir() / f"{lab_id}{files.SUFFIX}")
         path, _ = QFileDialog.getSaveFileName(
-            self, tr("Save &As…").replace("&", ""), start, tr("TransformLab workbench (*.tlab)")
+            self, tr("Save &As…").replace("&", ""), start, tr("TransformLab files (*.tlab)")
         )
         if not path:
             return False
@@ -722,7 +728,7 @@ class QtMainWindow(QMainWindow):
         for i in range(self.tabs.count()):
             lab_id = getattr(self.tabs.widget(i), "lab_id", None)
             if lab_id is not None:
-                self.tabs.setTabText(i, lab_info(lab_id).title_text())
+                self.tabs.setTabText(i, tr(dict(lab_entries())[lab_id]))
         self.menuBar().clear()
         self._lab_menu_actions, self._lab_view_actions = [], []
         self._build_menus()

@@ -22,6 +22,7 @@ from state.lessons.model import (
     CheckResult,
     LocalizedText,
     Step,
+    WorkError,
 )
 from state.lessons.reader import Invalid, Reader, type_name, unknown_value
 from state.notation import NotationError, Stack, goal_kinds, parse_stack
@@ -54,7 +55,16 @@ STATE_KEYS = (
     "camera",
     "normal_face",
 )
-GOAL_KEYS = ("matrix", "points", "of", "max_blocks", "kinds", "orientation", "vectors")
+GOAL_KEYS = (
+    "matrix",
+    "points",
+    "of",
+    "max_blocks",
+    "kinds",
+    "allow_inverted",
+    "orientation",
+    "vectors",
+)
 # The camera presets a 3D step may start from ("side" is the view from +x, "right").
 CAMERA_PRESETS = ("front", "back", "left", "right", "side", "top", "bottom", "isometric")
 POINT_KEYS = ("name", "at")
@@ -115,6 +125,7 @@ class Goal:
     vectors: tuple[tuple[float, ...], ...] | None = None  # images of state.vectors (w = 0)
     max_blocks: int | None = None
     kinds: tuple[str, ...] | None = None
+    allow_inverted: bool = True  # False: an inverted block (^-1) does not count
     orientation: tuple[float, float, float, float] | None = None  # (w, x, y, z), 3D labs
     dim: int = 2
     angle_unit: str = "deg"
@@ -232,7 +243,7 @@ class WorkbenchLessonKind(LessonKind):
         try:
             return parse_stack(text, dim=self.dim, angle_unit=step.state.angle_unit)
         except NotationError as exc:
-            raise ValueError(exc.localized("en")) from None
+            raise WorkError(LocalizedText(exc.localized("cs"), exc.localized("en"))) from None
 
     def shape_note(self, step: Step, document: Workbench) -> LocalizedText | None:
         goal = step.exercise.goal if step.exercise is not None else None
@@ -423,7 +434,6 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
     key = "exercise.goal"
     raw = r.table(raw, index, key, "what the stack must achieve", "[steps.exercise.goal]")
     before = len(r.errors)
-    r.keys(raw, GOAL_KEYS, (), index, key, "[steps.exercise.goal]")
     values: dict[str, Any] = {}
 
     def field(name, fn):
@@ -445,6 +455,7 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
         lambda v: r.integer(v, index, f"{key}.max_blocks", "the most blocks allowed", 1),
     )
     field("kinds", lambda v: _kinds(v, index, dim, r))
+    field("allow_inverted", lambda v: r.boolean(v, index, f"{key}.allow_inverted"))
     field("orientation", lambda v: _orientation(v, index, dim, lab_id, r))
     if not any(k in raw for k in ("matrix", "points", "vectors", "orientation")):
         r.error(
@@ -500,6 +511,7 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
         vectors=values.get("vectors"),
         max_blocks=values.get("max_blocks"),
         kinds=values.get("kinds"),
+        allow_inverted=values.get("allow_inverted", True),
         orientation=values.get("orientation"),
     )
 

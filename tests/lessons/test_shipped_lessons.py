@@ -36,12 +36,13 @@ def all_lessons() -> list[Lesson]:
 
 
 def all_exercises():
-    """The exercises solved by building a stack (typed answers: ``typed_exercises``)."""
+    """The workbench's exercises solved by building a stack (typed answers:
+    ``typed_exercises``; the gimbal's are tests/lessons/test_gimbal_lessons.py's)."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
         for step in lesson.exercises
-        if not step.exercise.typed
+        if step.lab.startswith("workbench") and not step.exercise.typed
     ]
 
 
@@ -50,7 +51,7 @@ def typed_exercises():
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
         for step in lesson.exercises
-        if step.exercise.typed
+        if step.lab.startswith("workbench") and step.exercise.typed
     ]
 
 
@@ -95,12 +96,14 @@ def test_the_course_outline():
     assert ids.index("composing-transformations") < ids.index("window-to-viewport")
     assert ids.index("window-to-viewport") < ids.index("normals")
     # Chapter 3: the 4×4 matrices, the rotations about the axes, the shears, the rotation
-    # about a general axis, the normals; at least 12 auto-checked exercises in the 3D lab.
+    # about a general axis, the normals (at least 12 auto-checked exercises in the 3D
+    # workbench); then, as the lecture goes on, Euler angles and gimbal lock.
     assert ids.index("normals") < ids.index("homogeneous-3d") < ids.index("rotation-3d")
     assert ids.index("rotation-3d") < ids.index("shear-3d") < ids.index("rotation-about-axis")
-    assert ids.index("rotation-about-axis") < ids.index("normals-3d")
-    three = [s for e in entries if e.chapter == 3 for s in e.exercises]
-    assert len(three) >= 12 and all(s.lab == "workbench3d" for s in three)
+    assert ids.index("rotation-about-axis") < ids.index("normals-3d") < ids.index("euler-angles")
+    assert ids.index("euler-angles") < ids.index("gimbal-lock")
+    three = [s for e in entries for s in e.exercises if s.lab == "workbench3d"]
+    assert len(three) >= 12
 
 
 @pytest.mark.parametrize("lesson, step", all_exercises())
@@ -171,6 +174,8 @@ def test_texts_in_both_languages_and_without_latex(path):
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_every_step_state_fits_the_workbench(path):
     for step in load_lesson(path).steps:
+        if not step.lab.startswith("workbench"):
+            continue
         s = step.state
         WorkbenchSettings(
             angle_unit=s.angle_unit,
@@ -530,17 +535,32 @@ def test_analysis_of_the_initial_stack_does_not_solve_the_exercise(lesson, step)
 
 def test_the_matrix_panel_and_inverted_blocks_in_the_shear_inverse():
     # The matrix panel draws every block, forbidden kinds and inverted ones included: typing
-    # Sh(1, 0.5)^-1 prints the matrix the student is asked to write as M. Hiding the panel
-    # helps only once the goal can refuse inverted blocks; until then M(1, 1, 0, 0.5, 1, 0)^-1
-    # (an M block) passes outright. When it no longer does, hide "matrix" in this step too.
+    # Sh(1, 0.5)^-1 prints the matrix the student is asked to write as M. So the panel is
+    # hidden, and the inverted M block, which is the same matrix, does not count.
     from state.notation import parse_stack
 
     step = find_exercise(lesson("scale-mirror-shear"), "M(2, -2, 0, -1, 2, 0)")
     shown = parse_stack("Sh(1, 0.5)^-1", 2).matrix
     np.testing.assert_allclose(shown, step.exercise.goal.matrix, atol=1e-12)
     assert "analysis" not in step.state.panels
-    if not check_step(step, "M(1, 1, 0, 0.5, 1, 0)^-1").solved:
-        assert "matrix" not in step.state.panels
+    result = check_step(step, "M(1, 1, 0, 0.5, 1, 0)^-1")
+    assert not result.solved and result.key == "inverted_block"
+    assert "matrix" not in step.state.panels
+
+
+@pytest.mark.parametrize(
+    "lesson_id, solution, inverted",
+    [
+        ("translation", "T(-3, -2)", "T(3, 2)^-1"),
+        ("normals", "S(0.5, 1)", "S(2, 1)^-1"),
+        ("normals", "Sh(0, -1)", "Sh(0, 1)^-1"),
+    ],
+)
+def test_inverse_exercises_cannot_be_passed_with_the_invert_button(lesson_id, solution, inverted):
+    step = find_exercise(lesson(lesson_id), solution)
+    assert check_step(step, solution).solved
+    result = check_step(step, inverted)
+    assert not result.solved and result.key == "inverted_block"
 
 
 # ---- feedback that is true where it is shown -------------------------------------------------
@@ -693,7 +713,7 @@ _ITEM = (
 )
 _GROUP = re.compile(rf"([(\[])({_ITEM}(?:[,;]{_ITEM}){{1,3}})[)\]]")
 _NOT_COORDINATES = re.compile(
-    r"(?:\b(?:Ref|ShX|ShY|ShZ|Sh|Rx|Ry|Rz|T|R|S|M|Q|E|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
+    r"(?:\b(?:Ref|ShX|ShY|ShZ|Sh|Rx|Ry|Rz|T|R|S|M|E|Q|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
 )
 
 
@@ -728,3 +748,15 @@ def test_the_coordinate_scanner():
     assert list(coordinate_groups("[[1, −1], [−1/2, 1]] i [6; 4; 2]")) == ["[6; 4; 2]"]
     assert list(coordinate_groups("(koule, židle …) a (1, 5)")) == ["(1, 5)"]
     assert list(coordinate_groups("„A=(0, 0)“")) == []
+
+
+@pytest.mark.parametrize("lesson, step", all_exercises())
+def test_no_palette_block_as_it_comes_solves_an_exercise(lesson, step):
+    # One drag from the palette must not be the answer: its defaults are neutral examples.
+    from widgets.stack.qt_palette import palette_entries
+
+    dim = step.dim or 2
+    if step.exercise.typed:
+        return
+    for entry in palette_entries(dim):
+        assert not check_step(step, entry.text).solved, (lesson.id, step.index, entry.text)

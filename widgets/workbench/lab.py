@@ -53,6 +53,7 @@ i18n.register(
         "Use at most {n}.": "Použijte nejvýše {n}.",
         "Use only the blocks {kinds}.": "Použijte jen bloky {kinds}.",
         "Text": "Text",
+        "Copy matrix as": "Kopírovat matici jako",
     }
 )
 
@@ -167,6 +168,9 @@ class QtWorkbenchLab(QtLab):
             "analysis": (self.analysis_panel,),
         }
 
+    def copy_menu_title(self) -> str:
+        return tr("Copy matrix as")
+
     def copy_formats(self) -> dict[str, str]:
         return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
 
@@ -182,8 +186,8 @@ class QtWorkbenchLab(QtLab):
     def goal_html(self, step, lang: str) -> str:
         return goal_html(step, lang)
 
-    def apply_step(self, step, *, base_settings=None, label=None) -> None:
-        super().apply_step(step, base_settings=base_settings, label=label)
+    def apply_step(self, step, *, label=None) -> None:
+        super().apply_step(step, label=label)
         camera = getattr(step.state, "camera", None)
         if self.workbench.dim == 3:
             if camera:
