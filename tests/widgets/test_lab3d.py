@@ -196,18 +196,44 @@ def test_a_vector_ignores_translation_and_a_point_does_not(lab):
 
 
 def test_labels_reach_exported_pictures(lab, tmp_path):
-    from widgets.common.export import grab_image
+    from widgets.common.export import write_png
 
     front(lab)
     view = lab.canvas.view
     QApplication.processEvents()
-    # The world axes' label "x" sits at 1.65 on the x axis, drawn in red over the scene.
+    # The world axes' label "x" sits at 1.65 on the x axis, drawn in red over the scene; an
+    # exported picture composes the GL view from its own framebuffer, labels included.
     x, y = view.project(np.array([1.65, 0.0, 0.0]))
-    image = grab_image(lab)
+    image = QImage(str(write_png(lab, tmp_path / "lab.png")))
     at = view.mapTo(lab, view.rect().topLeft())
     box = [image.pixelColor(at.x() + int(x) + dx, at.y() + int(y) + dy) for dx in range(-6, 7)
            for dy in range(-6, 7)]  # fmt: skip
     assert any(c.red() > 150 and c.green() < 120 and c.blue() < 120 for c in box)
+
+
+def test_vector_exports_draw_the_gl_view_with_its_labels(lab, tmp_path):
+    from widgets.common.export import write_pdf, write_svg
+
+    front(lab)
+    QApplication.processEvents()
+    from PySide6.QtGui import QPainter
+
+    from widgets.common.vector_paint import paint_gl_children
+
+    image = QImage(lab.size(), QImage.Format.Format_RGB32)
+    image.fill(0)
+    painter = QPainter(image)
+    assert paint_gl_children(painter, lab) == 1  # the one GL view, from its framebuffer
+    painter.end()
+    view = lab.canvas.view
+    x, y = view.project(np.array([1.65, 0.0, 0.0]))
+    at = view.mapTo(lab, view.rect().topLeft())
+    box = [image.pixelColor(at.x() + int(x) + dx, at.y() + int(y) + dy) for dx in range(-6, 7)
+           for dy in range(-6, 7)]  # fmt: skip
+    assert any(c.red() > 150 and c.green() < 120 and c.blue() < 120 for c in box)
+    svg = write_svg(lab, tmp_path / "lab.svg").read_text(encoding="utf-8")
+    assert "<image" in svg  # the 3D view has no vector form: it is its framebuffer's image
+    assert write_pdf(lab, tmp_path / "lab.pdf").read_bytes().startswith(b"%PDF")
 
 
 # ---- the seven factors -----------------------------------------------------------------------

@@ -993,12 +993,15 @@ def test_placeholder_is_no_lesson_solution(qtbot):
     from pathlib import Path
 
     from state.lessons import check_step, load_lesson
-    from widgets.stack.qt_stack_editor import TEXT_EXAMPLE
+    from widgets.stack.qt_stack_editor import TEXT_EXAMPLE, TEXT_EXAMPLES
 
     editor = QtStackEditor(Workbench())
     qtbot.addWidget(editor)
     assert editor.text_field.text() == ""
     assert editor.text_field.placeholderText() == f"e.g. {TEXT_EXAMPLE}"
+    editor3d = QtStackEditor(Workbench(3))
+    qtbot.addWidget(editor3d)
+    assert editor3d.text_field.placeholderText() == f"e.g. {TEXT_EXAMPLES[3]}"
     lessons = sorted((Path(__file__).parents[2] / "lessons").glob("*.toml"))
     exercises = [
         s
@@ -1008,8 +1011,9 @@ def test_placeholder_is_no_lesson_solution(qtbot):
     ]
     assert len(exercises) > 10
     for step in exercises:
-        assert not check_step(step, TEXT_EXAMPLE).solved, step.index
-        assert step.exercise.solution.replace(" ", "") not in TEXT_EXAMPLE.replace(" ", "")
+        example = TEXT_EXAMPLES[step.dim]
+        assert not check_step(step, example).solved, step.index
+        assert step.exercise.solution.replace(" ", "") not in example.replace(" ", "")
 
 
 def test_escape_in_the_stack_text_restores_the_text_in_force(qtbot, editor, wb):

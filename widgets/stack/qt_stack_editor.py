@@ -90,6 +90,8 @@ TEXT_PAUSE_MS = 700  # the stack text is applied after this pause in typing (or 
 # The empty text field's example: no lesson's solution (tests check), so hand-outs and the
 # lesson player give nothing away.
 TEXT_EXAMPLE = "S(2, 1) R(30deg)"
+# The 3D stack editor's placeholder: a 2D example would not parse there.
+TEXT_EXAMPLES = {2: TEXT_EXAMPLE, 3: "Rz(30deg) S(2, 1, 1)"}
 
 HEADER_EN = (
     "Applied top to bottom — first block first. The matrix is written in reverse: M = Bₙ···B₁"
@@ -395,7 +397,8 @@ class QtStackEditor(QWidget):
         )
         self.text_field.setToolTip(help_text)
         self.text_field.setAccessibleDescription(help_text)
-        self.text_field.setPlaceholderText(tr("e.g. {example}", example=TEXT_EXAMPLE))
+        example = TEXT_EXAMPLES.get(workbench.dim, TEXT_EXAMPLE)
+        self.text_field.setPlaceholderText(tr("e.g. {example}", example=example))
         self.text_field.setClearButtonEnabled(True)
         text_label.setBuddy(self.text_field)
         self.text_error = QLabel(self)
