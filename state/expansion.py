@@ -382,8 +382,8 @@ class AxisRun:
         """The run's numbers as text: p, v, alpha, beta, omega (ω with the inverse's sign)."""
         omega = -self.angle if self.inverted else self.angle
         return {
-            "p": "(" + ", ".join(_short(c) for c in self.point) + ")",
-            "v": "(" + ", ".join(nice_axis(self.axis)) + ")",
+            "p": "(" + ", ".join(_minus(_short(c)) for c in self.point) + ")",
+            "v": "(" + ", ".join(_minus(c) for c in nice_axis(self.axis)) + ")",
             "alpha": _deg(self.alpha),
             "beta": _deg(self.beta),
             "omega": _deg(omega),
@@ -426,7 +426,11 @@ def axis_runs(stack: Stack) -> list[AxisRun]:
 
 
 def _deg(angle: float) -> str:
-    return _short(math.degrees(angle)) + "°"
+    return _minus(_short(math.degrees(angle))) + "°"
+
+
+def _minus(text: str) -> str:
+    return text.replace("-", "−")
 
 
 def _same(a: np.ndarray, b: np.ndarray) -> bool:

@@ -91,9 +91,9 @@ i18n.register(
         "{name} of {kind} is too large to draw; use a value up to 1e12": (
             "{name} bloku {kind} je příliš velké na kreslení; zadejte hodnotu nejvýše 1e12"
         ),
-        "M = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega} about v = {v} "
-        "through P = {p}; α = {alpha}, β = {beta}": "M = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·"
-        "Rx(α)·T: ω = {omega} kolem v = {v} bodem P = {p}; α = {alpha}, β = {beta}",
+        "T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega}, v = {v}, P = {p}, "
+        "α = {alpha}, β = {beta}": "T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega}, "
+        "v = {v}, P = {p}, α = {alpha}, β = {beta}",
         "{block}: a rotation about an axis; expand it (+) to see the lecture's seven factors": (
             "{block}: otočení kolem osy; rozložte ho (+) na sedm matic z přednášky"
         ),
@@ -872,8 +872,8 @@ class Workbench:
         for run in self.axis_runs():
             if current is None and self.step is None:
                 return tr(
-                    "M = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega} about v = {v} "
-                    "through P = {p}; α = {alpha}, β = {beta}",
+                    "T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega}, v = {v}, P = {p}, "
+                    "α = {alpha}, β = {beta}",
                     **run.note_fields(),
                 )
             if current in run.indices:

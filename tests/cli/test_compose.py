@@ -357,3 +357,50 @@ def test_rotation_part_of_a_uniform_mirror_is_the_same_under_rounding_noise():
         assert np.allclose(got, first, atol=1e-9)
     assert np.allclose(first[:3, :3].T @ first[:3, :3], np.eye(3))
     assert np.linalg.det(first[:3, :3]) == pytest.approx(1.0)
+
+
+# ---- --expand: the shorthand blocks as the lecture's factors ------------------------------------
+
+
+def test_expand_writes_the_seven_factors_and_the_same_matrix(capsys):
+    from scipy.spatial.transform import Rotation
+
+    code, out, err = run(capsys, "R(120deg, 1,1,1, 1,2,3)", "--expand", "--points", "(2,2,3)")
+    assert code == 0, err
+    assert (
+        "T(-1, -2, -3)^-1 Rx(-45deg)^-1 Rz(-54.7356103172deg)^-1 Rx(120deg) "
+        "Rz(-54.7356103172deg) Rx(-45deg) T(-1, -2, -3)"
+    ) in out
+    assert "cos α = v_y/√(v_y² + v_z²)" in out and "cos β = v_x/|v|" in out
+    assert "A' = (1, 3, 3)" in out
+    data = run_json(
+        capsys, "E(ZYX, 30, 20, 10) Q(0.5, 0.5, 0.5, 0.5) R(90, 3, 2, 1)", "--3d", "--expand"
+    )
+    expanded = compose.parse_stack(data["expanded"], 3)
+    assert [b.kind for b in expanded.blocks] == ["Rx", "Rz", "Rx", "Rz", "Rx"] * 2 + [
+        "Rx",
+        "Ry",
+        "Rz",
+    ]
+    np.testing.assert_allclose(expanded.matrix, data["matrix"], atol=1e-9)
+    r = (
+        Rotation.from_euler("ZYX", [30, 20, 10], degrees=True)
+        * Rotation.from_quat([0.5, 0.5, 0.5, 0.5])
+        * Rotation.from_rotvec(np.radians(90) * np.array([3, 2, 1]) / np.sqrt(14))
+    )
+    np.testing.assert_allclose(np.array(data["matrix"])[:3, :3], r.as_matrix(), atol=1e-12)
+
+
+def test_expand_in_2d_and_without_shorthand(capsys):
+    assert run_json(capsys, "R(90deg, 3, 2) T(1, 1)", "--expand")["expanded"] == (
+        "T(3, 2) R(90deg) T(-3, -2) T(1, 1)"
+    )
+    assert run_json(capsys, "T(1, 2, 3) S(2, 1, 1)", "--expand")["expanded"] == (
+        "T(1, 2, 3) S(2, 1, 1)"
+    )
+    assert "expanded" not in run_json(capsys, "T(1, 2, 3)")
+
+
+def test_expand_refuses_bad_input_in_one_line(capsys):
+    assert "zero vector" in bad(capsys, "R(90deg, 0, 0, 0)", "--expand")
+    assert "zero quaternion" in bad(capsys, "Q(0, 0, 0, 0)", "--expand")

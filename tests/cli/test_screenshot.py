@@ -459,3 +459,37 @@ def test_the_real_command_starts_its_own_display(tmp_path):
     image = QImage(str(tmp_path / screenshot.file_name(lesson.id, step.index, "png")))
     assert (image.width(), image.height()) == SIZE
     _assert_not_blank(image)
+
+
+def test_the_3d_workbench_renders_with_its_view(capsys, qapp, tmp_path):
+    from PySide6.QtGui import QGuiApplication
+
+    fig = tmp_path / "fig3d.png"
+    rc, out, err = _run(
+        capsys, "--lab", "workbench3d", "--stack", "R(120deg, 1,1,1, 1,2,3)", "--out", fig
+    )
+    assert rc == (1 if QGuiApplication.platformName() == "offscreen" else 0), err
+    image = QImage(str(fig))
+    assert (image.width(), image.height()) == (1280, 800)
+    _assert_not_blank(image)
+    if QGuiApplication.platformName() != "offscreen":
+        assert _has_colour(image, "#1f77b4")  # the cube, in the 3D view
+    else:
+        assert "needs OpenGL" in err and "xvfb-run" in err
+
+
+def test_without_opengl_screenshot_explains_how_to_get_it(tmp_path):
+    # A child on the offscreen platform (no OpenGL): the picture shows the tab's notice, the
+    # command says how to get OpenGL and ends with status 1.
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    env.pop("DISPLAY", None)
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "app.py"), "screenshot", "--lab", "workbench3d", "--stack",
+         "Rx(30)", "--out", str(tmp_path / "f.png")],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 1, proc.stderr
+    assert "the 3D workbench needs OpenGL" in proc.stderr
+    assert "apt-get install xvfb xauth libgl1-mesa-dri" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert (tmp_path / "f.png").exists()

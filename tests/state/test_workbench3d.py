@@ -149,14 +149,14 @@ def test_one_line_per_step(wb):
     assert "expand it (+)" in wb.step_note()
     wb.set_step(None)
     wb.expand_block(0)
-    assert wb.step_note().startswith("M = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T")
+    assert wb.step_note().startswith("T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = 90°")
     notes = []
     for k in range(1, 8):
         wb.set_step(k - 0.5)
         notes.append(wb.step_note())
     assert notes[0].startswith("T: move the axis' point P = (1, 0, 1)")
     assert notes[1].startswith("Rx(α), α = 0°") and "XY plane" in notes[1]
-    assert notes[2].startswith("Rz(β), β = -90°") and "+x" in notes[2]
+    assert notes[2].startswith("Rz(β), β = −90°") and "+x" in notes[2]
     assert notes[3].startswith("Rx(ω), ω = 90°")
     assert notes[4].startswith("Rz(β)⁻¹") and notes[5].startswith("Rx(α)⁻¹")
     assert notes[6].startswith("T⁻¹: move P back to (1, 0, 1)")
@@ -252,3 +252,24 @@ def test_the_rotation_oracle_of_the_lessons_examples():
         oracle = r @ (np.array(x, float) - p) + p
         np.testing.assert_allclose((m @ [*x, 1])[:3], oracle, atol=1e-12)
     np.testing.assert_allclose((m @ [2, 2, 3, 1])[:3], [1, 3, 3], atol=1e-12)
+
+
+def test_a_3d_document_is_saved_and_opened_as_the_3d_workbench(tmp_path):
+    from state import files
+
+    wb = Workbench(3)
+    wb.set_shape_name("airplane")
+    wb.set_stack_text("T(1, 2, 3) R(60deg, 1, 1, 0, 0, 0, 1)")
+    wb.add_point(1, 2, 3)
+    wb.add_point(0, 0, 1, vector=True)
+    path = tmp_path / "plane.tlab"
+    files.save_document(path, "workbench3d", wb)
+    lab, data = files.read_document(path)
+    assert lab == "workbench3d" and data["dim"] == 3
+    other = Workbench(3)
+    files.open_document(path, "workbench3d", other)
+    assert other.stack == wb.stack and other.shape == wb.shape and other.points == wb.points
+    with pytest.raises(files.FileFormatError, match="3D workbench, not the 2D workbench"):
+        files.open_document(path, "workbench2d", Workbench(2))
+    # The camera is view state: not in the file.
+    assert "camera" not in path.read_text(encoding="utf-8")

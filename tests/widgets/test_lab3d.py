@@ -259,9 +259,9 @@ def test_the_step_through_says_what_each_factor_does_and_carries_the_axis(lab):
     wb.set_stack_text("R(90deg, 0, 1, 0, 1, 0, 1)")
     wb.expand_block(0)
     note = lab.canvas.note
-    assert note.text().startswith("M = T⁻¹·Rx(α)⁻¹")
+    assert note.text().startswith("T⁻¹·Rx(α)⁻¹")
     lab.step_controls.set_position(2.5)
-    assert note.text().startswith("Rz(β), β = -90°") and note.isVisibleTo(lab)
+    assert note.text().startswith("Rz(β), β = −90°") and note.isVisibleTo(lab)
     lines = lab.canvas.lines
 
     def axis_direction():  # the rotation axis is the last segment of the lines item
