@@ -163,7 +163,14 @@ class QtVertexTable(QWidget):
         self.table.setObjectName("vertexGrid")
         self.table.setAccessibleName(tr("Vertices"))
         self.table.setHorizontalHeaderLabels([*self._axes, *(a + "'" for a in self._axes)])
-        self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
+        header = self.table.horizontalHeader()
+        if dim == 2:
+            header.setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
+        else:
+            # Six columns in a narrow side panel: each as wide as its numbers (the table
+            # scrolls sideways) rather than all squeezed until the numbers are cut.
+            header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+            header.setStretchLastSection(True)
         self.table.itemChanged.connect(self._on_item_changed)
         # Why the last typed value was refused, in words under the table (not only a tooltip).
         self.vertex_error = _error_label("vertexError")
