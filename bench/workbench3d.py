@@ -210,6 +210,11 @@ def _child(n: int) -> None:
         return out
 
     floor_versions = versions()
+    # The peer: the same 11 objects drawn by mplot3d (the 10 moving ones and the original),
+    # measured in turn with the GL sides, its window apart from theirs.
+    mpl, mpl_update = _matplotlib(f_mesh, colors, [list(v) for v in floor_versions])
+    mpl.move(0, SIZE[1] + 120)
+    mpl.show()
 
     def apply_floor(i):
         for item, m in zip(floor_items, floor_versions[i % 2]):
@@ -235,8 +240,9 @@ def _child(n: int) -> None:
     if shots:
         view.grabFramebuffer().save(os.path.join(shots, "bench3d-ours.png"))
         floor.grabFramebuffer().save(os.path.join(shots, "bench3d-floor.png"))
+        mpl.grab().save(os.path.join(shots, "bench3d-mplot3d.png"))
 
-    def wait_painted(target, before, timeout=2.0) -> bool:
+    def wait_painted(target, before, timeout=5.0) -> bool:
         end = time.perf_counter() + timeout
         while target.painted <= before:
             if time.perf_counter() > end:
@@ -273,6 +279,7 @@ def _child(n: int) -> None:
         "our edit": (view, prepare_ours, edit_ours),
         "floor repaint": (floor, nothing, lambda i: floor.update()),
         "our orbit": (view, nothing, orbit),
+        "mplot3d edit": (mpl, nothing, mpl_update),
     }
     samples = {name: [] for name in sides}
     misses = dict.fromkeys(sides, 0)
@@ -293,17 +300,15 @@ def _child(n: int) -> None:
     renderer = GL.glGetString(GL.GL_RENDERER).decode(errors="replace")
     view.doneCurrent()
     sizes = f"ours {view.width()}×{view.height()}, floor {floor.width()}×{floor.height()}"
+    mpl_size = f"{mpl.width()}×{mpl.height()}"
     floor.close()
     canvas.close()
+    mpl.close()
     settle(0.1)
 
-    mats = [floor_versions[0], floor_versions[1]]
-    mpl, mpl_size, misses["mplot3d"] = _matplotlib(
-        app, f_mesh, colors[:10] + [colors[10]], [m[:10] for m in mats], n, settle
-    )
     a, b = _median_ms(samples["floor edit"]), _median_ms(samples["our edit"])
     p, c = _median_ms(samples["floor repaint"]), _median_ms(samples["our orbit"])
-    d = _median_ms(mpl)
+    d = _median_ms(samples["mplot3d edit"])
     _emit({"name": "wb3d_floor_edit", "text": f"{a:.2f} ms (bare GLViewWidget, 11 meshes)"})
     _emit(_ratio_row("wb3d_edit_vs_floor", b, a, 1.3))
     _emit(_ratio_row("wb3d_edit_vs_mplot3d", b, d, 0.4))
@@ -317,7 +322,7 @@ def _child(n: int) -> None:
     )
     missed = {k: v for k, v in misses.items() if v}
     if missed:
-        _emit({"name": "", "text": f"    WARNING: no paint within 2 s: {missed}"})
+        _emit({"name": "", "text": f"    WARNING: no paint within 5 s: {missed}"})
 
 
 # ---- startup -------------------------------------------------------------------------------
