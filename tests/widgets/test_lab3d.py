@@ -448,3 +448,27 @@ def test_the_3d_tab_is_built_only_when_first_shown(qtbot):
 def test_the_degrees_of_the_shown_angle_are_the_documents(lab):
     lab.workbench.set_stack_text("R(120deg, 1, 1, 1)")
     assert math.isclose(lab.workbench.stack.blocks[0].params[0], math.radians(120))
+
+
+def test_the_view_menu_has_the_camera(lab):
+    from PySide6.QtWidgets import QMenu
+
+    menus = [a.menu() for a in lab.view_actions() if a.menu() is not None]
+    (camera,) = [m for m in menus if m.objectName() == "cameraMenu"]
+    names = [a.objectName() for a in camera.actions() if a.objectName()]
+    assert names == [
+        "action_camera_front",
+        "action_camera_right",
+        "action_camera_top",
+        "action_camera_isometric",
+        "action_camera_perspective",
+        "action_camera_orthographic",
+        "action_camera_fit",
+    ]
+    camera.findChild(QMenu)  # no submenus
+    next(a for a in camera.actions() if a.objectName() == "action_camera_top").trigger()
+    assert np.allclose(lab.canvas.camera.orientation, preset_orientation("top"))
+    next(a for a in camera.actions() if a.objectName() == "action_camera_orthographic").trigger()
+    assert lab.canvas.camera.projection == "orthographic"
+    rows = dict(lab.shortcut_rows())
+    assert rows["Top view (again: bottom)"] == "7" and rows["Perspective / orthographic"] == "P, 5"
