@@ -29,7 +29,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from state import i18n
 from state.i18n import tr
 from state.notation import Block, Stack, parse_block
 from state.notation.numbers import _degrees_text, _float_text, _short
@@ -77,34 +76,6 @@ def _note_text(role: str, f: dict) -> str:
         return tr("Rx(α)⁻¹: turn back about x; the axis points along v = {v} again", **f)
     return tr("T⁻¹: move P back to {p}; the axis is where it was, the object turned about it", **f)
 
-
-i18n.register(
-    {
-        "T: move the axis' point P = {p} to the origin; the object moves with it": (
-            "T: posunout bod osy P = {p} do počátku; objekt se posune s ním"
-        ),
-        "Rx(α), α = {alpha}: turn about x until the axis lies in the XY plane "
-        "(cos α = v_y/√(v_y² + v_z²))": "Rx(α), α = {alpha}: otočit kolem x, až osa leží "
-        "v rovině XY (cos α = v_y/√(v_y² + v_z²))",
-        "Rz(β), β = {beta}: turn about z until the axis lies along +x (cos β = v_x/|v|)": (
-            "Rz(β), β = {beta}: otočit kolem z, až osa leží na +x (cos β = v_x/|v|)"
-        ),
-        "Rx(ω), ω = {omega}: the rotation itself, about x, where the axis now lies": (
-            "Rx(ω), ω = {omega}: samotné otočení, kolem x, kde teď leží osa"
-        ),
-        "Rz(β)⁻¹: turn back about z; the axis leaves +x and returns to the XY plane": (
-            "Rz(β)⁻¹: otočit zpět kolem z; osa opustí +x a vrátí se do roviny XY"
-        ),
-        "Rx(α)⁻¹: turn back about x; the axis points along v = {v} again": (
-            "Rx(α)⁻¹: otočit zpět kolem x; osa má opět směr v = {v}"
-        ),
-        "T⁻¹: move P back to {p}; the axis is where it was, the object turned about it": (
-            "T⁻¹: posunout P zpět do {p}; osa je tam, kde byla, objekt se kolem ní otočil"
-        ),
-        "(the axis passes through the origin, so no T is needed)": "(osa prochází počátkem, "
-        "T tedy není potřeba)",
-    }
-)
 
 # Two matrices this close are the same factor (the angles are printed to 12 digits).
 _MATCH_TOL = 1e-9

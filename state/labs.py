@@ -16,15 +16,18 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from state.events import Signal
+from state.i18n import N_
 from state.undo import UndoStack
 
 # The labs, in tab order: (id, English title, the module whose ``LABS`` tuple holds its
 # LabInfo). The id and title are here so that the window can show its tabs without importing
 # any lab; a lab's module is imported when the lab is first needed.
+# (id, English title marked for the catalogue, module): the tabs are named before any lab's
+# module is imported, so the titles' Czech must not come from those modules.
 BUILTIN_LABS = (
-    ("workbench2d", "2D workbench", "state.workbench.lab"),
-    ("workbench3d", "3D workbench", "state.workbench.lab"),
-    ("gimbal", "Euler gimbal", "state.gimbal.lab"),
+    ("workbench2d", N_("2D workbench"), "state.workbench.lab"),
+    ("workbench3d", N_("3D workbench"), "state.workbench.lab"),
+    ("gimbal", N_("Euler gimbal"), "state.gimbal.lab"),
 )
 
 
@@ -44,7 +47,7 @@ class Document(Protocol):
 @dataclass(frozen=True)
 class LabInfo:
     lab_id: str
-    title: str  # English; shown through tr()
+    title: str  # English, marked with N_ where written; shown through tr()
     new_document: Callable[[], Any]
     lesson_kind: Any  # a state.lessons.kinds.LessonKind
     widget: Any  # "package.module:Class", imported when the tab is first shown (or the class)

@@ -4,7 +4,7 @@ Vertices are cartesian, (x, y) or (x, y, z); the views label them A, B, C, ... i
 shape's faces and edges for drawing come from ``transforms.meshes`` by the shape's name; its
 vertices here are the points the mathematics (and a lesson's goal) speaks of.
 The two triangles are the lecture's worked examples (erratum 5: the slides
-call them "čtverec ABC", but ABC is a triangle).
+call ABC a square, but it is a triangle).
 """
 
 from __future__ import annotations
@@ -13,7 +13,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from state import i18n
 from state.formatting import vertex_name  # noqa: F401 - where the views look for it
+from state.i18n import N_
 from transforms import meshes
 
 
@@ -24,19 +26,17 @@ class Face:
 
     name: str
     title_en: str
-    title_cs: str
     centre: tuple[float, float, float]
     normal: tuple[float, float, float]
 
     def title(self, lang: str) -> str:
-        return self.title_cs if lang == "cs" else self.title_en
+        return i18n.tr_lang(lang, self.title_en)
 
 
 @dataclass(frozen=True)
 class Shape:
     name: str
     title_en: str
-    title_cs: str
     vertices: np.ndarray = field(compare=False)
     closed: bool = True
     # 3D: the mesh of transforms.meshes that draws it (None: the vertices are points), and
@@ -45,30 +45,27 @@ class Shape:
     faces: tuple[Face, ...] = ()
 
     def title(self, lang: str) -> str:
-        return self.title_cs if lang == "cs" else self.title_en
+        return i18n.tr_lang(lang, self.title_en)
 
     @property
     def dim(self) -> int:
         return int(self.vertices.shape[1])
 
 
-def _shape(name, en, cs, pts, closed=True, mesh=None, faces=()):
+def _shape(name, en, pts, closed=True, mesh=None, faces=()):
     arr = np.array(pts, dtype=float)
     arr.setflags(write=False)
-    return Shape(name, en, cs, arr, closed, mesh, tuple(faces))
+    return Shape(name, en, arr, closed, mesh, tuple(faces))
 
 
-def _cube_faces() -> tuple[Face, ...]:
-    sides = (
-        ("+x", "right side (+x)", "pravá stěna (+x)", (1, 0.5, 0.5), (1, 0, 0)),
-        ("-x", "left side (−x)", "levá stěna (−x)", (0, 0.5, 0.5), (-1, 0, 0)),
-        ("+y", "back side (+y)", "zadní stěna (+y)", (0.5, 1, 0.5), (0, 1, 0)),
-        ("-y", "front side (−y)", "přední stěna (−y)", (0.5, 0, 0.5), (0, -1, 0)),
-        ("+z", "top (+z)", "horní stěna (+z)", (0.5, 0.5, 1), (0, 0, 1)),
-        ("-z", "bottom (−z)", "spodní stěna (−z)", (0.5, 0.5, 0), (0, 0, -1)),
-    )
-    return tuple(Face(*side) for side in sides)
-
+_CUBE_FACES = (
+    Face("+x", N_("right side (+x)"), (1, 0.5, 0.5), (1, 0, 0)),
+    Face("-x", N_("left side (−x)"), (0, 0.5, 0.5), (-1, 0, 0)),
+    Face("+y", N_("back side (+y)"), (0.5, 1, 0.5), (0, 1, 0)),
+    Face("-y", N_("front side (−y)"), (0.5, 0, 0.5), (0, -1, 0)),
+    Face("+z", N_("top (+z)"), (0.5, 0.5, 1), (0, 0, 1)),
+    Face("-z", N_("bottom (−z)"), (0.5, 0.5, 0), (0, 0, -1)),
+)
 
 # The letter F of transforms.meshes.letter_f (standing in the xz-plane, 0.6 wide, 1 tall and
 # 0.2 deep along +y): its vertices are the shape's, in the mesh's order.
@@ -80,22 +77,19 @@ SHAPES: dict[str, Shape] = {
     for s in (
         _shape(
             "triangle",
-            "Triangle A(2,2) B(4,2) C(2,3)",
-            "Trojúhelník A(2,2) B(4,2) C(2,3)",
+            N_("Triangle A(2,2) B(4,2) C(2,3)"),
             [(2, 2), (4, 2), (2, 3)],
         ),
         _shape(
             "triangle_shear",
-            "Triangle A(0,0) B(2,0) C(0,2)",
-            "Trojúhelník A(0,0) B(2,0) C(0,2)",
+            N_("Triangle A(0,0) B(2,0) C(0,2)"),
             [(0, 0), (2, 0), (0, 2)],
         ),
-        _shape("square", "Unit square", "Jednotkový čtverec", [(0, 0), (1, 0), (1, 1), (0, 1)]),
+        _shape("square", N_("Unit square"), [(0, 0), (1, 0), (1, 1), (0, 1)]),
         # An F has no symmetry, so every mirror image and rotation of it is distinguishable.
         _shape(
             "letter_f",
-            "Letter F",
-            "Písmeno F",
+            N_("Letter F"),
             [
                 (0, 0),
                 (0.5, 0),
@@ -111,8 +105,7 @@ SHAPES: dict[str, Shape] = {
         ),
         _shape(
             "house",
-            "House",
-            "Domeček",
+            N_("House"),
             [(0, 0), (2, 0), (2, 1.5), (1, 2.5), (0, 1.5)],
         ),
     )
@@ -123,31 +116,28 @@ SHAPES_3D: dict[str, Shape] = {
     for s in (
         _shape(
             "cube",
-            "Unit cube",
-            "Jednotková krychle",
+            N_("Unit cube"),
             [(x, y, z) for z in (0, 1) for y in (0, 1) for x in (0, 1)],
             mesh="cube",
-            faces=_cube_faces(),
+            faces=_CUBE_FACES,
         ),
         # No symmetry: every mirror image and every turn of the F can be told apart.
         _shape(
             "letter_f",
-            "Letter F",
-            "Písmeno F",
+            N_("Letter F"),
             _F_VERTICES,
             mesh="letter_f",
             faces=(
-                Face("front", "front (−y)", "přední strana (−y)", (0.1, 0.0, 0.5), (0, -1, 0)),
-                Face("back", "back (+y)", "zadní strana (+y)", (0.1, 0.2, 0.5), (0, 1, 0)),
-                Face("top", "top bar (+z)", "horní rameno (+z)", (0.3, 0.1, 1.0), (0, 0, 1)),
+                Face("front", N_("front (−y)"), (0.1, 0.0, 0.5), (0, -1, 0)),
+                Face("back", N_("back (+y)"), (0.1, 0.2, 0.5), (0, 1, 0)),
+                Face("top", N_("top bar (+z)"), (0.3, 0.1, 1.0), (0, 0, 1)),
             ),
         ),
         # The airplane of transforms.meshes.airplane: nose +x, left wing +y, fin +z. Its
         # points are the ones that say where it points: nose, tail, wing tips, top of the fin.
         _shape(
             "airplane",
-            "Airplane (nose +x, left wing +y)",
-            "Letadlo (příď +x, levé křídlo +y)",
+            N_("Airplane (nose +x, left wing +y)"),
             [
                 (0.8, 0, -0.025),
                 (-0.8, 0, 0.075),
@@ -156,21 +146,12 @@ SHAPES_3D: dict[str, Shape] = {
                 (-0.76, 0, 0.4),
             ],  # fmt: skip
             mesh="airplane",
-            faces=(
-                Face(
-                    "wing",
-                    "top of the left wing (+z)",
-                    "horní strana levého křídla (+z)",
-                    (0.0, 0.4, 0.005),
-                    (0, 0, 1),
-                ),
-            ),
+            faces=(Face("wing", N_("top of the left wing (+z)"), (0.0, 0.4, 0.005), (0, 0, 1)),),
         ),
         # The points of the lecture's 3D examples: the tips of the unit axes.
         _shape(
             "axis_points",
-            "Points on the axes: A(1,0,0) B(0,1,0) C(0,0,1)",
-            "Body na osách: A(1,0,0) B(0,1,0) C(0,0,1)",
+            N_("Points on the axes: A(1,0,0) B(0,1,0) C(0,0,1)"),
             [(1, 0, 0), (0, 1, 0), (0, 0, 1)],
             closed=False,
         ),

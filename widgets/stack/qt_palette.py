@@ -13,7 +13,7 @@ from PySide6.QtCore import QEvent, QItemSelectionModel, QSize, Qt, Signal
 from PySide6.QtGui import QDrag, QPalette
 from PySide6.QtWidgets import QAbstractItemView, QListView, QListWidget, QListWidgetItem
 
-from state.i18n import register, tr
+from state.i18n import N_, tr
 from widgets.stack.icons import block_icon
 from widgets.stack.qt_stack_model import kind_formula, new_block_mime, operation_message
 from widgets.style import is_dark
@@ -22,10 +22,10 @@ from widgets.style import is_dark
 @dataclass(frozen=True)
 class PaletteEntry:
     key: str  # stable id, used in objectNames and tests
-    title: str  # English; translated with state.i18n.tr when the palette is built
+    title: str  # English (marked N_); translated with state.i18n.tr when the palette is built
     text: str  # the block it adds, in the stack notation
     icon: str  # a key of widgets.stack.icons.ICON_KEYS
-    note: str = ""  # one more line for the tooltip (English, translated)
+    note: str = ""  # one more line for the tooltip (English marked N_, or a formula)
     short: str = ""  # the list's label when the title is too long for a narrow column
 
     @property
@@ -38,155 +38,119 @@ class PaletteEntry:
 
 
 PALETTE_2D: tuple[PaletteEntry, ...] = (
-    PaletteEntry("translate", "Translate", "T(1, 1)", "T"),
-    PaletteEntry("rotate", "Rotate", "R(30deg)", "R", "about the origin, counter-clockwise"),
+    PaletteEntry("translate", N_("Translate"), "T(1, 1)", "T"),
+    PaletteEntry(
+        "rotate", N_("Rotate"), "R(30deg)", "R", N_("about the origin, counter-clockwise")
+    ),
     PaletteEntry(
         "rotate_about_point",
-        "Rotate about point",
+        N_("Rotate about point"),
         "R(45deg, 1, 1)",
         "Rp",
         "R(α, px, py) = T(px, py) · R(α) · T(−px, −py)",
     ),
-    PaletteEntry("scale", "Scale", "S(2, 1)", "S", "a negative factor mirrors"),
-    PaletteEntry("shear", "Shear", "Sh(0.5, 0)", "Sh", "x′ = x + shx·y,  y′ = y + shy·x"),
+    PaletteEntry("scale", N_("Scale"), "S(2, 1)", "S", N_("a negative factor mirrors")),
+    PaletteEntry("shear", N_("Shear"), "Sh(0.5, 0)", "Sh", "x′ = x + shx·y,  y′ = y + shy·x"),
     PaletteEntry(
-        "mirror_x", "Mirror about the x axis", "Ref(0)", "RefX", "Ref(0): y → −y", "Mirror (x axis)"
+        "mirror_x",
+        N_("Mirror about the x axis"),
+        "Ref(0)",
+        "RefX",
+        "Ref(0): y → −y",
+        N_("Mirror (x axis)"),
     ),
     PaletteEntry(
         "mirror_y",
-        "Mirror about the y axis",
+        N_("Mirror about the y axis"),
         "Ref(90deg)",
         "RefY",
         "Ref(90°): x → −x",
-        "Mirror (y axis)",
+        N_("Mirror (y axis)"),
     ),
     PaletteEntry(
         "mirror_line",
-        "Mirror about a line through the origin",
+        N_("Mirror about a line through the origin"),
         "Ref(30deg)",
         "Ref",
-        "the line at the angle α from the x axis",
-        "Mirror (line)",
+        N_("the line at the angle α from the x axis"),
+        N_("Mirror (line)"),
     ),
-    PaletteEntry("matrix", "Custom matrix", "M(1, 0, 0, 0, 1, 0)", "M", "M(a, b, c, d, e, f)"),
+    PaletteEntry(
+        "matrix", N_("General affine matrix"), "M(1, 0, 0, 0, 1, 0)", "M", "M(a, b, c, d, e, f)"
+    ),
 )
 
 PALETTE_3D: tuple[PaletteEntry, ...] = (
-    PaletteEntry("translate", "Translate", "T(1, 0, 0)", "T"),
-    PaletteEntry("scale", "Scale", "S(2, 1, 1)", "S", "a negative factor mirrors"),
-    PaletteEntry("rotate_x", "Rotate about x", "Rx(30deg)", "Rx", "from +y towards +z"),
+    PaletteEntry("translate", N_("Translate"), "T(1, 0, 0)", "T"),
+    PaletteEntry("scale", N_("Scale"), "S(2, 1, 1)", "S", N_("a negative factor mirrors")),
+    PaletteEntry("rotate_x", N_("Rotate about x"), "Rx(30deg)", "Rx", N_("from +y towards +z")),
     PaletteEntry(
         "rotate_y",
-        "Rotate about y",
+        N_("Rotate about y"),
         "Ry(30deg)",
         "Ry",
-        "from +z towards +x: Ry(90°) takes +z to +x (the slide prints Ry(−α))",
+        N_("from +z towards +x: Ry(90°) takes +z to +x (the slide prints Ry(−α))"),
     ),
-    PaletteEntry("rotate_z", "Rotate about z", "Rz(30deg)", "Rz", "from +x towards +y"),
+    PaletteEntry("rotate_z", N_("Rotate about z"), "Rz(30deg)", "Rz", N_("from +x towards +y")),
     PaletteEntry(
         "rotate_axis",
-        "Rotate about an axis",
+        N_("Rotate about an axis"),
         "R(30deg, 1, 1, 0)",
         "R3",
-        "R(ω, vx, vy, vz): about the axis v through the origin; + expands it into the "
-        "lecture's factors",
-        "Rotate about axis",
+        N_(
+            "R(ω, vx, vy, vz): about the axis v through the origin; + expands it into the "
+            "lecture's factors"
+        ),
+        N_("Rotate about axis"),
     ),
     PaletteEntry(
         "rotate_axis_point",
-        "Rotate about an axis through a point",
+        N_("Rotate about an axis through a point"),
         "R(30deg, 1, 1, 0, 2, 0, 0)",
         "R3",
-        "R(ω, v, P) = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T, T = T(−P); + expands it",
-        "Axis through a point",
+        N_("R(ω, v, P) = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T, T = T(−P); + expands it"),
+        N_("Axis through a point"),
     ),
     PaletteEntry(
-        "shear_x", "Shear S_HX (along x)", "ShX(1, 0)", "ShX", "x′ = x + hy·y + hz·z", "Shear S_HX"
+        "shear_x",
+        N_("Shear S_HX (along x)"),
+        "ShX(1, 0)",
+        "ShX",
+        "x′ = x + hy·y + hz·z",
+        N_("Shear S_HX"),
     ),
     PaletteEntry(
-        "shear_y", "Shear S_HY (along y)", "ShY(1, 0)", "ShY", "y′ = hx·x + y + hz·z", "Shear S_HY"
+        "shear_y",
+        N_("Shear S_HY (along y)"),
+        "ShY(1, 0)",
+        "ShY",
+        "y′ = hx·x + y + hz·z",
+        N_("Shear S_HY"),
     ),
     PaletteEntry(
-        "shear_z", "Shear S_HZ (along z)", "ShZ(1, 0)", "ShZ", "z′ = hx·x + hy·y + z", "Shear S_HZ"
+        "shear_z",
+        N_("Shear S_HZ (along z)"),
+        "ShZ(1, 0)",
+        "ShZ",
+        "z′ = hx·x + hy·y + z",
+        N_("Shear S_HZ"),
     ),
-    PaletteEntry("quaternion", "Quaternion", "Q(1, 0, 0, 0)", "Q", "q = w + xi + yj + zk"),
+    PaletteEntry("quaternion", N_("Quaternion"), "Q(1, 0, 0, 0)", "Q", "q = w + xi + yj + zk"),
     PaletteEntry(
         "euler",
-        "Euler angles",
+        N_("Euler angles"),
         "E(ZYX, 30deg, 0, 0)",
         "E",
-        "E(sequence, a, b, c): upper case intrinsic, lower case extrinsic",
+        N_("E(sequence, a, b, c): upper case intrinsic, lower case extrinsic"),
     ),
     PaletteEntry(
         "matrix",
-        "Custom 4×4 matrix",
+        N_("General affine matrix"),
         "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)",
         "M",
-        "M(a, b, c, d, e, f, g, h, i, j, k, l): the top three rows",
-        "Custom 4×4",
+        N_("M(a, b, c, d, e, f, g, h, i, j, k, l): the top three rows of the 4×4 matrix"),
+        N_("Custom 4×4"),
     ),
-)
-
-register(
-    {
-        "Translate": "Posunutí",
-        "Rotate": "Rotace",
-        "Rotate about point": "Rotace kolem bodu",
-        "Scale": "Změna měřítka",
-        "Shear": "Zkosení",
-        "Mirror about the x axis": "Zrcadlení podle osy x",
-        "Mirror about the y axis": "Zrcadlení podle osy y",
-        "Mirror about a line through the origin": "Zrcadlení podle přímky počátkem",
-        "Mirror (x axis)": "Zrcadlení (osa x)",
-        "Mirror (y axis)": "Zrcadlení (osa y)",
-        "Mirror (line)": "Zrcadlení (přímka)",
-        "Rotate about axis, point": "Rotace kolem osy a bodu",
-        "Custom matrix": "Vlastní matice",
-        "Rotate about x": "Rotace kolem osy x",
-        "Rotate about y": "Rotace kolem osy y",
-        "Rotate about z": "Rotace kolem osy z",
-        "Rotate about an axis": "Rotace kolem osy",
-        "Rotate about an axis through a point": "Rotace kolem osy procházející bodem",
-        "Shear S_HX (along x)": "Zkosení S_HX (ve směru x)",
-        "Shear S_HY (along y)": "Zkosení S_HY (ve směru y)",
-        "Shear S_HZ (along z)": "Zkosení S_HZ (ve směru z)",
-        "Rotate about axis": "Rotace kolem osy",
-        "Axis through a point": "Osa bodem",
-        "Shear S_HX": "Zkosení S_HX",
-        "Shear S_HY": "Zkosení S_HY",
-        "Shear S_HZ": "Zkosení S_HZ",
-        "Custom 4×4 matrix": "Vlastní matice 4×4",
-        "Custom 4×4": "Vlastní 4×4",
-        "from +y towards +z": "od +y k +z",
-        "from +z towards +x: Ry(90°) takes +z to +x (the slide prints Ry(−α))": (
-            "od +z k +x: Ry(90°) převede +z na +x (snímek uvádí Ry(−α))"
-        ),
-        "from +x towards +y": "od +x k +y",
-        "R(ω, vx, vy, vz): about the axis v through the origin; + expands it into the "
-        "lecture's factors": "R(ω, vx, vy, vz): kolem osy v procházející počátkem; + ji "
-        "rozloží na matice z přednášky",
-        "R(ω, v, P) = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T, T = T(−P); + expands it": (
-            "R(ω, v, P) = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T, T = T(−P); + ji rozloží"
-        ),
-        "E(sequence, a, b, c): upper case intrinsic, lower case extrinsic": (
-            "E(posloupnost, a, b, c): velká písmena vnitřní, malá vnější osy"
-        ),
-        "M(a, b, c, d, e, f, g, h, i, j, k, l): the top three rows": (
-            "M(a, b, c, d, e, f, g, h, i, j, k, l): horní tři řádky"
-        ),
-        "Quaternion": "Kvaternion",
-        "Euler angles": "Eulerovy úhly",
-        "about the origin, counter-clockwise": "kolem počátku, proti směru hodinových ručiček",
-        "a negative factor mirrors": "záporný faktor zrcadlí",
-        "the line at the angle α from the x axis": "přímka svírající s osou x úhel α",
-        "Blocks": "Bloky",
-        "Transformation blocks: Enter or double-click appends, drag inserts into the stack": (
-            "Transformační bloky: Enter nebo dvojklik přidá na konec, tažením vložíte do zásobníku"
-        ),
-        "Enter or double-click: append to the stack. Drag: insert anywhere in the stack.": (
-            "Enter nebo dvojklik: přidat na konec zásobníku. Tažení: vložit kamkoli do zásobníku."
-        ),
-    }
 )
 
 

@@ -41,7 +41,7 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.camera import Camera, CameraError, preset_orientation
-from state.i18n import tr
+from state.i18n import N_, tr
 from state.workbench import view3d
 from state.workbench.shapes import SHAPES_3D, vertex_name
 from transforms import meshes
@@ -52,54 +52,12 @@ from widgets.common.step_controls import OneLineLabel
 from widgets.workbench.canvas_layers import label_number, merge_open, quiet
 from widgets.workbench.gl_copies import MAX_COPIES, QtMeshCopies
 
-i18n.register(
-    {
-        "3D canvas": "3D plátno",
-        "Shape:": "Tvar:",
-        "Shape": "Tvar",
-        "Edited shape (points)": "Upravený tvar (body)",
-        "Ghost": "Původní",
-        "Steps": "Mezikroky",
-        "Frame": "Soustava",
-        "Normals:": "Normály:",
-        "Normal of a face": "Normála stěny",
-        "none": "žádná",
-        "Show the normal of this face both ways: M·n (wrong) and (M⁻¹)ᵀ·n (right)": (
-            "Zobrazit normálu této stěny oběma způsoby: M·n (špatně) a (M⁻¹)ᵀ·n (správně)"
-        ),
-        "View preset": "Předvolba pohledu",
-        "Front (1)": "Zepředu (1)",
-        "Side (3)": "Z boku (3)",
-        "Top (7)": "Shora (7)",
-        "Isometric (0)": "Izometrický (0)",
-        "Custom": "Vlastní",
-        "Perspective": "Perspektiva",
-        "Orthographic": "Pravoúhlé promítání",
-        "Projection (P)": "Promítání (P)",
-        "Fit view": "Celý pohled",
-        "Fit the view to the objects (Home in the view)": (
-            "Přizpůsobit pohled objektům (Home v pohledu)"
-        ),
-        "Show the original as a ghost": "Zobrazit původní tvar",
-        "Show intermediate shapes": "Zobrazit mezikroky",
-        "Show the moved coordinate frame": "Zobrazit posunutou soustavu souřadnic",
-        "{face}: M·n (orange, wrong) and (M⁻¹)ᵀ·n (green, right) are {angle} apart": (
-            "{face}: M·n (oranžová, špatně) a (M⁻¹)ᵀ·n (zelená, správně) svírají {angle}"
-        ),
-        "{face}: M·n and (M⁻¹)ᵀ·n point the same way: M keeps right angles here": (
-            "{face}: M·n a (M⁻¹)ᵀ·n mají stejný směr: M tu zachovává pravé úhly"
-        ),
-        "{face}: no normal matrix: {reason}": "{face}: žádná matice normál: {reason}",
-        "v": "v",
-    }
-)
-
 # The toolbar's presets: (camera preset, label); the keys are the view's own (1, 3, 7, 0).
 PRESETS = (
-    ("front", "Front (1)"),
-    ("right", "Side (3)"),
-    ("top", "Top (7)"),
-    ("isometric", "Isometric (0)"),
+    ("front", N_("Front (1)")),
+    ("right", N_("Side (3)")),
+    ("top", N_("Top (7)")),
+    ("isometric", N_("Isometric (0)")),
 )
 DEFAULT_CAMERA = Camera.preset("isometric")
 _PRESET_QUATERNIONS = tuple(preset_orientation(name) for name, _text in PRESETS)
@@ -241,9 +199,14 @@ class QtCanvas3D(QWidget):
         bar2.setContentsMargins(4, 0, 4, 0)
         self._toggles: dict[str, QCheckBox] = {}
         for setting, text, tip, name in (
-            ("show_ghost", "Ghost", "Show the original as a ghost", "showGhostButton"),
-            ("show_intermediates", "Steps", "Show intermediate shapes", "showIntermediatesButton"),
-            ("show_frame", "Frame", "Show the moved coordinate frame", "showFrameButton"),
+            ("show_ghost", N_("Ghost"), N_("Show the original as a ghost"), "showGhostButton"),
+            (
+                "show_intermediates",
+                N_("Steps"),
+                N_("Show intermediate shapes"),
+                "showIntermediatesButton",
+            ),
+            ("show_frame", N_("Frame"), N_("Show the moved coordinate frame"), "showFrameButton"),
         ):
             button = QCheckBox(tr(text))
             button.setToolTip(tr(tip))

@@ -33,35 +33,11 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
-from state.i18n import tr
+from state.i18n import tr, tr_ctx
 from state.workbench.shapes import vertex_name
 from widgets import style
 from widgets.common.binding import subscribe, updating
 from widgets.workbench.canvas_layers import faded, label_number, quiet
-
-# The table's words, here since the 3D workbench has no 2D canvas to bring them.
-i18n.register(
-    {
-        "Vertex table": "Tabulka vrcholů",
-        "Add vertex": "Přidat vrchol",
-        "Remove vertex": "Odebrat vrchol",
-        "Add point": "Přidat bod",
-        "Add vector": "Přidat vektor",
-        "Remove": "Odebrat",
-        "Points and vectors": "Body a vektory",
-        "Point or vector x": "x bodu nebo vektoru",
-        "Point or vector y": "y bodu nebo vektoru",
-        "A point (w = 1) moves with every block; a vector (w = 0) ignores translation": (
-            "Bod (w = 1) se posouvá s každým blokem; vektor (w = 0) posunutí ignoruje"
-        ),
-        "not a number: {text}": "není číslo: {text}",
-        "{error} — the last valid value stays": "{error} — platí poslední platná hodnota",
-        "Point or vector z": "z bodu nebo vektoru",
-        "{cell}: {error} — the value in force ({value}) stays": (
-            "{cell}: {error} — platí dosavadní hodnota ({value})"
-        ),
-    }
-)
 
 # ---- typed vertices, points and vectors ---------------------------------------------------
 
@@ -343,7 +319,9 @@ class QtVertexTable(QWidget):
         verts = self.workbench.shape.array()
         # Halfway back to the first vertex, so the new vertex sits on the closing edge.
         new = (verts[-1] + verts[0]) / 2 if len(verts) > 1 else verts[-1] + 1.0
-        self.workbench.set_vertices([*verts.tolist(), new.tolist()], label="Add vertex")
+        self.workbench.set_vertices(
+            [*verts.tolist(), new.tolist()], label=tr_ctx("undo", "Add vertex")
+        )
 
     def _remove_vertex(self) -> None:
         verts = self.workbench.shape.array().tolist()
@@ -352,7 +330,7 @@ class QtVertexTable(QWidget):
         row = self.table.currentRow()
         row = row if 0 <= row < len(verts) else len(verts) - 1
         del verts[row]
-        self.workbench.set_vertices(verts, label="Remove vertex")
+        self.workbench.set_vertices(verts, label=tr_ctx("undo", "Remove vertex"))
 
     def _check_point_fields(self) -> list[float] | None:
         """Both fields read as numbers, or None; a bad one is marked and explained."""
