@@ -751,6 +751,11 @@ class QtCanvas3D(QWidget):
     def shortcut_rows(self) -> list[tuple[str, str]]:
         return self.view.shortcut_rows() if self.view is not None else []
 
+    def figure_widget(self) -> QWidget:
+        """The picture without the toolbar (hand-outs print it): the OpenGL view, or the
+        notice in its place."""
+        return self.body
+
     def keyPressEvent(self, event) -> None:
         # The view's keys work from anywhere in the canvas (the toolbar, the note).
         if self.view is not None and event.key() in (
