@@ -400,6 +400,7 @@ class _Session:
         self.app.setCursorFlashTime(0)  # a caret never blinks in a picture
         self._previous_handler = qInstallMessageHandler(_quiet_qt)
         self._labs: dict[str, object] = {}
+        self.no_opengl: list[str] = []  # labs drawn without their OpenGL view
 
     def lab(self, lab_id: str, size: tuple[int, int]):
         from PySide6.QtCore import QPoint
@@ -411,6 +412,8 @@ class _Session:
         lab = self._labs.get(lab_id)
         if lab is None:
             info = lab_info(lab_id)
+            if info.needs_opengl:
+                self._check_opengl(info)
             lab = info.widget_class()(info, parent=None)
             lab.resize(*size)
             lab.move(0, 0)
@@ -422,6 +425,20 @@ class _Session:
             QTest.qWaitForWindowExposed(lab, 3000)
             self._labs[lab_id] = lab
         return lab
+
+    def _check_opengl(self, info) -> None:
+        from widgets.common.gl_view import opengl_available
+
+        ok, reason = opengl_available()
+        if not ok and info.lab_id not in self.no_opengl:
+            self.no_opengl.append(info.lab_id)
+            _warn(
+                f"the {info.title} needs OpenGL, which is not available here ({reason}); its "
+                "pictures show a notice instead of the 3D view. To get OpenGL without a "
+                "screen, install Xvfb and Mesa (apt-get install xvfb xauth libgl1-mesa-dri) "
+                "and run this command without QT_QPA_PLATFORM and DISPLAY set (it then starts "
+                "its own X server), or under xvfb-run -a"
+            )
 
     def close(self) -> None:
         import gc
@@ -614,7 +631,8 @@ def run(args: argparse.Namespace) -> int:
         display.stop()
     seconds = time.perf_counter() - started
     print(f"{summary} ({seconds:.1f} s)")
-    return EXIT_FAILED if plan.warnings else EXIT_OK
+    failed = plan.warnings or (session is not None and session.no_opengl)
+    return EXIT_FAILED if failed else EXIT_OK
 
 
 def _render(plan: Plan, session: _Session, lang: str) -> str:

@@ -16,6 +16,21 @@ import numpy as np
 from state import i18n
 from state.formatting import vertex_name  # noqa: F401 - where the views look for it
 from state.i18n import N_
+from transforms import meshes
+
+
+@dataclass(frozen=True)
+class Face:
+    """A face of a 3D shape whose normal the 3D view can show: a point on it and its outward
+    unit normal, in the shape's own coordinates."""
+
+    name: str
+    title_en: str
+    centre: tuple[float, float, float]
+    normal: tuple[float, float, float]
+
+    def title(self, lang: str) -> str:
+        return i18n.tr_lang(lang, self.title_en)
 
 
 @dataclass(frozen=True)
@@ -24,6 +39,10 @@ class Shape:
     title_en: str
     vertices: np.ndarray = field(compare=False)
     closed: bool = True
+    # 3D: the mesh of transforms.meshes that draws it (None: the vertices are points), and
+    # the faces whose normals the view can show.
+    mesh: str | None = None
+    faces: tuple[Face, ...] = ()
 
     def title(self, lang: str) -> str:
         return i18n.tr_lang(lang, self.title_en)
@@ -33,10 +52,24 @@ class Shape:
         return int(self.vertices.shape[1])
 
 
-def _shape(name, en, pts, closed=True):
+def _shape(name, en, pts, closed=True, mesh=None, faces=()):
     arr = np.array(pts, dtype=float)
     arr.setflags(write=False)
-    return Shape(name, en, arr, closed)
+    return Shape(name, en, arr, closed, mesh, tuple(faces))
+
+
+_CUBE_FACES = (
+    Face("+x", N_("right side (+x)"), (1, 0.5, 0.5), (1, 0, 0)),
+    Face("-x", N_("left side (−x)"), (0, 0.5, 0.5), (-1, 0, 0)),
+    Face("+y", N_("back side (+y)"), (0.5, 1, 0.5), (0, 1, 0)),
+    Face("-y", N_("front side (−y)"), (0.5, 0, 0.5), (0, -1, 0)),
+    Face("+z", N_("top (+z)"), (0.5, 0.5, 1), (0, 0, 1)),
+    Face("-z", N_("bottom (−z)"), (0.5, 0.5, 0), (0, 0, -1)),
+)
+
+# The letter F of transforms.meshes.letter_f (standing in the xz-plane, 0.6 wide, 1 tall and
+# 0.2 deep along +y): its vertices are the shape's, in the mesh's order.
+_F_VERTICES = meshes.letter_f().vertices.tolist()
 
 
 SHAPES: dict[str, Shape] = {
@@ -85,6 +118,42 @@ SHAPES_3D: dict[str, Shape] = {
             "cube",
             N_("Unit cube"),
             [(x, y, z) for z in (0, 1) for y in (0, 1) for x in (0, 1)],
+            mesh="cube",
+            faces=_CUBE_FACES,
+        ),
+        # No symmetry: every mirror image and every turn of the F can be told apart.
+        _shape(
+            "letter_f",
+            N_("Letter F"),
+            _F_VERTICES,
+            mesh="letter_f",
+            faces=(
+                Face("front", N_("front (−y)"), (0.1, 0.0, 0.5), (0, -1, 0)),
+                Face("back", N_("back (+y)"), (0.1, 0.2, 0.5), (0, 1, 0)),
+                Face("top", N_("top bar (+z)"), (0.3, 0.1, 1.0), (0, 0, 1)),
+            ),
+        ),
+        # The airplane of transforms.meshes.airplane: nose +x, left wing +y, fin +z. Its
+        # points are the ones that say where it points: nose, tail, wing tips, top of the fin.
+        _shape(
+            "airplane",
+            N_("Airplane (nose +x, left wing +y)"),
+            [
+                (0.8, 0, -0.025),
+                (-0.8, 0, 0.075),
+                (-0.03, 0.85, -0.015),
+                (-0.03, -0.85, -0.015),
+                (-0.76, 0, 0.4),
+            ],  # fmt: skip
+            mesh="airplane",
+            faces=(Face("wing", N_("top of the left wing (+z)"), (0.0, 0.4, 0.005), (0, 0, 1)),),
+        ),
+        # The points of the lecture's 3D examples: the tips of the unit axes.
+        _shape(
+            "axis_points",
+            N_("Points on the axes: A(1,0,0) B(0,1,0) C(0,0,1)"),
+            [(1, 0, 0), (0, 1, 0), (0, 0, 1)],
+            closed=False,
         ),
     )
 }

@@ -37,8 +37,8 @@ def all_lessons() -> list[Lesson]:
 
 
 def all_exercises():
-    """The workbench's exercises solved by building a stack (typed answers are below; the
-    gimbal's are tests/lessons/test_gimbal_lessons.py's)."""
+    """The workbench's exercises solved by building a stack (typed answers:
+    ``typed_exercises``; the gimbal's are tests/lessons/test_gimbal_lessons.py's)."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
@@ -48,13 +48,22 @@ def all_exercises():
 
 
 def predict_steps():
-    """The "predict first" steps of the workbench's lessons: the student types A′ … before
-    building the stack."""
+    """The "predict first" steps of the 2D workbench's lessons: the student types A′ …
+    before building the stack."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
         for step in lesson.exercises
         if step.lab == "workbench2d" and step.exercise.typed
+    ]
+
+
+def typed_exercises():
+    return [
+        pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
+        for lesson in all_lessons()
+        for step in lesson.exercises
+        if step.lab.startswith("workbench") and step.exercise.typed
     ]
 
 
@@ -98,7 +107,15 @@ def test_the_course_outline():
     assert ids.index("scale-mirror-shear") < ids.index("composing-transformations")
     assert ids.index("composing-transformations") < ids.index("window-to-viewport")
     assert ids.index("window-to-viewport") < ids.index("normals")
-    assert ids.index("normals") < ids.index("euler-angles") < ids.index("gimbal-lock")
+    # Chapter 3: the 4×4 matrices, the rotations about the axes, the shears, the rotation
+    # about a general axis, the normals (at least 12 auto-checked exercises in the 3D
+    # workbench); then, as the lecture goes on, Euler angles and gimbal lock.
+    assert ids.index("normals") < ids.index("homogeneous-3d") < ids.index("rotation-3d")
+    assert ids.index("rotation-3d") < ids.index("shear-3d") < ids.index("rotation-about-axis")
+    assert ids.index("rotation-about-axis") < ids.index("normals-3d") < ids.index("euler-angles")
+    assert ids.index("euler-angles") < ids.index("gimbal-lock")
+    three = [s for e in entries for s in e.exercises if s.lab == "workbench3d"]
+    assert len(three) >= 12
 
 
 @pytest.mark.parametrize("lesson, step", all_exercises())
@@ -112,16 +129,35 @@ def test_solution_solves_and_the_start_does_not(lesson, step):
             assert result.message(lang)
 
 
-@pytest.mark.parametrize(
-    "lesson, step",
-    [p for p in all_exercises() if len(p.values[1].exercise.solution_stack.blocks) > 1],
-)
+def _reorderable(param) -> bool:
+    # The checker tries reorderings of at most MAX_PERMUTED_BLOCKS blocks (the seven factors
+    # of a rotation about an axis are beyond it: 7! orders would slow the live check).
+    from state.workbench.checking import MAX_PERMUTED_BLOCKS
+
+    return 1 < len(param.values[1].exercise.solution_stack.blocks) <= MAX_PERMUTED_BLOCKS
+
+
+@pytest.mark.parametrize("lesson, step", [p for p in all_exercises() if _reorderable(p)])
 def test_reversing_the_solution_is_explained_as_an_order_mistake(lesson, step):
     blocks = step.exercise.solution_stack.blocks
     reversed_stack = "  ".join(b.to_text() for b in blocks)  # written order = reversed
     result = check_step(step, reversed_stack)
     if not result.solved:  # blocks that commute stay right
         assert result.key == "wrong_order", result.message("en")
+
+
+@pytest.mark.parametrize("lesson, step", typed_exercises())
+def test_typed_answers_are_accepted_and_a_blank_is_not(lesson, step):
+    from state.lessons.answers import check_answer
+
+    answer = step.exercise.answer
+    if answer.kind == "points":
+        text = " ".join("(" + ", ".join(repr(c) for c in p) + ")" for p in answer.values)
+    else:
+        text = " ".join(repr(c) for v in answer.values for c in v)
+    assert check_answer(step.exercise, text).solved, text
+    assert not check_answer(step.exercise, "0").solved
+    assert step.exercise.hints, "every exercise has at least one hint"
 
 
 @pytest.mark.parametrize("lesson, step", all_exercises())
@@ -360,7 +396,7 @@ def test_check_lessons_plugs_into_the_app_parser(capsys):
 # ---- exercises that cannot be passed by copying ---------------------------------------------
 
 # A run of blocks in the stack notation inside a text: "T(3, 2) R(90deg) T(-3, -2)".
-_BLOCK = r"(?:Ref|Sh|T|R|S|M)\([^()]*\)(?:\^-1|⁻¹)?"
+_BLOCK = r"(?:Ref|ShX|ShY|ShZ|Sh|Rx|Ry|Rz|T|R|S|M|Q|E)\([^()]*\)(?:\^-1|⁻¹)?"
 _STACK_RE = re.compile(rf"(?<![\w′]){_BLOCK}(?:[ ·]*{_BLOCK})*")
 
 
@@ -378,6 +414,8 @@ def stacks_in(text: str, dim: int = 2):
 
 
 def _solves(step, stack) -> bool:
+    if stack.dim != step.dim:
+        return False
     return check_step(step, stack).solved
 
 
@@ -428,7 +466,7 @@ def test_no_step_before_an_exercise_shows_its_solution(lesson, step):
         )
         for part in parts:
             for lang, text in _both(part):
-                for written, stack in stacks_in(text):
+                for written, stack in stacks_in(text, step.dim):
                     assert not _solves(step, stack), (earlier.index, lang, written)
 
 
@@ -438,9 +476,9 @@ def test_hints_are_graded_and_follow_the_goal(lesson, step):
     kinds = step.exercise.goal.kinds
     for i, hint in enumerate(hints, 1):
         for lang, text in _both(hint):
-            for written, stack in stacks_in(text):
+            for written, stack in stacks_in(text, step.dim):
                 if kinds is not None:
-                    bad = [b.label for b in stack.blocks if b.kind not in kinds]
+                    bad = [b.label for b in stack.blocks if b.goal_kind not in kinds]
                     assert not bad, (i, lang, written, "a hint offers a forbidden kind")
                 if i == 1 and len(hints) > 1:
                     assert not _solves(step, stack), (lang, "the first hint gives the answer")
@@ -551,7 +589,7 @@ def test_custom_feedback_does_not_guess_or_give_the_answer(lesson, step):
         for lang, text in _both(fb.text):
             if fb.when != "solved":
                 assert not any(g in text.lower() for g in _GUESSES), (fb.when, lang, text)
-                for written, stack in stacks_in(text):
+                for written, stack in stacks_in(text, step.dim):
                     assert not _solves(step, stack), (fb.when, lang, written)
                 task = step.text(lang)
                 for x, y in goal_points:
@@ -601,6 +639,8 @@ def _mistake_steps(les: Lesson):
         ("scale-mirror-shear", "čtverec ABC", "Sh(1, 5)"),
         ("scale-mirror-shear", "−S_hx", "M(1, -1, 0, -0.5, 1, 0)"),
         ("composing-transformations", "tento čtverec", "R(90deg)"),
+        # Erratum 3: the slide's Ry is Ry(−α); the slide's matrix at 90° is not accepted.
+        ("rotation-3d", "[ cos α  0  −sin α  0 ]", "M(0, 0, -1, 0, 0, 1, 0, 0, 1, 0, 0, 0)"),
     ],
 )
 def test_each_erratum_has_a_find_the_mistake_step(id_, quoted, wrong):
@@ -671,8 +711,12 @@ _OLD_CZECH = (
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_czech_wording(path):
     for where, text in texts(load_lesson(path)):
+        # Slides are cited by their own titles, in italics (*Rotace ve 3D, pokr.*), and
+        # quoted as they are (> …): the rule is for the lessons' own words.
+        own = re.sub(r"(?<!\*)\*[^*\n]+\*(?!\*)", "", text("cs"))
+        own = re.sub(r"^>.*$", "", own, flags=re.M)
         for old in _OLD_CZECH:
-            assert old not in text("cs"), (where, old)
+            assert old not in own, (where, old)
 
 
 _ITEM = (
@@ -681,7 +725,7 @@ _ITEM = (
 )
 _GROUP = re.compile(rf"([(\[])({_ITEM}(?:[,;]{_ITEM}){{1,3}})[)\]]")
 _NOT_COORDINATES = re.compile(
-    r"(?:\b(?:Ref|Sh|T|R|Rx|Ry|Rz|S|M|E|Q|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
+    r"(?:\b(?:Ref|ShX|ShY|ShZ|Sh|Rx|Ry|Rz|T|R|S|M|E|Q|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
 )
 
 

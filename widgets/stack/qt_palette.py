@@ -81,27 +81,75 @@ PALETTE_2D: tuple[PaletteEntry, ...] = (
 )
 
 PALETTE_3D: tuple[PaletteEntry, ...] = (
-    PaletteEntry("translate", N_("Translate"), "T(1, 1, 1)", "T"),
-    PaletteEntry("rotate_x", N_("Rotate about x"), "Rx(30deg)", "Rx"),
-    PaletteEntry("rotate_y", N_("Rotate about y"), "Ry(30deg)", "Ry"),
-    PaletteEntry("rotate_z", N_("Rotate about z"), "Rz(30deg)", "Rz"),
-    PaletteEntry("rotate_axis", N_("Rotate about an axis"), "R(30deg, 1, 1, 0)", "R3"),
+    PaletteEntry("translate", N_("Translate"), "T(1, 0, 0)", "T"),
+    PaletteEntry("scale", N_("Scale"), "S(2, 1, 1)", "S", N_("a negative factor mirrors")),
+    PaletteEntry("rotate_x", N_("Rotate about x"), "Rx(30deg)", "Rx", N_("from +y towards +z")),
+    PaletteEntry(
+        "rotate_y",
+        N_("Rotate about y"),
+        "Ry(30deg)",
+        "Ry",
+        N_("from +z towards +x: Ry(90°) takes +z to +x (the slide prints Ry(−α))"),
+    ),
+    PaletteEntry("rotate_z", N_("Rotate about z"), "Rz(30deg)", "Rz", N_("from +x towards +y")),
+    PaletteEntry(
+        "rotate_axis",
+        N_("Rotate about an axis"),
+        "R(30deg, 1, 1, 0)",
+        "R3",
+        N_(
+            "R(ω, vx, vy, vz): about the axis v through the origin; + expands it into the "
+            "lecture's factors"
+        ),
+        N_("Rotate about axis"),
+    ),
     PaletteEntry(
         "rotate_axis_point",
         N_("Rotate about an axis through a point"),
         "R(30deg, 1, 1, 0, 2, 0, 0)",
         "R3",
-        "",
-        N_("Rotate about axis, point"),
+        N_("R(ω, v, P) = T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T, T = T(−P); + expands it"),
+        N_("Axis through a point"),
     ),
-    PaletteEntry("scale", N_("Scale"), "S(2, 1, 1)", "S"),
-    PaletteEntry("shear_x", N_("Shear along x"), "ShX(1, 0)", "ShX"),
-    PaletteEntry("shear_y", N_("Shear along y"), "ShY(1, 0)", "ShY"),
-    PaletteEntry("shear_z", N_("Shear along z"), "ShZ(1, 0)", "ShZ"),
-    PaletteEntry("quaternion", N_("Quaternion"), "Q(1, 0, 0, 0)", "Q", "q = w + xi + yj + zk"),
-    PaletteEntry("euler", N_("Euler angles"), "E(ZYX, 30deg, 0, 0)", "E"),
     PaletteEntry(
-        "matrix", N_("General affine matrix"), "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)", "M"
+        "shear_x",
+        N_("Shear S_HX (along x)"),
+        "ShX(1, 0)",
+        "ShX",
+        "x′ = x + hy·y + hz·z",
+        N_("Shear S_HX"),
+    ),
+    PaletteEntry(
+        "shear_y",
+        N_("Shear S_HY (along y)"),
+        "ShY(1, 0)",
+        "ShY",
+        "y′ = hx·x + y + hz·z",
+        N_("Shear S_HY"),
+    ),
+    PaletteEntry(
+        "shear_z",
+        N_("Shear S_HZ (along z)"),
+        "ShZ(1, 0)",
+        "ShZ",
+        "z′ = hx·x + hy·y + z",
+        N_("Shear S_HZ"),
+    ),
+    PaletteEntry("quaternion", N_("Quaternion"), "Q(1, 0, 0, 0)", "Q", "q = w + xi + yj + zk"),
+    PaletteEntry(
+        "euler",
+        N_("Euler angles"),
+        "E(ZYX, 30deg, 0, 0)",
+        "E",
+        N_("E(sequence, a, b, c): upper case intrinsic, lower case extrinsic"),
+    ),
+    PaletteEntry(
+        "matrix",
+        N_("General affine matrix"),
+        "M(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)",
+        "M",
+        N_("M(a, b, c, d, e, f, g, h, i, j, k, l): the top three rows of the 4×4 matrix"),
+        N_("Custom 4×4"),
     ),
 )
 
@@ -146,6 +194,8 @@ class QtPalette(QListWidget):
         self.setGridSize(QSize(GRID_WIDTH, GRID_HEIGHT))
         self.setTextElideMode(Qt.TextElideMode.ElideRight)
         self._icon_colors = _icon_colors(self.palette())
+        # The 3D palette's tooltips show the 3D matrices only (the 2D ones keep every form).
+        self._formula_dim = 3 if workbench.dim == 3 else None
         for entry in self._entries:
             self.addItem(self._make_item(entry))
         if self.count():
@@ -163,17 +213,17 @@ class QtPalette(QListWidget):
         item.setData(self.EntryRole, entry)
         item.setData(self.TextRole, entry.text)
         item.setData(Qt.ItemDataRole.AccessibleTextRole, f"{title}, {entry.text}")
-        item.setToolTip(self.tooltip(entry))
+        item.setToolTip(self.tooltip(entry, self._formula_dim))
         item.setFlags(
             Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsDragEnabled
         )
         return item
 
     @staticmethod
-    def tooltip(entry: PaletteEntry) -> str:
+    def tooltip(entry: PaletteEntry, dim: int | None = None) -> str:
         title, text = html.escape(tr(entry.title)), html.escape(entry.text)
         parts = [f"<b>{title}</b> &nbsp; <code>{text}</code>"]
-        formula = kind_formula(entry.kind)
+        formula = kind_formula(entry.kind, dim)
         if formula:
             parts.append(f"<pre>{html.escape(formula)}</pre>")
         if entry.note:

@@ -105,6 +105,8 @@ TEXT_PAUSE_MS = 700  # the stack text is applied after this pause in typing (or 
 # The empty text field's example: no lesson's solution (tests check), so hand-outs and the
 # lesson player give nothing away.
 TEXT_EXAMPLE = "S(2, 1) R(30deg)"
+# The 3D stack editor's placeholder: a 2D example would not parse there.
+TEXT_EXAMPLES = {2: TEXT_EXAMPLE, 3: "Rz(30deg) S(2, 1, 1)"}
 
 HEADER_EN = (
     "Applied top to bottom — first block first. The matrix is written in reverse: M = Bₙ···B₁"
@@ -388,7 +390,8 @@ class QtStackEditor(QWidget):
         )
         self.text_field.setToolTip(help_text)
         self.text_field.setAccessibleDescription(help_text)
-        self.text_field.setPlaceholderText(tr("e.g. {example}", example=TEXT_EXAMPLE))
+        example = TEXT_EXAMPLES.get(workbench.dim, TEXT_EXAMPLE)
+        self.text_field.setPlaceholderText(tr("e.g. {example}", example=example))
         self.text_field.setClearButtonEnabled(True)
         text_label.setBuddy(self.text_field)
         self.text_error = QLabel(self)
@@ -517,14 +520,23 @@ class QtStackEditor(QWidget):
             ("down", tr("Move down"), QKeySequence("Alt+Down"), lambda: self.move(1)),
             (
                 "expand",
-                tr("Expand rotation about point into T·R·T⁻¹"),
+                tr("Expand rotation about point into T·R·T⁻¹")
+                if self._workbench.dim == 2
+                else tr(
+                    "Expand into the lecture's factors (rotation about an axis, Euler angles, "
+                    "quaternion)"
+                ),
                 # "+" and "-" as a tree view expands and collapses (Ctrl+E is Export).
                 QKeySequence(Qt.Key.Key_Plus),
                 self.expand,
             ),
             (
                 "collapse",
-                tr("Collapse T·R·T⁻¹ into rotation about point"),
+                tr("Collapse T·R·T⁻¹ into rotation about point")
+                if self._workbench.dim == 2
+                else tr(
+                    "Collapse T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T into rotation about an axis"
+                ),
                 QKeySequence(Qt.Key.Key_Minus),
                 self.collapse,
             ),
@@ -634,8 +646,9 @@ class QtStackEditor(QWidget):
 
     def expand(self) -> None:
         row = self.current_row()
-        if self._expandable(row):
-            self._run([row, row + 1, row + 2], self._workbench.expand_block, row)
+        parts = self._workbench.expansion(row) if self._expandable(row) else None
+        if parts:
+            self._run(list(range(row, row + len(parts))), self._workbench.expand_block, row)
 
     def collapse(self) -> None:
         start = self._collapse_start(self.current_row())

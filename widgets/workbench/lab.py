@@ -9,13 +9,14 @@ from __future__ import annotations
 
 import dataclasses
 import html
+import json
 
 from PySide6.QtCore import QSettings, Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
 from state.formatting import vertex_name
-from state.i18n import NC_, tr, tr_ctx, tr_n_lang
+from state.i18n import N_, NC_, tr, tr_ctx, tr_n_lang
 from state.workbench import WorkbenchSettings
 from widgets.common.binding import subscribe, updating
 from widgets.common.lab import QtLab
@@ -53,14 +54,21 @@ class QtWorkbenchLab(QtLab):
         from widgets.common.matrix_panel import QtMatrixPanel
         from widgets.common.step_controls import QtStepControls
         from widgets.stack.qt_stack_editor import QtPalette, QtStackEditor
-        from widgets.workbench.canvas2d import QtCanvas2D
         from widgets.workbench.vertex_table import QtVertexTable
 
         self.workbench = self.document
 
         self.palette_view = QtPalette(self.workbench)
         self.stack_editor = QtStackEditor(self.workbench)
-        self.canvas = QtCanvas2D(self.workbench)
+        if self.workbench.dim == 3:
+            # OpenGL is loaded here, when the 3D tab is first shown, never at start-up.
+            from widgets.workbench.canvas3d import QtCanvas3D
+
+            self.canvas = QtCanvas3D(self.workbench)
+        else:
+            from widgets.workbench.canvas2d import QtCanvas2D
+
+            self.canvas = QtCanvas2D(self.workbench)
         self.step_controls = QtStepControls(self.workbench)
         self.matrix_panel = QtMatrixPanel(self.workbench)
         self.analysis_panel = QtAnalysisPanel(self.workbench)
@@ -157,8 +165,19 @@ class QtWorkbenchLab(QtLab):
     def goal_html(self, step, lang: str) -> str:
         return goal_html(step, lang)
 
+    def apply_step(self, step, *, label=None) -> None:
+        super().apply_step(step, label=label)
+        camera = getattr(step.state, "camera", None)
+        if self.workbench.dim == 3:
+            if camera:
+                self.canvas.show_preset(camera)
+            else:
+                self.canvas.fit_view()
+
     def show_target(self, target) -> None:
-        self.canvas.set_target(target)
+        # The 3D view draws no target yet: its exercises name their goal in the text.
+        if self.workbench.dim == 2:
+            self.canvas.set_target(target)
 
     def shortcut_rows(self) -> list[tuple[str, str]]:
         """Every key of the workbench beyond the menus, grouped by where it works (Help →
@@ -183,10 +202,18 @@ class QtWorkbenchLab(QtLab):
             (f"<b>{tr('In the stack as text')}</b>", ""),
             (tr("Apply the text"), tr("Enter")),
             (tr("Back to the stack in force"), tr("Esc")),
-            (f"<b>{tr('On the canvas')}</b>", ""),
-            (tr("Fit the view to the shapes"), tr("Home, double-click")),
-            (tr("Pan / zoom"), tr("Drag / mouse wheel")),
-            (tr("Move a vertex"), tr("Drag the vertex")),
+        ]
+        if self.workbench.dim == 3:
+            rows.append((f"<b>{tr('In the 3D view')}</b>", ""))
+            rows += self.canvas.shortcut_rows()
+        else:
+            rows += [
+                (f"<b>{tr('On the canvas')}</b>", ""),
+                (tr("Fit the view to the shapes"), tr("Home, double-click")),
+                (tr("Pan / zoom"), tr("Drag / mouse wheel")),
+                (tr("Move a vertex"), tr("Drag the vertex")),
+            ]
+        rows += [
             (f"<b>{tr('Step-through')}</b>", ""),
             (tr("Previous / next block"), "[ / ]"),
             (tr("Step on the slider"), tr("Left / Right, Home, End")),
@@ -231,15 +258,20 @@ class QtWorkbenchLab(QtLab):
         return out
 
     def save_settings(self, s: QSettings) -> None:
-        for name in PERSISTENT:
+        for name in self._persistent():
             s.setValue(f"{self.lab_id}/{name}", getattr(self.workbench.settings, name))
         for splitter in self._splitters:
             s.setValue(f"{self.lab_id}/splitter/{splitter.objectName()}", splitter.saveState())
+        if self.workbench.dim == 3:
+            s.setValue(f"{self.lab_id}/camera", json.dumps(self.canvas.camera.to_dict()))
+
+    def _persistent(self) -> tuple[str, ...]:
+        return PERSISTENT + (("normal_face",) if self.workbench.dim == 3 else ())
 
     def restore_settings(self, s: QSettings) -> None:
         defaults = WorkbenchSettings()
         values = {}
-        for name in PERSISTENT:
+        for name in self._persistent():
             default = getattr(defaults, name)
             raw = s.value(f"{self.lab_id}/{name}", default)
             try:
@@ -258,9 +290,28 @@ class QtWorkbenchLab(QtLab):
             state = s.value(f"{self.lab_id}/splitter/{splitter.objectName()}")
             if state is not None:
                 splitter.restoreState(state)
+        if self.workbench.dim == 3:
+            self._restore_camera(s.value(f"{self.lab_id}/camera"))
+
+    def _restore_camera(self, raw) -> None:
+        from state.camera import Camera, CameraError
+
+        if not raw:
+            return
+        try:
+            camera = Camera.from_dict(json.loads(str(raw)), self.canvas.camera)
+        except (CameraError, ValueError, TypeError):
+            return  # a damaged setting: keep the default camera rather than fail to start
+        self.canvas.restore_camera(camera)
 
     def reset_view_settings(self) -> None:
         self.workbench.update_settings(**dataclasses.asdict(WorkbenchSettings()))
+        if self.workbench.dim == 3:
+            # The same camera every time: screenshots and hand-outs are reproducible.
+            from widgets.workbench.canvas3d import DEFAULT_CAMERA
+
+            self.canvas.set_camera(DEFAULT_CAMERA)
+            self.canvas.fit_view()
 
     # ---- the View menu's part of this lab ----
 
@@ -297,7 +348,33 @@ class QtWorkbenchLab(QtLab):
         out.append(self._toggle("show_intermediates", tr("Show intermediate shapes")))
         out.append(self._toggle("show_frame", tr("Show the moved coordinate frame")))
         out.append(self._toggle("show_ghost", tr("Show the original as a ghost")))
+        if self.workbench.dim == 3:
+            out.append(_separator(self))
+            out.append(self._camera_menu().menuAction())
         return out
+
+    def _camera_menu(self) -> QMenu:
+        from widgets.workbench.canvas3d import PRESETS
+
+        menu = QMenu(tr("Camera"), self)
+        menu.setObjectName("cameraMenu")
+        for name, text in PRESETS:
+            act = menu.addAction(tr(text))
+            act.setObjectName(f"action_camera_{name}")
+            act.triggered.connect(lambda _=False, n=name: self.canvas.show_preset(n))
+        menu.addSeparator()
+        for projection, text in (
+            ("perspective", N_("Perspective")),
+            ("orthographic", N_("Orthographic")),
+        ):
+            act = menu.addAction(tr(text))
+            act.setObjectName(f"action_camera_{projection}")
+            act.triggered.connect(lambda _=False, p=projection: self.canvas.set_projection(p))
+        menu.addSeparator()
+        fit = menu.addAction(tr("Fit view"))
+        fit.setObjectName("action_camera_fit")
+        fit.triggered.connect(self.canvas.fit_view)
+        return menu
 
     def _radio(self, menu, name, options) -> list[QAction]:
         """Exclusive actions for ``options``, (value, translated text) pairs."""
@@ -374,6 +451,10 @@ def goal_html(step, lang: str, matrix: bool = True) -> str:
             names = [p.name or f"P{i + 1}" for i, p in enumerate(step.state.points)]
         targets = ", ".join(f"{n}′{_vec(p, lang)}" for n, p in zip(names, goal.points))
         parts.append(tr("move {names} to {targets}", names=", ".join(names), targets=targets))
+    if getattr(goal, "vectors", None) is not None:
+        names = [v.name or f"v{i + 1}" for i, v in enumerate(step.state.vectors)]
+        targets = ", ".join(f"{n}′{_vec(v, lang)}" for n, v in zip(names, goal.vectors))
+        parts.append(tr("turn {names} into {targets}", names=", ".join(names), targets=targets))
     if goal.matrix is not None:
         # Goals are stored for column vectors; a row-vector step shows Mᵀ, as its panel does,
         # so the goal never hands over the answer the student is asked to transpose.
