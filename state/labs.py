@@ -18,7 +18,7 @@ from state.events import Signal
 from state.undo import UndoStack
 
 # Modules whose ``LABS`` tuple holds their LabInfo entries, in tab order.
-BUILTIN_LABS = ("state.workbench.lab",)
+BUILTIN_LABS = ("state.workbench.lab", "state.quaternion.lab")
 
 
 class Document(Protocol):

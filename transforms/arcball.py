@@ -20,9 +20,18 @@ import math
 import numpy as np
 
 from transforms.errors import TransformError, finite_scalar, finite_vector
-from transforms.quaternion import compose, identity, normalize
+from transforms.quaternion import compose, from_axis_angle, identity, normalize
 
-__all__ = ["Arcball", "arc_quaternion", "constrain_to_axis", "map_to_sphere"]
+__all__ = [
+    "Arcball",
+    "arc_points",
+    "arc_quaternion",
+    "constrain_to_axis",
+    "great_circle",
+    "map_to_sphere",
+    "nearest_axis",
+    "trackball_quaternion",
+]
 
 # Below this length the projection of a point on the constraint plane has no usable direction
 # (the point lies on the axis).
@@ -103,6 +112,86 @@ def constrain_to_axis(p, axis) -> np.ndarray:
     e[int(np.argmin(np.abs(a)))] = 1.0
     perp = e - (e @ a) * a
     return perp / math.hypot(*perp.tolist()) + 0.0
+
+
+def nearest_axis(p, axes) -> int:
+    """The index of the axis whose great circle passes nearest the sphere point ``p``.
+
+    Shoemake's rule for constraint axes: a drag that starts at p turns about the axis whose
+    circle of rotation (the great circle perpendicular to it) is closest to p, the one with
+    the smallest |p·a|. Ties go to the first.
+    """
+    v = _unit(p, "the arcball point")
+    units = [_unit(a, f"constraint axis {i + 1}") for i, a in enumerate(axes)]
+    if not units:
+        raise TransformError("give at least one constraint axis")
+    return int(np.argmin([abs(float(v @ a)) for a in units]))
+
+
+def arc_points(p0, p1, n: int = 33, extend: float = 1.0) -> np.ndarray:
+    """``n`` points (n, 3) along the great circle from p0 towards p1, for drawing the arc.
+
+    ``extend=1`` ends at p1; ``extend=2`` goes on by the same angle again, to where the drag
+    rotation (twice the arc) takes p0. Equal or opposite points have no single great circle
+    between them: the result is p0 repeated (equal) or a half circle through a perpendicular.
+    """
+    a = _unit(p0, "the first arcball point")
+    b = _unit(p1, "the second arcball point")
+    count = int(n)
+    if count < 2:
+        raise TransformError(f"an arc needs at least 2 points, got {n!r}")
+    factor = finite_scalar(extend, "the arc's extent")
+    c = np.cross(a, b)
+    s = math.hypot(*c.tolist())
+    theta = math.atan2(s, float(a @ b))
+    if s < 1e-15:
+        if theta < 0.5 * math.pi:
+            return np.repeat(a[None, :], count, axis=0)
+        # Opposite points: every great circle through them is a shortest arc; take the one
+        # through the perpendicular that constrain_to_axis would pick.
+        e = np.zeros(3)
+        e[int(np.argmin(np.abs(a)))] = 1.0
+        c = e - (e @ a) * a
+        s = math.hypot(*c.tolist())
+    u = c / s
+    w = np.cross(u, a)  # a, w span the circle; w points from a towards b
+    phi = np.linspace(0.0, factor * theta, count)
+    return np.cos(phi)[:, None] * a + np.sin(phi)[:, None] * w
+
+
+def great_circle(axis, n: int = 97) -> np.ndarray:
+    """``n`` points (n, 3) around the great circle perpendicular to ``axis`` (closed: the last
+    equals the first), the path a constrained drag's points move on."""
+    a = _unit(axis, "the constraint axis")
+    count = int(n)
+    if count < 3:
+        raise TransformError(f"a circle needs at least 3 points, got {n!r}")
+    e = np.zeros(3)
+    e[int(np.argmin(np.abs(a)))] = 1.0
+    u = e - (e @ a) * a
+    u /= math.hypot(*u.tolist())
+    v = np.cross(a, u)
+    phi = np.linspace(0.0, 2.0 * math.pi, count)
+    return np.cos(phi)[:, None] * u + np.sin(phi)[:, None] * v
+
+
+def trackball_quaternion(x0, y0, x1, y1, width, height) -> np.ndarray:
+    """One mouse move of a naive "trackball", for comparison with the arcball.
+
+    It turns about the screen axis perpendicular to the move, (−dy, dx, 0) in sphere
+    coordinates, by 2·|d|/r radians (r = min(width, height)/2): the same as the arcball for a
+    short move near the centre. Applied move by move (each composed on the left of the
+    orientation), the turns do not commute, so a closed mouse loop leaves the object turned;
+    the arcball's turn depends only on the end points and comes back.
+    """
+    w, h = _viewport(width, height)
+    radius = 0.5 * min(w, h)
+    dx = finite_scalar(x1, "x") - finite_scalar(x0, "x")
+    dy = finite_scalar(y0, "y") - finite_scalar(y1, "y")  # screen y grows down, sphere y up
+    d = math.hypot(dx, dy)
+    if d == 0.0:
+        return identity()
+    return from_axis_angle((-dy / d, dx / d, 0.0), 2.0 * d / radius)
 
 
 class Arcball:

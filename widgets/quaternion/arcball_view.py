@@ -1,0 +1,391 @@
+"""The arcball view: the object inside Shoemake's arcball circle, turned by dragging it.
+
+The camera never moves: it looks down −z with x to the right and y up, so the arcball's sphere
+coordinates are the world's (``state.quaternion.arcball``). The circle is drawn over the 3D
+scene with radius half the view's smaller side; while dragging, the two points on the sphere
+and the arc between them, and (dashed) where the drag takes p0: twice the arc. With Shift the
+drag is constrained to one axis and the three constraint circles are drawn.
+
+The mouse is turned into ``ArcballSession`` calls; the object follows the document.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QColor, QFont, QPainter, QPainterPath, QPen
+
+from state import i18n
+from state.camera import Camera
+from state.i18n import tr
+from state.quaternion.arcball import ArcballSession
+from transforms import arcball as A
+from transforms import meshes
+from transforms import quaternion as Q
+from widgets import style
+from widgets.common.binding import subscribe
+from widgets.common.gl_view import QtGLView
+
+i18n.register(
+    {
+        "Arcball": "Arcball",
+        "Drag inside the circle to turn the object; Shift+drag turns about one axis; arrows "
+        "turn by 15°, Home resets, Esc cancels a drag.": "Táhněte v kruhu a objekt se otočí; "
+        "Shift+tažení otáčí kolem jedné osy; šipky otáčejí o 15°, Home vrátí výchozí natočení, "
+        "Esc zruší tažení.",
+        "θ = {arc}°: the object turns 2θ = {turn}°": "θ = {arc}°: objekt se otočí o 2θ = {turn}°",
+        "towards you": "k vám",
+        "Naive trackball": "Naivní trackball",
+        "the same mouse path, rotating about the screen axis across each move": "stejná cesta "
+        "myši, otáčení kolem osy obrazovky kolmé na každý pohyb",
+    }
+)
+
+#: The camera: identity orientation (looking down −z, x right, y up); the object's bounding
+#: sphere fills about three quarters of the arcball circle.
+FOV = math.radians(30.0)
+SPHERE_RADIUS = 1.15
+TURN_STEP = math.radians(15.0)
+ARC_SAMPLES = 41
+
+
+def object_mesh(name: str) -> meshes.Mesh:
+    """The lab's object centred on the origin (it turns about its middle)."""
+    mesh = meshes.airplane() if name == "airplane" else meshes.letter_f()
+    lo, hi = mesh.bounds()
+    centre = 0.5 * (lo + hi)
+    t = np.eye(4)
+    t[:3, 3] = -centre
+    return mesh.transformed(t)
+
+
+def object_color() -> tuple[float, float, float, float]:
+    c = QColor(style.COLORS["shape"])
+    return (c.redF(), c.greenF(), c.blueF(), 1.0)
+
+
+def camera_for(width: int, height: int) -> Camera:
+    """The fixed camera, at the distance that puts SPHERE_RADIUS on the arcball circle."""
+    aspect = max(width, 1) / max(height, 1)
+    distance = SPHERE_RADIUS / (math.tan(0.5 * FOV) * min(1.0, aspect))
+    return Camera(orientation=(1.0, 0.0, 0.0, 0.0), distance=distance, fov=FOV)
+
+
+class QtObjectView(QtGLView):
+    """A GL view of the lab's object(s) with the fixed camera and no camera interaction."""
+
+    def __init__(self, parent=None) -> None:
+        super().__init__(camera_for(400, 400), parent)
+        self._items: dict[str, object] = {}
+        self._shown = "airplane"
+        self._matrix = np.eye(4)
+        for name in ("airplane", "letter_f"):
+            item = self.add_mesh(object_mesh(name), object_color())
+            item.setVisible(name == self._shown)
+            self._items[name] = item
+        self.setToolTip("")
+
+    def set_object(self, name: str) -> None:
+        if name == self._shown:
+            return
+        self._items[self._shown].setVisible(False)
+        self._shown = name
+        self._items[name].setVisible(True)
+        self._items[name].set_matrix(self._matrix)
+        self.update()
+
+    def set_rotation(self, rotation) -> None:
+        """Turn the object by a 3x3 matrix (need not be a rotation) about its centre."""
+        m = np.eye(4)
+        m[:3, :3] = rotation
+        self._matrix = m
+        self._items[self._shown].set_matrix(m)
+        self.update()
+
+    def item(self):
+        return self._items[self._shown]
+
+    def resizeGL(self, w, h):  # noqa: N802 - Qt override
+        self.set_camera(camera_for(w, h))
+        super().resizeGL(w, h)
+
+    # No orbit, pan or zoom: the object turns, the camera stays.
+    def mousePressEvent(self, ev):  # noqa: N802
+        ev.ignore()
+
+    def mouseMoveEvent(self, ev):  # noqa: N802
+        ev.ignore()
+
+    def mouseReleaseEvent(self, ev):  # noqa: N802
+        ev.ignore()
+
+    def wheelEvent(self, ev):  # noqa: N802
+        ev.ignore()
+
+    def keyPressEvent(self, ev):  # noqa: N802
+        ev.ignore()
+
+
+def sphere_to_screen(p, width: float, height: float) -> tuple[float, float]:
+    """The inverse of ``arcball.map_to_sphere`` on the front half: sphere point → pixel."""
+    r = 0.5 * min(width, height)
+    return 0.5 * width + r * float(p[0]), 0.5 * height - r * float(p[1])
+
+
+class QtArcballView(QtObjectView):
+    """The arcball: the object inside the circle, turned by the mouse (see the module)."""
+
+    def __init__(self, document, session: ArcballSession, parent=None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.session = session
+        self.setObjectName("arcballView")
+        self.setAccessibleName(tr("Arcball"))
+        self.setAccessibleDescription(
+            tr(
+                "Drag inside the circle to turn the object; Shift+drag turns about one axis; "
+                "arrows turn by 15°, Home resets, Esc cancels a drag."
+            )
+        )
+        self.setToolTip(self.accessibleDescription())
+        self.setMouseTracking(True)
+        self._shift = False
+        self._hover: tuple[float, float] | None = None
+        self.set_overlay(self._paint_overlay)
+        self.set_object(document.content.object)
+        self._on_orientation_change()
+        subscribe(
+            self,
+            [
+                (document.orientation_changed, self._on_orientation_change),
+                (document.object_changed, self._on_object_change),
+                (document.settings_changed, self._on_settings_change),
+                (session.drag_changed, self.update),
+            ],
+        )
+
+    # -- following the document --
+
+    def _on_orientation_change(self) -> None:
+        self.set_rotation(Q.to_matrix(self.document.content.orientation))
+
+    def _on_object_change(self) -> None:
+        self.set_object(self.document.content.object)
+
+    def _on_settings_change(self, *_):
+        self.update()
+
+    def resizeGL(self, w, h):  # noqa: N802
+        super().resizeGL(w, h)
+        self.session.resize(max(self.width(), 1), max(self.height(), 1))
+
+    # -- the mouse and the keys --
+
+    def mousePressEvent(self, ev):  # noqa: N802
+        if ev.button() != Qt.MouseButton.LeftButton:
+            ev.ignore()
+            return
+        self.setFocus(Qt.FocusReason.MouseFocusReason)
+        self.session.resize(max(self.width(), 1), max(self.height(), 1))
+        pos = ev.position()
+        shift = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        self.session.press(pos.x(), pos.y(), constrained=shift)
+        ev.accept()
+
+    def mouseMoveEvent(self, ev):  # noqa: N802
+        pos = ev.position()
+        if self.session.dragging:
+            if not ev.buttons() & Qt.MouseButton.LeftButton:  # the release went elsewhere
+                self.session.release()
+            else:
+                self.session.move(pos.x(), pos.y())
+            ev.accept()
+            return
+        shift = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        if shift or self._shift:
+            self._shift = shift
+            self._hover = (pos.x(), pos.y())
+            self.update()
+        ev.accept()
+
+    def mouseReleaseEvent(self, ev):  # noqa: N802
+        if ev.button() == Qt.MouseButton.LeftButton and self.session.dragging:
+            pos = ev.position()
+            self.session.release(pos.x(), pos.y())
+            ev.accept()
+            return
+        ev.ignore()
+
+    def leaveEvent(self, ev):  # noqa: N802
+        self._hover = None
+        self.update()
+        super().leaveEvent(ev)
+
+    def keyPressEvent(self, ev):  # noqa: N802
+        key = ev.key()
+        if key == Qt.Key.Key_Shift:
+            self._shift = True
+            self.update()
+        elif key == Qt.Key.Key_Escape and self.session.dragging:
+            self.session.cancel()
+        elif key in (Qt.Key.Key_Left, Qt.Key.Key_Right, Qt.Key.Key_Up, Qt.Key.Key_Down):
+            axis, sign = {
+                Qt.Key.Key_Left: ((0, 1, 0), -1),
+                Qt.Key.Key_Right: ((0, 1, 0), 1),
+                Qt.Key.Key_Up: ((1, 0, 0), -1),
+                Qt.Key.Key_Down: ((1, 0, 0), 1),
+            }[key]
+            if ev.modifiers() & Qt.KeyboardModifier.ShiftModifier and key in (
+                Qt.Key.Key_Left,
+                Qt.Key.Key_Right,
+            ):
+                axis = (0, 0, 1)  # Shift+Left/Right: about the axis towards you
+                sign = -sign
+            step = Q.from_axis_angle(axis, sign * TURN_STEP)
+            turned = Q.qmul(step, self.document.orientation)
+            self.document.set_orientation(turned, "Turn object")
+        elif key == Qt.Key.Key_Home:
+            self.document.set_orientation(Q.identity(), "Reset orientation")
+        else:
+            ev.ignore()
+            return
+        ev.accept()
+
+    def keyReleaseEvent(self, ev):  # noqa: N802
+        if ev.key() == Qt.Key.Key_Shift:
+            self._shift = False
+            self.update()
+        ev.ignore()
+
+    def shortcut_rows(self) -> list[tuple[str, str]]:
+        return []
+
+    # -- the overlay --
+
+    def _paint_overlay(self, painter: QPainter, size) -> None:
+        w, h = size.width(), size.height()
+        r = 0.5 * min(w, h)
+        cx, cy = 0.5 * w, 0.5 * h
+        dark = style.is_dark(self.palette())
+        ink = QColor(230, 230, 235) if dark else QColor(40, 40, 48)
+        faint = QColor(ink)
+        faint.setAlpha(110)
+        painter.setPen(QPen(faint, 1.5))
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.drawEllipse(QPointF(cx, cy), r - 1, r - 1)
+        self._paint_gizmo(painter, w, h, ink)
+        drag = self.session.drag
+        constrained = drag is not None and drag.axis is not None
+        if drag is None and self._shift:
+            self._paint_constraints(painter, w, h, highlight=self._hover_axis())
+        elif constrained:
+            self._paint_constraints(painter, w, h, highlight=drag.axis_index, only=True)
+        if drag is None:
+            return
+        accent = QColor(style.COLORS["highlight"])
+        # Where the drag takes p0: the arc continued by the same angle (twice the arc).
+        if self.document.settings.show_double_arc and drag.arc_angle > 1e-6:
+            pts = A.arc_points(drag.p0, drag.p1, ARC_SAMPLES, extend=2.0)
+            dashed = QPen(accent, 2.0, Qt.PenStyle.DashLine)
+            painter.setPen(dashed)
+            painter.drawPath(self._path(pts, w, h, front_only=True))
+        if drag.arc_angle > 1e-6:
+            painter.setPen(QPen(accent, 3.5))
+            painter.drawPath(self._path(A.arc_points(drag.p0, drag.p1, ARC_SAMPLES), w, h))
+        for p, name in ((drag.p0, "p₀"), (drag.p1, "p₁")):
+            x, y = sphere_to_screen(p, w, h)
+            painter.setPen(QPen(ink, 1.5))
+            painter.setBrush(accent)
+            painter.drawEllipse(QPointF(x, y), 5.5, 5.5)
+            painter.setPen(ink)
+            painter.drawText(QPointF(x + 8, y - 8), name)
+        theta = math.degrees(drag.arc_angle)
+        text = tr(
+            "θ = {arc}°: the object turns 2θ = {turn}°", arc=f"{theta:.1f}", turn=f"{2 * theta:.1f}"
+        )
+        font = QFont(painter.font())
+        font.setBold(True)
+        painter.setFont(font)
+        painter.setPen(ink)
+        painter.drawText(QRectF(8, h - 28, w - 16, 22), Qt.AlignmentFlag.AlignLeft, text)
+
+    def _path(self, points, w, h, front_only: bool = False) -> QPainterPath:
+        path = QPainterPath()
+        pen_down = False
+        for p in points:
+            if front_only and p[2] < -1e-9:
+                pen_down = False
+                continue
+            x, y = sphere_to_screen(p, w, h)
+            if pen_down:
+                path.lineTo(x, y)
+            else:
+                path.moveTo(x, y)
+                pen_down = True
+        return path
+
+    def _hover_axis(self) -> int | None:
+        if self._hover is None:
+            return None
+        try:
+            return self.session.nearest_axis(*self._hover)
+        except Exception:  # noqa: BLE001 - a hover outside any sensible pixel: no highlight
+            return None
+
+    def _paint_constraints(self, painter, w, h, highlight=None, only=False) -> None:
+        colors = [QColor(style.COLORS[f"frame_{n}"]) for n in "xyz"]
+        for i, axis in enumerate(self.session.constraint_axes()):
+            if only and i != highlight:
+                continue
+            color = QColor(colors[i])
+            color.setAlpha(255 if i == highlight else 120)
+            painter.setPen(QPen(color, 3.0 if i == highlight else 1.5))
+            painter.setBrush(Qt.BrushStyle.NoBrush)
+            painter.drawPath(self._path(A.great_circle(axis, 97), w, h, front_only=True))
+
+    def _paint_gizmo(self, painter, w, h, ink) -> None:
+        # The axes of the view, which are the world's: x right, y up, z towards the viewer.
+        ox, oy, n = 34.0, h - 44.0, 22.0
+        font = QFont(painter.font())
+        font.setBold(True)
+        painter.setFont(font)
+        for name, dx, dy in (("x", n, 0.0), ("y", 0.0, -n)):
+            color = QColor(style.COLORS[f"frame_{name}"])
+            painter.setPen(QPen(color, 2.5))
+            painter.drawLine(QPointF(ox, oy), QPointF(ox + dx, oy + dy))
+            painter.drawText(
+                QPointF(ox + dx + (4 if dx else -4), oy + dy - (4 if dy else -4)), name
+            )
+        z = QColor(style.COLORS["frame_z"])
+        painter.setPen(QPen(z, 2.0))
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.drawEllipse(QPointF(ox, oy), 4.5, 4.5)
+        painter.setBrush(z)
+        painter.drawEllipse(QPointF(ox, oy), 1.5, 1.5)
+        painter.drawText(QPointF(ox - 26, oy + 16), "z")
+
+
+class QtTrackballView(QtObjectView):
+    """The comparison: the object as the naive trackball turns it on the same mouse path."""
+
+    def __init__(self, document, session: ArcballSession, parent=None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.session = session
+        self.setObjectName("trackballView")
+        self.setAccessibleName(tr("Naive trackball"))
+        self.setToolTip(tr("the same mouse path, rotating about the screen axis across each move"))
+        self.set_object(document.content.object)
+        self._on_trackball_change()
+        subscribe(
+            self,
+            [
+                (session.trackball_changed, self._on_trackball_change),
+                (document.object_changed, lambda: self.set_object(document.content.object)),
+            ],
+        )
+
+    def _on_trackball_change(self) -> None:
+        self.set_rotation(Q.to_matrix(self.session.trackball))

@@ -1,0 +1,230 @@
+"""Complex numbers and 2D rotation: z·w on a small 2D canvas beside w's rotation matrix.
+
+The lecture's way into quaternions: multiplying by w = |w|·e^{iα} turns the plane by α and
+scales it by |w|. A plot of our own (pyqtgraph), not the workbench's canvas: a lab's widgets
+never import another lab's.
+"""
+
+from __future__ import annotations
+
+import math
+from itertools import count
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QSlider, QVBoxLayout, QWidget
+
+from state import i18n
+from state.i18n import tr
+from widgets import style
+from widgets.common.binding import subscribe
+from widgets.quaternion.fields import QtExpressionField, field_grid
+from widgets.quaternion.text import Fmt, esc
+
+i18n.register(
+    {
+        "Complex numbers and 2D rotation": "Komplexní čísla a otočení ve 2D",
+        "a complex number, e.g. 2 + i": "komplexní číslo, např. 2 + i",
+        "the multiplier, e.g. 1 + i or cos(30deg) + i*sin(30deg)": "násobitel, např. 1 + i nebo "
+        "cos(30deg) + i*sin(30deg)",
+        "arg w (turn w, keep |w|):": "arg w (otočit w, zachovat |w|):",
+        "Multiplying by w": "Násobení číslem w",
+        "w = |w|·e^{{iα}}: |w| = {m}, α = arg w = {a}": "w = |w|·e^{{iα}}: |w| = {m}, α = arg w = "
+        "{a}",
+        "w = 0 has no angle: z·w = 0": "w = 0 nemá úhel: z·w = 0",
+        "as a matrix (column vectors)": "jako matice (sloupcové vektory)",
+        "as 2D blocks": "jako bloky 2D",
+        "|w| = 1: a pure rotation, as a unit quaternion in 3D.": "|w| = 1: čisté otočení, jako "
+        "jednotkový kvaternion ve 3D.",
+        "|w| ≠ 1: a rotation and a scaling by |w| (they commute).": "|w| ≠ 1: otočení a změna "
+        "měřítka |w| (jsou záměnné).",
+        "Complex plane": "Komplexní rovina",
+        "Change w": "Změna w",
+    }
+)
+
+_moves = count(1)
+
+
+class QtComplexPanel(QWidget):
+    def __init__(self, document, parent=None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.setObjectName("complexPanel")
+        self.setAccessibleName(tr("Complex numbers and 2D rotation"))
+        sig = document.complex_changed
+        self.fields = {n: QtExpressionField(document, n, sig) for n in ("z", "w")}
+        grid = field_grid(
+            [
+                ("z =", self.fields["z"], tr("a complex number, e.g. 2 + i")),
+                (
+                    "w =",
+                    self.fields["w"],
+                    tr("the multiplier, e.g. 1 + i or cos(30deg) + i*sin(30deg)"),
+                ),
+            ]
+        )
+        self.angle_slider = QSlider(Qt.Orientation.Horizontal)
+        self.angle_slider.setObjectName("complexAngle")
+        self.angle_slider.setRange(-180, 180)
+        self.angle_slider.setAccessibleName(tr("arg w (turn w, keep |w|):"))
+        self.angle_slider.valueChanged.connect(self._on_slider)
+        self.angle_slider.sliderReleased.connect(document.undo_stack.end_merge)
+        self._slider_key = None
+        slider_row = QHBoxLayout()
+        slider_row.addWidget(QLabel(tr("arg w (turn w, keep |w|):")))
+        slider_row.addWidget(self.angle_slider, 1)
+        self.plot = pg.PlotWidget()
+        self.plot.setObjectName("complexPlot")
+        self.plot.setAccessibleName(tr("Complex plane"))
+        self.plot.setAspectLocked(True)
+        self.plot.showGrid(x=True, y=True, alpha=0.2)
+        self.plot.setMenuEnabled(False)
+        self.plot.hideButtons()
+        self.plot.setLabel("bottom", "Re")
+        self.plot.setLabel("left", "Im")
+        self._circle = self.plot.plot(
+            pen=pg.mkPen((128, 128, 128), width=1, style=Qt.PenStyle.DashLine)
+        )
+        self._arc = self.plot.plot(pen=pg.mkPen(style.COLORS["highlight"], width=2))
+        self._z = self.plot.plot(pen=pg.mkPen(style.COLORS["shape"], width=2.5))
+        self._zw = self.plot.plot(pen=pg.mkPen(style.COLORS["frame_x"], width=2.5))
+        self._w = self.plot.plot(
+            pen=pg.mkPen(style.COLORS["point"], width=1.5, style=Qt.PenStyle.DashLine)
+        )
+        self._dots = pg.ScatterPlotItem(size=9)
+        self.plot.addItem(self._dots)
+        self._labels = [pg.TextItem(anchor=(0, 1)) for _ in range(3)]
+        for item in self._labels:
+            self.plot.addItem(item)
+        t = np.linspace(0, 2 * math.pi, 181)
+        self._circle.setData(np.cos(t), np.sin(t))
+        self.info = QLabel()
+        self.info.setObjectName("complexInfo")
+        self.info.setTextFormat(Qt.TextFormat.RichText)
+        self.info.setWordWrap(True)
+        self.info.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
+        self.info.setMinimumWidth(260)
+        left = QVBoxLayout()
+        left.addLayout(grid)
+        left.addLayout(slider_row)
+        left.addWidget(self.plot, 1)
+        layout = QHBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.addLayout(left, 3)
+        layout.addWidget(self.info, 2)
+        self._writing = False
+        self.refresh()
+        subscribe(self, [(sig, self.refresh), (document.settings_changed, self._on_settings)])
+
+    def _on_settings(self, *_):
+        self.refresh()
+
+    def _on_slider(self, value: int) -> None:
+        if self._writing:
+            return
+        c = self.document.complex()
+        m = c.modulus if c.modulus > 0 else 1.0
+        a = math.radians(value)
+        re, im = m * math.cos(a), m * math.sin(a)
+        text = f"{_short(re)} {'-' if im < 0 else '+'} {_short(abs(im))}i"
+        if not self.angle_slider.isSliderDown():
+            self._slider_key = None
+        elif self._slider_key is None:
+            self._slider_key = ("complex-angle", next(_moves))
+        self._writing = True
+        try:
+            self.document.set_text("w", text, self._slider_key)
+        finally:
+            self._writing = False
+        self.fields["w"].setText(text)
+
+    def refresh(self) -> None:
+        c = self.document.complex()
+        s = self.document.settings
+        f = Fmt(s.decimals, s.exact)
+        z, w, zw = c.z, c.w, c.product
+        self._z.setData([0, z.real], [0, z.imag])
+        self._zw.setData([0, zw.real], [0, zw.imag])
+        self._w.setData([0, w.real], [0, w.imag])
+        colors = [style.COLORS["shape"], style.COLORS["point"], style.COLORS["frame_x"]]
+        pts = [z, w, zw]
+        self._dots.setData(
+            [p.real for p in pts],
+            [p.imag for p in pts],
+            brush=[pg.mkBrush(QColor(c)) for c in colors],
+        )
+        for item, name, p, color in zip(self._labels, ("z", "w", "z·w"), pts, colors):
+            item.setText(name, color=QColor(color))
+            item.setPos(p.real, p.imag)
+        if c.angle is not None and abs(z) > 0:
+            a0 = math.atan2(z.imag, z.real)
+            t = np.linspace(a0, a0 + c.angle, 61)
+            rad = np.linspace(abs(z), abs(zw), 61)
+            self._arc.setData(rad * np.cos(t), rad * np.sin(t))
+        else:
+            self._arc.setData([], [])
+        reach = max(1.0, abs(z), abs(w), abs(zw)) * 1.25
+        self.plot.setRange(xRange=(-reach, reach), yRange=(-reach, reach), padding=0)
+        if c.angle is not None and not self.angle_slider.isSliderDown():
+            self._writing = True
+            try:
+                self.angle_slider.setValue(round(math.degrees(c.angle)))
+            finally:
+                self._writing = False
+        self.info.setText(complex_html(c, f))
+
+
+def _short(x: float) -> str:
+    text = f"{x:.6g}"
+    return "0" if text in ("-0", "0") else text
+
+
+def _cnum(z: complex, f: Fmt) -> str:
+    re, im = f.num(z.real), f.num(abs(z.imag))
+    sign = "−" if z.imag < 0 else "+"
+    return f"{re} {sign} {im}i"
+
+
+def complex_html(c, f: Fmt) -> str:
+    z, w, zw = c.z, c.w, c.product
+    x, y, a, b = z.real, z.imag, w.real, w.imag
+    out = [f"<h3>{esc(tr('Multiplying by w'))}</h3>"]
+    out.append(
+        "<table cellspacing='0' cellpadding='1'>"
+        f"<tr><td>z</td><td>= {esc(_cnum(z, f))}</td></tr>"
+        f"<tr><td>w</td><td>= {esc(_cnum(w, f))}</td></tr>"
+        f"<tr><td>z·w</td><td>= (x·a − y·b) + (x·b + y·a)i</td></tr>"
+        f"<tr><td></td><td>= ({esc(f.num(x * a))} − {esc(f.num(y * b))}) + "
+        f"({esc(f.num(x * b))} + {esc(f.num(y * a))})i</td></tr>"
+        f"<tr><td></td><td>= <b>{esc(_cnum(zw, f))}</b></td></tr></table>"
+    )
+    if c.angle is None:
+        out.append(f"<p>{esc(tr('w = 0 has no angle: z·w = 0'))}</p>")
+    else:
+        out.append(
+            "<p>"
+            + esc(
+                tr(
+                    "w = |w|·e^{{iα}}: |w| = {m}, α = arg w = {a}",
+                    m=f.num(c.modulus),
+                    a=f.angle(c.angle),
+                )
+            )
+            + "</p>"
+        )
+    out.append(f"<p>{esc(tr('as a matrix (column vectors)'))}:</p>")
+    out.append(f.matrix(c.matrix))
+    out.append(f"<p>{esc(tr('as 2D blocks'))}: <code>{esc(c.blocks())}</code></p>")
+    out.append(
+        "<p>"
+        + esc(
+            tr("|w| = 1: a pure rotation, as a unit quaternion in 3D.")
+            if c.is_unit
+            else tr("|w| ≠ 1: a rotation and a scaling by |w| (they commute).")
+        )
+        + "</p>"
+    )
+    return "".join(out)

@@ -1,0 +1,351 @@
+"""The quaternion lab: the arcball, the calculator, complex numbers, interpolation side by side
+and the operation counts, one tab each, around one ``state.quaternion.QuaternionDocument``.
+
+This module only assembles the views and offers them through the lab contract
+(``widgets.common.lab``); each view subscribes to the document itself. Without OpenGL the 3D
+views are replaced by ``QtNoOpenGL`` and the rest of the lab works.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from PySide6.QtCore import QSettings, Qt
+from PySide6.QtGui import QAction, QActionGroup
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QMenu,
+    QPushButton,
+    QSplitter,
+    QTabWidget,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state import i18n
+from state.formatting import format_matrix
+from state.i18n import tr
+from state.quaternion.arcball import ArcballSession
+from state.quaternion.document import QuaternionSettings
+from transforms import quaternion as Q
+from widgets.common.binding import subscribe
+from widgets.common.gl_view import QtNoOpenGL, opengl_available
+from widgets.common.lab import QtLab
+
+i18n.register(
+    {
+        "Arcball": "Arcball",
+        "Calculator": "Kalkulačka",
+        "Complex numbers": "Komplexní čísla",
+        "Interpolation": "Interpolace",
+        "Operation counts": "Počty operací",
+        "Object:": "Objekt:",
+        "Airplane": "Letadlo",
+        "Letter F": "Písmeno F",
+        "Compare with a naive trackball": "Porovnat s naivním trackballem",
+        "Shift+drag turns about:": "Shift+tažení otáčí kolem:",
+        "the view's axes": "os pohledu",
+        "the object's axes": "os objektu",
+        "Reset": "Výchozí",
+        "Put the trackball back on the arcball": "Vrátit trackball na arcball",
+        "Use as key 1": "Použít jako klíč 1",
+        "Use as key 2": "Použít jako klíč 2",
+        "Decimals": "Desetinná místa",
+        "Exact forms (½, √2/2)": "Přesné tvary (½, √2/2)",
+        "Show where the drag takes p₀ (twice the arc)": "Zobrazit, kam tažení přenese p₀ "
+        "(dvojnásobek oblouku)",
+        "Text": "Text",
+        "Turn the object by 15°": "Otočit objekt o 15°",
+        "Turn about the axis towards you": "Otočit kolem osy k vám",
+        "Constrain the drag to one axis": "Omezit tažení na jednu osu",
+        "Reset the orientation": "Výchozí natočení",
+        "Cancel the drag": "Zrušit tažení",
+        "Arrows": "Šipky",
+        "Shift+Left, Shift+Right": "Shift+Vlevo, Shift+Vpravo",
+        "Shift+drag": "Shift+tažení",
+    }
+)
+
+PERSISTENT = ("decimals", "exact", "compare_trackball", "constraint_frame", "show_double_arc")
+COPY_FORMATS = {"text": "Text", "latex": "LaTeX", "numpy": "NumPy", "glm": "GLM (C++)"}
+
+
+class QtQuaternionLab(QtLab):
+    def __init__(self, info=None, parent=None, document=None) -> None:
+        if info is None:
+            from state.labs import lab_info
+
+            info = lab_info("quaternion")
+        super().__init__(info, parent, document)
+        doc = self.document
+        self.session = ArcballSession(doc)
+        self.gl_ok, self.gl_reason = opengl_available()
+
+        self.tabs = QTabWidget()
+        self.tabs.setObjectName("quaternionTabs")
+        self.arcball_page = self._build_arcball_page()
+        self.tabs.addTab(self.arcball_page, tr("Arcball"))
+        from widgets.quaternion.calculator import QtQuaternionCalculator
+        from widgets.quaternion.complex_view import QtComplexPanel
+        from widgets.quaternion.opcount_table import QtOperationCounts
+        from widgets.quaternion.slerp_view import QtSlerpPanel
+
+        self.calculator = QtQuaternionCalculator(doc, gl=self.gl_ok, reason=self.gl_reason)
+        self.tabs.addTab(self.calculator, tr("Calculator"))
+        self.complex_panel = QtComplexPanel(doc)
+        self.tabs.addTab(self.complex_panel, tr("Complex numbers"))
+        self.slerp_panel = QtSlerpPanel(doc, gl=self.gl_ok, reason=self.gl_reason)
+        self.tabs.addTab(self.slerp_panel, tr("Interpolation"))
+        self.opcount = QtOperationCounts()
+        self.tabs.addTab(self.opcount, tr("Operation counts"))
+
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.addWidget(self.tabs)
+        self._view_actions: dict[str, QAction] = {}
+        self._view_action_list = self._build_view_actions()
+        subscribe(self, [(doc.settings_changed, self._on_settings_change)])
+
+    # ---- the arcball tab ----
+
+    def _build_arcball_page(self) -> QWidget:
+        from widgets.quaternion.readout import QtQuaternionReadout
+
+        doc = self.document
+        page = QWidget()
+        page.setObjectName("arcballPage")
+        bar = QHBoxLayout()
+        bar.setContentsMargins(0, 0, 0, 0)
+        bar.addWidget(QLabel(tr("Object:")))
+        self.object_box = QComboBox()
+        self.object_box.setObjectName("objectBox")
+        self.object_box.addItem(tr("Airplane"), "airplane")
+        self.object_box.addItem(tr("Letter F"), "letter_f")
+        self.object_box.currentIndexChanged.connect(self._on_object_chosen)
+        bar.addWidget(self.object_box)
+        bar.addSpacing(12)
+        self.compare_box = QCheckBox(tr("Compare with a naive trackball"))
+        self.compare_box.setObjectName("compareBox")
+        self.compare_box.toggled.connect(lambda on: self._set("compare_trackball", on))
+        bar.addWidget(self.compare_box)
+        self.reset_trackball_button = QPushButton(tr("Put the trackball back on the arcball"))
+        self.reset_trackball_button.setObjectName("resetTrackball")
+        self.reset_trackball_button.clicked.connect(self.session.reset_trackball)
+        bar.addWidget(self.reset_trackball_button)
+        bar.addStretch(1)
+        bar.addWidget(QLabel(tr("Shift+drag turns about:")))
+        self.frame_box = QComboBox()
+        self.frame_box.setObjectName("constraintFrame")
+        self.frame_box.addItem(tr("the view's axes"), "view")
+        self.frame_box.addItem(tr("the object's axes"), "object")
+        self.frame_box.currentIndexChanged.connect(
+            lambda i: self._set("constraint_frame", self.frame_box.itemData(i))
+        )
+        bar.addWidget(self.frame_box)
+        bar.addSpacing(12)
+        reset = QPushButton(tr("Reset"))
+        reset.setObjectName("resetOrientation")
+        reset.setToolTip(tr("Reset the orientation") + " (Home)")
+        reset.clicked.connect(lambda: doc.set_orientation(Q.identity(), "Reset orientation"))
+        bar.addWidget(reset)
+        for i, text in enumerate(("Use as key 1", "Use as key 2")):
+            button = QPushButton(tr(text))
+            button.setObjectName(f"useAsKey{i + 1}")
+            button.clicked.connect(lambda _=False, k=i: doc.set_key(k, doc.orientation))
+            bar.addWidget(button)
+
+        if self.gl_ok:
+            from widgets.quaternion.arcball_view import QtArcballView, QtTrackballView
+
+            self.arcball_view = QtArcballView(doc, self.session)
+            self.trackball_view = QtTrackballView(doc, self.session)
+        else:
+            self.arcball_view = QtNoOpenGL(self.gl_reason)
+            self.arcball_view.setObjectName("arcballView")
+            self.trackball_view = QtNoOpenGL(self.gl_reason)
+            self.trackball_view.setObjectName("trackballView")
+        self.readout = QtQuaternionReadout(doc, self.session)
+
+        self.arcball_splitter = QSplitter(Qt.Orientation.Horizontal)
+        self.arcball_splitter.setObjectName("arcballSplitter")
+        self.arcball_splitter.addWidget(self.arcball_view)
+        self.arcball_splitter.addWidget(self.trackball_view)
+        self.arcball_splitter.addWidget(self.readout)
+        self.arcball_splitter.setStretchFactor(0, 3)
+        self.arcball_splitter.setStretchFactor(1, 2)
+        self.arcball_splitter.setStretchFactor(2, 0)
+        self.arcball_splitter.setSizes([600, 360, 320])
+        box = QVBoxLayout(page)
+        box.setContentsMargins(4, 4, 4, 4)
+        box.addLayout(bar)
+        box.addWidget(self.arcball_splitter, 1)
+        self._sync_arcball_controls()
+        subscribe(self, [(doc.object_changed, self._sync_arcball_controls)])
+        return page
+
+    def _on_object_chosen(self, index: int) -> None:
+        name = self.object_box.itemData(index)
+        if name and name != self.document.content.object:
+            self.document.set_object(name)
+
+    def _sync_arcball_controls(self) -> None:
+        doc = self.document
+        s = doc.settings
+        for box, value in (
+            (self.object_box, doc.content.object),
+            (self.frame_box, s.constraint_frame),
+        ):
+            i = box.findData(value)
+            if i >= 0 and i != box.currentIndex():
+                box.blockSignals(True)
+                box.setCurrentIndex(i)
+                box.blockSignals(False)
+        if self.compare_box.isChecked() != s.compare_trackball:
+            self.compare_box.blockSignals(True)
+            self.compare_box.setChecked(s.compare_trackball)
+            self.compare_box.blockSignals(False)
+        self.trackball_view.setVisible(s.compare_trackball)
+        self.reset_trackball_button.setVisible(s.compare_trackball)
+
+    # ---- the lab contract ----
+
+    def view_settings(self):
+        return self.document.settings
+
+    def panel_widgets(self):
+        return {
+            "arcball": (self.arcball_page,),
+            "readout": (self.readout,),
+            "calculator": (self.calculator,),
+            "complex": (self.complex_panel,),
+            "slerp": (self.slerp_panel,),
+            "opcount": (self.opcount,),
+        }
+
+    def set_visible_panels(self, panels) -> None:
+        panels = tuple(panels)
+        super().set_visible_panels(panels)
+        self.trackball_view.setVisible(self.document.settings.compare_trackball)
+        # The first panel the step names is the tab the student sees first.
+        for name in panels:
+            widget = self.panel_widgets()[name][0]
+            if self.tabs.indexOf(widget) >= 0:
+                self.tabs.setCurrentWidget(widget)
+                break
+
+    def copy_formats(self) -> dict[str, str]:
+        return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
+
+    def copy(self, fmt: str) -> str | None:
+        """The orientation's rotation matrix (column vectors) in ``fmt``."""
+        from PySide6.QtWidgets import QApplication
+
+        text = format_matrix(Q.to_matrix(self.document.orientation), fmt, decimals=None)
+        QApplication.clipboard().setText(text)
+        return text
+
+    def export_widget(self) -> QWidget:
+        return self
+
+    def figure_widget(self) -> QWidget:
+        return self.tabs.currentWidget()
+
+    def view_actions(self) -> list[QAction]:
+        return self._view_action_list
+
+    def goal_html(self, step, lang: str) -> str:
+        import html
+
+        return html.escape(self.lesson_kind.goal_text(step, lang))
+
+    def shortcut_rows(self) -> list[tuple[str, str]]:
+        return [
+            (tr("Turn the object by 15°"), tr("Arrows")),
+            (tr("Turn about the axis towards you"), tr("Shift+Left, Shift+Right")),
+            (tr("Constrain the drag to one axis"), tr("Shift+drag")),
+            (tr("Reset the orientation"), "Home"),
+            (tr("Cancel the drag"), "Esc"),
+        ]
+
+    def save_settings(self, s: QSettings) -> None:
+        for name in PERSISTENT:
+            s.setValue(f"{self.lab_id}/{name}", getattr(self.document.settings, name))
+        s.setValue(f"{self.lab_id}/tab", self.tabs.currentIndex())
+
+    def restore_settings(self, s: QSettings) -> None:
+        defaults = QuaternionSettings()
+        values = {}
+        for name in PERSISTENT:
+            default = getattr(defaults, name)
+            raw = s.value(f"{self.lab_id}/{name}", default)
+            try:
+                if isinstance(default, bool):
+                    value = raw if isinstance(raw, bool) else str(raw).lower() in ("true", "1")
+                else:
+                    value = type(default)(raw)
+            except (TypeError, ValueError):
+                value = default
+            values[name] = value
+        try:
+            self.document.update_settings(**values)
+        except ValueError:
+            pass  # a hand-edited settings file: keep the defaults rather than fail to start
+        try:
+            tab = int(s.value(f"{self.lab_id}/tab", 0))
+        except (TypeError, ValueError):
+            tab = 0
+        if 0 <= tab < self.tabs.count():
+            self.tabs.setCurrentIndex(tab)
+
+    def reset_view_settings(self) -> None:
+        self.document.update_settings(**dataclasses.asdict(QuaternionSettings()))
+        self.session.reset_trackball()
+
+    # ---- the View menu's part of this lab ----
+
+    def _build_view_actions(self) -> list[QAction]:
+        decimals = QMenu(tr("Decimals"), self)
+        group = QActionGroup(self)
+        for n in (0, 1, 2, 3, 4, 6):
+            act = QAction(str(n), self)
+            act.setCheckable(True)
+            act.setObjectName(f"action_decimals_{n}")
+            act.setChecked(self.document.settings.decimals == n)
+            act.triggered.connect(lambda _=False, v=n: self._set("decimals", v))
+            group.addAction(act)
+            decimals.addAction(act)
+            self._view_actions[f"decimals={n}"] = act
+        out = [decimals.menuAction()]
+        for name, text in (
+            ("exact", "Exact forms (½, √2/2)"),
+            ("compare_trackball", "Compare with a naive trackball"),
+            ("show_double_arc", "Show where the drag takes p₀ (twice the arc)"),
+        ):
+            act = QAction(tr(text), self)
+            act.setCheckable(True)
+            act.setObjectName(f"action_{name}")
+            act.setChecked(bool(getattr(self.document.settings, name)))
+            act.toggled.connect(lambda on, n=name: self._set(n, on))
+            self._view_actions[name] = act
+            out.append(act)
+        return out
+
+    def _set(self, name, value) -> None:
+        if getattr(self.document.settings, name) != value:
+            self.document.update_settings(**{name: value})
+
+    def _on_settings_change(self, old, new) -> None:
+        for key, act in self._view_actions.items():
+            name, _, value = key.partition("=")
+            current = getattr(new, name)
+            checked = (str(current) == value) if value else bool(current)
+            if act.isChecked() != checked:
+                act.blockSignals(True)
+                act.setChecked(checked)
+                act.blockSignals(False)
+        if old.compare_trackball != new.compare_trackball and new.compare_trackball:
+            self.session.reset_trackball()
+        self._sync_arcball_controls()

@@ -1,0 +1,93 @@
+"""The lecture's comparison of matrices and quaternions, every count measured by running the
+app's own code (``transforms.opcount.operation_table``)."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import (
+    QAbstractItemView,
+    QHeaderView,
+    QLabel,
+    QTableWidget,
+    QTableWidgetItem,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state import i18n
+from state.i18n import tr
+from transforms.opcount import operation_table
+from widgets import style
+
+i18n.register(
+    {
+        "Operation counts, measured": "Počty operací, naměřené",
+        "operation": "operace",
+        "multiplications": "násobení",
+        "additions": "sčítání",
+        "lecture": "přednáška",
+        "note": "poznámka",
+        "Each count is measured now: the app's own formulas run on numbers that count every "
+        "multiplication and every addition or subtraction they take part in. “lecture” is the "
+        "slide's figure where it gives one.": "Každý počet je naměřený teď: vzorce aplikace "
+        "počítají s čísly, která si zaznamenají každé násobení a každé sčítání či odčítání. "
+        "„přednáška“ je číslo ze snímku, kde ho uvádí.",
+        "= lecture": "= přednáška",
+        "≠ lecture": "≠ přednáška",
+    }
+)
+
+COLUMNS = ("operation", "multiplications", "additions", "lecture", "note")
+
+
+class QtOperationCounts(QWidget):
+    def __init__(self, parent=None) -> None:
+        super().__init__(parent)
+        self.setObjectName("operationCounts")
+        self.setAccessibleName(tr("Operation counts, measured"))
+        self.rows = operation_table()
+        title = QLabel(f"<h3>{tr('Operation counts, measured')}</h3>")
+        intro = QLabel(
+            tr(
+                "Each count is measured now: the app's own formulas run on numbers that count "
+                "every multiplication and every addition or subtraction they take part in. "
+                "“lecture” is the slide's figure where it gives one."
+            )
+        )
+        intro.setWordWrap(True)
+        self.table = QTableWidget(len(self.rows), len(COLUMNS))
+        self.table.setObjectName("opcountTable")
+        self.table.setHorizontalHeaderLabels([tr(c) for c in COLUMNS])
+        self.table.verticalHeader().setVisible(False)
+        self.table.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
+        self.table.setWordWrap(True)
+        cs = i18n.language() == "cs"
+        for i, row in enumerate(self.rows):
+            cells = [
+                row.name_cs if cs else row.name,
+                str(row.muls),
+                str(row.adds),
+                "—" if row.lecture is None else f"{row.lecture[0]} / {row.lecture[1]}",
+                row.note_cs if cs else row.note,
+            ]
+            for j, text in enumerate(cells):
+                item = QTableWidgetItem(text)
+                if j in (1, 2, 3):
+                    item.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
+                if j == 3 and row.lecture is not None:
+                    ok = row.matches_lecture
+                    item.setForeground(QColor(style.COLORS["ok" if ok else "error"]))
+                    item.setToolTip(tr("= lecture") if ok else tr("≠ lecture"))
+                self.table.setItem(i, j, item)
+        header = self.table.horizontalHeader()
+        header.setSectionResizeMode(0, QHeaderView.ResizeMode.ResizeToContents)
+        for j in (1, 2, 3):
+            header.setSectionResizeMode(j, QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(4, QHeaderView.ResizeMode.Stretch)
+        self.table.resizeRowsToContents()
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(8, 8, 8, 8)
+        layout.addWidget(title)
+        layout.addWidget(intro)
+        layout.addWidget(self.table, 1)

@@ -1,0 +1,284 @@
+"""Interpolation side by side: SLERP, nlerp, matrix lerp and Euler lerp between two keys,
+animated together, with each one's angular speed over t and the path of its nose on a sphere.
+
+The samples come from ``state.quaternion.interpolation`` (through the document). Playing the
+animation moves the shown t only (no undo steps); the slider and the t box set the
+document's t, which a lesson may check.
+"""
+
+from __future__ import annotations
+
+import time
+from itertools import count
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QDoubleSpinBox,
+    QHBoxLayout,
+    QLabel,
+    QPushButton,
+    QSlider,
+    QSplitter,
+    QVBoxLayout,
+    QWidget,
+)
+
+from state import i18n
+from state.i18n import tr
+from state.quaternion.interpolation import MARK_EVERY, METHOD_TITLES, METHODS
+from widgets.common.binding import subscribe
+from widgets.common.gl_view import QtNoOpenGL
+from widgets.quaternion.fields import QtExpressionField, field_grid
+
+i18n.register(
+    {
+        "Interpolation side by side": "Interpolace vedle sebe",
+        "key 1 (t = 0)": "klíč 1 (t = 0)",
+        "key 2 (t = 1)": "klíč 2 (t = 1)",
+        "a rotation: Q(...), R(angle, axis), E(ZYX, yaw, pitch, roll); or “Use as key” in the "
+        "Arcball tab": "otočení: Q(...), R(úhel, osa), E(ZYX, kurs, klopení, klonění); nebo "
+        "„Použít jako klíč“ na kartě Arcball",
+        "Shortest path (use −q₂ when q₁·q₂ < 0)": "Kratší cesta (použít −q₂, když q₁·q₂ < 0)",
+        "Play": "Přehrát",
+        "Pause": "Pozastavit",
+        "angular speed (° per unit of t)": "úhlová rychlost (° na jednotku t)",
+        "det = {det}": "det = {det}",
+        "turned {angle}° from key 1": "otočeno o {angle}° od klíče 1",
+        "no orientation here": "tady žádné natočení",
+        "The marks on each path are t = 0, 0.1, …, 1: evenly spaced for SLERP, closer at the "
+        "ends for nlerp. The matrix lerp is no rotation in between (det < 1: it shrinks and "
+        "shears); its nose path leaves the sphere.": "Značky na každé dráze jsou t = 0; 0,1; …; "
+        "1: u SLERP rovnoměrně, u nlerp hustší na koncích. Lineární interpolace matic mezi klíči "
+        "není otočení (det < 1: objekt se zmenší a zkosí); dráha jeho špičky opouští kouli.",
+    }
+)
+
+COLORS = {
+    "slerp": (0.12, 0.47, 0.71, 1.0),
+    "nlerp": (0.17, 0.63, 0.17, 1.0),
+    "matrix": (0.84, 0.15, 0.16, 1.0),
+    "euler": (1.0, 0.50, 0.05, 1.0),
+}
+#: Seconds the animation takes from t = 0 to t = 1.
+PERIOD = 3.0
+_drags = count(1)
+
+
+class QtSlerpPanel(QWidget):
+    def __init__(self, document, *, gl: bool = True, reason: str = "", parent=None) -> None:
+        super().__init__(parent)
+        self.document = document
+        self.setObjectName("slerpView")
+        self.setAccessibleName(tr("Interpolation side by side"))
+        sig = document.interpolation_changed
+        self.fields = {n: QtExpressionField(document, n, sig) for n in ("key0", "key1")}
+        hint = tr(
+            "a rotation: Q(...), R(angle, axis), E(ZYX, yaw, pitch, roll); or “Use as key” in "
+            "the Arcball tab"
+        )
+        grid = field_grid(
+            [
+                (tr("key 1 (t = 0)"), self.fields["key0"], hint),
+                (tr("key 2 (t = 1)"), self.fields["key1"], ""),
+            ]
+        )
+        self.shortest = QCheckBox(tr("Shortest path (use −q₂ when q₁·q₂ < 0)"))
+        self.shortest.setObjectName("shortestPath")
+        self.shortest.toggled.connect(self._on_shortest)
+        self.slider = QSlider(Qt.Orientation.Horizontal)
+        self.slider.setObjectName("slerpT")
+        self.slider.setRange(0, 1000)
+        self.slider.setAccessibleName("t")
+        self.slider.valueChanged.connect(self._on_slider)
+        self.slider.sliderPressed.connect(self._begin_drag)
+        self.slider.sliderReleased.connect(self._end_drag)
+        self.spin = QDoubleSpinBox()
+        self.spin.setObjectName("slerpTBox")
+        self.spin.setRange(-1.0, 2.0)
+        self.spin.setDecimals(3)
+        self.spin.setSingleStep(0.05)
+        self.spin.setAccessibleName("t")
+        self.spin.valueChanged.connect(self._on_spin)
+        self.play = QPushButton(tr("Play"))
+        self.play.setObjectName("slerpPlay")
+        self.play.setCheckable(True)
+        self.play.toggled.connect(self._on_play)
+        row = QHBoxLayout()
+        row.addWidget(self.shortest)
+        row.addSpacing(12)
+        row.addWidget(QLabel("t ="))
+        row.addWidget(self.slider, 1)
+        row.addWidget(self.spin)
+        row.addWidget(self.play)
+        self.notes = QLabel()
+        self.notes.setObjectName("slerpNotes")
+        self.notes.setWordWrap(True)
+        if gl:
+            from widgets.quaternion.object_row import QtObjectRow
+
+            self.objects = QtObjectRow(
+                4,
+                [COLORS[m] for m in METHODS],
+                [tr(METHOD_TITLES[m]) for m in METHODS],
+                spheres=True,
+            )
+            self.objects.setObjectName("slerpObjects")
+        else:
+            self.objects = QtNoOpenGL(reason)
+            self.objects.setObjectName("slerpObjects")
+        self.plot = pg.PlotWidget()
+        self.plot.setObjectName("slerpSpeeds")
+        self.plot.setMenuEnabled(False)
+        self.plot.hideButtons()
+        self.plot.setMouseEnabled(False, False)
+        self.plot.showGrid(x=True, y=True, alpha=0.2)
+        self.plot.setLabel("bottom", "t")
+        self.plot.setLabel("left", tr("angular speed (° per unit of t)"))
+        self.plot.addLegend(offset=(8, 8))
+        self._curves = {
+            m: self.plot.plot(
+                name=tr(METHOD_TITLES[m]), pen=pg.mkPen(QColor.fromRgbF(*COLORS[m]), width=2)
+            )
+            for m in METHODS
+        }
+        self._marker = pg.InfiniteLine(
+            angle=90, movable=False, pen=pg.mkPen((128, 128, 128), width=1)
+        )
+        self.plot.addItem(self._marker)
+        legend = QLabel(
+            tr(
+                "The marks on each path are t = 0, 0.1, …, 1: evenly spaced for SLERP, closer at "
+                "the ends for nlerp. The matrix lerp is no rotation in between (det < 1: it "
+                "shrinks and shears); its nose path leaves the sphere."
+            )
+        )
+        legend.setWordWrap(True)
+        legend.setStyleSheet("color: gray")
+        self.splitter = QSplitter(Qt.Orientation.Vertical)
+        self.splitter.setObjectName("slerpSplitter")
+        self.splitter.addWidget(self.objects)
+        self.splitter.addWidget(self.plot)
+        self.splitter.setStretchFactor(0, 3)
+        self.splitter.setStretchFactor(1, 2)
+        self.splitter.setSizes([380, 220])
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.addLayout(grid)
+        layout.addLayout(row)
+        layout.addWidget(self.notes)
+        layout.addWidget(self.splitter, 1)
+        layout.addWidget(legend)
+        self.timer = QTimer(self)
+        self.timer.setInterval(16)
+        self.timer.timeout.connect(self._tick)
+        self._started = 0.0
+        self._writing = False
+        self._drag_key = None
+        self.shown_t = document.content.t
+        self._on_keys()
+        subscribe(self, [(sig, self._on_keys), (document.object_changed, self._on_object)])
+
+    # -- following the document --
+
+    def _on_object(self) -> None:
+        if hasattr(self.objects, "set_object"):
+            self.objects.set_object(self.document.content.object)
+
+    def _on_keys(self) -> None:
+        interp = self.document.interpolation()
+        c = self.document.content
+        self._writing = True
+        try:
+            self.shortest.setChecked(c.shortest)
+            if not self.timer.isActive():
+                self.shown_t = c.t
+                self.slider.setValue(round(min(max(c.t, 0.0), 1.0) * 1000))
+                self.spin.setValue(c.t)
+        finally:
+            self._writing = False
+        for m in METHODS:
+            self._curves[m].setData(interp.speed_t, interp.speeds[m], connect="finite")
+        finite = np.concatenate([s[np.isfinite(s)] for s in interp.speeds.values()])
+        slerp_speed = float(np.nanmax(interp.speeds["slerp"])) if finite.size else 0.0
+        top = float(finite.max()) if finite.size else 1.0
+        if slerp_speed > 0:
+            top = min(top, 3.0 * slerp_speed)  # the matrix lerp's collapse would flatten the rest
+        self.plot.setRange(xRange=(0, 1), yRange=(0, max(top * 1.1, 1.0)), padding=0.02)
+        if hasattr(self.objects, "set_paths"):
+            self.objects.set_object(c.object)
+            self.objects.set_paths([interp.paths[m] for m in METHODS], MARK_EVERY)
+        self.show_t(self.shown_t)
+
+    def show_t(self, t: float) -> None:
+        """One frame: the four objects, the marker and the notes at ``t``."""
+        self.shown_t = t
+        interp = self.document.interpolation()
+        mats = interp.matrices(t)
+        self._marker.setValue(t)
+        if hasattr(self.objects, "set_matrix"):
+            notes = []
+            for i, m in enumerate(METHODS):
+                self.objects.set_matrix(i, mats[m])
+                if mats[m] is None:
+                    notes.append(tr("no orientation here"))
+                elif m == "matrix":
+                    notes.append(tr("det = {det}", det=f"{interp.determinant(t):.3f}"))
+                else:
+                    notes.append("")
+            self.objects.notes = notes
+        self.notes.setText("  ".join(str(n) for n in interp.notes(t)))
+
+    # -- the controls --
+
+    def _on_shortest(self, on: bool) -> None:
+        if not self._writing:
+            self.document.set_shortest(on)
+
+    def _begin_drag(self) -> None:
+        self.play.setChecked(False)
+        self._drag_key = ("slerp-t", next(_drags))
+
+    def _end_drag(self) -> None:
+        self._drag_key = None
+        self.document.undo_stack.end_merge()
+
+    def _on_slider(self, value: int) -> None:
+        if self._writing:
+            return
+        self._set_t(value / 1000.0, self._drag_key)
+
+    def _on_spin(self, value: float) -> None:
+        if self._writing:
+            return
+        self._set_t(value, None)
+
+    def _set_t(self, t: float, merge_key) -> None:
+        self.play.setChecked(False)
+        self.document.set_t(t, merge_key)
+
+    def _on_play(self, on: bool) -> None:
+        self.play.setText(tr("Pause") if on else tr("Play"))
+        if on:
+            start = self.shown_t if 0.0 <= self.shown_t < 1.0 else 0.0
+            self._started = time.perf_counter() - start * PERIOD
+            self.timer.start()
+        else:
+            self.timer.stop()
+            self.show_t(self.document.content.t)
+
+    def _tick(self) -> None:
+        t = ((time.perf_counter() - self._started) / PERIOD) % 1.0
+        self._writing = True
+        try:
+            self.slider.setValue(round(t * 1000))
+        finally:
+            self._writing = False
+        self.show_t(t)
+
+    def hideEvent(self, ev):  # noqa: N802 - Qt override
+        self.play.setChecked(False)
+        super().hideEvent(ev)
