@@ -130,3 +130,15 @@ def test_the_quat_command_runs_without_qt():
     lines = proc.stdout.strip().splitlines()
     assert lines[0] == "v = (3, 1, 2)"
     assert json.loads(lines[-1]) == {"code": 0, "leaked": []}
+
+
+def test_the_import_contracts_hold():
+    """pyproject.toml's [tool.importlinter] contracts (layers, labs, the entry point)."""
+    import shutil
+
+    exe = shutil.which("lint-imports") or str(Path(sys.executable).parent / "lint-imports")
+    proc = subprocess.run(
+        [exe, "--no-cache"], cwd=ROOT, capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
+    assert "0 broken" in proc.stdout
