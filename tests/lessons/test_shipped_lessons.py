@@ -35,11 +35,18 @@ def all_lessons() -> list[Lesson]:
     return [load_lesson(p) for p in FILES]
 
 
+def workbench_step(step) -> bool:
+    return step.lab.startswith("workbench")
+
+
 def all_exercises():
+    """The workbench exercises built from blocks (the quaternion lab's exercises and the typed
+    answers are tested in test_quaternion_lessons.py)."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
         for step in lesson.exercises
+        if workbench_step(step) and not step.exercise.typed
     ]
 
 
@@ -74,7 +81,7 @@ def test_the_course_outline():
     assert orders == sorted(orders) and len(set(orders)) == len(orders)
     assert len({e.id for e in entries}) == len(entries)
     chapters = [e.chapter for e in entries]
-    assert chapters == sorted(chapters) and set(chapters) == {1, 2}
+    assert chapters == sorted(chapters) and set(chapters) == {1, 2, 4}
     ids = [e.id for e in entries]
     # The lecture's order: introduction, linear/affine, homogeneous coordinates, the basic
     # transformations, composition, window-to-viewport, normals.
@@ -134,6 +141,8 @@ def test_texts_in_both_languages_and_without_latex(path):
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_every_step_state_fits_the_workbench(path):
     for step in load_lesson(path).steps:
+        if not workbench_step(step):
+            continue
         s = step.state
         WorkbenchSettings(
             angle_unit=s.angle_unit,
@@ -401,7 +410,8 @@ def test_the_translation_exercise_gives_targets_not_the_shift():
 @pytest.mark.parametrize("lesson, step", all_exercises())
 def test_no_step_before_an_exercise_shows_its_solution(lesson, step):
     for earlier in lesson.steps[: step.index - 1]:
-        if earlier.exercise is None and earlier.state.stack.blocks:
+        wb = workbench_step(earlier)
+        if wb and earlier.exercise is None and earlier.state.stack.blocks:
             assert not _solves(step, earlier.state.stack), (earlier.index, earlier.state.stack_text)
         parts = [earlier.text] + (
             list(earlier.exercise.hints) + [fb.text for fb in earlier.exercise.feedback]
@@ -653,8 +663,11 @@ _OLD_CZECH = (
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_czech_wording(path):
     for where, text in texts(load_lesson(path)):
+        # A slide is cited by its own title, in italics, as the lecture has it (*Rotace pomocí
+        # transformačních matic*): the old words are checked in the lessons' own sentences.
+        own = re.sub(r"(?<![*\w])\*[^*\n]+\*(?![*\w])", "", text("cs"))
         for old in _OLD_CZECH:
-            assert old not in text("cs"), (where, old)
+            assert old not in own, (where, old)
 
 
 _ITEM = (
@@ -662,7 +675,7 @@ _ITEM = (
     r"(?:\s*[-−+·/*]\s*(?:\d+(?:[.,]\d+)?|[A-Za-z√]\w{0,5}))*\s*"
 )
 _GROUP = re.compile(rf"([(\[])({_ITEM}(?:[,;]{_ITEM}){{1,3}})[)\]]")
-_NOT_COORDINATES = re.compile(r"(?:\b(?:Ref|Sh|T|R|S|M|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$")
+_NOT_COORDINATES = re.compile(r"(?:\b(?:Ref|Sh|T|R|S|M|Q|V|E|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$")
 
 
 def coordinate_groups(text: str):

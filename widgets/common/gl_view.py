@@ -572,6 +572,21 @@ def _wide_lines(context) -> bool:
     )
 
 
+def _framebuffer_painter(view) -> QPainter:
+    """A QPainter on the view's current framebuffer.
+
+    ``QPainter(view)`` would do on screen, but while a parent is grabbed (``grab()``,
+    screenshots, File → Export) Qt redirects a widget's painters to the picture and then draws
+    the GL frame over it, so the overlay and the labels vanished from every export.
+    """
+    dpr = view.devicePixelRatioF()
+    device = QtOpenGL.QOpenGLPaintDevice(view.size() * dpr)
+    device.setDevicePixelRatio(dpr)
+    painter = QPainter(device)
+    painter._device = device  # the device must outlive the painter
+    return painter
+
+
 class _LabelsItem(_GraphicsBase):
     """Texts at 3D points, painted with one QPainter after the scene (GLTextItem opens a
     painter per text, which costs a millisecond each on software OpenGL)."""
@@ -595,7 +610,7 @@ class _LabelsItem(_GraphicsBase):
         to_pixels.viewport(rect.left(), rect.bottom(), rect.width(), -rect.height())
         project = to_pixels * self.mvpMatrix()
         metrics = QFontMetricsF(self.font)
-        painter = QPainter(view)
+        painter = _framebuffer_painter(view)
         try:
             painter.setRenderHint(QPainter.RenderHint.TextAntialiasing)
             painter.setFont(self.font)
@@ -956,7 +971,7 @@ class QtGLView(_GLBase):
                 gc.enable()
 
     def _paint_overlay(self) -> None:
-        painter = QPainter(self)
+        painter = _framebuffer_painter(self)
         try:
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
             self._overlay(painter, self.size())

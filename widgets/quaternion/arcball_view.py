@@ -153,7 +153,7 @@ class QtArcballView(QtObjectView):
         self.setMouseTracking(True)
         self._shift = False
         self._hover: tuple[float, float] | None = None
-        self.set_overlay(self._paint_overlay)
+        self.set_overlay(self._draw_overlay)
         self.set_object(document.content.object)
         self._on_orientation_change()
         subscribe(
@@ -264,7 +264,7 @@ class QtArcballView(QtObjectView):
 
     # -- the overlay --
 
-    def _paint_overlay(self, painter: QPainter, size) -> None:
+    def _draw_overlay(self, painter: QPainter, size) -> None:
         w, h = size.width(), size.height()
         r = 0.5 * min(w, h)
         cx, cy = 0.5 * w, 0.5 * h

@@ -21,6 +21,7 @@ from state.i18n import tr
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.quaternion.fields import QtExpressionField, field_grid
+from widgets.quaternion.plot import QtThemedPlot
 from widgets.quaternion.text import Fmt, esc
 
 i18n.register(
@@ -76,13 +77,11 @@ class QtComplexPanel(QWidget):
         slider_row = QHBoxLayout()
         slider_row.addWidget(QLabel(tr("arg w (turn w, keep |w|):")))
         slider_row.addWidget(self.angle_slider, 1)
-        self.plot = pg.PlotWidget()
+        self.plot = QtThemedPlot()
         self.plot.setObjectName("complexPlot")
         self.plot.setAccessibleName(tr("Complex plane"))
         self.plot.setAspectLocked(True)
         self.plot.showGrid(x=True, y=True, alpha=0.2)
-        self.plot.setMenuEnabled(False)
-        self.plot.hideButtons()
         self.plot.setLabel("bottom", "Re")
         self.plot.setLabel("left", "Im")
         self._circle = self.plot.plot(

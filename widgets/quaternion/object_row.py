@@ -32,14 +32,17 @@ class QtObjectRow(QtGLView):
     """``count`` copies of the object in a row; ``set_matrix(i, M)`` turns copy i."""
 
     def __init__(self, count: int, colors, titles=(), *, spheres: bool = False, parent=None):
-        super().__init__(self._camera_for(count, 400, 300), parent)
         self.count = count
+        self.vertical = False  # a column in a tall view, else a row
+        super().__init__(self._camera_for(400, 300), parent)
         self.titles = list(titles) or [""] * count
         self.notes = [""] * count
         self._colors = list(colors)
         self._object = "airplane"
         self._items: dict[str, list] = {}
-        self._matrices = [np.eye(4) for _ in range(count)]
+        self._rotations = [np.eye(3) for _ in range(count)]
+        self._matrices = [self._slot(i) for i in range(count)]
+        self._raw_paths: tuple = ((), 10)
         for name in ("airplane", "letter_f"):
             mesh = object_mesh(name)
             self._items[name] = [
@@ -65,17 +68,23 @@ class QtObjectRow(QtGLView):
 
     # -- placement --
 
-    @staticmethod
-    def _camera_for(count: int, width: int, height: int) -> Camera:
+    def _camera_for(self, width: int, height: int) -> Camera:
         aspect = max(width, 1) / max(height, 1)
-        half_w = 0.5 * (count - 1) * SPACING + SLOT_RADIUS
-        half_h = SLOT_RADIUS * 1.25  # room for a title under the objects
+        along = 0.5 * (self.count - 1) * SPACING + SLOT_RADIUS
+        across = SLOT_RADIUS * 1.3  # room for a title under each object
+        if self.vertical:
+            half_w, half_h = across, along + 0.3 * SLOT_RADIUS
+        else:
+            half_w, half_h = along, across
         half = max(half_h, half_w / aspect)
         distance = half / math.tan(0.5 * FOV) + SLOT_RADIUS
         return Camera(orientation=(1.0, 0.0, 0.0, 0.0), distance=distance, fov=FOV)
 
     def centre(self, i: int) -> np.ndarray:
-        return np.array([(i - 0.5 * (self.count - 1)) * SPACING, 0.12 * SLOT_RADIUS, 0.0])
+        offset = (i - 0.5 * (self.count - 1)) * SPACING
+        if self.vertical:
+            return np.array([0.0, -offset * 1.08 + 0.12 * SLOT_RADIUS, 0.0])
+        return np.array([offset, 0.12 * SLOT_RADIUS, 0.0])
 
     def _slot(self, i: int, m3=None) -> np.ndarray:
         m = np.eye(4)
@@ -85,7 +94,17 @@ class QtObjectRow(QtGLView):
         return m
 
     def resizeGL(self, w, h):  # noqa: N802 - Qt override
-        self.set_camera(self._camera_for(self.count, w, h))
+        vertical = self.count > 1 and h > 1.6 * w
+        if vertical != self.vertical:
+            self.vertical = vertical
+            for i in range(self.count):
+                self._matrices[i] = self._slot(i, self._rotations[i])
+                for items in self._items.values():
+                    items[i].set_matrix(self._matrices[i])
+            if self._spheres is not None:
+                self._spheres.setData(pos=self._sphere_lines())
+                self.set_paths(*self._raw_paths)
+        self.set_camera(self._camera_for(w, h))
         super().resizeGL(w, h)
 
     # -- what is shown --
@@ -105,6 +124,7 @@ class QtObjectRow(QtGLView):
         """Turn copy i by the 3x3 ``m3`` (None: keep it, e.g. where a method has no value)."""
         if m3 is None:
             return
+        self._rotations[i] = np.asarray(m3, dtype=np.float64)
         self._matrices[i] = self._slot(i, m3)
         self._items[self._object][i].set_matrix(self._matrices[i])
         self.update()
@@ -120,6 +140,7 @@ class QtObjectRow(QtGLView):
         the slot's colour, with a tick every ``marks_every`` samples to show the speed."""
         if self._paths is None:
             return
+        self._raw_paths = (tuple(paths), marks_every)
         segs, cols = [], []
         for i, path in enumerate(paths):
             p = np.asarray(path, dtype=np.float64) * PATH_RADIUS + self.centre(i)
@@ -131,7 +152,7 @@ class QtObjectRow(QtGLView):
                     cols += [color, color]
             for k in range(0, len(p), marks_every):
                 if ok[k]:
-                    tick = 0.07 * SLOT_RADIUS
+                    tick = 0.035 * SLOT_RADIUS
                     for d in (
                         np.array([tick, 0, 0]),
                         np.array([0, tick, 0]),
@@ -176,7 +197,7 @@ class QtObjectRow(QtGLView):
         for i in range(self.count):
             base = self.centre(i) - np.array([0.0, 1.2 * SLOT_RADIUS, 0.0])
             x, y = self.project(base)
-            width = w / self.count
+            width = w if self.vertical else w / self.count
             painter.setFont(font)
             color = QColor.fromRgbF(*self._colors[i][:3])
             painter.setPen(color.lighter(130) if dark else color.darker(115))

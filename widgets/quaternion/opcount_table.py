@@ -26,7 +26,7 @@ i18n.register(
         "operation": "operace",
         "multiplications": "násobení",
         "additions": "sčítání",
-        "lecture": "přednáška",
+        "lecture (× / +)": "přednáška (× / +)",
         "note": "poznámka",
         "Each count is measured now: the app's own formulas run on numbers that count every "
         "multiplication and every addition or subtraction they take part in. “lecture” is the "
@@ -38,7 +38,7 @@ i18n.register(
     }
 )
 
-COLUMNS = ("operation", "multiplications", "additions", "lecture", "note")
+COLUMNS = ("operation", "multiplications", "additions", "lecture (× / +)", "note")
 
 
 class QtOperationCounts(QWidget):
@@ -85,9 +85,13 @@ class QtOperationCounts(QWidget):
         for j in (1, 2, 3):
             header.setSectionResizeMode(j, QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(4, QHeaderView.ResizeMode.Stretch)
-        self.table.resizeRowsToContents()
+        header.sectionResized.connect(lambda *_: self.table.resizeRowsToContents())
         layout = QVBoxLayout(self)
         layout.setContentsMargins(8, 8, 8, 8)
         layout.addWidget(title)
         layout.addWidget(intro)
         layout.addWidget(self.table, 1)
+
+    def resizeEvent(self, ev):  # noqa: N802 - Qt override
+        super().resizeEvent(ev)
+        self.table.resizeRowsToContents()

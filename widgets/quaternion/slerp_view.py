@@ -33,6 +33,7 @@ from state.quaternion.interpolation import MARK_EVERY, METHOD_TITLES, METHODS
 from widgets.common.binding import subscribe
 from widgets.common.gl_view import QtNoOpenGL
 from widgets.quaternion.fields import QtExpressionField, field_grid
+from widgets.quaternion.plot import QtThemedPlot
 
 i18n.register(
     {
@@ -130,15 +131,15 @@ class QtSlerpPanel(QWidget):
         else:
             self.objects = QtNoOpenGL(reason)
             self.objects.setObjectName("slerpObjects")
-        self.plot = pg.PlotWidget()
+        self.plot = QtThemedPlot()
         self.plot.setObjectName("slerpSpeeds")
-        self.plot.setMenuEnabled(False)
-        self.plot.hideButtons()
         self.plot.setMouseEnabled(False, False)
         self.plot.showGrid(x=True, y=True, alpha=0.2)
         self.plot.setLabel("bottom", "t")
-        self.plot.setLabel("left", tr("angular speed (° per unit of t)"))
+        self.plot.setLabel("left", "°/t")
+        self.plot.setTitle(tr("angular speed (° per unit of t)"))
         self.plot.addLegend(offset=(8, 8))
+        self.plot._apply_theme()
         self._curves = {
             m: self.plot.plot(
                 name=tr(METHOD_TITLES[m]), pen=pg.mkPen(QColor.fromRgbF(*COLORS[m]), width=2)
