@@ -269,7 +269,15 @@ class Arcball:
         if self._start_point is None:
             self.begin(x, y)
             return self.orientation
-        self._drag = arc_quaternion(self._start_point, self.point(x, y))
+        p = self.point(x, y)
+        if np.array_equal(p, self._start_point):
+            # Back at the press point: exactly the orientation the drag began with (the
+            # product with p0·p0 would differ in the last bit, and a drag that ended where it
+            # started would leave an undo step).
+            self._drag = identity()
+            self._orientation = self._start_orientation.copy()
+            return self.orientation
+        self._drag = arc_quaternion(self._start_point, p)
         # Normalising stops rounding from piling up over thousands of drags.
         self._orientation = normalize(compose(self._start_orientation, self._drag))
         return self.orientation

@@ -143,3 +143,104 @@ def angular_speeds(method: str, q0, q1, ts, shortest: bool = True) -> np.ndarray
         raise TransformError("ts must be at least two finite, increasing numbers")
     mats = [interpolate(method, q0, q1, x, shortest) for x in t]
     return speeds_of(mats, t, nearest=method == "matrix")
+
+
+# ---- many values of t at once (the view's samples, the speed plot) --------------------------
+
+
+def _quaternion_matrices(q: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) rotation matrices of (N, 4) unit quaternions: ``quaternion.to_matrix`` row by
+    row, vectorised."""
+    w, x, y, z = q.T
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        axis=1,
+    )
+
+
+def _euler_matrices(seq: str, angles: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) of ``euler.euler_to_matrix`` for (N, 3) angles, vectorised."""
+    n = len(angles)
+    out = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+    order = seq.upper() if seq.isupper() else seq.upper()[::-1]
+    cols = range(3) if seq.isupper() else range(2, -1, -1)
+    for axis_name, k in zip(order, cols):
+        a = angles[:, k]
+        c, s = np.cos(a), np.sin(a)
+        m = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+        i = "XYZ".index(axis_name)
+        j, l = [(1, 2), (0, 2), (0, 1)][i]
+        sign = -1.0 if i == 1 else 1.0  # GLM's signs: Ry has +sin at row 0, column 2
+        m[:, j, j], m[:, l, l] = c, c
+        m[:, j, l], m[:, l, j] = -sign * s, sign * s
+        out = out @ m
+    return out
+
+
+def sample(method: str, q0, q1, ts, shortest: bool = True) -> np.ndarray:
+    """:func:`interpolate` at every t of ``ts`` at once: an (N, 3, 3) array.
+
+    Where :func:`interpolate` has no value (nlerp without the flip through the zero
+    quaternion, SLERP without the flip between q and −q) the matrix is NaN.
+    """
+    _check_method(method)
+    t = np.asarray(ts, dtype=np.float64).reshape(-1)
+    if not np.all(np.isfinite(t)):
+        raise TransformError("the interpolation parameters t must be finite numbers")
+    a, b = quaternion.normalize(q0), quaternion.normalize(q1)
+    if method in ("slerp", "nlerp"):
+        if shortest and float(a @ b) < 0.0:
+            b = -b
+        if method == "nlerp":
+            v = (1.0 - t)[:, None] * a + t[:, None] * b
+            n = np.linalg.norm(v, axis=1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                v = np.where(n[:, None] < 1e-12, np.nan, v / n[:, None])
+            return _quaternion_matrices(v)
+        theta = 2.0 * math.atan2(float(np.linalg.norm(a - b)), float(np.linalg.norm(a + b)))
+        if math.sin(theta) < 1e-10:
+            if theta > 0.5 * math.pi:
+                # q and −q without the flip: the formula has no path (it divides by 0).
+                return np.full((len(t), 3, 3), np.nan)
+            v = (1.0 - t)[:, None] * a + t[:, None] * b
+        else:
+            v = (
+                np.sin((1.0 - t) * theta)[:, None] * a + np.sin(t * theta)[:, None] * b
+            ) / math.sin(theta)
+        return _quaternion_matrices(v / np.linalg.norm(v, axis=1)[:, None])
+    r0, r1 = quaternion.to_matrix(a), quaternion.to_matrix(b)
+    if method == "matrix":
+        return (1.0 - t)[:, None, None] * r0 + t[:, None, None] * r1
+    e0 = euler.matrix_to_euler(EULER_SEQUENCE, r0).angles
+    e1 = euler.matrix_to_euler(EULER_SEQUENCE, r1).angles
+    return _euler_matrices(EULER_SEQUENCE, (1.0 - t)[:, None] * e0 + t[:, None] * e1)
+
+
+def speeds_of_samples(matrices: np.ndarray, ts, nearest: bool = False) -> np.ndarray:
+    """:func:`speeds_of` for an (N, 3, 3) array (NaN matrices give NaN speeds), vectorised."""
+    m = np.asarray(matrices, dtype=np.float64)
+    t = np.asarray(ts, dtype=np.float64)
+    if m.ndim != 3 or m.shape[1:] != (3, 3) or len(m) != len(t) or len(t) < 2:
+        raise TransformError("give one 3x3 matrix per t, for at least two values of t")
+    if np.any(np.diff(t) <= 0):
+        raise TransformError("ts must be at least two finite, increasing numbers")
+    if nearest:
+        ok = np.all(np.isfinite(m), axis=(1, 2))
+        u, _s, vt = np.linalg.svd(np.where(ok[:, None, None], m, np.eye(3)))
+        d = np.sign(np.linalg.det(u @ vt))
+        d[d == 0] = 1.0
+        fix = np.broadcast_to(np.eye(3), m.shape).copy()
+        fix[:, 2, 2] = d
+        m = np.where(ok[:, None, None], u @ fix @ vt, np.nan)
+    d = m[1:] @ np.swapaxes(m[:-1], 1, 2)
+    s = 0.5 * np.sqrt(
+        (d[:, 2, 1] - d[:, 1, 2]) ** 2
+        + (d[:, 0, 2] - d[:, 2, 0]) ** 2
+        + (d[:, 1, 0] - d[:, 0, 1]) ** 2
+    )
+    c = 0.5 * (np.trace(d, axis1=1, axis2=2) - 1.0)
+    return np.arctan2(s, c) / np.diff(t)

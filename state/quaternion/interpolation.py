@@ -91,11 +91,9 @@ class Interpolation:
         self.paths: dict[str, np.ndarray] = {}
         self.speeds: dict[str, np.ndarray] = {}
         for method in METHODS:
-            mats = [self._matrix(method, t) for t in self.ts]
-            self.paths[method] = np.array(
-                [np.full(3, np.nan) if m is None else m @ NOSE for m in mats]
-            )
-            speeds = I.speeds_of(mats, self.ts, nearest=method == "matrix")
+            mats = I.sample(method, self.q0, self.q1, self.ts, self.shortest)
+            self.paths[method] = mats @ NOSE
+            speeds = I.speeds_of_samples(mats, self.ts, nearest=method == "matrix")
             self.speeds[method] = np.degrees(speeds)  # degrees per unit of t
         self.speed_t = 0.5 * (self.ts[1:] + self.ts[:-1])
 

@@ -257,3 +257,92 @@ def test_arcball_properties_and_validation():
         A.Arcball(0, 100)
     with pytest.raises(TransformError, match="zero"):
         A.Arcball(100, 100, orientation=[0, 0, 0, 0])
+
+
+# ------------------------------------------------------------------------------------------
+# Constraint axes, arcs for drawing, the naive trackball
+
+
+def test_nearest_axis_is_the_one_whose_circle_passes_closest():
+    axes = np.eye(3)
+    # Near the top of the circle (0, 1, 0) lies on the great circles of x and of z; x's
+    # circle (the yz-plane) and z's (the xy-plane) both contain it, y's does not.
+    assert A.nearest_axis([0.05, 0.99, 0.1], axes) == 0
+    assert A.nearest_axis([0.99, 0.05, 0.1], axes) == 1
+    # At the centre (0, 0, 1) the circles of x and y pass through; x comes first on a tie.
+    assert A.nearest_axis([0.0, 0.0, 1.0], axes) == 0
+    assert A.nearest_axis([0.3, 0.2, 0.05], axes) == 2
+    with pytest.raises(TransformError, match="at least one"):
+        A.nearest_axis([0, 0, 1], [])
+    with pytest.raises(TransformError, match="zero vector"):
+        A.nearest_axis([0, 0, 0], axes)
+
+
+@SETTINGS
+@given(sphere_points(), sphere_points())
+def test_arc_points_run_along_the_great_circle(p0, p1):
+    assume(np.linalg.norm(np.cross(p0, p1)) > 1e-6)
+    pts = A.arc_points(p0, p1, 21)
+    assert np.allclose(pts[0], p0) and np.allclose(pts[-1], p1, atol=1e-9)
+    assert np.allclose(np.linalg.norm(pts, axis=1), 1.0)
+    n = np.cross(p0, p1)
+    assert np.allclose(pts @ n, 0.0, atol=1e-9)  # all in the plane of p0 and p1
+    steps = [arc_angle(a, b) for a, b in zip(pts, pts[1:])]
+    assert np.allclose(steps, steps[0], atol=1e-9)  # evenly spaced
+
+
+@SETTINGS
+@given(sphere_points(), sphere_points())
+def test_the_doubled_arc_ends_where_the_drag_takes_p0(p0, p1):
+    assume(np.linalg.norm(np.cross(p0, p1)) > 1e-6)
+    end = A.arc_points(p0, p1, 9, extend=2.0)[-1]
+    q = A.arc_quaternion(p0, p1)
+    assert np.allclose(end, Q.rotate_vector(q, p0), atol=1e-9)
+
+
+def test_arc_points_of_equal_and_opposite_points():
+    p = np.array([0.0, 0.6, 0.8])
+    assert np.allclose(A.arc_points(p, p, 5), p)
+    half = A.arc_points(p, -p, 5)
+    assert np.allclose(half[0], p) and np.allclose(half[-1], -p)
+    with pytest.raises(TransformError, match="at least 2"):
+        A.arc_points(p, p, 1)
+
+
+def test_great_circle_is_closed_and_perpendicular():
+    for axis in (np.eye(3)[0], [1, 2, 3]):
+        pts = A.great_circle(axis, 37)
+        a = np.asarray(axis, float) / np.linalg.norm(axis)
+        assert np.allclose(pts @ a, 0) and np.allclose(np.linalg.norm(pts, axis=1), 1)
+        assert np.allclose(pts[0], pts[-1])
+
+
+def test_trackball_matches_the_arcball_for_a_short_move_at_the_centre():
+    w = h = 400
+    t = A.trackball_quaternion(200, 200, 202, 199, w, h)
+    a = A.arc_quaternion(A.map_to_sphere(200, 200, w, h), A.map_to_sphere(202, 199, w, h))
+    assert same_rotation(t, a, tol=1e-4)
+    assert np.array_equal(A.trackball_quaternion(5, 5, 5, 5, w, h), [1, 0, 0, 0])
+    # Dragging right turns about +y (the near side moves right), as the arcball does.
+    axis, angle = Q.to_axis_angle(A.trackball_quaternion(200, 200, 300, 200, w, h))
+    assert np.allclose(axis, [0, 1, 0]) and math.isclose(angle, 2 * 100 / 200)
+
+
+def _loop(n=64, r=60.0, cx=200.0, cy=200.0, turns=1):
+    t = np.linspace(0, 2 * math.pi * turns, n * turns + 1)
+    return [(cx + r * math.cos(a), cy + r * math.sin(a)) for a in t]
+
+
+def test_a_closed_loop_returns_the_arcball_but_leaves_the_trackball_turned():
+    ball = A.Arcball(400, 400)
+    path = _loop()
+    ball.begin(*path[0])
+    tb = Q.identity()
+    for a, b in zip(path, path[1:]):
+        ball.drag(*b)
+        tb = Q.normalize(Q.qmul(A.trackball_quaternion(*a, *b, 400, 400), tb))
+    assert same_rotation(ball.end(), Q.identity(), tol=1e-12)
+    axis, angle = Q.to_axis_angle(tb)
+    # The holonomy of the loop: a turn about the view axis z, of the order of the loop's area.
+    assert math.degrees(angle) > 5.0
+    assert abs(axis[2]) > 0.8

@@ -615,3 +615,32 @@ def test_no_garbage_collection_while_a_view_paints(make_view, qtbot):
     assert reddish(img).sum() > 2000
     gc.collect()  # between frames: harmless
     assert reddish(grab(view)).sum() > 2000
+
+
+def test_the_overlay_and_the_labels_are_in_a_parents_grab(qtbot):
+    # Screenshots and File → Export grab the lab, not the GL view: a QPainter on the widget
+    # was redirected to the picture there and covered by the GL frame, so overlays vanished.
+    needs_gl()
+    from PySide6.QtWidgets import QVBoxLayout, QWidget
+
+    box = QWidget()
+    layout = QVBoxLayout(box)
+    layout.setContentsMargins(0, 0, 0, 0)
+    view = QtGLView(Camera.preset("front", distance=4.0, projection="orthographic"))
+    layout.addWidget(view)
+    view.add_labels([((0, 0, 0), "X", "#00c000")], pixel_size=40)
+    view.set_overlay(lambda painter, size: painter.fillRect(5, 5, 20, 20, QColor("#ff00ff")))
+    box.resize(W, H)
+    box.show()
+    qtbot.waitExposed(box)
+    image = box.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+    assert image.pixelColor(15, 15).name() == "#ff00ff"
+    green = [
+        image.pixelColor(x, y)
+        for x in range(W // 2 - 20, W // 2 + 20)
+        for y in range(H // 2 - 20, H // 2 + 20)
+    ]
+    assert any(c.green() > 150 and c.red() < 80 and c.blue() < 80 for c in green)
+    box.close()
+    box.deleteLater()
+    QApplication.processEvents()

@@ -23,6 +23,13 @@ from widgets.lessons.player import DONE_MARK, SHOWN_MARK, install_lesson_player,
 
 SHIPPED = [e for e in load_lessons() if isinstance(e, Lesson)]
 EXERCISES = [(lesson, step) for lesson in SHIPPED for step in lesson.exercises]
+# The workbench's own tests below build stacks; the other labs' exercises (and every typed
+# answer) are stepped through by test_every_exercise_of_every_lab_is_solvable_in_the_player.
+WORKBENCH_EXERCISES = [
+    (lesson, step)
+    for lesson, step in EXERCISES
+    if step.lab.startswith("workbench") and not step.exercise.typed
+]
 COMPOSING = "composing-transformations"
 
 
@@ -55,6 +62,12 @@ def _assert_lab_has_step_state(player, step, *, undoable=False):
     window = player.window_
     lab = window.current_lab
     assert lab is window.labs[step.lab]
+    if not step.lab.startswith("workbench"):
+        # Any other lab: its document holds the step's work, nothing to undo, its panels.
+        assert lab.lesson_kind.work_of(lab.document) == lab.lesson_kind.initial_work(step.state)
+        assert lab.undo_stack.can_undo == undoable
+        assert set(lab.visible_panels()) == set(step.state.panels)
+        return
     wb = lab.workbench
     s = step.state
     assert wb.stack.equivalent(s.stack) and len(wb.stack.blocks) == len(s.stack.blocks)
@@ -106,6 +119,35 @@ def test_every_step_of_every_lesson_opens_its_lab_with_the_steps_state(player):
 
 @pytest.mark.parametrize(
     "lesson, step", EXERCISES, ids=[f"{lesson.id}-{s.index}" for lesson, s in EXERCISES]
+)
+def test_every_exercise_of_every_lab_is_solvable_in_the_player(player, qtbot, lesson, step):
+    player.open_step(lesson.id, step.index)
+    assert not player.is_solved
+    assert "Goal:" in player.status.text() or step.exercise.typed
+    lab = player.window_.current_lab
+    qtbot.mouseClick(player.solution_button, Qt.MouseButton.LeftButton)
+    assert player.is_solved and player.status.property("state") == "solved"
+    qtbot.mouseClick(player.reset_button, Qt.MouseButton.LeftButton)
+    if step.exercise.typed:
+        player.answer_edit.setText("0")
+        player.check_answer()
+        assert not player.is_solved
+        from state.lessons.answers import answer_text
+
+        player.answer_edit.setText(answer_text(step.exercise.answer, "en"))
+        player.check_answer()
+    else:
+        assert not player.is_solved
+        # The student's own work, through the lab's document: the live check follows it.
+        lab.lesson_kind.apply_work(lab.document, step.exercise.solution_work, "Edit")
+    assert player.is_solved
+    assert player.progress.step(lesson.id, step.index).solved
+
+
+@pytest.mark.parametrize(
+    "lesson, step",
+    WORKBENCH_EXERCISES,
+    ids=[f"{lesson.id}-{s.index}" for lesson, s in WORKBENCH_EXERCISES],
 )
 def test_each_exercise_starts_unsolved_and_its_solution_solves_it(player, qtbot, lesson, step):
     player.open_step(lesson.id, step.index)

@@ -11,6 +11,7 @@ The mouse is turned into ``ArcballSession`` calls; the object follows the docume
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -51,8 +52,9 @@ TURN_STEP = math.radians(15.0)
 ARC_SAMPLES = 41
 
 
+@functools.cache
 def object_mesh(name: str) -> meshes.Mesh:
-    """The lab's object centred on the origin (it turns about its middle)."""
+    """The lab's object centred on the origin (it turns about its middle); built once."""
     mesh = meshes.airplane() if name == "airplane" else meshes.letter_f()
     lo, hi = mesh.bounds()
     centre = 0.5 * (lo + hi)

@@ -1,0 +1,449 @@
+"""The quaternion lab as a student meets it: real mouse drags on the arcball (a closed loop
+brings the arcball back, not the naive trackball), the overlay and the objects in pixels, the
+calculator's fields with column-precise errors, the interpolation, complex numbers, the
+operation counts, files, the command line and the main window.
+
+GL tests skip only on the offscreen platform (no OpenGL there); under Xvfb + Mesa they run.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+from PySide6.QtGui import QGuiApplication, QImage
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QApplication
+
+import app
+from state import files, i18n
+from state.labs import lab_info
+from state.quaternion.document import QuaternionContent, QuaternionDocument
+from transforms import quaternion as Q
+from transforms.opcount import operation_table
+
+
+def needs_gl():
+    if QGuiApplication.platformName() == "offscreen":
+        pytest.skip("the offscreen platform has no OpenGL")
+
+
+@pytest.fixture
+def lab(qtbot):
+    needs_gl()
+    info = lab_info("quaternion")
+    lab = info.widget_class()(info)
+    qtbot.addWidget(lab)
+    lab.resize(1024, 680)
+    lab.show()
+    qtbot.waitExposed(lab)
+    yield lab
+    lab.close()
+    QApplication.processEvents()
+
+
+def grab(view) -> np.ndarray:
+    image = view.grabFramebuffer().convertToFormat(QImage.Format.Format_RGB32)
+    h, w = image.height(), image.width()
+    buf = np.frombuffer(image.constBits(), dtype=np.uint8, count=image.sizeInBytes())
+    return buf.reshape(h, image.bytesPerLine() // 4, 4)[:, :w, [2, 1, 0]].astype(int)
+
+
+def reddish(img):  # the airplane's port (left) wing tip is red
+    return (img[..., 0] > 150) & (img[..., 1] < 60) & (img[..., 2] < 60)
+
+
+def centroid(mask):
+    ys, xs = np.nonzero(mask)
+    assert len(xs) > 20, "hardly any pixels of that colour"
+    return np.array([xs.mean(), ys.mean()])
+
+
+def drag(view, points, mods=Qt.KeyboardModifier.NoModifier):
+    QTest.mousePress(view, Qt.MouseButton.LeftButton, mods, QPoint(*points[0]))
+    for p in points[1:]:
+        QTest.mouseMove(view, QPoint(*p))
+    QTest.mouseRelease(view, Qt.MouseButton.LeftButton, mods, QPoint(*points[-1]))
+
+
+def angle_deg(q0, q1) -> float:
+    return math.degrees(Q.to_axis_angle(Q.qmul(q1, Q.conjugate(q0)))[1])
+
+
+# ---- the arcball ----------------------------------------------------------------------------
+
+
+def test_the_arcball_view_shows_the_object_inside_the_circle(lab, qtbot):
+    view = lab.arcball_view
+    img = grab(view)
+    h, w = img.shape[:2]
+    r = min(w, h) / 2
+    # The circle: dark pixels on its rim, left and right of the centre, on the background.
+    for x in (int(w / 2 - r + 2), int(w / 2 + r - 2)):
+        column = img[int(h / 2) - 3 : int(h / 2) + 4, x - 2 : x + 3]
+        assert (column.sum(axis=2) < 600).any(), x
+    # The red port wing tip is up (+y) at the start: the airplane seen from above.
+    tip = centroid(reddish(img))
+    assert tip[1] < h / 2 - 0.3 * r and abs(tip[0] - w / 2) < 0.3 * r
+
+
+def test_a_real_drag_turns_the_object_by_twice_the_arc(lab, qtbot):
+    view = lab.arcball_view
+    doc = lab.document
+    w, h = view.width(), view.height()
+    cx, cy, r = w // 2, h // 2, min(w, h) / 2
+    before = centroid(reddish(grab(view)))
+    # From the centre towards the bottom: the near side comes down, about +x.
+    end = (cx, int(cy + 0.5 * r))
+    drag(view, [(cx, cy), (cx, cy + 10), (cx, cy + 40), end])
+    theta = math.asin((end[1] - cy) / r)  # the arc from (0, 0, 1) to the point
+    axis, angle = Q.to_axis_angle(doc.orientation)
+    assert math.isclose(angle, 2 * theta, rel_tol=1e-3)
+    np.testing.assert_allclose(axis, [1, 0, 0], atol=1e-3)
+    assert doc.undo_stack.undo_label == "Drag arcball" and len(doc.undo_stack) == 1
+    after = centroid(reddish(grab(view)))
+    # Turning about +x by 60° moves the tip (at +y) towards the viewer, down the screen.
+    assert after[1] > before[1] + 0.2 * r
+    doc.undo_stack.undo()
+    np.testing.assert_array_equal(doc.orientation, [1, 0, 0, 0])
+
+
+def test_a_closed_mouse_loop_brings_the_arcball_back_and_not_the_trackball(lab, qtbot):
+    view = lab.arcball_view
+    lab.compare_box.setChecked(True)
+    assert lab.trackball_view.isVisible()
+    w, h = view.width(), view.height()
+    cx, cy, r = w // 2, h // 2, min(w, h) / 2
+    loop = [
+        (int(cx + 0.45 * r * math.cos(a)), int(cy + 0.45 * r * math.sin(a)))
+        for a in np.linspace(0, 2 * math.pi, 60)
+    ]
+    loop[-1] = loop[0]
+    before = grab(lab.trackball_view)
+    drag(view, loop)
+    np.testing.assert_allclose(lab.document.orientation, [1, 0, 0, 0], atol=1e-12)
+    assert len(lab.undo_stack) == 0  # a drag that ends where it began is no step
+    turned = angle_deg(lab.document.orientation, lab.session.trackball)
+    assert turned > 10
+    assert "away from the arcball" in lab.readout.text()
+    after = grab(lab.trackball_view)
+    assert np.abs(after - before).sum() > 1000  # the trackball's airplane really turned
+    lab.reset_trackball_button.click()
+    assert lab.session.trackball_difference() == 0
+
+
+def test_a_shift_drag_turns_about_one_axis_and_shows_its_circle(lab, qtbot):
+    view = lab.arcball_view
+    w, h = view.width(), view.height()
+    cx, cy, r = w // 2, h // 2, min(w, h) / 2
+    shift = Qt.KeyboardModifier.ShiftModifier
+    QTest.mousePress(view, Qt.MouseButton.LeftButton, shift, QPoint(cx + 3, int(cy - 0.8 * r)))
+    QTest.mouseMove(view, QPoint(cx - 20, cy))
+    assert lab.session.drag.axis_index == 0
+    during = grab(view)
+    QTest.mouseRelease(view, Qt.MouseButton.LeftButton, shift, QPoint(cx - 20, cy))
+    axis, angle = Q.to_axis_angle(lab.document.orientation)
+    np.testing.assert_allclose(np.abs(axis), [1, 0, 0], atol=1e-9)
+    # The x axis's circle is drawn in the x colour (red) down the middle while dragging,
+    # under the drag's arc (orange).
+    strip = during[int(cy - 0.95 * r) : int(cy + 0.95 * r), cx - 4 : cx + 5]
+    red = (strip[..., 0] > 180) & (strip[..., 1] < 80) & (strip[..., 2] < 80)
+    orange = (strip[..., 0] > 230) & (abs(strip[..., 1] - 127) < 30) & (strip[..., 2] < 60)
+    assert red.sum() > 10 and orange.sum() > 10
+
+
+def test_keys_turn_by_15_degrees_home_resets_escape_cancels(lab, qtbot):
+    view = lab.arcball_view
+    view.setFocus()
+    for _ in range(6):
+        QTest.keyClick(view, Qt.Key.Key_Left, Qt.KeyboardModifier.ShiftModifier)
+    np.testing.assert_allclose(
+        lab.document.orientation, Q.from_axis_angle((0, 0, 1), math.pi / 2), atol=1e-12
+    )
+    for _ in range(6):
+        QTest.keyClick(view, Qt.Key.Key_Down)
+    np.testing.assert_allclose(lab.document.orientation, [0.5, 0.5, -0.5, 0.5], atol=1e-12)
+    QTest.keyClick(view, Qt.Key.Key_Home)
+    np.testing.assert_array_equal(lab.document.orientation, [1, 0, 0, 0])
+    w, h = view.width(), view.height()
+    QTest.mousePress(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(w // 2, h // 2)
+    )
+    QTest.mouseMove(view, QPoint(w // 2 + 80, h // 2 + 30))
+    assert angle_deg([1, 0, 0, 0], lab.document.orientation) > 10
+    QTest.keyClick(view, Qt.Key.Key_Escape)
+    QTest.mouseRelease(
+        view,
+        Qt.MouseButton.LeftButton,
+        Qt.KeyboardModifier.NoModifier,
+        QPoint(w // 2 + 80, h // 2 + 30),
+    )
+    np.testing.assert_array_equal(lab.document.orientation, [1, 0, 0, 0])
+
+
+def test_the_readout_follows_the_drag(lab, qtbot):
+    view = lab.arcball_view
+    w, h = view.width(), view.height()
+    QTest.mousePress(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(w // 2, h // 2)
+    )
+    QTest.mouseMove(view, QPoint(w // 2 + 60, h // 2))
+    text = lab.readout.text()
+    assert "q = [p₀·p₁, p₀×p₁]" in text and "2θ" in text
+    drag_q = lab.session.drag.quaternion
+    assert lab.readout.html() == text
+    QTest.mouseRelease(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(w // 2 + 60, h // 2)
+    )
+    np.testing.assert_allclose(lab.document.orientation, drag_q, atol=1e-12)
+    assert "Drag in the circle" in lab.readout.text()
+
+
+def test_use_as_key_puts_the_orientation_into_the_interpolation(lab):
+    q = Q.from_axis_angle((1, 1, 0), 1.2)
+    lab.document.set_orientation(q)
+    from PySide6.QtWidgets import QPushButton
+
+    lab.findChild(QPushButton, "useAsKey2").click()
+    np.testing.assert_allclose(lab.document.values()["key1"], q, atol=1e-15)
+
+
+# ---- the calculator -------------------------------------------------------------------------
+
+
+def test_a_bad_expression_shows_its_column_and_keeps_the_last_good_state(lab, qtbot):
+    lab.tabs.setCurrentWidget(lab.calculator)
+    field = lab.calculator.fields["q"]
+    good = lab.document.content
+    field.setFocus()
+    field.selectAll()
+    QTest.keyClicks(field, "Q(1, 2")
+    assert lab.document.content == good
+    assert field.error.isVisibleTo(lab) and "column 7" in field.error.text()
+    assert field.caret.text().endswith("      ^")
+    QTest.keyClicks(field, ", 3, 4)")
+    assert not field.error.isVisibleTo(lab)
+    np.testing.assert_array_equal(lab.document.values()["q"], [1, 2, 3, 4])
+    assert "q·q* = |q|² = 30, not 1" in lab.calculator.output.text()
+    assert lab.document.undo_stack.undo_label == "Edit q" and len(lab.undo_stack) == 1
+    lab.undo_stack.undo()
+    assert field.text() == good.q
+
+
+def test_the_calculator_shows_q_minus_q_and_the_slides_matrix_on_the_objects(lab, qtbot):
+    lab.tabs.setCurrentWidget(lab.calculator)
+    lab.document.set_text("q", "R(90, 0, 0, 1)")
+    objects = lab.calculator.objects
+    r = Q.to_matrix(Q.from_axis_angle((0, 0, 1), math.pi / 2))
+    np.testing.assert_allclose(objects.matrix(0)[:3, :3], r, atol=1e-12)
+    np.testing.assert_allclose(objects.matrix(1)[:3, :3], r, atol=1e-12)  # −q
+    np.testing.assert_allclose(objects.matrix(2)[:3, :3], r.T, atol=1e-12)  # the slide's
+    text = lab.calculator.output.text()
+    for words in ("The two forms agree.", "R(q*)", "r·q", "−q"):
+        assert words in text
+    img = grab(objects)
+    # The same rotation twice, the other way once: compare the three slots' pixels.
+    h, w = img.shape[:2]
+    slots = [img[:, : w // 3], img[:, w // 3 : 2 * w // 3], img[:, 2 * w // 3 :]]
+    if objects.vertical:
+        slots = [img[: h // 3], img[h // 3 : 2 * h // 3], img[2 * h // 3 :]]
+    tips = [reddish(s) for s in slots]
+    assert tips[0].sum() > 20 and tips[2].sum() > 20
+    c0, c2 = centroid(tips[0]), centroid(tips[2])
+    ref = np.array([slots[0].shape[1] / 2, slots[0].shape[0] / 2])
+    assert np.sign(c0[0] - ref[0]) != np.sign(c2[0] - ref[0])  # turned the other way
+
+
+def test_a_zero_q_says_it_is_no_rotation(lab):
+    lab.document.set_text("q", "Q(0, 0, 0, 0)")
+    text = lab.calculator.output.text()
+    assert "the zero quaternion has no inverse" in text and "no rotation" in text
+
+
+# ---- interpolation, complex numbers, operation counts ---------------------------------------
+
+
+def test_the_four_objects_follow_t_and_the_matrix_lerp_shrinks(lab, qtbot):
+    lab.tabs.setCurrentWidget(lab.slerp_panel)
+    doc = lab.document
+    doc.set_text("key1", "R(180, 0, 0, 1)")
+    doc.set_t(0.5)
+    panel = lab.slerp_panel
+    objects = panel.objects
+    half = Q.to_matrix(Q.from_axis_angle((0, 0, 1), math.pi / 2))
+    np.testing.assert_allclose(objects.matrix(0)[:3, :3], half, atol=1e-12)
+    np.testing.assert_allclose(objects.matrix(2)[:3, :3], np.diag([0, 0, 1]), atol=1e-12)
+    img = grab(objects)
+    w = img.shape[1]
+    colored = (img.max(axis=2) - img.min(axis=2)) > 60
+    areas = [colored[:, i * w // 4 : (i + 1) * w // 4].sum() for i in range(4)]
+    assert areas[2] < 0.5 * areas[0]  # the collapsed matrix-lerp airplane is much smaller
+    assert "det = 0.000" in objects.notes[2]
+    curve = panel._curves["slerp"].getData()[1]
+    np.testing.assert_allclose(curve, 180, rtol=1e-9)
+    panel.shortest.setChecked(False)
+    assert doc.content.shortest is False
+    panel.spin.setValue(1.5)
+    assert doc.content.t == 1.5 and "extrapolates" in panel.notes.text()
+
+
+def test_play_animates_without_undo_steps(lab, qtbot):
+    lab.tabs.setCurrentWidget(lab.slerp_panel)
+    panel = lab.slerp_panel
+    steps = len(lab.undo_stack)
+    panel.play.setChecked(True)
+    start = panel.shown_t
+    qtbot.waitUntil(lambda: abs(panel.shown_t - start) > 0.05, timeout=3000)
+    panel.play.setChecked(False)
+    assert len(lab.undo_stack) == steps
+    assert panel.shown_t == lab.document.content.t
+
+
+def test_complex_numbers_and_the_angle_slider(lab, qtbot):
+    lab.tabs.setCurrentWidget(lab.complex_panel)
+    panel = lab.complex_panel
+    x, y = panel._zw.getData()
+    np.testing.assert_allclose([x[-1], y[-1]], [1, 3])
+    assert "1 + 3i" in panel.info.text()
+    panel.angle_slider.setValue(90)
+    w = lab.document.values()["w"]
+    np.testing.assert_allclose(w, [0, math.sqrt(2)], atol=1e-5)
+    field = panel.fields["z"]
+    field.setFocus()
+    field.selectAll()
+    QTest.keyClicks(field, "1 + j")
+    assert "no j or k part" in field.error.text()
+
+
+def test_the_operation_counts_are_the_measured_table(lab):
+    table = lab.opcount.table
+    rows = operation_table()
+    assert table.rowCount() == len(rows)
+    for i, row in enumerate(rows):
+        assert table.item(i, 1).text() == str(row.muls)
+        assert table.item(i, 2).text() == str(row.adds)
+    via = next(i for i, r in enumerate(rows) if r.key == "rotate_via_matrix")
+    assert table.item(via, 3).text() == "21 / 18"
+
+
+# ---- the lab contract -----------------------------------------------------------------------
+
+
+def test_panels_a_step_shows_and_the_tab_it_opens(lab):
+    lab.set_visible_panels(("slerp", "opcount"))
+    assert set(lab.visible_panels()) == {"slerp", "opcount"}
+    assert lab.tabs.currentWidget() is lab.slerp_panel
+    lab.set_visible_panels(("arcball",))
+    assert lab.visible_panels() == ("arcball",)
+    assert not lab.readout.isVisibleTo(lab)
+    lab.set_visible_panels(lab.info.panels)
+    assert set(lab.visible_panels()) == set(lab.info.panels)
+
+
+def test_copy_the_matrix_and_the_view_settings(lab, qtbot):
+    lab.document.set_orientation(Q.from_axis_angle((0, 0, 1), math.pi / 2))
+    text = lab.copy("numpy")
+    assert "np.array" in text
+    from PySide6.QtCore import QSettings
+
+    s = QSettings()
+    lab.document.update_settings(decimals=5, compare_trackball=True)
+    lab.save_settings(s)
+    lab.reset_view_settings()
+    assert lab.document.settings.decimals == 3
+    lab.restore_settings(s)
+    assert lab.document.settings.decimals == 5 and lab.document.settings.compare_trackball
+
+
+def test_without_opengl_the_lab_says_so_and_works(qtbot, monkeypatch):
+    from widgets.quaternion import lab as qlab
+
+    monkeypatch.setattr(qlab, "opengl_available", lambda: (False, "no GL in this test"))
+    info = lab_info("quaternion")
+    lab = info.widget_class()(info)
+    qtbot.addWidget(lab)
+    from widgets.common.gl_view import QtNoOpenGL
+
+    assert (
+        isinstance(lab.arcball_view, QtNoOpenGL) and "no GL in this test" in lab.arcball_view.reason
+    )
+    assert isinstance(lab.calculator.objects, QtNoOpenGL)
+    assert isinstance(lab.slerp_panel.objects, QtNoOpenGL)
+    lab.document.set_text("q", "Q(1, 1, 1, 1)")
+    assert "q·q*" in lab.calculator.output.text()
+    lab.document.set_t(0.3)
+
+
+def test_czech(qtbot):
+    needs_gl()
+    i18n.set_language("cs")
+    info = lab_info("quaternion")
+    lab = info.widget_class()(info)
+    qtbot.addWidget(lab)
+    assert lab.tabs.tabText(1) == "Kalkulačka"
+    assert "Součin q·r v obou tvarech" in lab.calculator.output.text()
+    assert lab.opcount.table.item(0, 0).text() == "složení dvou otočení jako matic 3×3"
+
+
+# ---- the main window, files and the command line --------------------------------------------
+
+
+def test_the_main_window_opens_a_quaternion_file_in_its_lab(qtbot, tmp_path):
+    needs_gl()
+    doc = QuaternionDocument()
+    doc.set_text("q", "R(30, 1, 0, 0)")
+    path = tmp_path / "q.tlab"
+    files.save_document(path, "quaternion", doc)
+    win = app.build_main_window([])
+    qtbot.addWidget(win)
+    assert win.open_file(str(path))
+    lab = win.current_lab
+    assert lab.lab_id == "quaternion" and lab.document.content.q == "R(30, 1, 0, 0)"
+    for other in win.labs.values():
+        other.undo_stack.set_clean()
+
+
+def test_the_quat_option_opens_the_lab_at_that_quaternion(qtbot):
+    needs_gl()
+    win = app.build_main_window(["--lab", "quaternion", "--quat", "R(90, 0, 0, 1)"])
+    qtbot.addWidget(win)
+    lab = win.current_lab
+    assert lab.lab_id == "quaternion"
+    np.testing.assert_allclose(
+        lab.document.orientation, Q.from_axis_angle((0, 0, 1), math.pi / 2), atol=1e-12
+    )
+    for other in win.labs.values():
+        other.undo_stack.set_clean()
+
+
+def test_a_bad_quat_option_is_a_clear_message():
+    info = lab_info("quaternion")
+    doc = info.new_document()
+
+    class Args:
+        quat = "Q(1, 2"
+
+    with pytest.raises(ValueError, match="column 7"):
+        info.apply_cli(doc, Args())
+    Args.quat = "Q(0, 0, 0, 0)"
+    with pytest.raises(ValueError, match="no rotation"):
+        info.apply_cli(doc, Args())
+    assert doc.content.orientation == QuaternionContent().orientation
+
+
+def test_switching_the_language_rebuilds_the_lab_on_the_same_document(qtbot):
+    needs_gl()
+    win = app.build_main_window(["--lab", "quaternion"])
+    qtbot.addWidget(win)
+    lab = win.current_lab
+    lab.document.set_text("q", "i")
+    doc = lab.document
+    win.set_language("cs")
+    new = win.current_lab
+    assert new is not lab and new.document is doc and new.calculator.fields["q"].text() == "i"
+    assert new.tabs.tabText(0) == "Arcball"
+    win.set_language("en")
+    for other in win.labs.values():
+        other.undo_stack.set_clean()
