@@ -19,6 +19,9 @@ same run (these machines are noisy, so absolute times from another day mean litt
     ``python -c "import numpy"`` (bench/cli_startup.py, which also runs alone).
 (e) notation_*: a 100-block stack parsed and its matrix built, against numpy multiplying 100
     4×4 matrices (``bench/notation.py``, which also runs alone).
+(f) gl_*: the 3D view (``bench/gl.py``); (g) arcball_drag, slerp_frame: the quaternion lab's
+    arcball drag and interpolation frame against a bare GLViewWidget (``bench/quaternion.py``);
+    both on their own Xvfb.
 
 "Painted" means a QEvent.Paint delivered to the widget (or, for (c), to any widget inside each
 panel), waited for with QApplication.processEvents(); nobody calls repaint() for a side.
@@ -437,7 +440,9 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("-n", type=int, default=100, help="samples per figure (default 100)")
     parser.add_argument("--startup-runs", type=int, default=9)
-    parser.add_argument("--only", choices=("canvas", "window", "startup", "notation", "gl"))
+    parser.add_argument(
+        "--only", choices=("canvas", "window", "startup", "notation", "gl", "quaternion")
+    )
     args = parser.parse_args(argv)
 
     QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_ShareOpenGLContexts)
@@ -472,6 +477,10 @@ def main(argv=None) -> int:
             print(line(row["name"], row["text"], row["ratio"], row["goal"], row["ok"]) if ok
                   else f"{row['name']:<24}{row['text']}" if row["name"] else row["text"],
                   flush=True)  # fmt: skip
+    if args.only in (None, "quaternion"):  # its own Xvfb, as gl: see bench/quaternion.py
+        from bench import quaternion
+
+        print(*quaternion.report(args.n), sep="\n", flush=True)
     print(f"    (total {time.perf_counter() - started:.1f} s)")
     return 0
 

@@ -569,8 +569,9 @@ def _sheet_parts(lab) -> list:
             if used.isValid():
                 source = QRect(0, 0, widget.width(), min(widget.height(), used.bottom() + 7))
         parts.append((widget, source))
-    if not parts:  # a lab without these parts: the whole lab, as in the screenshots
-        widget = _target(lab)
+    if not parts:  # a lab without these parts: its own clean figure (the lab contract)
+        figure = getattr(lab, "figure_widget", None)
+        widget = figure() if callable(figure) else _target(lab)
         parts.append((widget, widget.rect()))
     return parts
 

@@ -157,7 +157,10 @@ class ArcballSession:
         except TransformError:
             return  # a pixel the arcball cannot use (NaN from a broken event): ignore it
         p1 = self._arcball.point(x, y)
-        self._step_trackball(x, y)
+        if self.document.settings.compare_trackball:
+            self._step_trackball(x, y)
+        else:
+            self._last_pixel = (float(x), float(y))
         self._drag = DragInfo(
             p0=self._drag.p0,
             p1=p1,

@@ -15,8 +15,8 @@ import functools
 import math
 
 import numpy as np
-from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QPainter, QPainterPath, QPen
+from PySide6.QtCore import QEvent, Qt
+from PySide6.QtGui import QColor
 
 from state import i18n
 from state.camera import Camera
@@ -36,8 +36,6 @@ i18n.register(
         "turn by 15°, Home resets, Esc cancels a drag.": "Táhněte v kruhu a objekt se otočí; "
         "Shift+tažení otáčí kolem jedné osy; šipky otáčejí o 15°, Home vrátí výchozí natočení, "
         "Esc zruší tažení.",
-        "θ = {arc}°: the object turns 2θ = {turn}°": "θ = {arc}°: objekt se otočí o 2θ = {turn}°",
-        "towards you": "k vám",
         "Naive trackball": "Naivní trackball",
         "the same mouse path, rotating about the screen axis across each move": "stejná cesta "
         "myši, otáčení kolem osy obrazovky kolmé na každý pohyb",
@@ -155,7 +153,11 @@ class QtArcballView(QtObjectView):
         self.setMouseTracking(True)
         self._shift = False
         self._hover: tuple[float, float] | None = None
-        self.set_overlay(self._draw_overlay)
+        from widgets.quaternion.screen_lines import QtScreenLines
+
+        self._lines = QtScreenLines(self)
+        self._static_key = None
+        self._static = (0, 0)
         self.set_object(document.content.object)
         self._on_orientation_change()
         subscribe(
@@ -164,9 +166,10 @@ class QtArcballView(QtObjectView):
                 (document.orientation_changed, self._on_orientation_change),
                 (document.object_changed, self._on_object_change),
                 (document.settings_changed, self._on_settings_change),
-                (session.drag_changed, self.update),
+                (session.drag_changed, self._rebuild_overlay),
             ],
         )
+        self._rebuild_overlay()
 
     # -- following the document --
 
@@ -177,11 +180,18 @@ class QtArcballView(QtObjectView):
         self.set_object(self.document.content.object)
 
     def _on_settings_change(self, *_):
-        self.update()
+        self._rebuild_overlay()
 
     def resizeGL(self, w, h):  # noqa: N802
         super().resizeGL(w, h)
         self.session.resize(max(self.width(), 1), max(self.height(), 1))
+        self._lines.place(self.camera, self.width(), self.height())
+        self._rebuild_overlay()
+
+    def changeEvent(self, ev):  # noqa: N802
+        super().changeEvent(ev)
+        if ev.type() == QEvent.Type.PaletteChange and hasattr(self, "_lines"):
+            self._rebuild_overlay()
 
     # -- the mouse and the keys --
 
@@ -209,7 +219,7 @@ class QtArcballView(QtObjectView):
         if shift or self._shift:
             self._shift = shift
             self._hover = (pos.x(), pos.y())
-            self.update()
+            self._rebuild_overlay()
         ev.accept()
 
     def mouseReleaseEvent(self, ev):  # noqa: N802
@@ -222,14 +232,14 @@ class QtArcballView(QtObjectView):
 
     def leaveEvent(self, ev):  # noqa: N802
         self._hover = None
-        self.update()
+        self._rebuild_overlay()
         super().leaveEvent(ev)
 
     def keyPressEvent(self, ev):  # noqa: N802
         key = ev.key()
         if key == Qt.Key.Key_Shift:
             self._shift = True
-            self.update()
+            self._rebuild_overlay()
         elif key == Qt.Key.Key_Escape and self.session.dragging:
             self.session.cancel()
         elif key in (Qt.Key.Key_Left, Qt.Key.Key_Right, Qt.Key.Key_Up, Qt.Key.Key_Down):
@@ -258,75 +268,57 @@ class QtArcballView(QtObjectView):
     def keyReleaseEvent(self, ev):  # noqa: N802
         if ev.key() == Qt.Key.Key_Shift:
             self._shift = False
-            self.update()
+            self._rebuild_overlay()
         ev.ignore()
 
     def shortcut_rows(self) -> list[tuple[str, str]]:
         return []
 
-    # -- the overlay --
+    # -- the overlay: lines in pixels, drawn by the GL view itself (see screen_lines) --
 
-    def _draw_overlay(self, painter: QPainter, size) -> None:
-        w, h = size.width(), size.height()
-        r = 0.5 * min(w, h)
-        cx, cy = 0.5 * w, 0.5 * h
+    def _rebuild_overlay(self) -> None:
+        lines = self._lines
+        w, h = max(self.width(), 1), max(self.height(), 1)
         dark = style.is_dark(self.palette())
-        ink = QColor(230, 230, 235) if dark else QColor(40, 40, 48)
-        faint = QColor(ink)
-        faint.setAlpha(110)
-        painter.setPen(QPen(faint, 1.5))
-        painter.setBrush(Qt.BrushStyle.NoBrush)
-        painter.drawEllipse(QPointF(cx, cy), r - 1, r - 1)
-        self._paint_gizmo(painter, w, h, ink)
+        ink = (0.9, 0.9, 0.92, 1.0) if dark else (0.16, 0.16, 0.19, 1.0)
+        # The circle and the axes change only with the size and the theme: kept, not redrawn.
+        key = (w, h, dark)
+        if self._static_key != key:
+            lines.clear()
+            r = 0.5 * min(w, h)
+            lines.circle((0.5 * w, 0.5 * h), r - 1.0, (*ink[:3], 0.45), segments=144)
+            self._gizmo(lines, w, h)
+            self._static = lines.mark()
+            self._static_key = key
+        else:
+            lines.keep(self._static)
         drag = self.session.drag
-        constrained = drag is not None and drag.axis is not None
         if drag is None and self._shift:
-            self._paint_constraints(painter, w, h, highlight=self._hover_axis())
-        elif constrained:
-            self._paint_constraints(painter, w, h, highlight=drag.axis_index, only=True)
-        if drag is None:
-            return
-        accent = QColor(style.COLORS["highlight"])
-        # Where the drag takes p0: the arc continued by the same angle (twice the arc).
-        if self.document.settings.show_double_arc and drag.arc_angle > 1e-6:
-            pts = A.arc_points(drag.p0, drag.p1, ARC_SAMPLES, extend=2.0)
-            dashed = QPen(accent, 2.0, Qt.PenStyle.DashLine)
-            painter.setPen(dashed)
-            painter.drawPath(self._path(pts, w, h, front_only=True))
-        if drag.arc_angle > 1e-6:
-            painter.setPen(QPen(accent, 3.5))
-            painter.drawPath(self._path(A.arc_points(drag.p0, drag.p1, ARC_SAMPLES), w, h))
-        for p, name in ((drag.p0, "p₀"), (drag.p1, "p₁")):
-            x, y = sphere_to_screen(p, w, h)
-            painter.setPen(QPen(ink, 1.5))
-            painter.setBrush(accent)
-            painter.drawEllipse(QPointF(x, y), 5.5, 5.5)
-            painter.setPen(ink)
-            painter.drawText(QPointF(x + 8, y - 8), name)
-        theta = math.degrees(drag.arc_angle)
-        text = tr(
-            "θ = {arc}°: the object turns 2θ = {turn}°", arc=f"{theta:.1f}", turn=f"{2 * theta:.1f}"
-        )
-        font = QFont(painter.font())
-        font.setBold(True)
-        painter.setFont(font)
-        painter.setPen(ink)
-        painter.drawText(QRectF(8, h - 28, w - 16, 22), Qt.AlignmentFlag.AlignLeft, text)
+            self._constraints(lines, w, h, highlight=self._hover_axis())
+        elif drag is not None and drag.axis is not None:
+            self._constraints(lines, w, h, highlight=drag.axis_index, only=True)
+        if drag is not None:
+            accent = _rgba(style.COLORS["highlight"])
+            if self.document.settings.show_double_arc and drag.arc_angle > 1e-6:
+                # Where the drag takes p0: the arc continued by the same angle (twice the arc).
+                pts = A.arc_points(drag.p0, drag.p1, ARC_SAMPLES, extend=2.0)
+                lines.polyline(self._screen(pts, w, h, front_only=True), accent, dashed=7.0)
+            if drag.arc_angle > 1e-6:
+                pts = A.arc_points(drag.p0, drag.p1, ARC_SAMPLES)
+                lines.polyline(self._screen(pts, w, h), accent, thick=True)
+            for p, filled in ((drag.p0, False), (drag.p1, True)):
+                centre = sphere_to_screen(p, w, h)
+                lines.dot(centre, 5.5, ink, fill=accent if filled else (*accent[:3], 0.35))
+        lines.show()
+        self.update()
 
-    def _path(self, points, w, h, front_only: bool = False) -> QPainterPath:
-        path = QPainterPath()
-        pen_down = False
-        for p in points:
-            if front_only and p[2] < -1e-9:
-                pen_down = False
-                continue
-            x, y = sphere_to_screen(p, w, h)
-            if pen_down:
-                path.lineTo(x, y)
-            else:
-                path.moveTo(x, y)
-                pen_down = True
-        return path
+    def _screen(self, points, w, h, front_only: bool = False) -> np.ndarray:
+        pts = np.asarray(points, dtype=np.float64)
+        r = 0.5 * min(w, h)
+        out = np.stack([0.5 * w + r * pts[:, 0], 0.5 * h - r * pts[:, 1]], axis=1)
+        if front_only:
+            out[np.asarray(points)[:, 2] < -1e-9] = np.nan
+        return out
 
     def _hover_axis(self) -> int | None:
         if self._hover is None:
@@ -336,37 +328,34 @@ class QtArcballView(QtObjectView):
         except Exception:  # noqa: BLE001 - a hover outside any sensible pixel: no highlight
             return None
 
-    def _paint_constraints(self, painter, w, h, highlight=None, only=False) -> None:
-        colors = [QColor(style.COLORS[f"frame_{n}"]) for n in "xyz"]
+    def _constraints(self, lines, w, h, highlight=None, only=False) -> None:
         for i, axis in enumerate(self.session.constraint_axes()):
             if only and i != highlight:
                 continue
-            color = QColor(colors[i])
-            color.setAlpha(255 if i == highlight else 120)
-            painter.setPen(QPen(color, 3.0 if i == highlight else 1.5))
-            painter.setBrush(Qt.BrushStyle.NoBrush)
-            painter.drawPath(self._path(A.great_circle(axis, 97), w, h, front_only=True))
+            color = _rgba(style.COLORS[f"frame_{'xyz'[i]}"])
+            if i != highlight:
+                color = (*color[:3], 0.5)
+            pts = A.great_circle(axis, 97)
+            lines.polyline(self._screen(pts, w, h, front_only=True), color, thick=i == highlight)
 
-    def _paint_gizmo(self, painter, w, h, ink) -> None:
+    def _gizmo(self, lines, w, h) -> None:
         # The axes of the view, which are the world's: x right, y up, z towards the viewer.
         ox, oy, n = 34.0, h - 44.0, 22.0
-        font = QFont(painter.font())
-        font.setBold(True)
-        painter.setFont(font)
-        for name, dx, dy in (("x", n, 0.0), ("y", 0.0, -n)):
-            color = QColor(style.COLORS[f"frame_{name}"])
-            painter.setPen(QPen(color, 2.5))
-            painter.drawLine(QPointF(ox, oy), QPointF(ox + dx, oy + dy))
-            painter.drawText(
-                QPointF(ox + dx + (4 if dx else -4), oy + dy - (4 if dy else -4)), name
-            )
-        z = QColor(style.COLORS["frame_z"])
-        painter.setPen(QPen(z, 2.0))
-        painter.setBrush(Qt.BrushStyle.NoBrush)
-        painter.drawEllipse(QPointF(ox, oy), 4.5, 4.5)
-        painter.setBrush(z)
-        painter.drawEllipse(QPointF(ox, oy), 1.5, 1.5)
-        painter.drawText(QPointF(ox - 26, oy + 16), "z")
+        x, y, z = (_rgba(style.COLORS[f"frame_{c}"]) for c in "xyz")
+        lines.polyline([(ox, oy), (ox + n, oy)], x, thick=True)
+        lines.polyline([(ox + n - 5, oy - 4), (ox + n, oy), (ox + n - 5, oy + 4)], x)
+        lines.text((ox + n + 4, oy - 4), "x", 8, x)
+        lines.polyline([(ox, oy), (ox, oy - n)], y, thick=True)
+        lines.polyline([(ox - 4, oy - n + 5), (ox, oy - n), (ox + 4, oy - n + 5)], y)
+        lines.text((ox - 3, oy - n - 12), "y", 8, y)
+        lines.circle((ox, oy), 4.5, z, segments=20)
+        lines.dot((ox, oy), 1.6, z, fill=z)
+        lines.text((ox - 20, oy + 8), "z", 8, z)
+
+
+def _rgba(color) -> tuple[float, float, float, float]:
+    c = QColor(color)
+    return (c.redF(), c.greenF(), c.blueF(), 1.0)
 
 
 class QtTrackballView(QtObjectView):

@@ -31,7 +31,9 @@ PATH_RADIUS = 0.82
 class QtObjectRow(QtGLView):
     """``count`` copies of the object in a row; ``set_matrix(i, M)`` turns copy i."""
 
-    def __init__(self, count: int, colors, titles=(), *, spheres: bool = False, parent=None):
+    def __init__(
+        self, count: int, colors, titles=(), *, spheres: bool = False, titles_over=True, parent=None
+    ):
         self.count = count
         self.vertical = False  # a column in a tall view, else a row
         super().__init__(self._camera_for(400, 300), parent)
@@ -64,7 +66,8 @@ class QtObjectRow(QtGLView):
             )  # fmt: skip
             self.addItem(self._paths)
         self.setToolTip("")
-        self.set_overlay(self._paint_titles)
+        if titles_over:  # an animated view has its titles beside it: a QPainter costs a frame
+            self.set_overlay(self._paint_titles)
 
     # -- placement --
 

@@ -126,6 +126,7 @@ class QtSlerpPanel(QWidget):
                 [COLORS[m] for m in METHODS],
                 [tr(METHOD_TITLES[m]) for m in METHODS],
                 spheres=True,
+                titles_over=False,
             )
             self.objects.setObjectName("slerpObjects")
         else:
@@ -159,9 +160,27 @@ class QtSlerpPanel(QWidget):
         )
         legend.setWordWrap(True)
         legend.setStyleSheet("color: gray")
+        # The titles under the four objects, as labels (the view is animated: see object_row).
+        self.titles = []
+        title_row = QHBoxLayout()
+        title_row.setContentsMargins(0, 0, 0, 0)
+        for m in METHODS:
+            label = QLabel()
+            label.setObjectName(f"slerpTitle_{m}")
+            label.setAlignment(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop)
+            label.setTextFormat(Qt.TextFormat.RichText)
+            title_row.addWidget(label, 1)
+            self.titles.append(label)
+        self._title_texts: list[str] = []
+        view_box = QWidget()
+        vbox = QVBoxLayout(view_box)
+        vbox.setContentsMargins(0, 0, 0, 0)
+        vbox.setSpacing(0)
+        vbox.addWidget(self.objects, 1)
+        vbox.addLayout(title_row)
         self.splitter = QSplitter(Qt.Orientation.Vertical)
         self.splitter.setObjectName("slerpSplitter")
-        self.splitter.addWidget(self.objects)
+        self.splitter.addWidget(view_box)
         self.splitter.addWidget(self.plot)
         self.splitter.setStretchFactor(0, 3)
         self.splitter.setStretchFactor(1, 2)
@@ -220,18 +239,33 @@ class QtSlerpPanel(QWidget):
         interp = self.document.interpolation()
         mats = interp.matrices(t)
         self._marker.setValue(t)
-        if hasattr(self.objects, "set_matrix"):
-            notes = []
-            for i, m in enumerate(METHODS):
+        notes = []
+        for i, m in enumerate(METHODS):
+            if hasattr(self.objects, "set_matrix"):
                 self.objects.set_matrix(i, mats[m])
-                if mats[m] is None:
-                    notes.append(tr("no orientation here"))
-                elif m == "matrix":
-                    notes.append(tr("det = {det}", det=f"{interp.determinant(t):.3f}"))
-                else:
-                    notes.append("")
+            if mats[m] is None:
+                notes.append(tr("no orientation here"))
+            elif m == "matrix":
+                notes.append(tr("det = {det}", det=f"{interp.determinant(t):.3f}"))
+            else:
+                notes.append("")
+        if hasattr(self.objects, "notes"):
             self.objects.notes = notes
-        self.notes.setText("  ".join(str(n) for n in interp.notes(t)))
+        self._show_titles(notes)
+        text = "  ".join(str(n) for n in interp.notes(t))
+        if text != self.notes.text():
+            self.notes.setText(text)
+
+    def _show_titles(self, notes) -> None:
+        texts = []
+        for m, note in zip(METHODS, notes):
+            color = QColor.fromRgbF(*COLORS[m][:3]).darker(115).name()
+            title = f"<b style='color:{color}'>{tr(METHOD_TITLES[m])}</b>"
+            texts.append(title + (f"<br>{note}" if note else "<br>&nbsp;"))
+        for label, text, old in zip(self.titles, texts, self._title_texts or [None] * 4):
+            if text != old:  # only what changed repaints
+                label.setText(text)
+        self._title_texts = texts
 
     # -- the controls --
 
