@@ -184,7 +184,8 @@ class QtArcballView(QtObjectView):
 
     def resizeGL(self, w, h):  # noqa: N802
         super().resizeGL(w, h)
-        self.session.resize(max(self.width(), 1), max(self.height(), 1))
+        if not self.session.dragging:  # a drag keeps the sphere it began on
+            self.session.resize(max(self.width(), 1), max(self.height(), 1))
         self._lines.place(self.camera, self.width(), self.height())
         self._rebuild_overlay()
 

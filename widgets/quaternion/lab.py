@@ -51,8 +51,6 @@ i18n.register(
         "the object's axes": "os objektu",
         "Reset": "Výchozí",
         "Put the trackball back on the arcball": "Vrátit trackball na arcball",
-        "Use as key 1": "Použít jako klíč 1",
-        "Use as key 2": "Použít jako klíč 2",
         "Decimals": "Desetinná místa",
         "Exact forms (½, √2/2)": "Přesné tvary (½, √2/2)",
         "Show where the drag takes p₀ (twice the arc)": "Zobrazit, kam tažení přenese p₀ "
@@ -69,6 +67,8 @@ i18n.register(
     }
 )
 
+# The readout's width beside one object, and beside the arcball and the trackball.
+READOUT_WIDE, READOUT_NARROW = 320, 240
 PERSISTENT = ("decimals", "exact", "compare_trackball", "constraint_frame", "show_double_arc")
 COPY_FORMATS = {"text": "Text", "latex": "LaTeX", "numpy": "NumPy", "glm": "GLM (C++)"}
 
@@ -117,6 +117,8 @@ class QtQuaternionLab(QtLab):
         doc = self.document
         page = QWidget()
         page.setObjectName("arcballPage")
+        # Two short rows, so that every control keeps its whole label in a narrow window (the
+        # lesson dock beside it) and in Czech.
         bar = QHBoxLayout()
         bar.setContentsMargins(0, 0, 0, 0)
         bar.addWidget(QLabel(tr("Object:")))
@@ -127,15 +129,6 @@ class QtQuaternionLab(QtLab):
         self.object_box.currentIndexChanged.connect(self._on_object_chosen)
         bar.addWidget(self.object_box)
         bar.addSpacing(12)
-        self.compare_box = QCheckBox(tr("Compare with a naive trackball"))
-        self.compare_box.setObjectName("compareBox")
-        self.compare_box.toggled.connect(lambda on: self._set("compare_trackball", on))
-        bar.addWidget(self.compare_box)
-        self.reset_trackball_button = QPushButton(tr("Put the trackball back on the arcball"))
-        self.reset_trackball_button.setObjectName("resetTrackball")
-        self.reset_trackball_button.clicked.connect(self.session.reset_trackball)
-        bar.addWidget(self.reset_trackball_button)
-        bar.addStretch(1)
         bar.addWidget(QLabel(tr("Shift+drag turns about:")))
         self.frame_box = QComboBox()
         self.frame_box.setObjectName("constraintFrame")
@@ -145,17 +138,23 @@ class QtQuaternionLab(QtLab):
             lambda i: self._set("constraint_frame", self.frame_box.itemData(i))
         )
         bar.addWidget(self.frame_box)
-        bar.addSpacing(12)
+        bar.addStretch(1)
         reset = QPushButton(tr("Reset"))
         reset.setObjectName("resetOrientation")
         reset.setToolTip(tr("Reset the orientation") + " (Home)")
         reset.clicked.connect(lambda: doc.set_orientation(Q.identity(), "Reset orientation"))
         bar.addWidget(reset)
-        for i, text in enumerate(("Use as key 1", "Use as key 2")):
-            button = QPushButton(tr(text))
-            button.setObjectName(f"useAsKey{i + 1}")
-            button.clicked.connect(lambda _=False, k=i: doc.set_key(k, doc.orientation))
-            bar.addWidget(button)
+        bar2 = QHBoxLayout()
+        bar2.setContentsMargins(0, 0, 0, 0)
+        self.compare_box = QCheckBox(tr("Compare with a naive trackball"))
+        self.compare_box.setObjectName("compareBox")
+        self.compare_box.toggled.connect(lambda on: self._set("compare_trackball", on))
+        bar2.addWidget(self.compare_box)
+        self.reset_trackball_button = QPushButton(tr("Put the trackball back on the arcball"))
+        self.reset_trackball_button.setObjectName("resetTrackball")
+        self.reset_trackball_button.clicked.connect(self.session.reset_trackball)
+        bar2.addWidget(self.reset_trackball_button)
+        bar2.addStretch(1)
 
         if self.gl_ok:
             from widgets.quaternion.arcball_view import QtArcballView, QtTrackballView
@@ -181,6 +180,7 @@ class QtQuaternionLab(QtLab):
         box = QVBoxLayout(page)
         box.setContentsMargins(4, 4, 4, 4)
         box.addLayout(bar)
+        box.addLayout(bar2)
         box.addWidget(self.arcball_splitter, 1)
         self._sync_arcball_controls()
         subscribe(self, [(doc.object_changed, self._sync_arcball_controls)])
@@ -207,8 +207,17 @@ class QtQuaternionLab(QtLab):
             self.compare_box.blockSignals(True)
             self.compare_box.setChecked(s.compare_trackball)
             self.compare_box.blockSignals(False)
-        self.trackball_view.setVisible(s.compare_trackball)
-        self.reset_trackball_button.setVisible(s.compare_trackball)
+        shown = s.compare_trackball
+        if self.trackball_view.isHidden() == shown:
+            self.trackball_view.setVisible(shown)
+            # Two objects side by side: the readout narrows to make room for them.
+            sizes = self.arcball_splitter.sizes()
+            total = sum(sizes)
+            readout = min(sizes[2], READOUT_NARROW) if shown else max(sizes[2], READOUT_WIDE)
+            room = max(total - readout, 0)
+            first = room * 11 // 20 if shown else room
+            self.arcball_splitter.setSizes([first, room - first, readout])
+        self.reset_trackball_button.setVisible(shown)
 
     # ---- the lab contract ----
 

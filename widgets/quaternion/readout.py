@@ -60,7 +60,7 @@ class QtQuaternionReadout(QWidget):
         self.setObjectName("quaternionReadout")
         self.setAccessibleName(tr("Quaternion readout"))
         self.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Expanding)
-        self.setMinimumWidth(250)
+        self.setMinimumWidth(230)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(6, 6, 6, 6)
         layout.setSpacing(2)

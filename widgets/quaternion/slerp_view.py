@@ -40,9 +40,11 @@ i18n.register(
         "Interpolation side by side": "Interpolace vedle sebe",
         "key 1 (t = 0)": "klíč 1 (t = 0)",
         "key 2 (t = 1)": "klíč 2 (t = 1)",
-        "a rotation: Q(...), R(angle, axis), E(ZYX, yaw, pitch, roll); or “Use as key” in the "
-        "Arcball tab": "otočení: Q(...), R(úhel, osa), E(ZYX, kurs, klopení, klonění); nebo "
-        "„Použít jako klíč“ na kartě Arcball",
+        "a rotation: Q(...), R(angle, axis), E(ZYX, yaw, pitch, roll)": "otočení: Q(...), "
+        "R(úhel, osa), E(ZYX, kurs, klopení, klonění)",
+        "Key 1 from the arcball": "Klíč 1 z arcballu",
+        "Key 2 from the arcball": "Klíč 2 z arcballu",
+        "the object's orientation in the Arcball tab": "natočení objektu na kartě Arcball",
         "Shortest path (use −q₂ when q₁·q₂ < 0)": "Kratší cesta (použít −q₂, když q₁·q₂ < 0)",
         "Play": "Přehrát",
         "Pause": "Pozastavit",
@@ -77,10 +79,7 @@ class QtSlerpPanel(QWidget):
         self.setAccessibleName(tr("Interpolation side by side"))
         sig = document.interpolation_changed
         self.fields = {n: QtExpressionField(document, n, sig) for n in ("key0", "key1")}
-        hint = tr(
-            "a rotation: Q(...), R(angle, axis), E(ZYX, yaw, pitch, roll); or “Use as key” in "
-            "the Arcball tab"
-        )
+        hint = tr("a rotation: Q(...), R(angle, axis), E(ZYX, yaw, pitch, roll)")
         grid = field_grid(
             [
                 (tr("key 1 (t = 0)"), self.fields["key0"], hint),
@@ -108,6 +107,14 @@ class QtSlerpPanel(QWidget):
         self.play.setObjectName("slerpPlay")
         self.play.setCheckable(True)
         self.play.toggled.connect(self._on_play)
+        keys = QHBoxLayout()
+        keys.addStretch(1)
+        for i, text in enumerate(("Key 1 from the arcball", "Key 2 from the arcball")):
+            button = QPushButton(tr(text))
+            button.setObjectName(f"useAsKey{i + 1}")
+            button.setToolTip(tr("the object's orientation in the Arcball tab"))
+            button.clicked.connect(lambda _=False, k=i: document.set_key(k, document.orientation))
+            keys.addWidget(button)
         row = QHBoxLayout()
         row.addWidget(self.shortest)
         row.addSpacing(12)
@@ -188,6 +195,7 @@ class QtSlerpPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
         layout.addLayout(grid)
+        layout.addLayout(keys)
         layout.addLayout(row)
         layout.addWidget(self.notes)
         layout.addWidget(self.splitter, 1)
