@@ -21,8 +21,8 @@ i18n.register(
     {
         "SLERP": "SLERP",
         "nlerp": "nlerp",
-        "matrix lerp": "lineární interpolace matic",
-        "Euler lerp": "lineární interpolace Eulerových úhlů",
+        "matrix lerp": "interpolace matic",
+        "Euler lerp": "interpolace Eulerových úhlů",
         "t = {t} < 0: the interpolation extrapolates back beyond key 1": "t = {t} < 0: "
         "interpolace extrapoluje zpět za klíč 1",
         "t = {t} > 1: the interpolation extrapolates on beyond key 2": "t = {t} > 1: "

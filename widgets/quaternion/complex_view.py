@@ -32,8 +32,7 @@ i18n.register(
         "cos(30deg) + i*sin(30deg)",
         "arg w (turn w, keep |w|):": "arg w (otočit w, zachovat |w|):",
         "Multiplying by w": "Násobení číslem w",
-        "w = |w|·e^{{iα}}: |w| = {m}, α = arg w = {a}": "w = |w|·e^{{iα}}: |w| = {m}, α = arg w = "
-        "{a}",
+        "w = |w|·e^(iα): |w| = {m}, α = arg w = {a}": "w = |w|·e^(iα): |w| = {m}, α = arg w = {a}",
         "w = 0 has no angle: z·w = 0": "w = 0 nemá úhel: z·w = 0",
         "as a matrix (column vectors)": "jako matice (sloupcové vektory)",
         "as 2D blocks": "jako bloky 2D",
@@ -184,7 +183,7 @@ def _short(x: float) -> str:
 def _cnum(z: complex, f: Fmt) -> str:
     re, im = f.num(z.real), f.num(abs(z.imag))
     sign = "−" if z.imag < 0 else "+"
-    return f"{re} {sign} {im}i"
+    return f"{re} {sign} {'' if im == '1' else im}i"
 
 
 def complex_html(c, f: Fmt) -> str:
@@ -207,7 +206,7 @@ def complex_html(c, f: Fmt) -> str:
             "<p>"
             + esc(
                 tr(
-                    "w = |w|·e^{{iα}}: |w| = {m}, α = arg w = {a}",
+                    "w = |w|·e^(iα): |w| = {m}, α = arg w = {a}",
                     m=f.num(c.modulus),
                     a=f.angle(c.angle),
                 )

@@ -76,7 +76,7 @@ class QtObjectRow(QtGLView):
         along = 0.5 * (self.count - 1) * SPACING + SLOT_RADIUS
         across = SLOT_RADIUS * 1.3  # room for a title under each object
         if self.vertical:
-            half_w, half_h = across, along + 0.3 * SLOT_RADIUS
+            half_w, half_h = across, along + 0.7 * SLOT_RADIUS
         else:
             half_w, half_h = along, across
         half = max(half_h, half_w / aspect)

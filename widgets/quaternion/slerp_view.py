@@ -13,14 +13,15 @@ from itertools import count
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt, QTimer
-from PySide6.QtGui import QColor
+from PySide6.QtCore import QPoint, QRectF, Qt, QTimer
+from PySide6.QtGui import QColor, QFont, QPainter
 from PySide6.QtWidgets import (
     QCheckBox,
     QDoubleSpinBox,
     QHBoxLayout,
     QLabel,
     QPushButton,
+    QSizePolicy,
     QSlider,
     QSplitter,
     QVBoxLayout,
@@ -30,6 +31,7 @@ from PySide6.QtWidgets import (
 from state import i18n
 from state.i18n import tr
 from state.quaternion.interpolation import MARK_EVERY, METHOD_TITLES, METHODS
+from widgets import style
 from widgets.common.binding import subscribe
 from widgets.common.gl_view import QtNoOpenGL
 from widgets.quaternion.fields import QtExpressionField, field_grid
@@ -69,6 +71,57 @@ COLORS = {
 #: Seconds the animation takes from t = 0 to t = 1.
 PERIOD = 3.0
 _drags = count(1)
+
+
+class QtSlotTitles(QWidget):
+    """The titles and notes under a row of objects, each centred under its object (placed by
+    the 3D view's own projection), repainted alone when a note changes."""
+
+    def __init__(self, titles, colors, objects, parent=None) -> None:
+        super().__init__(parent)
+        self.titles = list(titles)
+        self.colors = list(colors)
+        self.objects = objects
+        self.notes = [""] * len(self.titles)
+        self.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
+        self.setFixedHeight(3 * self.fontMetrics().height() + 6)
+
+    def set_notes(self, notes) -> None:
+        notes = list(notes)
+        if notes != self.notes:
+            self.notes = notes
+            self.update()
+
+    def centres(self) -> list[float]:
+        """The x of each object's centre in this strip's pixels."""
+        n = len(self.titles)
+        if hasattr(self.objects, "centre") and self.objects.width() > 0:
+            xs = [float(self.objects.project(self.objects.centre(i))[0]) for i in range(n)]
+            return [
+                self.mapFromGlobal(self.objects.mapToGlobal(QPoint(round(x), 0))).x() for x in xs
+            ]
+        return [(i + 0.5) * self.width() / n for i in range(n)]
+
+    def paintEvent(self, ev):  # noqa: N802 - Qt override
+        painter = QPainter(self)
+        dark = style.is_dark(self.palette())
+        bold = QFont(self.font())
+        bold.setBold(True)
+        xs = self.centres()
+        slot = self.width() / max(len(xs), 1)
+        line = self.fontMetrics().height()
+        for x, title, color, note in zip(xs, self.titles, self.colors, self.notes):
+            c = QColor.fromRgbF(*color[:3])
+            painter.setPen(c.lighter(135) if dark else c.darker(115))
+            painter.setFont(bold)
+            rect = QRectF(x - slot / 2, 0, slot, 2 * line)
+            flags = Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop
+            painter.drawText(rect, flags | Qt.TextFlag.TextWordWrap, title)
+            if note:
+                painter.setFont(self.font())
+                painter.setPen(style.fg(self.palette()))
+                painter.drawText(QRectF(x - slot / 2, 2 * line, slot, line + 4), flags, note)
+        painter.end()
 
 
 class QtSlerpPanel(QWidget):
@@ -167,24 +220,18 @@ class QtSlerpPanel(QWidget):
         )
         legend.setWordWrap(True)
         legend.setStyleSheet("color: gray")
-        # The titles under the four objects, as labels (the view is animated: see object_row).
-        self.titles = []
-        title_row = QHBoxLayout()
-        title_row.setContentsMargins(0, 0, 0, 0)
-        for m in METHODS:
-            label = QLabel()
-            label.setObjectName(f"slerpTitle_{m}")
-            label.setAlignment(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop)
-            label.setTextFormat(Qt.TextFormat.RichText)
-            title_row.addWidget(label, 1)
-            self.titles.append(label)
-        self._title_texts: list[str] = []
+        # The titles under the four objects, in a strip of their own: the view is animated,
+        # and a QPainter over the 3D scene costs a frame (see object_row).
+        self.titles = QtSlotTitles(
+            [tr(METHOD_TITLES[m]) for m in METHODS], [COLORS[m] for m in METHODS], self.objects
+        )
+        self.titles.setObjectName("slerpTitles")
         view_box = QWidget()
         vbox = QVBoxLayout(view_box)
         vbox.setContentsMargins(0, 0, 0, 0)
         vbox.setSpacing(0)
         vbox.addWidget(self.objects, 1)
-        vbox.addLayout(title_row)
+        vbox.addWidget(self.titles)
         self.splitter = QSplitter(Qt.Orientation.Vertical)
         self.splitter.setObjectName("slerpSplitter")
         self.splitter.addWidget(view_box)
@@ -265,15 +312,7 @@ class QtSlerpPanel(QWidget):
             self.notes.setText(text)
 
     def _show_titles(self, notes) -> None:
-        texts = []
-        for m, note in zip(METHODS, notes):
-            color = QColor.fromRgbF(*COLORS[m][:3]).darker(115).name()
-            title = f"<b style='color:{color}'>{tr(METHOD_TITLES[m])}</b>"
-            texts.append(title + (f"<br>{note}" if note else "<br>&nbsp;"))
-        for label, text, old in zip(self.titles, texts, self._title_texts or [None] * 4):
-            if text != old:  # only what changed repaints
-                label.setText(text)
-        self._title_texts = texts
+        self.titles.set_notes(notes)
 
     # -- the controls --
 
