@@ -19,9 +19,9 @@ same run (these machines are noisy, so absolute times from another day mean litt
     ``python -c "import numpy"`` (bench/cli_startup.py, which also runs alone).
 (e) notation_*: a 100-block stack parsed and its matrix built, against numpy multiplying 100
     4×4 matrices (``bench/notation.py``, which also runs alone).
-(f) gl_*: the 3D view (``bench/gl.py``); (g) arcball_drag, slerp_frame: the quaternion lab's
-    arcball drag and interpolation frame against a bare GLViewWidget (``bench/quaternion.py``);
-    both on their own Xvfb.
+(f) gl_*, gimbal_*, arcball_*, slerp_*: the 3D view (``bench/gl.py``), the gimbal lab
+    (``bench/gimbal.py``), the quaternion lab's arcball drag and interpolation frame
+    (``bench/quaternion.py``), each against a bare GLViewWidget and on its own Xvfb.
 
 "Painted" means a QEvent.Paint delivered to the widget (or, for (c), to any widget inside each
 panel), waited for with QApplication.processEvents(); nobody calls repaint() for a side.
@@ -441,7 +441,8 @@ def main(argv=None) -> int:
     parser.add_argument("-n", type=int, default=100, help="samples per figure (default 100)")
     parser.add_argument("--startup-runs", type=int, default=9)
     parser.add_argument(
-        "--only", choices=("canvas", "window", "startup", "notation", "gl", "quaternion")
+        "--only",
+        choices=("canvas", "window", "startup", "notation", "gl", "gimbal", "quaternion"),
     )
     args = parser.parse_args(argv)
 
@@ -477,6 +478,10 @@ def main(argv=None) -> int:
             print(line(row["name"], row["text"], row["ratio"], row["goal"], row["ok"]) if ok
                   else f"{row['name']:<24}{row['text']}" if row["name"] else row["text"],
                   flush=True)  # fmt: skip
+    if args.only in (None, "gimbal"):  # the gimbal lab, on its own Xvfb: bench/gimbal.py
+        __import__("bench.gimbal", fromlist=["_print"])._print(
+            __import__("bench.gimbal", fromlist=["figures"]).figures(args.n)
+        )
     if args.only in (None, "quaternion"):  # its own Xvfb, as gl: see bench/quaternion.py
         from bench import quaternion
 

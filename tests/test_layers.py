@@ -81,7 +81,7 @@ def test_the_blocker_really_blocks():
 
 
 def test_transforms_and_state_import_without_qt():
-    result = _run(["transforms", "state"], extra=["cli.compose", "cli.quat"])
+    result = _run(["transforms", "state"], extra=["cli.compose", "cli.quat", "cli.grade"])
     problems = "\n".join(f"{name}:\n{tb}" for name, tb in result["failures"].items())
     assert not result["failures"], problems
     assert not result["leaked"]
@@ -93,12 +93,15 @@ def test_transforms_and_state_import_without_qt():
         "state.quat_expr",
         "cli.compose",
         "cli.quat",
+        "cli.grade",
     ):
         assert name in result["imported"]
 
 
-_RUN_QUAT = r"""
+_BLOCKER = r"""
 import importlib.abc, json, sys
+
+BLOCKED = set(json.loads(sys.argv[1]))
 
 class Refuse(importlib.abc.MetaPathFinder):
     def find_spec(self, name, path=None, target=None):
@@ -106,15 +109,43 @@ class Refuse(importlib.abc.MetaPathFinder):
             raise ImportError(f"{name} is not available (the layer test blocks it)")
         return None
 
-BLOCKED = set(json.loads(sys.argv[1]))
 sys.meta_path.insert(0, Refuse())
 sys.path.insert(0, sys.argv[2])
+"""
+
+_RUN_QUAT = (
+    _BLOCKER
+    + r"""
 sys.argv = ["app.py", "quat", "rotate(R(120, 1, 1, 1), V(1, 2, 3))", "--lang", "en"]
 import app
 code = app.main()
 leaked = sorted(m for m in sys.modules if m.split(".")[0] in BLOCKED)
 print(json.dumps({"code": code, "leaked": leaked}))
 """
+)
+
+_GRADE = (
+    _BLOCKER
+    + r"""
+from cli import grade
+from state import files
+from state.lessons import find_lessons
+
+step = find_lessons(["composing-transformations"])[0].step(4)
+kind = step.kind
+for name, stack in (("alice", "T(3, 2) R(90deg) T(-3, -2)"), ("bob", "T(-3, -2) R(90deg) T(3, 2)")):
+    document = kind.new_document()
+    kind.apply_state(document, step.state)
+    kind.apply_work(document, kind.work_from_text(stack, step), "Edit")
+    files.save_document(f"{sys.argv[3]}/{name}.tlab", step.lab, document)
+code = grade.main(
+    ["composing-transformations", "--step", "4", f"{sys.argv[3]}/alice.tlab",
+     f"{sys.argv[3]}/bob.tlab", "--answer", "R(pi/2, 3, 2)", "--format", "json"]
+)
+leaked = sorted(m for m in sys.modules if m.split(".")[0] in BLOCKED)
+print(json.dumps({"code": code, "leaked": leaked}))
+"""
+)
 
 
 def test_the_quat_command_runs_without_qt():
@@ -130,6 +161,28 @@ def test_the_quat_command_runs_without_qt():
     lines = proc.stdout.strip().splitlines()
     assert lines[0] == "v = (3, 1, 2)"
     assert json.loads(lines[-1]) == {"code": 0, "leaked": []}
+
+
+def test_grade_checks_files_without_qt(tmp_path):
+    # Not only importable: grading (lesson kinds, file migration, the checker) runs with Qt,
+    # pyqtgraph and OpenGL refused, as it will on a teacher's server.
+    proc = subprocess.run(
+        [sys.executable, "-c", _GRADE, json.dumps(BLOCKED), str(ROOT), str(tmp_path)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    *graded, last = proc.stdout.strip().splitlines()
+    result = json.loads(last)
+    assert result == {"code": 1, "leaked": []}
+    rows = json.loads("\n".join(graded))
+    assert [(r["passed"], r["key"]) for r in rows] == [
+        (True, "solved"),
+        (False, "wrong_order"),
+        (False, "forbidden_kind"),
+    ]
 
 
 def test_the_import_contracts_hold():

@@ -22,6 +22,7 @@ from state.lessons.model import (
     CheckResult,
     LocalizedText,
     Step,
+    WorkError,
 )
 from state.lessons.reader import Invalid, Reader, type_name, unknown_value
 from state.notation import NotationError, Stack, goal_kinds, parse_stack
@@ -217,7 +218,7 @@ class WorkbenchLessonKind(LessonKind):
         try:
             return parse_stack(text, dim=self.dim, angle_unit=step.state.angle_unit)
         except NotationError as exc:
-            raise ValueError(exc.localized("en")) from None
+            raise WorkError(LocalizedText(exc.localized("cs"), exc.localized("en"))) from None
 
     def shape_note(self, step: Step, document: Workbench) -> LocalizedText | None:
         goal = step.exercise.goal if step.exercise is not None else None
@@ -380,7 +381,6 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
     key = "exercise.goal"
     raw = r.table(raw, index, key, "what the stack must achieve", "[steps.exercise.goal]")
     before = len(r.errors)
-    r.keys(raw, GOAL_KEYS, (), index, key, "[steps.exercise.goal]")
     values: dict[str, Any] = {}
 
     def field(name, fn):

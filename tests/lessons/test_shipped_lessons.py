@@ -40,8 +40,8 @@ def workbench_step(step) -> bool:
 
 
 def all_exercises():
-    """The workbench exercises built from blocks (the quaternion lab's exercises and the typed
-    answers are tested in test_quaternion_lessons.py)."""
+    """The workbench's exercises (the gimbal's are tests/lessons/test_gimbal_lessons.py's, the
+    quaternion lab's tests/lessons/test_quaternion_lessons.py's)."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
@@ -81,7 +81,7 @@ def test_the_course_outline():
     assert orders == sorted(orders) and len(set(orders)) == len(orders)
     assert len({e.id for e in entries}) == len(entries)
     chapters = [e.chapter for e in entries]
-    assert chapters == sorted(chapters) and set(chapters) == {1, 2, 4}
+    assert chapters == sorted(chapters) and set(chapters) == {1, 2, 3, 4}
     ids = [e.id for e in entries]
     # The lecture's order: introduction, linear/affine, homogeneous coordinates, the basic
     # transformations, composition, window-to-viewport, normals.
@@ -90,6 +90,7 @@ def test_the_course_outline():
     assert ids.index("scale-mirror-shear") < ids.index("composing-transformations")
     assert ids.index("composing-transformations") < ids.index("window-to-viewport")
     assert ids.index("window-to-viewport") < ids.index("normals")
+    assert ids.index("normals") < ids.index("euler-angles") < ids.index("gimbal-lock")
 
 
 @pytest.mark.parametrize("lesson, step", all_exercises())
@@ -675,7 +676,9 @@ _ITEM = (
     r"(?:\s*[-−+·/*]\s*(?:\d+(?:[.,]\d+)?|[A-Za-z√]\w{0,5}))*\s*"
 )
 _GROUP = re.compile(rf"([(\[])({_ITEM}(?:[,;]{_ITEM}){{1,3}})[)\]]")
-_NOT_COORDINATES = re.compile(r"(?:\b(?:Ref|Sh|T|R|S|M|Q|V|E|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$")
+_NOT_COORDINATES = re.compile(
+    r"(?:\b(?:Ref|Sh|T|R|Rx|Ry|Rz|S|M|E|Q|V|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
+)
 
 
 def coordinate_groups(text: str):
