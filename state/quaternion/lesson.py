@@ -655,7 +655,11 @@ def check_work(step: Step, work: QuaternionContent) -> CheckResult:
                 f"This exercise asks you to use {names}.",
             )
         )
-    changed = [n for n in goal.keep if getattr(work, n) != getattr(step.state.content, n)]
+    changed = []
+    if goal.keep:
+        # The data as values, not as texts: Q(1,1,1,1) is Q(1, 1, 1, 1).
+        now, start = evaluate_fields(work), evaluate_fields(step.state.content)
+        changed = [n for n in goal.keep if not np.allclose(now[n], start[n], rtol=0, atol=1e-12)]
     if changed:
         details.append(GoalDetail("keep", False, float(len(changed)), 0.0))
         names = ", ".join(changed)

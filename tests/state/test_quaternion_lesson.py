@@ -146,3 +146,23 @@ def test_work_as_text_round_trips_and_reports_bad_lines():
     ):
         with pytest.raises(ValueError, match=words):
             content_from_text(bad, base)
+
+
+def test_grade_checks_quaternion_files_and_typed_work(tmp_path, capsys):
+    import app
+    from state import files
+    from state.quaternion.document import QuaternionDocument
+
+    good, bad = QuaternionDocument(), QuaternionDocument()
+    for doc, r in ((good, "conj(q)/4"), (bad, "inv(q)")):
+        doc.set_text("q", "Q(1,1,1,1)")  # written without spaces: the same data as the step's
+        doc.set_text("r", r)
+    files.save_document(tmp_path / "good.tlab", "quaternion", good)
+    files.save_document(tmp_path / "bad.tlab", "quaternion", bad)
+    argv = ["grade", "quaternion-algebra", "--step", "12"]
+    code = app.main([*argv, str(tmp_path / "good.tlab"), str(tmp_path / "bad.tlab")])
+    out = capsys.readouterr().out
+    assert code == 1 and "PASS" in out and "does not allow inv" in out
+    assert app.main([*argv, "--answer", "r = conj(q) / 4"]) == 0
+    assert app.main([*argv, "--answer", "r = Q(1,2"]) == 1
+    assert "column 6" in capsys.readouterr().out

@@ -276,10 +276,20 @@ def test_the_four_objects_follow_t_and_the_matrix_lerp_shrinks(lab, qtbot):
     np.testing.assert_allclose(objects.matrix(0)[:3, :3], half, atol=1e-12)
     np.testing.assert_allclose(objects.matrix(2)[:3, :3], np.diag([0, 0, 1]), atol=1e-12)
     img = grab(objects)
-    w = img.shape[1]
-    colored = (img.max(axis=2) - img.min(axis=2)) > 60
-    areas = [colored[:, i * w // 4 : (i + 1) * w // 4].sum() for i in range(4)]
-    assert areas[2] < 0.5 * areas[0]  # the collapsed matrix-lerp airplane is much smaller
+    from widgets.quaternion.object_row import PATH_RADIUS
+    from widgets.quaternion.slerp_view import COLORS
+
+    def body(i, method):
+        # The object's own colour inside its sphere (its path and marks are thinner lines).
+        cx, cy = objects.project(objects.centre(i))
+        edge = objects.project(objects.centre(i) + np.array([PATH_RADIUS * 0.9, 0, 0]))[0]
+        r = int(edge - cx)
+        patch = img[int(cy) - r : int(cy) + r, int(cx) - r : int(cx) + r]
+        want = np.array(COLORS[method][:3]) * 255
+        return (np.abs(patch - want).max(axis=2) < 60).sum()
+
+    areas = [body(i, m) for i, m in enumerate(("slerp", "nlerp", "matrix", "euler"))]
+    assert areas[0] > 200 and areas[2] < 0.5 * areas[0], areas  # the matrix lerp collapsed
     assert "det = 0.000" in objects.notes[2]
     curve = panel._curves["slerp"].getData()[1]
     np.testing.assert_allclose(curve, 180, rtol=1e-9)

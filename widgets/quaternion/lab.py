@@ -56,6 +56,7 @@ i18n.register(
         "Show where the drag takes p₀ (twice the arc)": "Zobrazit, kam tažení přenese p₀ "
         "(dvojnásobek oblouku)",
         "Text": "Text",
+        "Copy the rotation matrix as": "Kopírovat rotační matici jako",
         "Turn the object by 15°": "Otočit objekt o 15°",
         "Turn about the axis towards you": "Otočit kolem osy k vám",
         "Constrain the drag to one axis": "Omezit tažení na jednu osu",
@@ -245,6 +246,9 @@ class QtQuaternionLab(QtLab):
                 self.tabs.setCurrentWidget(widget)
                 break
 
+    def copy_menu_title(self) -> str:
+        return tr("Copy the rotation matrix as")
+
     def copy_formats(self) -> dict[str, str]:
         return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
 
@@ -264,11 +268,6 @@ class QtQuaternionLab(QtLab):
 
     def view_actions(self) -> list[QAction]:
         return self._view_action_list
-
-    def goal_html(self, step, lang: str) -> str:
-        import html
-
-        return html.escape(self.lesson_kind.goal_text(step, lang))
 
     def shortcut_rows(self) -> list[tuple[str, str]]:
         return [
