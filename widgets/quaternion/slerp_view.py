@@ -13,7 +13,7 @@ from itertools import count
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QPoint, QRectF, Qt, QTimer
+from PySide6.QtCore import QPoint, QRect, QRectF, Qt, QTimer
 from PySide6.QtGui import QColor, QFont, QPainter
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -88,9 +88,17 @@ class QtSlotTitles(QWidget):
 
     def set_notes(self, notes) -> None:
         notes = list(notes)
-        if notes != self.notes:
-            self.notes = notes
-            self.update()
+        if notes == self.notes:
+            return
+        changed = [i for i, (a, b) in enumerate(zip(notes, self.notes)) if a != b]
+        self.notes = notes
+        # Only the notes that changed are repainted: in a window with an OpenGL view every
+        # repainted pixel is composed again, and the det of the matrix lerp changes each frame.
+        xs = self.centres()
+        slot = self.width() / max(len(xs), 1)
+        line = self.fontMetrics().height()
+        for i in changed:
+            self.update(QRect(int(xs[i] - slot / 2), 2 * line, int(slot) + 1, line + 6))
 
     def centres(self) -> list[float]:
         """The x of each object's centre in this strip's pixels."""
