@@ -18,19 +18,12 @@ from PySide6.QtCore import QAbstractListModel, QByteArray, QMimeData, QModelInde
 from PySide6.QtGui import QFont, QPalette
 from PySide6.QtWidgets import QApplication
 
-from state.i18n import register, tr
+from state.i18n import tr, tr_ctx
 from widgets.stack.icons import block_icon, icon_key
 
 MIME_TYPE = "application/x-transformlab-block"
 DROP_OPS = ("new", "move")
 
-register(
-    {
-        "disabled: left out of the product": "vypnuto: nezapočítá se do součinu",
-        "applied as block {i}": "použije se jako blok {i}",
-        "Rotate about point": "Rotace kolem bodu",
-    }
-)
 
 _SUBSCRIPTS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
 
@@ -55,7 +48,7 @@ def block_title(block) -> str:
         return block.kind
     from state.i18n import language
 
-    return spec.title_cs if language() == "cs" else spec.title_en
+    return spec.title(language())
 
 
 def kind_formula(kind: str) -> str:
@@ -349,7 +342,7 @@ class StackItemModel(QAbstractListModel):
             return None
         if action == Qt.DropAction.CopyAction:
             copies = [blocks[r] for r in rows]
-            label = None if len(copies) == 1 else tr("Copy {n} blocks", n=len(copies))
+            label = None if len(copies) == 1 else tr_ctx("undo", "Copy {n} blocks", n=len(copies))
             wb.insert_blocks(row, copies, label)
             return list(range(row, row + len(copies)))
         # The insertion point, counted after the moved rows are taken out.
