@@ -20,6 +20,7 @@ from itertools import count
 import numpy as np
 
 from state.events import Signal
+from state.i18n import tr_ctx
 from transforms import arcball as A
 from transforms import quaternion as Q
 from transforms.errors import TransformError
@@ -172,7 +173,9 @@ class ArcballSession:
         )
         self._moving = True
         try:
-            self.document.set_orientation(orientation, "Drag arcball", self._merge_key)
+            self.document.set_orientation(
+                orientation, tr_ctx("undo", "Drag arcball"), self._merge_key
+            )
         finally:
             self._moving = False
         self.drag_changed.emit()
@@ -198,7 +201,7 @@ class ArcballSession:
         self._last_pixel = None
         self._moving = True
         try:
-            self.document.set_orientation(start, "Drag arcball", self._merge_key)
+            self.document.set_orientation(start, tr_ctx("undo", "Drag arcball"), self._merge_key)
         finally:
             self._moving = False
         self.document.undo_stack.end_merge()

@@ -17,17 +17,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from state import i18n
+from state.i18n import N_
 from transforms import quaternion as Q
-
-i18n.register(
-    {
-        "the zero quaternion has no inverse": "nulový kvaternion nemá inverzi",
-        "the zero quaternion has no direction, so it cannot be normalised": "nulový kvaternion "
-        "nemá směr, a proto ho nelze normalizovat",
-        "the zero quaternion is no rotation": "nulový kvaternion není žádné otočení",
-    }
-)
 
 #: How far |q| may be from 1 and still count as a unit quaternion.
 UNIT_TOL = 1e-9
@@ -165,14 +156,16 @@ def calculate(q, r, v) -> Calculation:
     conj = Q.conjugate(q)
     if norm == 0.0:
         inverse = normalized = None
-        problems["inverse"] = "the zero quaternion has no inverse"
-        problems["normalized"] = "the zero quaternion has no direction, so it cannot be normalised"
-        problems["rotation_q"] = "the zero quaternion is no rotation"
+        problems["inverse"] = N_("the zero quaternion has no inverse")
+        problems["normalized"] = N_(
+            "the zero quaternion has no direction, so it cannot be normalised"
+        )
+        problems["rotation_q"] = N_("the zero quaternion is no rotation")
     else:
         inverse = Q.inverse(q)
         normalized = Q.normalize(q)
     if Q.norm(r) == 0.0:
-        problems["rotation_r"] = "the zero quaternion is no rotation"
+        problems["rotation_r"] = N_("the zero quaternion is no rotation")
     rot_q = Rotation.of(q)
     vector = None
     slide = slide_rotation = None

@@ -19,54 +19,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from state import i18n
 from state.events import Signal
-from state.i18n import tr
+from state.i18n import NC_, tr_ctx
 from state.notation import NotationError
 from state.quat_expr import evaluate
 from state.undo import SetValueCommand, UndoStack
 from transforms import quaternion as Q
-
-i18n.register(
-    {
-        "Drag arcball": "Tažení arcballu",
-        "Turn object": "Otočení objektu",
-        "Change object": "Změna objektu",
-        "Edit q": "Úprava q",
-        "Edit r": "Úprava r",
-        "Edit v": "Úprava v",
-        "Edit z": "Úprava z",
-        "Edit w": "Úprava w",
-        "Edit key 1": "Úprava klíče 1",
-        "Edit key 2": "Úprava klíče 2",
-        "Change t": "Změna t",
-        "Shortest path": "Kratší cesta",
-        "Reset orientation": "Výchozí natočení",
-        "Open file": "Otevření souboru",
-        "Open lesson step": "Otevření kroku lekce",
-        "Reset step": "Obnovení kroku",
-        "New document": "Nový dokument",
-        "Show solution": "Zobrazit řešení",
-        "{field} must be a vector V(x, y, z) (a quaternion with real part 0), got {value}": (
-            "{field} musí být vektor V(x, y, z) (kvaternion s nulovou reálnou částí), zadáno "
-            "{value}"
-        ),
-        "{field} is a complex number a + bi, so it has no j or k part; got {value}": (
-            "{field} je komplexní číslo a + bi, nemá tedy složku j ani k; zadáno {value}"
-        ),
-        "{field} must be a rotation: the zero quaternion is none; give e.g. R(90, 0, 0, 1)": (
-            "{field} musí být otočení: nulový kvaternion žádným není; zadejte např. R(90, 0, 0, 1)"
-        ),
-        "{field} must be a rotation (a quaternion), got the number {value}; give e.g. "
-        "R(90, 0, 0, 1)": "{field} musí být otočení (kvaternion), zadáno číslo {value}; "
-        "zadejte např. R(90, 0, 0, 1)",
-        "{field} must be a rotation (a quaternion), got the vector {value}; write Q(0, x, y, z) "
-        "for the half turn about it": "{field} musí být otočení (kvaternion), zadán vektor "
-        "{value}; otočení o 180° kolem něj zapište Q(0, x, y, z)",
-        "the text is too long (at most {n} characters)": "text je příliš dlouhý (nejvýše {n} "
-        "znaků)",
-    }
-)
 
 OBJECTS = ("airplane", "letter_f")
 # A bare angle in the texts is in degrees, as in the notation's default; pi means radians and
@@ -87,13 +45,13 @@ FIELD_KINDS = {
     "key1": "rotation",
 }
 _LABELS = {
-    "q": "Edit q",
-    "r": "Edit r",
-    "v": "Edit v",
-    "z": "Edit z",
-    "w": "Edit w",
-    "key0": "Edit key 1",
-    "key1": "Edit key 2",
+    "q": NC_("undo", "Edit q"),
+    "r": NC_("undo", "Edit r"),
+    "v": NC_("undo", "Edit v"),
+    "z": NC_("undo", "Edit z"),
+    "w": NC_("undo", "Edit w"),
+    "key0": NC_("undo", "Edit key 1"),
+    "key1": NC_("undo", "Edit key 2"),
 }
 #: The names a field's expression may use: the values of the fields before it.
 FIELD_NAMES = {"r": ("q",), "v": ("q", "r"), "key1": ("key0",)}
@@ -312,10 +270,11 @@ class QuaternionDocument:
         self.changed.emit()
 
     def _push(self, new: QuaternionContent, label: str, merge_key=None) -> None:
+        # ``label`` arrives in the interface language (undo labels are tr_ctx("undo", ...)).
         if new == self.content:
             return
         self.undo_stack.push(
-            SetValueCommand(self._set_content, self.content, new, tr(label), merge_key)
+            SetValueCommand(self._set_content, self.content, new, label, merge_key)
         )
 
     def check(self, content: QuaternionContent) -> QuaternionContent:
@@ -327,10 +286,10 @@ class QuaternionDocument:
 
     # -- intents --
 
-    def set_orientation(self, q, label: str = "Turn object", merge_key=None) -> None:
+    def set_orientation(self, q, label: str | None = None, merge_key=None) -> None:
         """A new orientation of the object (an arcball drag passes a merge_key)."""
         new = dataclasses.replace(self.content, orientation=unit_orientation(q))
-        self._push(new, label, merge_key)
+        self._push(new, label or tr_ctx("undo", "Turn object"), merge_key)
 
     def set_text(self, name: str, text: str, merge_key=None) -> None:
         """Set a text field (``TEXT_FIELDS``); a NotationError keeps the last good value.
@@ -340,23 +299,30 @@ class QuaternionDocument:
         if name not in TEXT_FIELDS:
             raise ValueError(f"unknown field {name!r}; the fields are {', '.join(TEXT_FIELDS)}")
         new = dataclasses.replace(self.content, **{name: text.strip()})
-        self.set_content(new, _LABELS[name], merge_key)
+        self.set_content(new, tr_ctx("undo", _LABELS[name]), merge_key)
 
     def set_object(self, name: str) -> None:
-        self.set_content(dataclasses.replace(self.content, object=name), "Change object")
+        self.set_content(
+            dataclasses.replace(self.content, object=name), tr_ctx("undo", "Change object")
+        )
 
     def set_t(self, t: float, merge_key=None) -> None:
-        self.set_content(dataclasses.replace(self.content, t=t), "Change t", merge_key)
+        self.set_content(
+            dataclasses.replace(self.content, t=t), tr_ctx("undo", "Change t"), merge_key
+        )
 
     def set_shortest(self, on: bool) -> None:
-        self.set_content(dataclasses.replace(self.content, shortest=bool(on)), "Shortest path")
+        self.set_content(
+            dataclasses.replace(self.content, shortest=bool(on)), tr_ctx("undo", "Shortest path")
+        )
 
     def set_key(self, index: int, q) -> None:
         """Key ``index`` (0 or 1) of the interpolation from a quaternion (the arcball's)."""
         name = ("key0", "key1")[index]
         u = unit_orientation(q)
         text = "Q(" + ", ".join(repr(c) for c in u) + ")"
-        self.set_content(dataclasses.replace(self.content, **{name: text}), _LABELS[name])
+        label = tr_ctx("undo", _LABELS[name])
+        self.set_content(dataclasses.replace(self.content, **{name: text}), label)
 
     def update_settings(self, **changes) -> None:
         """Change view settings: no undo step, the document stays as saved."""
@@ -408,11 +374,11 @@ class QuaternionDocument:
             where = getattr(exc, "field", "text")
             raise ValueError(f"'{where}': {exc.localized('en')}") from None
 
-    def load_dict(self, data: dict, *, undoable: bool = True, label: str = "Open file") -> None:
+    def load_dict(self, data: dict, *, undoable: bool = True, label: str | None = None) -> None:
         """Load a file section; everything is validated before anything changes."""
         content = self.content_from_dict(data)
         if undoable:
-            self._push(content, label)
+            self._push(content, label or tr_ctx("undo", "Open file"))
         else:
             self._set_content(content)
 
@@ -420,9 +386,9 @@ class QuaternionDocument:
         """All of the content at once, as one undo step (a lesson step, Reset step)."""
         self.set_content(content, label)
 
-    def reset(self, label: str = "New document") -> None:
+    def reset(self, label: str | None = None) -> None:
         """A fresh document (File → New) as one undo step; view settings stay."""
-        self._push(QuaternionContent(), label)
+        self._push(QuaternionContent(), label or tr_ctx("undo", "New document"))
 
     # -- derived values (views ask these; computed once per content) --
 

@@ -13,40 +13,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from state import i18n
+from state.i18n import N_
 from transforms import interpolation as I
 from transforms import quaternion as Q
 from transforms.errors import TransformError
 
-i18n.register(
-    {
-        "SLERP": "SLERP",
-        "nlerp": "nlerp",
-        "matrix lerp": "interpolace matic",
-        "Euler lerp": "interpolace Eulerových úhlů",
-        "t = {t} < 0: the interpolation extrapolates back beyond key 1": "t = {t} < 0: "
-        "interpolace extrapoluje zpět za klíč 1",
-        "t = {t} > 1: the interpolation extrapolates on beyond key 2": "t = {t} > 1: "
-        "interpolace extrapoluje dál za klíč 2",
-        "q₁·q₂ = {dot} < 0: the shortest path uses −q₂ (the same orientation), so SLERP turns "
-        "{short}° instead of {long}°": "q₁·q₂ = {dot} < 0: kratší cesta použije −q₂ (stejné "
-        "natočení), takže SLERP otočí o {short}° místo {long}°",
-        "q₁·q₂ = {dot} < 0 and the shortest path is off: SLERP and nlerp turn the long way "
-        "round, {long}° instead of {short}°": "q₁·q₂ = {dot} < 0 a kratší cesta je vypnutá: "
-        "SLERP i nlerp se otáčejí delší cestou, o {long}° místo {short}°",
-        "q₁·q₂ = {dot} ≥ 0: the formula already turns the short way, {short}°": "q₁·q₂ = {dot} "
-        "≥ 0: vzorec se už otáčí kratší cestou, o {short}°",
-        "the keys are q and −q without the shortest path: nlerp passes through the zero "
-        "quaternion at t = 0.5": "klíče jsou q a −q bez kratší cesty: nlerp prochází při "
-        "t = 0,5 nulovým kvaternionem",
-    }
-)
-
 METHODS = I.METHODS
 METHOD_TITLES = {
-    "slerp": "SLERP",
-    "nlerp": "nlerp",
-    "matrix": "matrix lerp",
-    "euler": "Euler lerp",
+    "slerp": N_("SLERP"),
+    "nlerp": N_("nlerp"),
+    "matrix": N_("matrix lerp"),
+    "euler": N_("Euler lerp"),
 }
 #: Samples of t for the speed plot and the paths: 0, 0.01, ..., 1.
 SAMPLES = 101
@@ -123,14 +100,14 @@ class Interpolation:
         if t < 0.0:
             out.append(
                 Note(
-                    "t = {t} < 0: the interpolation extrapolates back beyond key 1",
+                    N_("t = {t} < 0: the interpolation extrapolates back beyond key 1"),
                     (("t", f"{t:g}"),),
                 )
             )
         elif t > 1.0:
             out.append(
                 Note(
-                    "t = {t} > 1: the interpolation extrapolates on beyond key 2",
+                    N_("t = {t} > 1: the interpolation extrapolates on beyond key 2"),
                     (("t", f"{t:g}"),),
                 )
             )
@@ -138,31 +115,37 @@ class Interpolation:
         if self.dot < 0.0 and self.shortest:
             out.append(
                 Note(
-                    "q₁·q₂ = {dot} < 0: the shortest path uses −q₂ (the same orientation), so "
-                    "SLERP turns {short}° instead of {long}°",
+                    N_(
+                        "q₁·q₂ = {dot} < 0: the shortest path uses −q₂ (the same orientation), "
+                        "so SLERP turns {short}° instead of {long}°"
+                    ),
                     fields,
                 )
             )
         elif self.dot < 0.0:
             out.append(
                 Note(
-                    "q₁·q₂ = {dot} < 0 and the shortest path is off: SLERP and nlerp turn the "
-                    "long way round, {long}° instead of {short}°",
+                    N_(
+                        "q₁·q₂ = {dot} < 0 and the shortest path is off: SLERP and nlerp turn "
+                        "the long way round, {long}° instead of {short}°"
+                    ),
                     fields,
                 )
             )
         else:
             out.append(
                 Note(
-                    "q₁·q₂ = {dot} ≥ 0: the formula already turns the short way, {short}°",
+                    N_("q₁·q₂ = {dot} ≥ 0: the formula already turns the short way, {short}°"),
                     (("dot", dot), ("short", short)),
                 )
             )
         if not self.shortest and self.dot <= -1.0 + 1e-12:
             out.append(
                 Note(
-                    "the keys are q and −q without the shortest path: nlerp passes through the "
-                    "zero quaternion at t = 0.5"
+                    N_(
+                        "the keys are q and −q without the shortest path: nlerp passes through the "
+                        "zero quaternion at t = 0.5"
+                    )
                 )
             )
         return tuple(out)

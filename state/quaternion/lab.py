@@ -2,13 +2,10 @@
 
 from __future__ import annotations
 
-from state import i18n
 from state.labs import LabInfo
 from state.notation import NotationError
 from state.quaternion.document import QuaternionDocument
 from state.quaternion.lesson import PANELS, QuaternionLessonKind
-
-i18n.register({"Quaternions": "Kvaterniony"})
 
 
 def _apply_quat(document: QuaternionDocument, args) -> None:
@@ -19,7 +16,7 @@ def _apply_quat(document: QuaternionDocument, args) -> None:
         return
     try:
         document.set_text("q", text)
-        document.set_orientation(document.calculator().normalized, "Turn object")
+        document.set_orientation(document.calculator().normalized)
     except NotationError as exc:
         raise ValueError(f"bad --quat {text!r}: {exc.localized('en')}") from None
     except (TypeError, ValueError) as exc:

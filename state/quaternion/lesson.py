@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from state.i18n import N_, tr_ctx, tr_lang
 from state.lessons.kinds import LessonKind
 from state.lessons.model import (
     CheckResult,
@@ -35,6 +36,7 @@ from state.lessons.model import (
     Step,
     message,
     solved_message,
+    translated,
 )
 from state.lessons.reader import Invalid, Reader, type_name, unknown_value
 from state.notation import NotationError
@@ -267,7 +269,7 @@ class QuaternionLessonKind(LessonKind):
         document.update_settings(
             compare_trackball=state.compare, constraint_frame=state.constraint_frame
         )
-        document.replace_content(state.content, label or "Open lesson step")
+        document.replace_content(state.content, label or tr_ctx("undo", "Open lesson step"))
         if label is None:
             document.undo_stack.clear()
 
@@ -549,8 +551,11 @@ def _angle_deg(q0, q1) -> float:
     return math.degrees(Q.to_axis_angle(Q.qmul(q1, Q.conjugate(q0)))[1])
 
 
-def _m(exercise, key: str, cs: str, en: str) -> Message:
-    return message(exercise, key, cs, en)
+def _m(exercise, key: str, msgid: str, /, **fields) -> Message:
+    """The message for ``key`` in both languages (the author's own when the exercise has
+    one); ``msgid`` is an English literal with its Czech in the catalogue."""
+    text = translated(msgid, **fields)
+    return message(exercise, key, text.cs, text.en)
 
 
 def check_work(step: Step, work: QuaternionContent) -> CheckResult:
@@ -572,12 +577,7 @@ def check_work(step: Step, work: QuaternionContent) -> CheckResult:
         details.append(GoalDetail("orientation", miss <= limit, miss, limit))
         if miss > limit:
             problems.append(
-                _m(
-                    ex,
-                    "too_far",
-                    "Objekt zatím nemá cílové natočení.",
-                    "The object is not in the target orientation yet.",
-                )
+                _m(ex, "too_far", N_("The object is not in the target orientation yet."))
             )
     if goal.directions:
         limit = goal.within_deg or DEFAULT_DIRECTION_DEG
@@ -594,17 +594,14 @@ def check_work(step: Step, work: QuaternionContent) -> CheckResult:
                 _m(
                     ex,
                     "too_far",
-                    f"Objekt zatím nemíří správně: chybí ještě asi {worst:.0f}°.",
-                    f"The object does not point the right way yet: about {worst:.0f}° off.",
+                    N_("The object does not point the right way yet: about {angle}° off."),
+                    angle=f"{worst:.0f}",
                 )
             )
     if goal.value is not None:
         got = value_of(work, goal.value)
         want = np.array(goal.quaternion or goal.vector or goal.complex, dtype=float)
-        if got is None:
-            miss = math.inf
-        else:
-            miss = float(np.linalg.norm(np.asarray(got) - want))
+        miss = math.inf if got is None else float(np.linalg.norm(np.asarray(got) - want))
         details.append(GoalDetail(goal.value, miss <= tol, miss, tol))
         if miss > tol:
             problems.append(_value_miss(ex, goal, work, got, want, tol))
@@ -612,9 +609,7 @@ def check_work(step: Step, work: QuaternionContent) -> CheckResult:
         miss = abs(work.t - goal.t)
         details.append(GoalDetail("t", miss <= tol, miss, tol))
         if miss > tol:
-            problems.append(
-                _m(ex, "not_yet", "Parametr t zatím nesedí.", "The parameter t is not right yet.")
-            )
+            problems.append(_m(ex, "not_yet", N_("The parameter t is not right yet.")))
     if goal.shortest is not None:
         ok = work.shortest == goal.shortest
         details.append(GoalDetail("shortest", ok, 0.0 if ok else 1.0, 0.0))
@@ -623,8 +618,7 @@ def check_work(step: Step, work: QuaternionContent) -> CheckResult:
                 _m(
                     ex,
                     "wrong_path",
-                    "Přepínač kratší cesty je v opačné poloze, než úloha chce.",
-                    "The shortest-path switch is the other way from what the exercise asks.",
+                    N_("The shortest-path switch is the other way from what the exercise asks."),
                 )
             )
     # Constraints: how the work may be reached.
@@ -634,25 +628,23 @@ def check_work(step: Step, work: QuaternionContent) -> CheckResult:
     forbidden = [n for n in goal.forbid if n in used]
     if forbidden:
         details.append(GoalDetail("forbid", False, float(len(forbidden)), 0.0))
-        names = ", ".join(forbidden)
         constraints.append(
             _m(
                 ex,
                 "forbidden_name",
-                f"Tato úloha nedovoluje použít {names}; zapište to jinak.",
-                f"This exercise does not allow {names}; write it another way.",
+                N_("This exercise does not allow {names}; write it another way."),
+                names=", ".join(forbidden),
             )
         )
     missing = [n for n in goal.require if n not in used]
     if missing:
         details.append(GoalDetail("require", False, float(len(missing)), 0.0))
-        names = ", ".join(missing)
         constraints.append(
             _m(
                 ex,
                 "missing_name",
-                f"Tato úloha chce, abyste použili {names}.",
-                f"This exercise asks you to use {names}.",
+                N_("This exercise asks you to use {names}."),
+                names=", ".join(missing),
             )
         )
     changed = []
@@ -662,13 +654,12 @@ def check_work(step: Step, work: QuaternionContent) -> CheckResult:
         changed = [n for n in goal.keep if not np.allclose(now[n], start[n], rtol=0, atol=1e-12)]
     if changed:
         details.append(GoalDetail("keep", False, float(len(changed)), 0.0))
-        names = ", ".join(changed)
         constraints.append(
             _m(
                 ex,
                 "changed_input",
-                f"Zadání úlohy se změnilo ({names}); tlačítko Obnovit krok ho vrátí.",
-                f"The exercise's data changed ({names}); Reset step brings them back.",
+                N_("The exercise's data changed ({names}); Reset step brings them back."),
+                names=", ".join(changed),
             )
         )
     solved = not problems and not constraints
@@ -683,8 +674,10 @@ def _value_miss(ex, goal: Goal, work, got, want, tol) -> Message:
         return _m(
             ex,
             "not_yet",
-            "Tato hodnota zatím neexistuje (nulový kvaternion nemá inverzi ani směr).",
-            "This value does not exist yet (the zero quaternion has no inverse and no direction).",
+            N_(
+                "This value does not exist yet (the zero quaternion has no inverse and no "
+                "direction)."
+            ),
         )
     got = np.asarray(got, dtype=float)
     if goal.quaternion is not None:
@@ -692,18 +685,17 @@ def _value_miss(ex, goal: Goal, work, got, want, tol) -> Message:
             return _m(
                 ex,
                 "negated",
-                "To je −q: stejné otočení (q a −q otáčejí stejně), ale úloha chce kvaternion "
-                "s opačným znaménkem.",
-                "That is −q: the same rotation (q and −q rotate alike), but the exercise asks "
-                "for the quaternion of the other sign.",
+                N_(
+                    "That is −q: the same rotation (q and −q rotate alike), but the exercise asks "
+                    "for the quaternion of the other sign."
+                ),
             )
         conj = np.array([got[0], -got[1], -got[2], -got[3]])
         if np.linalg.norm(conj - want) <= tol:
             return _m(
                 ex,
                 "conjugate",
-                "To je sdružený kvaternion cíle: stejná osa, opačný směr otáčení.",
-                "That is the conjugate of the target: the same axis, turning the other way.",
+                N_("That is the conjugate of the target: the same axis, turning the other way."),
             )
         if goal.value in ("product", "reverse"):
             other = value_of(work, "reverse" if goal.value == "product" else "product")
@@ -711,44 +703,46 @@ def _value_miss(ex, goal: Goal, work, got, want, tol) -> Message:
                 return _m(
                     ex,
                     "wrong_order",
-                    "Správné činitele, opačné pořadí: q·r ≠ r·q. Otočení „nejdřív q, pak r“ "
-                    "je r·q.",
-                    "Right factors, wrong order: q·r ≠ r·q. The rotation “first q, then r” is r·q.",
+                    N_(
+                        "Right factors, wrong order: q·r ≠ r·q. The rotation “first q, then r” "
+                        "is r·q."
+                    ),
                 )
         n_got, n_want = np.linalg.norm(got), np.linalg.norm(want)
         if n_got > 0 and n_want > 0 and np.linalg.norm(got / n_got - want / n_want) <= tol:
             return _m(
                 ex,
                 "not_unit",
-                f"Správný směr, jiná délka: kvaternion má |q| = {n_got:.3g}, cíl {n_want:.3g}.",
-                f"Right direction, wrong length: the quaternion has |q| = {n_got:.3g}, the target "
-                f"{n_want:.3g}.",
+                N_(
+                    "Right direction, wrong length: the quaternion has |q| = {got}, the target "
+                    "{want}."
+                ),
+                got=f"{n_got:.3g}",
+                want=f"{n_want:.3g}",
             )
-        return _m(ex, "not_yet", "Kvaternion zatím nesedí.", "The quaternion is not right yet.")
+        return _m(ex, "not_yet", N_("The quaternion is not right yet."))
     if goal.vector is not None:
-        return _m(ex, "not_yet", "Vektor zatím nesedí.", "The vector is not right yet.")
-    return _m(
-        ex, "not_yet", "Komplexní číslo zatím nesedí.", "The complex number is not right yet."
-    )
+        return _m(ex, "not_yet", N_("The vector is not right yet."))
+    return _m(ex, "not_yet", N_("The complex number is not right yet."))
 
 
 # ---- the goal in words ------------------------------------------------------------------------
 
 _VALUE_WORDS = {
-    "q": ("q", "q"),
-    "r": ("r", "r"),
-    "v": ("v", "v"),
-    "product": ("q·r", "q·r"),
-    "reverse": ("r·q", "r·q"),
-    "conjugate": ("q*", "q*"),
-    "inverse": ("q⁻¹", "q⁻¹"),
-    "normalized": ("q/|q|", "q/|q|"),
-    "q_times_conjugate": ("q·q*", "q·q*"),
-    "rotated": ("q·v·q*", "q·v·q*"),
-    "z": ("z", "z"),
-    "w": ("w", "w"),
-    "zw": ("z·w", "z·w"),
-    "slerp": ("SLERP(t)", "SLERP(t)"),
+    "q": "q",
+    "r": "r",
+    "v": "v",
+    "product": "q·r",
+    "reverse": "r·q",
+    "conjugate": "q*",
+    "inverse": "q⁻¹",
+    "normalized": "q/|q|",
+    "q_times_conjugate": "q·q*",
+    "rotated": "q·v·q*",
+    "z": "z",
+    "w": "w",
+    "zw": "z·w",
+    "slerp": "SLERP(t)",
 }
 
 
@@ -767,18 +761,15 @@ def _vec(v, lang: str) -> str:
 def goal_text(step: Step, lang: str) -> str:
     """The goal in one or two plain lines (the player, hand-outs, grade)."""
     goal: Goal = step.exercise.goal
-    cs = lang == "cs"
     parts = []
     if goal.orientation is not None:
         q = _vec(goal.orientation, lang)
-        parts.append(f"natočení objektu q = ±{q}" if cs else f"the object's orientation q = ±{q}")
+        parts.append(tr_lang(lang, "the object's orientation q = ±{q}", q=q))
     for d in goal.directions:
         a, b = _vec(d.of, lang), _vec(d.to, lang)
-        parts.append(
-            f"směr {a} objektu míří na {b}" if cs else f"the object's {a} points along {b}"
-        )
+        parts.append(tr_lang(lang, "the object's {a} points along {b}", a=a, b=b))
     if goal.value is not None:
-        word = _VALUE_WORDS[goal.value][0 if cs else 1]
+        word = _VALUE_WORDS[goal.value]
         target = goal.quaternion or goal.vector or goal.complex
         if goal.complex is not None:
             a, b = goal.complex
@@ -790,23 +781,19 @@ def goal_text(step: Step, lang: str) -> str:
     if goal.t is not None:
         parts.append(f"t = {_num(goal.t, lang)}")
     if goal.shortest is not None:
-        on = goal.shortest
         parts.append(
-            ("kratší cesta zapnutá" if on else "kratší cesta vypnutá")
-            if cs
-            else ("the shortest path on" if on else "the shortest path off")
+            tr_lang(lang, "the shortest path on")
+            if goal.shortest
+            else tr_lang(lang, "the shortest path off")
         )
-    text = ("Cíl: " if cs else "Goal: ") + "; ".join(parts) + "."
+    text = tr_lang(lang, "Goal: {parts}.", parts="; ".join(parts))
     limits = []
     if goal.forbid:
-        names = ", ".join(goal.forbid)
-        limits.append(f"Bez {names}." if cs else f"Without {names}.")
+        limits.append(tr_lang(lang, "Without {names}.", names=", ".join(goal.forbid)))
     if goal.require:
-        names = ", ".join(goal.require)
-        limits.append(f"Použijte {names}." if cs else f"Use {names}.")
+        limits.append(tr_lang(lang, "Use {names}.", names=", ".join(goal.require)))
     if goal.keep:
-        names = ", ".join(goal.keep)
-        limits.append(f"Neměňte {names}." if cs else f"Keep {names} as given.")
+        limits.append(tr_lang(lang, "Keep {names} as given.", names=", ".join(goal.keep)))
     return text + ((" " + " ".join(limits)) if limits else "")
 
 

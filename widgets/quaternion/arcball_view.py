@@ -18,9 +18,8 @@ import numpy as np
 from PySide6.QtCore import QEvent, Qt
 from PySide6.QtGui import QColor
 
-from state import i18n
 from state.camera import Camera
-from state.i18n import tr
+from state.i18n import tr, tr_ctx
 from state.quaternion.arcball import ArcballSession
 from transforms import arcball as A
 from transforms import meshes
@@ -28,19 +27,6 @@ from transforms import quaternion as Q
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.common.gl_view import QtGLView
-
-i18n.register(
-    {
-        "Arcball": "Arcball",
-        "Drag inside the circle to turn the object; Shift+drag turns about one axis; arrows "
-        "turn by 15°, Home resets, Esc cancels a drag.": "Táhněte v kruhu a objekt se otočí; "
-        "Shift+tažení otáčí kolem jedné osy; šipky otáčejí o 15°, Home vrátí výchozí natočení, "
-        "Esc zruší tažení.",
-        "Naive trackball": "Naivní trackball",
-        "the same mouse path, rotating about the screen axis across each move": "stejná cesta "
-        "myši, otáčení kolem osy obrazovky kolmé na každý pohyb",
-    }
-)
 
 #: The camera: identity orientation (looking down −z, x right, y up); the object's bounding
 #: sphere fills about three quarters of the arcball circle.
@@ -258,9 +244,9 @@ class QtArcballView(QtObjectView):
                 sign = -sign
             step = Q.from_axis_angle(axis, sign * TURN_STEP)
             turned = Q.qmul(step, self.document.orientation)
-            self.document.set_orientation(turned, "Turn object")
+            self.document.set_orientation(turned, tr_ctx("undo", "Turn object"))
         elif key == Qt.Key.Key_Home:
-            self.document.set_orientation(Q.identity(), "Reset orientation")
+            self.document.set_orientation(Q.identity(), tr_ctx("undo", "Reset orientation"))
         else:
             ev.ignore()
             return

@@ -12,73 +12,12 @@ from __future__ import annotations
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QScrollArea, QSplitter, QVBoxLayout, QWidget
 
-from state import i18n
 from state.i18n import tr
 from state.quaternion.calculator import IJK_TABLE, UNITS
 from widgets.common.binding import subscribe
 from widgets.common.gl_view import QtNoOpenGL
 from widgets.quaternion.fields import QtExpressionField, field_grid
 from widgets.quaternion.text import Fmt, esc
-
-i18n.register(
-    {
-        "Quaternion calculator": "Kvaternionová kalkulačka",
-        "Q(w, x, y, z), R(angle, ax, ay, az), E(ZYX, a, b, c), i, j, k; * + − /; conj, inv, "
-        "norm, normalize, rotate, slerp": "Q(w, x, y, z), R(úhel, ax, ay, az), E(ZYX, a, b, c), "
-        "i, j, k; * + − /; conj, inv, norm, normalize, rotate, slerp",
-        "may use q": "smí použít q",
-        "a vector V(x, y, z); may use q and r": "vektor V(x, y, z); smí použít q a r",
-        "The quaternions": "Kvaterniony",
-        "The product q·r in both forms": "Součin q·r v obou tvarech",
-        "component by component": "po složkách",
-        "scalar and vector": "skalár a vektor",
-        "The two forms agree.": "Oba tvary se shodují.",
-        "The two forms differ (rounding).": "Oba tvary se liší (zaokrouhlení).",
-        "Conjugate, magnitude, inverse": "Sdružený kvaternion, velikost, inverze",
-        "q is a unit quaternion: q·q* = |q|² = 1, so q⁻¹ = q*.": "q je jednotkový kvaternion: "
-        "q·q* = |q|² = 1, a proto q⁻¹ = q*.",
-        "q·q* = |q|² = {n2}, not 1: the slide's q*q = qq* = 1 holds for unit quaternions only, "
-        "so here q⁻¹ = q*/|q|², not q*.": "q·q* = |q|² = {n2}, ne 1: rovnost q*q = qq* = 1 ze "
-        "snímku platí jen pro jednotkové kvaterniony, tady je tedy q⁻¹ = q*/|q|², ne q*.",
-        "i, j, k: row · column": "i, j, k: řádek · sloupec",
-        "i² = j² = k² = ijk = −1; ij = k = −ji, jk = i = −kj, ki = j = −ik.": "i² = j² = k² = "
-        "ijk = −1; ij = k = −ji, jk = i = −kj, ki = j = −ik.",
-        "Rotating v: v′ = q·v·q*": "Otočení vektoru: v′ = q·v·q*",
-        "v as a pure quaternion": "v jako ryzí kvaternion",
-        "the real part is 0, as it must be for a pure v": "reálná část je 0, jak má pro ryzí v být",
-        "q is a unit quaternion, so v′ = {v}": "q je jednotkový, takže v′ = {v}",
-        "|q|² = {n2}: q·v·q* also scales v by |q|²; with q/|q| the rotated v′ = {v}": "|q|² = "
-        "{n2}: q·v·q* vektor v navíc zvětší |q|²krát; s q/|q| je otočený v′ = {v}",
-        "the same through the matrix: R(q)·v = {v}": "totéž přes matici: R(q)·v = {v}",
-        "Composing: “first q, then r” is r·q": "Skládání: „nejdřív q, pak r“ je r·q",
-        "r·q (first q, then r)": "r·q (nejdřív q, pak r)",
-        "q·r (first r, then q)": "q·r (nejdřív r, pak q)",
-        "about {axis} by {angle}": "kolem {axis} o {angle}",
-        "r·q ≠ q·r: the order matters.": "r·q ≠ q·r: na pořadí záleží.",
-        "r·q = q·r here: rotations about one axis commute.": "r·q = q·r: otočení kolem jedné "
-        "osy jsou záměnná.",
-        "q and −q are the same rotation": "q a −q jsou totéž otočení",
-        "Every entry of R(q) is a product of two components, so −q gives the same matrix: the "
-        "two objects on the right turn alike. Every rotation has two quaternions.": "Každý prvek "
-        "R(q) je součinem dvou složek, takže −q dá stejnou matici: oba objekty vpravo jsou "
-        "otočené stejně. Každé otočení má dva kvaterniony.",
-        "q → matrix": "q → matice",
-        "R(q) for column vectors, P′ = R·P (GLM)": "R(q) pro sloupcové vektory, P′ = R·P (GLM)",
-        "the slide's R(q), the transpose (erratum)": "R(q) ze snímku, transponovaná (chyba)",
-        "The slide's matrix has 2xy + 2wz where R(q) has 2xy − 2wz: it is Rᵀ = R(q*), the "
-        "rotation {angle} the other way about the same axis. It is right for row vectors "
-        "(P′ = P·R), wrong for column vectors.": "Matice ze snímku má 2xy + 2wz tam, kde R(q) má "
-        "2xy − 2wz: je to Rᵀ = R(q*), otočení o {angle} opačným směrem kolem stejné osy. Platí "
-        "pro řádkové vektory (P′ = P·R), ne pro sloupcové.",
-        "no rotation: {why}": "žádné otočení: {why}",
-        "turned by q": "otočený q",
-        "turned by −q": "otočený −q",
-        "slide's R(q)": "R(q) ze snímku",
-        "the same": "stejně",
-        "the other way": "opačně",
-        "Objects": "Objekty",
-    }
-)
 
 
 class QtQuaternionCalculator(QWidget):

@@ -16,34 +16,12 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QSlider, QVBoxLayout, QWidget
 
-from state import i18n
 from state.i18n import tr
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.quaternion.fields import QtExpressionField, field_grid
 from widgets.quaternion.plot import QtThemedPlot
 from widgets.quaternion.text import Fmt, esc
-
-i18n.register(
-    {
-        "Complex numbers and 2D rotation": "Komplexní čísla a otočení ve 2D",
-        "a complex number, e.g. 2 + i": "komplexní číslo, např. 2 + i",
-        "the multiplier, e.g. 1 + i or cos(30deg) + i*sin(30deg)": "násobitel, např. 1 + i nebo "
-        "cos(30deg) + i*sin(30deg)",
-        "arg w (turn w, keep |w|):": "arg w (otočit w, zachovat |w|):",
-        "Multiplying by w": "Násobení číslem w",
-        "w = |w|·e^(iα): |w| = {m}, α = arg w = {a}": "w = |w|·e^(iα): |w| = {m}, α = arg w = {a}",
-        "w = 0 has no angle: z·w = 0": "w = 0 nemá úhel: z·w = 0",
-        "as a matrix (column vectors)": "jako matice (sloupcové vektory)",
-        "as 2D blocks": "jako bloky 2D",
-        "|w| = 1: a pure rotation, as a unit quaternion in 3D.": "|w| = 1: čisté otočení, jako "
-        "jednotkový kvaternion ve 3D.",
-        "|w| ≠ 1: a rotation and a scaling by |w| (they commute).": "|w| ≠ 1: otočení a změna "
-        "měřítka |w| (jsou záměnné).",
-        "Complex plane": "Komplexní rovina",
-        "Change w": "Změna w",
-    }
-)
 
 _moves = count(1)
 

@@ -25,9 +25,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state import i18n
 from state.formatting import format_matrix
-from state.i18n import tr
+from state.i18n import N_, NC_, tr, tr_ctx
 from state.quaternion.arcball import ArcballSession
 from state.quaternion.document import QuaternionSettings
 from transforms import quaternion as Q
@@ -35,43 +34,15 @@ from widgets.common.binding import subscribe
 from widgets.common.gl_view import QtNoOpenGL, opengl_available
 from widgets.common.lab import QtLab
 
-i18n.register(
-    {
-        "Arcball": "Arcball",
-        "Calculator": "Kalkulačka",
-        "Complex numbers": "Komplexní čísla",
-        "Interpolation": "Interpolace",
-        "Operation counts": "Počty operací",
-        "Object:": "Objekt:",
-        "Airplane": "Letadlo",
-        "Letter F": "Písmeno F",
-        "Compare with a naive trackball": "Porovnat s naivním trackballem",
-        "Shift+drag turns about:": "Shift+tažení otáčí kolem:",
-        "the view's axes": "os pohledu",
-        "the object's axes": "os objektu",
-        "Reset": "Výchozí",
-        "Put the trackball back on the arcball": "Vrátit trackball na arcball",
-        "Decimals": "Desetinná místa",
-        "Exact forms (½, √2/2)": "Přesné tvary (½, √2/2)",
-        "Show where the drag takes p₀ (twice the arc)": "Zobrazit, kam tažení přenese p₀ "
-        "(dvojnásobek oblouku)",
-        "Text": "Text",
-        "Copy the rotation matrix as": "Kopírovat rotační matici jako",
-        "Turn the object by 15°": "Otočit objekt o 15°",
-        "Turn about the axis towards you": "Otočit kolem osy k vám",
-        "Constrain the drag to one axis": "Omezit tažení na jednu osu",
-        "Reset the orientation": "Výchozí natočení",
-        "Cancel the drag": "Zrušit tažení",
-        "Arrows": "Šipky",
-        "Shift+Left, Shift+Right": "Shift+Vlevo, Shift+Vpravo",
-        "Shift+drag": "Shift+tažení",
-    }
-)
-
 # The readout's width beside one object, and beside the arcball and the trackball.
 READOUT_WIDE, READOUT_NARROW = 320, 240
 PERSISTENT = ("decimals", "exact", "compare_trackball", "constraint_frame", "show_double_arc")
-COPY_FORMATS = {"text": "Text", "latex": "LaTeX", "numpy": "NumPy", "glm": "GLM (C++)"}
+COPY_FORMATS = {
+    "text": NC_("copy format", "Text"),
+    "latex": NC_("copy format", "LaTeX"),
+    "numpy": NC_("copy format", "NumPy"),
+    "glm": NC_("copy format", "GLM (C++)"),
+}
 
 
 class QtQuaternionLab(QtLab):
@@ -143,7 +114,9 @@ class QtQuaternionLab(QtLab):
         reset = QPushButton(tr("Reset"))
         reset.setObjectName("resetOrientation")
         reset.setToolTip(tr("Reset the orientation") + " (Home)")
-        reset.clicked.connect(lambda: doc.set_orientation(Q.identity(), "Reset orientation"))
+        reset.clicked.connect(
+            lambda: doc.set_orientation(Q.identity(), tr_ctx("undo", "Reset orientation"))
+        )
         bar.addWidget(reset)
         bar2 = QHBoxLayout()
         bar2.setContentsMargins(0, 0, 0, 0)
@@ -250,7 +223,7 @@ class QtQuaternionLab(QtLab):
         return tr("Copy the rotation matrix as")
 
     def copy_formats(self) -> dict[str, str]:
-        return {fmt: tr(text) for fmt, text in COPY_FORMATS.items()}
+        return {fmt: tr_ctx("copy format", text) for fmt, text in COPY_FORMATS.items()}
 
     def copy(self, fmt: str) -> str | None:
         """The orientation's rotation matrix (column vectors) in ``fmt``."""
@@ -328,9 +301,9 @@ class QtQuaternionLab(QtLab):
             self._view_actions[f"decimals={n}"] = act
         out = [decimals.menuAction()]
         for name, text in (
-            ("exact", "Exact forms (½, √2/2)"),
-            ("compare_trackball", "Compare with a naive trackball"),
-            ("show_double_arc", "Show where the drag takes p₀ (twice the arc)"),
+            ("exact", N_("Exact forms (½, √2/2)")),
+            ("compare_trackball", N_("Compare with a naive trackball")),
+            ("show_double_arc", N_("Show where the drag takes p₀ (twice the arc)")),
         ):
             act = QAction(tr(text), self)
             act.setCheckable(True)

@@ -16,29 +16,17 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
-from state.i18n import tr
+from state.i18n import N_, tr
 from transforms.opcount import operation_table
 from widgets import style
 
-i18n.register(
-    {
-        "Operation counts, measured": "Počty operací, naměřené",
-        "operation": "operace",
-        "multiplications": "násobení",
-        "additions": "sčítání",
-        "lecture (× / +)": "přednáška (× / +)",
-        "note": "poznámka",
-        "Each count is measured now: the app's own formulas run on numbers that count every "
-        "multiplication and every addition or subtraction they take part in. “lecture” is the "
-        "slide's figure where it gives one.": "Každý počet je naměřený teď: vzorce aplikace "
-        "počítají s čísly, která si zaznamenají každé násobení a každé sčítání či odčítání. "
-        "„přednáška“ je číslo ze snímku, kde ho uvádí.",
-        "= lecture": "= přednáška",
-        "≠ lecture": "≠ přednáška",
-    }
+COLUMNS = (
+    N_("operation"),
+    N_("multiplications"),
+    N_("additions"),
+    N_("lecture (× / +)"),
+    N_("note"),
 )
-
-COLUMNS = ("operation", "multiplications", "additions", "lecture (× / +)", "note")
 
 
 class QtOperationCounts(QWidget):

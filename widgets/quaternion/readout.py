@@ -8,40 +8,10 @@ import time
 from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QSizePolicy, QVBoxLayout, QWidget
 
-from state import i18n
 from state.i18n import tr
 from state.quaternion.arcball import ArcballSession, readout
 from widgets.common.binding import subscribe
 from widgets.quaternion.text import Fmt, QtRichText, esc
-
-i18n.register(
-    {
-        "Quaternion readout": "Údaje kvaternionu",
-        "This drag": "Toto tažení",
-        "Drag in the circle: the readout follows the drag.": "Táhněte v kruhu: údaje sledují "
-        "tažení.",
-        "p₀ (pressed)": "p₀ (stisk)",
-        "p₁ (now)": "p₁ (teď)",
-        "arc θ from p₀ to p₁": "oblouk θ z p₀ do p₁",
-        "constrained to the {axis} axis": "omezeno na osu {axis}",
-        "Orientation (accumulated)": "Natočení (nasčítané)",
-        "axis": "osa",
-        "angle": "úhel",
-        "matrix (column vectors, P′ = R·P)": "matice (sloupcové vektory, P′ = R·P)",
-        "Why twice the arc?": "Proč dvojnásobek oblouku?",
-        "p₀·p₁ = cos θ and |p₀×p₁| = sin θ, so q = cos θ + n·sin θ, n the unit axis. A "
-        "rotation by α is cos(α/2) + n·sin(α/2): here α/2 = θ, so the object turns by α = 2θ. "
-        "A drag from the centre to the rim (θ = 90°) turns it 180°, rim to rim 360°.": "p₀·p₁ = "
-        "cos θ a |p₀×p₁| = sin θ, takže q = cos θ + n·sin θ, n je jednotková osa. Otočení o α je "
-        "cos(α/2) + n·sin(α/2): tady α/2 = θ, objekt se tedy otočí o α = 2θ. Tažení ze středu "
-        "na okraj (θ = 90°) ho otočí o 180°, z okraje na okraj o 360°.",
-        "Naive trackball": "Naivní trackball",
-        "{angle} away from the arcball": "{angle} od arcballu",
-        "the same as the arcball": "stejně jako arcball",
-        "coordinates: x right, y up, z towards you": "souřadnice: x doprava, y nahoru, z k vám",
-    }
-)
-
 
 #: How often the readout follows a drag (refreshes a second).
 DRAG_RATE = 10.0

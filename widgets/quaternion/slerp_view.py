@@ -28,39 +28,13 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state import i18n
-from state.i18n import tr
+from state.i18n import N_, tr
 from state.quaternion.interpolation import MARK_EVERY, METHOD_TITLES, METHODS
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.common.gl_view import QtNoOpenGL
 from widgets.quaternion.fields import QtExpressionField, field_grid
 from widgets.quaternion.plot import QtThemedPlot
-
-i18n.register(
-    {
-        "Interpolation side by side": "Interpolace vedle sebe",
-        "key 1 (t = 0)": "klíč 1 (t = 0)",
-        "key 2 (t = 1)": "klíč 2 (t = 1)",
-        "a rotation: Q(...), R(angle, axis), E(ZYX, yaw, pitch, roll)": "otočení: Q(...), "
-        "R(úhel, osa), E(ZYX, kurs, klopení, klonění)",
-        "Key 1 from the arcball": "Klíč 1 z arcballu",
-        "Key 2 from the arcball": "Klíč 2 z arcballu",
-        "the object's orientation in the Arcball tab": "natočení objektu na kartě Arcball",
-        "Shortest path (use −q₂ when q₁·q₂ < 0)": "Kratší cesta (použít −q₂, když q₁·q₂ < 0)",
-        "Play": "Přehrát",
-        "Pause": "Pozastavit",
-        "angular speed (° per unit of t)": "úhlová rychlost (° na jednotku t)",
-        "det = {det}": "det = {det}",
-        "turned {angle}° from key 1": "otočeno o {angle}° od klíče 1",
-        "no orientation here": "tady žádné natočení",
-        "The marks on each path are t = 0, 0.1, …, 1: evenly spaced for SLERP, closer at the "
-        "ends for nlerp. The matrix lerp is no rotation in between (det < 1: it shrinks and "
-        "shears); its nose path leaves the sphere.": "Značky na každé dráze jsou t = 0; 0,1; …; "
-        "1: u SLERP rovnoměrně, u nlerp hustší na koncích. Lineární interpolace matic mezi klíči "
-        "není otočení (det < 1: objekt se zmenší a zkosí); dráha jeho špičky opouští kouli.",
-    }
-)
 
 COLORS = {
     "slerp": (0.12, 0.47, 0.71, 1.0),
@@ -170,7 +144,7 @@ class QtSlerpPanel(QWidget):
         self.play.toggled.connect(self._on_play)
         keys = QHBoxLayout()
         keys.addStretch(1)
-        for i, text in enumerate(("Key 1 from the arcball", "Key 2 from the arcball")):
+        for i, text in enumerate((N_("Key 1 from the arcball"), N_("Key 2 from the arcball"))):
             button = QPushButton(tr(text))
             button.setObjectName(f"useAsKey{i + 1}")
             button.setToolTip(tr("the object's orientation in the Arcball tab"))
