@@ -327,8 +327,10 @@ def test_sheet_page_parts_come_from_the_lab_contract(sheets, labs):
         for k, (step, page) in enumerate(zip(lesson.exercises, pages), 1):
             where = f"{lesson.id} page {k}"
             lab = labs(step.lab)
+            # The lab set to the step first: a lab with tabs prints the one the step opens.
+            matrices = _contract_matrices(lab, step, False, "cs")
             assert page.figure == lab.figure_widget().objectName(), where
-            assert page.matrices == _contract_matrices(lab, step, False, "cs"), where
+            assert page.matrices == matrices, where
             typed = step.exercise.answer
             assert page.blanks == (typed.labels if typed is not None else ()), where
             figures.add((step.lab, page.figure))

@@ -13,8 +13,15 @@ from itertools import count
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QColor
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QSlider, QVBoxLayout, QWidget
+from PySide6.QtGui import QBrush, QColor, QPen
+from PySide6.QtWidgets import (
+    QGraphicsEllipseItem,
+    QHBoxLayout,
+    QLabel,
+    QSlider,
+    QVBoxLayout,
+    QWidget,
+)
 
 from state.i18n import tr
 from widgets import style
@@ -58,21 +65,30 @@ class QtComplexPanel(QWidget):
         self.plot.setObjectName("complexPlot")
         self.plot.setAccessibleName(tr("Complex plane"))
         self.plot.setAspectLocked(True)
-        self.plot.showGrid(x=True, y=True, alpha=0.2)
+        self.plot.showGrid(x=True, y=True, alpha=0.35)
         self.plot.setLabel("bottom", "Re")
         self.plot.setLabel("left", "Im")
-        self._circle = self.plot.plot(
-            pen=pg.mkPen((128, 128, 128), width=1, style=Qt.PenStyle.DashLine)
-        )
-        self._arc = self.plot.plot(pen=pg.mkPen(style.COLORS["highlight"], width=2))
-        self._z = self.plot.plot(pen=pg.mkPen(style.COLORS["shape"], width=2.5))
-        self._zw = self.plot.plot(pen=pg.mkPen(style.COLORS["frame_x"], width=2.5))
+        self._circle = self.plot.plot(pen=pg.mkPen((128, 128, 128), width=1.5))
+        self._arc = self.plot.plot(pen=pg.mkPen(style.COLORS["highlight"], width=2.5))
+        self._zw = self.plot.plot(pen=pg.mkPen(style.COLORS["frame_x"], width=3))
+        # z over z·w: when w = 1 they coincide, and z is the point the student was given.
+        self._z = self.plot.plot(pen=pg.mkPen(style.COLORS["shape"], width=3))
         self._w = self.plot.plot(
             pen=pg.mkPen(style.COLORS["point"], width=1.5, style=Qt.PenStyle.DashLine)
         )
-        self._dots = pg.ScatterPlotItem(size=9)
-        self.plot.addItem(self._dots)
-        self._labels = [pg.TextItem(anchor=(0, 1)) for _ in range(3)]
+        # Dots as ellipses, not a scatter plot: its symbols are cached pixmaps, which would be
+        # rasters in an SVG, a PDF or a hand-out.
+        self._dots = []
+        for color in (style.COLORS["shape"], style.COLORS["point"], style.COLORS["frame_x"]):
+            dot = QGraphicsEllipseItem()
+            dot.setBrush(QBrush(QColor(color)))
+            dot.setPen(QPen(Qt.PenStyle.NoPen))
+            self.plot.addItem(dot)
+            self._dots.append(dot)
+        self._dots[0].setZValue(self._dots[2].zValue() + 1)  # z's dot over z·w's
+        # z below right, w below right, z·w above left: z and z·w apart when w = 1.
+        anchors = ((-0.1, -0.1), (-0.1, -0.1), (1.1, 1.1))
+        self._labels = [pg.TextItem(anchor=a) for a in anchors]
         for item in self._labels:
             self.plot.addItem(item)
         t = np.linspace(0, 2 * math.pi, 181)
@@ -83,14 +99,18 @@ class QtComplexPanel(QWidget):
         self.info.setWordWrap(True)
         self.info.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
         self.info.setMinimumWidth(260)
-        left = QVBoxLayout()
-        left.addLayout(grid)
-        left.addLayout(slider_row)
-        left.addWidget(self.plot, 1)
-        layout = QHBoxLayout(self)
+        # The plane and its numbers, without the controls: the hand-out's figure.
+        self.figure = QWidget()
+        self.figure.setObjectName("complexFigure")
+        row = QHBoxLayout(self.figure)
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(self.plot, 3)
+        row.addWidget(self.info, 2)
+        layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
-        layout.addLayout(left, 3)
-        layout.addWidget(self.info, 2)
+        layout.addLayout(grid)
+        layout.addLayout(slider_row)
+        layout.addWidget(self.figure, 1)
         self._writing = False
         self.refresh()
         subscribe(self, [(sig, self.refresh), (document.settings_changed, self._on_settings)])
@@ -127,11 +147,10 @@ class QtComplexPanel(QWidget):
         self._w.setData([0, w.real], [0, w.imag])
         colors = [style.COLORS["shape"], style.COLORS["point"], style.COLORS["frame_x"]]
         pts = [z, w, zw]
-        self._dots.setData(
-            [p.real for p in pts],
-            [p.imag for p in pts],
-            brush=[pg.mkBrush(QColor(c)) for c in colors],
-        )
+        reach = max(1.0, abs(z), abs(w), abs(zw)) * 1.25
+        r = 0.035 * reach
+        for dot, p in zip(self._dots, pts):
+            dot.setRect(p.real - r, p.imag - r, 2 * r, 2 * r)
         for item, name, p, color in zip(self._labels, ("z", "w", "z·w"), pts, colors):
             item.setText(name, color=QColor(color))
             item.setPos(p.real, p.imag)
@@ -142,7 +161,6 @@ class QtComplexPanel(QWidget):
             self._arc.setData(rad * np.cos(t), rad * np.sin(t))
         else:
             self._arc.setData([], [])
-        reach = max(1.0, abs(z), abs(w), abs(zw)) * 1.25
         self.plot.setRange(xRange=(-reach, reach), yRange=(-reach, reach), padding=0)
         if c.angle is not None and not self.angle_slider.isSliderDown():
             self._writing = True

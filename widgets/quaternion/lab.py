@@ -237,7 +237,18 @@ class QtQuaternionLab(QtLab):
         return self
 
     def figure_widget(self) -> QWidget:
-        return self.tabs.currentWidget()
+        """What the current tab shows without its controls: the arcball, the calculator's
+        three airplanes (not its numbers: on paper they would be the answers), the complex
+        plane, the four interpolations, the table of counts."""
+        page = self.tabs.currentWidget()
+        figures = {
+            self.arcball_page: self.arcball_view,
+            self.calculator: self.calculator.objects,
+            self.complex_panel: self.complex_panel.figure,
+            self.slerp_panel: self.slerp_panel.objects,
+            self.opcount: self.opcount.table,
+        }
+        return figures.get(page, page)
 
     def view_actions(self) -> list[QAction]:
         return self._view_action_list

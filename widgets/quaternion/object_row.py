@@ -22,8 +22,8 @@ from widgets.common.gl_view import QtGLView, gl
 from widgets.quaternion.arcball_view import object_mesh
 
 FOV = math.radians(30.0)
-SPACING = 2.5  # between the slots' centres
-SLOT_RADIUS = 1.15  # the room one object needs around its centre
+SPACING = 2.2  # between the slots' centres
+SLOT_RADIUS = 1.0  # the room one object needs around its centre
 # The sphere each path lies on passes through the airplane's nose tip, so the nose traces it.
 PATH_RADIUS = 0.82
 
