@@ -19,9 +19,12 @@ same run (these machines are noisy, so absolute times from another day mean litt
     ``python -c "import numpy"`` (bench/cli_startup.py, which also runs alone).
 (e) notation_*: a 100-block stack parsed and its matrix built, against numpy multiplying 100
     4×4 matrices (``bench/notation.py``, which also runs alone).
-(f) gl_*: the shared 3D view (``bench/gl.py``); wb3d_*: the 3D workbench's view after an edit
-    and an arcball drag against a bare GLViewWidget and mplot3d, and its startup
-    (``bench/workbench3d.py``, which also runs alone).
+(f) gl_*, gimbal_*, arcball_*, slerp_*: the 3D view (``bench/gl.py``), the gimbal lab
+    (``bench/gimbal.py``), the quaternion lab's arcball drag and interpolation frame
+    (``bench/quaternion.py``), each against a bare GLViewWidget and on its own Xvfb;
+    wb3d_*: the 3D workbench's view after an edit and an arcball drag against a bare
+    GLViewWidget and mplot3d, and its startup (``bench/workbench3d.py``, which also
+    runs alone).
 
 "Painted" means a QEvent.Paint delivered to the widget (or, for (c), to any widget inside each
 panel), waited for with QApplication.processEvents(); nobody calls repaint() for a side.
@@ -441,7 +444,8 @@ def main(argv=None) -> int:
     parser.add_argument("-n", type=int, default=100, help="samples per figure (default 100)")
     parser.add_argument("--startup-runs", type=int, default=9)
     parser.add_argument(
-        "--only", choices=("canvas", "window", "startup", "notation", "gl", "gimbal", "wb3d")
+        "--only",
+        choices=("canvas", "window", "startup", "notation", "gl", "gimbal", "wb3d", "quaternion"),
     )
     args = parser.parse_args(argv)
 
@@ -483,6 +487,10 @@ def main(argv=None) -> int:
         )
     if args.only in (None, "wb3d"):  # the 3D workbench, on its own Xvfb: bench/workbench3d.py
         __import__("bench.workbench3d").workbench3d.main(["-n", str(args.n)])
+    if args.only in (None, "quaternion"):  # its own Xvfb, as gl: see bench/quaternion.py
+        from bench import quaternion
+
+        print(*quaternion.report(args.n), sep="\n", flush=True)
     print(f"    (total {time.perf_counter() - started:.1f} s)")
     return 0
 

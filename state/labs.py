@@ -28,6 +28,7 @@ BUILTIN_LABS = (
     ("workbench2d", N_("2D workbench"), "state.workbench.lab"),
     ("workbench3d", N_("3D workbench"), "state.workbench.lab"),
     ("gimbal", N_("Euler gimbal"), "state.gimbal.lab"),
+    ("quaternion", N_("Quaternions"), "state.quaternion.lab"),
 )
 
 

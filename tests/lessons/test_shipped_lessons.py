@@ -36,14 +36,19 @@ def all_lessons() -> list[Lesson]:
     return [load_lesson(p) for p in FILES]
 
 
+def workbench_step(step) -> bool:
+    return step.lab.startswith("workbench")
+
+
 def all_exercises():
     """The workbench's exercises solved by building a stack (typed answers:
-    ``typed_exercises``; the gimbal's are tests/lessons/test_gimbal_lessons.py's)."""
+    ``typed_exercises``; the gimbal's are tests/lessons/test_gimbal_lessons.py's, the
+    quaternion lab's tests/lessons/test_quaternion_lessons.py's)."""
     return [
         pytest.param(lesson, step, id=f"{lesson.id}-{step.index}")
         for lesson in all_lessons()
         for step in lesson.exercises
-        if step.lab.startswith("workbench") and not step.exercise.typed
+        if workbench_step(step) and not step.exercise.typed
     ]
 
 
@@ -98,7 +103,7 @@ def test_the_course_outline():
     assert orders == sorted(orders) and len(set(orders)) == len(orders)
     assert len({e.id for e in entries}) == len(entries)
     chapters = [e.chapter for e in entries]
-    assert chapters == sorted(chapters) and set(chapters) == {1, 2, 3}
+    assert chapters == sorted(chapters) and set(chapters) == {1, 2, 3, 4}
     ids = [e.id for e in entries]
     # The lecture's order: introduction, linear/affine, homogeneous coordinates, the basic
     # transformations, composition, window-to-viewport, normals.
@@ -186,7 +191,7 @@ def test_texts_in_both_languages_and_without_latex(path):
 @pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
 def test_every_step_state_fits_the_workbench(path):
     for step in load_lesson(path).steps:
-        if not step.lab.startswith("workbench"):
+        if not workbench_step(step):
             continue
         s = step.state
         WorkbenchSettings(
@@ -457,7 +462,8 @@ def test_the_translation_exercise_gives_targets_not_the_shift():
 @pytest.mark.parametrize("lesson, step", all_exercises())
 def test_no_step_before_an_exercise_shows_its_solution(lesson, step):
     for earlier in lesson.steps[: step.index - 1]:
-        if earlier.exercise is None and earlier.state.stack.blocks:
+        wb = workbench_step(earlier)
+        if wb and earlier.exercise is None and earlier.state.stack.blocks:
             assert not _solves(step, earlier.state.stack), (earlier.index, earlier.state.stack_text)
         parts = [earlier.text] + (
             list(earlier.exercise.hints) + [fb.text for fb in earlier.exercise.feedback]
@@ -713,7 +719,7 @@ def test_czech_wording(path):
     for where, text in texts(load_lesson(path)):
         # Slides are cited by their own titles, in italics (*Rotace ve 3D, pokr.*), and
         # quoted as they are (> …): the rule is for the lessons' own words.
-        own = re.sub(r"(?<!\*)\*[^*\n]+\*(?!\*)", "", text("cs"))
+        own = re.sub(r"(?<![*\w])\*[^*\n]+\*(?![*\w])", "", text("cs"))
         own = re.sub(r"^>.*$", "", own, flags=re.M)
         for old in _OLD_CZECH:
             assert old not in own, (where, old)
@@ -725,7 +731,7 @@ _ITEM = (
 )
 _GROUP = re.compile(rf"([(\[])({_ITEM}(?:[,;]{_ITEM}){{1,3}})[)\]]")
 _NOT_COORDINATES = re.compile(
-    r"(?:\b(?:Ref|ShX|ShY|ShZ|Sh|Rx|Ry|Rz|T|R|S|M|E|Q|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
+    r"(?:\b(?:Ref|ShX|ShY|ShZ|Sh|Rx|Ry|Rz|T|R|S|M|E|Q|V|f|sin|cos|tan|sqrt)(?:\^-1|⁻¹)?|\[)$"
 )
 
 
