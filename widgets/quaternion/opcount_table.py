@@ -50,14 +50,13 @@ class QtOperationCounts(QWidget):
         self.table.verticalHeader().setVisible(False)
         self.table.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.table.setWordWrap(True)
-        cs = i18n.language() == "cs"
         for i, row in enumerate(self.rows):
             cells = [
-                row.name_cs if cs else row.name,
+                i18n.localize(row.name),
                 str(row.muls),
                 str(row.adds),
                 "—" if row.lecture is None else f"{row.lecture[0]} / {row.lecture[1]}",
-                row.note_cs if cs else row.note,
+                i18n.localize(row.note),
             ]
             for j, text in enumerate(cells):
                 item = QTableWidgetItem(text)
