@@ -131,7 +131,7 @@ from cli import grade
 from state import files
 from state.lessons import find_lessons
 
-step = find_lessons(["composing-transformations"])[0].step(4)
+step = find_lessons(["composing-transformations"])[0].step(5)
 kind = step.kind
 for name, stack in (("alice", "T(3, 2) R(90deg) T(-3, -2)"), ("bob", "T(-3, -2) R(90deg) T(3, 2)")):
     document = kind.new_document()
@@ -139,7 +139,7 @@ for name, stack in (("alice", "T(3, 2) R(90deg) T(-3, -2)"), ("bob", "T(-3, -2) 
     kind.apply_work(document, kind.work_from_text(stack, step), "Edit")
     files.save_document(f"{sys.argv[3]}/{name}.tlab", step.lab, document)
 code = grade.main(
-    ["composing-transformations", "--step", "4", f"{sys.argv[3]}/alice.tlab",
+    ["composing-transformations", "--step", "5", f"{sys.argv[3]}/alice.tlab",
      f"{sys.argv[3]}/bob.tlab", "--answer", "R(pi/2, 3, 2)", "--format", "json"]
 )
 leaked = sorted(m for m in sys.modules if m.split(".")[0] in BLOCKED)

@@ -61,7 +61,7 @@ def test_a_rotation_prints_quaternion_norm_axis_angle_and_matrix(capsys):
         "q = ½ + ½i + ½j + ½k",
         "(w, x, y, z) = (½, ½, ½, ½)",
         "|q| = 1: a unit quaternion, so a rotation",
-        "axis = (0.577, 0.577, 0.577)",
+        "axis = (√3/3, √3/3, √3/3)",  # exact forms, as everywhere
         "angle = 120° (2.094 rad)",
         "matrix (column vectors, v' = R·v):",
         "⎡ 0  0  1 ⎤",
@@ -90,7 +90,7 @@ def test_a_non_unit_quaternion_says_it_is_no_rotation(capsys):
         "|q| = 4: not a unit quaternion, so no rotation by itself (normalize it for one)",
     ]
     out = run(capsys, "inv(Q(1, 1, 1, 1))")[1]
-    assert out.startswith("q = 0.250 - 0.250i - 0.250j - 0.250k\n")
+    assert out.startswith("q = ¼ - ¼i - ¼j - ¼k\n")
 
 
 def test_identity_and_negative_w(capsys):

@@ -88,7 +88,7 @@ def test_format_number_bad_decimals():
 def test_format_vector():
     assert format_vector([3.0, 1.0000000000001]) == "(3, 1)"
     assert format_vector(np.array([-0.5, 1, 0])) == "(-½, 1, 0)"
-    assert format_vector([1.25, 0], decimals=1, exact=False) == "(1.2, 0)"
+    assert format_vector([1.25, 0], decimals=1, exact=False) == "(1.2, 0.0)"
     assert format_vector([1.25, 0], decimals=1) == "(1.25, 0)"  # exact: as it is
 
 

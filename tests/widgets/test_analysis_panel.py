@@ -115,7 +115,7 @@ def test_shear_is_general_and_keeps_area(panel, wb):
         "linear · general · orientation preserving · area factor 1"
     )
     assert "General: lengths and angles may change" in t["classificationDetails"]
-    assert "shear 1.500" in t["decompositionValue"]
+    assert "shear 1.5" in t["decompositionValue"]
     assert "rotation 0° = 0 rad" in t["decompositionValue"]
 
 

@@ -47,21 +47,31 @@ def test_f1_lists_every_shortcut(qtbot, window):
     for key in ("Del", "Space", "Ctrl+I", "Alt+Up", "Alt+Down", "Enter", "Tab", "Home"):
         assert key in keys, key
     assert any("palette" in what.lower() for what, _ in rows)
-    # F1 opens them, in a window that fits the screen and scrolls.
+    # F1 opens them, in a window that fits the screen and scrolls. The dialog is modal, so
+    # a timer looks for it from inside its exec(), again until it is there (a loaded machine
+    # may take longer than any one delay to show it; a missed look must not leave it open).
     shown = []
+    poll = QTimer()
+    poll.setInterval(50)
 
     def close():
-        dialog = next(
+        dialogs = [
             w for w in QApplication.topLevelWidgets() if isinstance(w, QDialog) and w.isVisible()
-        )
-        shown.append(dialog)
-        dialog.accept()
+        ]
+        if dialogs:
+            poll.stop()
+            shown.append(dialogs[0])
+            dialogs[0].accept()
 
-    QTimer.singleShot(300, close)
+    poll.timeout.connect(close)
+    poll.start()
     window.activateWindow()
     qtbot.waitUntil(window.isActiveWindow, timeout=2000)
     QTest.keyClick(window, Qt.Key.Key_F1)
-    qtbot.waitUntil(lambda: bool(shown), timeout=3000)
+    try:
+        qtbot.waitUntil(lambda: bool(shown), timeout=5000)
+    finally:
+        poll.stop()
     table = shown[0].findChild(object, "shortcutTable")
     assert table is not None and table.rowCount() >= len(rows)
     assert shown[0].height() <= window.screen().availableGeometry().height()
