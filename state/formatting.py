@@ -13,15 +13,24 @@ import math
 
 import numpy as np
 
-__all__ = ["EXACT_TOL", "format_matrix", "format_number", "format_quaternion", "format_vector"]
+__all__ = [
+    "EXACT_TOL",
+    "exact_text",
+    "format_matrix",
+    "format_number",
+    "format_quaternion",
+    "format_vector",
+    "prose_number",
+    "prose_point",
+]
 
 EXACT_TOL = 1e-12
 
 # Rational multiples p/q of 1, √2 and √3 a student meets in the lecture's matrices: ½ and ¼ of a
-# scale, √2/2 and √3/2 of a rotation, √2 and 3√2/2 of their products. One rule for all, so
+# scale, √2/2 and √3/2 of a rotation, √2, 3√2/2 and √2/8 of their products. One rule for all, so
 # where √2/2 is exact, √2 and -¼ are exact too (not 1.414 and -0.250).
 _ROOTS = (1, 2, 3)
-_DENOMINATORS = (1, 2, 3, 4, 6)
+_DENOMINATORS = (1, 2, 3, 4, 6, 8)
 _MAX_NUMERATOR = 24
 _GLYPHS = {(1, 2): "½", (1, 3): "⅓", (2, 3): "⅔", (1, 4): "¼", (3, 4): "¾"}
 
@@ -59,12 +68,12 @@ def _exact_form(x: float) -> tuple[str, str, str] | None:
     if root == 1:
         if (p, q) in _GLYPHS:
             uni = _GLYPHS[(p, q)]
-        elif q in (2, 4):
-            uni = f"{p / q:g}"  # 1.5, 2.25: the exact decimal reads better than 9/4
+        elif q in (2, 4, 8):
+            uni = f"{p / q:g}"  # 1.5, 2.25, 0.375: the exact decimal reads better than 9/4
         else:
             uni = f"{p}/{q}"
         tex = f"\\tfrac{{{p}}}{{{q}}}" if q in (3, 6) or p < q else f"{p / q:g}"
-        code = f"{p / q!r}" if q in (2, 4) else f"{p} / {q}"
+        code = f"{p / q!r}" if q in (2, 4, 8) else f"{p} / {q}"
         return sign + uni, sign + tex, sign + code
     coef = "" if p == 1 else str(p)
     uni = f"{coef}√{root}" + (f"/{q}" if q > 1 else "")
@@ -102,6 +111,36 @@ def format_number(x: float, decimals: int | None = 3, exact: bool = True) -> str
             return form[0]
         return _short(x, decimals)
     return _fixed(x, decimals)
+
+
+def exact_text(x: float, latex: bool = False) -> str | None:
+    """The exact form of x (2, ½, -¼, √2, 3√2/2 …; with ``latex`` as LaTeX, \\sqrt{2}) when it
+    has one within 1e-12, else None."""
+    x = float(x)
+    if not math.isfinite(x):
+        return None
+    form = _exact_form(x)
+    return None if form is None else form[1 if latex else 0]
+
+
+def prose_number(x: float, lang: str, decimals: int = 3) -> str:
+    """A number in a sentence: the exact form where there is one (2√2, ⅓), otherwise up to
+    ``decimals`` decimals without trailing zeros; a real minus sign, and the decimal comma in
+    Czech (1,5)."""
+    text = format_number(x, decimals, exact=True)
+    if "." in text and "e" not in text:
+        text = text.rstrip("0").rstrip(".")
+    if text in ("-0", ""):
+        text = "0"
+    text = text.replace("-", "−")
+    return text.replace(".", ",") if lang == "cs" else text
+
+
+def prose_point(v, lang: str, decimals: int = 3) -> str:
+    """A point or vector in a sentence, "(3, 1,5)" being ambiguous: (3, 1.5) in English,
+    (3; 1,5) in Czech."""
+    sep = "; " if lang == "cs" else ", "
+    return "(" + sep.join(prose_number(c, lang, decimals) for c in np.ravel(v)) + ")"
 
 
 def _short(x: float, decimals) -> str:

@@ -26,6 +26,7 @@ from __future__ import annotations
 from state.notation import kinds  # noqa: F401  (registers the built-in kinds)
 from state.notation.blocks import Block, Stack
 from state.notation.expressions import ANGLE_UNITS, evaluate_expression
+from state.notation.lexer import FUNCTIONS as EXPRESSION_FUNCTIONS
 from state.notation.messages import (
     NotationError,
     _Text,  # noqa: F401  (tests/state/test_notation_cs.py walks messages' templates)
@@ -45,6 +46,7 @@ from state.notation.registry import (
 
 __all__ = [
     "ANGLE_UNITS",
+    "EXPRESSION_FUNCTIONS",
     "KINDS",
     "SEQUENCES",
     "Block",

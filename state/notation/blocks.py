@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from state.formatting import exact_text
 from state.notation.expressions import _analyze_expr
 from state.notation.messages import NotationError, _Choices, _suggest, _t, _Text
 from state.notation.numbers import _close, _degrees_text, _float_text, _short, _with_unit
@@ -163,9 +164,11 @@ class Block:
         angles = self.spec.angle_params
         return [name in angles for name in self.names]
 
-    def _label_args(self, degree: str) -> list[str]:
+    def _label_args(self, degree: str, latex: bool = False) -> list[str]:
+        # Lengths and factors in their exact forms where they have one (√2, ⅓, as the matrix
+        # panel shows them), angles in degrees.
         args = [
-            _short(math.degrees(x)) + degree if is_angle else _short(x)
+            _short(math.degrees(x)) + degree if is_angle else exact_text(x, latex) or _short(x)
             for x, is_angle in zip(self.params, self._angle_flags())
         ]
         if self.seq is not None:
@@ -183,7 +186,7 @@ class Block:
         name = self.spec.latex
         if self.seq is not None:
             name = f"{name}_{{{self.seq}}}"
-        args = self._label_args(r"^\circ")
+        args = self._label_args(r"^\circ", latex=True)
         if self.seq is not None:
             args = args[1:]
         text = f"{name}({', '.join(args)})"

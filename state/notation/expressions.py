@@ -1,5 +1,6 @@
-"""The safe arithmetic of a parameter: ``+ - * / **``, parentheses, pi, sqrt, sin, cos, tan and
-the angle units ``deg``, ``°`` and ``rad``, read by recursive descent (never ``eval``).
+"""The safe arithmetic of a parameter: ``+ - * / **``, parentheses, pi, sqrt, sin, cos, tan, their
+inverses asin, acos, atan and atan2(y, x), and the angle units ``deg``, ``°`` and ``rad``, read by
+recursive descent (never ``eval``).
 
 ``_ExpressionParser`` reads expressions from a token list; ``parser._Parser`` extends it with
 blocks and stacks. An angle with an explicit unit is in radians as soon as it is read; a bare
@@ -17,6 +18,8 @@ from state.notation.lexer import (
     CONSTANTS,
     EXPRESSION_NAMES,
     FUNCTIONS,
+    INVERSE_FUNCTIONS,
+    NOT_FINITE_NAMES,
     UNITS,
     _describe,
     _Tok,
@@ -210,7 +213,17 @@ class _ExpressionParser:
                 if not self.at("op", "("):
                     raise NotationError.build(self.tok.col, "expected '(' after {name}", name=name)
                 self.advance()
-                arg = self.expression()
+                args = [self.expression()]
+                if name == "atan2":
+                    if not self.at("op", ","):
+                        raise NotationError.build(
+                            self.tok.col,
+                            "atan2 takes two numbers, atan2(y, x); expected ',' after y, "
+                            "found {found}",
+                            found=_describe(self.tok),
+                        )
+                    self.advance()
+                    args.append(self.expression())
                 if not self.at("op", ")"):
                     raise NotationError.build(
                         self.tok.col,
@@ -220,7 +233,7 @@ class _ExpressionParser:
                         found=_describe(self.tok),
                     )
                 self.advance()
-                return self.function(name, arg, tok)
+                return self.function(name, args, tok)
             if name in UNITS:
                 raise NotationError.build(
                     tok.col, "the unit '{unit}' must follow a number", unit=name
@@ -229,6 +242,13 @@ class _ExpressionParser:
                 raise NotationError.build(
                     tok.col, "expected a number, found the block name {kind}", kind=name
                 )
+            if name.lower() in NOT_FINITE_NAMES:
+                raise NotationError.build(
+                    tok.col,
+                    "'{name}' is not allowed: NaN and infinity are not numbers here; give a "
+                    "finite number",
+                    name=name,
+                )
             hint = _suggest(name, EXPRESSION_NAMES)
             if hint:
                 raise NotationError.build(
@@ -236,7 +256,8 @@ class _ExpressionParser:
                 )
             raise NotationError.build(
                 tok.col,
-                "unknown name '{name}'; numbers may use pi, π, sqrt, sin, cos, tan",
+                "unknown name '{name}'; numbers may use pi, π, sqrt, sin, cos, tan, asin, "
+                "acos, atan, atan2",
                 name=name,
             )
         if tok.kind == "op" and tok.text == "(":
@@ -255,7 +276,8 @@ class _ExpressionParser:
             raise NotationError.build(tok.col, "the unit '{unit}' must follow a number", unit="°")
         raise NotationError.build(tok.col, "expected a number, found {found}", found=_describe(tok))
 
-    def function(self, name: str, arg: _Value, tok: _Tok) -> _Value:
+    def function(self, name: str, args: list[_Value], tok: _Tok) -> _Value:
+        arg = args[0]
         if name == "sqrt":
             if arg.unit:
                 raise NotationError(tok.col, "sqrt of an angle with a unit")
@@ -266,6 +288,30 @@ class _ExpressionParser:
                     number=_short(arg.v),
                 )
             return _Value(math.sqrt(arg.v), False, None)
+        if name in INVERSE_FUNCTIONS:
+            # An inverse function takes a plain number (a ratio, a cosine) and gives an angle
+            # in radians: the argument it stands in is read in radians, as with pi.
+            if any(a.unit for a in args):
+                raise NotationError.build(
+                    tok.col,
+                    "{name} takes a plain number, not an angle with a unit; it gives the "
+                    "angle (in radians)",
+                    name=name,
+                )
+            if name in ("asin", "acos") and not -1 <= arg.v <= 1:
+                raise NotationError.build(
+                    tok.col,
+                    "{name} of {number} is not a real number (NaN): its argument must lie "
+                    "between -1 and 1",
+                    name=name,
+                    number=_short(arg.v),
+                )
+            self.pi_seen = True
+            if name == "atan2":
+                v = math.atan2(arg.v, args[1].v)
+            else:
+                v = {"asin": math.asin, "acos": math.acos, "atan": math.atan}[name](arg.v)
+            return _Value(v, False, None)
         # sin, cos and tan read radians; an argument with a unit is already in radians.
         v = {"sin": math.sin, "cos": math.cos, "tan": math.tan}[name](arg.v)
         return _Value(self.finite(v, tok), False, None)

@@ -16,7 +16,12 @@ class _Tok(NamedTuple):
 
 
 # The names an expression may use; a kind may not take one of them.
-FUNCTIONS = ("sqrt", "sin", "cos", "tan")
+FUNCTIONS = ("sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2")
+# The inverse functions give an angle in radians, so an angle that uses one is read in radians,
+# as one that mentions pi is.
+INVERSE_FUNCTIONS = ("asin", "acos", "atan", "atan2")
+# Names a student may type for a value that is not a finite number.
+NOT_FINITE_NAMES = ("nan", "inf", "infinity")
 CONSTANTS = ("pi", "π")
 UNITS = ("deg", "rad")
 EXPRESSION_NAMES = CONSTANTS + FUNCTIONS + UNITS

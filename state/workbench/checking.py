@@ -13,6 +13,7 @@ from functools import partial
 
 import numpy as np
 
+from state.formatting import prose_number
 from state.i18n import tr_lang, tr_n_lang
 from state.lessons.model import (
     CheckResult,
@@ -23,7 +24,7 @@ from state.lessons.model import (
     message,
     solved_message,
 )
-from state.notation import Stack, kind_noun, parse_stack
+from state.notation import Stack, kind_noun, kind_title, parse_stack
 
 # One key per message the checker can give. Authors override the generic text of a key; they
 # cannot invent new situations, because only the checker knows how to recognise them.
@@ -33,9 +34,12 @@ FEEDBACK_KEYS = (
     "wrong_order",
     "wrong_direction",
     "inverse",
+    "transpose",
+    "transpose_of_start",
     "wrong_centre",
     "wrong_position",
     "too_many_blocks",
+    "too_few_blocks",
     "forbidden_kind",
     "inverted_block",
     "not_yet",
@@ -74,7 +78,14 @@ def check_step(step: Step, stack: Stack | str) -> CheckResult:
         step.state.point_array(),
         convention=step.state.convention,
         vectors=step.state.vector_array(),
+        start=step.state.stack,
+        point_names=point_names(step.state),
     )
+
+
+def point_names(state) -> tuple[str, ...]:
+    """The names of a step's points as the canvas labels them (P, or P1, P2 … unnamed)."""
+    return tuple(p.name or f"P{i + 1}" for i, p in enumerate(state.points))
 
 
 def check_exercise(
@@ -85,17 +96,23 @@ def check_exercise(
     *,
     convention: str = "column",
     vectors=None,
+    start: Stack | None = None,
+    point_names=None,
 ) -> CheckResult:
     """Does ``stack`` meet the goal? If not, the most specific explanation of the miss.
 
     ``vertices`` are the shape's (untransformed) vertices, ``points`` the step's extra
     points, both cartesian (N, d), and ``vectors`` its vectors (w = 0). A string is parsed as
     the stack notation (it may raise NotationError). Disabled blocks are ignored, as on the
-    canvas.
+    canvas. ``start`` is the step's initial stack (an exercise such as "the normal matrix
+    (M⁻¹)ᵀ of the M on the stack" is explained in terms of it) and ``point_names`` the names
+    of the step's points (a goal of ``of = "points"`` names what is off).
     """
     if isinstance(stack, str):
         stack = parse_stack(stack, dim=exercise.goal.dim, angle_unit=exercise.goal.angle_unit)
     ctx = _Context(exercise, vertices, points, vectors)
+    ctx.start = None if start is None else _product([b for b in start.blocks if b.enabled], ctx.dim)
+    ctx.point_names = tuple(point_names or ())
     blocks = [b for b in stack.blocks if b.enabled]
     matrix = _product(blocks, exercise.goal.dim)
     geometric = ctx.details(matrix)
@@ -105,6 +122,11 @@ def check_exercise(
     too_many = goal.max_blocks is not None and len(blocks) > goal.max_blocks
     if goal.max_blocks is not None:
         details.append(GoalDetail("max_blocks", not too_many, len(blocks), goal.max_blocks))
+    min_blocks = getattr(goal, "min_blocks", None)
+    working = sum(1 for b in blocks if not _is_identity(b))
+    too_few = min_blocks is not None and working < min_blocks
+    if min_blocks is not None:
+        details.append(GoalDetail("min_blocks", not too_few, working, min_blocks))
     forbidden = [b for b in blocks if goal.kinds is not None and goal_kind(b) not in goal.kinds]
     if goal.kinds is not None:
         details.append(GoalDetail("kinds", not forbidden, len(forbidden), 0))
@@ -113,7 +135,7 @@ def check_exercise(
         details.append(GoalDetail("inverted", not inverted, len(inverted), 0))
 
     messages: list[Message] = []
-    if geometric_ok and not too_many and not forbidden and not inverted:
+    if geometric_ok and not too_many and not too_few and not forbidden and not inverted:
         messages.append(_message(exercise, "solved"))
     else:
         if not geometric_ok:
@@ -128,6 +150,8 @@ def check_exercise(
             messages.append(
                 _message(exercise, "too_many_blocks", n=len(blocks), limit=goal.max_blocks)
             )
+        if too_few and geometric_ok:
+            messages.append(_message(exercise, "too_few_blocks", n=working, limit=min_blocks))
     return CheckResult(
         solved=messages[0].key == "solved",
         key=messages[0].key,
@@ -168,6 +192,8 @@ class _Context:
         self.target_rotation = (
             None if self.goal.orientation is None else _quaternion_matrix(self.goal.orientation)
         )
+        self.start: np.ndarray | None = None  # the step's starting matrix, when known
+        self.point_names: tuple[str, ...] = ()
 
     def details(self, matrix: np.ndarray) -> list[GoalDetail]:
         out = []
@@ -210,6 +236,46 @@ class _Context:
     def images(self, matrix: np.ndarray) -> np.ndarray:
         return _transform(matrix, self.sources)
 
+    def normal_start(self) -> np.ndarray | None:
+        """The step's starting matrix M when the goal is its normal matrix (M⁻¹)ᵀ (and M
+        itself is not), else None."""
+        start = self.start
+        if start is None:
+            return None
+        d = self.dim
+        if abs(np.linalg.det(start[:d, :d])) < 1e-9 or self.met(start):
+            return None
+        normal = np.eye(d + 1)
+        normal[:d, :d] = np.linalg.inv(start[:d, :d]).T
+        return start if self.met(normal) else None
+
+    def is_transpose(self, matrix: np.ndarray) -> bool:
+        """Whether the stack's matrix is the goal matrix with its linear part transposed."""
+        if self.target_matrix is None:
+            return False
+        d = self.dim
+        flipped = self.target_matrix.copy()
+        flipped[:d, :d] = flipped[:d, :d].T
+        return bool(np.max(np.abs(matrix - flipped)) <= self.tol)
+
+    def determined(self) -> bool:
+        """Whether the goal fixes the linear part, so that "the turn is right, the place is
+        not" can be said: a matrix, or target points that span a plane."""
+        if self.target_matrix is not None:
+            return True
+        if self.goal.points is None:
+            return False
+        spread = self.sources - self.sources.mean(axis=0)
+        return int(np.linalg.matrix_rank(spread, tol=1e-9)) >= 2
+
+    def image_names(self) -> tuple[str, ...] | None:
+        """The names of the images a points goal is about (P′, Q′), None for the shape."""
+        if self.goal.points is None or self.goal.of != "points":
+            return None
+        names = list(self.point_names)
+        names += [f"P{i + 1}" for i in range(len(names), len(self.targets))]
+        return tuple(f"{n}′" for n in names[: len(self.targets)])
+
     def vector_images(self, matrix: np.ndarray) -> np.ndarray:
         d = self.dim
         return self.vector_sources @ matrix[:d, :d].T
@@ -228,6 +294,10 @@ class _Context:
                 return None
             return mean
         return None
+
+
+def _is_identity(block) -> bool:
+    return bool(np.allclose(block.matrix, np.eye(block.dim + 1), rtol=0, atol=1e-12))
 
 
 def _product(blocks, dim: int) -> np.ndarray:
@@ -266,16 +336,39 @@ def _diagnose(ctx: _Context, blocks, matrix, convention: str) -> Message:
     swapped = _wrong_axis(ctx, blocks) if ctx.dim == 3 else None
     if swapped is not None:
         return _message(ex, "wrong_axis", block=swapped[0], axis=swapped[1])
+    start = ctx.normal_start()
+    if start is not None:
+        # "Build (M⁻¹)ᵀ of the M on the stack": the two halves of the recipe, each forgotten.
+        d = ctx.dim
+        linear, m_linear = matrix[:d, :d], start[:d, :d]
+        if np.max(np.abs(linear - m_linear.T)) <= ctx.tol:
+            return _message(ex, "transpose_of_start")
+        if np.max(np.abs(linear - np.linalg.inv(m_linear))) <= ctx.tol:
+            return _message(ex, "transpose", normal=True)
     if abs(np.linalg.det(matrix)) > 1e-12 and ctx.met(np.linalg.inv(matrix)):
         return _message(ex, "inverse")
+    if ctx.is_transpose(matrix):
+        return _message(ex, "transpose", normal=False)
     offset = ctx.offset(matrix)
     if offset is not None and ctx.target_rotation is None:
         linear = matrix[: ctx.dim, : ctx.dim]
-        if np.max(np.abs(linear - np.eye(ctx.dim))) <= ctx.tol:
-            return _message(ex, "wrong_position", offset=offset)
-        return _message(
-            ex, "wrong_centre", offset=offset, rotation=_is_rotation(linear), dim=ctx.dim
-        )
+        identity = np.max(np.abs(linear - np.eye(ctx.dim))) <= ctx.tol
+        common = dict(offset=offset, dim=ctx.dim, kinds=ctx.goal.kinds, tol=ctx.tol)
+        if not ctx.determined():
+            # One point (or points on a line) does not show whether the turn is right: only a
+            # stack of translations is known to be wrong in its translation alone.
+            if identity:
+                return _message(ex, "wrong_position", names=ctx.image_names(), **common)
+        elif identity:
+            return _message(ex, "wrong_position", names=ctx.image_names(), **common)
+        else:
+            return _message(
+                ex,
+                "wrong_centre",
+                rotation=_is_rotation(linear),
+                points=ctx.goal.of == "points",
+                **common,
+            )
     return _message(ex, "not_yet", ctx=ctx, matrix=matrix)
 
 
@@ -374,18 +467,145 @@ def _noun(block, lang: str) -> str:
 
 
 def _num(x: float, lang: str) -> str:
-    x = round(float(x), 3)
-    if x == 0:
-        x = 0.0
-    text = f"{x:.3f}".rstrip("0").rstrip(".")
-    text = text.replace("-", "−")
+    return prose_number(x, lang)
+
+
+_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _miss(x: float, tol: float, lang: str) -> str:
+    """A miss (or a tolerance) with as many significant digits as it takes to show it larger
+    than ``tol``: a check that failed never reads "largest miss: 0". Small values as
+    2.1·10⁻⁵."""
+    x = float(x)
+    if x >= 1 or x == 0:
+        return _num(x, lang)
+    for digits in range(2, 10):
+        text = f"{x:.{digits}g}"
+        if float(text) > tol:
+            break
+    if "e" in text:
+        mantissa, exponent = text.split("e")
+        power = "10" + str(int(exponent)).translate(_SUPERSCRIPTS)
+        text = power if mantissa == "1" else f"{mantissa}·{power}"
     return text.replace(".", ",") if lang == "cs" else text
 
 
-def _vec(v, lang: str) -> str:
+def _vec(v, lang: str, tol: float = 0.0) -> str:
     # A decimal comma would make "(1,5, 2)" ambiguous, so Czech separates with a semicolon.
     sep = "; " if lang == "cs" else ", "
+    if tol:
+        # An offset smaller than three decimals show must not read as (0, 0).
+        parts = ["0" if abs(c) <= tol * 1e-3 else _miss(abs(c), 0, lang) for c in map(float, v)]
+        parts = [("−" + p if c < 0 and p != "0" else p) for p, c in zip(parts, map(float, v))]
+        return "(" + sep.join(parts) + ")"
     return "(" + sep.join(_num(c, lang) for c in v) + ")"
+
+
+def kind_titles(kinds, lang: str) -> str:
+    """The palette's names of goal kinds, "Translate, Rotate" (never an internal "Rp")."""
+    return ", ".join(kind_title(k, lang) for k in kinds)
+
+
+def _allows(kw: dict, kind: str) -> bool:
+    kinds = kw.get("kinds")
+    return kinds is None or kind in kinds
+
+
+def _placed(key: str, lang: str, kw: dict) -> str:
+    """wrong_centre / wrong_position: what is off, then the advice the step's blocks allow."""
+    tr = partial(tr_lang, lang)
+    offset = _vec(kw["offset"], lang, kw.get("tol") or 1e-6)
+    three = kw.get("dim") == 3
+    names = kw.get("names")
+    if key == "wrong_position":
+        if names:
+            said = tr_n_lang(
+                lang,
+                "{names} lies {offset} off target.",
+                "{names} lie {offset} off target.",
+                len(names),
+                names=", ".join(names),
+                offset=offset,
+            )
+        else:
+            said = tr(
+                "Right size and orientation, wrong place: the shape lies {offset} off target.",
+                offset=offset,
+            )
+        advice = tr("Fix the translation.") if _allows(kw, "T") else ""
+    elif kw["rotation"] and three:
+        said = (
+            tr(
+                "Right rotation, wrong place of the axis: the points are turned correctly but "
+                "lie {offset} off target.",
+                offset=offset,
+            )
+            if kw.get("points")
+            else tr(
+                "Right rotation, wrong place of the axis: the object is turned correctly but "
+                "lies {offset} off target.",
+                offset=offset,
+            )
+        )
+        if _allows(kw, "T"):
+            advice = tr(
+                "R(ω, v) alone turns about an axis through the origin; for an axis through P, "
+                "move P to the origin, rotate and move it back: T(P)·R·T(−P)."
+            )
+        elif _allows(kw, "Rp"):
+            advice = tr(
+                "Check the axis' point: R(ω, vx, vy, vz, px, py, pz) turns about the axis "
+                "through (px, py, pz)."
+            )
+        else:
+            advice = ""
+    elif kw["rotation"]:
+        said = (
+            tr(
+                "Right rotation, wrong centre: the points are turned correctly but lie "
+                "{offset} off target.",
+                offset=offset,
+            )
+            if kw.get("points")
+            else tr(
+                "Right rotation, wrong centre: the shape is turned correctly but lies {offset} "
+                "off target.",
+                offset=offset,
+            )
+        )
+        if _allows(kw, "T"):
+            advice = tr(
+                "R(a) alone rotates about the origin; to rotate about a centre c, move c to "
+                "the origin, rotate and move it back: T(c)·R·T(−c)."
+            )
+        elif _allows(kw, "Rp"):
+            advice = tr("Check the centre: R(a, cx, cy) rotates about the point (cx, cy).")
+        else:
+            advice = ""
+    else:
+        said = (
+            tr(
+                "Right linear part, wrong position: the points have the right form, size and "
+                "turn but lie {offset} off target.",
+                offset=offset,
+            )
+            if kw.get("points")
+            else tr(
+                "Right linear part, wrong position: the shape has the right form, size and "
+                "turn but lies {offset} off target.",
+                offset=offset,
+            )
+        )
+        advice = (
+            tr(
+                "Fix the translation; if the transformation must keep a point c fixed, use "
+                "T(c)·…·T(−c)."
+            )
+            if _allows(kw, "T")
+            else ""
+        )
+    return f"{said} {advice}".strip()
 
 
 def _labels(blocks) -> str:
@@ -444,40 +664,37 @@ def _text(key: str, lang: str, kw: dict) -> str:
             "You built the inverse: your stack undoes the goal transformation. Remember "
             "(A·B)⁻¹ = B⁻¹·A⁻¹: invert the blocks and reverse their order."
         )
-    if key == "wrong_centre" and kw["rotation"] and kw.get("dim") == 3:
+    if key == "transpose_of_start":
         return tr(
-            "Right rotation, wrong place of the axis: the object is turned correctly but lies "
-            "{offset} off target. R(ω, v) alone turns about an axis through the origin; for "
-            "an axis through P, move P to the origin, rotate and move it back: T(P)·R·T(−P).",
-            offset=_vec(kw["offset"], lang),
+            "You built Mᵀ, not (M⁻¹)ᵀ: the matrix M is transposed but not inverted. Invert M "
+            "first, then transpose the inverse."
         )
-    if key == "wrong_centre":
-        off = _vec(kw["offset"], lang)
-        if kw["rotation"]:
-            return tr(
-                "Right rotation, wrong centre: the shape is turned correctly but lies {offset} "
-                "off target. R(a) alone rotates about the origin; to rotate about a centre c, "
-                "move c to the origin, rotate and move it back: T(c)·R·T(−c).",
-                offset=off,
-            )
+    if key == "transpose" and kw.get("normal"):
         return tr(
-            "Right linear part, wrong position: the shape has the right form, size and turn "
-            "but lies {offset} off target. Fix the translation; if the transformation must "
-            "keep a point c fixed, use T(c)·…·T(−c).",
-            offset=off,
+            "You built M⁻¹, not (M⁻¹)ᵀ: the inverse is right, now transpose it (mirror it "
+            "about its diagonal)."
         )
-    if key == "wrong_position":
+    if key == "transpose":
         return tr(
-            "Right size and orientation, wrong place: the shape lies {offset} off target. "
-            "Fix the translation.",
-            offset=_vec(kw["offset"], lang),
+            "You built the transpose: your matrix is the goal's mirrored about its diagonal "
+            "(rows and columns swapped)."
         )
+    if key in ("wrong_centre", "wrong_position"):
+        return _placed(key, lang, kw)
     if key == "too_many_blocks":
         n, limit = kw["n"], kw["limit"]
         return tr(
             "The result is right, but you used {used}; this exercise allows at most {allowed}.",
             used=tr_n_lang(lang, "{n} block", "{n} blocks", n),
             allowed=tr_n_lang(lang, "{n} block", "{n} blocks", limit),
+        )
+    if key == "too_few_blocks":
+        n, limit = kw["n"], kw["limit"]
+        return tr(
+            "The result is right, but you used {used}; this exercise asks for at least "
+            "{wanted} (a block that changes nothing does not count).",
+            used=tr_n_lang(lang, "{n} block", "{n} blocks", n),
+            wanted=tr_n_lang(lang, "{n} block", "{n} blocks", limit),
         )
     if key == "inverted_block":
         return tr(
@@ -488,32 +705,39 @@ def _text(key: str, lang: str, kw: dict) -> str:
     if key == "forbidden_kind":
         return tr(
             "This exercise allows only the blocks {kinds}; remove or replace {blocks}.",
-            kinds=", ".join(kw["kinds"]),
+            kinds=kind_titles(kw["kinds"], lang),
             blocks=_labels(kw["blocks"]),
         )
     if key == "not_yet":
         ctx: _Context = kw["ctx"]
         matrix = kw["matrix"]
+        tol = ctx.tol
         if ctx.goal.points is not None:
             dists = np.linalg.norm(ctx.images(matrix) - ctx.targets, axis=1)
             part = tr(
-                "Points on target: {hit}/{n}, largest miss: {worst}.",
-                hit=int(np.sum(dists <= ctx.tol)),
+                "Points on target: {hit}/{n}, largest miss: {worst} (on target means within "
+                "{tol}).",
+                hit=int(np.sum(dists <= tol)),
                 n=len(dists),
-                worst=_num(float(dists.max()), lang),
+                worst=_miss(float(dists.max()), tol, lang),
+                tol=_miss(tol, 0, lang),
             )
         elif ctx.vector_targets is not None:
             dists = np.linalg.norm(ctx.vector_images(matrix) - ctx.vector_targets, axis=1)
             part = tr(
-                "Vectors on target: {hit}/{n}, largest miss: {worst}.",
-                hit=int(np.sum(dists <= ctx.tol)),
+                "Vectors on target: {hit}/{n}, largest miss: {worst} (on target means within "
+                "{tol}).",
+                hit=int(np.sum(dists <= tol)),
                 n=len(dists),
-                worst=_num(float(dists.max()), lang),
+                worst=_miss(float(dists.max()), tol, lang),
+                tol=_miss(tol, 0, lang),
             )
         elif ctx.target_matrix is not None:
             part = tr(
-                "The matrix differs from the target; largest difference: {worst}.",
-                worst=_num(float(np.max(np.abs(matrix - ctx.target_matrix))), lang),
+                "The matrix differs from the target; largest difference: {worst} (the "
+                "exercise allows {tol}).",
+                worst=_miss(float(np.max(np.abs(matrix - ctx.target_matrix))), tol, lang),
+                tol=_miss(tol, 0, lang),
             )
         else:
             part = tr("The orientation is not there yet.")

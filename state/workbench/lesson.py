@@ -29,7 +29,12 @@ from state.lessons.model import (
 )
 from state.lessons.reader import Invalid, Reader, type_name, unknown_value
 from state.notation import NotationError, Stack, goal_kinds, parse_stack
-from state.workbench.checking import FEEDBACK_KEYS, FEEDBACK_KEYS_3D, check_exercise
+from state.workbench.checking import (
+    FEEDBACK_KEYS,
+    FEEDBACK_KEYS_3D,
+    check_exercise,
+    point_names,
+)
 from state.workbench.document import (
     ExtraPoint,
     Shape,
@@ -63,6 +68,7 @@ GOAL_KEYS = (
     "points",
     "of",
     "max_blocks",
+    "min_blocks",
     "kinds",
     "allow_inverted",
     "orientation",
@@ -127,9 +133,16 @@ class Goal:
     of: str = "shape"  # the points are the images of the shape's vertices, or of state.points
     vectors: tuple[tuple[float, ...], ...] | None = None  # images of state.vectors (w = 0)
     max_blocks: int | None = None
+    # The fewest blocks that change something (T(0, 0) and R(0) do not count): "build it
+    # from T and R", where the shortcut of fewer blocks copies a panel's decomposition.
+    min_blocks: int | None = None
     kinds: tuple[str, ...] | None = None
     allow_inverted: bool = True  # False: an inverted block (^-1) does not count
     orientation: tuple[float, float, float, float] | None = None  # (w, x, y, z), 3D labs
+    # The points as the lesson gives them homogeneously, [X, Y, w] (``points`` holds them
+    # Cartesian): the goal names them so, and no target is drawn, since the conversion is
+    # the exercise.
+    homogeneous: tuple[tuple[float, ...], ...] | None = None
     dim: int = 2
     angle_unit: str = "deg"
 
@@ -160,6 +173,8 @@ def goal_target(step: Step) -> Target | None:
     ex = step.exercise
     if ex is None or ex.typed or ex.goal is None or ex.goal.points is None:
         return None
+    if ex.goal.homogeneous is not None:
+        return None  # where [6, 4, 2] lies is what the student works out
     points = tuple(tuple(float(c) for c in p) for p in ex.goal.points)
     if ex.goal.of == "shape":
         labels = tuple(vertex_name(i) + "′" for i in range(len(points)))
@@ -226,6 +241,8 @@ class WorkbenchLessonKind(LessonKind):
             step.state.point_array(),
             convention=convention,
             vectors=step.state.vector_array(),
+            start=step.state.stack,
+            point_names=point_names(step.state),
         )
 
     def initial_work(self, state: StepState) -> Stack:
@@ -479,7 +496,7 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
 
     field("matrix", lambda v: _goal_matrix(v, index, dim, r))
     field("of", lambda v: r.choice(v, index, f"{key}.of", POINT_SOURCES))
-    field("points", lambda v: r.coord_list(v, index, f"{key}.points", dim, "target points"))
+    field("points", lambda v: _goal_points(v, index, dim, r))
     field(
         "vectors",
         lambda v: r.coord_list(v, index, f"{key}.vectors", dim, "target vectors (w = 0)"),
@@ -488,6 +505,17 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
         "max_blocks",
         lambda v: r.integer(v, index, f"{key}.max_blocks", "the most blocks allowed", 1),
     )
+    field(
+        "min_blocks",
+        lambda v: r.integer(v, index, f"{key}.min_blocks", "the fewest blocks allowed", 1),
+    )
+    if values.get("min_blocks", 0) > values.get("max_blocks", math.inf):
+        r.error(
+            index,
+            f"{key}.min_blocks",
+            f"is {values['min_blocks']} but max_blocks is {values['max_blocks']}: "
+            "no stack can meet both",
+        )
     field("kinds", lambda v: _kinds(v, index, dim, r))
     field("allow_inverted", lambda v: r.boolean(v, index, f"{key}.allow_inverted"))
     field("orientation", lambda v: _orientation(v, index, dim, lab_id, r))
@@ -520,6 +548,7 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
             index, f"{key}.of", "`of` says whose images `points` are; add `points` or remove `of`"
         )
     if "points" in values:
+        values["points"] = points_given = values["points"]
         sources = state.vertices if of == "shape" else tuple(p.at for p in state.points)
         where = "vertices of the shape" if of == "shape" else "points in state.points"
         if of == "points" and not state.points:
@@ -529,25 +558,45 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
                 'of = "points" needs points in [steps.state] '
                 '(points = [{ name = "P", at = [1, 1] }])',
             )
-        elif len(values["points"]) != len(sources):
+        elif len(points_given[0]) != len(sources):
             r.error(
                 index,
                 f"{key}.points",
-                f"gives {len(values['points'])} target points but there are {len(sources)} "
+                f"gives {len(points_given[0])} target points but there are {len(sources)} "
                 f"{where}; give one target for each, in order",
             )
     if len(r.errors) > before:
         raise Invalid()
+    points, homogeneous = values.get("points", (None, None))
     return Goal(
         matrix=values.get("matrix"),
-        points=values.get("points"),
+        points=points,
+        homogeneous=homogeneous,
         of=of,
         vectors=values.get("vectors"),
         max_blocks=values.get("max_blocks"),
+        min_blocks=values.get("min_blocks"),
         kinds=values.get("kinds"),
         allow_inverted=values.get("allow_inverted", True),
         orientation=values.get("orientation"),
     )
+
+
+def _goal_points(value, index, dim, r: Reader):
+    """(Cartesian points, the homogeneous rows as given or None): a row of dim + 1 numbers
+    is [X, Y, w] (in 3D [X, Y, Z, w]) with w ≠ 0."""
+    key = "exercise.goal.points"
+    rows = value if isinstance(value, list) else None
+    if rows and all(isinstance(v, list) and len(v) == dim + 1 for v in rows):
+        given = r.coord_list(value, index, key, dim + 1, "target points in homogeneous form")
+        if any(abs(p[-1]) < 1e-12 for p in given):
+            raise r.error(
+                index,
+                key,
+                "a homogeneous point needs a weight w ≠ 0 (w = 0 is a vector, not a place)",
+            )
+        return tuple(tuple(c / p[-1] for c in p[:-1]) for p in given), given
+    return r.coord_list(value, index, key, dim, "target points"), None
 
 
 def _goal_matrix(value, index, dim, r: Reader):

@@ -98,7 +98,7 @@ def test_nan_and_infinite_angles_keep_the_last_good_pose(bad):
         g.set_angles([0, 0, bad])
     with pytest.raises(GimbalError, match="angle 1"):
         g.set_angle_text(0, "1e400")
-    with pytest.raises(GimbalError, match="unknown name 'nan'"):
+    with pytest.raises(GimbalError, match="'nan' is not allowed: NaN and infinity"):
         g.set_euler_text("E(ZYX, nan, 1, 2)")
     assert g.angles == tuple(deg([10, 20, 30]))
     assert len(g.undo_stack) == 1

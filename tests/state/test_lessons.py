@@ -322,7 +322,10 @@ def test_unknown_key_without_a_close_match_lists_the_allowed_keys(tmp_path):
     err = error_of(write(tmp_path, ROTATE_ABOUT_P.replace('kinds = ["T", "R", "Rp"]', "xyz = 1")))
     assert err.key == "exercise.goal.xyz"
     assert "did you mean" not in str(err)
-    allowed = "`matrix`, `points`, `of`, `max_blocks`, `kinds`, `allow_inverted`, `orientation`"
+    allowed = (
+        "`matrix`, `points`, `of`, `max_blocks`, `min_blocks`, `kinds`, `allow_inverted`, "
+        "`orientation`"
+    )
     assert allowed in str(err)
 
 
@@ -677,10 +680,11 @@ max_blocks = 1
     not_yet = check(step, "S(2, 1.5)")
     assert not_yet.key == "not_yet"
     assert not_yet.message("en") == (
-        "Not yet. The matrix differs from the target; largest difference: 3."
+        "Not yet. The matrix differs from the target; largest difference: 3 (the exercise "
+        "allows 10⁻⁶)."
     )
     assert not_yet.message("cs") == (
-        "Zatím ne. Matice se od cílové liší, největší rozdíl v prvku: 3."
+        "Zatím ne. Matice se od cílové liší, největší rozdíl v prvku: 3 (úloha dovoluje 10⁻⁶)."
     )
     assert not_yet.details[0].name == "matrix" and not_yet.details[0].distance == 3
 
@@ -707,9 +711,13 @@ def test_too_many_blocks_and_forbidden_kinds(tmp_path):
     forbidden = check(step, "R(90deg, 3, 2) S(1, 1)")
     assert forbidden.key == "forbidden_kind" and not forbidden.solved
     assert forbidden.message("en").startswith(
-        "This exercise allows only the blocks T, R, Rp; remove or replace S(1, 1)."
+        "This exercise allows only the blocks Translate, Rotate, Rotate about point; remove or "
+        "replace S(1, 1)."
     )
-    assert forbidden.message("cs").startswith("V této úloze jsou povoleny jen bloky T, R, Rp;")
+    # The palette's names, never the notation's internal "Rp".
+    assert forbidden.message("cs").startswith(
+        "V této úloze jsou povoleny jen bloky Posunutí, Otočení, Otočení kolem bodu;"
+    )
     # A wrong result is explained first; the forbidden block is mentioned after it.
     both = check(step, "S(2, 2)")
     assert [m.key for m in both.messages] == ["not_yet", "forbidden_kind"]

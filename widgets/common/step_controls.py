@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-from PySide6.QtCore import QElapsedTimer, QSize, Qt, QTimer
+from PySide6.QtCore import QElapsedTimer, QLocale, QSize, Qt, QTimer
 from PySide6.QtGui import QKeySequence, QPainter, QPalette, QShortcut
 from PySide6.QtWidgets import (
     QComboBox,
@@ -30,7 +30,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state.i18n import N_, tr
+from state.i18n import N_, language, tr
 from widgets.common.binding import subscribe, updating
 
 READING_TEXTS = {
@@ -40,6 +40,14 @@ READING_TEXTS = {
 
 
 FRAME_MS = 16  # about 60 Hz
+
+
+def number_locale() -> QLocale:
+    """The locale of numbers shown in spin boxes: the interface language's decimal comma or
+    point (1,5 in Czech, 1.5 in English), never a thousands separator."""
+    locale = QLocale(QLocale.Language.Czech) if language() == "cs" else QLocale.c()
+    locale.setNumberOptions(QLocale.NumberOption.OmitGroupSeparator)
+    return locale
 
 
 class _StepLabel(QWidget):
@@ -130,6 +138,8 @@ class QtStepControls(QWidget):
         self.speed_box.setDecimals(2)
         self.speed_box.setSingleStep(0.25)
         self.speed_box.setSuffix(tr(" s per block"))
+        # "1,00 s na blok" in Czech: the number in the language's own decimal form.
+        self.speed_box.setLocale(number_locale())
         # Typing "2.5" must not make three undo steps (2, 2., 2.5).
         self.speed_box.setKeyboardTracking(False)
         self.speed_box.valueChanged.connect(self._on_speed)

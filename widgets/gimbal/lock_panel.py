@@ -26,6 +26,7 @@ from transforms import euler
 from transforms.gimbal import rate_curve
 from widgets import style
 from widgets.common.binding import subscribe
+from widgets.common.step_controls import number_locale
 from widgets.gimbal import plot_theme
 
 RATE_CAP = 40.0
@@ -65,6 +66,7 @@ class QtLockIndicator(QWidget):
         self.tolerance.setDecimals(2)
         self.tolerance.setSingleStep(0.5)
         self.tolerance.setSuffix("°")
+        self.tolerance.setLocale(number_locale())  # the decimal comma in Czech
         self.tolerance.setToolTip(
             tr("How close to the pole the middle angle must be to count as gimbal lock")
         )

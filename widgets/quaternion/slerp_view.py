@@ -33,6 +33,7 @@ from state.quaternion.interpolation import MARK_EVERY, METHOD_TITLES, METHODS
 from widgets import style
 from widgets.common.binding import subscribe
 from widgets.common.gl_view import QtNoOpenGL
+from widgets.common.step_controls import number_locale
 from widgets.quaternion.fields import QtExpressionField, field_grid
 from widgets.quaternion.plot import QtThemedPlot
 
@@ -136,6 +137,7 @@ class QtSlerpPanel(QWidget):
         self.spin.setRange(-1.0, 2.0)
         self.spin.setDecimals(3)
         self.spin.setSingleStep(0.05)
+        self.spin.setLocale(number_locale())  # the decimal comma in Czech
         self.spin.setAccessibleName("t")
         self.spin.valueChanged.connect(self._on_spin)
         self.play = QPushButton(tr("Play"))

@@ -15,8 +15,9 @@ from PySide6.QtCore import QSettings, Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
-from state.formatting import vertex_name
+from state.formatting import prose_number, prose_point, vertex_name
 from state.i18n import N_, NC_, tr, tr_ctx, tr_n_lang
+from state.notation import kind_title
 from state.workbench import WorkbenchSettings
 from widgets.common.binding import subscribe, updating
 from widgets.common.lab import QtLab
@@ -426,16 +427,17 @@ def _separator(parent) -> QAction:
 
 
 def _num(x: float, lang: str) -> str:
-    x = round(float(x), 3)
-    text = f"{x:.3f}".rstrip("0").rstrip(".") if x != 0 else "0"
-    text = text.replace("-", "−")
-    return text.replace(".", ",") if lang == "cs" else text
+    return prose_number(x, lang)
 
 
 def _vec(v, lang: str) -> str:
     # A decimal comma would make "(1,5, 2)" ambiguous, so Czech separates with a semicolon.
+    return prose_point(v, lang)
+
+
+def _homogeneous(v, lang: str) -> str:
     sep = "; " if lang == "cs" else ", "
-    return "(" + sep.join(_num(c, lang) for c in v) + ")"
+    return "[" + sep.join(_num(c, lang) for c in v) + "]"
 
 
 def goal_html(step, lang: str, matrix: bool = True) -> str:
@@ -449,7 +451,12 @@ def goal_html(step, lang: str, matrix: bool = True) -> str:
             names = [vertex_name(i) for i in range(len(goal.points))]
         else:
             names = [p.name or f"P{i + 1}" for i, p in enumerate(step.state.points)]
-        targets = ", ".join(f"{n}′{_vec(p, lang)}" for n, p in zip(names, goal.points))
+        if getattr(goal, "homogeneous", None) is not None:
+            targets = ", ".join(
+                f"{n}′ = {_homogeneous(p, lang)}" for n, p in zip(names, goal.homogeneous)
+            )
+        else:
+            targets = ", ".join(f"{n}′{_vec(p, lang)}" for n, p in zip(names, goal.points))
         parts.append(tr("move {names} to {targets}", names=", ".join(names), targets=targets))
     if getattr(goal, "vectors", None) is not None:
         names = [v.name or f"v{i + 1}" for i, v in enumerate(step.state.vectors)]
@@ -478,11 +485,16 @@ def goal_html(step, lang: str, matrix: bool = True) -> str:
         parts.append(tr("reach the orientation q = {q}", q=_vec(goal.orientation, lang)))
     text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
     limits = []
+    if getattr(goal, "min_blocks", None) is not None:
+        blocks = tr_n_lang(lang, "{n} block", "{n} blocks", goal.min_blocks)
+        limits.append(tr("Use at least {n}.", n=blocks))
     if goal.max_blocks is not None:
         blocks = tr_n_lang(lang, "{n} block", "{n} blocks", goal.max_blocks)
         limits.append(tr("Use at most {n}.", n=blocks))
     if goal.kinds is not None:
-        limits.append(tr("Use only the blocks {kinds}.", kinds=", ".join(goal.kinds)))
+        # The palette's names: "Rp" is the notation's name of Rotate about point.
+        titles = ", ".join(kind_title(k, lang) for k in goal.kinds)
+        limits.append(tr("Use only the blocks {kinds}.", kinds=titles))
     if limits:
         text += "<br>" + " ".join(html.escape(s) for s in limits)
     return text
