@@ -817,3 +817,52 @@ def test_a_target_of_named_points(qtbot, canvas, workbench):
     d = np.hypot(xs + 0.5 - cx, ys + 0.5 - cy)
     assert ((d > 3.5) & (d < 7.5)).sum() >= 8
     assert "P'" in [t for _, t, _ in canvas.label_layer.placed()]
+
+
+@pytest.mark.parametrize(
+    "stack", ["", "T(1, 0)", "R(45deg)", "R(90deg)", "S(2, 1)", "T(-2, -1)", "Sh(1.5, 0)"]
+)
+def test_labels_stay_inside_the_view_and_apart(qtbot, workbench, stack):
+    # A small canvas, as in a lesson: "B = B'" at the right edge was cut to "B =", and the
+    # frame's y' sat on "A = A'".
+    canvas = QtCanvas2D(workbench)
+    qtbot.addWidget(canvas)
+    canvas.resize(300, 330)
+    canvas.show()
+    qtbot.waitExposed(canvas)
+    workbench.set_stack_text(stack)
+    settle(qtbot, canvas)
+    layer = canvas.label_layer
+    placed = layer.placed()
+    vb = layer.getViewBox()
+    bounds = vb.mapRectToDevice(vb.boundingRect()).adjusted(2, 2, -2, -2)
+    assert bounds is not None and placed
+    outside = [text for rect, text, _ in placed if not bounds.contains(rect)]
+    assert outside == [], (stack, outside)
+    assert rects_overlap(placed) == [], stack
+    # ... and what is painted is what placed() says: the whole text of B = B' is there.
+    texts = [text for _, text, _ in placed]
+    assert any(t.startswith("B") for t in texts)
+
+
+def test_a_label_that_would_cover_another_turns_aside():
+    from PySide6.QtCore import QRectF
+    from PySide6.QtGui import QColor, QTransform
+
+    from widgets.workbench.canvas_layers import LabelLayer
+
+    layer = LabelLayer(1)
+    # Two points a few pixels apart pushing their labels the same way.
+    layer.set_labels(
+        [
+            (0.0, 0.0, "y'", QColor("green"), 0.0, 1.0),
+            (0.3, 0.0, "A = A'", QColor("black"), 0.0, 1.0),
+        ]
+    )
+    t = QTransform.fromTranslate(100, 100).scale(10, -10)
+    placed = layer.placed(t, QRectF(0, 0, 400, 400))
+    assert rects_overlap(placed) == []
+    # Near the view's right edge a label moves in rather than being cut.
+    layer.set_labels([(39.5, 0.0, "B = B'", QColor("black"), 1.0, 0.0)])
+    ((rect, _, _),) = layer.placed(t, QRectF(0, 0, 500, 400))
+    assert rect.right() <= 500

@@ -322,6 +322,19 @@ class DotLayer(Layer):
         painter.restore()
 
 
+# The directions a label tries, turned from its own outward one (radians), nearest first.
+_TURNS = (0.0, 0.6, -0.6, 1.2, -1.2, 1.9, -1.9, math.pi)
+
+
+def _moved_inside(rect: QRectF, bounds: QRectF | None) -> QRectF:
+    """``rect`` shifted the least so that it lies inside ``bounds`` (as far as it fits)."""
+    if bounds is None:
+        return rect
+    dx = max(0.0, bounds.left() - rect.left()) - max(0.0, rect.right() - bounds.right())
+    dy = max(0.0, bounds.top() - rect.top()) - max(0.0, rect.bottom() - bounds.bottom())
+    return rect.translated(dx, dy)
+
+
 class LabelLayer(Layer):
     """Text next to data points, pushed outwards along a direction given in data units."""
 
@@ -350,13 +363,20 @@ class LabelLayer(Layer):
         self.pairs = list(pairs)
         self._set_extent(np.array([(lb[0], lb[1]) for lb in self.labels]) if self.labels else None)
 
-    def placed(self, t=None) -> list[tuple[QRectF, str, QColor]]:
+    def placed(self, t=None, bounds: QRectF | None = None) -> list[tuple[QRectF, str, QColor]]:
         """(text box in device pixels, text, colour) of every label as painted with the item's
-        device transform ``t`` (by default the one of the view it is shown in)."""
+        device transform ``t`` (by default the one of the view it is shown in).
+
+        Each label goes beyond its point in its outward direction; where that box would cover
+        a label placed before it or leave ``bounds`` (by default the view's own rectangle), the
+        next of a few turned directions is tried, and a box still outside is moved in: a label
+        is never clipped at the view's edge nor drawn over another where there is room."""
         if t is None:
             t = self.deviceTransform_()  # pyqtgraph's: None until the view is shown
             if t is None:
                 return []
+        if bounds is None:
+            bounds = self._view_bounds()
         fm = self._metrics
         mapped = [t.map(QPointF(x, y)) for x, y, *_ in self.labels]
         texts = [lb[2] for lb in self.labels]
@@ -367,7 +387,8 @@ class LabelLayer(Layer):
                 if text is not None:  # None: label i says it already
                     texts[i] = text
                 skip.add(j)
-        out = []
+        out: list[tuple[QRectF, str, QColor]] = []
+        taken: list[QRectF] = []
         for index, (x, y, _, color, dx, dy) in enumerate(self.labels):
             if index in skip:
                 continue
@@ -378,11 +399,31 @@ class LabelLayer(Layer):
             n = math.hypot(ux, uy)
             ux, uy = (ux / n, uy / n) if n > 1e-9 else (0.7, -0.7)
             w, h = fm.horizontalAdvance(text), fm.height()
-            # Centre of the text box 10 px beyond the point, in the outward direction.
-            cx = p.x() + ux * (10 + w / 2)
-            cy = p.y() + uy * (8 + h / 2)
-            out.append((QRectF(cx - w / 2, cy - h / 2, w, h), text, color))
+            boxes = []
+            for turn in _TURNS:
+                c, s = math.cos(turn), math.sin(turn)
+                vx, vy = ux * c - uy * s, ux * s + uy * c
+                # Centre of the text box 10 px beyond the point, in that direction.
+                cx = p.x() + vx * (10 + w / 2)
+                cy = p.y() + vy * (8 + h / 2)
+                boxes.append(QRectF(cx - w / 2, cy - h / 2, w, h))
+            free = [b for b in boxes if not any(b.intersects(o) for o in taken)]
+            inside = [b for b in free if bounds is None or bounds.contains(b)]
+            rect = inside[0] if inside else _moved_inside((free or boxes)[0], bounds)
+            taken.append(rect)
+            out.append((rect, text, color))
         return out
+
+    def _view_bounds(self) -> QRectF | None:
+        """The view's rectangle in device pixels, less a small margin; None before it is
+        shown."""
+        vb = self.getViewBox()
+        if vb is None:
+            return None
+        rect = vb.mapRectToDevice(vb.boundingRect())
+        if rect is None or rect.width() < 40 or rect.height() < 30:
+            return None
+        return rect.adjusted(2, 2, -2, -2)
 
     def paint(self, painter: QPainter, option, widget=None) -> None:
         t = painter.transform()
