@@ -105,3 +105,21 @@ def test_tab_goes_from_value_field_to_value_field(qtbot, window):
     for name in ("px", "py"):
         QTest.keyClick(QApplication.focusWidget(), Qt.Key.Key_Tab)
         assert QApplication.focusWidget() is block.field(name)
+
+
+@pytest.mark.parametrize("width", [None, 520])
+def test_no_shortcut_text_is_cut_off(qtbot, window, width):
+    # "Drag sideways (Shift finer, Ctrl in 5° steps)" was cut off in the key column.
+    from widgets.common.shortcuts_dialog import QtShortcutsDialog
+
+    dialog = QtShortcutsDialog(window.shortcut_rows(), window)
+    qtbot.addWidget(dialog)
+    if width is not None:
+        dialog.resize(width, dialog.height())  # a narrow screen: the keys wrap instead
+    dialog.show()
+    qtbot.waitExposed(dialog)
+    qtbot.wait(20)
+    assert any(
+        "Drag sideways" in dialog.table.item(r, 1).text() for r in range(dialog.table.rowCount())
+    )
+    assert dialog.cut_texts() == []

@@ -451,3 +451,24 @@ def test_every_shown_string_has_a_czech_translation():
         s for s in module._FORMAT_TITLES.values() if not catalogue.get(("copy format", s))
     )
     assert missing == []
+
+
+@pytest.mark.parametrize("width", [900, 360, 300])
+def test_the_copy_status_is_never_cut(qtbot, panel, wb, width):
+    # "Copied Mᵀ as LaTeX (" was cut at the panel's edge in a narrow centre column.
+    from PySide6.QtCore import QPoint, QRect
+
+    wb.set_stack_text("T(3, 2) R(90deg)")
+    panel.resize(width, 360)
+    qtbot.waitExposed(panel)
+    panel.copy_matrix("latex")
+    status = panel.findChild(QWidget, "copyStatus")
+    qtbot.waitUntil(lambda: status.isVisible() and status.width() > 0)
+    qtbot.wait(20)
+    top_left = status.mapTo(panel, QPoint(0, 0))
+    assert panel.rect().contains(QRect(top_left, status.size())), (top_left, status.size())
+    needed = status.fontMetrics().horizontalAdvance(status.text())
+    if needed <= width - 20:  # there is room on a line of its own: the whole text
+        assert status.shown_text() == "Copied M as LaTeX (bmatrix)"
+    else:
+        assert status.shown_text().endswith("…") and status.toolTip() == status.text()

@@ -643,7 +643,7 @@ class QtMatrixPanel(QWidget):
         )
         self._show_all_box.toggled.connect(self._on_show_all_toggle)
 
-        self._status = QLabel(self)
+        self._status = _ElidedLabel(self)
         self._status.setObjectName("copyStatus")
         self._status_timer = QTimer(self)
         self._status_timer.setSingleShot(True)
@@ -662,10 +662,13 @@ class QtMatrixPanel(QWidget):
         copy_row = QHBoxLayout(copy_box)
         copy_row.setContentsMargins(0, 0, 0, 0)
         copy_row.addWidget(self._copy_button)
-        copy_row.addWidget(self._status)
         top.addWidget(convention_box)
         top.addWidget(copy_box)
         top.addWidget(self._show_all_box)
+        # Its own item of the flow: a long "Copied Mᵀ as LaTeX (bmatrix)" goes to the next
+        # line instead of being cut at the panel's edge (and is elided only where even a
+        # line of its own is too narrow).
+        top.addWidget(self._status)
 
         self._note = QLabel(
             tr(
@@ -1049,6 +1052,31 @@ class QtMatrixPanel(QWidget):
 
     def _show_context_menu(self, pos) -> None:
         self._copy_menu.exec(self.mapToGlobal(pos))
+
+
+class _ElidedLabel(QLabel):
+    """A one-line label that shows "…" at the end where its text does not fit, the whole
+    text in its tooltip; it asks for its whole text's width."""
+
+    def setText(self, text: str) -> None:  # noqa: N802 - Qt override
+        super().setText(text)
+        self.setToolTip(text)
+        self.updateGeometry()
+
+    def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        return QSize(0, super().minimumSizeHint().height())
+
+    def paintEvent(self, event) -> None:  # noqa: N802 - Qt override
+        painter = QPainter(self)
+        metrics = self.fontMetrics()
+        shown = metrics.elidedText(self.text(), Qt.TextElideMode.ElideRight, self.width())
+        painter.setPen(self.palette().color(self.foregroundRole()))
+        painter.drawText(self.rect(), int(Qt.AlignmentFlag.AlignVCenter), shown)
+
+    def shown_text(self) -> str:
+        """The text as painted (for the tests)."""
+        metrics = self.fontMetrics()
+        return metrics.elidedText(self.text(), Qt.TextElideMode.ElideRight, self.width())
 
 
 def _is_factor(item) -> bool:

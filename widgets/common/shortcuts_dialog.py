@@ -6,7 +6,7 @@ from __future__ import annotations
 import re
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QFont
+from PySide6.QtGui import QFont, QFontMetrics
 from PySide6.QtWidgets import (
     QDialog,
     QDialogButtonBox,
@@ -36,7 +36,9 @@ class QtShortcutsDialog(QDialog):
         table.setSelectionMode(QTableWidget.SelectionMode.NoSelection)
         table.setShowGrid(False)
         table.setFocusPolicy(Qt.FocusPolicy.NoFocus)
-        table.setWordWrap(False)
+        # The keys wrap when the screen is too narrow for the longest ("Drag sideways (Shift
+        # finer, Ctrl in 5° steps)"): never cut off.
+        table.setWordWrap(True)
         bold = QFont(table.font())
         bold.setBold(True)
         for i, (action, keys) in enumerate(rows):
@@ -60,8 +62,31 @@ class QtShortcutsDialog(QDialog):
         layout.addWidget(buttons)
         self.table = table
         screen = parent.screen().availableGeometry() if parent is not None else None
-        width = table.horizontalHeader().length() + 60
+        # Wide enough for both columns' whole texts (the stretched key column's own width
+        # is not in the header's length), within the screen.
+        scroll = table.style().pixelMetric(table.style().PixelMetric.PM_ScrollBarExtent)
+        width = table.sizeHintForColumn(0) + table.sizeHintForColumn(1) + scroll + 2 * 24 + 20
         height = table.verticalHeader().length() + 100
         if screen is not None:
-            width, height = min(width + 120, screen.width() - 40), min(height, screen.height() - 80)
+            width, height = min(width, screen.width() - 40), min(height, screen.height() - 80)
         self.resize(max(width, 420), height)
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        # A narrower window wraps the keys onto more lines: the rows grow to hold them.
+        self.table.resizeRowsToContents()
+
+    def cut_texts(self) -> list[str]:
+        """The texts that do not fit their cells (for the tests: none should)."""
+        table, out = self.table, []
+        for row in range(table.rowCount()):
+            for col in range(table.columnCount()):
+                item = table.item(row, col)
+                rect = table.visualItemRect(item)
+                metrics = QFontMetrics(item.font())
+                needed = metrics.boundingRect(
+                    rect.adjusted(3, 0, -3, 0), int(Qt.TextFlag.TextWordWrap), item.text()
+                )
+                if needed.width() > rect.width() or needed.height() > rect.height() + 1:
+                    out.append(item.text())
+        return out
