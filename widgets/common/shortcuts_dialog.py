@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import re
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QFont, QFontMetrics
 from PySide6.QtWidgets import (
     QDialog,
@@ -71,10 +71,11 @@ class QtShortcutsDialog(QDialog):
             width, height = min(width, screen.width() - 40), min(height, screen.height() - 80)
         self.resize(max(width, 420), height)
 
-    def resizeEvent(self, event) -> None:
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt override
         super().resizeEvent(event)
-        # A narrower window wraps the keys onto more lines: the rows grow to hold them.
-        self.table.resizeRowsToContents()
+        # A narrower key column wraps the keys onto more lines (and a wider one back onto
+        # one): once the table has its new width, the rows follow it.
+        QTimer.singleShot(0, self.table, self.table.resizeRowsToContents)
 
     def cut_texts(self) -> list[str]:
         """The texts that do not fit their cells (for the tests: none should)."""
