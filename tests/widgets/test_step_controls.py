@@ -284,7 +284,7 @@ def test_a_narrow_step_label_elides_and_keeps_the_full_text(qtbot, workbench):
     qtbot.waitExposed(controls)
     workbench.set_stack_text("T(3, 2) M(1, 0.5, 3, 0.25, 1, 2)")
     workbench.set_step(0.5)
-    full = "block 1 of 2: M(1, 0.5, 3, 0.25, 1, 2) — 50 %"
+    full = "block 1 of 2: M(1, ½, 3, ¼, 1, 2) — 50 %"  # the exact forms of the matrix panel
     assert controls.label.text() == full and controls.label.toolTip() == full
     shown = controls.label.displayed_text()
     assert shown.endswith("…") and len(shown) < len(full)
