@@ -126,10 +126,12 @@ def apply_theme(app: QApplication, theme: str) -> None:
         app.setPalette(style.dark_palette())
         app.setStyleSheet(DARK_INDICATORS)
         return
-    app.setStyleSheet("")
     if theme == "light":
         app.setStyle("Fusion")
+    # The palette before the style sheet goes: taking the sheet away first leaves the lesson
+    # dock (and what it holds) in the dark palette it was polished with.
     app.setPalette(app.style().standardPalette())
+    app.setStyleSheet("")
 
 
 # Fusion draws an unchecked box with the window colour darkened, which vanishes on a dark

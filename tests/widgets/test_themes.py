@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QRect
-from PySide6.QtGui import QImage
+from PySide6.QtGui import QColor, QImage
 from PySide6.QtWidgets import QApplication, QTabWidget
 
 import app
@@ -111,3 +111,50 @@ def test_every_panel_keeps_legible_text_in_the_dark(qtbot, window):
             bad.append(label.objectName() or label.text()[:30])
     assert not bad
     QApplication.processEvents()
+
+
+def _inherits_palette(widget) -> bool:
+    from PySide6.QtCore import Qt
+
+    while widget is not None:
+        if widget.testAttribute(Qt.WidgetAttribute.WA_SetPalette):
+            return False
+        widget = widget.parentWidget()
+    return True
+
+
+@pytest.mark.parametrize(
+    "themes", [("dark", "light"), ("light", "dark"), ("dark", "light", "dark")]
+)
+def test_every_widget_follows_a_runtime_theme_switch(qtbot, window, themes):
+    # Taking the dark theme's style sheet away before the light palette was set left the
+    # whole lesson dock dark: its title and "Step 5 of 5" nearly invisible on a light window.
+    from PySide6.QtGui import QPalette
+    from PySide6.QtWidgets import QWidget
+
+    from widgets.lessons.player import lesson_player
+
+    player = lesson_player(window)
+    window.set_theme(themes[0])
+    player.open_step("composing-transformations", 5)
+    window.current_lab.workbench.set_stack_text("T(3, 2) R(90deg) T(-3, -2)")
+    for theme in themes[1:]:
+        window.set_theme(theme)
+    qtbot.wait(50)
+    expected = QApplication.palette().color(QPalette.ColorRole.Window).name()
+    stuck = [
+        w.objectName() or type(w).__name__
+        for w in [window, *window.findChildren(QWidget)]
+        if w.isVisible()
+        and _inherits_palette(w)
+        and w.palette().color(QPalette.ColorRole.Window).name() != expected
+    ]
+    assert not stuck
+    # As painted: the dock's background is the window's, and its texts read on it.
+    header = rgb(player.header)
+    colours, counts = np.unique(header.reshape(-1, 3), axis=0, return_counts=True)
+    background = colours[np.argmax(counts)]
+    assert QColor(*(int(c) for c in background)).name() == expected
+    assert text_contrast(header) >= 4.5
+    status = player.status
+    assert text_contrast(rgb(status)[status.height() // 2 : -4, 8:-8]) >= 4.5
