@@ -38,31 +38,93 @@ def _configure_settings_path() -> None:
         QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, config)
 
 
-NO_DISPLAY = (
-    "{prog}: there is no display to open the window on (neither DISPLAY nor WAYLAND_DISPLAY "
-    "is set).\n"
+_START_ELSEWHERE = (
     "Start it in a desktop session, or on a machine without a screen under a virtual one:\n"
     "    xvfb-run -a python app.py\n"
     "The commands (compose, quat, check-lessons, screenshot, grade) need no display: "
     "python app.py --help"
 )
+NO_DISPLAY = (
+    "{prog}: there is no display to open the window on (neither DISPLAY nor WAYLAND_DISPLAY "
+    "is set).\n" + _START_ELSEWHERE
+)
+DEAD_DISPLAY = (
+    "{prog}: cannot open the display {display} (DISPLAY={display}): no X server answers "
+    "there.\n" + _START_ELSEWHERE
+)
 
 
-def no_display_message(prog: str = "transformlab", environ=None, platform: str | None = None):
+def no_display_message(
+    prog: str = "transformlab", environ=None, platform: str | None = None, probe=None
+):
     """The message to print instead of starting the GUI where it cannot start, or None.
 
     Qt itself aborts with "could not connect to display" and a misleading hint that the
     xcb-cursor0 library is needed; this is checked before a QApplication exists. On Linux and
     the BSDs a window needs X11 or Wayland, unless QT_QPA_PLATFORM names another platform
-    (offscreen, vnc ...); Windows and macOS always have their own.
+    (offscreen, vnc ...); Windows and macOS always have their own. An X display named in
+    DISPLAY is tried (``probe``, by default :func:`x_display_answers`): a DISPLAY left over
+    from a server that is gone is no display either.
     """
     env = os.environ if environ is None else environ
     platform = sys.platform if platform is None else platform
     if platform.startswith(("win", "darwin", "cygwin")):
         return None
-    if env.get("DISPLAY") or env.get("WAYLAND_DISPLAY") or env.get("QT_QPA_PLATFORM"):
+    qpa = env.get("QT_QPA_PLATFORM", "")
+    if qpa and not qpa.startswith("xcb"):
         return None
-    return NO_DISPLAY.format(prog=prog)
+    if env.get("WAYLAND_DISPLAY") and not qpa:
+        return None
+    display = env.get("DISPLAY")
+    if not display:
+        return NO_DISPLAY.format(prog=prog)
+    if not (probe or x_display_answers)(display):
+        return DEAD_DISPLAY.format(prog=prog, display=display)
+    return None
+
+
+def x_display_answers(display: str, timeout: float = 3.0) -> bool:
+    """Whether the X server of ``display`` (":0", "host:1.0") accepts a connection: through
+    libxcb, as Qt will connect (authorisation included), or, without libxcb, its socket."""
+    import ctypes
+
+    for name in ("libxcb.so.1", "libxcb.so"):
+        try:
+            xcb = ctypes.CDLL(name)
+        except OSError:
+            continue
+        xcb.xcb_connect.restype = ctypes.c_void_p
+        xcb.xcb_connect.argtypes = [ctypes.c_char_p, ctypes.c_void_p]
+        xcb.xcb_connection_has_error.argtypes = [ctypes.c_void_p]
+        xcb.xcb_disconnect.argtypes = [ctypes.c_void_p]
+        connection = xcb.xcb_connect(display.encode(), None)  # never NULL
+        try:
+            return xcb.xcb_connection_has_error(connection) == 0
+        finally:
+            xcb.xcb_disconnect(connection)
+    return _x_socket_answers(display, timeout)
+
+
+def _x_socket_answers(display: str, timeout: float) -> bool:
+    import socket
+
+    host, _, rest = display.rpartition(":")
+    try:
+        number = int(rest.split(".")[0])
+    except ValueError:
+        return False
+    try:
+        if host in ("", "unix") or host.startswith("/"):
+            path = host if host.startswith("/") else f"/tmp/.X11-unix/X{number}"
+            with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as sock:
+                sock.settimeout(timeout)
+                sock.connect(path)
+        else:
+            with socket.create_connection((host, 6000 + number), timeout=timeout):
+                pass
+    except OSError:
+        return False
+    return True
 
 
 def ensure_application() -> QApplication:
