@@ -12,8 +12,8 @@ import os
 from datetime import datetime
 from pathlib import Path
 
-from PySide6.QtCore import QStandardPaths, Qt, QTimer, Signal
-from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtCore import QPoint, QRect, QSize, QStandardPaths, Qt, QTimer, Signal
+from PySide6.QtGui import QAction, QActionGroup, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import (
     QApplication,
     QDockWidget,
@@ -46,6 +46,40 @@ _QUESTIONS = {
     "lesson": N_("Save your changes to {name} before the lesson step replaces them?"),
     "close": N_("Save your changes to {name} before closing?"),
 }
+
+
+DEFAULT_SIZE = QSize(1400, 900)
+# What a window manager adds around the window (title bar, borders); the real frame is known
+# only once the window is shown.
+FRAME_ALLOWANCE = QSize(16, 40)
+
+
+def fit_window_rect(rect: QRect, available: QRect, minimum: QSize | None = None) -> QRect:
+    """``rect`` (the frame's top-left, the content's size) shrunk to ``available`` with room
+    for a frame, and moved onto it; never smaller than ``minimum``."""
+    minimum = minimum or QSize(0, 0)
+    room_w = available.width() - FRAME_ALLOWANCE.width()
+    room_h = available.height() - FRAME_ALLOWANCE.height()
+    w = max(min(rect.width(), room_w), minimum.width(), 1)
+    h = max(min(rect.height(), room_h), minimum.height(), 1)
+    right = available.x() + available.width() - FRAME_ALLOWANCE.width() - w
+    bottom = available.y() + available.height() - FRAME_ALLOWANCE.height() - h
+    x = max(min(rect.x(), right), available.x())
+    y = max(min(rect.y(), bottom), available.y())
+    return QRect(x, y, w, h)
+
+
+def _available_geometry(screen) -> QRect:
+    """The screen's area for windows (without panels and docks); tests give a small one."""
+    return screen.availableGeometry() if screen is not None else QRect(0, 0, 1400, 900)
+
+
+def _saved_rect(value) -> QRect | None:
+    try:
+        x, y, w, h = (int(v) for v in value)
+    except (TypeError, ValueError):
+        return None
+    return QRect(x, y, w, h) if w > 0 and h > 0 else None
 
 
 def data_dir() -> Path:
@@ -109,10 +143,7 @@ class QtMainWindow(QMainWindow):
         self.tabs.currentChanged.connect(self._on_tab_changed)
         self._on_tab_changed(self.tabs.currentIndex())
 
-        self.resize(1400, 900)
-        geometry = self._settings.value("window/geometry")
-        if geometry is not None:
-            self.restoreGeometry(geometry)
+        self._place_window()
         state = self._settings.value("window/state")
         if state is not None:
             self.restoreState(state)
@@ -123,6 +154,41 @@ class QtMainWindow(QMainWindow):
         )
         self._autosave_timer.timeout.connect(self.autosave)
         self._autosave_timer.start()
+
+    # ---- where the window opens ----
+
+    def _place_window(self) -> None:
+        """The first size (DEFAULT_SIZE, centred) or the one saved at the last close, fitted
+        to the screen's available area: never larger than the screen, never off it."""
+        rect = _saved_rect(self._settings.value("window/rect"))
+        legacy = self._settings.value("window/geometry")
+        if rect is None and legacy is not None and self.restoreGeometry(legacy):
+            rect = QRect(self.pos(), self.size())  # saved by an older version
+        screen = QGuiApplication.screenAt(rect.center()) if rect is not None else None
+        screen = screen or self.screen() or QGuiApplication.primaryScreen()
+        available = _available_geometry(screen)
+        if rect is None:
+            rect = QRect(QPoint(0, 0), DEFAULT_SIZE)
+            rect.moveCenter(available.center())
+        fitted = fit_window_rect(rect, available, self.minimumSizeHint())
+        self.move(fitted.topLeft())
+        self.resize(fitted.size())
+        if self._settings.value("window/maximized", False, type=bool):
+            self.setWindowState(self.windowState() | Qt.WindowState.WindowMaximized)
+
+    def _save_placement(self) -> None:
+        # The frame's top-left (what move() takes) and the content's size, as shown when not
+        # maximised: restored as saved, so the window does not creep down at every start.
+        if self.isMaximized() or self.isFullScreen():
+            normal = self.normalGeometry()
+            offset = self.geometry().topLeft() - self.pos()
+            rect = [normal.x() - offset.x(), normal.y() - offset.y()]
+            rect += [normal.width(), normal.height()]
+        else:
+            rect = [self.x(), self.y(), self.width(), self.height()]
+        self._settings.setValue("window/rect", [str(v) for v in rect])
+        self._settings.setValue("window/maximized", self.isMaximized())
+        self._settings.remove("window/geometry")
 
     # ---- labs ----
 
@@ -726,7 +792,7 @@ class QtMainWindow(QMainWindow):
             if not self.confirm_discard(lab_id, "close"):
                 event.ignore()
                 return
-        self._settings.setValue("window/geometry", self.saveGeometry())
+        self._save_placement()
         self._settings.setValue("window/state", self.saveState())
         for lab in self.labs.values():
             lab.save_settings(self._settings)

@@ -274,3 +274,54 @@ def test_the_manifest_titles_are_the_labs_own():
 
     for lab_id, title, _module in BUILTIN_LABS:
         assert lab_info(lab_id).title == title
+
+
+# ---- where the window opens ----------------------------------------------------------------
+
+
+def test_a_window_rect_is_fitted_to_the_screen():
+    from PySide6.QtCore import QRect, QSize
+
+    screen = QRect(0, 0, 1280, 800)
+    room = QRect(0, 0, 1280 - mw.FRAME_ALLOWANCE.width(), 800 - mw.FRAME_ALLOWANCE.height())
+    for rect in (QRect(0, 0, 1400, 900), QRect(-300, -40, 900, 600), QRect(900, 700, 800, 500)):
+        fitted = mw.fit_window_rect(rect, screen)
+        assert room.contains(fitted), (rect, fitted)
+    inside = QRect(40, 30, 1000, 700)
+    assert mw.fit_window_rect(inside, screen) == inside  # a rect that fits stays as it is
+    # Never below what the window needs: then at the screen's edge.
+    wide = mw.fit_window_rect(QRect(500, 100, 900, 600), screen, QSize(1300, 500))
+    assert (wide.x(), wide.width(), wide.y(), wide.height()) == (0, 1300, 100, 600)
+
+
+@pytest.mark.parametrize("lang", ["en", "cs"])
+def test_the_window_fits_a_small_screen_and_reopens_where_it_was(qtbot, monkeypatch, lang):
+    # On a 1280×800 screen the window opened at 1400×900, and a restored one came back
+    # elsewhere (restoreGeometry's own adjustments: y=24 after a start at y=0).
+    from PySide6.QtCore import QRect
+
+    small = QRect(0, 0, 1280, 800)
+    monkeypatch.setattr(mw, "_available_geometry", lambda screen: small, raising=False)
+    win = app.build_main_window(["--lang", lang])
+    qtbot.addWidget(win)
+    first = QRect(win.pos(), win.size())
+    room = small.adjusted(0, 0, -16, -40)  # room for a frame
+    assert room.contains(first), first
+    win.show()
+    qtbot.waitExposed(win)
+    win.move(30, 20)
+    win.resize(1100, 700)
+    QApplication.processEvents()
+    placed = QRect(win.pos(), win.size())
+    win.close()
+    again = app.build_main_window(["--lang", lang])
+    qtbot.addWidget(again)
+    assert QRect(again.pos(), again.size()) == placed
+    again.close()
+    # A geometry saved on a bigger screen comes back inside this one.
+    from widgets.application import settings
+
+    settings().setValue("window/rect", ["-200", "100", "1900", "1200"])
+    third = app.build_main_window(["--lang", lang])
+    qtbot.addWidget(third)
+    assert room.contains(QRect(third.pos(), third.size()))
