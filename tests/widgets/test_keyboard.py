@@ -105,3 +105,47 @@ def test_tab_goes_from_value_field_to_value_field(qtbot, window):
     for name in ("px", "py"):
         QTest.keyClick(QApplication.focusWidget(), Qt.Key.Key_Tab)
         assert QApplication.focusWidget() is block.field(name)
+
+
+def test_undo_in_a_value_field_is_the_documents_undo(qtbot, window):
+    # QLineEdit's own Ctrl+Z put the old text back and the field applied it as a new edit,
+    # so the next document Undo brought back the value just undone: T(1,1), dx 5 + Enter,
+    # Ctrl+Z in the field, click the stack, Ctrl+Z gave T(5, 1).
+    lab = window.current_lab
+    wb = lab.workbench
+    wb.set_stack_text("T(1, 1)")
+    wb.undo_stack.clear()
+    editor = lab.stack_editor
+    editor.select_rows([0])
+    block = editor.block_editor
+    window.activateWindow()
+    qtbot.waitUntil(window.isActiveWindow, timeout=2000)
+    dx = block.field("dx")
+    dx.setFocus()
+    qtbot.waitUntil(dx.hasFocus)
+    dx.selectAll()
+    QTest.keyClicks(dx, "5")
+    QTest.keyClick(dx, Qt.Key.Key_Return)
+    assert wb.stack.to_text() == "T(5, 1)"
+    QTest.keyClick(dx, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    assert wb.stack.to_text() == "T(1, 1)" and dx.text() == "1"  # the value in force
+    editor.view.setFocus()
+    qtbot.waitUntil(editor.view.hasFocus)
+    QTest.keyClick(editor.view, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    assert wb.stack.to_text() == "T(1, 1)" and not wb.undo_stack.can_undo
+    # Redo from the field is the document's too.
+    dx.setFocus()
+    qtbot.waitUntil(dx.hasFocus)
+    shift_ctrl = Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier
+    QTest.keyClick(dx, Qt.Key.Key_Z, shift_ctrl)
+    assert wb.stack.to_text() == "T(5, 1)" and dx.text() == "5"
+    # Typing not applied yet: Ctrl+Z takes back the typing only, and nothing is applied.
+    block._typing.setInterval(60_000)
+    QTest.keyClicks(dx, "7")
+    assert dx.text() == "57" and wb.stack.to_text() == "T(5, 1)"
+    QTest.keyClick(dx, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    assert dx.text() == "5" and wb.stack.to_text() == "T(5, 1)" and wb.undo_stack.can_redo is False
+    QTest.keyClick(dx, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    assert wb.stack.to_text() == "T(1, 1)" and dx.text() == "1"
+    editor.view.setFocus()  # leaving the field applies nothing: it shows the value in force
+    assert wb.stack.to_text() == "T(1, 1)" and wb.undo_stack.can_redo

@@ -28,6 +28,7 @@ import itertools
 import math
 
 from PySide6.QtCore import QEvent, QObject, Qt, QTimer, Signal
+from PySide6.QtGui import QKeySequence
 from PySide6.QtWidgets import (
     QGridLayout,
     QLabel,
@@ -175,7 +176,48 @@ class ParamField(QLineEdit):
                 return
         super().mouseReleaseEvent(event)
 
+    # Ctrl+Z / Ctrl+Shift+Z take back what was typed and not yet applied; with nothing of
+    # that they are the document's Undo and Redo (the window's shortcuts): QLineEdit's own
+    # history would bring an applied value back as a new edit. Applying the text forgets the
+    # typing (forget_typing), so the field's history is only ever the unapplied part.
+    @staticmethod
+    def _history_key(event) -> str | None:
+        if event.matches(QKeySequence.StandardKey.Undo):
+            return "undo"
+        combo = event.keyCombination().toCombined()
+        redo_keys = (
+            QKeySequence("Ctrl+Shift+Z")[0].toCombined(),
+            QKeySequence("Ctrl+Y")[0].toCombined(),
+        )
+        if event.matches(QKeySequence.StandardKey.Redo) or combo in redo_keys:
+            return "redo"
+        return None
+
+    def _owns_history_key(self, event) -> bool:
+        which = self._history_key(event)
+        if which is None:
+            return True
+        return self.isUndoAvailable() if which == "undo" else self.isRedoAvailable()
+
+    def event(self, event) -> bool:
+        if event.type() == QEvent.Type.ShortcutOverride and not self._owns_history_key(event):
+            event.ignore()  # not the field's: the window's Undo / Redo takes the key
+            return True
+        return super().event(event)
+
+    def forget_typing(self) -> None:
+        """The text was applied: clear the field's own undo history (the cursor stays)."""
+        if not (self.isUndoAvailable() or self.isRedoAvailable()):
+            return
+        cursor = self.cursorPosition()
+        with updating(self):
+            self.setText(self.text())
+        self.setCursorPosition(cursor)
+
     def keyPressEvent(self, event) -> None:
+        if not self._owns_history_key(event):
+            event.ignore()  # no window took it: nothing, never an old text as a new edit
+            return
         key = event.key()
         fine = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
         if key in (Qt.Key.Key_Up, Qt.Key.Key_Down):
@@ -582,6 +624,8 @@ class QtBlockEditor(QWidget):
         except (ValueError, ArithmeticError) as error:
             self._mark(row, _reason(error, text, row, unit))
             return False
+        if source == "field":
+            row.field.forget_typing()
         self._mark(row, None)
         block = self._block()
         if block is not None:
