@@ -206,8 +206,9 @@ def read_json(path: str | os.PathLike) -> dict:
 
 
 def write_autosave(directory: str | os.PathLike, labs: dict[str, dict]) -> None:
-    """Record the unsaved labs: ``{lab_id: {"file": document_file(...), "path": ...}}``;
-    called every few seconds while there are unsaved changes."""
+    """Record the unsaved labs: ``{lab_id: {"file": document_file(...), "path": ...,
+    "owner": ...}}`` (``owner``: the lesson step whose work it is, or None); called every few
+    seconds while there are unsaved changes."""
     payload = {
         "format": "transformlab-autosave",
         "version": 2,
@@ -232,6 +233,26 @@ def autosave_entries(data: dict) -> dict[str, tuple[dict, str | None]]:
             out[lab_id] = (upgrade(file_data), path if isinstance(path, str) else None)
         except (FileFormatError, KeyError, TypeError, AttributeError):
             continue
+    return out
+
+
+def autosave_owners(data: dict) -> dict[str, dict | None]:
+    """{lab_id: whose the document was} of an autosave: ``{"lesson": id, "step": n}`` for a
+    lesson step's work, None for the user's own document (and for autosaves that did not
+    say: recovery must not give a lesson step a document that may be another's)."""
+    out: dict[str, dict | None] = {}
+    labs = data.get("labs")
+    if data.get("version", 1) == 1 or not isinstance(labs, dict):
+        return out
+    for lab_id, entry in labs.items():
+        owner = entry.get("owner") if isinstance(entry, dict) else None
+        valid = (
+            isinstance(owner, dict)
+            and isinstance(owner.get("lesson"), str)
+            and isinstance(owner.get("step"), int)
+            and not isinstance(owner.get("step"), bool)
+        )
+        out[lab_id] = {"lesson": owner["lesson"], "step": owner["step"]} if valid else None
     return out
 
 

@@ -46,6 +46,16 @@ _QUESTIONS = {
     "lesson": N_("Save your changes to {name} before the lesson step replaces them?"),
     "close": N_("Save your changes to {name} before closing?"),
 }
+# The same for a document without a file: "Untitled" is no name to put in a sentence (the
+# Czech needs its own wording).
+_UNTITLED_QUESTIONS = {
+    "open": N_("Save your changes to the untitled document before opening another file?"),
+    "new": N_("Save your changes to the untitled document before starting a new document?"),
+    "lesson": N_(
+        "Save your changes to the untitled document before the lesson step replaces them?"
+    ),
+    "close": N_("Save your changes to the untitled document before closing?"),
+}
 
 
 DEFAULT_SIZE = QSize(1400, 900)
@@ -100,10 +110,14 @@ class _LabPlaceholder(QWidget):
 
 
 class QtMainWindow(QMainWindow):
-    # A lab's document is about to be / was replaced by File → New or Open (not by an edit): a
-    # lesson exercise that was judging it saves the work it had and lets go.
+    # A lab's document is about to be / was replaced by File → New or Open or by crash recovery
+    # (not by an edit): a lesson exercise that was judging it saves the work it had and lets
+    # go. document_replaced says how ("new", "open", "restored"); document_owner() says whose
+    # the new document is (a lesson step's, recorded in the autosave, or nobody's).
     document_replacing = Signal(str)
-    document_replaced = Signal(str)
+    document_replaced = Signal(str, str)
+    # The user answered "Discard" for the lab's unsaved changes.
+    document_discarded = Signal(str)
     lab_created = Signal(str)
     language_changed = Signal(str)
 
@@ -117,6 +131,7 @@ class QtMainWindow(QMainWindow):
         self._changes = 0
         self.labs: dict = {}  # the labs built so far, by id
         self._paths: dict[str, Path | None] = {}
+        self._owners: dict[str, dict | None] = {}  # lab id → the lesson step it shows
         self._lab_menu_actions: list[QAction] = []
         self._lab_view_actions: list[QAction] = []
         self._shown_lab = None
@@ -469,6 +484,14 @@ class QtMainWindow(QMainWindow):
         self._paths[lab_id] = None
         self._update_title()
 
+    def set_document_owner(self, lab_id: str, owner: dict | None) -> None:
+        """Whose the lab's document is: ``{"lesson": id, "step": n}`` while a lesson step
+        shows its work there, None for the user's own. Kept in the autosave."""
+        self._owners[lab_id] = dict(owner) if owner else None
+
+    def document_owner(self, lab_id: str) -> dict | None:
+        return self._owners.get(lab_id)
+
     # ---- edit ----
 
     def undo(self):
@@ -498,9 +521,11 @@ class QtMainWindow(QMainWindow):
             return
         self.document_replacing.emit(lab.lab_id)
         lab.reset_document()
+        lab.leave_lesson_view()  # a new document starts from the user's own view settings
         lab.undo_stack.set_clean()
         self.detach_document(lab.lab_id)
-        self.document_replaced.emit(lab.lab_id)
+        self._owners[lab.lab_id] = None
+        self.document_replaced.emit(lab.lab_id, "new")
 
     def open_dialog(self):
         path, _ = QFileDialog.getOpenFileName(
@@ -528,13 +553,15 @@ class QtMainWindow(QMainWindow):
         except files.FileFormatError as exc:
             QMessageBox.warning(self, tr("Cannot open file"), str(exc))
             return False
+        lab.leave_lesson_view()
         lab.undo_stack.set_clean()
         self._paths[lab_id] = Path(path)
+        self._owners[lab_id] = None
         self._add_recent(path)
         self.show_lab(lab_id)
         self._show_status(tr("Opened {path}", path=path))
         self._update_title()
-        self.document_replaced.emit(lab_id)
+        self.document_replaced.emit(lab_id, "open")
         return True
 
     def save(self) -> bool:
@@ -598,7 +625,11 @@ class QtMainWindow(QMainWindow):
             return True
         if self.tabs.currentWidget() is not lab:
             self.show_lab(lab_id)  # the question is about what the student sees
-        question = tr(_QUESTIONS.get(action, _QUESTIONS["close"]), name=self.document_name(lab_id))
+        if self._paths.get(lab_id) is None:
+            question = tr(_UNTITLED_QUESTIONS.get(action, _UNTITLED_QUESTIONS["close"]))
+        else:
+            template = _QUESTIONS.get(action, _QUESTIONS["close"])
+            question = tr(template, name=self.document_name(lab_id))
         answer = QMessageBox.question(
             self,
             tr("Unsaved changes"),
@@ -609,7 +640,10 @@ class QtMainWindow(QMainWindow):
         )
         if answer == QMessageBox.StandardButton.Save:
             return self.save()
-        return answer == QMessageBox.StandardButton.Discard
+        if answer == QMessageBox.StandardButton.Discard:
+            self.document_discarded.emit(lab_id)  # a lesson's copy of the work goes too
+            return True
+        return False
 
     def export_dialog(self):
         from widgets.common.export import export_dialog
@@ -635,6 +669,9 @@ class QtMainWindow(QMainWindow):
             lab_id: {
                 "file": files.document_file(lab_id, lab.document),
                 "path": str(self._paths[lab_id]) if self._paths.get(lab_id) else None,
+                # A lesson step's work, or the user's own document (recovery gives a lesson
+                # step back only its own).
+                "owner": self._owners.get(lab_id),
             }
             for lab_id, lab in (dirty or self.labs).items()
         }
@@ -665,17 +702,24 @@ class QtMainWindow(QMainWindow):
         else:
             restore = choice == "yes"
         if restore:
+            owners = files.autosave_owners(data)
             for lab_id, (file_data, path) in files.autosave_entries(data).items():
                 try:
                     lab = self.lab(lab_id)
-                    files.load_document(lab.document, file_data["document"], undoable=False)
+                    # Tried on a scratch document first: a damaged entry leaves the lab as
+                    # it is (and a lesson step attached to it).
+                    files.load_document(lab.info.new_document(), file_data["document"])
                 except (KeyError, files.FileFormatError) as exc:
                     self._show_status(str(exc), 8000)
                     continue
+                self.document_replacing.emit(lab_id)
+                files.load_document(lab.document, file_data["document"], undoable=False)
                 lab.undo_stack.clear()
                 # Recovered work is unsaved work until it is saved.
                 lab.undo_stack.mark_dirty()
                 self._paths[lab_id] = Path(path) if path else None
+                self._owners[lab_id] = owners.get(lab_id)
+                self.document_replaced.emit(lab_id, "restored")
             self._show_status(tr("Restored unsaved work from {time}", time=when), 8000)
         files.clear_autosave(data_dir())
         self._update_title()
@@ -713,6 +757,7 @@ class QtMainWindow(QMainWindow):
             info = old.info
             new = info.widget_class()(info, parent=self.tabs, document=old.document)
             new.restore_settings(self._settings)
+            new.take_view_from(old)  # a lesson step's view settings stay the step's
             new.status_message.connect(self._show_status)
             index = self.tabs.indexOf(old)
             with updating(self.tabs):

@@ -640,6 +640,8 @@ def test_opening_a_file_detaches_the_exercise_and_reset_never_writes_into_it(
     lesson = _composing()
     step = _rotation_about_p(lesson)
     player.open_step(lesson.id, step.index)
+    wb = window.lab("workbench2d").document
+    wb.set_stack_text("T(-3, -2)")  # the student's work on the step
     path = _saved_file(tmp_path)
     before = path.read_bytes()
     assert window.open_file(path)
@@ -647,11 +649,11 @@ def test_opening_a_file_detaches_the_exercise_and_reset_never_writes_into_it(
     assert player.check() is None
     assert "no longer checks" in player.status.text()
     assert player.back_button.isVisibleTo(player)
-    window.lab("workbench2d").document.set_stack(step.exercise.solution_stack)
+    wb.set_stack(step.exercise.solution_stack)
     assert not player.is_solved
-    # Reset step: the step's state comes back, the file is let go, and it is one undo step.
+    # Reset step: the step's state comes back, the file is let go, and it is one undo step
+    # in the step's own history.
     player.reset_step()
-    wb = window.lab("workbench2d").document
     assert not wb.stack.blocks and window.document_path is None
     assert wb.undo_stack.can_undo and wb.undo_stack.undo_label == "Reset step"
     wb.set_stack_text("T(1, 1)")
@@ -659,7 +661,39 @@ def test_opening_a_file_detaches_the_exercise_and_reset_never_writes_into_it(
     assert asked and path.read_bytes() == before
     wb.undo_stack.undo()
     wb.undo_stack.undo()
-    assert wb.stack.equivalent(step.exercise.solution_stack)  # the student's work came back
+    # Undo of Reset step gives back what it replaced of the step: its work, not the file.
+    assert wb.stack.to_text() == "T(-3, -2)"
+    assert not wb.undo_stack.can_undo
+    wb.undo_stack.set_clean()
+
+
+def test_undoing_reset_step_never_makes_another_documents_content_the_steps_work(
+    player, qtbot, tmp_path
+):
+    # Reset step after File → Open was an undo step on the opened file's history: Ctrl+Z
+    # brought the file's stack back as an "Untitled" document with the exercise attached
+    # ("Not yet… remove S(0.43, 1)"), and a moment later it was stored as the step's work.
+    from widgets.lessons.player import WORK_SAVE_DELAY_MS
+
+    window = player.window_
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, step.index)
+    assert window.open_file(_saved_file(tmp_path))
+    wb = window.lab("workbench2d").document
+    wb.set_stack_text("S(0.43, 1) S(3, 3)")
+    player.reset_step()
+    assert player.check() is not None  # attached again, to the step's own document
+    while wb.undo_stack.can_undo:
+        wb.undo_stack.undo()
+        assert "S(" not in wb.stack.to_text()
+    assert window.document_path is None
+    qtbot.wait(WORK_SAVE_DELAY_MS + 200)
+    player._flush_work()
+    work = player.progress.step(lesson.id, step.index).work
+    assert work is None or "S(" not in work
+    on_disk = Progress(player.progress.path.parent).step(lesson.id, step.index).work
+    assert on_disk is None or "S(" not in on_disk
     wb.undo_stack.set_clean()
 
 
@@ -703,9 +737,9 @@ def test_the_unsaved_changes_question_fits_the_action(player, tmp_path, monkeypa
     lesson = _composing()
     player.open_step(lesson.id, _rotation_about_p(lesson).index)
     assert asked == [
-        "Save your changes to Untitled before opening another file?",
+        "Save your changes to the untitled document before opening another file?",
         "Save your changes to mine.tlab before starting a new document?",
-        "Save your changes to Untitled before the lesson step replaces them?",
+        "Save your changes to the untitled document before the lesson step replaces them?",
     ]
     wb.undo_stack.set_clean()
 
@@ -738,3 +772,257 @@ def test_every_formula_fits_the_lesson_pane(player, qtbot):
     player.open_step("rotation", 1)
     qtbot.wait(20)
     assert bar.maximum() == 0
+
+
+# ---- crash recovery, the step's document and "Discard" --------------------------------------
+
+
+def _restart(qtbot, progress_dir, monkeypatch, *, restore_answer="yes"):
+    """A new window over the same data, as after a kill: the step the student had open comes
+    back first, then the autosave is offered (and accepted)."""
+    monkeypatch.setenv("TRANSFORMLAB_RESTORE", restore_answer)
+    window, player = _build(qtbot, progress_dir, restore=True)
+    return window, player
+
+
+def _pretend_another_process_wrote_the_autosave():
+    import json
+    import os
+
+    from state import files
+    from widgets.main_window import data_dir
+
+    path = data_dir() / files.AUTOSAVE_NAME
+    data = json.loads(path.read_text(encoding="utf-8"))
+    data["pid"] = os.getpid() + 1  # a killed process's, not this one's
+    path.write_text(json.dumps(data), encoding="utf-8")
+
+
+def test_recovery_never_attaches_the_lesson_to_a_document_opened_since(
+    qtbot, tmp_path, monkeypatch
+):
+    # Solve the step, Ctrl+O a file, edit, autosave, kill, restart, accept the recovery: the
+    # lesson judged the recovered file and wrote it over the step's solution in progress.
+    from widgets.lessons.player import WORK_SAVE_DELAY_MS
+
+    progress_dir = tmp_path / "progress"
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    window, player = _build(qtbot, progress_dir)
+    player.open_step(lesson.id, step.index)
+    wb = window.lab("workbench2d").document
+    wb.set_stack(step.exercise.solution_stack)
+    assert player.is_solved
+    player._flush_work()
+    solved_work = player.progress.step(lesson.id, step.index).work
+    path = _saved_file(tmp_path)
+    assert window.open_file(path)
+    wb.set_stack_text("S(2, 1) T(1, 0)")
+    assert window.autosave()
+    _pretend_another_process_wrote_the_autosave()
+
+    window2, player2 = _restart(qtbot, progress_dir, monkeypatch)
+    assert (player2.lesson.id, player2.step.index) == (lesson.id, step.index)
+    assert window2.offer_recovery()
+    wb2 = window2.lab("workbench2d").document
+    assert wb2.stack.to_text() == "S(2, 1) T(1, 0)"
+    assert window2.path_of("workbench2d") == path  # still the opened file, unsaved
+    assert not wb2.undo_stack.is_clean
+    # Not the step's document: the exercise does not judge it, and says why.
+    assert player2.check() is None and not player2.is_solved
+    assert "restored work is not this step" in player2.status.text()
+    assert player2.back_button.isVisibleTo(player2)
+    qtbot.wait(WORK_SAVE_DELAY_MS + 200)
+    player2._flush_work()
+    assert Progress(progress_dir).step(lesson.id, step.index).work == solved_work
+    for lab in (*window.labs.values(), *window2.labs.values()):
+        lab.undo_stack.set_clean()
+
+
+def test_recovery_gives_a_lesson_step_back_its_own_work(qtbot, tmp_path, monkeypatch):
+    progress_dir = tmp_path / "progress"
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    window, player = _build(qtbot, progress_dir)
+    player.open_step(lesson.id, step.index)
+    window.lab("workbench2d").document.set_stack_text("T(-3, -2)")
+    assert window.autosave()
+    from state import files
+    from widgets.main_window import data_dir
+
+    owners = files.autosave_owners(files.read_autosave(data_dir()))
+    assert owners == {"workbench2d": {"lesson": lesson.id, "step": step.index}}
+    _pretend_another_process_wrote_the_autosave()
+    window.lab("workbench2d").undo_stack.set_clean()
+
+    window2, player2 = _restart(qtbot, progress_dir, monkeypatch)
+    assert window2.offer_recovery()
+    wb2 = window2.lab("workbench2d").document
+    assert wb2.stack.to_text() == "T(-3, -2)"
+    assert player2.check() is not None  # the step's own work: judged as before the crash
+    assert not player2.back_button.isVisibleTo(player2)
+    wb2.undo_stack.set_clean()
+
+
+def test_an_autosave_without_an_owner_is_no_lesson_steps_work(qtbot, tmp_path, monkeypatch):
+    # An autosave of an older version does not say whose its document was: not the step's.
+    from state import files
+    from widgets.main_window import data_dir
+
+    progress_dir = tmp_path / "progress"
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    window, player = _build(qtbot, progress_dir)
+    player.open_step(lesson.id, step.index)
+    window.lab("workbench2d").document.set_stack_text("R(10deg)")
+    assert window.autosave()
+    data = files.read_autosave(data_dir())
+    del data["labs"]["workbench2d"]["owner"]
+    files.write_autosave(data_dir(), data["labs"])
+    _pretend_another_process_wrote_the_autosave()
+    window.lab("workbench2d").undo_stack.set_clean()
+    window2, player2 = _restart(qtbot, progress_dir, monkeypatch)
+    assert window2.offer_recovery()
+    assert player2.check() is None
+    window2.lab("workbench2d").undo_stack.set_clean()
+
+
+def _answer(monkeypatch, button):
+    from PySide6.QtWidgets import QMessageBox
+
+    from widgets import main_window as mw
+
+    asked = []
+
+    def question(parent, title, text, buttons):
+        asked.append(text)
+        return button
+
+    monkeypatch.delenv("TRANSFORMLAB_NO_PROMPTS", raising=False)
+    monkeypatch.setattr(mw.QMessageBox, "question", question)
+    return asked, QMessageBox.StandardButton
+
+
+def test_discard_on_quit_means_the_lesson_work_does_not_come_back(qtbot, tmp_path, monkeypatch):
+    from PySide6.QtWidgets import QMessageBox
+
+    progress_dir = tmp_path / "progress"
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    window, player = _build(qtbot, progress_dir)
+    player.open_step(lesson.id, step.index)
+    wb = window.lab("workbench2d").document
+    wb.set_stack_text("T(-3, -2)")
+    player._flush_work()  # the work is in the progress file already
+    window.close()  # NO_PROMPTS: nothing asked, the work is kept
+    assert Progress(progress_dir).step(lesson.id, step.index).work == "T(-3, -2)"
+
+    window2, player2 = _build(qtbot, progress_dir, restore=True)
+    wb2 = window2.lab("workbench2d").document
+    assert wb2.stack.to_text() == "T(-3, -2)" and wb2.undo_stack.is_clean
+    wb2.set_stack_text("T(-3, -2) S(5, 5)")
+    asked, _ = _answer(monkeypatch, QMessageBox.StandardButton.Discard)
+    assert window2.close()
+    assert asked == ["Save your changes to the untitled document before closing?"]
+    # Discard: this session's changes are gone, also from the lesson's copy of the work.
+    assert Progress(progress_dir).step(lesson.id, step.index).work == "T(-3, -2)"
+    window3, player3 = _build(qtbot, progress_dir, restore=True)
+    assert window3.lab("workbench2d").document.stack.to_text() == "T(-3, -2)"
+    wb2.undo_stack.set_clean()
+    window3.lab("workbench2d").undo_stack.set_clean()
+
+
+def test_a_file_saved_from_the_lesson_question_is_let_go_before_the_step_replaces_it(
+    player, tmp_path, monkeypatch
+):
+    # 3D workbench: "Save your changes … before the lesson step replaces them?" → Save; the
+    # step then showed its state in singular.tlab, so Next asked to save to singular.tlab
+    # (Save the default) and Enter wrote the lesson's stack into the user's file.
+    from PySide6.QtWidgets import QMessageBox
+
+    from state import files
+    from widgets import main_window as mw
+
+    window = player.window_
+    lesson, step = next(
+        (le, s) for le in SHIPPED for s in le.steps if s.lab == "workbench3d" and le.steps[-1] != s
+    )
+    lab = window.show_lab("workbench3d")
+    lab.document.set_stack_text("Rx(30deg)")
+    path = tmp_path / "singular.tlab"
+    dialogs = []
+    monkeypatch.setattr(
+        mw.QFileDialog,
+        "getSaveFileName",
+        lambda *a, **k: dialogs.append(a) or (str(path) if len(dialogs) == 1 else "", ""),
+    )
+    asked, _ = _answer(monkeypatch, QMessageBox.StandardButton.Save)
+    assert player.open_step(lesson.id, step.index)
+    assert len(asked) == 1 and dialogs  # saved through Save As
+    mine = path.read_bytes()
+    assert files.read_document(path)[1]["stack"] == "Rx(30deg)"
+    assert window.path_of("workbench3d") is None  # the step's state is not the file's
+    assert "singular" not in window.windowTitle()
+    lab.document.set_stack_text("Ry(10deg)")
+    player.next_step()  # the lesson's own work: kept for the step, nothing asked
+    assert len(asked) == 1
+    lab.document.set_stack_text("Rz(10deg)")
+    assert not window.save()  # asks where (cancelled), never writes singular.tlab
+    assert len(dialogs) == 2 and path.read_bytes() == mine
+    lab.undo_stack.set_clean()
+
+
+def test_new_says_what_happened_and_starts_from_the_users_view_settings(player):
+    window = player.window_
+    lesson = _composing()
+    wb = window.lab("workbench2d").document
+    assert not wb.settings.show_intermediates  # the user's own setting
+    wb.update_settings(decimals=2)
+    step = next(s for s in lesson.exercises if s.state.show_intermediates and not s.exercise.typed)
+    player.open_step(lesson.id, step.index)
+    assert wb.settings.show_intermediates  # the step's
+    wb.update_settings(exact=False)  # the user changes a setting meanwhile
+    window.new_document()
+    assert "You started a new document" in player.status.text()
+    assert "opened another" not in player.status.text()
+    assert not wb.settings.show_intermediates  # back to the user's
+    assert wb.settings.decimals == 2 and wb.settings.exact is False  # the user's choices stay
+    player.back_to_step()
+    assert wb.settings.show_intermediates
+    # What is remembered for the next start is the user's, not the step's.
+    from widgets.application import settings
+
+    window.current_lab.save_settings(settings())
+    assert str(settings().value("workbench2d/show_intermediates")).lower() in ("false", "0")
+    wb.undo_stack.set_clean()
+
+
+def test_the_welcome_page_has_no_second_lessons_heading(player):
+    # The dock's title says "Lessons"; the page under it does not say it again.
+    assert player.window_.lesson_dock.windowTitle() == "Lessons"
+    assert not player.header.isVisibleTo(player) or "Lessons" not in player.header.text()
+    player.open_step(SHIPPED[0].id, 1)
+    assert player.header.isVisibleTo(player) and SHIPPED[0].title("en") in player.header.text()
+
+
+def test_czech_questions_and_notes_read_well(qtbot, tmp_path, monkeypatch):
+    from PySide6.QtWidgets import QMessageBox
+
+    window, player = _build(qtbot, tmp_path / "progress", "--lang", "cs")
+    asked, _ = _answer(monkeypatch, QMessageBox.StandardButton.Discard)
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, step.index)
+    wb = window.lab("workbench2d").document
+    wb.set_stack_text("R(10deg)")
+    window.new_document()
+    assert asked == ["Uložit změny v dokumentu bez názvu před založením nového dokumentu?"]
+    note = player.status.text()
+    assert "Začali jste nový dokument" in note and "laboratoř už" not in note
+    path = _saved_file(tmp_path)
+    window.open_file(path)
+    assert "Otevřeli jste jiný dokument" in player.status.text()
+    wb.set_stack_text("R(20deg)")
+    window.new_document()
+    assert asked[-1] == "Uložit změny v souboru mine.tlab před založením nového dokumentu?"
+    wb.undo_stack.set_clean()

@@ -34,6 +34,9 @@ class QtLab(QWidget):
         self.document = document if document is not None else info.new_document()
         self.setObjectName(info.lab_id)
         self.setAccessibleName(info.title_text())
+        # While a lesson step's view settings are in force: the user's own, and the step's.
+        self._user_view: dict | None = None
+        self._lesson_view: dict | None = None
 
     # ---- identity and the document ----
 
@@ -130,8 +133,61 @@ class QtLab(QWidget):
     def apply_step(self, step, *, label: str | None = None) -> None:
         """Put a lesson step's state into the lab: its undo stack is cleared, or, with a
         ``label`` (Reset step), the change is one undo step."""
+        self._enter_lesson_view()
         self.lesson_kind.apply_state(self.document, step.state, label=label)
         self.set_visible_panels(step.state.panels)
+        self._lesson_view = self.view_state()
+
+    # A lesson step sets view settings (the convention, "Steps" ...); they are the step's, not
+    # the user's: a document of the user's own (New, Open) goes back to the user's, and the
+    # user's are what is remembered. What the user changes meanwhile is the user's.
+
+    def view_state(self) -> dict:
+        """The view settings a lesson step may set, by name (none by default)."""
+        return {}
+
+    def set_view_state(self, values: dict) -> None:
+        """Set some of the settings ``view_state`` names."""
+
+    def _enter_lesson_view(self) -> None:
+        now = self.view_state()
+        if self._user_view is None:
+            self._user_view = dict(now)
+        else:  # what the user changed since the last step is the user's own
+            for name, value in now.items():
+                if value != (self._lesson_view or {}).get(name, value):
+                    self._user_view[name] = value
+
+    def user_view_state(self) -> dict:
+        """The view settings as the user chose them: those still as a lesson step set them
+        are the user's from before the lesson."""
+        now = self.view_state()
+        if self._user_view is None or self._lesson_view is None:
+            return now
+        return {
+            name: self._user_view.get(name, value)
+            if value == self._lesson_view.get(name, object())
+            else value
+            for name, value in now.items()
+        }
+
+    def take_view_from(self, old: QtLab) -> None:
+        """Built again (another language) over ``old``'s document: its view settings, and
+        which of them a lesson step set."""
+        self._user_view, self._lesson_view = old._user_view, old._lesson_view
+        now = old.view_state()
+        if now and now != self.view_state():
+            self.set_view_state(now)
+
+    def leave_lesson_view(self) -> None:
+        """A document of the user's own replaces the lesson's: the user's view settings."""
+        if self._user_view is None:
+            return
+        back = self.user_view_state()
+        self._user_view = self._lesson_view = None
+        changed = {k: v for k, v in back.items() if self.view_state().get(k) != v}
+        if changed:
+            self.set_view_state(changed)
 
     def show_target(self, target) -> None:
         """Draw an exercise's target (what its lesson kind's ``target(step)`` gives), or

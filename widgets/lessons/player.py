@@ -43,7 +43,7 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
-from state.i18n import tr, tr_ctx
+from state.i18n import N_, tr, tr_ctx
 from state.labs import lab_ids
 from state.lessons import (
     CheckResult,
@@ -102,6 +102,12 @@ class _Resized(QObject):
 
 
 CODE_FONT_FLOOR = 0.7  # formulas shrink to fit the pane, down to this part of the text size
+# Why the exercise no longer checks the lab, by what replaced the step's document.
+_DETACHED_NOTES = {
+    "open": N_("You opened another document, so this exercise no longer checks the lab."),
+    "new": N_("You started a new document, so this exercise no longer checks the lab."),
+    "restored": N_("The restored work is not this step's, so this exercise does not check it."),
+}
 
 
 class QtLessonPlayer(QWidget):
@@ -138,6 +144,10 @@ class QtLessonPlayer(QWidget):
         self.result: CheckResult | None = None
         self._lab = None
         self._attached = False  # the lab shows the step's document, not one opened since
+        self._detached_by = "open"  # what replaced it: "open", "new" or "restored"
+        # The step's work when its document was last clean (opened, saved): what "Discard
+        # your changes" leaves in the progress file.
+        self._clean_work: str | None = None
         self._shown = True  # the dock is shown (a hidden player leaves the lab alone)
         self._applying = False
         self._syncing_tree = False
@@ -157,6 +167,9 @@ class QtLessonPlayer(QWidget):
         replaced = getattr(window, "document_replaced", None)
         if replaced is not None:
             replaced.connect(self._on_document_replaced)
+        discarded = getattr(window, "document_discarded", None)
+        if discarded is not None:
+            discarded.connect(self._on_document_discarded)
 
     # ---- construction ----
 
@@ -438,10 +451,10 @@ class QtLessonPlayer(QWidget):
                 self.window_.show_lab(step.lab)
                 lab.apply_step(step)
                 self._owned.add(step.lab)
-                self._attached = True
                 work = self.progress.step(lesson.id, number).work if restore_work else None
                 if work and step.exercise is not None:
                     self._restore_work(lab, work)
+                self._attach(lab)
             finally:
                 self._applying = False
         self.progress.set_position(lesson.id, number)
@@ -467,9 +480,40 @@ class QtLessonPlayer(QWidget):
         confirm = getattr(window, "confirm_discard", None)
         if callable(confirm) and not confirm(lab_id, "lesson"):
             return False
-        if path is not None:
+        # Asked again: "Save" in that question has just given the document a file, and the
+        # step's state must never be attached to it (Ctrl+S would write the lesson there).
+        if hasattr(window, "path_of") and window.path_of(lab_id) is not None:
             window.detach_document(lab_id)
         return True
+
+    def _owner(self) -> dict | None:
+        """The step as the window records it for a document (autosave, recovery)."""
+        if self.lesson is None or self.step is None:
+            return None
+        return {"lesson": self.lesson.id, "step": self.step.index}
+
+    def _attach(self, lab) -> None:
+        """The lab's document is the step's from now on; the window records whose it is (an
+        autosave says so, and recovery gives it back to this step only)."""
+        self._attached = True
+        set_owner = getattr(self.window_, "set_document_owner", None)
+        if callable(set_owner):
+            set_owner(lab.lab_id, self._owner())
+        self._note_clean(lab)
+
+    def _note_clean(self, lab=None) -> None:
+        lab = lab or self._lab
+        if lab is None or not self._attached or self.step is None or self.step.exercise is None:
+            return
+        if self.step.exercise.typed or not lab.undo_stack.is_clean:
+            return
+        kind = lab.lesson_kind
+        work = kind.work_of(lab.document)
+        self._clean_work = kind.work_to_text(work) if kind.work_changed(self.step, work) else None
+
+    def _on_undo_change(self, *_args) -> None:
+        if not self._applying:
+            self._note_clean()
 
     def _restore_work(self, lab, work: str) -> None:
         step = self.step if self.step is not None else None
@@ -512,10 +556,12 @@ class QtLessonPlayer(QWidget):
             return
         if self._lab is not None and shiboken6.isValid(self._lab):
             unsubscribe(self, [(sig, self._on_lab_change) for sig in self._lab.check_signals()])
+            unsubscribe(self, [(self._lab.undo_stack.changed, self._on_undo_change)])
             self._lab.show_target(None)
         self._lab = lab
         if lab is not None:
             subscribe(self, [(sig, self._on_lab_change) for sig in lab.check_signals()])
+            subscribe(self, [(lab.undo_stack.changed, self._on_undo_change)])
 
     @property
     def _document(self):
@@ -539,18 +585,44 @@ class QtLessonPlayer(QWidget):
         self._flush_work()
         self._attached = False
 
-    def _on_document_replaced(self, lab_id: str) -> None:
+    def _on_document_replaced(self, lab_id: str, how: str = "open") -> None:
+        """``how``: "new", "open", or "restored" (crash recovery). Only a restored document
+        the window records as this step's is the step's again; anything else is another
+        document, which the exercise does not judge."""
         if self.step is None or self.step.lab != lab_id:
             return
-        self._attached = False
+        owner = getattr(self.window_, "document_owner", None)
+        mine = how == "restored" and callable(owner) and owner(lab_id) == self._owner()
+        lab = self._lab
+        if mine and lab is not None:
+            self._attach(lab)
+            self._work_timer.start()  # the recovered work is the step's work
+        else:
+            self._attached = False
+            self._detached_by = how
+            if how == "restored" and lab is not None:
+                lab.leave_lesson_view()
         self._refresh_exercise()
         self._update_nav()
         self._show_target()
 
+    def _on_document_discarded(self, lab_id: str) -> None:
+        """The student chose "Discard" for the step's document: its changes do not come back
+        as the step's work either (the work is what it was when the document was clean)."""
+        step = self.step
+        if step is None or step.lab != lab_id or not self._attached:
+            return
+        if step.exercise is None or step.exercise.typed:
+            return
+        self._work_timer.stop()
+        self.progress.set_work(self.lesson.id, step.index, self._clean_work)
+
     # ---- the step text ----
 
     def _show_welcome(self) -> None:
-        self.header.setText(f"<b>{html.escape(tr('Lessons'))}</b>")
+        # No heading: the dock's title says "Lessons" already.
+        self.header.clear()
+        self.header.hide()
         self.text.setMarkdown(tr("Choose a lesson in the outline above and a step to start."))
         self.exercise_box.hide()
         self._update_nav()
@@ -565,6 +637,7 @@ class QtLessonPlayer(QWidget):
             f"<span style='font-size:{big:.1f}pt; font-weight:600'>"
             f"{html.escape(lesson.title(self.lang))}</span><br>{sub}"
         )
+        self.header.show()
         text = step.text(self.lang)
         if not lab_ok:
             missing = tr(
@@ -659,6 +732,7 @@ class QtLessonPlayer(QWidget):
             f"<b style='color:{style.COLORS['error']}'>"
             f"{html.escape(tr('This lesson could not be loaded'))}</b>"
         )
+        self.header.show()
         color = style.COLORS["error"]
         lines = "".join(f"<p>{html.escape(str(e))}</p>" for e in failure.errors)
         self.text.setHtml(
@@ -732,7 +806,7 @@ class QtLessonPlayer(QWidget):
         )
         if detached:
             self.result = None
-            note = tr("You opened another document, so this exercise no longer checks the lab.")
+            note = tr(_DETACHED_NOTES.get(self._detached_by, _DETACHED_NOTES["open"]))
             self._set_status("open", f"{self.goal_html()}<br><br><i>{html.escape(note)}</i>")
             self._update_hints()
             return
@@ -881,27 +955,39 @@ class QtLessonPlayer(QWidget):
             return False
         self._work_timer.stop()
         lab = self._lab
-        if lab is not None and not self._attached and not self._leave_document(lab):
+        # A document opened (or started) since is not the step's: it is offered for saving
+        # and let go, and the step starts a history of its own, so that no Undo can bring
+        # that document's content back as the step's work.
+        fresh = lab is not None and not self._attached
+        if fresh and not self._leave_document(lab):
             return False
-        work = self.progress.step(self.lesson.id, step.index).work if restore_work else None
+        saved = self.progress.step(self.lesson.id, step.index).work
+        built = step.exercise is not None and not step.exercise.typed
         self.answer_edit.clear()
         if lab is not None:
             label = tr_ctx("undo", "Return to the step" if restore_work else "Reset step")
             self._applying = True
             try:
-                lab.apply_step(step, label=label)
-                self._attached = True
+                if fresh:
+                    lab.apply_step(step)  # its undo history starts here
+                    self._clean_work = None
+                    if built and saved and not restore_work:
+                        # What Reset step replaces is the work saved for the step: Undo
+                        # brings that back.
+                        self._apply_work_text(lab, saved, label)
+                        lab.undo_stack.clear()
+                        self._clean_work = saved
+                        lab.apply_step(step, label=label)
+                else:
+                    lab.apply_step(step, label=label)
                 self._owned.add(step.lab)
-                if work and step.exercise is not None and not step.exercise.typed:
-                    kind = lab.lesson_kind
-                    try:
-                        kind.apply_work(lab.document, kind.work_from_text(work, step), label)
-                    except ValueError:
-                        pass  # an old work text the lab no longer accepts: the step's start
+                if built and saved and restore_work:
+                    self._apply_work_text(lab, saved, label)
+                self._attach(lab)
             finally:
                 self._applying = False
-        if work and step.exercise is not None and step.exercise.typed:
-            self.answer_edit.setText(work)
+        if saved and restore_work and step.exercise is not None and step.exercise.typed:
+            self.answer_edit.setText(saved)
         if restore_work:
             self._credit_blocked = self.progress.step(self.lesson.id, step.index).solution_shown
         else:
@@ -911,6 +997,13 @@ class QtLessonPlayer(QWidget):
         self._update_nav()
         self._show_target()
         return True
+
+    def _apply_work_text(self, lab, text: str, label: str) -> None:
+        kind = lab.lesson_kind
+        try:
+            kind.apply_work(lab.document, kind.work_from_text(text, self.step), label)
+        except ValueError:
+            pass  # an old work text the lab no longer accepts: the step's start
 
     def _flush_work(self) -> None:
         if self._work_timer.isActive():
@@ -1017,6 +1110,8 @@ class QtLessonPlayer(QWidget):
         self.progress = old.progress
         self._owned = set(old._owned)
         self._attached = old._attached
+        self._detached_by = old._detached_by
+        self._clean_work = old._clean_work
         self._credit_blocked = old._credit_blocked
         if old.lesson is None or old.step is None:
             return

@@ -257,9 +257,19 @@ class QtWorkbenchLab(QtLab):
             out.append(SheetMatrices("", items, solution=True))
         return out
 
+    def view_state(self) -> dict:
+        return {name: getattr(self.workbench.settings, name) for name in self._persistent()}
+
+    def set_view_state(self, values: dict) -> None:
+        try:
+            self.workbench.update_settings(**values)
+        except ValueError:
+            pass
+
     def save_settings(self, s: QSettings) -> None:
-        for name in self._persistent():
-            s.setValue(f"{self.lab_id}/{name}", getattr(self.workbench.settings, name))
+        # The user's own, not those a lesson step set.
+        for name, value in self.user_view_state().items():
+            s.setValue(f"{self.lab_id}/{name}", value)
         for splitter in self._splitters:
             s.setValue(f"{self.lab_id}/splitter/{splitter.objectName()}", splitter.saveState())
         if self.workbench.dim == 3:
