@@ -12,8 +12,8 @@ import os
 from datetime import datetime
 from pathlib import Path
 
-from PySide6.QtCore import QStandardPaths, Qt, QTimer, Signal
-from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtCore import QPoint, QRect, QSize, QStandardPaths, Qt, QTimer, Signal
+from PySide6.QtGui import QAction, QActionGroup, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import (
     QApplication,
     QDockWidget,
@@ -46,6 +46,50 @@ _QUESTIONS = {
     "lesson": N_("Save your changes to {name} before the lesson step replaces them?"),
     "close": N_("Save your changes to {name} before closing?"),
 }
+# The same for a document without a file: "Untitled" is no name to put in a sentence (the
+# Czech needs its own wording).
+_UNTITLED_QUESTIONS = {
+    "open": N_("Save your changes to the untitled document before opening another file?"),
+    "new": N_("Save your changes to the untitled document before starting a new document?"),
+    "lesson": N_(
+        "Save your changes to the untitled document before the lesson step replaces them?"
+    ),
+    "close": N_("Save your changes to the untitled document before closing?"),
+}
+
+
+DEFAULT_SIZE = QSize(1400, 900)
+# What a window manager adds around the window (title bar, borders); the real frame is known
+# only once the window is shown.
+FRAME_ALLOWANCE = QSize(16, 40)
+
+
+def fit_window_rect(rect: QRect, available: QRect, minimum: QSize | None = None) -> QRect:
+    """``rect`` (the frame's top-left, the content's size) shrunk to ``available`` with room
+    for a frame, and moved onto it; never smaller than ``minimum``."""
+    minimum = minimum or QSize(0, 0)
+    room_w = available.width() - FRAME_ALLOWANCE.width()
+    room_h = available.height() - FRAME_ALLOWANCE.height()
+    w = max(min(rect.width(), room_w), minimum.width(), 1)
+    h = max(min(rect.height(), room_h), minimum.height(), 1)
+    right = available.x() + available.width() - FRAME_ALLOWANCE.width() - w
+    bottom = available.y() + available.height() - FRAME_ALLOWANCE.height() - h
+    x = max(min(rect.x(), right), available.x())
+    y = max(min(rect.y(), bottom), available.y())
+    return QRect(x, y, w, h)
+
+
+def _available_geometry(screen) -> QRect:
+    """The screen's area for windows (without panels and docks); tests give a small one."""
+    return screen.availableGeometry() if screen is not None else QRect(0, 0, 1400, 900)
+
+
+def _saved_rect(value) -> QRect | None:
+    try:
+        x, y, w, h = (int(v) for v in value)
+    except (TypeError, ValueError):
+        return None
+    return QRect(x, y, w, h) if w > 0 and h > 0 else None
 
 
 def data_dir() -> Path:
@@ -66,10 +110,14 @@ class _LabPlaceholder(QWidget):
 
 
 class QtMainWindow(QMainWindow):
-    # A lab's document is about to be / was replaced by File → New or Open (not by an edit): a
-    # lesson exercise that was judging it saves the work it had and lets go.
+    # A lab's document is about to be / was replaced by File → New or Open or by crash recovery
+    # (not by an edit): a lesson exercise that was judging it saves the work it had and lets
+    # go. document_replaced says how ("new", "open", "restored"); document_owner() says whose
+    # the new document is (a lesson step's, recorded in the autosave, or nobody's).
     document_replacing = Signal(str)
-    document_replaced = Signal(str)
+    document_replaced = Signal(str, str)
+    # The user answered "Discard" for the lab's unsaved changes.
+    document_discarded = Signal(str)
     lab_created = Signal(str)
     language_changed = Signal(str)
 
@@ -83,6 +131,7 @@ class QtMainWindow(QMainWindow):
         self._changes = 0
         self.labs: dict = {}  # the labs built so far, by id
         self._paths: dict[str, Path | None] = {}
+        self._owners: dict[str, dict | None] = {}  # lab id → the lesson step it shows
         self._lab_menu_actions: list[QAction] = []
         self._lab_view_actions: list[QAction] = []
         self._shown_lab = None
@@ -109,10 +158,7 @@ class QtMainWindow(QMainWindow):
         self.tabs.currentChanged.connect(self._on_tab_changed)
         self._on_tab_changed(self.tabs.currentIndex())
 
-        self.resize(1400, 900)
-        geometry = self._settings.value("window/geometry")
-        if geometry is not None:
-            self.restoreGeometry(geometry)
+        self._place_window()
         state = self._settings.value("window/state")
         if state is not None:
             self.restoreState(state)
@@ -123,6 +169,41 @@ class QtMainWindow(QMainWindow):
         )
         self._autosave_timer.timeout.connect(self.autosave)
         self._autosave_timer.start()
+
+    # ---- where the window opens ----
+
+    def _place_window(self) -> None:
+        """The first size (DEFAULT_SIZE, centred) or the one saved at the last close, fitted
+        to the screen's available area: never larger than the screen, never off it."""
+        rect = _saved_rect(self._settings.value("window/rect"))
+        legacy = self._settings.value("window/geometry")
+        if rect is None and legacy is not None and self.restoreGeometry(legacy):
+            rect = QRect(self.pos(), self.size())  # saved by an older version
+        screen = QGuiApplication.screenAt(rect.center()) if rect is not None else None
+        screen = screen or self.screen() or QGuiApplication.primaryScreen()
+        available = _available_geometry(screen)
+        if rect is None:
+            rect = QRect(QPoint(0, 0), DEFAULT_SIZE)
+            rect.moveCenter(available.center())
+        fitted = fit_window_rect(rect, available, self.minimumSizeHint())
+        self.move(fitted.topLeft())
+        self.resize(fitted.size())
+        if self._settings.value("window/maximized", False, type=bool):
+            self.setWindowState(self.windowState() | Qt.WindowState.WindowMaximized)
+
+    def _save_placement(self) -> None:
+        # The frame's top-left (what move() takes) and the content's size, as shown when not
+        # maximised: restored as saved, so the window does not creep down at every start.
+        if self.isMaximized() or self.isFullScreen():
+            normal = self.normalGeometry()
+            offset = self.geometry().topLeft() - self.pos()
+            rect = [normal.x() - offset.x(), normal.y() - offset.y()]
+            rect += [normal.width(), normal.height()]
+        else:
+            rect = [self.x(), self.y(), self.width(), self.height()]
+        self._settings.setValue("window/rect", [str(v) for v in rect])
+        self._settings.setValue("window/maximized", self.isMaximized())
+        self._settings.remove("window/geometry")
 
     # ---- labs ----
 
@@ -403,6 +484,14 @@ class QtMainWindow(QMainWindow):
         self._paths[lab_id] = None
         self._update_title()
 
+    def set_document_owner(self, lab_id: str, owner: dict | None) -> None:
+        """Whose the lab's document is: ``{"lesson": id, "step": n}`` while a lesson step
+        shows its work there, None for the user's own. Kept in the autosave."""
+        self._owners[lab_id] = dict(owner) if owner else None
+
+    def document_owner(self, lab_id: str) -> dict | None:
+        return self._owners.get(lab_id)
+
     # ---- edit ----
 
     def undo(self):
@@ -432,9 +521,11 @@ class QtMainWindow(QMainWindow):
             return
         self.document_replacing.emit(lab.lab_id)
         lab.reset_document()
+        lab.leave_lesson_view()  # a new document starts from the user's own view settings
         lab.undo_stack.set_clean()
         self.detach_document(lab.lab_id)
-        self.document_replaced.emit(lab.lab_id)
+        self._owners[lab.lab_id] = None
+        self.document_replaced.emit(lab.lab_id, "new")
 
     def open_dialog(self):
         path, _ = QFileDialog.getOpenFileName(
@@ -462,13 +553,15 @@ class QtMainWindow(QMainWindow):
         except files.FileFormatError as exc:
             QMessageBox.warning(self, tr("Cannot open file"), str(exc))
             return False
+        lab.leave_lesson_view()
         lab.undo_stack.set_clean()
         self._paths[lab_id] = Path(path)
+        self._owners[lab_id] = None
         self._add_recent(path)
         self.show_lab(lab_id)
         self._show_status(tr("Opened {path}", path=path))
         self._update_title()
-        self.document_replaced.emit(lab_id)
+        self.document_replaced.emit(lab_id, "open")
         return True
 
     def save(self) -> bool:
@@ -532,7 +625,11 @@ class QtMainWindow(QMainWindow):
             return True
         if self.tabs.currentWidget() is not lab:
             self.show_lab(lab_id)  # the question is about what the student sees
-        question = tr(_QUESTIONS.get(action, _QUESTIONS["close"]), name=self.document_name(lab_id))
+        if self._paths.get(lab_id) is None:
+            question = tr(_UNTITLED_QUESTIONS.get(action, _UNTITLED_QUESTIONS["close"]))
+        else:
+            template = _QUESTIONS.get(action, _QUESTIONS["close"])
+            question = tr(template, name=self.document_name(lab_id))
         answer = QMessageBox.question(
             self,
             tr("Unsaved changes"),
@@ -543,7 +640,10 @@ class QtMainWindow(QMainWindow):
         )
         if answer == QMessageBox.StandardButton.Save:
             return self.save()
-        return answer == QMessageBox.StandardButton.Discard
+        if answer == QMessageBox.StandardButton.Discard:
+            self.document_discarded.emit(lab_id)  # a lesson's copy of the work goes too
+            return True
+        return False
 
     def export_dialog(self):
         from widgets.common.export import export_dialog
@@ -569,6 +669,9 @@ class QtMainWindow(QMainWindow):
             lab_id: {
                 "file": files.document_file(lab_id, lab.document),
                 "path": str(self._paths[lab_id]) if self._paths.get(lab_id) else None,
+                # A lesson step's work, or the user's own document (recovery gives a lesson
+                # step back only its own).
+                "owner": self._owners.get(lab_id),
             }
             for lab_id, lab in (dirty or self.labs).items()
         }
@@ -599,17 +702,24 @@ class QtMainWindow(QMainWindow):
         else:
             restore = choice == "yes"
         if restore:
+            owners = files.autosave_owners(data)
             for lab_id, (file_data, path) in files.autosave_entries(data).items():
                 try:
                     lab = self.lab(lab_id)
-                    files.load_document(lab.document, file_data["document"], undoable=False)
+                    # Tried on a scratch document first: a damaged entry leaves the lab as
+                    # it is (and a lesson step attached to it).
+                    files.load_document(lab.info.new_document(), file_data["document"])
                 except (KeyError, files.FileFormatError) as exc:
                     self._show_status(str(exc), 8000)
                     continue
+                self.document_replacing.emit(lab_id)
+                files.load_document(lab.document, file_data["document"], undoable=False)
                 lab.undo_stack.clear()
                 # Recovered work is unsaved work until it is saved.
                 lab.undo_stack.mark_dirty()
                 self._paths[lab_id] = Path(path) if path else None
+                self._owners[lab_id] = owners.get(lab_id)
+                self.document_replaced.emit(lab_id, "restored")
             self._show_status(tr("Restored unsaved work from {time}", time=when), 8000)
         files.clear_autosave(data_dir())
         self._update_title()
@@ -647,6 +757,7 @@ class QtMainWindow(QMainWindow):
             info = old.info
             new = info.widget_class()(info, parent=self.tabs, document=old.document)
             new.restore_settings(self._settings)
+            new.take_view_from(old)  # a lesson step's view settings stay the step's
             new.status_message.connect(self._show_status)
             index = self.tabs.indexOf(old)
             with updating(self.tabs):
@@ -726,7 +837,7 @@ class QtMainWindow(QMainWindow):
             if not self.confirm_discard(lab_id, "close"):
                 event.ignore()
                 return
-        self._settings.setValue("window/geometry", self.saveGeometry())
+        self._save_placement()
         self._settings.setValue("window/state", self.saveState())
         for lab in self.labs.values():
             lab.save_settings(self._settings)
