@@ -194,3 +194,57 @@ def test_the_stack_buttons_and_parameters_stay_in_place(qtbot):
     for name in editor.block_editor.names():
         f = editor.block_editor.field(name)
         assert f.height() >= f.minimumSizeHint().height() - 1, name
+
+
+@pytest.mark.parametrize("lang", ["en", "cs"])
+@pytest.mark.parametrize("size", [(1024, 680), (1280, 800)])
+@pytest.mark.parametrize("lesson, step", [("rotation-3d", 3), ("rotation-about-axis", 2)])
+def test_the_3d_lab_fits_and_a_4x4_block_never_grows_the_window(
+    qtbot, tmp_path, monkeypatch, lang, size, lesson, step
+):
+    from PySide6.QtGui import QGuiApplication
+
+    if QGuiApplication.platformName() == "offscreen":
+        pytest.skip("the 3D view needs OpenGL")
+    monkeypatch.setenv("TRANSFORMLAB_DATA_DIR", str(tmp_path / "data"))
+    window = app.build_main_window(["--lang", lang])
+    qtbot.addWidget(window)
+    install_lesson_player(window, restore=False, show=True, progress_dir=tmp_path / lang)
+    window.resize(*size)
+    window.show()
+    qtbot.waitExposed(window)
+    from widgets.lessons.player import lesson_player
+
+    lesson_player(window).open_step(lesson, step)
+    qtbot.wait(50)
+    lab = window.current_lab
+    assert lab.lab_id == "workbench3d"
+    assert (window.width(), window.height()) == size, "the 3D lab fits the window"
+    # rotation-3d step 3 asks for Ry(90°) as one Custom 4×4 block.
+    lab.workbench.set_stack_text("M(0, 0, 1, 0, 0, 1, 0, 0, -1, 0, 0, 0)")
+    lab.stack_editor.select_rows([0])
+    qtbot.wait(100)
+    assert (window.width(), window.height()) == size, "selecting the 4×4 block grew the window"
+    editor = lab.stack_editor.block_editor
+    assert len(editor.names()) == 12
+    for name in editor.names():
+        field = editor.field(name)
+        # Readable: as tall as a field, wide enough for "-0.5", and in sight without scrolling.
+        assert field.height() >= field.minimumSizeHint().height() - 1, name
+        assert field.width() >= field.fontMetrics().horizontalAdvance("-0.50") + 8, name
+        assert _visible_rect(field, window).size() == field.size(), name
+    # The three rows of the matrix are rows on the screen.
+    tops = [editor.field(n).mapTo(window, QPoint(0, 0)).y() for n in editor.names()]
+    assert len(set(tops)) == 3 and tops == sorted(tops)
+    problems = layout_problems(window)
+    assert problems == [], "\n".join(problems)
+    # The view's toolbar shows whole texts (or folds into its View menu) and the view has room.
+    canvas = lab.canvas
+    for combo in canvas.findChildren(QComboBox):
+        if combo.isVisibleTo(window):
+            assert combo.width() >= combo.sizeHint().width() - 1, combo.currentText()
+    view = canvas.view
+    assert view.width() >= 220 and view.height() >= 150, view.size()
+    for widget in QApplication.topLevelWidgets():
+        for each in getattr(widget, "labs", {}).values():
+            each.undo_stack.set_clean()

@@ -63,8 +63,20 @@ _ANGLE_NAMES = {"a": "α", "alpha": "α", "angle": "α", "b": "β", "c": "γ"}
 _INVALID_CSS = f"QLineEdit {{ border: 2px solid {COLORS['error']}; border-radius: 3px; }}"
 
 
-def display_name(name: str, is_angle: bool) -> str:
-    return _ANGLE_NAMES.get(name, name) if is_angle else name
+def display_name(name: str, is_angle: bool, block=None) -> str:
+    """The lecture's name of a parameter: α for an angle, but ω for the angle of the 3D
+    rotation about an axis R(ω, v, P) (in chapter 3, α is the tilt of Rx(α))."""
+    if not is_angle:
+        return name
+    if block is not None and block.kind == "R" and block.dim == 3 and name == "a":
+        return "ω"
+    return _ANGLE_NAMES.get(name, name)
+
+
+def matrix_grid(block) -> bool:
+    """Whether ``block``'s fields are laid out as the matrix they fill (a 3D M block: three
+    rows of four, under them the fixed row 0 0 0 1), not one row per parameter."""
+    return block is not None and block.kind == "M" and block.dim == 3
 
 
 def param_names(block) -> list[str]:
@@ -224,6 +236,8 @@ class _ParamRow:
     def __init__(self, index: int, name: str, is_angle: bool, rng) -> None:
         self.index = index
         self.name = name
+        self.shown = name  # the lecture's name (α, ω) the field is labelled with
+        self.in_grid = False  # one of the twelve fields of a 4×4 matrix
         self.is_angle = is_angle
         self.range = rng
         self.field: ParamField | None = None
@@ -373,9 +387,15 @@ class QtBlockEditor(QWidget):
         angles = angle_params(block)
         for i, name in enumerate(param_names(block)):
             is_angle = name in angles
-            row = _ParamRow(i, name, is_angle, slider_range(block, i, name, is_angle))
-            self._build_row(row, block_title(block), 2 * i)
+            rng = None if matrix_grid(block) else slider_range(block, i, name, is_angle)
+            row = _ParamRow(i, name, is_angle, rng)
+            row.shown = display_name(name, is_angle, block)
             self._rows.append(row)
+        if matrix_grid(block):
+            self._build_matrix(block_title(block))
+        else:
+            for i, row in enumerate(self._rows):
+                self._build_row(row, block_title(block), 2 * i)
         # Tab goes from value field to value field; the sliders follow the last field, so
         # they are reachable from the keyboard without standing in between.
         chain = [r.field for r in self._rows] + [r.slider for r in self._rows if r.slider]
@@ -383,15 +403,13 @@ class QtBlockEditor(QWidget):
             QWidget.setTabOrder(a, b)
         self._refresh(block)
 
-    def _build_row(self, row: _ParamRow, block_name: str, grid_row: int) -> None:
-        shown = display_name(row.name, row.is_angle)
-        host = self._grid_host
-        row.label = QLabel(shown, host)
-        row.label.setObjectName(f"paramLabel_{row.name}")
+    def _make_field(self, row: _ParamRow, block_name: str, host: QWidget) -> None:
+        """The value field of ``row`` with its help and signals, and its error and value
+        labels (not yet placed)."""
+        shown = row.shown
         field = ParamField(host)
         field.setObjectName(f"param_{row.name}")
         field.setAccessibleName(tr("Parameter {name} of {block}", name=shown, block=block_name))
-        row.label.setBuddy(field)
         step = f"{ANGLE_STEP_DEG:g}°" if row.is_angle else f"{NUMBER_STEP:g}"
         fine = f"{ANGLE_STEP_DEG * FINE:g}°" if row.is_angle else f"{NUMBER_STEP * FINE:g}"
         coarse = f"{ANGLE_STEP_DEG * COARSE:g}°" if row.is_angle else f"{NUMBER_STEP * COARSE:g}"
@@ -436,16 +454,75 @@ class QtBlockEditor(QWidget):
         wrap_without_widening(row.error)
         row.error.setStyleSheet(f"color: {COLORS['error']};")
         row.error.hide()
+        small = row.value.font()
+        small.setPointSizeF(max(6.0, small.pointSizeF() * 0.85))
+        row.value.setFont(small)
+        row.error.setFont(small)
+
+    def _build_matrix(self, block_name: str) -> None:
+        """The twelve fields of a 4×4 M block as the matrix's top three rows, with the fixed
+        row 0 0 0 1 under them: a compact grid as narrow as four short numbers, so the pane
+        (and the window) never grows for it; what a field holds beyond its width shows in
+        its tooltip and under the grid."""
+        host = QWidget(self._grid_host)
+        host.setObjectName("matrixFields")
+        grid = QGridLayout(host)
+        grid.setContentsMargins(0, 0, 0, 0)
+        grid.setHorizontalSpacing(3)
+        grid.setVerticalSpacing(3)
+        for i, row in enumerate(self._rows):
+            self._make_field(row, block_name, host)
+            row.in_grid = True
+            r, c = divmod(i, 4)
+            row.field.setMinimumWidth(24)
+            row.field.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+            row.field.setAccessibleName(
+                tr(
+                    "Parameter {name} of {block} (row {row}, column {column})",
+                    name=row.shown,
+                    block=block_name,
+                    row=r + 1,
+                    column=c + 1,
+                )
+            )
+            grid.addWidget(row.field, r, c)
+            grid.setColumnStretch(c, 1)
+        for c, text in enumerate(("0", "0", "0", "1")):
+            fixed = QLabel(text, host)
+            fixed.setObjectName(f"matrixFixed_{c}")
+            fixed.setEnabled(False)
+            fixed.setAlignment(Qt.AlignmentFlag.AlignCenter)
+            fixed.setToolTip(tr("The last row of an affine matrix is always 0 0 0 1."))
+            grid.addWidget(fixed, 3, c)
+        notes = QWidget(host)
+        notes_layout = QVBoxLayout(notes)
+        notes_layout.setContentsMargins(2, 0, 0, 4)
+        notes_layout.setSpacing(0)
+        for row in self._rows:
+            row.value.hide()  # the values of expressions are in the fields' tooltips
+            notes_layout.addWidget(row.error)
+            notes_layout.addWidget(row.value)
+        grid.addWidget(notes, 4, 0, 1, 4)
+        self._grid.addWidget(host, 0, 0, 1, 3)
+        host.show()
+        for child in host.findChildren(QWidget):
+            if child.objectName().startswith(("param_", "matrixFixed_")) or child is notes:
+                child.show()
+
+    def _build_row(self, row: _ParamRow, block_name: str, grid_row: int) -> None:
+        shown = row.shown
+        host = self._grid_host
+        row.label = QLabel(shown, host)
+        row.label.setObjectName(f"paramLabel_{row.name}")
+        self._make_field(row, block_name, host)
+        field = row.field
+        row.label.setBuddy(field)
         notes = QWidget(host)
         notes_layout = QVBoxLayout(notes)
         notes_layout.setContentsMargins(2, 0, 0, 4)
         notes_layout.setSpacing(0)
         notes_layout.addWidget(row.error)
         notes_layout.addWidget(row.value)
-        small = row.value.font()
-        small.setPointSizeF(max(6.0, small.pointSizeF() * 0.85))
-        row.value.setFont(small)
-        row.error.setFont(small)
 
         self._grid.addWidget(row.label, grid_row, 0, Qt.AlignmentFlag.AlignVCenter)
         self._grid.addWidget(field, grid_row, 1)
@@ -504,6 +581,11 @@ class QtBlockEditor(QWidget):
 
     @staticmethod
     def _show_value(row: _ParamRow, text: str) -> None:
+        if row.in_grid:
+            # No room under a grid's field: its value goes to the tooltip.
+            if row.invalid is None:
+                row.field.setToolTip(f"{row.shown} {text}\n{row.help}" if text else row.help)
+            return
         label = row.value
         if label.text() == text:
             return

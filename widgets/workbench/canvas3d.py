@@ -26,13 +26,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import QEvent, Qt, Signal
-from PySide6.QtGui import QColor
+from PySide6.QtCore import QEvent, QSize, Qt, Signal
+from PySide6.QtGui import QActionGroup, QColor
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
     QHBoxLayout,
     QLabel,
+    QMenu,
     QSizePolicy,
     QToolButton,
     QVBoxLayout,
@@ -48,6 +49,7 @@ from transforms import meshes
 from widgets import style
 from widgets.common import gl_view
 from widgets.common.binding import subscribe, updating
+from widgets.common.flow_layout import FlowLayout
 from widgets.common.step_controls import OneLineLabel
 from widgets.workbench.canvas_layers import label_number, merge_open, quiet
 from widgets.workbench.gl_copies import MAX_COPIES, QtMeshCopies
@@ -59,8 +61,23 @@ PRESETS = (
     ("top", N_("Top (7)")),
     ("isometric", N_("Isometric (0)")),
 )
+TOGGLES = (
+    ("show_ghost", N_("Ghost"), N_("Show the original as a ghost"), "showGhostButton"),
+    ("show_intermediates", N_("Steps"), N_("Show intermediate shapes"), "showIntermediatesButton"),
+    ("show_frame", N_("Frame"), N_("Show the moved coordinate frame"), "showFrameButton"),
+)
+# The opposite sides: the same keys pressed again (the list names them, never "Custom").
+MORE_PRESETS = (
+    ("back", N_("Back (1 again)")),
+    ("left", N_("Left (3 again)")),
+    ("bottom", N_("Bottom (7 again)")),
+)
 DEFAULT_CAMERA = Camera.preset("isometric")
-_PRESET_QUATERNIONS = tuple(preset_orientation(name) for name, _text in PRESETS)
+_PRESET_QUATERNIONS = tuple(preset_orientation(name) for name, _text in PRESETS + MORE_PRESETS)
+# The toolbar folds its view controls into one menu button when it would need more rows.
+MAX_ROWS = 3
+# The view's column asks for this width (the splitters give it the room when there is some).
+PREFERRED_WIDTH = 560
 _WRONG = "#ff7f0e"  # M·n: the colour of a mistake that looks plausible
 _RIGHT = "#2ca02c"
 _POINT_SIZE = 9.0
@@ -72,6 +89,58 @@ def _rgba(color: str | QColor, alpha: float | None = None) -> tuple[float, float
     c = QColor(color)
     r, g, b, a = c.getRgbF()
     return (r, g, b, a if alpha is None else alpha)
+
+
+class _Combo(QComboBox):
+    """A combo box as wide as the entry it shows (its list as wide as the longest one), and
+    never narrower than ``chars`` characters: the toolbar's flow wraps it onto the next row
+    rather than cutting its text ("Perspektiv", "Izometrický (")."""
+
+    def __init__(self, chars: int) -> None:
+        super().__init__()
+        self._chars = chars
+        self.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
+        self.currentIndexChanged.connect(lambda _i: self.updateGeometry())
+
+    def _text_widths(self) -> tuple[int, int]:
+        fm = self.fontMetrics()
+        widest = max(
+            (fm.horizontalAdvance(self.itemText(i)) for i in range(self.count())), default=0
+        )
+        return widest, fm.horizontalAdvance(self.currentText())
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        hint = super().sizeHint()
+        widest, shown = self._text_widths()
+        self.view().setMinimumWidth(hint.width())
+        return QSize(hint.width() - max(0, widest - shown), hint.height())
+
+    def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        hint = self.sizeHint()
+        least = super().sizeHint().width() - self._text_widths()[0]
+        least += self.fontMetrics().horizontalAdvance("x" * self._chars)
+        return QSize(min(hint.width(), least), hint.height())
+
+
+def _flow_rows(widths: list[int], room: int, spacing: int) -> int:
+    """How many rows a flow of items of ``widths`` takes in ``room`` pixels."""
+    rows, x = 1, 0
+    for w in widths:
+        if x and x + w > room:
+            rows += 1
+            x = 0
+        x += w + spacing
+    return rows
+
+
+def _labelled(label: QLabel, control: QWidget) -> QWidget:
+    """A label and its control as one item of the toolbar's flow (they wrap together)."""
+    box = QWidget()
+    row = QHBoxLayout(box)
+    row.setContentsMargins(0, 0, 0, 0)
+    row.addWidget(label)
+    row.addWidget(control)
+    return box
 
 
 def shape_mesh(name: str | None) -> meshes.Mesh | None:
@@ -134,7 +203,6 @@ class QtCanvas3D(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(2)
         layout.addLayout(self._toolbar)
-        layout.addLayout(self._toolbar2)
         layout.addWidget(self.note)
         layout.addWidget(self.normal_note)
         # A GL view beside other widgets got 0 px width without a stretch (HEADLESS.md).
@@ -157,97 +225,154 @@ class QtCanvas3D(QWidget):
     # -- construction ------------------------------------------------------------------------
 
     def _build_toolbar(self) -> None:
-        bar = QHBoxLayout()
+        # A flow, not rows: in a narrower column the controls wrap onto the next line with
+        # their whole labels instead of being cut ("Pův", "Perspektiv", "Fi…ew") or holding
+        # the window wide. Where even that would take more than MAX_ROWS rows (1024 px with the
+        # lesson dock open), the view's controls fold into one menu button, "View", and the
+        # view keeps the room.
+        bar = FlowLayout(spacing=6)
         bar.setContentsMargins(4, 2, 4, 0)
         label = QLabel(tr("Shape:"))
-        self.shape_chooser = QComboBox()
+        self.shape_chooser = _Combo(10)
         self.shape_chooser.setObjectName("shapeChooser")
         self.shape_chooser.setAccessibleName(tr("Shape"))
         lang = i18n.language()
         for name, shape in SHAPES_3D.items():
             self.shape_chooser.addItem(shape.title(lang), name)
         self.shape_chooser.addItem(tr("Edited shape (points)"), None)
-        self.shape_chooser.setSizeAdjustPolicy(
-            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
-        )
-        self.shape_chooser.setMinimumContentsLength(10)
-        self.shape_chooser.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
         label.setBuddy(self.shape_chooser)
         self.shape_chooser.currentIndexChanged.connect(self._on_shape_chosen)
-        bar.addWidget(label)
-        bar.addWidget(self.shape_chooser, 2)
-        bar.addSpacing(6)
+        bar.addWidget(_labelled(label, self.shape_chooser))
         normals = QLabel(tr("Normals:"))
-        self.face_chooser = QComboBox()
+        self.face_chooser = _Combo(8)
         self.face_chooser.setObjectName("normalFaceChooser")
         self.face_chooser.setAccessibleName(tr("Normal of a face"))
         self.face_chooser.setToolTip(
             tr("Show the normal of this face both ways: M·n (wrong) and (M⁻¹)ᵀ·n (right)")
         )
-        self.face_chooser.setSizeAdjustPolicy(
-            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
-        )
-        self.face_chooser.setMinimumContentsLength(8)
-        self.face_chooser.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
         normals.setBuddy(self.face_chooser)
         self.face_chooser.currentIndexChanged.connect(self._on_face_chosen)
-        bar.addWidget(normals)
-        bar.addWidget(self.face_chooser, 1)
-        self._toolbar = bar
+        normals_box = _labelled(normals, self.face_chooser)
 
-        bar2 = QHBoxLayout()
-        bar2.setContentsMargins(4, 0, 4, 0)
         self._toggles: dict[str, QCheckBox] = {}
-        for setting, text, tip, name in (
-            ("show_ghost", N_("Ghost"), N_("Show the original as a ghost"), "showGhostButton"),
-            (
-                "show_intermediates",
-                N_("Steps"),
-                N_("Show intermediate shapes"),
-                "showIntermediatesButton",
-            ),
-            ("show_frame", N_("Frame"), N_("Show the moved coordinate frame"), "showFrameButton"),
-        ):
+        self._toggle_texts: dict[str, str] = {}
+        for setting, text, tip, name in TOGGLES:
             button = QCheckBox(tr(text))
             button.setToolTip(tr(tip))
             button.setAccessibleName(tr(tip))
             button.setObjectName(name)
             button.toggled.connect(lambda on, s=setting: self._on_toggle(s, on))
-            bar2.addWidget(button)
             self._toggles[setting] = button
-        bar2.addStretch(1)
-        self.preset_chooser = QComboBox()
+            self._toggle_texts[setting] = tr(tip)
+        self.preset_chooser = _Combo(9)
         self.preset_chooser.setObjectName("viewPreset")
         self.preset_chooser.setAccessibleName(tr("View preset"))
-        for name, text in PRESETS:
+        for name, text in PRESETS + MORE_PRESETS:
             self.preset_chooser.addItem(tr(text), name)
         self.preset_chooser.addItem(tr("Custom"), None)
         self.preset_chooser.setToolTip(tr("View preset"))
         self.preset_chooser.activated.connect(self._on_preset_chosen)
-        self.projection_switch = QComboBox()
+        self.projection_switch = _Combo(9)
         self.projection_switch.setObjectName("projectionSwitch")
         self.projection_switch.setAccessibleName(tr("Projection (P)"))
         self.projection_switch.setToolTip(tr("Projection (P)"))
         self.projection_switch.addItem(tr("Perspective"), "perspective")
         self.projection_switch.addItem(tr("Orthographic"), "orthographic")
         self.projection_switch.activated.connect(self._on_projection_chosen)
-        # Narrow windows (1024 px, Czech) elide these rather than widen the window.
-        for combo in (self.preset_chooser, self.projection_switch):
-            combo.setSizeAdjustPolicy(
-                QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
-            )
-            combo.setMinimumContentsLength(7)
-            combo.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
         self.fit_button = QToolButton()
         self.fit_button.setObjectName("resetViewButton")
         self.fit_button.setText(tr("Fit view"))
         self.fit_button.setToolTip(tr("Fit the view to the objects (Home in the view)"))
         self.fit_button.setAccessibleName(tr("Fit view"))
         self.fit_button.clicked.connect(self.fit_view)
-        bar2.addWidget(self.preset_chooser)
-        bar2.addWidget(self.projection_switch)
-        bar2.addWidget(self.fit_button)
-        self._toolbar2 = bar2
+        self._wide_items: list[QWidget] = [
+            *self._toggles.values(),
+            normals_box,
+            self.preset_chooser,
+            self.projection_switch,
+            self.fit_button,
+        ]
+        for item in self._wide_items:
+            bar.addWidget(item)
+        self.view_menu_button = QToolButton()
+        self.view_menu_button.setObjectName("viewMenuButton")
+        self.view_menu_button.setText(tr("View"))
+        self.view_menu_button.setToolTip(
+            tr("Normals, ghost, steps, frame, view presets, projection, fit")
+        )
+        self.view_menu_button.setAccessibleName(tr("View options"))
+        self.view_menu_button.setPopupMode(QToolButton.ToolButtonPopupMode.InstantPopup)
+        menu = QMenu(self.view_menu_button)
+        menu.aboutToShow.connect(lambda: self._fill_view_menu(menu))
+        self.view_menu_button.setMenu(menu)
+        self.view_menu_button.hide()
+        bar.addWidget(self.view_menu_button)
+        self._toolbar = bar
+        self._compact = False
+
+    def _fill_view_menu(self, menu: QMenu) -> None:
+        """The folded toolbar's menu, built from the state as it is when it opens."""
+        menu.clear()
+        faces = [
+            (self.face_chooser.itemData(i), self.face_chooser.itemText(i))
+            for i in range(self.face_chooser.count())
+        ]
+        if self.face_chooser.isEnabled() and len(faces) > 1:
+            sub = menu.addMenu(tr("Normals:").rstrip(":"))
+            group = QActionGroup(sub)
+            for index, (_face, text) in enumerate(faces):
+                action = sub.addAction(text)
+                action.setCheckable(True)
+                action.setChecked(index == self.face_chooser.currentIndex())
+                action.triggered.connect(lambda _c=False, i=index: self._choose_face(i))
+                group.addAction(action)
+        for setting, button in self._toggles.items():
+            action = menu.addAction(self._toggle_texts[setting])
+            action.setCheckable(True)
+            action.setChecked(button.isChecked())
+            action.toggled.connect(button.setChecked)
+        menu.addSeparator()
+        group = QActionGroup(menu)
+        for index in range(self.preset_chooser.count() - 1):  # not "Custom"
+            action = menu.addAction(self.preset_chooser.itemText(index))
+            action.setCheckable(True)
+            action.setChecked(index == self.preset_chooser.currentIndex())
+            name = self.preset_chooser.itemData(index)
+            action.triggered.connect(lambda _c=False, n=name: self.show_preset(n))
+            group.addAction(action)
+        menu.addSeparator()
+        group = QActionGroup(menu)
+        for index in range(self.projection_switch.count()):
+            action = menu.addAction(self.projection_switch.itemText(index))
+            action.setCheckable(True)
+            action.setChecked(index == self.projection_switch.currentIndex())
+            value = self.projection_switch.itemData(index)
+            action.triggered.connect(lambda _c=False, v=value: self.set_projection(v))
+            group.addAction(action)
+        menu.addSeparator()
+        menu.addAction(self.fit_button.text(), self.fit_view)
+
+    def _choose_face(self, index: int) -> None:
+        self.face_chooser.setCurrentIndex(index)
+
+    @property
+    def compact(self) -> bool:
+        """Whether the view's controls are folded into the "View" menu button."""
+        return self._compact
+
+    def _update_toolbar_mode(self) -> None:
+        width = self.width() - 8
+        if width <= 0:
+            return
+        items = [self._toolbar.itemAt(0).widget(), *self._wide_items]
+        compact = _flow_rows([w.sizeHint().width() for w in items], width, 6) > MAX_ROWS
+        if compact == self._compact:
+            return
+        self._compact = compact
+        for w in self._wide_items:
+            w.setVisible(not compact)
+        self.view_menu_button.setVisible(compact)
+        self._toolbar.invalidate()
 
     def _build_scene(self) -> None:
         v = self.view
@@ -365,6 +490,7 @@ class QtCanvas3D(QWidget):
             self.face_chooser.setCurrentIndex(max(index, 0))
         self.face_chooser.setEnabled(bool(faces))
         self._sync_camera_controls()
+        self._update_toolbar_mode()
 
     def _sync_camera_controls(self) -> None:
         cam = self._camera
@@ -374,7 +500,7 @@ class QtCanvas3D(QWidget):
                 for i, q in enumerate(_PRESET_QUATERNIONS)
                 if max(abs(a - b) for a, b in zip(cam.orientation, q)) <= 1e-9
             ),
-            len(PRESETS),
+            len(_PRESET_QUATERNIONS),
         )
         if self.preset_chooser.currentIndex() != preset:
             with updating(self.preset_chooser):
@@ -480,8 +606,27 @@ class QtCanvas3D(QWidget):
         if not self._fitted_once:
             self.fit_view()
 
+    def sizeHint(self):  # noqa: N802 - Qt override
+        # The width the view would like whatever the toolbar shows: a folded toolbar must not
+        # make the column ask for less, or the splitter gives the room to the side panels.
+        hint = super().sizeHint()
+        return QSize(max(hint.width(), PREFERRED_WIDTH), hint.height())
+
+    def minimumSizeHint(self):  # noqa: N802 - Qt override
+        # The toolbar wraps in a narrow column; a box layout asks only for its one-row
+        # height, so the rows it wrapped into are added here.
+        hint = super().minimumSizeHint()
+        rows = self._toolbar.heightForWidth(max(self.width(), hint.width()))
+        one_row = self._toolbar.sizeHint().height()
+        return hint.expandedTo(QSize(hint.width(), hint.height() + max(0, rows - one_row)))
+
     def resizeEvent(self, event) -> None:
         super().resizeEvent(event)
+        self._update_toolbar_mode()
+        rows = self._toolbar.heightForWidth(self.width())
+        if rows != getattr(self, "_toolbar_rows", None):
+            self._toolbar_rows = rows
+            self.updateGeometry()  # the column asks for the new minimum height
         if self._auto_fit and self._fitted_once:
             self.fit_view()
 

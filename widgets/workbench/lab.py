@@ -110,7 +110,11 @@ class QtWorkbenchLab(QtLab):
         self.splitter.setStretchFactor(0, 0)
         self.splitter.setStretchFactor(1, 1)
         self.splitter.setStretchFactor(2, 0)
-        self.splitter.setSizes([330, 780, 300])
+        # The sides keep their widths as the window narrows and the centre takes the rest; the
+        # 3D view needs the room more than the 2D canvas (its toolbar folds, its picture
+        # does not), so its sides start closer to their minimum widths.
+        sides = (250, 230) if self.workbench.dim == 3 else (330, 300)
+        self.splitter.setSizes([sides[0], 780, sides[1]])
         self._splitters = (self.splitter, left, centre)
 
         layout = QVBoxLayout(self)
