@@ -472,3 +472,37 @@ def test_the_view_menu_has_the_camera(lab):
     assert lab.canvas.camera.projection == "orthographic"
     rows = dict(lab.shortcut_rows())
     assert rows["Top view (again: bottom)"] == "7" and rows["Perspective / orthographic"] == "P, 5"
+
+
+def test_the_angle_of_a_rotation_about_an_axis_is_omega(lab):
+    # In chapter 3 α is the tilt of Rx(α); the rotation about the axis turns by ω.
+    wb = lab.workbench
+    wb.set_stack_text("Rx(30deg) R(60deg, 1, 1, 0, 2, 0, 0)")
+    editor = lab.stack_editor.block_editor
+    labels = {}
+    for row in (0, 1):
+        lab.stack_editor.select_rows([row])
+        QApplication.processEvents()
+        label = lab.findChild(QWidget, "paramLabel_a")
+        labels[wb.stack.blocks[row].kind] = label.text()
+        assert editor.field("a").placeholderText() == label.text()
+    assert labels == {"R": "ω", "Rx": "α"}
+
+
+def test_the_preset_list_names_the_opposite_views(lab):
+    presets = lab.findChild(QComboBox, "viewPreset")
+    view = lab.canvas.view
+    view.setFocus()
+    for key, first, second in (
+        (Qt.Key.Key_1, "front", "back"),
+        (Qt.Key.Key_3, "right", "left"),
+        (Qt.Key.Key_7, "top", "bottom"),
+    ):
+        QTest.keyClick(view, key)
+        assert presets.currentData() == first
+        QTest.keyClick(view, key)
+        assert presets.currentData() == second, "the opposite view has a name, not Custom"
+        assert np.allclose(lab.canvas.camera.orientation, preset_orientation(second))
+    presets.setCurrentIndex(presets.findData("left"))
+    presets.activated.emit(presets.currentIndex())
+    assert np.allclose(lab.canvas.camera.orientation, preset_orientation("left"))
