@@ -344,6 +344,16 @@ def _deg_rad(angle: float, decimals: int, unit: str) -> str:
     return f"{deg} ({rad})" if unit == "deg" else f"{rad} ({deg})"
 
 
+def _product_label(stack, latex: bool) -> str:
+    """The stack as the product is written, a disabled block marked with ~ as in the
+    notation (it is kept but not multiplied, so it must not read as a factor of M)."""
+    parts = []
+    for block in reversed(stack.blocks):
+        text = block.latex if latex else block.label
+        parts.append(text if block.enabled else ("{\\sim}" if latex else "~") + text)
+    return (r" \cdot " if latex else " · ").join(parts)
+
+
 def _comment(fmt: str) -> str:
     return {"latex": "% ", "numpy": "# ", "glm": "// "}.get(fmt, "")
 
@@ -368,7 +378,7 @@ def _compose(args: argparse.Namespace) -> str:
     def matrix_text(m: np.ndarray) -> str:
         return format_matrix(m, "text" if fmt == "json" else fmt, decimals, exact=fmt != "glm")
 
-    head = stack.latex if fmt == "latex" else stack.label
+    head = _product_label(stack, fmt == "latex")
     text.append(f"{_comment(fmt)}M = {head or 'I (empty stack)'}")
     text.append(matrix_text(M))
 
@@ -377,14 +387,15 @@ def _compose(args: argparse.Namespace) -> str:
         text.append("")
         text.append("Expanded into the lecture's factors (the rightmost is applied first):")
         text.append(f"  {expanded.to_text() or 'I (empty stack)'}")
-        text.append(f"  = {expanded.latex if fmt == 'latex' else expanded.label or 'I'}")
+        text.append(f"  = {_product_label(expanded, fmt == 'latex') or 'I'}")
         runs = axis_runs(expanded)
         for run in runs:
-            f = run.note_fields()
+            f = run.note_fields("en")
             text.append(
                 f"  rotation by {f['omega']} about v = {f['v']} through P = {f['p']}: "
                 f"α = {f['alpha']} (cos α = v_y/√(v_y² + v_z²)), "
                 f"β = {f['beta']} (cos β = v_x/|v|)"
+                + ("" if all(expanded.blocks[i].enabled for i in run.indices) else " (disabled)")
             )
         if not np.allclose(expanded.matrix, M, atol=1e-9 * max(1.0, float(np.max(np.abs(M))))):
             raise CliError("internal error: the expansion does not give the same matrix")

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from state import i18n
 from state.i18n import tr
 from state.notation import Block, Stack, parse_block
 from state.notation.numbers import _degrees_text, _float_text, _short
@@ -349,15 +350,17 @@ class AxisRun:
         roles = AXIS_ROLES if self.size == 7 else _ROLES_5
         return roles[index - self.start]
 
-    def note_fields(self) -> dict[str, str]:
-        """The run's numbers as text: p, v, alpha, beta, omega (ω with the inverse's sign)."""
+    def note_fields(self, lang: str | None = None) -> dict[str, str]:
+        """The run's numbers as text: p, v, alpha, beta, omega (ω with the inverse's sign),
+        written as the interface language writes numbers: Czech (1; 0; 1) and −35,264°."""
+        lang = lang or i18n.language()
         omega = -self.angle if self.inverted else self.angle
         return {
-            "p": "(" + ", ".join(_minus(_short(c)) for c in self.point) + ")",
-            "v": "(" + ", ".join(_minus(c) for c in nice_axis(self.axis)) + ")",
-            "alpha": _deg(self.alpha),
-            "beta": _deg(self.beta),
-            "omega": _deg(omega),
+            "p": _tuple((_short(c) for c in self.point), lang),
+            "v": _tuple(nice_axis(self.axis), lang),
+            "alpha": _deg(self.alpha, lang),
+            "beta": _deg(self.beta, lang),
+            "omega": _deg(omega, lang),
         }
 
     def note(self, index: int) -> str:
@@ -396,8 +399,19 @@ def axis_runs(stack: Stack) -> list[AxisRun]:
 # ---- helpers --------------------------------------------------------------------------------
 
 
-def _deg(angle: float) -> str:
-    return _minus(_short(math.degrees(angle))) + "°"
+def _deg(angle: float, lang: str = "en") -> str:
+    return _local(_minus(_short(math.degrees(angle))), lang) + "°"
+
+
+def _local(text: str, lang: str) -> str:
+    """A number as the language writes it: the decimal comma in Czech."""
+    return text.replace(".", ",") if lang == "cs" else text
+
+
+def _tuple(numbers, lang: str) -> str:
+    # A decimal comma would make "(1,5, 2)" ambiguous, so Czech separates with a semicolon.
+    sep = "; " if lang == "cs" else ", "
+    return "(" + sep.join(_local(_minus(c), lang) for c in numbers) + ")"
 
 
 def _minus(text: str) -> str:

@@ -834,29 +834,48 @@ class Workbench:
         return out
 
     def step_note(self) -> str:
-        """One line saying what the block at the step does, when it is a factor of a rotation
-        about an axis (or such a rotation): "" otherwise (translated)."""
+        """What the block at the step does, when it is a factor of a rotation about an axis
+        (or such a rotation): "" otherwise (translated). With every block applied (the end of
+        the step-through, or not stepping) the last factor's line comes with the run's
+        formula and numbers on a second line, so "T⁻¹: move P back …" is read whether the
+        student plays the run or steps it with the keys or the slider."""
         if self.dim != 3:
             return ""
         current = self._current_block()
-        for run in self.axis_runs():
-            if current is None and self.step is None:
-                return tr(
-                    "T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega}, v = {v}, P = {p}, "
-                    "α = {alpha}, β = {beta}",
-                    **run.note_fields(),
-                )
+        runs = self.axis_runs()
+        if current is None and self.step is None:
+            n = len(self.stack.blocks)
+            last = self.reading_index(n - 1) if n else None
+            for run in runs:
+                if last in run.indices:
+                    return run.note(last) + "\n" + _run_summary(run)
+            if runs:
+                return _run_summary(runs[0])
+        for run in runs:
             if current in run.indices:
                 return run.note(current)
         if current is not None:
             block = self.stack.blocks[current]
             if block.kind == "R" and block.dim == 3:
-                return tr(
-                    "{block}: a rotation about an axis; expand it (+) to see the lecture's "
-                    "seven factors",
-                    block=block.label,
-                )
+                return _axis_block_note(block)
         return ""
+
+    def step_notes(self) -> list[str]:
+        """Every text ``step_note`` can give for this stack, whatever the step (the view makes
+        room for the longest once, so the step-through never moves the picture)."""
+        if self.dim != 3:
+            return []
+        out = []
+        runs = self.axis_runs()
+        in_run = {i for run in runs for i in run.indices}
+        for run in runs:
+            out += [run.note(i) for i in run.indices]
+            out.append(run.note(run.indices[-1]) + "\n" + _run_summary(run))
+            out.append(run.note(run.indices[0]) + "\n" + _run_summary(run))
+        for i, block in enumerate(self.stack.blocks):
+            if i not in in_run and block.kind == "R" and block.dim == 3:
+                out.append(_axis_block_note(block))
+        return out
 
     def shape_info(self):
         """The shipped shape (``shapes.Shape``) the document's shape is, or None once edited."""
@@ -884,6 +903,22 @@ class Workbench:
             else:
                 out.append(homogeneous.transform_points(m, xy)[0])
         return out
+
+
+def _run_summary(run) -> str:
+    return tr(
+        "T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega}, v = {v}, P = {p}, "
+        "α = {alpha}, β = {beta}",
+        **run.note_fields(),
+    )
+
+
+def _axis_block_note(block) -> str:
+    return tr(
+        "{block}: a rotation about an axis; select it in the stack and press + to see the "
+        "lecture's seven factors",
+        block=block.label,
+    )
 
 
 @dataclass(frozen=True, eq=False)

@@ -404,3 +404,19 @@ def test_expand_in_2d_and_without_shorthand(capsys):
 def test_expand_refuses_bad_input_in_one_line(capsys):
     assert "zero vector" in bad(capsys, "R(90deg, 0, 0, 0)", "--expand")
     assert "zero quaternion" in bad(capsys, "Q(0, 0, 0, 0)", "--expand")
+
+
+def test_expand_keeps_the_marks_of_a_disabled_block(capsys):
+    # A disabled block is kept but not multiplied: the printed products must say so, as the
+    # notation does, or "M = T(1, 0, 0) · R(…)" reads as a product the matrix is not.
+    code, out, err = run(capsys, "T(1,0,0) ~R(90deg, 0,1,0, 1,0,1)", "--expand")
+    assert code == 0, err
+    lines = out.splitlines()
+    assert lines[0] == "M = T(1, 0, 0) · ~R(90°, 0, 1, 0, 1, 0, 1)"
+    product = next(line for line in lines if line.startswith("  = "))
+    assert product.count("~") == 7 and product.startswith("  = T(1, 0, 0) · ~T(")
+    assert "(disabled)" in next(line for line in lines if "rotation by 90°" in line)
+    code, out, err = run(capsys, "~R(90deg, 0,1,0)", "--expand", "--format", "latex")
+    assert code == 0, err
+    assert out.splitlines()[0].startswith(r"% M = {\sim}R(")
+    assert out.count(r"{\sim}") == 1 + 5

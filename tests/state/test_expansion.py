@@ -259,7 +259,7 @@ def test_axis_runs_say_what_each_factor_does():
     assert "cos β = v_x/|v|" in run.note(2)
     assert "ω = 90°" in run.note(3)
     i18n.set_language("cs")
-    assert "posunout bod osy P = (1, 0, 1)" in run.note(0)
+    assert "posunout bod osy P = (1; 0; 1)" in run.note(0)
     assert "v rovině XY" in run.note(1)
 
 

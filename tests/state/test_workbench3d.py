@@ -146,10 +146,13 @@ def test_one_line_per_step(wb):
     wb.set_stack_text("R(90deg, 0, 1, 0, 1, 0, 1)")
     assert wb.step_note() == ""
     wb.set_step(0.5)
-    assert "expand it (+)" in wb.step_note()
+    assert "select it in the stack and press +" in wb.step_note()
     wb.set_step(None)
     wb.expand_block(0)
-    assert wb.step_note().startswith("T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = 90°")
+    # Everything applied: the last factor's line, and the run's formula under it.
+    last, summary = wb.step_note().split("\n")
+    assert last.startswith("T⁻¹: move P back to (1, 0, 1)")
+    assert summary.startswith("T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = 90°")
     notes = []
     for k in range(1, 8):
         wb.set_step(k - 0.5)
@@ -165,7 +168,25 @@ def test_one_line_per_step(wb):
     assert wb.step_note().startswith("T⁻¹")
     i18n.set_language("cs")
     wb.update_settings(reading="fixed")
-    assert wb.step_note().startswith("T: posunout")
+    assert wb.step_note().startswith("T: posunout bod osy P = (1; 0; 1)")
+
+
+def test_stepping_with_the_keys_reaches_the_last_factors_line(wb):
+    # The step-through's last position is "everything applied" (None): there, not only while
+    # Play animates block 7, the student reads what T⁻¹ does.
+    wb.set_stack_text("R(120deg, 1, 1, 1, 1, 2, 3)")
+    wb.expand_block(0)
+    seen = []
+    for k in range(1, 8):
+        wb.set_step(float(k) if k < 7 else None)
+        seen.append(wb.step_note())
+    assert seen[5].startswith("Rx(α)⁻¹")  # after block 6 of 7
+    assert seen[6].startswith("T⁻¹: move P back to (1, 2, 3)")
+    assert "α = −45°, β = −54.736°" in seen[6]
+    assert all(note in wb.step_notes() for note in seen)
+    i18n.set_language("cs")
+    wb.set_step(None)
+    assert "P = (1; 2; 3)" in wb.step_note() and "β = −54,736°" in wb.step_note()
 
 
 def test_the_2d_document_has_no_3d_extras():

@@ -259,7 +259,8 @@ def test_the_step_through_says_what_each_factor_does_and_carries_the_axis(lab):
     wb.set_stack_text("R(90deg, 0, 1, 0, 1, 0, 1)")
     wb.expand_block(0)
     note = lab.canvas.note
-    assert note.text().startswith("T⁻¹·Rx(α)⁻¹")
+    assert note.text().startswith("T⁻¹: move P back")
+    assert note.text().split("\n")[1].startswith("T⁻¹·Rx(α)⁻¹")
     lab.step_controls.set_position(2.5)
     assert note.text().startswith("Rz(β), β = −90°") and note.isVisibleTo(lab)
     lines = lab.canvas.lines
@@ -273,7 +274,7 @@ def test_the_step_through_says_what_each_factor_does_and_carries_the_axis(lab):
     np.testing.assert_allclose(np.cross(axis_direction(), [1, 0, 0]), 0, atol=1e-5)
     i18n.set_language("cs")
     lab.step_controls.set_position(0.5)
-    assert note.text().startswith("T: posunout bod osy P = (1, 0, 1)")
+    assert note.text().startswith("T: posunout bod osy P = (1; 0; 1)")
 
 
 # ---- the camera ------------------------------------------------------------------------------
@@ -506,3 +507,25 @@ def test_the_preset_list_names_the_opposite_views(lab):
     presets.setCurrentIndex(presets.findData("left"))
     presets.activated.emit(presets.currentIndex())
     assert np.allclose(lab.canvas.camera.orientation, preset_orientation("left"))
+
+
+def test_the_step_note_wraps_and_keeps_its_height_while_stepping(lab, qtbot):
+    wb = lab.workbench
+    wb.set_stack_text("R(120deg, 1, 1, 1, 1, 2, 3)")
+    wb.expand_block(0)
+    lab.resize(lab.minimumSizeHint().width(), 800)  # a narrow column (1024 px, lesson dock)
+    qtbot.waitUntil(lambda: lab.canvas.width() < 360, timeout=2000)
+    note = lab.canvas.note
+    heights = set()
+    for k in range(8):
+        lab.step_controls.set_position(float(k))
+        QApplication.processEvents()
+        fm = note.fontMetrics()
+        need = fm.boundingRect(
+            0, 0, note.contentsRect().width(), 100000, int(Qt.TextFlag.TextWordWrap), note.text()
+        ).height()
+        assert note.height() >= need, f"step {k}: the note is cut"
+        if note.text():
+            heights.add(note.height())
+    assert len(heights) == 1, "the picture moves while stepping"
+    assert heights.pop() >= 3 * fm.lineSpacing()  # the summary's α and β are there

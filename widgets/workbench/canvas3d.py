@@ -50,7 +50,6 @@ from widgets import style
 from widgets.common import gl_view
 from widgets.common.binding import subscribe, updating
 from widgets.common.flow_layout import FlowLayout
-from widgets.common.step_controls import OneLineLabel
 from widgets.workbench.canvas_layers import label_number, merge_open, quiet
 from widgets.workbench.gl_copies import MAX_COPIES, QtMeshCopies
 
@@ -89,6 +88,54 @@ def _rgba(color: str | QColor, alpha: float | None = None) -> tuple[float, float
     c = QColor(color)
     r, g, b, a = c.getRgbF()
     return (r, g, b, a if alpha is None else alpha)
+
+
+class WrappedNote(QLabel):
+    """A note over the view that wraps at the view's width (never cut: "(cos α = v_y…").
+
+    Its height is that of the longest text it may show for the stack (``candidates``), so the
+    step-through, which changes the text block by block, never moves the picture under it;
+    only a new stack or a new width lays it out again.
+    """
+
+    def __init__(self, parent=None) -> None:
+        super().__init__(parent)
+        self.setWordWrap(True)
+        self.setTextFormat(Qt.TextFormat.PlainText)
+        self.setContentsMargins(4, 0, 4, 0)
+        self.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        self._candidates: list[str] = []
+        self.setFixedHeight(0)
+        self.setVisible(False)
+
+    def set_note(self, text: str, candidates=()) -> None:
+        self._candidates = [text, *candidates]
+        if text != self.text():
+            self.setText(text)
+            self.setAccessibleName(text)
+        self._fit()
+        if self.isHidden() == bool(text):
+            self.setVisible(bool(text))
+
+    def _fit(self) -> None:
+        width = max(self.contentsRect().width(), 40)
+        fm = self.fontMetrics()
+        flags = int(Qt.TextFlag.TextWordWrap)
+        height = max(
+            (
+                fm.boundingRect(0, 0, width, 100000, flags, t).height()
+                for t in self._candidates
+                if t
+            ),
+            default=0,
+        )
+        if height and height + 2 != self.height():
+            self.setFixedHeight(height + 2)
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().resizeEvent(event)
+        if event.oldSize().width() != event.size().width():
+            self._fit()
 
 
 class _Combo(QComboBox):
@@ -184,10 +231,11 @@ class QtCanvas3D(QWidget):
         self._auto_fit = True
 
         self._build_toolbar()
-        self.note = OneLineLabel()
+        self.note = WrappedNote()
         self.note.setObjectName("stepNote")
-        self.normal_note = OneLineLabel()
+        self.normal_note = WrappedNote()
         self.normal_note.setObjectName("normalNote")
+        self._note_candidates: list[str] = []
         available, reason = gl_view.opengl_available()
         self.view = None
         if available:
@@ -634,6 +682,9 @@ class QtCanvas3D(QWidget):
 
     @quiet
     def _update_all(self) -> None:
+        # Every line the step-through may show for this stack: the note makes room for the
+        # longest once (read per stack, not per frame of Play).
+        self._note_candidates = self.workbench.step_notes()
         self._update_ghost()
         self._update_intermediates()
         self._update_shown()
@@ -810,8 +861,7 @@ class QtCanvas3D(QWidget):
 
     def _update_normal_note(self, fn) -> None:
         if fn is None:
-            self.normal_note.setText("")
-            self.normal_note.setVisible(False)
+            self.normal_note.set_note("")
             return
         face = fn.face.title(i18n.language())
         if fn.right is None:
@@ -828,13 +878,10 @@ class QtCanvas3D(QWidget):
                 face=face,
                 angle=angle,
             )
-        self.normal_note.setText(text)
-        self.normal_note.setVisible(True)
+        self.normal_note.set_note(text)
 
     def _update_note(self) -> None:
-        text = self.workbench.step_note()
-        self.note.setText(text)
-        self.note.setVisible(bool(text))
+        self.note.set_note(self.workbench.step_note(), self._note_candidates)
 
     # -- helpers -----------------------------------------------------------------------------
 
