@@ -16,7 +16,16 @@ import numpy as np
 from state.camera import MAX_DISTANCE, MIN_DISTANCE, Camera, preset_orientation
 from transforms import homogeneous
 
-__all__ = ["AXES_LENGTH", "PRESET_NAMES", "content_points", "fitted_camera", "preset_camera"]
+__all__ = [
+    "AXES_LENGTH",
+    "PRESET_NAMES",
+    "content_points",
+    "fitted_camera",
+    "preset_camera",
+    "shown_points",
+    "too_small",
+    "unshown_distance",
+]
 
 #: The world axes are drawn this long; the view always shows them.
 AXES_LENGTH = 1.5
@@ -51,22 +60,84 @@ def content_points(workbench) -> np.ndarray:
         return pts[np.all(np.isfinite(pts), axis=1)]
 
 
-def fitted_camera(camera: Camera, points, aspect: float = 4 / 3) -> Camera:
-    """``camera`` turned as it is, moved so that all ``points`` fit in a view of ``aspect``
-    (width / height): the target at the centre of their box, the distance so that the sphere
-    around them fills the narrower field of view with a margin."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 3)
-    if not len(pts):
-        pts = np.zeros((1, 3))
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    centre = np.clip((lo + hi) / 2.0, -_MAX_TARGET, _MAX_TARGET)
-    radius = max(float(np.max(np.linalg.norm(pts - centre, axis=1))), 0.5)
+def _half_fov(camera: Camera, aspect: float) -> float:
     half = 0.5 * camera.fov
     if aspect < 1.0:
         half = math.atan(math.tan(half) * max(aspect, 0.1))
-    distance = _MARGIN * radius / math.sin(half)
+    return half
+
+
+def _bounds(pts: np.ndarray) -> tuple[np.ndarray, float]:
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = (lo + hi) / 2.0
+    return centre, float(np.max(np.linalg.norm(pts - centre, axis=1)))
+
+
+def shown_points(camera: Camera, points, aspect: float = 4 / 3) -> np.ndarray:
+    """The part of ``points`` one camera can frame: all of them when the camera's range of
+    distances (up to MAX_DISTANCE) takes them in, otherwise those nearest the origin as far
+    as it does. ``T(1e5, 0, 0)`` puts the object 10⁵ away from the origin, the grid and the
+    ghost: no picture shows both, so the view shows what lies near the origin (and says what
+    it leaves out) rather than a blank frame around both."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    with np.errstate(all="ignore"):
+        pts = pts[np.all(np.isfinite(pts), axis=1)]
+    if len(pts) <= 1:
+        return pts
+    reach = MAX_DISTANCE * math.sin(_half_fov(camera, aspect)) / _MARGIN
+    if _bounds(pts)[1] <= reach:
+        return pts
+    pts = pts[np.argsort(np.linalg.norm(pts, axis=1), kind="stable")]
+    lo, hi = 1, len(pts)  # the first k points fit for k = lo, not for k = hi
+    while hi - lo > 1:
+        k = (lo + hi) // 2
+        if _bounds(pts[:k])[1] <= reach:
+            lo = k
+        else:
+            hi = k
+    return pts[:lo]
+
+
+def unshown_distance(camera: Camera, points, aspect: float = 4 / 3) -> float:
+    """How far from the origin the farthest point lies that a fitted camera leaves out of the
+    picture (0.0: it shows them all)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    with np.errstate(all="ignore"):
+        pts = pts[np.all(np.isfinite(pts), axis=1)]
+    if len(shown_points(camera, pts, aspect)) == len(pts):
+        return 0.0
+    return float(np.max(np.linalg.norm(pts, axis=1)))
+
+
+def fitted_camera(camera: Camera, points, aspect: float = 4 / 3) -> Camera:
+    """``camera`` turned as it is, moved so that ``points`` fit in a view of ``aspect``
+    (width / height): the target at the centre of their box, the distance so that the sphere
+    around them fills the narrower field of view with a margin. Points no camera could frame
+    with the rest are left out (:func:`shown_points`), so the picture is never empty."""
+    pts = shown_points(camera, points, aspect)
+    if not len(pts):
+        pts = np.zeros((1, 3))
+    centre, radius = _bounds(pts)
+    centre = np.clip(centre, -_MAX_TARGET, _MAX_TARGET)
+    radius = max(radius, 0.5)
+    distance = _MARGIN * radius / math.sin(_half_fov(camera, aspect))
     distance = min(max(distance, MIN_DISTANCE), MAX_DISTANCE)
     return replace(camera, target=tuple(float(c) for c in centre), distance=distance)
+
+
+def too_small(camera: Camera, points, width: int, height: int, share: float = 0.05) -> bool:
+    """Whether ``points`` (those a fitted camera shows) cover less than ``share`` of the
+    view's smaller side: a picture left far away, after the content came back near."""
+    pts = shown_points(camera, points, width / max(height, 1))
+    if len(pts) < 2:
+        return False
+    try:
+        px = camera.project(pts, width, height)
+    except ValueError:
+        return False
+    with np.errstate(all="ignore"):
+        extent = float(np.max(np.ptp(px, axis=0)))
+    return math.isfinite(extent) and extent < share * min(width, height)
 
 
 def preset_camera(name: str, camera: Camera | None = None) -> Camera:

@@ -243,6 +243,29 @@ def test_content_and_the_fitted_camera_show_every_step(wb):
     assert max(abs(c) for c in far.target) <= 1e4 and far.distance <= 1000
 
 
+def test_what_no_camera_can_frame_with_the_rest_is_left_out(wb):
+    from state.workbench.view3d import shown_points, too_small, unshown_distance
+
+    wb.set_stack_text("T(1e5, 0, 0)")
+    pts = content_points(wb)
+    cam = fitted_camera(Camera.preset("isometric"), pts, 4 / 3)
+    # The origin, the axes and the ghost are framed; the object 10⁵ away is not.
+    shown = shown_points(cam, pts, 4 / 3)
+    assert np.max(np.linalg.norm(shown, axis=1)) < 10
+    assert project_ok(cam, shown, 800, 600) and not too_small(cam, pts, 800, 600)
+    assert unshown_distance(cam, pts, 4 / 3) == pytest.approx(
+        1e5 + 1, rel=1e-6
+    )  # the far corner (1e5 + 1, 1, 1)
+    # Within the camera's reach everything is framed, however spread out.
+    wb.set_stack_text("T(200, 0, 0)")
+    pts = content_points(wb)
+    cam = fitted_camera(Camera.preset("isometric"), pts, 4 / 3)
+    assert unshown_distance(cam, pts, 4 / 3) == 0.0 and project_ok(cam, pts, 800, 600)
+    # A camera left far away after the content came back near the origin.
+    wb.set_stack_text("T(1, 0, 0)")
+    assert too_small(cam, content_points(wb), 800, 600)
+
+
 def test_frame_segments_are_the_images_of_the_unit_axes():
     m = parse_stack("T(1, 2, 3) S(2, 1, 1)", 3).matrix
     segs = frame_segments([m])

@@ -406,6 +406,51 @@ def test_bad_values_are_refused_at_the_field(lab, name, bad, reason):
     assert lab.canvas.shown_item.visible()
 
 
+def drawn_share(lab) -> float:
+    """The share of the view's pixels that are not background (grid, axes, objects)."""
+    QApplication.processEvents()
+    img = grab(lab.canvas.view)
+    background = img[2, 2]
+    return float(np.mean(np.any(np.abs(img - background) > 24, axis=2)))
+
+
+def test_the_view_is_never_blank(lab, qtbot):
+    wb = lab.workbench
+    canvas = lab.canvas
+    wb.set_stack_text("R(90deg, 0, 0, 1, 1, 0, 0)")
+    near = drawn_share(lab)
+    assert near > 0.05
+    # An axis through a point 10¹² away, typed into the field as a student does: the object
+    # goes where no camera frames it together with the grid. The view shows what is near
+    # the origin and says what it leaves out; Fit view does the same.
+    lab.stack_editor.select_rows([0])
+    field = lab.stack_editor.block_editor.field("px")
+    field.setFocus()
+    field.setText("1e12")
+    field.returnPressed.emit()
+    field.clearFocus()
+    qtbot.waitUntil(lambda: canvas.far_note.isVisibleTo(lab), timeout=3000)
+    assert "10¹²" in canvas.far_note.text()
+    assert drawn_share(lab) > 0.02, "the grid and the axes are still drawn"
+    assert canvas.camera.distance <= 100 and max(map(abs, canvas.camera.target)) <= 100
+    canvas.fit_view()
+    assert drawn_share(lab) > 0.02
+    # Back near the origin: the view comes back to the object by itself.
+    field.setFocus()
+    field.setText("1")
+    field.returnPressed.emit()
+    field.clearFocus()
+    qtbot.waitUntil(lambda: not canvas.far_note.isVisibleTo(lab), timeout=3000)
+    assert drawn_share(lab) > 0.5 * near
+    # The same as stack text.
+    wb.set_stack_text("T(1e5, 0, 0)")
+    assert canvas.far_note.isVisibleTo(lab) and "10⁵" in canvas.far_note.text()
+    assert drawn_share(lab) > 0.02
+    wb.set_stack_text("T(1, 0, 0)")
+    assert not canvas.far_note.isVisibleTo(lab)
+    assert drawn_share(lab) > 0.5 * near
+
+
 def test_a_zero_axis_is_refused_at_the_field(lab):
     wb = lab.workbench
     wb.set_stack_text("R(90deg, 0, 0, 1)")

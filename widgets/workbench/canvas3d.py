@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import QEvent, QSize, Qt, Signal
+from PySide6.QtCore import QEvent, QSize, Qt, QTimer, Signal
 from PySide6.QtGui import QActionGroup, QColor
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -50,7 +50,7 @@ from widgets import style
 from widgets.common import gl_view
 from widgets.common.binding import subscribe, updating
 from widgets.common.flow_layout import FlowLayout
-from widgets.workbench.canvas_layers import label_number, merge_open, quiet
+from widgets.workbench.canvas_layers import MERGE_POLL_MS, label_number, merge_open, quiet
 from widgets.workbench.gl_copies import MAX_COPIES, QtMeshCopies
 
 # The toolbar's presets: (camera preset, label); the keys are the view's own (1, 3, 7, 0).
@@ -169,6 +169,18 @@ class _Combo(QComboBox):
         return QSize(min(hint.width(), least), hint.height())
 
 
+def _far_number(x: float) -> str:
+    """A large distance as a student reads it: 2500, 1 × 10⁵, 1,5 × 10¹² (Czech comma)."""
+    if x < 1e4:
+        text = label_number(x, 0, False)
+    else:
+        mantissa, exponent = f"{x:.2e}".split("e")
+        mantissa = mantissa.rstrip("0").rstrip(".")
+        power = str(int(exponent)).translate(str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹"))
+        text = f"{mantissa} × 10{power}"
+    return text.replace(".", ",") if i18n.language() == "cs" else text
+
+
 def _flow_rows(widths: list[int], room: int, spacing: int) -> int:
     """How many rows a flow of items of ``widths`` takes in ``room`` pixels."""
     rows, x = 1, 0
@@ -230,11 +242,18 @@ class QtCanvas3D(QWidget):
         # shape, an edit that leaves the picture); a camera of their own is left alone.
         self._auto_fit = True
 
+        self._merge_timer = QTimer(self)
+        self._merge_timer.setSingleShot(True)
+        self._merge_timer.setInterval(MERGE_POLL_MS)
+        self._merge_timer.timeout.connect(self._on_merge_poll)
         self._build_toolbar()
         self.note = WrappedNote()
         self.note.setObjectName("stepNote")
         self.normal_note = WrappedNote()
         self.normal_note.setObjectName("normalNote")
+        self.far_note = WrappedNote()
+        self.far_note.setObjectName("farNote")
+        self._left_out = False  # the last fit left out what no camera could frame with the rest
         self._note_candidates: list[str] = []
         available, reason = gl_view.opengl_available()
         self.view = None
@@ -253,6 +272,7 @@ class QtCanvas3D(QWidget):
         layout.addLayout(self._toolbar)
         layout.addWidget(self.note)
         layout.addWidget(self.normal_note)
+        layout.addWidget(self.far_note)
         # A GL view beside other widgets got 0 px width without a stretch (HEADLESS.md).
         layout.addWidget(body, 1)
 
@@ -483,8 +503,17 @@ class QtCanvas3D(QWidget):
     @quiet
     def _on_stack_change(self, old, new) -> None:
         self._update_all()
-        if not merge_open(self.workbench.undo_stack):
+        if merge_open(self.workbench.undo_stack):
+            self._merge_timer.start()  # a drag or a field's visit: look again once it is over
+        else:
             self._keep_in_view()
+
+    def _on_merge_poll(self) -> None:
+        if merge_open(self.workbench.undo_stack):
+            if self.isVisible():
+                self._merge_timer.start()
+            return
+        self._keep_in_view()
 
     @quiet
     def _on_step_change(self) -> None:
@@ -612,13 +641,15 @@ class QtCanvas3D(QWidget):
         return w / h
 
     def fit_view(self) -> None:
-        """Keep the camera's direction; move it so that everything shown fits."""
-        cam = view3d.fitted_camera(
-            self._camera, view3d.content_points(self.workbench), self._aspect()
-        )
+        """Keep the camera's direction; move it so that everything shown fits (what no camera
+        can frame with the rest, 10⁵ away, is left out, and the far note says so)."""
+        points = view3d.content_points(self.workbench)
+        cam = view3d.fitted_camera(self._camera, points, self._aspect())
+        self._left_out = view3d.unshown_distance(cam, points, self._aspect()) > 0
         self.set_camera(cam, home=True)
         self._fitted_once = True
         self._auto_fit = True
+        self._update_far_note(points)
 
     def show_preset(self, name: str) -> None:
         """Turn the camera to a preset (front, right/side, top, isometric) and fit."""
@@ -642,12 +673,37 @@ class QtCanvas3D(QWidget):
         self.set_projection(self.projection_switch.itemData(index))
 
     def _keep_in_view(self) -> None:
-        """Refit after an edit when something left the picture (never during a drag)."""
+        """Refit after an edit when something left the picture, when the content came back
+        from where no camera could frame it, or when it shrank to a speck (never during a
+        drag): the view is never left blank."""
         if self.view is None or not self.isVisible():
             return
         w, h = max(self.body.width(), 1), max(self.body.height(), 1)
-        if not view3d.project_ok(self._camera, view3d.content_points(self.workbench), w, h):
+        points = view3d.content_points(self.workbench)
+        shown = view3d.shown_points(self._camera, points, w / h)
+        if (
+            self._left_out
+            or len(shown) < len(points)
+            or not view3d.project_ok(self._camera, shown, w, h)
+            or view3d.too_small(self._camera, points, w, h)
+        ):
             self.fit_view()
+        else:
+            self._update_far_note(points)
+
+    def _update_far_note(self, points=None) -> None:
+        points = view3d.content_points(self.workbench) if points is None else points
+        far = view3d.unshown_distance(self._camera, points, self._aspect())
+        if far <= 0:
+            self.far_note.set_note("")
+            return
+        self.far_note.set_note(
+            tr(
+                "Part of the picture lies {distance} from the origin, too far to show with the "
+                "rest: the view shows what is near the origin.",
+                distance=_far_number(far),
+            )
+        )
 
     def showEvent(self, event) -> None:
         super().showEvent(event)
