@@ -21,6 +21,7 @@ __all__ = [
     "PRESET_NAMES",
     "content_points",
     "fitted_camera",
+    "image_labels",
     "preset_camera",
     "shown_points",
     "too_small",
@@ -155,6 +156,22 @@ def project_ok(camera: Camera, points, width: int, height: int) -> bool:
     with np.errstate(all="ignore"):
         inside = (px[:, 0] >= 0) & (px[:, 0] <= width) & (px[:, 1] >= 0) & (px[:, 1] <= height)
     return bool(np.all(inside))
+
+
+def image_labels(name: str, before, after, identity: bool) -> tuple[str, str]:
+    """(the label at the image, the label at the original) of a point or vector ``name``.
+
+    Primes mark images only: with nothing applied the point is just P; a point the stack
+    leaves where it was (on a rotation's axis) is "P = P′"; a point it moves is P′ where it
+    went and P where it was (the ghost's label, "" when there is no ghost to label)."""
+    if identity:
+        return name, ""
+    b, a = np.asarray(before, dtype=float), np.asarray(after, dtype=float)
+    if np.all(np.isfinite(a)) and np.max(np.abs(a - b)) <= 1e-9 * max(
+        1.0, float(np.max(np.abs(b)))
+    ):
+        return f"{name} = {name}′", ""
+    return f"{name}′", name
 
 
 def frame_segments(matrices) -> np.ndarray:

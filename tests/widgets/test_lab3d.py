@@ -574,3 +574,25 @@ def test_the_step_note_wraps_and_keeps_its_height_while_stepping(lab, qtbot):
             heights.add(note.height())
     assert len(heights) == 1, "the picture moves while stepping"
     assert heights.pop() >= 3 * fm.lineSpacing()  # the summary's α and β are there
+
+
+def test_primes_mark_images_only(lab):
+    from state.lessons import SHIPPED_LESSONS_DIR, load_lesson
+
+    lesson = load_lesson(SHIPPED_LESSONS_DIR / "rotation-about-axis.toml")
+    lab.apply_step(lesson.step(4))  # P, Q, S and an empty stack
+
+    def labels():
+        return {t: np.asarray(p) for p, t, _c in lab.canvas.labels.labels}
+
+    shown = labels()
+    assert {"P", "Q", "S", "A", "B", "C"} <= set(shown)
+    assert not any("′" in t for t in shown), "nothing is applied: no point is an image"
+    lab.workbench.set_stack_text("R(120deg, 1, 1, 1, 1, 2, 3)")
+    shown = labels()
+    # Q′ stands where Q went, (1, 3, 3); Q where it was; P on the axis stays: P = P′.
+    np.testing.assert_allclose(shown["Q′"], [1.1, 3.1, 3.1], atol=1e-9)
+    np.testing.assert_allclose(shown["Q"], [1.88, 1.88, 2.88], atol=1e-9)  # under the ghost
+    np.testing.assert_allclose(shown["S′"], [2.1, 2.1, 3.1], atol=1e-9)
+    assert "P = P′" in shown and "P′" not in shown
+    assert sum(t == "P" for _p, t, _c in lab.canvas.labels.labels) == 0, "one label for P"

@@ -828,38 +828,52 @@ class QtCanvas3D(QWidget):
             self.shown_item.setVisible(ok)
             if ok:
                 self.shown_item.set_matrix(shown)
-        # A shape of points (or an edited shape): dots with their names.
+        # A shape of points (or an edited shape): dots with their names. Primes mark images
+        # only (view3d.image_labels): an empty stack shows P, not P′.
+        identity = bool(np.array_equal(shown, np.eye(4)))
+        ghost = wb.settings.show_ghost
         dots, ghost_dots = [], []
         if self.shown_item is None:
             verts = wb.transformed_vertices()
-            for i, p in enumerate(verts):
-                dots.append((p, style.COLORS["shape"]))
-                labels.append((p + 0.08, vertex_name(i) + "′", style.fg(self.palette())))
-            if wb.settings.show_ghost:
-                for i, p in enumerate(wb.shape.array()):
+            for i, (p, q) in enumerate(zip(wb.shape.array(), verts)):
+                at, where = view3d.image_labels(vertex_name(i), p, q, identity)
+                dots.append((q, style.COLORS["shape"]))
+                labels.append((q + 0.08, at, style.fg(self.palette())))
+                if ghost:
                     ghost_dots.append(p)
-                    labels.append((p - 0.08, vertex_name(i), style.COLORS["ghost"]))
+                    if where:
+                        labels.append((p - 0.08, where, style.COLORS["ghost"]))
         # Extra points and vectors.
         moved = wb.transformed_points()
         vectors, ghost_vectors = [], []
+        taken = []  # where the points are labelled (the axis' own P is not labelled twice)
         for index, (p, m) in enumerate(zip(wb.points, moved)):
             name = wb.point_name(index)
             m = np.asarray(m, dtype=float)
+            before = np.array(p.coords(3), dtype=float)
+            at, where = view3d.image_labels(name, before, m, identity)
             if p.is_vector:
                 vectors.append(m)
-                if wb.settings.show_ghost:
-                    ghost_vectors.append(np.array(p.coords(3)))
-                labels.append((m * 1.08, name + "′", style.COLORS["vector"]))
+                labels.append((m * 1.08, at, style.COLORS["vector"]))
+                if ghost:
+                    ghost_vectors.append(before)
+                    if where:
+                        labels.append((before * 1.08, where, style.COLORS["ghost"]))
             else:
                 dots.append((m, style.COLORS["point"]))
-                labels.append((m + 0.1, f"{name}′", style.COLORS["point"]))
-                if wb.settings.show_ghost:
-                    ghost_dots.append(np.array(p.coords(3)))
+                labels.append((m + 0.1, at, style.COLORS["point"]))
+                taken.append(m)
+                if ghost:
+                    ghost_dots.append(before)
+                    if where:
+                        # Below the ghost: another point's image may land here.
+                        labels.append((before - 0.12, where, style.COLORS["ghost"]))
         axes = wb.rotation_axes()
         for axis in axes:
             if np.linalg.norm(axis.point) > 1e-9:  # the axis' point P, where it is now
                 dots.append((axis.point, style.COLORS["highlight"]))
-                labels.append((axis.point + 0.12, "P", style.COLORS["highlight"]))
+                if not any(np.allclose(axis.point, t, atol=1e-6) for t in taken):
+                    labels.append((axis.point + 0.12, "P", style.COLORS["highlight"]))
         self._set_dots(
             [d[0] for d in dots] + ghost_dots,
             [d[1] for d in dots] + [style.COLORS["ghost"]] * len(ghost_dots),
