@@ -596,3 +596,26 @@ def test_primes_mark_images_only(lab):
     np.testing.assert_allclose(shown["S′"], [2.1, 2.1, 3.1], atol=1e-9)
     assert "P = P′" in shown and "P′" not in shown
     assert sum(t == "P" for _p, t, _c in lab.canvas.labels.labels) == 0, "one label for P"
+
+
+def test_the_step_keys_work_in_the_3d_view_where_arrows_turn_the_camera(lab, qtbot):
+    wb = lab.workbench
+    wb.set_stack_text("R(90deg, 0, 1, 0, 1, 0, 1)")
+    wb.expand_block(0)
+    lab.activateWindow()  # shortcuts fire in the active window only (xcb is strict)
+    qtbot.waitUntil(lab.isActiveWindow, timeout=2000)
+    view = lab.canvas.view
+    view.setFocus()
+    QApplication.processEvents()
+    camera = lab.canvas.camera
+    QTest.keyClick(view, Qt.Key.Key_BracketLeft)
+    assert wb.step == 6.0 and lab.canvas.camera == camera
+    QTest.keyClick(view, Qt.Key.Key_BracketLeft)
+    assert wb.step == 5.0 and lab.canvas.note.text().startswith("Rz(β)⁻¹")
+    QTest.keyClick(view, Qt.Key.Key_BracketRight)
+    assert wb.step == 6.0
+    QTest.keyClick(view, Qt.Key.Key_Left)  # the arrows stay the camera's
+    assert lab.canvas.camera != camera and wb.step == 6.0
+    rows = dict(lab.shortcut_rows())
+    assert rows["Previous / next block of the step-through"] == "[ / ]"
+    assert rows["Invert"] == "Ctrl+I" and "+" in rows.values() and "-" in rows.values()

@@ -12,7 +12,7 @@ import html
 import json
 
 from PySide6.QtCore import QSettings, Qt
-from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence, QShortcut
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
 from state.formatting import vertex_name
@@ -116,6 +116,16 @@ class QtWorkbenchLab(QtLab):
         sides = (250, 230) if self.workbench.dim == 3 else (330, 300)
         self.splitter.setSizes([sides[0], 780, sides[1]])
         self._splitters = (self.splitter, left, centre)
+        if self.workbench.dim == 3:
+            # The step-through's keys [ and ] work in the 3D view too: there the arrows turn
+            # the camera and + zooms, so the lesson's "step with the keys" needs keys of its own.
+            for key, handler in (
+                ("[", self.step_controls.step_back),
+                ("]", self.step_controls.step_forward),
+            ):
+                shortcut = QShortcut(QKeySequence(key), self.canvas)
+                shortcut.setContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+                shortcut.activated.connect(handler)
 
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
@@ -210,6 +220,7 @@ class QtWorkbenchLab(QtLab):
         if self.workbench.dim == 3:
             rows.append((f"<b>{tr('In the 3D view')}</b>", ""))
             rows += self.canvas.shortcut_rows()
+            rows.append((tr("Previous / next block of the step-through"), "[ / ]"))
         else:
             rows += [
                 (f"<b>{tr('On the canvas')}</b>", ""),
