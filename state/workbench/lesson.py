@@ -67,6 +67,7 @@ GOAL_KEYS = (
     "allow_inverted",
     "orientation",
     "vectors",
+    "text",
 )
 # The camera presets a 3D step may start from ("side" is the view from +x, "right").
 CAMERA_PRESETS = ("front", "back", "left", "right", "side", "top", "bottom", "isometric")
@@ -130,11 +131,23 @@ class Goal:
     kinds: tuple[str, ...] | None = None
     allow_inverted: bool = True  # False: an inverted block (^-1) does not count
     orientation: tuple[float, float, float, float] | None = None  # (w, x, y, z), 3D labs
+    # The goal in words, shown instead of its numbers where they would give the answer away
+    # (a matrix the student must find, a quaternion chapter 3 has not taught).
+    text: LocalizedText | None = None
     dim: int = 2
     angle_unit: str = "deg"
 
     def matrix_array(self) -> np.ndarray | None:
         return None if self.matrix is None else np.array(self.matrix, dtype=float)
+
+    def orientation_axes(self) -> np.ndarray | None:
+        """(3, 3): where ``orientation`` takes the object's x, y and z axes, as rows (a goal
+        said without quaternions: "the nose +x must point along (0, 0, 1)")."""
+        if self.orientation is None:
+            return None
+        from transforms import quaternion
+
+        return quaternion.to_matrix(np.array(self.orientation, dtype=float)).T
 
 
 @dataclass(frozen=True)
@@ -491,6 +504,7 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
     field("kinds", lambda v: _kinds(v, index, dim, r))
     field("allow_inverted", lambda v: r.boolean(v, index, f"{key}.allow_inverted"))
     field("orientation", lambda v: _orientation(v, index, dim, lab_id, r))
+    field("text", lambda v: r.localized(v, index, f"{key}.text", "goal in words"))
     if not any(k in raw for k in ("matrix", "points", "vectors", "orientation")):
         r.error(
             index,
@@ -547,6 +561,7 @@ def _goal(index: int, raw, dim: int, lab_id: str, state: StepState, r: Reader) -
         kinds=values.get("kinds"),
         allow_inverted=values.get("allow_inverted", True),
         orientation=values.get("orientation"),
+        text=values.get("text"),
     )
 
 

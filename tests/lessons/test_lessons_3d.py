@@ -244,3 +244,64 @@ def test_m_n_and_the_right_normal_under_shz():
     m[2, 0] = 1  # ShZ(1, 0): z' = x + z
     n = np.array([0.0, 0, 1])
     np.testing.assert_allclose(step.exercise.answer.values, [m @ n, np.linalg.inv(m).T @ n])
+
+
+# ---- goals that do not give the answer away --------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "id_, solution, numbers",
+    [
+        # The matrix the student must find would be printed in the goal.
+        ("rotation-3d", "M(0, 0, 1, 0, 0, 1, 0, 0, -1, 0, 0, 0)", "−1"),
+        ("normals-3d", "ShY(-1, 0)", "<table"),
+        ("normals-3d", "Rz(30deg) S(0.5, 1, 1)", "0.433"),
+        ("shear-3d", "ShX(-1, -2)", "−2"),
+        ("shear-3d", "ShX(-1, 0) ShY(-1, 0)", "<table"),
+        # A quaternion, which chapter 3 has not taught.
+        ("rotation-3d", "Ry(-90deg)", "0.707"),
+    ],
+)
+def test_a_goal_is_said_without_the_numbers_that_are_the_answer(id_, solution, numbers):
+    from widgets.workbench.lab import goal_html
+
+    step = step_with(id_, solution)
+    assert step.exercise.goal.text is not None
+    for lang in LANGUAGES:
+        html = goal_html(step, lang)
+        assert step.exercise.goal.text(lang).split(" ")[0] in html
+        assert numbers not in html and "<table" not in html and "q =" not in html
+        assert "0,707" not in html and "0.707" not in html
+
+
+def test_an_orientation_goal_without_words_names_where_the_axes_point():
+    import dataclasses
+
+    from widgets.workbench.lab import goal_html
+
+    step = step_with("rotation-3d", "Ry(-90deg)")
+    goal = dataclasses.replace(step.exercise.goal, text=None)
+    bare = dataclasses.replace(step, exercise=dataclasses.replace(step.exercise, goal=goal))
+    html = goal_html(bare, "en")
+    # Ry(−90°): the nose +x goes up to +z, the wing +y stays (scipy as the oracle).
+    r = Rotation.from_quat([0, -math.sqrt(0.5), 0, math.sqrt(0.5)])  # x, y, z, w
+    np.testing.assert_allclose(r.apply([1, 0, 0]), [0, 0, 1], atol=1e-12)
+    assert "x axis points along (0, 0, 1) and its y axis along (0, 1, 0)" in html
+    assert "q =" not in html
+
+
+def test_a_goal_text_needs_both_languages(tmp_path):
+    from state.lessons import LessonError
+
+    text = (SHIPPED_LESSONS_DIR / "rotation-3d.toml").read_text(encoding="utf-8")
+    broken = text.replace(
+        'cs = "zapište správnou matici Ry(90°) jako jeden blok M; vektor z = (0; 0; 1) musí '
+        'ukazovat k +x a osa y se nemění"\n',
+        "",
+    )
+    assert broken != text
+    path = tmp_path / "rotation-3d.toml"
+    path.write_text(broken, encoding="utf-8")
+    with pytest.raises(LessonError) as err:
+        load_lesson(path)
+    assert "exercise.goal.text.cs" in str(err.value) and "missing Czech text" in str(err.value)

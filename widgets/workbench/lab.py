@@ -459,6 +459,10 @@ def goal_html(step, lang: str, matrix: bool = True) -> str:
     ex = step.exercise
     goal = ex.goal
     parts = []
+    if getattr(goal, "text", None) is not None:
+        # The author's words instead of the numbers (a matrix that is the answer).
+        parts.append(html.escape(goal.text(lang)))
+        return _with_limits(goal, lang, parts)
     if goal.points is not None:
         if goal.of == "shape":
             names = [vertex_name(i) for i in range(len(goal.points))]
@@ -490,7 +494,19 @@ def goal_html(step, lang: str, matrix: bool = True) -> str:
         else:
             parts.append(f"{tr('build the matrix')} {name}")
     if goal.orientation is not None:
-        parts.append(tr("reach the orientation q = {q}", q=_vec(goal.orientation, lang)))
+        # Where the object's own axes must point: no quaternion, which chapter 3 has not taught.
+        x, y, _z = goal.orientation_axes()
+        parts.append(
+            tr(
+                "turn the object so that its x axis points along {x} and its y axis along {y}",
+                x=_vec(x, lang),
+                y=_vec(y, lang),
+            )
+        )
+    return _with_limits(goal, lang, parts)
+
+
+def _with_limits(goal, lang: str, parts: list[str]) -> str:
     text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
     limits = []
     if goal.max_blocks is not None:
