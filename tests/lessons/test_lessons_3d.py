@@ -224,6 +224,15 @@ def test_the_normal_matrix_of_shx_1_0():
     # The edges of the tilted face stay perpendicular to n′.
     for t in ([0, 1, 0], [0, 0, 1]):
         assert np.dot(m[:3, :3] @ t, n) == pytest.approx(0)
+    # The view draws the cube under the stack, (M⁻¹)ᵀ, not under M: the texts say which
+    # face n′ is perpendicular to, and that the drawn cube is not that one.
+    solved = next(f for f in step.exercise.feedback if f.when == "solved")
+    assert "M = ShX(1, 0) tilts" in solved.text("en") and "not by M" in solved.text("en")
+    assert "(M⁻¹)ᵀ, ne M" in solved.text("cs")
+    assert "not the sheared one" in step.text("en") and "není ta zkosená" in step.text("cs")
+    # The face M tilts, x = 1 sheared to (1 + y, y, z), has the edges (1, 1, 0) and (0, 0, 1).
+    for edge in ([1, 1, 0], [0, 0, 1]):
+        assert np.dot(edge, n) == pytest.approx(0)
 
 
 def glm_mat3(m):
