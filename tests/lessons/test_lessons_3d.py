@@ -314,3 +314,21 @@ def test_a_goal_text_needs_both_languages(tmp_path):
     with pytest.raises(LessonError) as err:
         load_lesson(path)
     assert "exercise.goal.text.cs" in str(err.value) and "missing Czech text" in str(err.value)
+
+
+def test_the_slides_two_lines_on_alpha_and_beta_stay_two_lines():
+    # Markdown joins the lines of one quote paragraph: "…(YZ) β …" ran together.
+    from PySide6.QtGui import QTextDocument
+
+    step = lesson("rotation-about-axis").step(6)
+    for lang in LANGUAGES:
+        doc = QTextDocument()
+        doc.setMarkdown(step.text(lang))
+        blocks = []
+        block = doc.begin()
+        while block.isValid():
+            blocks.append(block.text())
+            block = block.next()
+        alpha = next(b for b in blocks if b.startswith("α ... "))
+        assert "β" not in alpha
+        assert any(b.startswith("β ... ") for b in blocks)
