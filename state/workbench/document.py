@@ -967,18 +967,45 @@ def face_normal(face, matrix: np.ndarray) -> FaceNormal:
     wrong = _unit(wrong)
     try:
         right = _unit(homogeneous.transform_normals(matrix, n[None, :])[0])
-        reason = ""
-    except (SingularMatrixError, TransformError, np.linalg.LinAlgError) as exc:
-        right, reason = None, getattr(exc, "reason", "") or str(exc)
+    except (SingularMatrixError, TransformError, np.linalg.LinAlgError):
+        right = None
+    reason = "" if right is not None else _no_normal_matrix(matrix)
     angle = None
     if right is not None and wrong is not None:
         angle = math.atan2(float(np.linalg.norm(np.cross(wrong, right))), float(wrong @ right))
     return FaceNormal(face, at, wrong, right, angle, reason)
 
 
+def _no_normal_matrix(matrix: np.ndarray) -> str:
+    """Why (M⁻¹)ᵀ cannot be drawn, in the interface language (the view puts "no normal
+    matrix:" before it)."""
+    from state.i18n import localize
+    from transforms.analysis import inverse
+    from transforms.errors import SingularMatrixError
+
+    try:
+        inverse(matrix)
+    except SingularMatrixError as exc:
+        return tr("M has no inverse ({reason})", reason=localize(exc.reason))
+    with np.errstate(all="ignore"):
+        det = float(np.linalg.det(np.asarray(matrix, dtype=float)[:3, :3]))
+    return tr(
+        "M is so close to having no inverse (det M = {det}) that (M⁻¹)ᵀ does not fit in "
+        "floating-point numbers",
+        det=f"{det:.3g}",
+    )
+
+
 def _unit(v: np.ndarray) -> np.ndarray | None:
-    n = float(np.linalg.norm(v))
-    return None if not math.isfinite(n) or n <= 1e-12 else v / n
+    """``v`` scaled to length 1, or None for a zero or non-finite vector. Scaled by its largest
+    component first, so (1e300, 0, 0) and (1e-300, 0, 0) have the direction they have (the
+    normals of S(1e-300, 1, 1)), not an overflow or a "zero"."""
+    v = np.asarray(v, dtype=float)
+    big = float(np.max(np.abs(v))) if v.size else 0.0
+    if not math.isfinite(big) or big == 0.0:
+        return None
+    v = v / big
+    return v / float(np.linalg.norm(v))
 
 
 def _partial(block: Block, t: float, dim: int) -> np.ndarray:

@@ -229,6 +229,25 @@ def test_normals_of_a_singular_matrix_say_why(wb):
     assert wb.face_normal() is None
 
 
+def test_why_there_is_no_normal_matrix_is_said_once_and_tiny_scales_still_have_one(wb):
+    wb.update_settings(normal_face="+x")
+    wb.set_stack_text("S(0, 1, 1)")
+    fn = wb.face_normal()
+    assert fn.right is None
+    assert fn.reason.startswith("M has no inverse (det = 0") and "no normal matrix" not in fn.reason
+    # A scale of 10⁻³⁰⁰ has an inverse: the normal of the +x face is still +x (numpy in
+    # long arithmetic would overflow |n′|² = 10⁶⁰⁰; the direction does not).
+    wb.set_stack_text("S(1e-300, 1, 1)")
+    fn = wb.face_normal()
+    np.testing.assert_allclose(fn.right, [1, 0, 0])
+    np.testing.assert_allclose(fn.wrong, [1, 0, 0])
+    assert fn.angle == 0.0 and fn.reason == ""
+    # Beyond floating point: a reason all the same.
+    wb.set_stack_text("S(1e-310, 1, 1)")
+    fn = wb.face_normal()
+    assert fn.right is None and "floating-point" in fn.reason
+
+
 def test_content_and_the_fitted_camera_show_every_step(wb):
     wb.set_stack_text("T(4, 0, 0) Rz(90deg) T(0, 0, 2)")
     pts = content_points(wb)

@@ -619,3 +619,14 @@ def test_the_step_keys_work_in_the_3d_view_where_arrows_turn_the_camera(lab, qtb
     rows = dict(lab.shortcut_rows())
     assert rows["Previous / next block of the step-through"] == "[ / ]"
     assert rows["Invert"] == "Ctrl+I" and "+" in rows.values() and "-" in rows.values()
+
+
+def test_the_normal_note_says_its_reason_once_and_in_czech_with_a_comma(lab):
+    wb = lab.workbench
+    wb.update_settings(normal_face="+x")
+    wb.set_stack_text("S(0, 1, 1)")
+    note = lab.canvas.normal_note.text()
+    assert note.count("no normal matrix") == 1 and "M has no inverse" in note
+    i18n.set_language("cs")
+    wb.set_stack_text("ShX(0.5, 0)")  # the angle between M·n and (M⁻¹)ᵀ·n is atan(0.5)
+    assert f"{math.degrees(math.atan(0.5)):.1f}°".replace(".", ",") in lab.canvas.normal_note.text()

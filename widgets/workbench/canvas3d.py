@@ -943,6 +943,8 @@ class QtCanvas3D(QWidget):
             )
         else:
             angle = label_number(math.degrees(fn.angle or 0.0), 1, False) + "°"
+            if i18n.language() == "cs":
+                angle = angle.replace(".", ",")
             text = tr(
                 "{face}: M·n (orange, wrong) and (M⁻¹)ᵀ·n (green, right) are {angle} apart",
                 face=face,
