@@ -630,3 +630,26 @@ def test_the_normal_note_says_its_reason_once_and_in_czech_with_a_comma(lab):
     i18n.set_language("cs")
     wb.set_stack_text("ShX(0.5, 0)")  # the angle between M·n and (M⁻¹)ᵀ·n is atan(0.5)
     assert f"{math.degrees(math.atan(0.5)):.1f}°".replace(".", ",") in lab.canvas.normal_note.text()
+
+
+def test_a_narrow_view_folds_its_controls_into_the_view_menu(lab, qtbot):
+    canvas = lab.canvas
+    assert not canvas.compact and canvas.preset_chooser.isVisibleTo(lab)
+    lab.resize(lab.minimumSizeHint().width(), 800)
+    qtbot.waitUntil(lambda: canvas.compact, timeout=2000)
+    assert canvas.view_menu_button.isVisibleTo(lab)
+    assert not canvas.preset_chooser.isVisibleTo(lab)
+    assert not canvas._toggles["show_ghost"].isVisibleTo(lab)
+    menu = canvas.view_menu_button.menu()
+    menu.aboutToShow.emit()
+    actions = {a.text(): a for a in menu.actions() if a.text()}
+    actions["Top (7)"].trigger()
+    assert np.allclose(canvas.camera.orientation, preset_orientation("top"))
+    actions["Orthographic"].trigger()
+    assert canvas.camera.projection == "orthographic"
+    actions["Show intermediate shapes"].toggle()
+    assert lab.workbench.settings.show_intermediates
+    lab.resize(1280, 800)
+    qtbot.waitUntil(lambda: not canvas.compact, timeout=2000)
+    assert canvas.preset_chooser.currentData() == "top"
+    assert canvas._toggles["show_intermediates"].isChecked()
