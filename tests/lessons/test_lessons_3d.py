@@ -229,7 +229,8 @@ def test_the_normal_matrix_of_shx_1_0():
     solved = next(f for f in step.exercise.feedback if f.when == "solved")
     assert "M = ShX(1, 0) tilts" in solved.text("en") and "not by M" in solved.text("en")
     assert "(M⁻¹)ᵀ, ne M" in solved.text("cs")
-    assert "not the sheared one" in step.text("en") and "není ta zkosená" in step.text("cs")
+    words = {lang: " ".join(step.text(lang).split()) for lang in LANGUAGES}
+    assert "not the sheared one" in words["en"] and "ne tu zkosenou" in words["cs"]
     # The face M tilts, x = 1 sheared to (1 + y, y, z), has the edges (1, 1, 0) and (0, 0, 1).
     for edge in ([1, 1, 0], [0, 0, 1]):
         assert np.dot(edge, n) == pytest.approx(0)

@@ -119,6 +119,10 @@ class WrappedNote(QLabel):
 
     def _fit(self) -> None:
         width = max(self.contentsRect().width(), 40)
+        key = (width, frozenset(self._candidates))
+        if key == getattr(self, "_fitted", None):
+            return  # Play changes the text every block, never the room it needs
+        self._fitted = key
         fm = self.fontMetrics()
         flags = int(Qt.TextFlag.TextWordWrap)
         height = max(
