@@ -834,29 +834,48 @@ class Workbench:
         return out
 
     def step_note(self) -> str:
-        """One line saying what the block at the step does, when it is a factor of a rotation
-        about an axis (or such a rotation): "" otherwise (translated)."""
+        """What the block at the step does, when it is a factor of a rotation about an axis
+        (or such a rotation): "" otherwise (translated). With every block applied (the end of
+        the step-through, or not stepping) the last factor's line comes with the run's
+        formula and numbers on a second line, so "T⁻¹: move P back …" is read whether the
+        student plays the run or steps it with the keys or the slider."""
         if self.dim != 3:
             return ""
         current = self._current_block()
-        for run in self.axis_runs():
-            if current is None and self.step is None:
-                return tr(
-                    "T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega}, v = {v}, P = {p}, "
-                    "α = {alpha}, β = {beta}",
-                    **run.note_fields(),
-                )
+        runs = self.axis_runs()
+        if current is None and self.step is None:
+            n = len(self.stack.blocks)
+            last = self.reading_index(n - 1) if n else None
+            for run in runs:
+                if last in run.indices:
+                    return run.note(last) + "\n" + _run_summary(run)
+            if runs:
+                return _run_summary(runs[0])
+        for run in runs:
             if current in run.indices:
                 return run.note(current)
         if current is not None:
             block = self.stack.blocks[current]
             if block.kind == "R" and block.dim == 3:
-                return tr(
-                    "{block}: a rotation about an axis; expand it (+) to see the lecture's "
-                    "seven factors",
-                    block=block.label,
-                )
+                return _axis_block_note(block)
         return ""
+
+    def step_notes(self) -> list[str]:
+        """Every text ``step_note`` can give for this stack, whatever the step (the view makes
+        room for the longest once, so the step-through never moves the picture)."""
+        if self.dim != 3:
+            return []
+        out = []
+        runs = self.axis_runs()
+        in_run = {i for run in runs for i in run.indices}
+        for run in runs:
+            out += [run.note(i) for i in run.indices]
+            out.append(run.note(run.indices[-1]) + "\n" + _run_summary(run))
+            out.append(run.note(run.indices[0]) + "\n" + _run_summary(run))
+        for i, block in enumerate(self.stack.blocks):
+            if i not in in_run and block.kind == "R" and block.dim == 3:
+                out.append(_axis_block_note(block))
+        return out
 
     def shape_info(self):
         """The shipped shape (``shapes.Shape``) the document's shape is, or None once edited."""
@@ -884,6 +903,22 @@ class Workbench:
             else:
                 out.append(homogeneous.transform_points(m, xy)[0])
         return out
+
+
+def _run_summary(run) -> str:
+    return tr(
+        "T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = {omega}, v = {v}, P = {p}, "
+        "α = {alpha}, β = {beta}",
+        **run.note_fields(),
+    )
+
+
+def _axis_block_note(block) -> str:
+    return tr(
+        "{block}: a rotation about an axis; select it in the stack and press + to see the "
+        "lecture's seven factors",
+        block=block.label,
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -932,18 +967,45 @@ def face_normal(face, matrix: np.ndarray) -> FaceNormal:
     wrong = _unit(wrong)
     try:
         right = _unit(homogeneous.transform_normals(matrix, n[None, :])[0])
-        reason = ""
-    except (SingularMatrixError, TransformError, np.linalg.LinAlgError) as exc:
-        right, reason = None, getattr(exc, "reason", "") or str(exc)
+    except (SingularMatrixError, TransformError, np.linalg.LinAlgError):
+        right = None
+    reason = "" if right is not None else _no_normal_matrix(matrix)
     angle = None
     if right is not None and wrong is not None:
         angle = math.atan2(float(np.linalg.norm(np.cross(wrong, right))), float(wrong @ right))
     return FaceNormal(face, at, wrong, right, angle, reason)
 
 
+def _no_normal_matrix(matrix: np.ndarray) -> str:
+    """Why (M⁻¹)ᵀ cannot be drawn, in the interface language (the view puts "no normal
+    matrix:" before it)."""
+    from state.i18n import localize
+    from transforms.analysis import inverse
+    from transforms.errors import SingularMatrixError
+
+    try:
+        inverse(matrix)
+    except SingularMatrixError as exc:
+        return tr("M has no inverse ({reason})", reason=localize(exc.reason))
+    with np.errstate(all="ignore"):
+        det = float(np.linalg.det(np.asarray(matrix, dtype=float)[:3, :3]))
+    return tr(
+        "M is so close to having no inverse (det M = {det}) that (M⁻¹)ᵀ does not fit in "
+        "floating-point numbers",
+        det=f"{det:.3g}",
+    )
+
+
 def _unit(v: np.ndarray) -> np.ndarray | None:
-    n = float(np.linalg.norm(v))
-    return None if not math.isfinite(n) or n <= 1e-12 else v / n
+    """``v`` scaled to length 1, or None for a zero or non-finite vector. Scaled by its largest
+    component first, so (1e300, 0, 0) and (1e-300, 0, 0) have the direction they have (the
+    normals of S(1e-300, 1, 1)), not an overflow or a "zero"."""
+    v = np.asarray(v, dtype=float)
+    big = float(np.max(np.abs(v))) if v.size else 0.0
+    if not math.isfinite(big) or big == 0.0:
+        return None
+    v = v / big
+    return v / float(np.linalg.norm(v))
 
 
 def _partial(block: Block, t: float, dim: int) -> np.ndarray:

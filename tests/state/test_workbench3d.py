@@ -146,10 +146,13 @@ def test_one_line_per_step(wb):
     wb.set_stack_text("R(90deg, 0, 1, 0, 1, 0, 1)")
     assert wb.step_note() == ""
     wb.set_step(0.5)
-    assert "expand it (+)" in wb.step_note()
+    assert "select it in the stack and press +" in wb.step_note()
     wb.set_step(None)
     wb.expand_block(0)
-    assert wb.step_note().startswith("T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = 90°")
+    # Everything applied: the last factor's line, and the run's formula under it.
+    last, summary = wb.step_note().split("\n")
+    assert last.startswith("T⁻¹: move P back to (1, 0, 1)")
+    assert summary.startswith("T⁻¹·Rx(α)⁻¹·Rz(β)⁻¹·Rx(ω)·Rz(β)·Rx(α)·T: ω = 90°")
     notes = []
     for k in range(1, 8):
         wb.set_step(k - 0.5)
@@ -165,7 +168,25 @@ def test_one_line_per_step(wb):
     assert wb.step_note().startswith("T⁻¹")
     i18n.set_language("cs")
     wb.update_settings(reading="fixed")
-    assert wb.step_note().startswith("T: posunout")
+    assert wb.step_note().startswith("T: posunout bod osy P = (1; 0; 1)")
+
+
+def test_stepping_with_the_keys_reaches_the_last_factors_line(wb):
+    # The step-through's last position is "everything applied" (None): there, not only while
+    # Play animates block 7, the student reads what T⁻¹ does.
+    wb.set_stack_text("R(120deg, 1, 1, 1, 1, 2, 3)")
+    wb.expand_block(0)
+    seen = []
+    for k in range(1, 8):
+        wb.set_step(float(k) if k < 7 else None)
+        seen.append(wb.step_note())
+    assert seen[5].startswith("Rx(α)⁻¹")  # after block 6 of 7
+    assert seen[6].startswith("T⁻¹: move P back to (1, 2, 3)")
+    assert "α = −45°, β = −54.736°" in seen[6]
+    assert all(note in wb.step_notes() for note in seen)
+    i18n.set_language("cs")
+    wb.set_step(None)
+    assert "P = (1; 2; 3)" in wb.step_note() and "β = −54,736°" in wb.step_note()
 
 
 def test_the_2d_document_has_no_3d_extras():
@@ -208,6 +229,25 @@ def test_normals_of_a_singular_matrix_say_why(wb):
     assert wb.face_normal() is None
 
 
+def test_why_there_is_no_normal_matrix_is_said_once_and_tiny_scales_still_have_one(wb):
+    wb.update_settings(normal_face="+x")
+    wb.set_stack_text("S(0, 1, 1)")
+    fn = wb.face_normal()
+    assert fn.right is None
+    assert fn.reason.startswith("M has no inverse (det = 0") and "no normal matrix" not in fn.reason
+    # A scale of 10⁻³⁰⁰ has an inverse: the normal of the +x face is still +x (numpy in
+    # long arithmetic would overflow |n′|² = 10⁶⁰⁰; the direction does not).
+    wb.set_stack_text("S(1e-300, 1, 1)")
+    fn = wb.face_normal()
+    np.testing.assert_allclose(fn.right, [1, 0, 0])
+    np.testing.assert_allclose(fn.wrong, [1, 0, 0])
+    assert fn.angle == 0.0 and fn.reason == ""
+    # Beyond floating point: a reason all the same.
+    wb.set_stack_text("S(1e-310, 1, 1)")
+    fn = wb.face_normal()
+    assert fn.right is None and "floating-point" in fn.reason
+
+
 def test_content_and_the_fitted_camera_show_every_step(wb):
     wb.set_stack_text("T(4, 0, 0) Rz(90deg) T(0, 0, 2)")
     pts = content_points(wb)
@@ -220,6 +260,29 @@ def test_content_and_the_fitted_camera_show_every_step(wb):
     # A stack far away: the camera's target stays where OpenGL can still draw.
     far = fitted_camera(Camera(), [[1e9, 0, 0]], 1.0)
     assert max(abs(c) for c in far.target) <= 1e4 and far.distance <= 1000
+
+
+def test_what_no_camera_can_frame_with_the_rest_is_left_out(wb):
+    from state.workbench.view3d import shown_points, too_small, unshown_distance
+
+    wb.set_stack_text("T(1e5, 0, 0)")
+    pts = content_points(wb)
+    cam = fitted_camera(Camera.preset("isometric"), pts, 4 / 3)
+    # The origin, the axes and the ghost are framed; the object 10⁵ away is not.
+    shown = shown_points(cam, pts, 4 / 3)
+    assert np.max(np.linalg.norm(shown, axis=1)) < 10
+    assert project_ok(cam, shown, 800, 600) and not too_small(cam, pts, 800, 600)
+    assert unshown_distance(cam, pts, 4 / 3) == pytest.approx(
+        1e5 + 1, rel=1e-6
+    )  # the far corner (1e5 + 1, 1, 1)
+    # Within the camera's reach everything is framed, however spread out.
+    wb.set_stack_text("T(200, 0, 0)")
+    pts = content_points(wb)
+    cam = fitted_camera(Camera.preset("isometric"), pts, 4 / 3)
+    assert unshown_distance(cam, pts, 4 / 3) == 0.0 and project_ok(cam, pts, 800, 600)
+    # A camera left far away after the content came back near the origin.
+    wb.set_stack_text("T(1, 0, 0)")
+    assert too_small(cam, content_points(wb), 800, 600)
 
 
 def test_frame_segments_are_the_images_of_the_unit_axes():

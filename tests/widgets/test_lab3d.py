@@ -259,7 +259,8 @@ def test_the_step_through_says_what_each_factor_does_and_carries_the_axis(lab):
     wb.set_stack_text("R(90deg, 0, 1, 0, 1, 0, 1)")
     wb.expand_block(0)
     note = lab.canvas.note
-    assert note.text().startswith("T⁻¹·Rx(α)⁻¹")
+    assert note.text().startswith("T⁻¹: move P back")
+    assert note.text().split("\n")[1].startswith("T⁻¹·Rx(α)⁻¹")
     lab.step_controls.set_position(2.5)
     assert note.text().startswith("Rz(β), β = −90°") and note.isVisibleTo(lab)
     lines = lab.canvas.lines
@@ -273,7 +274,7 @@ def test_the_step_through_says_what_each_factor_does_and_carries_the_axis(lab):
     np.testing.assert_allclose(np.cross(axis_direction(), [1, 0, 0]), 0, atol=1e-5)
     i18n.set_language("cs")
     lab.step_controls.set_position(0.5)
-    assert note.text().startswith("T: posunout bod osy P = (1, 0, 1)")
+    assert note.text().startswith("T: posunout bod osy P = (1; 0; 1)")
 
 
 # ---- the camera ------------------------------------------------------------------------------
@@ -405,6 +406,51 @@ def test_bad_values_are_refused_at_the_field(lab, name, bad, reason):
     assert lab.canvas.shown_item.visible()
 
 
+def drawn_share(lab) -> float:
+    """The share of the view's pixels that are not background (grid, axes, objects)."""
+    QApplication.processEvents()
+    img = grab(lab.canvas.view)
+    background = img[2, 2]
+    return float(np.mean(np.any(np.abs(img - background) > 24, axis=2)))
+
+
+def test_the_view_is_never_blank(lab, qtbot):
+    wb = lab.workbench
+    canvas = lab.canvas
+    wb.set_stack_text("R(90deg, 0, 0, 1, 1, 0, 0)")
+    near = drawn_share(lab)
+    assert near > 0.05
+    # An axis through a point 10¹² away, typed into the field as a student does: the object
+    # goes where no camera frames it together with the grid. The view shows what is near
+    # the origin and says what it leaves out; Fit view does the same.
+    lab.stack_editor.select_rows([0])
+    field = lab.stack_editor.block_editor.field("px")
+    field.setFocus()
+    field.setText("1e12")
+    field.returnPressed.emit()
+    field.clearFocus()
+    qtbot.waitUntil(lambda: canvas.far_note.isVisibleTo(lab), timeout=3000)
+    assert "10¹²" in canvas.far_note.text()
+    assert drawn_share(lab) > 0.02, "the grid and the axes are still drawn"
+    assert canvas.camera.distance <= 100 and max(map(abs, canvas.camera.target)) <= 100
+    canvas.fit_view()
+    assert drawn_share(lab) > 0.02
+    # Back near the origin: the view comes back to the object by itself.
+    field.setFocus()
+    field.setText("1")
+    field.returnPressed.emit()
+    field.clearFocus()
+    qtbot.waitUntil(lambda: not canvas.far_note.isVisibleTo(lab), timeout=3000)
+    assert drawn_share(lab) > 0.5 * near
+    # The same as stack text.
+    wb.set_stack_text("T(1e5, 0, 0)")
+    assert canvas.far_note.isVisibleTo(lab) and "10⁵" in canvas.far_note.text()
+    assert drawn_share(lab) > 0.02
+    wb.set_stack_text("T(1, 0, 0)")
+    assert not canvas.far_note.isVisibleTo(lab)
+    assert drawn_share(lab) > 0.5 * near
+
+
 def test_a_zero_axis_is_refused_at_the_field(lab):
     wb = lab.workbench
     wb.set_stack_text("R(90deg, 0, 0, 1)")
@@ -472,3 +518,138 @@ def test_the_view_menu_has_the_camera(lab):
     assert lab.canvas.camera.projection == "orthographic"
     rows = dict(lab.shortcut_rows())
     assert rows["Top view (again: bottom)"] == "7" and rows["Perspective / orthographic"] == "P, 5"
+
+
+def test_the_angle_of_a_rotation_about_an_axis_is_omega(lab):
+    # In chapter 3 α is the tilt of Rx(α); the rotation about the axis turns by ω.
+    wb = lab.workbench
+    wb.set_stack_text("Rx(30deg) R(60deg, 1, 1, 0, 2, 0, 0)")
+    editor = lab.stack_editor.block_editor
+    labels = {}
+    for row in (0, 1):
+        lab.stack_editor.select_rows([row])
+        QApplication.processEvents()
+        label = lab.findChild(QWidget, "paramLabel_a")
+        labels[wb.stack.blocks[row].kind] = label.text()
+        assert editor.field("a").placeholderText() == label.text()
+    assert labels == {"R": "ω", "Rx": "α"}
+
+
+def test_the_preset_list_names_the_opposite_views(lab):
+    presets = lab.findChild(QComboBox, "viewPreset")
+    view = lab.canvas.view
+    view.setFocus()
+    for key, first, second in (
+        (Qt.Key.Key_1, "front", "back"),
+        (Qt.Key.Key_3, "right", "left"),
+        (Qt.Key.Key_7, "top", "bottom"),
+    ):
+        QTest.keyClick(view, key)
+        assert presets.currentData() == first
+        QTest.keyClick(view, key)
+        assert presets.currentData() == second, "the opposite view has a name, not Custom"
+        assert np.allclose(lab.canvas.camera.orientation, preset_orientation(second))
+    presets.setCurrentIndex(presets.findData("left"))
+    presets.activated.emit(presets.currentIndex())
+    assert np.allclose(lab.canvas.camera.orientation, preset_orientation("left"))
+
+
+def test_the_step_note_wraps_and_keeps_its_height_while_stepping(lab, qtbot):
+    wb = lab.workbench
+    wb.set_stack_text("R(120deg, 1, 1, 1, 1, 2, 3)")
+    wb.expand_block(0)
+    lab.resize(lab.minimumSizeHint().width(), 800)  # a narrow column (1024 px, lesson dock)
+    qtbot.waitUntil(lambda: lab.canvas.width() < 360, timeout=2000)
+    note = lab.canvas.note
+    heights = set()
+    for k in range(8):
+        lab.step_controls.set_position(float(k))
+        QApplication.processEvents()
+        fm = note.fontMetrics()
+        need = fm.boundingRect(
+            0, 0, note.contentsRect().width(), 100000, int(Qt.TextFlag.TextWordWrap), note.text()
+        ).height()
+        assert note.height() >= need, f"step {k}: the note is cut"
+        if note.text():
+            heights.add(note.height())
+    assert len(heights) == 1, "the picture moves while stepping"
+    assert heights.pop() >= 3 * fm.lineSpacing()  # the summary's α and β are there
+
+
+def test_primes_mark_images_only(lab):
+    from state.lessons import SHIPPED_LESSONS_DIR, load_lesson
+
+    lesson = load_lesson(SHIPPED_LESSONS_DIR / "rotation-about-axis.toml")
+    lab.apply_step(lesson.step(4))  # P, Q, S and an empty stack
+
+    def labels():
+        return {t: np.asarray(p) for p, t, _c in lab.canvas.labels.labels}
+
+    shown = labels()
+    assert {"P", "Q", "S", "A", "B", "C"} <= set(shown)
+    assert not any("′" in t for t in shown), "nothing is applied: no point is an image"
+    lab.workbench.set_stack_text("R(120deg, 1, 1, 1, 1, 2, 3)")
+    shown = labels()
+    # Q′ stands where Q went, (1, 3, 3); Q where it was; P on the axis stays: P = P′.
+    np.testing.assert_allclose(shown["Q′"], [1.1, 3.1, 3.1], atol=1e-9)
+    np.testing.assert_allclose(shown["Q"], [1.88, 1.88, 2.88], atol=1e-9)  # under the ghost
+    np.testing.assert_allclose(shown["S′"], [2.1, 2.1, 3.1], atol=1e-9)
+    assert "P = P′" in shown and "P′" not in shown
+    assert sum(t == "P" for _p, t, _c in lab.canvas.labels.labels) == 0, "one label for P"
+
+
+def test_the_step_keys_work_in_the_3d_view_where_arrows_turn_the_camera(lab, qtbot):
+    wb = lab.workbench
+    wb.set_stack_text("R(90deg, 0, 1, 0, 1, 0, 1)")
+    wb.expand_block(0)
+    lab.activateWindow()  # shortcuts fire in the active window only (xcb is strict)
+    qtbot.waitUntil(lab.isActiveWindow, timeout=2000)
+    view = lab.canvas.view
+    view.setFocus()
+    QApplication.processEvents()
+    camera = lab.canvas.camera
+    QTest.keyClick(view, Qt.Key.Key_BracketLeft)
+    assert wb.step == 6.0 and lab.canvas.camera == camera
+    QTest.keyClick(view, Qt.Key.Key_BracketLeft)
+    assert wb.step == 5.0 and lab.canvas.note.text().startswith("Rz(β)⁻¹")
+    QTest.keyClick(view, Qt.Key.Key_BracketRight)
+    assert wb.step == 6.0
+    QTest.keyClick(view, Qt.Key.Key_Left)  # the arrows stay the camera's
+    assert lab.canvas.camera != camera and wb.step == 6.0
+    rows = dict(lab.shortcut_rows())
+    assert rows["Previous / next block of the step-through"] == "[ / ]"
+    assert rows["Invert"] == "Ctrl+I" and "+" in rows.values() and "-" in rows.values()
+
+
+def test_the_normal_note_says_its_reason_once_and_in_czech_with_a_comma(lab):
+    wb = lab.workbench
+    wb.update_settings(normal_face="+x")
+    wb.set_stack_text("S(0, 1, 1)")
+    note = lab.canvas.normal_note.text()
+    assert note.count("no normal matrix") == 1 and "M has no inverse" in note
+    i18n.set_language("cs")
+    wb.set_stack_text("ShX(0.5, 0)")  # the angle between M·n and (M⁻¹)ᵀ·n is atan(0.5)
+    assert f"{math.degrees(math.atan(0.5)):.1f}°".replace(".", ",") in lab.canvas.normal_note.text()
+
+
+def test_a_narrow_view_folds_its_controls_into_the_view_menu(lab, qtbot):
+    canvas = lab.canvas
+    assert not canvas.compact and canvas.preset_chooser.isVisibleTo(lab)
+    lab.resize(lab.minimumSizeHint().width(), 800)
+    qtbot.waitUntil(lambda: canvas.compact, timeout=2000)
+    assert canvas.view_menu_button.isVisibleTo(lab)
+    assert not canvas.preset_chooser.isVisibleTo(lab)
+    assert not canvas._toggles["show_ghost"].isVisibleTo(lab)
+    menu = canvas.view_menu_button.menu()
+    menu.aboutToShow.emit()
+    actions = {a.text(): a for a in menu.actions() if a.text()}
+    actions["Top (7)"].trigger()
+    assert np.allclose(canvas.camera.orientation, preset_orientation("top"))
+    actions["Orthographic"].trigger()
+    assert canvas.camera.projection == "orthographic"
+    actions["Show intermediate shapes"].toggle()
+    assert lab.workbench.settings.show_intermediates
+    lab.resize(1280, 800)
+    qtbot.waitUntil(lambda: not canvas.compact, timeout=2000)
+    assert canvas.preset_chooser.currentData() == "top"
+    assert canvas._toggles["show_intermediates"].isChecked()

@@ -26,13 +26,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import QEvent, Qt, Signal
-from PySide6.QtGui import QColor
+from PySide6.QtCore import QEvent, QSize, Qt, QTimer, Signal
+from PySide6.QtGui import QActionGroup, QColor
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
     QHBoxLayout,
     QLabel,
+    QMenu,
     QSizePolicy,
     QToolButton,
     QVBoxLayout,
@@ -48,8 +49,8 @@ from transforms import meshes
 from widgets import style
 from widgets.common import gl_view
 from widgets.common.binding import subscribe, updating
-from widgets.common.step_controls import OneLineLabel
-from widgets.workbench.canvas_layers import label_number, merge_open, quiet
+from widgets.common.flow_layout import FlowLayout
+from widgets.workbench.canvas_layers import MERGE_POLL_MS, label_number, merge_open, quiet
 from widgets.workbench.gl_copies import MAX_COPIES, QtMeshCopies
 
 # The toolbar's presets: (camera preset, label); the keys are the view's own (1, 3, 7, 0).
@@ -59,8 +60,23 @@ PRESETS = (
     ("top", N_("Top (7)")),
     ("isometric", N_("Isometric (0)")),
 )
+TOGGLES = (
+    ("show_ghost", N_("Ghost"), N_("Show the original as a ghost"), "showGhostButton"),
+    ("show_intermediates", N_("Steps"), N_("Show intermediate shapes"), "showIntermediatesButton"),
+    ("show_frame", N_("Frame"), N_("Show the moved coordinate frame"), "showFrameButton"),
+)
+# The opposite sides: the same keys pressed again (the list names them, never "Custom").
+MORE_PRESETS = (
+    ("back", N_("Back (1 again)")),
+    ("left", N_("Left (3 again)")),
+    ("bottom", N_("Bottom (7 again)")),
+)
 DEFAULT_CAMERA = Camera.preset("isometric")
-_PRESET_QUATERNIONS = tuple(preset_orientation(name) for name, _text in PRESETS)
+_PRESET_QUATERNIONS = tuple(preset_orientation(name) for name, _text in PRESETS + MORE_PRESETS)
+# The toolbar folds its view controls into one menu button when it would need more rows.
+MAX_ROWS = 3
+# The view's column asks for this width (the splitters give it the room when there is some).
+PREFERRED_WIDTH = 560
 _WRONG = "#ff7f0e"  # M·n: the colour of a mistake that looks plausible
 _RIGHT = "#2ca02c"
 _POINT_SIZE = 9.0
@@ -72,6 +88,122 @@ def _rgba(color: str | QColor, alpha: float | None = None) -> tuple[float, float
     c = QColor(color)
     r, g, b, a = c.getRgbF()
     return (r, g, b, a if alpha is None else alpha)
+
+
+class WrappedNote(QLabel):
+    """A note over the view that wraps at the view's width (never cut: "(cos α = v_y…").
+
+    Its height is that of the longest text it may show for the stack (``candidates``), so the
+    step-through, which changes the text block by block, never moves the picture under it;
+    only a new stack or a new width lays it out again.
+    """
+
+    def __init__(self, parent=None) -> None:
+        super().__init__(parent)
+        self.setWordWrap(True)
+        self.setTextFormat(Qt.TextFormat.PlainText)
+        self.setContentsMargins(4, 0, 4, 0)
+        self.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        self._candidates: list[str] = []
+        self.setFixedHeight(0)
+        self.setVisible(False)
+
+    def set_note(self, text: str, candidates=()) -> None:
+        self._candidates = [text, *candidates]
+        if text != self.text():
+            self.setText(text)
+            self.setAccessibleName(text)
+        self._fit()
+        if self.isHidden() == bool(text):
+            self.setVisible(bool(text))
+
+    def _fit(self) -> None:
+        width = max(self.contentsRect().width(), 40)
+        key = (width, frozenset(self._candidates))
+        if key == getattr(self, "_fitted", None):
+            return  # Play changes the text every block, never the room it needs
+        self._fitted = key
+        fm = self.fontMetrics()
+        flags = int(Qt.TextFlag.TextWordWrap)
+        height = max(
+            (
+                fm.boundingRect(0, 0, width, 100000, flags, t).height()
+                for t in self._candidates
+                if t
+            ),
+            default=0,
+        )
+        if height and height + 2 != self.height():
+            self.setFixedHeight(height + 2)
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 - Qt override
+        super().resizeEvent(event)
+        if event.oldSize().width() != event.size().width():
+            self._fit()
+
+
+class _Combo(QComboBox):
+    """A combo box as wide as the entry it shows (its list as wide as the longest one), and
+    never narrower than ``chars`` characters: the toolbar's flow wraps it onto the next row
+    rather than cutting its text ("Perspektiv", "Izometrický (")."""
+
+    def __init__(self, chars: int) -> None:
+        super().__init__()
+        self._chars = chars
+        self.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
+        self.currentIndexChanged.connect(lambda _i: self.updateGeometry())
+
+    def _text_widths(self) -> tuple[int, int]:
+        fm = self.fontMetrics()
+        widest = max(
+            (fm.horizontalAdvance(self.itemText(i)) for i in range(self.count())), default=0
+        )
+        return widest, fm.horizontalAdvance(self.currentText())
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        hint = super().sizeHint()
+        widest, shown = self._text_widths()
+        self.view().setMinimumWidth(hint.width())
+        return QSize(hint.width() - max(0, widest - shown), hint.height())
+
+    def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt override
+        hint = self.sizeHint()
+        least = super().sizeHint().width() - self._text_widths()[0]
+        least += self.fontMetrics().horizontalAdvance("x" * self._chars)
+        return QSize(min(hint.width(), least), hint.height())
+
+
+def _far_number(x: float) -> str:
+    """A large distance as a student reads it: 2500, 1 × 10⁵, 1,5 × 10¹² (Czech comma)."""
+    if x < 1e4:
+        text = label_number(x, 0, False)
+    else:
+        mantissa, exponent = f"{x:.2e}".split("e")
+        mantissa = mantissa.rstrip("0").rstrip(".")
+        power = str(int(exponent)).translate(str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹"))
+        text = f"{mantissa} × 10{power}"
+    return text.replace(".", ",") if i18n.language() == "cs" else text
+
+
+def _flow_rows(widths: list[int], room: int, spacing: int) -> int:
+    """How many rows a flow of items of ``widths`` takes in ``room`` pixels."""
+    rows, x = 1, 0
+    for w in widths:
+        if x and x + w > room:
+            rows += 1
+            x = 0
+        x += w + spacing
+    return rows
+
+
+def _labelled(label: QLabel, control: QWidget) -> QWidget:
+    """A label and its control as one item of the toolbar's flow (they wrap together)."""
+    box = QWidget()
+    row = QHBoxLayout(box)
+    row.setContentsMargins(0, 0, 0, 0)
+    row.addWidget(label)
+    row.addWidget(control)
+    return box
 
 
 def shape_mesh(name: str | None) -> meshes.Mesh | None:
@@ -114,11 +246,19 @@ class QtCanvas3D(QWidget):
         # shape, an edit that leaves the picture); a camera of their own is left alone.
         self._auto_fit = True
 
+        self._merge_timer = QTimer(self)
+        self._merge_timer.setSingleShot(True)
+        self._merge_timer.setInterval(MERGE_POLL_MS)
+        self._merge_timer.timeout.connect(self._on_merge_poll)
         self._build_toolbar()
-        self.note = OneLineLabel()
+        self.note = WrappedNote()
         self.note.setObjectName("stepNote")
-        self.normal_note = OneLineLabel()
+        self.normal_note = WrappedNote()
         self.normal_note.setObjectName("normalNote")
+        self.far_note = WrappedNote()
+        self.far_note.setObjectName("farNote")
+        self._left_out = False  # the last fit left out what no camera could frame with the rest
+        self._note_candidates: list[str] = []
         available, reason = gl_view.opengl_available()
         self.view = None
         if available:
@@ -134,9 +274,9 @@ class QtCanvas3D(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(2)
         layout.addLayout(self._toolbar)
-        layout.addLayout(self._toolbar2)
         layout.addWidget(self.note)
         layout.addWidget(self.normal_note)
+        layout.addWidget(self.far_note)
         # A GL view beside other widgets got 0 px width without a stretch (HEADLESS.md).
         layout.addWidget(body, 1)
 
@@ -157,97 +297,154 @@ class QtCanvas3D(QWidget):
     # -- construction ------------------------------------------------------------------------
 
     def _build_toolbar(self) -> None:
-        bar = QHBoxLayout()
+        # A flow, not rows: in a narrower column the controls wrap onto the next line with
+        # their whole labels instead of being cut ("Pův", "Perspektiv", "Fi…ew") or holding
+        # the window wide. Where even that would take more than MAX_ROWS rows (1024 px with the
+        # lesson dock open), the view's controls fold into one menu button, "View", and the
+        # view keeps the room.
+        bar = FlowLayout(spacing=6)
         bar.setContentsMargins(4, 2, 4, 0)
         label = QLabel(tr("Shape:"))
-        self.shape_chooser = QComboBox()
+        self.shape_chooser = _Combo(10)
         self.shape_chooser.setObjectName("shapeChooser")
         self.shape_chooser.setAccessibleName(tr("Shape"))
         lang = i18n.language()
         for name, shape in SHAPES_3D.items():
             self.shape_chooser.addItem(shape.title(lang), name)
         self.shape_chooser.addItem(tr("Edited shape (points)"), None)
-        self.shape_chooser.setSizeAdjustPolicy(
-            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
-        )
-        self.shape_chooser.setMinimumContentsLength(10)
-        self.shape_chooser.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
         label.setBuddy(self.shape_chooser)
         self.shape_chooser.currentIndexChanged.connect(self._on_shape_chosen)
-        bar.addWidget(label)
-        bar.addWidget(self.shape_chooser, 2)
-        bar.addSpacing(6)
+        bar.addWidget(_labelled(label, self.shape_chooser))
         normals = QLabel(tr("Normals:"))
-        self.face_chooser = QComboBox()
+        self.face_chooser = _Combo(8)
         self.face_chooser.setObjectName("normalFaceChooser")
         self.face_chooser.setAccessibleName(tr("Normal of a face"))
         self.face_chooser.setToolTip(
             tr("Show the normal of this face both ways: M·n (wrong) and (M⁻¹)ᵀ·n (right)")
         )
-        self.face_chooser.setSizeAdjustPolicy(
-            QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
-        )
-        self.face_chooser.setMinimumContentsLength(8)
-        self.face_chooser.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
         normals.setBuddy(self.face_chooser)
         self.face_chooser.currentIndexChanged.connect(self._on_face_chosen)
-        bar.addWidget(normals)
-        bar.addWidget(self.face_chooser, 1)
-        self._toolbar = bar
+        normals_box = _labelled(normals, self.face_chooser)
 
-        bar2 = QHBoxLayout()
-        bar2.setContentsMargins(4, 0, 4, 0)
         self._toggles: dict[str, QCheckBox] = {}
-        for setting, text, tip, name in (
-            ("show_ghost", N_("Ghost"), N_("Show the original as a ghost"), "showGhostButton"),
-            (
-                "show_intermediates",
-                N_("Steps"),
-                N_("Show intermediate shapes"),
-                "showIntermediatesButton",
-            ),
-            ("show_frame", N_("Frame"), N_("Show the moved coordinate frame"), "showFrameButton"),
-        ):
+        self._toggle_texts: dict[str, str] = {}
+        for setting, text, tip, name in TOGGLES:
             button = QCheckBox(tr(text))
             button.setToolTip(tr(tip))
             button.setAccessibleName(tr(tip))
             button.setObjectName(name)
             button.toggled.connect(lambda on, s=setting: self._on_toggle(s, on))
-            bar2.addWidget(button)
             self._toggles[setting] = button
-        bar2.addStretch(1)
-        self.preset_chooser = QComboBox()
+            self._toggle_texts[setting] = tr(tip)
+        self.preset_chooser = _Combo(9)
         self.preset_chooser.setObjectName("viewPreset")
         self.preset_chooser.setAccessibleName(tr("View preset"))
-        for name, text in PRESETS:
+        for name, text in PRESETS + MORE_PRESETS:
             self.preset_chooser.addItem(tr(text), name)
         self.preset_chooser.addItem(tr("Custom"), None)
         self.preset_chooser.setToolTip(tr("View preset"))
         self.preset_chooser.activated.connect(self._on_preset_chosen)
-        self.projection_switch = QComboBox()
+        self.projection_switch = _Combo(9)
         self.projection_switch.setObjectName("projectionSwitch")
         self.projection_switch.setAccessibleName(tr("Projection (P)"))
         self.projection_switch.setToolTip(tr("Projection (P)"))
         self.projection_switch.addItem(tr("Perspective"), "perspective")
         self.projection_switch.addItem(tr("Orthographic"), "orthographic")
         self.projection_switch.activated.connect(self._on_projection_chosen)
-        # Narrow windows (1024 px, Czech) elide these rather than widen the window.
-        for combo in (self.preset_chooser, self.projection_switch):
-            combo.setSizeAdjustPolicy(
-                QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon
-            )
-            combo.setMinimumContentsLength(7)
-            combo.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
         self.fit_button = QToolButton()
         self.fit_button.setObjectName("resetViewButton")
         self.fit_button.setText(tr("Fit view"))
         self.fit_button.setToolTip(tr("Fit the view to the objects (Home in the view)"))
         self.fit_button.setAccessibleName(tr("Fit view"))
         self.fit_button.clicked.connect(self.fit_view)
-        bar2.addWidget(self.preset_chooser)
-        bar2.addWidget(self.projection_switch)
-        bar2.addWidget(self.fit_button)
-        self._toolbar2 = bar2
+        self._wide_items: list[QWidget] = [
+            *self._toggles.values(),
+            normals_box,
+            self.preset_chooser,
+            self.projection_switch,
+            self.fit_button,
+        ]
+        for item in self._wide_items:
+            bar.addWidget(item)
+        self.view_menu_button = QToolButton()
+        self.view_menu_button.setObjectName("viewMenuButton")
+        self.view_menu_button.setText(tr("View"))
+        self.view_menu_button.setToolTip(
+            tr("Normals, ghost, steps, frame, view presets, projection, fit")
+        )
+        self.view_menu_button.setAccessibleName(tr("View options"))
+        self.view_menu_button.setPopupMode(QToolButton.ToolButtonPopupMode.InstantPopup)
+        menu = QMenu(self.view_menu_button)
+        menu.aboutToShow.connect(lambda: self._fill_view_menu(menu))
+        self.view_menu_button.setMenu(menu)
+        self.view_menu_button.hide()
+        bar.addWidget(self.view_menu_button)
+        self._toolbar = bar
+        self._compact = False
+
+    def _fill_view_menu(self, menu: QMenu) -> None:
+        """The folded toolbar's menu, built from the state as it is when it opens."""
+        menu.clear()
+        faces = [
+            (self.face_chooser.itemData(i), self.face_chooser.itemText(i))
+            for i in range(self.face_chooser.count())
+        ]
+        if self.face_chooser.isEnabled() and len(faces) > 1:
+            sub = menu.addMenu(tr("Normals:").rstrip(":"))
+            group = QActionGroup(sub)
+            for index, (_face, text) in enumerate(faces):
+                action = sub.addAction(text)
+                action.setCheckable(True)
+                action.setChecked(index == self.face_chooser.currentIndex())
+                action.triggered.connect(lambda _c=False, i=index: self._choose_face(i))
+                group.addAction(action)
+        for setting, button in self._toggles.items():
+            action = menu.addAction(self._toggle_texts[setting])
+            action.setCheckable(True)
+            action.setChecked(button.isChecked())
+            action.toggled.connect(button.setChecked)
+        menu.addSeparator()
+        group = QActionGroup(menu)
+        for index in range(self.preset_chooser.count() - 1):  # not "Custom"
+            action = menu.addAction(self.preset_chooser.itemText(index))
+            action.setCheckable(True)
+            action.setChecked(index == self.preset_chooser.currentIndex())
+            name = self.preset_chooser.itemData(index)
+            action.triggered.connect(lambda _c=False, n=name: self.show_preset(n))
+            group.addAction(action)
+        menu.addSeparator()
+        group = QActionGroup(menu)
+        for index in range(self.projection_switch.count()):
+            action = menu.addAction(self.projection_switch.itemText(index))
+            action.setCheckable(True)
+            action.setChecked(index == self.projection_switch.currentIndex())
+            value = self.projection_switch.itemData(index)
+            action.triggered.connect(lambda _c=False, v=value: self.set_projection(v))
+            group.addAction(action)
+        menu.addSeparator()
+        menu.addAction(self.fit_button.text(), self.fit_view)
+
+    def _choose_face(self, index: int) -> None:
+        self.face_chooser.setCurrentIndex(index)
+
+    @property
+    def compact(self) -> bool:
+        """Whether the view's controls are folded into the "View" menu button."""
+        return self._compact
+
+    def _update_toolbar_mode(self) -> None:
+        width = self.width() - 8
+        if width <= 0:
+            return
+        items = [self._toolbar.itemAt(0).widget(), *self._wide_items]
+        compact = _flow_rows([w.sizeHint().width() for w in items], width, 6) > MAX_ROWS
+        if compact == self._compact:
+            return
+        self._compact = compact
+        for w in self._wide_items:
+            w.setVisible(not compact)
+        self.view_menu_button.setVisible(compact)
+        self._toolbar.invalidate()
 
     def _build_scene(self) -> None:
         v = self.view
@@ -310,8 +507,17 @@ class QtCanvas3D(QWidget):
     @quiet
     def _on_stack_change(self, old, new) -> None:
         self._update_all()
-        if not merge_open(self.workbench.undo_stack):
+        if merge_open(self.workbench.undo_stack):
+            self._merge_timer.start()  # a drag or a field's visit: look again once it is over
+        else:
             self._keep_in_view()
+
+    def _on_merge_poll(self) -> None:
+        if merge_open(self.workbench.undo_stack):
+            if self.isVisible():
+                self._merge_timer.start()
+            return
+        self._keep_in_view()
 
     @quiet
     def _on_step_change(self) -> None:
@@ -365,6 +571,7 @@ class QtCanvas3D(QWidget):
             self.face_chooser.setCurrentIndex(max(index, 0))
         self.face_chooser.setEnabled(bool(faces))
         self._sync_camera_controls()
+        self._update_toolbar_mode()
 
     def _sync_camera_controls(self) -> None:
         cam = self._camera
@@ -374,7 +581,7 @@ class QtCanvas3D(QWidget):
                 for i, q in enumerate(_PRESET_QUATERNIONS)
                 if max(abs(a - b) for a, b in zip(cam.orientation, q)) <= 1e-9
             ),
-            len(PRESETS),
+            len(_PRESET_QUATERNIONS),
         )
         if self.preset_chooser.currentIndex() != preset:
             with updating(self.preset_chooser):
@@ -438,13 +645,15 @@ class QtCanvas3D(QWidget):
         return w / h
 
     def fit_view(self) -> None:
-        """Keep the camera's direction; move it so that everything shown fits."""
-        cam = view3d.fitted_camera(
-            self._camera, view3d.content_points(self.workbench), self._aspect()
-        )
+        """Keep the camera's direction; move it so that everything shown fits (what no camera
+        can frame with the rest, 10⁵ away, is left out, and the far note says so)."""
+        points = view3d.content_points(self.workbench)
+        cam = view3d.fitted_camera(self._camera, points, self._aspect())
+        self._left_out = view3d.unshown_distance(cam, points, self._aspect()) > 0
         self.set_camera(cam, home=True)
         self._fitted_once = True
         self._auto_fit = True
+        self._update_far_note(points)
 
     def show_preset(self, name: str) -> None:
         """Turn the camera to a preset (front, right/side, top, isometric) and fit."""
@@ -468,20 +677,64 @@ class QtCanvas3D(QWidget):
         self.set_projection(self.projection_switch.itemData(index))
 
     def _keep_in_view(self) -> None:
-        """Refit after an edit when something left the picture (never during a drag)."""
+        """Refit after an edit when something left the picture, when the content came back
+        from where no camera could frame it, or when it shrank to a speck (never during a
+        drag): the view is never left blank."""
         if self.view is None or not self.isVisible():
             return
         w, h = max(self.body.width(), 1), max(self.body.height(), 1)
-        if not view3d.project_ok(self._camera, view3d.content_points(self.workbench), w, h):
+        points = view3d.content_points(self.workbench)
+        shown = view3d.shown_points(self._camera, points, w / h)
+        if (
+            self._left_out
+            or len(shown) < len(points)
+            or not view3d.project_ok(self._camera, shown, w, h)
+            or view3d.too_small(self._camera, points, w, h)
+        ):
             self.fit_view()
+        else:
+            self._update_far_note(points)
+
+    def _update_far_note(self, points=None) -> None:
+        points = view3d.content_points(self.workbench) if points is None else points
+        far = view3d.unshown_distance(self._camera, points, self._aspect())
+        if far <= 0:
+            self.far_note.set_note("")
+            return
+        self.far_note.set_note(
+            tr(
+                "Part of the picture lies {distance} from the origin, too far to show with the "
+                "rest: the view shows what is near the origin.",
+                distance=_far_number(far),
+            )
+        )
 
     def showEvent(self, event) -> None:
         super().showEvent(event)
         if not self._fitted_once:
             self.fit_view()
 
+    def sizeHint(self):  # noqa: N802 - Qt override
+        # The width the view would like whatever the toolbar shows: a folded toolbar must not
+        # make the column ask for less, or the splitter gives the room to the side panels.
+        hint = super().sizeHint()
+        return QSize(max(hint.width(), PREFERRED_WIDTH), hint.height())
+
+    def minimumSizeHint(self):  # noqa: N802 - Qt override
+        # The toolbar wraps in a narrow column; a box layout asks only for its one-row
+        # height, so the rows it wrapped into are added here.
+        hint = super().minimumSizeHint()
+        rows = self._toolbar.heightForWidth(max(self.width(), hint.width()))
+        one_row = self._toolbar.sizeHint().height()
+        return hint.expandedTo(QSize(hint.width(), hint.height() + max(0, rows - one_row)))
+
     def resizeEvent(self, event) -> None:
         super().resizeEvent(event)
+        self._update_toolbar_mode()
+        rows = self._toolbar.heightForWidth(self.width())
+        if rows != getattr(self, "_toolbar_rows", None):
+            self._toolbar_rows = rows
+            self.updateGeometry()  # the column asks for the new minimum height
         if self._auto_fit and self._fitted_once:
             self.fit_view()
 
@@ -489,6 +742,9 @@ class QtCanvas3D(QWidget):
 
     @quiet
     def _update_all(self) -> None:
+        # Every line the step-through may show for this stack: the note makes room for the
+        # longest once (read per stack, not per frame of Play).
+        self._note_candidates = self.workbench.step_notes()
         self._update_ghost()
         self._update_intermediates()
         self._update_shown()
@@ -576,38 +832,52 @@ class QtCanvas3D(QWidget):
             self.shown_item.setVisible(ok)
             if ok:
                 self.shown_item.set_matrix(shown)
-        # A shape of points (or an edited shape): dots with their names.
+        # A shape of points (or an edited shape): dots with their names. Primes mark images
+        # only (view3d.image_labels): an empty stack shows P, not P′.
+        identity = bool(np.array_equal(shown, np.eye(4)))
+        ghost = wb.settings.show_ghost
         dots, ghost_dots = [], []
         if self.shown_item is None:
             verts = wb.transformed_vertices()
-            for i, p in enumerate(verts):
-                dots.append((p, style.COLORS["shape"]))
-                labels.append((p + 0.08, vertex_name(i) + "′", style.fg(self.palette())))
-            if wb.settings.show_ghost:
-                for i, p in enumerate(wb.shape.array()):
+            for i, (p, q) in enumerate(zip(wb.shape.array(), verts)):
+                at, where = view3d.image_labels(vertex_name(i), p, q, identity)
+                dots.append((q, style.COLORS["shape"]))
+                labels.append((q + 0.08, at, style.fg(self.palette())))
+                if ghost:
                     ghost_dots.append(p)
-                    labels.append((p - 0.08, vertex_name(i), style.COLORS["ghost"]))
+                    if where:
+                        labels.append((p - 0.08, where, style.COLORS["ghost"]))
         # Extra points and vectors.
         moved = wb.transformed_points()
         vectors, ghost_vectors = [], []
+        taken = []  # where the points are labelled (the axis' own P is not labelled twice)
         for index, (p, m) in enumerate(zip(wb.points, moved)):
             name = wb.point_name(index)
             m = np.asarray(m, dtype=float)
+            before = np.array(p.coords(3), dtype=float)
+            at, where = view3d.image_labels(name, before, m, identity)
             if p.is_vector:
                 vectors.append(m)
-                if wb.settings.show_ghost:
-                    ghost_vectors.append(np.array(p.coords(3)))
-                labels.append((m * 1.08, name + "′", style.COLORS["vector"]))
+                labels.append((m * 1.08, at, style.COLORS["vector"]))
+                if ghost:
+                    ghost_vectors.append(before)
+                    if where:
+                        labels.append((before * 1.08, where, style.COLORS["ghost"]))
             else:
                 dots.append((m, style.COLORS["point"]))
-                labels.append((m + 0.1, f"{name}′", style.COLORS["point"]))
-                if wb.settings.show_ghost:
-                    ghost_dots.append(np.array(p.coords(3)))
+                labels.append((m + 0.1, at, style.COLORS["point"]))
+                taken.append(m)
+                if ghost:
+                    ghost_dots.append(before)
+                    if where:
+                        # Below the ghost: another point's image may land here.
+                        labels.append((before - 0.12, where, style.COLORS["ghost"]))
         axes = wb.rotation_axes()
         for axis in axes:
             if np.linalg.norm(axis.point) > 1e-9:  # the axis' point P, where it is now
                 dots.append((axis.point, style.COLORS["highlight"]))
-                labels.append((axis.point + 0.12, "P", style.COLORS["highlight"]))
+                if not any(np.allclose(axis.point, t, atol=1e-6) for t in taken):
+                    labels.append((axis.point + 0.12, "P", style.COLORS["highlight"]))
         self._set_dots(
             [d[0] for d in dots] + ghost_dots,
             [d[1] for d in dots] + [style.COLORS["ghost"]] * len(ghost_dots),
@@ -665,8 +935,7 @@ class QtCanvas3D(QWidget):
 
     def _update_normal_note(self, fn) -> None:
         if fn is None:
-            self.normal_note.setText("")
-            self.normal_note.setVisible(False)
+            self.normal_note.set_note("")
             return
         face = fn.face.title(i18n.language())
         if fn.right is None:
@@ -678,18 +947,17 @@ class QtCanvas3D(QWidget):
             )
         else:
             angle = label_number(math.degrees(fn.angle or 0.0), 1, False) + "°"
+            if i18n.language() == "cs":
+                angle = angle.replace(".", ",")
             text = tr(
                 "{face}: M·n (orange, wrong) and (M⁻¹)ᵀ·n (green, right) are {angle} apart",
                 face=face,
                 angle=angle,
             )
-        self.normal_note.setText(text)
-        self.normal_note.setVisible(True)
+        self.normal_note.set_note(text)
 
     def _update_note(self) -> None:
-        text = self.workbench.step_note()
-        self.note.setText(text)
-        self.note.setVisible(bool(text))
+        self.note.set_note(self.workbench.step_note(), self._note_candidates)
 
     # -- helpers -----------------------------------------------------------------------------
 

@@ -12,7 +12,7 @@ import html
 import json
 
 from PySide6.QtCore import QSettings, Qt
-from PySide6.QtGui import QAction, QActionGroup, QKeySequence
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence, QShortcut
 from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QVBoxLayout, QWidget
 
 from state.formatting import prose_number, prose_point, vertex_name
@@ -111,8 +111,22 @@ class QtWorkbenchLab(QtLab):
         self.splitter.setStretchFactor(0, 0)
         self.splitter.setStretchFactor(1, 1)
         self.splitter.setStretchFactor(2, 0)
-        self.splitter.setSizes([330, 780, 300])
+        # The sides keep their widths as the window narrows and the centre takes the rest; the
+        # 3D view needs the room more than the 2D canvas (its toolbar folds, its picture
+        # does not), so its sides start closer to their minimum widths.
+        sides = (250, 230) if self.workbench.dim == 3 else (330, 300)
+        self.splitter.setSizes([sides[0], 780, sides[1]])
         self._splitters = (self.splitter, left, centre)
+        if self.workbench.dim == 3:
+            # The step-through's keys [ and ] work in the 3D view too: there the arrows turn
+            # the camera and + zooms, so the lesson's "step with the keys" needs keys of its own.
+            for key, handler in (
+                ("[", self.step_controls.step_back),
+                ("]", self.step_controls.step_forward),
+            ):
+                shortcut = QShortcut(QKeySequence(key), self.canvas)
+                shortcut.setContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+                shortcut.activated.connect(handler)
 
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
@@ -207,6 +221,7 @@ class QtWorkbenchLab(QtLab):
         if self.workbench.dim == 3:
             rows.append((f"<b>{tr('In the 3D view')}</b>", ""))
             rows += self.canvas.shortcut_rows()
+            rows.append((tr("Previous / next block of the step-through"), "[ / ]"))
         else:
             rows += [
                 (f"<b>{tr('On the canvas')}</b>", ""),
@@ -456,6 +471,10 @@ def goal_html(step, lang: str, matrix: bool = True) -> str:
     ex = step.exercise
     goal = ex.goal
     parts = []
+    if getattr(goal, "text", None) is not None:
+        # The author's words instead of the numbers (a matrix that is the answer).
+        parts.append(html.escape(goal.text(lang)))
+        return _with_limits(goal, lang, parts)
     if goal.points is not None:
         if goal.of == "shape":
             names = [vertex_name(i) for i in range(len(goal.points))]
@@ -492,7 +511,19 @@ def goal_html(step, lang: str, matrix: bool = True) -> str:
         else:
             parts.append(f"{tr('build the matrix')} {name}")
     if goal.orientation is not None:
-        parts.append(tr("reach the orientation q = {q}", q=_vec(goal.orientation, lang)))
+        # Where the object's own axes must point: no quaternion, which chapter 3 has not taught.
+        x, y, _z = goal.orientation_axes()
+        parts.append(
+            tr(
+                "turn the object so that its x axis points along {x} and its y axis along {y}",
+                x=_vec(x, lang),
+                y=_vec(y, lang),
+            )
+        )
+    return _with_limits(goal, lang, parts)
+
+
+def _with_limits(goal, lang: str, parts: list[str]) -> str:
     text = f"<b>{tr('Goal:')}</b> " + "; ".join(parts)
     limits = []
     if getattr(goal, "min_blocks", None) is not None:
