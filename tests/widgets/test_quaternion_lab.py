@@ -134,6 +134,78 @@ def test_a_closed_mouse_loop_brings_the_arcball_back_and_not_the_trackball(lab, 
     assert lab.session.trackball_difference() == 0
 
 
+def test_a_drag_in_comparison_mode_never_grows_the_window(qtbot):
+    # QA: 1024×680, comparison on, a small closed loop: mid-drag the readout's labels asked
+    # for more height, the window grew to 1385×811, the view grew under the mouse and the
+    # loop ended 2° off. Nothing in the lab may grow its window; a drag keeps its geometry.
+    needs_gl()
+    win = app.build_main_window(["--lab", "quaternion"])
+    qtbot.addWidget(win)
+    win.resize(1024, 680)
+    win.show()
+    qtbot.waitExposed(win)
+    lab = win.current_lab
+    lab.compare_box.setChecked(True)
+    qtbot.wait(50)
+    size, view = win.size(), lab.arcball_view
+    view_size = view.size()
+    w, h = view.width(), view.height()
+    cx, cy, r = w // 2, h // 2, min(w, h) / 2
+    loop = [
+        (int(cx + 0.3 * r * math.cos(a)), int(cy + 0.3 * r * math.sin(a)))
+        for a in np.linspace(0, 2 * math.pi, 40)
+    ]
+    loop[-1] = loop[0]
+    QTest.mousePress(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(*loop[0])
+    )
+    for p in loop[1:]:
+        QTest.mouseMove(view, QPoint(*p))
+        qtbot.wait(15)  # the readout refreshes at most ten times a second: let it
+        assert win.size() == size and view.size() == view_size
+    QTest.mouseRelease(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(*loop[-1])
+    )
+    qtbot.wait(50)
+    assert win.size() == size and view.size() == view_size
+    np.testing.assert_allclose(lab.document.orientation, [1, 0, 0, 0], atol=1e-12)
+    # The readout's whole text is still there, in a scroll area of its own.
+    assert "away from the arcball" in lab.readout.text()
+    assert lab.readout.minimumSizeHint().height() < 200
+    for other in win.labs.values():
+        other.undo_stack.set_clean()
+
+
+def test_a_resize_during_a_drag_ends_the_drag_where_it_got_to(lab, qtbot):
+    # QA: resized mid-drag, the drag kept its sphere while its dots and arc were drawn on the
+    # new circle, ~160 px from the cursor. The drag ends on the resize instead.
+    view, doc = lab.arcball_view, lab.document
+    w, h = view.width(), view.height()
+    cx, cy = w // 2, h // 2
+    QTest.mousePress(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(cx, cy)
+    )
+    QTest.mouseMove(view, QPoint(cx + 30, cy))
+    QTest.mouseMove(view, QPoint(cx + 60, cy))
+    assert lab.session.dragging
+    reached = doc.orientation
+    lab.resize(1200, 760)
+    qtbot.waitUntil(lambda: view.width() != w or view.height() != h)
+    qtbot.wait(30)
+    assert not lab.session.dragging and lab.session.drag is None
+    assert tuple(lab.session.size) == (view.width(), view.height())
+    np.testing.assert_array_equal(doc.orientation, reached)
+    assert len(doc.undo_stack) == 1
+    # The button is still down: moving on turns nothing, releasing adds nothing.
+    QTest.mouseMove(view, QPoint(cx + 90, cy + 20))
+    QTest.mouseRelease(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(cx + 90, cy + 20)
+    )
+    np.testing.assert_array_equal(doc.orientation, reached)
+    assert len(doc.undo_stack) == 1
+    assert "Drag in the circle" in lab.readout.text()
+
+
 def test_a_shift_drag_turns_about_one_axis_and_shows_its_circle(lab, qtbot):
     view = lab.arcball_view
     w, h = view.width(), view.height()
@@ -352,6 +424,45 @@ def test_panels_a_step_shows_and_the_tab_it_opens(lab):
     assert set(lab.visible_panels()) == set(lab.info.panels)
 
 
+def test_hiding_the_readout_never_shows_the_arcball_page_behind_another_tab(lab, qtbot):
+    # QA: on the Calculator tab, a step showing only the interpolation hid the readout, and
+    # hiding it walked up to the arcball page and showed it over the other tabs.
+    lab.tabs.setCurrentWidget(lab.calculator)
+    qtbot.wait(20)
+    lab.set_visible_panels(("slerp",))
+    qtbot.wait(20)
+    assert lab.tabs.currentWidget() is lab.slerp_panel
+    for page in (lab.arcball_page, lab.calculator, lab.complex_panel, lab.opcount):
+        assert not page.isVisible(), page.objectName()
+    assert not lab.object_box.isVisible() and not lab.arcball_view.isVisible()
+    lab.set_visible_panels(("calculator", "readout"))
+    qtbot.wait(20)
+    assert lab.calculator.isVisible() and not lab.arcball_page.isVisible()
+    lab.set_visible_panels(lab.info.panels)
+    lab.tabs.setCurrentWidget(lab.opcount)
+    qtbot.wait(20)
+    assert lab.opcount.isVisible() and not lab.arcball_page.isVisible()
+    lab.tabs.setCurrentWidget(lab.arcball_page)
+    qtbot.wait(20)
+    assert lab.readout.isVisible() and lab.arcball_view.isVisible()
+
+
+def test_a_readout_shown_again_with_the_trackball_is_not_collapsed(lab, qtbot):
+    # QA (arcball step 6, after step 5): the step without the readout, then one with the
+    # readout and the comparison; the splitter gave the readout the width it had while
+    # hidden, 0, so it was "shown" and could not be seen.
+    lab.set_visible_panels(("arcball",))
+    lab.document.update_settings(compare_trackball=True)
+    lab.set_visible_panels(("arcball", "readout"))
+    qtbot.wait(50)
+    assert lab.readout.isVisible()
+    assert lab.arcball_splitter.sizes()[2] >= lab.readout.minimumWidth() > 0
+    box = lab.readout.geometry()
+    assert box.left() > lab.trackball_view.geometry().right()
+    assert box.right() < lab.arcball_splitter.width() and box.top() >= 0
+    assert lab.trackball_view.width() > 100 and lab.arcball_view.width() > 100
+
+
 def test_copy_the_matrix_and_the_view_settings(lab, qtbot):
     lab.document.set_orientation(Q.from_axis_angle((0, 0, 1), math.pi / 2))
     text = lab.copy("numpy")
@@ -441,6 +552,35 @@ def test_a_bad_quat_option_is_a_clear_message():
     with pytest.raises(ValueError, match="no rotation"):
         info.apply_cli(doc, Args())
     assert doc.content.orientation == QuaternionContent().orientation
+
+
+def test_a_lesson_that_moves_to_another_lab_leaves_every_tab_behind(qtbot, tmp_path):
+    # QA: "Quaternions: why…" step 1 (the interpolation only), Previous (a gimbal step),
+    # View → Lessons off, Ctrl+3: only the Interpolation tab was left, for good.
+    needs_gl()
+    from widgets.lessons.player import install_lesson_player
+
+    win = app.build_main_window([])
+    qtbot.addWidget(win)
+    player = install_lesson_player(win, restore=False, show=True, progress_dir=tmp_path / "p")
+    lab = win.lab("quaternion")
+    player.open_step("quaternion-algebra", 1)
+    assert win.current_lab is lab and set(lab.visible_panels()) < set(lab.info.panels)
+    assert player.previous_step()
+    assert win.current_lab.lab_id != "quaternion"
+    assert set(lab.visible_panels()) == set(lab.info.panels)
+    win.lesson_dock.toggleViewAction().trigger()
+    win.show_lab("quaternion")
+    assert set(lab.visible_panels()) == set(lab.info.panels)
+    assert all(lab.tabs.isTabVisible(i) for i in range(lab.tabs.count()))
+    # File → New after a lesson step shows everything too.
+    win.lesson_dock.toggleViewAction().trigger()
+    player.open_step("quaternion-algebra", 1)
+    assert set(lab.visible_panels()) < set(lab.info.panels)
+    lab.reset_document()
+    assert set(lab.visible_panels()) == set(lab.info.panels)
+    for other in win.labs.values():
+        other.undo_stack.set_clean()
 
 
 def test_switching_the_language_rebuilds_the_lab_on_the_same_document(qtbot):

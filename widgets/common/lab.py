@@ -10,11 +10,13 @@ what it has; the defaults are what a lab without that feature needs.
 from __future__ import annotations
 
 import html
+import weakref
 from typing import TYPE_CHECKING
 
+import shiboken6
 from PySide6.QtCore import QSettings, Qt, Signal
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import QMenu, QSplitter, QTabWidget, QWidget
+from PySide6.QtWidgets import QMenu, QSplitter, QStackedWidget, QTabWidget, QWidget
 
 from state.i18n import tr
 from state.labs import LabInfo
@@ -147,8 +149,18 @@ class QtLab(QWidget):
         return {}
 
     def set_visible_panels(self, panels) -> None:
-        """Show the panels named in ``panels`` and hide the others."""
+        """Show the panels named in ``panels`` and hide the others.
+
+        Only one lab of a window shows a lesson step's choice of panels: the one the lesson
+        set them in last. When a step (or the player) hides panels here, every other lab of
+        the window that still hides some gets all of them back, so a lesson that moved on
+        to another lab leaves none behind with tabs missing."""
         panels = set(panels)
+        if panels >= set(self.info.panels):
+            _partial_labs.pop(id(self), None)
+        else:
+            _release_other_labs(self)
+            _partial_labs[id(self)] = weakref.ref(self)
         for name, widgets in self.panel_widgets().items():
             for widget in widgets:
                 _set_panel_visible(self, widget, name in panels)
@@ -180,11 +192,26 @@ class QtLab(QWidget):
         pass
 
     def reset_document(self) -> None:
-        """File → New for this lab: a fresh document, as one undo step."""
+        """File → New for this lab: a fresh document, as one undo step, with every panel
+        shown (the new document is no lesson step's)."""
         self.document.reset()
+        self.set_visible_panels(self.info.panels)
 
 
 # ---- panel visibility inside splitters and tab widgets ----------------------------------------
+
+# The labs that hide some of their panels now (a lesson step's choice), by id.
+_partial_labs: dict[int, weakref.ref] = {}
+
+
+def _release_other_labs(lab: QtLab) -> None:
+    """Every other lab of ``lab``'s window shows all its panels again."""
+    for key, ref in list(_partial_labs.items()):
+        other = ref()
+        if other is None or not shiboken6.isValid(other):
+            _partial_labs.pop(key, None)
+        elif other is not lab and other.window() is lab.window():
+            other.set_visible_panels(other.info.panels)
 
 
 def _set_panel_visible(lab: QWidget, widget: QWidget, visible: bool) -> None:
@@ -207,11 +234,18 @@ def _tab_widget_of(widget: QWidget, lab: QWidget) -> QTabWidget | None:
     return None
 
 
+def _is_page(widget: QWidget) -> bool:
+    """A page of a tab widget (or any stacked widget): its visibility is the stack's."""
+    return isinstance(widget.parentWidget(), QStackedWidget)
+
+
 def _sync_containers(widget: QWidget, lab: QWidget) -> None:
     """Hide a splitter or plain box whose children are all hidden, so it leaves no blank
-    space; show it again as soon as one child is back."""
+    space; show it again as soon as one child is back. A tab page is never shown or hidden
+    here: the tab widget shows the current page only, and a page shown behind its back
+    would show through the other tabs."""
     parent = widget.parentWidget()
-    while parent is not None and parent is not lab:
+    while parent is not None and parent is not lab and not _is_page(parent):
         if isinstance(parent, QSplitter):
             children = [parent.widget(i) for i in range(parent.count())]
         elif type(parent) is QWidget:

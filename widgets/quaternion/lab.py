@@ -151,6 +151,8 @@ class QtQuaternionLab(QtLab):
         self.arcball_splitter.setStretchFactor(1, 2)
         self.arcball_splitter.setStretchFactor(2, 0)
         self.arcball_splitter.setSizes([600, 360, 320])
+        for i in range(3):  # a view or the readout dragged to nothing could not be found again
+            self.arcball_splitter.setCollapsible(i, False)
         box = QVBoxLayout(page)
         box.setContentsMargins(4, 4, 4, 4)
         box.addLayout(bar)
@@ -184,14 +186,26 @@ class QtQuaternionLab(QtLab):
         shown = s.compare_trackball
         if self.trackball_view.isHidden() == shown:
             self.trackball_view.setVisible(shown)
-            # Two objects side by side: the readout narrows to make room for them.
-            sizes = self.arcball_splitter.sizes()
-            total = sum(sizes)
-            readout = min(sizes[2], READOUT_NARROW) if shown else max(sizes[2], READOUT_WIDE)
-            room = max(total - readout, 0)
-            first = room * 11 // 20 if shown else room
-            self.arcball_splitter.setSizes([first, room - first, readout])
+            self._fit_arcball_splitter()
         self.reset_trackball_button.setVisible(shown)
+
+    def _fit_arcball_splitter(self) -> None:
+        """The arcball, the trackball (when comparing) and the readout side by side: two
+        objects narrow the readout to make room for them. A readout that was hidden (a
+        lesson step without it) has no width of its own to keep: it gets the default one,
+        never 0, which would leave it shown but collapsed."""
+        compare = self.document.settings.compare_trackball
+        sizes = self.arcball_splitter.sizes()
+        total = sum(sizes) or self.arcball_splitter.width()
+        if self.readout.isHidden():
+            readout = 0
+        elif sizes[2] <= 0:
+            readout = READOUT_NARROW if compare else READOUT_WIDE
+        else:
+            readout = min(sizes[2], READOUT_NARROW) if compare else max(sizes[2], READOUT_WIDE)
+        room = max(total - readout, 0)
+        first = room * 11 // 20 if compare else room
+        self.arcball_splitter.setSizes([first, room - first, readout])
 
     # ---- the lab contract ----
 
@@ -212,6 +226,8 @@ class QtQuaternionLab(QtLab):
         panels = tuple(panels)
         super().set_visible_panels(panels)
         self.trackball_view.setVisible(self.document.settings.compare_trackball)
+        if not self.readout.isHidden() and self.arcball_splitter.sizes()[2] <= 0:
+            self._fit_arcball_splitter()
         # The first panel the step names is the tab the student sees first.
         for name in panels:
             widget = self.panel_widgets()[name][0]
