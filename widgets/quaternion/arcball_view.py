@@ -170,8 +170,13 @@ class QtArcballView(QtObjectView):
 
     def resizeGL(self, w, h):  # noqa: N802
         super().resizeGL(w, h)
-        if not self.session.dragging:  # a drag keeps the sphere it began on
-            self.session.resize(max(self.width(), 1), max(self.height(), 1))
+        size = (max(self.width(), 1), max(self.height(), 1))
+        if self.session.dragging and tuple(self.session.size) != size:
+            # The sphere a drag maps the mouse onto is the circle it began on; on a circle of
+            # another size the same pixels mean other points. The drag ends where it got to
+            # (one undo step) rather than go on with its dots and arc away from the cursor.
+            self.session.release()
+        self.session.resize(*size)
         self._lines.place(self.camera, self.width(), self.height())
         self._rebuild_overlay()
 

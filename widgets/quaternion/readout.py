@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import time
 
-from PySide6.QtCore import QTimer
-from PySide6.QtWidgets import QSizePolicy, QVBoxLayout, QWidget
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtWidgets import QFrame, QScrollArea, QSizePolicy, QVBoxLayout, QWidget
 
 from state.i18n import tr
 from state.quaternion.arcball import ArcballSession, readout
@@ -19,7 +19,11 @@ DRAG_RATE = 10.0
 
 class QtQuaternionReadout(QWidget):
     """The readout as a column of labels: during a drag only the ones whose numbers change are
-    set again (and repainted), the explanation stays."""
+    set again (and repainted), the explanation stays.
+
+    The column scrolls inside the readout: its height grows with the drag's table and the
+    trackball's lines, and a minimum height passed up to the window would grow the window
+    (off the screen, and the arcball under the mouse with it) in the middle of a drag."""
 
     PARTS = ("note", "drag", "orientation", "matrix", "trackball", "why")
 
@@ -31,7 +35,18 @@ class QtQuaternionReadout(QWidget):
         self.setAccessibleName(tr("Quaternion readout"))
         self.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Expanding)
         self.setMinimumWidth(230)
-        layout = QVBoxLayout(self)
+        self.scroll = QScrollArea()
+        self.scroll.setObjectName("readoutScroll")
+        self.scroll.setWidgetResizable(True)
+        self.scroll.setFrameShape(QFrame.Shape.NoFrame)
+        self.scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        column = QWidget()
+        column.setObjectName("readoutColumn")
+        self.scroll.setWidget(column)
+        outer = QVBoxLayout(self)
+        outer.setContentsMargins(0, 0, 0, 0)
+        outer.addWidget(self.scroll)
+        layout = QVBoxLayout(column)
         layout.setContentsMargins(6, 6, 6, 6)
         layout.setSpacing(2)
         self.labels: dict[str, QtRichText] = {}
@@ -77,7 +92,7 @@ class QtQuaternionReadout(QWidget):
         self._last = time.perf_counter()
         for name, html in self.parts().items():
             label = self.labels[name]
-            if label.isVisibleTo(self) != bool(html):
+            if label.isVisibleTo(self.scroll.widget()) != bool(html):
                 label.setVisible(bool(html))
             if html:
                 label.setText(html)
