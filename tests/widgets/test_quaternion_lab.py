@@ -383,6 +383,51 @@ def test_play_animates_without_undo_steps(lab, qtbot):
     assert panel.shown_t == lab.document.content.t
 
 
+def test_pause_keeps_the_frame_it_stopped_at_everywhere(lab, qtbot):
+    # QA: after Play and Pause the slider stayed at ≈0.94 while the objects, the t box and
+    # the plot's marker jumped back to the document's 0.5.
+    lab.tabs.setCurrentWidget(lab.slerp_panel)
+    panel = lab.slerp_panel
+    steps = len(lab.undo_stack)
+    panel.play.click()
+    assert panel.play.isChecked()
+    qtbot.waitUntil(lambda: abs(panel.shown_t - 0.5) > 0.15, timeout=3000)
+    panel.play.click()
+    assert not panel.play.isChecked() and not panel.timer.isActive()
+    t = lab.document.content.t
+    assert abs(t - 0.5) > 0.1 and t == round(t, 3)
+    assert len(lab.undo_stack) == steps + 1 and lab.undo_stack.undo_label == "Change t"
+    assert panel.shown_t == t and panel.spin.value() == t
+    assert panel.slider.value() == round(t * 1000)
+    assert panel._marker.value() == t
+    interp = lab.document.interpolation()
+    np.testing.assert_allclose(
+        panel.objects.matrix(0)[:3, :3], interp.matrices(t)["slerp"], atol=1e-12
+    )
+    lab.undo_stack.undo()
+    assert lab.document.content.t == 0.5 and panel.slider.value() == 500
+
+
+def test_the_t_box_takes_what_is_typed(lab, qtbot):
+    # QA: every keystroke rewrote the box ("0" → "0.000"), so nothing could be typed.
+    lab.tabs.setCurrentWidget(lab.slerp_panel)
+    panel = lab.slerp_panel
+    box = panel.spin.lineEdit()
+    panel.spin.setFocus()
+    box.selectAll()
+    QTest.keyClicks(panel.spin, "0")
+    assert box.text() == "0"
+    QTest.keyClicks(panel.spin, ".25")
+    assert box.text() == "0.25"
+    QTest.keyClick(panel.spin, Qt.Key.Key_Return)
+    assert lab.document.content.t == 0.25
+    assert len(lab.undo_stack) == 1
+    assert panel.slider.value() == 250 and panel.shown_t == 0.25
+    # The slider writes t, and the box follows it (it is not the one being typed in).
+    panel.slider.setValue(700)
+    assert lab.document.content.t == 0.7 and panel.spin.value() == 0.7
+
+
 def test_complex_numbers_and_the_angle_slider(lab, qtbot):
     lab.tabs.setCurrentWidget(lab.complex_panel)
     panel = lab.complex_panel

@@ -31,7 +31,7 @@ from PySide6.QtWidgets import (
 from state.i18n import N_, tr
 from state.quaternion.interpolation import MARK_EVERY, METHOD_TITLES, METHODS
 from widgets import style
-from widgets.common.binding import subscribe
+from widgets.common.binding import acting_as, current_origin, subscribe
 from widgets.common.gl_view import QtNoOpenGL
 from widgets.quaternion.fields import QtExpressionField, field_grid
 from widgets.quaternion.plot import QtThemedPlot
@@ -137,11 +137,14 @@ class QtSlerpPanel(QWidget):
         self.spin.setDecimals(3)
         self.spin.setSingleStep(0.05)
         self.spin.setAccessibleName("t")
+        # A typed t counts when it is complete (Enter, Tab away); the arrows count at once.
+        self.spin.setKeyboardTracking(False)
         self.spin.valueChanged.connect(self._on_spin)
         self.play = QPushButton(tr("Play"))
         self.play.setObjectName("slerpPlay")
         self.play.setCheckable(True)
         self.play.toggled.connect(self._on_play)
+        self.play.clicked.connect(self._on_play_clicked)
         keys = QHBoxLayout()
         keys.addStretch(1)
         for i, text in enumerate((N_("Key 1 from the arcball"), N_("Key 2 from the arcball"))):
@@ -248,13 +251,18 @@ class QtSlerpPanel(QWidget):
     def _on_keys(self) -> None:
         interp = self.document.interpolation()
         c = self.document.content
+        # The control the student is using already shows the new t (a box being typed in
+        # must not be written into, a slider being dragged not moved): only the others are.
+        origin = current_origin()
         self._writing = True
         try:
             self.shortest.setChecked(c.shortest)
             if not self.timer.isActive():
                 self.shown_t = c.t
-                self.slider.setValue(round(min(max(c.t, 0.0), 1.0) * 1000))
-                self.spin.setValue(c.t)
+                if origin is not self.slider:
+                    self.slider.setValue(round(min(max(c.t, 0.0), 1.0) * 1000))
+                if origin is not self.spin:
+                    self.spin.setValue(c.t)
         finally:
             self._writing = False
         for m in METHODS:
@@ -313,12 +321,14 @@ class QtSlerpPanel(QWidget):
     def _on_slider(self, value: int) -> None:
         if self._writing:
             return
-        self._set_t(value / 1000.0, self._drag_key)
+        with acting_as(self.slider):
+            self._set_t(value / 1000.0, self._drag_key)
 
     def _on_spin(self, value: float) -> None:
         if self._writing:
             return
-        self._set_t(value, None)
+        with acting_as(self.spin):
+            self._set_t(value, None)
 
     def _set_t(self, t: float, merge_key) -> None:
         self.play.setChecked(False)
@@ -331,8 +341,19 @@ class QtSlerpPanel(QWidget):
             self._started = time.perf_counter() - start * PERIOD
             self.timer.start()
         else:
+            # Stopped by the slider, the t box or leaving the tab: what they set, or the
+            # document's t, shows again. Pause itself keeps the frame (_on_play_clicked).
             self.timer.stop()
+            self._paused_at = self.shown_t
             self.show_t(self.document.content.t)
+
+    def _on_play_clicked(self, checked: bool) -> None:
+        if checked:
+            return
+        # Pause: the t the animation stopped at becomes the document's t (one undo step), so
+        # the slider, the box, the objects and the plot's marker all show the same t.
+        t = round(getattr(self, "_paused_at", self.document.content.t), 3)
+        self.document.set_t(t)
 
     def _tick(self) -> None:
         t = ((time.perf_counter() - self._started) / PERIOD) % 1.0
