@@ -301,6 +301,12 @@ class QuaternionDocument:
         new = dataclasses.replace(self.content, **{name: text.strip()})
         self.set_content(new, tr_ctx("undo", _LABELS[name]), merge_key)
 
+    def check_text(self, name: str, text: str) -> None:
+        """Raise what :meth:`set_text` would raise for ``text``, and change nothing."""
+        if name not in TEXT_FIELDS:
+            raise ValueError(f"unknown field {name!r}; the fields are {', '.join(TEXT_FIELDS)}")
+        self.check(dataclasses.replace(self.content, **{name: text.strip()}))
+
     def set_object(self, name: str) -> None:
         self.set_content(
             dataclasses.replace(self.content, object=name), tr_ctx("undo", "Change object")

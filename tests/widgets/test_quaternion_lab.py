@@ -296,12 +296,44 @@ def test_a_bad_expression_shows_its_column_and_keeps_the_last_good_state(lab, qt
     assert field.error.isVisibleTo(lab) and "column 7" in field.error.text()
     assert field.caret.text().endswith("      ^")
     QTest.keyClicks(field, ", 3, 4)")
+    assert lab.document.content == good  # right, but not applied before Enter
+    assert field.problem is None and "Enter applies it" in field.error.text()
+    QTest.keyClick(field, Qt.Key.Key_Return)
     assert not field.error.isVisibleTo(lab)
     np.testing.assert_array_equal(lab.document.values()["q"], [1, 2, 3, 4])
     assert "q·q* = |q|² = 30, not 1" in lab.calculator.output.text()
     assert lab.document.undo_stack.undo_label == "Edit q" and len(lab.undo_stack) == 1
     lab.undo_stack.undo()
     assert field.text() == good.q
+
+
+def test_a_half_typed_prefix_that_parses_never_becomes_the_state(lab, qtbot):
+    # QA: typing conj(q)/norm(q)^2 showed an error, but the calculator showed (and a lesson
+    # graded) conj(q)/norm(q), the last prefix that parsed.
+    lab.tabs.setCurrentWidget(lab.calculator)
+    field, doc = lab.calculator.fields["r"], lab.document
+    good = doc.content.r
+    shown = lab.calculator.output.text()
+    field.setFocus()
+    field.selectAll()
+    QTest.keyClicks(field, "conj(q)/norm(q)^2")
+    assert doc.content.r == good and len(doc.undo_stack) == 0
+    assert lab.calculator.output.text() == shown
+    assert field.problem is not None and "**" in field.error.text()
+    QTest.keyClick(field, Qt.Key.Key_Return)  # Enter on a wrong text applies nothing
+    assert doc.content.r == good and field.problem is not None
+    field.setText("conj(q)/norm(q)")  # a right text, not applied yet...
+    field.textEdited.emit(field.text())
+    assert doc.content.r == good
+    QTest.keyClick(field, Qt.Key.Key_Escape)  # ...and Esc goes back
+    assert field.text() == good and not field.error.isVisibleTo(lab)
+    field.selectAll()
+    QTest.keyClicks(field, "conj(q)/norm(q)**2")
+    QTest.keyClick(field, Qt.Key.Key_Return)
+    assert doc.content.r == "conj(q)/norm(q)**2" and len(doc.undo_stack) == 1
+    np.testing.assert_allclose(doc.values()["r"], Q.inverse(doc.values()["q"]), atol=1e-12)
+    doc.undo_stack.undo()
+    assert field.text() == good
 
 
 def test_the_calculator_shows_q_minus_q_and_the_slides_matrix_on_the_objects(lab, qtbot):

@@ -1,21 +1,19 @@
 """A text field of the quaternion lab bound to one of the document's texts (q, r, v, z, w and
-the interpolation's keys): every edit is applied as it is typed (one undo step per visit of
-the field); a text that cannot be read shows its message with the column marked, and the
-document keeps its last good value."""
+the interpolation's keys): what is typed is checked as it is typed (a text that cannot be read
+shows its message with the column marked) and applied on Enter or when the field is left, one
+undo step each; until then, and while the text is wrong, the document keeps its last applied
+value, which is what the lab shows and a lesson checks. Esc goes back to it."""
 
 from __future__ import annotations
-
-from itertools import count
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QFont
 from PySide6.QtWidgets import QGridLayout, QLabel, QLineEdit
 
+from state.i18n import tr
 from state.notation import NotationError
 from widgets import style
-from widgets.common.binding import subscribe
-
-_visits = count(1)
+from widgets.common.binding import acting_as, subscribe
 
 
 class QtExpressionField(QLineEdit):
@@ -29,7 +27,6 @@ class QtExpressionField(QLineEdit):
         self.error.setObjectName(f"field_{name}_error")
         self.error.setWordWrap(True)
         self.error.setTextFormat(Qt.TextFormat.PlainText)
-        self.error.setStyleSheet(f"color: {style.COLORS['error']}")
         mono = QFont(style.mono_font())
         self.caret = QLabel()
         self.caret.setObjectName(f"field_{name}_caret")
@@ -37,48 +34,80 @@ class QtExpressionField(QLineEdit):
         self.caret.setStyleSheet(f"color: {style.COLORS['error']}")
         self.error.hide()
         self.caret.hide()
-        self._merge_key = None
-        self._writing = False
-        self.setText(getattr(document.content, name))
+        self._problem: NotationError | None = None
+        self._applied = getattr(document.content, name)
+        self.setText(self._applied)
         self.textEdited.connect(self._on_edit)
         self.editingFinished.connect(self._on_finished)
-        subscribe(self, [(signal, self._on_document_change)])
+        subscribe(self, [(signal, self._on_document_change)], ignore_own=True)
 
     @property
     def problem(self) -> NotationError | None:
-        return getattr(self, "_problem", None)
+        return self._problem
 
-    def focusInEvent(self, ev):  # noqa: N802 - Qt override
-        self._merge_key = ("field", self.name, next(_visits))
-        super().focusInEvent(ev)
+    @property
+    def pending(self) -> bool:
+        """The text differs from the document's and is not applied (not yet, or not valid)."""
+        return self.text().strip() != getattr(self.document.content, self.name)
 
     def _on_edit(self, text: str) -> None:
-        if self._merge_key is None:
-            self._merge_key = ("field", self.name, next(_visits))
-        self._writing = True
+        # While typing, the text is only checked: a half-typed expression that happens to
+        # parse ("conj(q)/norm(q)" on the way to "conj(q)/norm(q)**2") is not the student's
+        # answer, so it never becomes the document's value. Enter (or leaving the field)
+        # applies a text that is right.
         try:
-            self.document.set_text(self.name, text, self._merge_key)
+            self.document.check_text(self.name, text)
         except NotationError as exc:
             self._show_problem(exc, getattr(exc, "field", self.name))
             return
         except ValueError as exc:  # not a notation problem (a field the text depends on)
             self._show_message(str(exc))
             return
-        finally:
-            self._writing = False
-        self._show_problem(None)
+        if self.pending:
+            self._show_note(tr("Enter applies it; Esc goes back."))
+        else:
+            self._show_problem(None)
 
     def _on_finished(self) -> None:
-        self.document.undo_stack.end_merge()
-        self._merge_key = None
+        if not self.pending:
+            self._show_problem(None)
+            return
+        try:
+            with acting_as(self):
+                self.document.set_text(self.name, self.text())
+        except NotationError as exc:
+            self._show_problem(exc, getattr(exc, "field", self.name))
+            return
+        except ValueError as exc:
+            self._show_message(str(exc))
+            return
+        self._applied = getattr(self.document.content, self.name)
+        self._show_problem(None)
+
+    def keyPressEvent(self, ev):  # noqa: N802 - Qt override
+        if ev.key() == Qt.Key.Key_Escape and self.pending:
+            self.revert()
+            ev.accept()
+            return
+        super().keyPressEvent(ev)
+
+    def revert(self) -> None:
+        """Back to the document's text (Esc)."""
+        self._applied = getattr(self.document.content, self.name)
+        if self.text() != self._applied:
+            self.setText(self._applied)
+        self._show_problem(None)
 
     def _on_document_change(self, *_) -> None:
-        if self._writing:
-            return
+        # Undo, a lesson step, a file, the slider of w: a new text of this field replaces
+        # what was typed and not applied; a change of another field leaves the typing alone
+        # and checks it again (it may use that field).
         text = getattr(self.document.content, self.name)
-        if text != self.text():
-            self.setText(text)
-        self._show_problem(None)
+        if text != self._applied:
+            self._applied = text
+            self.revert()
+        elif self.pending:
+            self._on_edit(self.text())
 
     def _show_problem(self, exc: NotationError | None, field: str | None = None) -> None:
         self._problem = exc
@@ -89,8 +118,7 @@ class QtExpressionField(QLineEdit):
             return
         self.setStyleSheet(f"border: 2px solid {style.COLORS['error']}")
         prefix = "" if field in (None, self.name) else f"{field}: "
-        self.error.setText(prefix + exc.localized())
-        self.error.show()
+        self._set_error_text(prefix + exc.localized(), style.COLORS["error"])
         if field in (None, self.name):
             column = max(1, min(exc.column, len(self.text()) + 1))
             self.caret.setText(self.text() + "\n" + " " * (column - 1) + "^")
@@ -101,9 +129,22 @@ class QtExpressionField(QLineEdit):
     def _show_message(self, text: str) -> None:
         self._problem = None
         self.setStyleSheet(f"border: 2px solid {style.COLORS['error']}")
+        self._set_error_text(text, style.COLORS["error"])
+        self.caret.hide()
+
+    def _show_note(self, text: str) -> None:
+        """Not an error: what to do with a right text that is not applied yet."""
+        self._problem = None
+        self.setStyleSheet("")
+        self._set_error_text(text, "gray")
+        self.caret.hide()
+
+    def _set_error_text(self, text: str, color: str) -> None:
+        sheet = f"color: {color}"
+        if self.error.styleSheet() != sheet:
+            self.error.setStyleSheet(sheet)
         self.error.setText(text)
         self.error.show()
-        self.caret.hide()
 
 
 def field_grid(rows) -> QGridLayout:
