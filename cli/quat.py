@@ -200,9 +200,41 @@ def _rotation(result: Result):
     return (None if angle == 0.0 else axis), angle
 
 
+def _tiny(values, decimals: int) -> bool:
+    """Non-zero numbers that ``decimals`` fixed decimals would all show as 0."""
+    scale = float(np.max(np.abs(np.asarray(values, dtype=float))))
+    return 0.0 < scale < 0.5 * 10.0**-decimals
+
+
+def _sci(x: float, decimals: int) -> str:
+    return "0" if x == 0 else f"{x:.{max(decimals, 1)}e}"
+
+
+def _text_number(x: float, decimals: int) -> str:
+    return _sci(x, decimals) if _tiny([x], decimals) else format_number(x, decimals)
+
+
+def _text_vector(v, decimals: int) -> str:
+    if not _tiny(v, decimals):
+        return format_vector(v, decimals)
+    return "(" + ", ".join(_sci(float(c), decimals) for c in np.ravel(v)) + ")"
+
+
+def _text_quaternion(q, decimals: int) -> str:
+    """w + xi + yj + zk; a quaternion too small for the decimals in scientific notation, so
+    that 1e-20·q is not shown as the zero quaternion."""
+    if not _tiny(q, decimals):
+        return format_quaternion(q, decimals)
+    w, *v = (float(c) for c in np.ravel(q))
+    text = _sci(w, decimals)
+    for c, unit in zip(v, "ijk"):
+        text += f" {'-' if c < 0 else '+'} {_sci(abs(c), decimals)}{unit}"
+    return text
+
+
 def _text(result: Result, decimals: int) -> list[str]:
     def num(x: float) -> str:
-        return format_number(x, decimals)
+        return _text_number(x, decimals)
 
     tr = i18n.tr
     lines: list[str] = []
@@ -210,12 +242,12 @@ def _text(result: Result, decimals: int) -> list[str]:
     if result.kind == "scalar":
         lines.append(num(result.scalar))
     elif result.kind == "vector":
-        lines.append(tr("v = {v}", v=format_vector(result.vector, decimals)))
-        lines.append(tr("as a quaternion: {q}", q=format_quaternion(q, decimals)))
+        lines.append(tr("v = {v}", v=_text_vector(result.vector, decimals)))
+        lines.append(tr("as a quaternion: {q}", q=_text_quaternion(q, decimals)))
         lines.append(tr("|v| = {norm}", norm=num(result.norm)))
     else:
-        lines.append(f"q = {format_quaternion(q, decimals)}")
-        lines.append(tr("(w, x, y, z) = {q}", q=format_vector(q, decimals)))
+        lines.append(f"q = {_text_quaternion(q, decimals)}")
+        lines.append(tr("(w, x, y, z) = {q}", q=_text_vector(q, decimals)))
         rotation = _rotation(result)
         if rotation is None:
             lines.append(
@@ -251,17 +283,22 @@ def _notes(result: Result) -> list[str]:
     return notes
 
 
-def _clean(x: float, decimals: int | None) -> float | None:
+def _clean(x: float, decimals: int | None, scale: float | None = None) -> float | None:
+    """``x`` for json: rounded to ``decimals``, or with float noise snapped away.
+
+    ``scale`` is the size of the numbers ``x`` comes with (the largest component of its
+    quaternion, vector or matrix; ``x`` itself alone). Noise is small against that scale:
+    6.1e-17 beside a 1 (cos 90°) or 0.49999999999999994 (sin 30°) snap to 0 and ½, but
+    1e-300 (the inverse of 1e300) or the components of 1e-20·q are the value itself."""
     x = float(x)
     if not math.isfinite(x):
         return None
     if decimals is not None:
         x = round(x, decimals)
     else:
-        # Float noise (6.1e-17 for cos 90°, 0.49999999999999994 for sin 30°) is not information
-        # a script wants: snap to whole numbers and halves within 1e-12.
+        size = abs(x) if scale is None else float(scale)
         half = round(2 * x) / 2
-        if abs(x - half) <= 1e-12:
+        if abs(x - half) <= 1e-12 * min(size, 1.0):
             x = half
     return 0.0 if x == 0 else x
 
@@ -273,7 +310,9 @@ def _json(expression: str, result: Result, decimals: int | None) -> dict:
         arr = np.asarray(values, dtype=float)
         if arr.ndim == 0:
             return _clean(arr, decimals)
-        return [clean(v) for v in arr]
+        finite = np.abs(arr[np.isfinite(arr)])
+        scale = float(finite.max()) if finite.size else 0.0
+        return _nested(arr, decimals, scale)
 
     rotation = _rotation(result)
     axis, angle = rotation if rotation is not None else (None, None)
@@ -293,6 +332,12 @@ def _json(expression: str, result: Result, decimals: int | None) -> dict:
         "value": clean(result.scalar),
         "notes": _notes(result),
     }
+
+
+def _nested(arr: np.ndarray, decimals: int | None, scale: float):
+    if arr.ndim == 0:
+        return _clean(arr, decimals, scale)
+    return [_nested(v, decimals, scale) for v in arr]
 
 
 if __name__ == "__main__":

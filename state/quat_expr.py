@@ -670,7 +670,7 @@ class _Evaluator:
 
     def finite(self, val: _Val, node: _Node) -> _Val:
         if not np.all(np.isfinite(val.q)):
-            op = node.name or self.parser.text[node.col - 1]
+            op = self.op_name(node)
             template = (
                 "the value at '{op}' is not a number (NaN)"
                 if np.any(np.isnan(val.q))
@@ -678,6 +678,20 @@ class _Evaluator:
             )
             raise NotationError.build(node.col, template, op=op)
         return _Val(val.kind, val.q + 0.0)
+
+    def op_name(self, node: _Node) -> str:
+        return node.name or self.parser.text[node.col - 1]
+
+    def not_vanished(self, val: _Val, node: _Node) -> _Val:
+        """``val``, which cannot be 0 (a product, quotient or power of non-zero quaternions, an
+        inverse, a direction): all zeros means the numbers were too small to compute with."""
+        if not np.any(val.q):
+            raise NotationError.build(
+                node.col,
+                "the value at '{op}' is too small to compute with (it underflows to 0)",
+                op=self.op_name(node),
+            )
+        return val
 
     def value(self, node: _Node) -> _Val:
         op = node.op
@@ -693,7 +707,12 @@ class _Evaluator:
             return _Val(v.kind, -v.q)
         if op in ("add", "sub", "mul", "div", "pow"):
             a, b = (self.value(x) for x in node.args)
-            return self.finite(getattr(self, "_" + op)(a, b, node), node)
+            out = self.finite(getattr(self, "_" + op)(a, b, node), node)
+            # Quaternions have no zero divisors: a product, quotient or power of non-zero
+            # values is never 0 unless it underflowed.
+            if op in ("mul", "div", "pow") and np.any(a.q) and np.any(b.q):
+                self.not_vanished(out, node)
+            return out
         if op == "call":
             try:
                 out = getattr(self, "_call_" + node.name)(node)
@@ -701,7 +720,10 @@ class _Evaluator:
                 raise NotationError.build(
                     node.col, "{name}: {error}", name=node.name, error=e.reason
                 ) from None
-            return self.finite(out, node)
+            out = self.finite(out, node)
+            if node.name in ("inv", "normalize"):
+                self.not_vanished(out, node)
+            return out
         raise AssertionError(op)
 
     # -- operators --
@@ -925,8 +947,8 @@ class _Evaluator:
                 norm=_short(math.sqrt(n2)),
                 scale=_short(n2),
             )
-        out = _qmul(_qmul(q, v), quaternion.conjugate(q))
-        return _Val("vector", np.array([0.0, *out[1:]]))
+        out = _Val("vector", np.array([0.0, *_qmul(_qmul(q, v), quaternion.conjugate(q))[1:]]))
+        return self.not_vanished(out, node) if np.any(v) else out
 
     def _interpolation(self, node: _Node):
         fn = node.name

@@ -60,6 +60,9 @@ FILE_KEYS = ("object", "orientation", *TEXT_FIELDS, "t", "shortest")
 # The interpolation parameter may extrapolate, within reason (the view keeps the objects).
 T_RANGE = (-10.0, 10.0)
 _PURE_TOL = 1e-12
+#: The largest size (and the inverse of the smallest, but 0) of q, r, v, z and w: the
+#: calculator's products of three of them stay finite and its inverses non-zero.
+SIZE_LIMIT = 1e100
 
 
 @dataclass(frozen=True)
@@ -127,6 +130,8 @@ def evaluate_field(
     result = evaluate(text, angle_unit, names=names)
     value = result.quaternion
     kind = FIELD_KINDS[name]
+    if kind != "rotation":
+        _within_reach(name, value)
     if kind == "quaternion":
         return value
     if kind == "vector":
@@ -171,6 +176,31 @@ def evaluate_field(
             field=_field_word(name),
         )
     return Q.normalize(value)
+
+
+def _within_reach(name: str, value: np.ndarray) -> None:
+    """The calculator squares, multiplies and inverts what it is given (|q|², q·q*, q·v·q*,
+    q⁻¹ = q*/|q|²): a value beyond ``SIZE_LIMIT`` (or, not 0, below its inverse) would show
+    ∞ or 0 there, so it is refused, as ``quat`` refuses a result that overflows."""
+    size = Q.norm(value)
+    if size > SIZE_LIMIT:
+        raise NotationError.build(
+            1,
+            "{field} is too large for the calculator (|{field}| = {value}): its square and its "
+            "products would overflow; keep it below {limit}",
+            field=name,
+            value=f"{size:.3g}",
+            limit=f"{SIZE_LIMIT:g}",
+        )
+    if 0.0 < size < 1.0 / SIZE_LIMIT:
+        raise NotationError.build(
+            1,
+            "{field} is too small for the calculator (|{field}| = {value}): its square would "
+            "underflow to 0 and its inverse overflow; keep it above {limit} (or exactly 0)",
+            field=name,
+            value=f"{size:.3g}",
+            limit=f"{1.0 / SIZE_LIMIT:g}",
+        )
 
 
 def _field_word(name: str) -> str:

@@ -196,6 +196,40 @@ def test_json_text_reads_back(capsys):
         np.testing.assert_array_equal(evaluate(d["text"]).value, evaluate(expr).value)
 
 
+def test_json_keeps_tiny_and_huge_values_and_snaps_only_noise(capsys):
+    # QA: _clean snapped anything within 1e-12 of a half, so inv(Q(1e300, 0, 0, 0)) and
+    # 1e-20·q came out as the zero quaternion with norm 0, and Q(2e-12, 1e-12, 0, 0) lost
+    # its x while its norm kept it.
+    d = run_json(capsys, "inv(Q(1e300, 0, 0, 0))")
+    assert d["quaternion"] == [1e-300, 0, 0, 0] and d["norm"] == 1e-300
+    d = run_json(capsys, "1e-20 * Q(1, 2, 3, 4)")
+    np.testing.assert_allclose(d["quaternion"], [1e-20, 2e-20, 3e-20, 4e-20], rtol=1e-15)
+    assert d["norm"] == pytest.approx(math.sqrt(30) * 1e-20, rel=1e-15)
+    d = run_json(capsys, "Q(2e-12, 1e-12, 0, 0)")
+    assert d["quaternion"] == [2e-12, 1e-12, 0, 0]
+    assert d["norm"] == pytest.approx(math.sqrt(5) * 1e-12, rel=1e-15)
+    # Noise beside numbers of size 1 still goes: sin 30° is ½, cos 90° is 0.
+    d = run_json(capsys, "R(60, 0, 0, 1)")
+    assert d["quaternion"][3] == 0.5
+    d = run_json(capsys, "rotate(R(90, 0, 0, 1), V(1, 0, 0))")
+    assert d["vector"] == [0, 1, 0]
+
+
+def test_text_shows_tiny_values_instead_of_zeros(capsys):
+    code, out, _ = run(capsys, "1e-20 * Q(1, 2, 3, 4)")
+    assert code == 0
+    assert "q = 1.000e-20 + 2.000e-20i + 3.000e-20j + 4.000e-20k" in out
+    assert "|q| = 5.477e-20" in out
+    code, out, _ = run(capsys, "inv(Q(1e300, 0, 0, 0))")
+    assert "|q| = 1.000e-300" in out and "|q| = 0" not in out
+
+
+def test_a_result_that_underflows_is_refused(capsys):
+    assert bad(capsys, "1e-200 * Q(1e-200, 0, 0, 0)").startswith(
+        "column 8: the value at '*' is too small to compute with (it underflows to 0)"
+    )
+
+
 # ---- bad input ----------------------------------------------------------------------------------
 
 

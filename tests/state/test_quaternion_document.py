@@ -118,6 +118,34 @@ def test_a_zero_q_is_fine_for_the_algebra_but_no_rotation():
     assert "no inverse" in c.problems["inverse"] and c.vector is None
 
 
+@pytest.mark.parametrize("text", ["Q(1e300, 0, 0, 0)", "1e-300 * i", "Q(1e101, 0, 0, 0)"])
+def test_a_q_whose_square_or_inverse_would_not_be_a_number_is_refused(text):
+    # QA: q = Q(1e300, 0, 0, 0) showed q⁻¹ = 0, |q|² = ∞ and q·q* = ∞; quat refuses such
+    # results ("too large"), and so does the calculator, at the field.
+    doc = QuaternionDocument()
+    before = doc.content
+    with pytest.raises(NotationError) as info:
+        doc.set_text("q", text)
+    assert ("too large" in str(info.value)) != ("too small" in str(info.value))
+    assert doc.content == before
+    for field in ("r", "v", "z", "w"):
+        big = "V(1e300, 0, 0)" if field == "v" else "1e300"
+        with pytest.raises(NotationError, match="too large"):
+            doc.set_text(field, big)
+    # Up to the limit, every value the calculator shows is a finite number.
+    doc.set_text("q", "Q(1e99, 0, 0, 0)")
+    doc.set_text("v", "V(1e99, 0, 0)")
+    c = doc.calculator()
+    for value in (
+        c.norm_squared,
+        c.q_times_conjugate,
+        c.inverse,
+        c.vector.qvq,
+        c.product.components,
+    ):
+        assert np.all(np.isfinite(value)) and np.any(value)
+
+
 def test_r_may_use_q_and_the_edit_that_breaks_r_is_refused():
     doc = QuaternionDocument()
     doc.set_text("q", "Q(1, 1, 1, 1)")
