@@ -30,7 +30,9 @@ Where a rotation is needed (the first argument of ``rotate``, both ends of ``sle
 vector there is an error that says why (write ``Q(0, x, y, z)`` to use a vector as the half
 turn it is). Where a vector is needed (the second argument of ``rotate``) a quaternion is
 accepted when its real part is 0. ``*`` is the Hamilton product (or a scalar multiple); ``/``
-divides by a scalar only (q·r⁻¹ and r⁻¹·q differ, so ``q / r`` would be ambiguous); ``**``
+divides by a scalar, or by a quaternion that commutes with the dividend (its vector part
+parallel, as for complex numbers: ``(1 + 3i) / (2 + i)``); otherwise q·r⁻¹ and r⁻¹·q differ
+and ``q / r`` would be ambiguous; ``**``
 takes a whole exponent for a quaternion (``q ** -1`` is ``inv(q)``). A number right before
 ``pi``, ``i``, ``j`` or ``k`` multiplies it (``2pi``, ``3i``); other products need ``*``.
 
@@ -69,6 +71,7 @@ __all__ = [
     "Note",
     "Result",
     "evaluate",
+    "locate",
 ]
 
 #: How far |q| may be from 1 for the result to count as a unit quaternion (a rotation).
@@ -747,11 +750,17 @@ class _Evaluator:
     @staticmethod
     def _div(a: _Val, b: _Val, node) -> _Val:
         if b.kind != "scalar":
-            raise NotationError.build(
-                node.col,
-                "dividing by a quaternion is ambiguous (q·r⁻¹ and r⁻¹·q differ); write "
-                "q * inv(r) or inv(r) * q",
-            )
+            if not _commute(a.q, b.q):
+                raise NotationError.build(
+                    node.col,
+                    "dividing by a quaternion is ambiguous (q·r⁻¹ and r⁻¹·q differ); write "
+                    "q * inv(r) or inv(r) * q",
+                )
+            if not np.any(b.q):
+                raise NotationError.build(node.col, "division by zero")
+            # q and r commute (complex numbers do, and a number with anything): q·r⁻¹ and
+            # r⁻¹·q are the same quotient.
+            return _Val("quaternion", _qmul(a.q, quaternion.inverse(b.q)))
         if b.q[0] == 0:
             raise NotationError.build(node.col, "division by zero")
         return _Val(a.kind, a.q / b.q[0])
@@ -1039,6 +1048,13 @@ class _Evaluator:
     _call_sqrt = _call_sin = _call_cos = _call_tan = _number_function
 
 
+def _commute(a: np.ndarray, b: np.ndarray) -> bool:
+    """q·r = r·q: their vector parts are parallel (or one is 0), as for complex numbers."""
+    va, vb = a[1:], b[1:]
+    size = float(np.linalg.norm(va)) * float(np.linalg.norm(vb))
+    return float(np.linalg.norm(np.cross(va, vb))) <= 1e-12 * size
+
+
 def _sum_kind(a: _Val, b: _Val) -> str:
     if a.kind == b.kind:
         return a.kind
@@ -1071,6 +1087,35 @@ def _check_names(names: Mapping[str, object] | None) -> dict[str, _Val]:
             raise ValueError(f"{name!r} is not finite")
         out[name] = val
     return out
+
+
+def locate(
+    text: str,
+    predicate,
+    angle_unit: str = "deg",
+    names: Mapping[str, object] | None = None,
+) -> int | None:
+    """The column of the innermost, leftmost part of ``text`` whose value (w, x, y, z)
+    ``predicate`` holds for, or None: where to point at a value that is wrong as a whole
+    ("2 + 3j" has a j part: column 4, the j). ``text`` must be valid (see :func:`evaluate`)."""
+    values = _check_names(names)
+    parser = _Parser(text.translate(_ALIASES), values)
+    tree = parser.whole()
+    ev = _Evaluator(parser, angle_unit, values)
+
+    def holds(node: _Node) -> bool:
+        if node.op == "seq":
+            return False
+        with np.errstate(all="ignore"):
+            return bool(predicate(ev.value(node).q))
+
+    def find(node: _Node) -> int:
+        for child in node.args:
+            if isinstance(child, _Node) and holds(child):
+                return find(child)
+        return node.col
+
+    return find(tree) if holds(tree) else None
 
 
 def evaluate(

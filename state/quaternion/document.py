@@ -22,7 +22,7 @@ import numpy as np
 from state.events import Signal
 from state.i18n import NC_, tr_ctx
 from state.notation import NotationError
-from state.quat_expr import evaluate
+from state.quat_expr import evaluate, locate
 from state.undo import SetValueCommand, UndoStack
 from transforms import quaternion as Q
 
@@ -145,8 +145,9 @@ def evaluate_field(
         return value[1:] + 0.0
     if kind == "complex":
         if value[2] != 0.0 or value[3] != 0.0:
+            column = locate(text, lambda q: q[2] != 0.0 or q[3] != 0.0, angle_unit, names)
             raise NotationError.build(
-                1,
+                column or 1,
                 "{field} is a complex number a + bi, so it has no j or k part; got {value}",
                 field=name,
                 value=_value_text(value),

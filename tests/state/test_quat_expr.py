@@ -425,7 +425,10 @@ def test_slerp_turns_at_constant_angular_speed(a1, ax1, a2, ax2, s, t):
         ("slerp(i, j, k)", 13, "t of slerp must be a number, got a quaternion"),
         ("slerp_long(i, -i, 0.5)", 1, "slerp_long: the second quaternion is the negative"),
         ("V(1, i, 0)", 6, "y of V must be a number, got a quaternion"),
-        ("Q(1, 2, 3, 4) / Q(1, 0, 0, 0)", 15, "dividing by a quaternion is ambiguous"),
+        ("Q(1, 2, 3, 4) / Q(1, 1, 0, 0)", 15, "dividing by a quaternion is ambiguous"),
+        ("(1 + i) / (0 * i)", 9, "division by zero"),
+        ("1e-200 * Q(1e-200, 0, 0, 0)", 8, "too small to compute with (it underflows to 0)"),
+        ("inv(Q(1e-320, 0, 0, 0))", 1, "is too large (infinite)"),
         ("i ** j", 3, "the exponent must be a number, got a quaternion"),
         ("i ** 0.5", 3, "a quaternion to a power needs a whole exponent"),
         ("(norm(i) - 2) ** 0.5", 15, "a negative number to a fractional power"),
@@ -505,3 +508,28 @@ def test_functions_describe_themselves():
     for spec in FUNCTIONS.values():
         assert i18n.tr(spec.summary) != spec.summary, spec.name
     assert UNIT_TOL == 1e-9
+
+
+def test_dividing_by_a_quaternion_that_commutes_is_the_one_quotient():
+    # QA: w = (1 + 3i)/(2 + i) was refused as ambiguous, but complex numbers commute, and so
+    # do quaternions whose vector parts are parallel: q·r⁻¹ = r⁻¹·q.
+    z = complex(1, 3) / complex(2, 1)
+    np.testing.assert_allclose(value("(1 + 3i) / (2 + i)"), [z.real, z.imag, 0, 0], atol=1e-15)
+    np.testing.assert_allclose(value("2 / (1 + i)"), [1, -1, 0, 0], atol=1e-15)
+    q, r = np.array([1.0, 2, 4, 6]), np.array([3.0, 1, 2, 3])
+    got = value(f"{q_text(q)} / {q_text(r)}")
+    np.testing.assert_allclose(got, Q.qmul(q, Q.inverse(r)), atol=1e-15)
+    np.testing.assert_allclose(got, Q.qmul(Q.inverse(r), q), atol=1e-15)
+
+
+def test_locate_points_at_the_part_that_holds():
+    from state.quat_expr import locate
+
+    def has_jk(q):
+        return q[2] != 0 or q[3] != 0
+
+    assert locate("2+3j", has_jk) == 4
+    assert locate("2 + 3i + k * 1", has_jk) == 10
+    assert locate("Q(1, 0, 2, 0)", has_jk) == 1
+    assert locate("2 + 3i", has_jk) is None
+    assert locate("E(ZYX, 90, 0, 0) * 2", lambda q: q[3] != 0) == 1

@@ -93,7 +93,8 @@ def test_typing_merges_into_one_step_per_visit():
         ("q", "R(30, 0, 0, 0)", 1, "zero vector"),
         ("q", "Q(1, 2) ~ 3", 1, "takes 4 arguments"),
         ("v", "Q(1, 0, 0, 0)", 1, "must be a vector"),
-        ("z", "1 + j", 1, "no j or k part"),
+        ("z", "1 + j", 5, "no j or k part"),
+        ("z", "2+3j", 4, "no j or k part"),
         ("key0", "Q(0, 0, 0, 0)", 1, "zero quaternion is none"),
         ("key1", "2", 1, "got the number 2"),
         ("key1", "V(1, 0, 0)", 1, "got the vector"),
@@ -106,7 +107,7 @@ def test_bad_input_names_the_column_and_keeps_the_last_good_state(field, text, c
         doc.set_text(field, text)
     assert words in str(info.value)
     if column > 1:
-        assert info.value.column == column
+        assert info.value.column == column, str(info.value)
     assert doc.content == before and len(doc.undo_stack) == 0
 
 

@@ -476,6 +476,26 @@ def test_complex_numbers_and_the_angle_slider(lab, qtbot):
     assert "no j or k part" in field.error.text()
 
 
+def test_complex_division_is_allowed_and_a_j_is_marked_where_it_is(lab, qtbot):
+    # QA: w = (1+3i)/(2+i) was refused ("dividing by a quaternion is ambiguous"), but
+    # complex division commutes; 2+3j was reported at column 1, not at the j.
+    lab.tabs.setCurrentWidget(lab.complex_panel)
+    panel = lab.complex_panel
+    field = panel.fields["w"]
+    field.setFocus()
+    field.selectAll()
+    QTest.keyClicks(field, "(1+3i)/(2+i)")
+    QTest.keyClick(field, Qt.Key.Key_Return)
+    assert field.problem is None
+    np.testing.assert_allclose(lab.document.values()["w"], [1, 1], atol=1e-15)
+    z = panel.fields["z"]
+    z.setFocus()
+    z.selectAll()
+    QTest.keyClicks(z, "2+3j")
+    assert z.problem is not None and z.problem.column == 4
+    assert z.caret.text().splitlines()[1] == "   ^"
+
+
 def test_the_operation_counts_are_the_measured_table(lab):
     table = lab.opcount.table
     rows = operation_table()
