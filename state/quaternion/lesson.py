@@ -13,8 +13,12 @@ Goals (``[steps.exercise.goal]``), all the keys given must be met:
   gives what it must equal;
 - ``t`` and ``shortest``: the interpolation's parameter and switch;
 - constraints: ``forbid`` / ``require`` name functions or names (``inv``, ``R``, ``i``) the
-  texts ``in`` (default: the texts of the value) must not / must use; ``keep`` names texts that
-  must still have the step's value (the data of the exercise).
+  texts ``in`` (default: the texts of the value) must not / must use; ``factors`` names the
+  factors the text must be the product of, each exactly once and nothing else (``["i", "j",
+  "k"]``: ``k * i * j``, not ``-(k * j * i)``); ``keep`` names texts that must still have the
+  step's value (the data of the exercise);
+- ``text`` (cs, en): the goal in words, shown instead of the line made from the keys. The made
+  line never names a quaternion, an orientation or a t the student has to find.
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ from state.lessons.kinds import LessonKind
 from state.lessons.model import (
     CheckResult,
     GoalDetail,
+    LocalizedText,
     Message,
     Step,
     message,
@@ -79,8 +84,10 @@ GOAL_KEYS = (
     "shortest",
     "forbid",
     "require",
+    "factors",
     "in",
     "keep",
+    "text",
 )
 COMPLEX_VALUES = ("z", "w", "zw")
 VALUES = (*CALCULATOR_VALUES, *COMPLEX_VALUES, "slerp")
@@ -110,6 +117,7 @@ FEEDBACK_KEYS = (
     "wrong_path",
     "forbidden_name",
     "missing_name",
+    "wrong_factors",
     "changed_input",
 )
 DIRECTION_KEYS = ("of", "to")
@@ -146,8 +154,10 @@ class Goal:
     shortest: bool | None = None
     forbid: tuple[str, ...] = ()
     require: tuple[str, ...] = ()
-    fields: tuple[str, ...] = ()  # where forbid and require look
+    factors: tuple[str, ...] = ()
+    fields: tuple[str, ...] = ()  # where forbid, require and factors look
     keep: tuple[str, ...] = ()
+    text: LocalizedText | None = None
 
 
 # ---- work as text -----------------------------------------------------------------------------
@@ -218,6 +228,17 @@ def content_from_text(text: str, base: QuaternionContent) -> QuaternionContent:
 def names_in(text: str) -> set[str]:
     """The names a text uses (functions, i, j, k, pi, field names, units)."""
     return set(_NAME.findall(text))
+
+
+_PRODUCT_PUNCTUATION = re.compile(r"[\s()*·⋅∙]+")
+
+
+def is_product_of(text: str, factors) -> bool:
+    """``text`` is a product of exactly ``factors``, each once, in any order and grouping
+    (``(k * i) * j``): nothing but those names, ``*`` and parentheses, so neither a sign
+    (``-(k * j * i)``) nor a number nor a factor more (``i * j * k * i * i * -1``)."""
+    rest = _PRODUCT_PUNCTUATION.sub(" ", text).split()
+    return sorted(rest) == sorted(factors) and "**" not in text
 
 
 # ---- the kind ---------------------------------------------------------------------------------
@@ -425,8 +446,10 @@ def _read_goal(raw, state: StepState, r: Reader, index: int) -> Goal:
     field("shortest", lambda v: r.boolean(v, index, where("shortest")))
     field("forbid", lambda v: _names(v, r, index, where("forbid")))
     field("require", lambda v: _names(v, r, index, where("require")))
+    field("factors", lambda v: _names(v, r, index, where("factors")))
     field("in", lambda v: _fields(v, r, index, where("in")))
     field("keep", lambda v: _fields(v, r, index, where("keep")))
+    field("text", lambda v: r.localized(v, index, where("text"), "goal in words"))
     if len(r.errors) > before:
         raise Invalid()
     value = values.get("value")
@@ -488,8 +511,10 @@ def _read_goal(raw, state: StepState, r: Reader, index: int) -> Goal:
         shortest=values.get("shortest"),
         forbid=values.get("forbid", ()),
         require=values.get("require", ()),
+        factors=values.get("factors", ()),
         fields=tuple(fields),
         keep=values.get("keep", ()),
+        text=values.get("text"),
     )
 
 
@@ -647,6 +672,21 @@ def check_work(step: Step, work: QuaternionContent) -> CheckResult:
                 names=", ".join(missing),
             )
         )
+    if goal.factors:
+        texts = [getattr(work, name) for name in goal.fields]
+        if not all(is_product_of(text, goal.factors) for text in texts):
+            details.append(GoalDetail("factors", False, 1.0, 0.0))
+            constraints.append(
+                _m(
+                    ex,
+                    "wrong_factors",
+                    N_(
+                        "Write a product of {names}, each exactly once, and nothing else: no "
+                        "sign, no number, no other factor."
+                    ),
+                    names=", ".join(goal.factors),
+                )
+            )
     changed = []
     if goal.keep:
         # The data as values, not as texts: Q(1,1,1,1) is Q(1, 1, 1, 1).
@@ -758,40 +798,53 @@ def _vec(v, lang: str) -> str:
     return "(" + sep.join(_num(c, lang) for c in v) + ")"
 
 
-def goal_text(step: Step, lang: str) -> str:
-    """The goal in one or two plain lines (the player, hand-outs, grade)."""
-    goal: Goal = step.exercise.goal
+def _goal_parts(goal: Goal, lang: str) -> list[str]:
+    """The goal's keys in words. A quaternion, an orientation or a t the student must find
+    is not named: it would be the answer ("q = (0.7071, 0, 0, 0.7071)" for 90° about z). A
+    vector or complex target is the task's own data (where v must go) and is named."""
     parts = []
     if goal.orientation is not None:
-        q = _vec(goal.orientation, lang)
-        parts.append(tr_lang(lang, "the object's orientation q = ±{q}", q=q))
+        parts.append(tr_lang(lang, "the object in the orientation the task asks for"))
     for d in goal.directions:
         a, b = _vec(d.of, lang), _vec(d.to, lang)
         parts.append(tr_lang(lang, "the object's {a} points along {b}", a=a, b=b))
     if goal.value is not None:
         word = _VALUE_WORDS[goal.value]
-        target = goal.quaternion or goal.vector or goal.complex
         if goal.complex is not None:
             a, b = goal.complex
             sign = "+" if b >= 0 else "−"
-            shown = f"{_num(a, lang)} {sign} {_num(abs(b), lang)}i"
+            parts.append(f"{word} = {_num(a, lang)} {sign} {_num(abs(b), lang)}i")
+        elif goal.vector is not None:
+            parts.append(f"{word} = {_vec(goal.vector, lang)}")
         else:
-            shown = _vec(target, lang)
-        parts.append(f"{word} = {shown}")
+            parts.append(tr_lang(lang, "{value} as the task asks, with its sign", value=word))
     if goal.t is not None:
-        parts.append(f"t = {_num(goal.t, lang)}")
+        parts.append(tr_lang(lang, "t as the task asks"))
     if goal.shortest is not None:
         parts.append(
             tr_lang(lang, "the shortest path on")
             if goal.shortest
             else tr_lang(lang, "the shortest path off")
         )
-    text = tr_lang(lang, "Goal: {parts}.", parts="; ".join(parts))
+    return parts
+
+
+def goal_text(step: Step, lang: str) -> str:
+    """The goal in one or two plain lines (the player, hand-outs, grade)."""
+    goal: Goal = step.exercise.goal
+    if goal.text is not None:
+        text = tr_lang(lang, "Goal: {parts}.", parts=goal.text(lang).rstrip("."))
+    else:
+        text = tr_lang(lang, "Goal: {parts}.", parts="; ".join(_goal_parts(goal, lang)))
     limits = []
     if goal.forbid:
         limits.append(tr_lang(lang, "Without {names}.", names=", ".join(goal.forbid)))
     if goal.require:
         limits.append(tr_lang(lang, "Use {names}.", names=", ".join(goal.require)))
+    if goal.factors:
+        limits.append(
+            tr_lang(lang, "A product of {names}, each once.", names=", ".join(goal.factors))
+        )
     if goal.keep:
         limits.append(tr_lang(lang, "Keep {names} as given.", names=", ".join(goal.keep)))
     return text + ((" " + " ".join(limits)) if limits else "")
@@ -809,5 +862,6 @@ __all__ = [
     "content_from_text",
     "content_to_text",
     "goal_text",
+    "is_product_of",
     "value_of",
 ]

@@ -5,6 +5,7 @@ cannot drift away from the mathematics."""
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -130,9 +131,9 @@ def test_the_slides_matrix_is_the_rotation_of_the_conjugate():
     )
     typed = answer(step)[0]
     np.testing.assert_allclose(scipy_rot(typed).as_matrix(), slide, atol=1e-12)
-    assert "2xy + 2wz" in step.text("cs") and "2xy + 2wz" in step.text("en")
+    assert "2xy+2wz" in step.text("cs") and "2xy+2wz" in step.text("en")
     after = lesson("quaternion-rotations").step(step.index + 1)
-    assert after.exercise is None and "R(q*)" in after.text("en")
+    assert after.exercise is None and "R(q\\*)" in after.text("en")
 
 
 def test_the_other_quaternion_of_a_rotation():
@@ -190,15 +191,29 @@ def test_the_algebra_answers():
     step = find(les, "Find the mistake on the slide: q·q*")
     q = glm.dquat(1, 1, 1, 1)
     np.testing.assert_allclose(answer(step).ravel(), [(q * glm.conjugate(q)).w])
-    assert "q*q = qq* = 1" in step.text("cs")
+    assert "q\\*q = qq\\* = 1" in step.text("cs")  # escaped: Markdown would make it italic
     step = find(les, "Exercise: the inverse without inv()")
     np.testing.assert_allclose(step.exercise.goal.quaternion, glm4(glm.inverse(q)))
-    for typed, key in (("r = inv(q)", "forbidden_name"), ("r = conj(q)", "not_unit")):
-        assert check_step(step, step.kind.work_from_text(typed, step)).key == key
+    for typed, key in (
+        ("r = inv(q)", "forbidden_name"),
+        ("r = conj(q)", "not_unit"),
+        # QA: the answer's numbers were accepted where the step asks to compute with q.
+        ("r = Q(0.25, -0.25, -0.25, -0.25)", "forbidden_name"),
+        ("r = 0.25 - 0.25*i - 0.25*j - 0.25*k", "forbidden_name"),
+        ("r = 0.25 * conj(Q(1, 1, 1, 1))", "forbidden_name"),
+    ):
+        assert check_step(step, step.kind.work_from_text(typed, step)).key == key, typed
+    for typed in ("r = conj(q) / 4", "r = conj(q) / norm(q)**2", "r = conj(q) / (q * conj(q))"):
+        assert check_step(step, step.kind.work_from_text(typed, step)).solved, typed
     step = find(les, "Exercise: a product of −1")
     assert check_step(step, step.kind.work_from_text("q = k * j * i", step)).key == "negated"
-    assert check_step(step, step.kind.work_from_text("q = -1", step)).key == "missing_name"
+    assert check_step(step, step.kind.work_from_text("q = -1", step)).key == "wrong_factors"
     assert check_step(step, step.kind.work_from_text("q = i*j*k", step)).solved
+    assert check_step(step, step.kind.work_from_text("q = (k * i) * j", step)).solved
+    # QA: "each of i, j, k exactly once" accepted a sign or more factors.
+    for cheat in ("q = -(k*j*i)", "q = i*j*k*i*i*-1", "q = i*j*k*1", "q = -1*k*j*i"):
+        result = check_step(step, step.kind.work_from_text(cheat, step))
+        assert not result.solved and result.key == "wrong_factors", cheat
     step = find(les, "Exercise: how many numbers")
     assert answer(step).ravel().tolist() == [9, 4, 3]
 
@@ -219,7 +234,7 @@ def test_the_complex_numbers():
 
 def test_the_operation_counts_are_the_measured_ones():
     rows = {r.key: r for r in operation_table()}
-    step = find("quaternion-costs-and-slerp", "Exercise: 21 and 18")
+    step = find("quaternion-costs-and-slerp", "Exercise: rotating a vector through the matrix")
     via = rows["rotate_via_matrix"]
     assert answer(step).ravel().tolist() == [via.muls, via.adds] == [21, 18]
     step = find("quaternion-costs-and-slerp", "Exercise: composing rotations")
@@ -273,3 +288,108 @@ def test_the_arcball_exercises():
     np.testing.assert_allclose(r.apply([[1, 0, 0], [0, 0, 1]]), [[1, 0, 0], [0, 0, -1]], atol=1e-12)
     wrong = step.kind.work_from_text("orientation = R(180, 0, 1, 0)", step)  # nose turned back
     assert not check_step(step, wrong).solved
+
+
+# ---- what the student reads ------------------------------------------------------------------
+
+
+def _texts(les):
+    """Every Markdown text of a lesson: its summary, the steps' texts and hints."""
+    yield "summary", les.summary
+    for step in les.steps:
+        yield f"step {step.index}", step.text
+        for i, hint in enumerate(step.exercise.hints if step.exercise else (), 1):
+            yield f"step {step.index} hint {i}", hint
+
+
+@pytest.mark.parametrize("les_id", CHAPTER_4)
+def test_no_conjugate_star_turns_into_italics(qapp, les_id):
+    # QA: the slide's "q*q = qq* = 1" rendered as "qq = qq = 1" with "q = qq" in italics.
+    # Italics in a lesson are the slides' titles; no formula may be emphasised.
+    from PySide6.QtGui import QTextDocument
+
+    for where, text in _texts(lesson(les_id)):
+        for lang in LANGUAGES:
+            doc = QTextDocument()
+            doc.setMarkdown(text(lang))
+            block = doc.begin()
+            while block.isValid():
+                it = block.begin()
+                while not it.atEnd():
+                    frag = it.fragment()
+                    if frag.isValid() and frag.charFormat().fontItalic():
+                        shown = frag.text()
+                        assert not any(c in shown for c in "=·|²"), (where, lang, shown)
+                    it += 1
+                block = block.next()
+            source_stars = text(lang).count("\\*")
+            assert doc.toPlainText().count("*") >= source_stars, (where, lang)
+    # In the texts and hints every literal star is escaped (\\*) or in code: a star that is
+    # neither bold (**…**) nor a slide's title in italics (*Title*) must not remain.
+    for where, text in _texts(lesson(les_id)):
+        if where == "summary":
+            continue  # also a plain tooltip, where an escape would show; checked above
+        for lang in LANGUAGES:
+            rest = re.sub(r"```.*?```", "", text(lang), flags=re.S)
+            rest = re.sub(r"`[^`]*`", "", rest).replace("\\*", "").replace("**", "")
+            rest = re.sub(r"\*[A-ZÁČĎÉĚÍŇÓŘŠŤÚŮÝŽ0-9][^*=]*?\*", "", rest)
+            assert "*" not in rest, (les_id, where, lang, rest)
+    step = find("quaternion-algebra", "Find the mistake on the slide: q·q*")
+    doc = QTextDocument()
+    doc.setMarkdown(step.text("en"))
+    assert "q*q = qq* = 1" in doc.toPlainText()
+
+
+@pytest.mark.parametrize("les, step", exercises())
+def test_no_goal_line_or_title_gives_the_answer_away(les, step):
+    # QA: "Goal: t = 0.5", "q = (0.7071, 0, 0, 0.7071)", "r = (0.25, −0.25, …)", a step
+    # titled "Exercise: 21 and 18": the goal says what to reach, never the number to find.
+    ex = step.exercise
+    for lang in LANGUAGES:
+        title = step.title(lang) if step.title else ""
+        goal = "" if ex.typed else step.kind.goal_text(step, lang)
+        if ex.typed:
+            values = [v for entry in ex.answer.values for v in entry]
+        elif step.lab != "quaternion":
+            continue  # the workbench's goals are its own
+        else:
+            g = ex.goal
+            values = list(g.quaternion or ()) + ([g.t] if g.t is not None else [])
+            values += list(g.orientation or ())
+        for v in values:
+            if v in (0, 1, -1, 0.5):  # too common to be the answer itself in words
+                continue
+            for shown in {f"{v:g}", f"{v:.4f}".rstrip("0"), f"{v:.3f}".rstrip("0")}:
+                shown_cs = shown.replace(".", ",")
+                for text in (title, goal):
+                    assert shown not in text and shown_cs not in text, (lang, text, v)
+        if (
+            step.lab == "quaternion"
+            and not ex.typed
+            and (ex.goal.t, ex.goal.quaternion) != (None,) * 2
+        ):
+            assert ex.goal.text is not None, "say what to reach in words"
+
+
+def test_typed_answers_are_named_so_the_goal_reads_well():
+    # QA: "Type °, and press Enter", "Type R, q, 3D": each blank has a name the text defines.
+    for les in map(lesson, CHAPTER_4):
+        for step in les.exercises:
+            if not step.exercise.typed:
+                continue
+            for label in step.exercise.answer.labels:
+                assert any(ch.isalpha() for ch in label), (les.id, step.index, label)
+                if len(step.exercise.answer.labels) > 1 and label not in ("v′",):
+                    for lang in LANGUAGES:
+                        assert f"**{label}**" in step.text(lang) or label.startswith("r"), (
+                            les.id,
+                            step.index,
+                            label,
+                        )
+
+
+def test_the_classic_half_angle_mistake_is_explained():
+    step = find("arcball", "Exercise: from the centre to the rim")
+    result = check_step(step, "90")
+    assert not result.solved and "half angle" in result.message("en")
+    assert "poloviční úhel" in result.message("cs")

@@ -59,8 +59,30 @@ def test_a_valid_step_loads_and_checks(tmp_path):
     step = les.steps[0]
     assert check_step(step, step.exercise.solution_work).solved
     assert check_step(step, step.state.content).key == "not_yet"
-    assert goal_text(step, "en") == "Goal: q = (0, 0, 0, 1)."
-    assert goal_text(step, "cs") == "Cíl: q = (0; 0; 0; 1)."
+    # The target quaternion is what the student has to find: the goal line does not say it.
+    assert goal_text(step, "en") == "Goal: q as the task asks, with its sign."
+    assert goal_text(step, "cs") == "Cíl: q podle zadání, i se znaménkem."
+
+
+def test_a_goal_in_words_and_a_product_of_given_factors(tmp_path):
+    goal = (
+        'value = "q"\nquaternion = [-1, 0, 0, 0]\nfactors = ["i", "j", "k"]\n'
+        'text = { cs = "q = −1", en = "q = −1" }'
+    )
+    step = load_lesson(step_file(tmp_path, state='q = "i"', goal=goal, solution="q = i*j*k")).steps[
+        0
+    ]
+    assert goal_text(step, "en") == "Goal: q = −1. A product of i, j, k, each once."
+    assert goal_text(step, "cs").startswith("Cíl: q = −1. ")
+    work = step.state.content
+    for text, key in (
+        ("q = j*k*i", "solved"),
+        ("q = -(k*j*i)", "wrong_factors"),
+        ("q = k*j*i", "negated"),
+    ):
+        assert check_step(step, content_from_text(text, work)).key == key, text
+    bad = step_file(tmp_path, goal='value = "q"\nquaternion = [1, 0, 0, 0]\nfactors = ["x"]')
+    assert any("exercise.goal.factors[1]" in p for p in problems(bad))
 
 
 @pytest.mark.parametrize(
@@ -162,7 +184,7 @@ def test_grade_checks_quaternion_files_and_typed_work(tmp_path, capsys):
     argv = ["grade", "quaternion-algebra", "--step", "12"]
     code = app.main([*argv, str(tmp_path / "good.tlab"), str(tmp_path / "bad.tlab")])
     out = capsys.readouterr().out
-    assert code == 1 and "PASS" in out and "does not allow inv" in out
+    assert code == 1 and "PASS" in out and "or with inv() here" in out
     assert app.main([*argv, "--answer", "r = conj(q) / 4"]) == 0
     assert app.main([*argv, "--answer", "r = Q(1,2"]) == 1
     assert "column 6" in capsys.readouterr().out
