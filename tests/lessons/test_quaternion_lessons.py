@@ -393,3 +393,14 @@ def test_the_classic_half_angle_mistake_is_explained():
     result = check_step(step, "90")
     assert not result.solved and "half angle" in result.message("en")
     assert "poloviční úhel" in result.message("cs")
+
+
+@pytest.mark.parametrize("les_id", CHAPTER_4)
+def test_formulas_fit_the_lesson_pane(les_id):
+    # QA: R(q) in rotations steps 11 and 13 needed scrolling sideways; a code block never
+    # wraps, so its lines stay within about 50 characters (lessons/README.md).
+    for step in lesson(les_id).steps:
+        for lang in LANGUAGES:
+            for block in re.findall(r"```(.*?)```", step.text(lang), re.S):
+                for line in block.splitlines():
+                    assert len(line) <= 50, (les_id, step.index, lang, line)

@@ -507,6 +507,43 @@ def test_the_operation_counts_are_the_measured_table(lab):
     assert table.item(via, 3).text() == "21 / 18"
 
 
+def test_operation_count_rows_are_as_tall_as_their_text(qtbot, tmp_path):
+    # QA: the rows were 3–5 times taller than their text (sized before the columns settled).
+    needs_gl()
+    from PySide6.QtCore import QRect
+
+    from widgets.lessons.player import install_lesson_player
+
+    win = app.build_main_window(["--lab", "quaternion"])
+    qtbot.addWidget(win)
+    install_lesson_player(win, restore=False, show=True, progress_dir=tmp_path / "p")
+    win.resize(1024, 680)
+    win.show()
+    qtbot.waitExposed(win)
+    qtbot.wait(300)  # the window settles with another tab current; then the table is shown
+    lab = win.current_lab
+    lab.tabs.setCurrentWidget(lab.opcount)
+    table = lab.opcount.table
+    fm = table.fontMetrics()
+
+    def rows_fit():
+        for i in range(table.rowCount()):
+            need = 0
+            for j in range(table.columnCount()):
+                box = QRect(0, 0, table.columnWidth(j) - 8, 10000)
+                flags = int(Qt.TextFlag.TextWordWrap)
+                need = max(need, fm.boundingRect(box, flags, table.item(i, j).text()).height())
+            assert table.rowHeight(i) <= need + 12, (i, table.rowHeight(i), need)
+
+    qtbot.wait(300)
+    rows_fit()
+    win.lesson_dock.toggleViewAction().trigger()  # the columns widen
+    qtbot.wait(200)
+    rows_fit()
+    for other in win.labs.values():
+        other.undo_stack.set_clean()
+
+
 # ---- the lab contract -----------------------------------------------------------------------
 
 

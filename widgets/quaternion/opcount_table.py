@@ -72,13 +72,11 @@ class QtOperationCounts(QWidget):
         for j in (1, 2, 3):
             header.setSectionResizeMode(j, QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(4, QHeaderView.ResizeMode.Stretch)
-        header.sectionResized.connect(lambda *_: self.table.resizeRowsToContents())
+        # Each row as tall as its wrapped text at the columns' widths as they are now: rows
+        # sized once, before the columns settled, stayed three to five times too tall.
+        self.table.verticalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(8, 8, 8, 8)
         layout.addWidget(title)
         layout.addWidget(intro)
         layout.addWidget(self.table, 1)
-
-    def resizeEvent(self, ev):  # noqa: N802 - Qt override
-        super().resizeEvent(ev)
-        self.table.resizeRowsToContents()
