@@ -360,6 +360,39 @@ def test_the_calculator_shows_q_minus_q_and_the_slides_matrix_on_the_objects(lab
     assert np.sign(c0[0] - ref[0]) != np.sign(c2[0] - ref[0])  # turned the other way
 
 
+def test_the_calculators_objects_are_large_and_clear_in_the_dark_theme(lab, qtbot):
+    # QA: in the dark theme the calculator's three airplanes were tiny (a row across a view
+    # taller than wide) and dark on dark.
+    from widgets import style
+
+    lab.tabs.setCurrentWidget(lab.calculator)
+    lab.document.set_text("q", "R(30, 0, 0, 1)")  # seen from above: the whole airplane
+    objects = lab.calculator.objects
+    lab.calculator.splitter.setSizes([580, 440])
+    qtbot.wait(100)
+    assert 1.2 * objects.width() < objects.height() < 1.6 * objects.width()
+    from PySide6.QtGui import QColor, QPalette
+
+    pal = QPalette(objects.palette())
+    pal.setColor(QPalette.ColorRole.Window, QColor(30, 30, 34))
+    pal.setColor(QPalette.ColorRole.WindowText, QColor(230, 230, 235))
+    objects.setPalette(pal)
+    assert style.is_dark(objects.palette())
+    qtbot.wait(100)
+    img = grab(objects)
+    background = img[2, 2].astype(int)
+    drawn = np.abs(img - background).sum(axis=2) > 60
+    ys, xs = np.nonzero(drawn)
+    # Three airplanes one under the other: in a view taller than wide a row would leave
+    # them a third of its width each.
+    assert objects.vertical
+    fy, fx = np.nonzero(drawn[: img.shape[0] // 3])
+    assert fx.max() - fx.min() > 0.22 * img.shape[1]
+    # ...and they stand out from the dark background (the plain colours, shaded, did not).
+    lum = img[drawn].mean(axis=1).mean()
+    assert lum - background.mean() > 70, (lum, background)
+
+
 def test_a_zero_q_says_it_is_no_rotation(lab):
     lab.document.set_text("q", "Q(0, 0, 0, 0)")
     text = lab.calculator.output.text()

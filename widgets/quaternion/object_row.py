@@ -36,6 +36,7 @@ class QtObjectRow(QtGLView):
     ):
         self.count = count
         self.vertical = False  # a column in a tall view, else a row
+        self._titles_over = titles_over
         super().__init__(self._camera_for(400, 300), parent)
         self.titles = list(titles) or [""] * count
         self.notes = [""] * count
@@ -48,7 +49,7 @@ class QtObjectRow(QtGLView):
         for name in ("airplane", "letter_f"):
             mesh = object_mesh(name)
             self._items[name] = [
-                self.add_mesh(mesh, self._colors[i], matrix=self._slot(i)) for i in range(count)
+                self.add_mesh(mesh, self.shown_color(i), matrix=self._slot(i)) for i in range(count)
             ]
             for item in self._items[name]:
                 item.setVisible(name == self._object)
@@ -71,17 +72,30 @@ class QtObjectRow(QtGLView):
 
     # -- placement --
 
-    def _camera_for(self, width: int, height: int) -> Camera:
+    def _half_height(self, width: int, height: int, vertical: bool) -> float:
+        """Half the height of the world the view must show for ``vertical`` or a row."""
         aspect = max(width, 1) / max(height, 1)
         along = 0.5 * (self.count - 1) * SPACING + SLOT_RADIUS
         across = SLOT_RADIUS * 1.3  # room for a title under each object
-        if self.vertical:
+        if vertical:
             half_w, half_h = across, along + 0.7 * SLOT_RADIUS
         else:
             half_w, half_h = along, across
-        half = max(half_h, half_w / aspect)
+        return max(half_h, half_w / aspect)
+
+    def _camera_for(self, width: int, height: int) -> Camera:
+        half = self._half_height(width, height, self.vertical)
         distance = half / math.tan(0.5 * FOV) + SLOT_RADIUS
         return Camera(orientation=(1.0, 0.0, 0.0, 0.0), distance=distance, fov=FOV)
+
+    def _wants_column(self, w: int, h: int) -> bool:
+        """A column where it shows the objects larger than a row does (the calculator's
+        three airplanes in a view taller than wide), else a row."""
+        if self.count < 2:
+            return False
+        if not self._titles_over:  # titles in a strip under the view: a row, unless very tall
+            return h > 1.6 * w
+        return self._half_height(w, h, True) < 0.95 * self._half_height(w, h, False)
 
     def centre(self, i: int) -> np.ndarray:
         offset = (i - 0.5 * (self.count - 1)) * SPACING
@@ -97,7 +111,7 @@ class QtObjectRow(QtGLView):
         return m
 
     def resizeGL(self, w, h):  # noqa: N802 - Qt override
-        vertical = self.count > 1 and h > 1.6 * w
+        vertical = self._wants_column(self.width(), self.height())
         if vertical != self.vertical:
             self.vertical = vertical
             for i in range(self.count):
@@ -186,6 +200,17 @@ class QtObjectRow(QtGLView):
         super()._apply_palette()
         if getattr(self, "_spheres", None) is not None:
             self._spheres.setData(color=self._faint())
+        for items in getattr(self, "_items", {}).values():
+            for i, item in enumerate(items):
+                item.set_color(self.shown_color(i))
+
+    def shown_color(self, i: int) -> tuple[float, float, float, float]:
+        """Object i's colour as drawn: on the dark background a third lighter, so that the
+        shaded blue, purple and red stand out from it as they do on the light one."""
+        r, g, b, a = self._colors[i]
+        if style.is_dark(self.palette()):
+            r, g, b = (c + (1.0 - c) * 0.35 for c in (r, g, b))
+        return (r, g, b, a)
 
     # -- titles --
 
