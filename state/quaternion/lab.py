@@ -2,10 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
+
+from state.i18n import tr_ctx
 from state.labs import LabInfo
 from state.notation import NotationError
-from state.quaternion.document import QuaternionDocument
+from state.quaternion.document import (
+    ANGLE_UNIT,
+    QuaternionDocument,
+    evaluate_field,
+    unit_orientation,
+)
 from state.quaternion.lesson import PANELS, QuaternionLessonKind
+from transforms import quaternion as Q
 
 
 def _apply_quat(document: QuaternionDocument, args) -> None:
@@ -15,13 +24,19 @@ def _apply_quat(document: QuaternionDocument, args) -> None:
     if not text:
         return
     try:
-        document.set_text("q", text)
-        document.set_orientation(document.calculator().normalized)
+        value = evaluate_field("q", text, ANGLE_UNIT)
     except NotationError as exc:
         raise ValueError(f"bad --quat {text!r}: {exc.localized('en')}") from None
-    except (TypeError, ValueError) as exc:
+    if Q.norm(value) == 0.0:
         # A zero quaternion is a fine q for the algebra but no orientation.
-        raise ValueError(f"bad --quat {text!r}: it is no rotation ({exc})") from None
+        raise ValueError(
+            f"bad --quat {text!r}: the zero quaternion is no rotation; give a non-zero "
+            "quaternion such as R(90, 0, 0, 1)"
+        )
+    content = dataclasses.replace(
+        document.content, q=text.strip(), orientation=unit_orientation(value)
+    )
+    document.set_content(content, tr_ctx("undo", "Edit q"))
 
 
 LABS = (

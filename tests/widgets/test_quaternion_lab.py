@@ -226,6 +226,45 @@ def test_a_shift_drag_turns_about_one_axis_and_shows_its_circle(lab, qtbot):
     assert red.sum() > 10 and orange.sum() > 10
 
 
+def test_the_arcball_shows_a_focus_frame_and_drops_the_circles_when_left(lab, qtbot):
+    # QA: no focus frame when tabbed into; after Shift+Tab the constraint circles stayed
+    # until the mouse moved.
+    from PySide6.QtGui import QPalette
+
+    view = lab.arcball_view
+    lab.activateWindow()
+    qtbot.waitUntil(lab.isActiveWindow)
+    lab.compare_box.setFocus()
+    qtbot.wait(30)
+    plain = grab(view)
+    view.setFocus(Qt.FocusReason.TabFocusReason)
+    qtbot.waitUntil(view.hasFocus)
+    qtbot.wait(30)
+    framed = grab(view)
+    h, w = framed.shape[:2]
+    hl = view.palette().color(QPalette.ColorRole.Highlight)
+    want = np.array([hl.red(), hl.green(), hl.blue()])
+    for y, x in ((h // 2, 1), (1, w // 2), (h // 2, w - 2), (h - 2, w // 2)):
+        assert np.abs(framed[y, x] - want).max() < 40, (y, x, framed[y, x], want)
+        assert np.abs(plain[y, x] - want).max() >= 40
+    # Shift held over the view draws the three constraint circles...
+    QTest.keyPress(view, Qt.Key.Key_Shift, Qt.KeyboardModifier.ShiftModifier)
+    qtbot.wait(30)
+    circles = grab(view)
+    assert np.abs(circles - framed).sum() > 1000
+    # ...and Shift+Tab takes the focus away with Shift still down: the circles go with it.
+    lab.compare_box.setFocus(Qt.FocusReason.BacktabFocusReason)
+    qtbot.waitUntil(lambda: not view.hasFocus())
+    qtbot.wait(30)
+    after = grab(view)
+    assert np.abs(after - plain).max(axis=2).mean() < 1.0
+    QTest.keyRelease(lab.compare_box, Qt.Key.Key_Shift)
+    # A click focuses it without the frame: the mouse is already there.
+    view.setFocus(Qt.FocusReason.MouseFocusReason)
+    qtbot.wait(30)
+    assert np.abs(grab(view) - plain).max(axis=2).mean() < 1.0
+
+
 def test_keys_turn_by_15_degrees_home_resets_escape_cancels(lab, qtbot):
     view = lab.arcball_view
     view.setFocus()
@@ -397,6 +436,25 @@ def test_a_zero_q_says_it_is_no_rotation(lab):
     lab.document.set_text("q", "Q(0, 0, 0, 0)")
     text = lab.calculator.output.text()
     assert "the zero quaternion has no inverse" in text and "no rotation" in text
+    # QA: it said "rotations about one axis commute" and left "q and −q" empty.
+    assert "commute" not in text
+    section = text.split("q and −q are the same rotation")[1].split("<h3")[0]
+    assert "the zero quaternion is no rotation" in section
+
+
+def test_negative_w_and_the_identity_are_said_as_they_are(lab, qtbot):
+    # QA: for w < 0 the axis of −q was shown without a word; the identity had axis (1, 0, 0)
+    # where quat says "any".
+    doc = lab.document
+    assert "any (no rotation)" in lab.readout.text()
+    doc.set_orientation(-Q.from_axis_angle((0, 0, 1), math.radians(40)))
+    assert "axis and angle are those of −q" in lab.readout.text()
+    doc.set_orientation(Q.from_axis_angle((0, 0, 1), math.radians(40)))
+    assert "those of −q" not in lab.readout.text()
+    doc.set_text("q", "-R(40, 0, 0, 1)")
+    assert "axis and angle are those of −q" in lab.calculator.output.text()
+    doc.set_text("q", "Q(1, 0, 0, 0)")
+    assert "no rotation (any axis)" in lab.calculator.output.text()
 
 
 # ---- interpolation, complex numbers, operation counts ---------------------------------------
@@ -527,6 +585,27 @@ def test_complex_division_is_allowed_and_a_j_is_marked_where_it_is(lab, qtbot):
     QTest.keyClicks(z, "2+3j")
     assert z.problem is not None and z.problem.column == 4
     assert z.caret.text().splitlines()[1] == "   ^"
+
+
+def test_the_angle_slider_writes_w_in_polar_form_and_keeps_its_length(lab, qtbot):
+    # QA: the slider wrote "0.0246815 + 1.414i" (mixed precision) and |w| drifted.
+    lab.tabs.setCurrentWidget(lab.complex_panel)
+    panel, doc = lab.complex_panel, lab.document
+    for degrees in (90, 89, 37, -120, 180, 3):
+        panel.angle_slider.setValue(degrees)
+        assert doc.content.w == f"sqrt(2)*(cos({degrees}deg) + i*sin({degrees}deg))"
+        assert panel.fields["w"].text() == doc.content.w
+        assert abs(complex(*doc.values()["w"])) == pytest.approx(math.sqrt(2), rel=1e-15)
+    doc.set_text("w", "0.3 + 0.1i")
+    for degrees in (10, 170, -30):
+        panel.angle_slider.setValue(degrees)
+    assert doc.content.w == "0.316228*(cos(-30deg) + i*sin(-30deg))"
+    # Large values: the axes show their numbers, not "1e+273" beside "(x1e+27)".
+    doc.set_text("z", "1e99")
+    qtbot.wait(30)
+    for side in ("bottom", "left"):
+        axis = panel.plot.getAxis(side)
+        assert axis.autoSIPrefixScale == 1.0 and "x1e" not in axis.labelString()
 
 
 def test_the_operation_counts_are_the_measured_table(lab):
@@ -716,9 +795,11 @@ def test_a_bad_quat_option_is_a_clear_message():
     with pytest.raises(ValueError, match="column 7"):
         info.apply_cli(doc, Args())
     Args.quat = "Q(0, 0, 0, 0)"
-    with pytest.raises(ValueError, match="no rotation"):
+    with pytest.raises(ValueError, match="no rotation") as bad:
         info.apply_cli(doc, Args())
-    assert doc.content.orientation == QuaternionContent().orientation
+    # QA: the message ended in "got shape ()", and q had changed although --quat failed.
+    assert "shape" not in str(bad.value) and "zero quaternion is no rotation" in str(bad.value)
+    assert doc.content == QuaternionContent() and len(doc.undo_stack) == 0
 
 
 def test_a_lesson_that_moves_to_another_lab_leaves_every_tab_behind(qtbot, tmp_path):

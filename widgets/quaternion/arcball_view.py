@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 from PySide6.QtCore import QEvent, Qt
-from PySide6.QtGui import QColor
+from PySide6.QtGui import QColor, QPalette
 
 from state.camera import Camera
 from state.i18n import tr, tr_ctx
@@ -138,6 +138,7 @@ class QtArcballView(QtObjectView):
         self.setToolTip(self.accessibleDescription())
         self.setMouseTracking(True)
         self._shift = False
+        self._focus_frame = False  # focused from the keyboard: the frame says where keys go
         self._hover: tuple[float, float] | None = None
         from widgets.quaternion.screen_lines import QtScreenLines
 
@@ -227,6 +228,21 @@ class QtArcballView(QtObjectView):
         self._rebuild_overlay()
         super().leaveEvent(ev)
 
+    def focusInEvent(self, ev):  # noqa: N802
+        # A click focuses the view too, but the mouse is already there: only the keyboard's
+        # focus (Tab, Shift+Tab, a shortcut) shows the frame.
+        self._focus_frame = ev.reason() != Qt.FocusReason.MouseFocusReason
+        self._rebuild_overlay()
+        super().focusInEvent(ev)
+
+    def focusOutEvent(self, ev):  # noqa: N802
+        # Shift+Tab leaves with Shift still down: its release goes to the next widget, so
+        # the constraint circles would stay until the mouse came back.
+        self._focus_frame = False
+        self._shift = False
+        self._rebuild_overlay()
+        super().focusOutEvent(ev)
+
     def keyPressEvent(self, ev):  # noqa: N802
         key = ev.key()
         if key == Qt.Key.Key_Shift:
@@ -284,6 +300,10 @@ class QtArcballView(QtObjectView):
             self._static_key = key
         else:
             lines.keep(self._static)
+        if self._focus_frame and self.hasFocus():
+            frame = _rgba(self.palette().color(QPalette.ColorRole.Highlight))
+            corners = [(1.5, 1.5), (w - 1.5, 1.5), (w - 1.5, h - 1.5), (1.5, h - 1.5), (1.5, 1.5)]
+            lines.polyline(corners, frame, thick=True)
         drag = self.session.drag
         if drag is None and self._shift:
             self._constraints(lines, w, h, highlight=self._hover_axis())

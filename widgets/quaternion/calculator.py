@@ -126,6 +126,8 @@ def _rows(rows) -> str:
 
 
 def _rotation_words(rot, f: Fmt) -> str:
+    if rot.angle < 1e-12:
+        return tr("no rotation (any axis)")
     return tr("about {axis} by {angle}", axis=f.vec(rot.axis), angle=f.angle(rot.angle))
 
 
@@ -258,16 +260,23 @@ def calculator_html(calc, f: Fmt) -> str:
         rows.append((label, "=", f.quat(value), _rotation_words(rot, f) if rot is not None else ""))
     out.append(_rows(rows))
     same = bool(abs(rq - qr).max() <= 1e-12 * max(1.0, float(abs(rq).max())))
-    out.append(
-        _p(
-            tr("r·q = q·r here: rotations about one axis commute.")
-            if same
-            else tr("r·q ≠ q·r: the order matters.")
+    if calc.rotation_q is None or calc.rotation_r is None:
+        # The zero quaternion commutes with everything, but it is no rotation.
+        why = calc.problems.get("rotation_q") or calc.problems.get("rotation_r")
+        out.append(_p(tr("no rotation: {why}", why=tr(why))))
+    else:
+        out.append(
+            _p(
+                tr("r·q = q·r here: rotations about one axis commute.")
+                if same
+                else tr("r·q ≠ q·r: the order matters.")
+            )
         )
-    )
     # q and −q.
     out.append(_h(tr("q and −q are the same rotation")))
-    if calc.rotation_q is not None:
+    if calc.rotation_q is None:
+        out.append(_p(tr("no rotation: {why}", why=tr(calc.problems["rotation_q"]))))
+    else:
         out.append(
             _rows(
                 [
@@ -276,6 +285,8 @@ def calculator_html(calc, f: Fmt) -> str:
                 ]
             )
         )
+        if q[0] < 0:
+            out.append(_p(tr("w < 0: −q is the same rotation; the axis and angle are those of −q")))
         out.append(
             _p(
                 tr(

@@ -8,6 +8,7 @@ never import another lab's.
 from __future__ import annotations
 
 import math
+import re
 from itertools import count
 
 import numpy as np
@@ -68,6 +69,9 @@ class QtComplexPanel(QWidget):
         self.plot.showGrid(x=True, y=True, alpha=0.35)
         self.plot.setLabel("bottom", "Re")
         self.plot.setLabel("left", "Im")
+        # Large numbers as themselves on the ticks, not "1e+273" beside a "(x1e+27)".
+        for side in ("bottom", "left"):
+            self.plot.getAxis(side).enableAutoSIPrefix(False)
         self._circle = self.plot.plot(pen=pg.mkPen((128, 128, 128), width=1.5))
         self._arc = self.plot.plot(pen=pg.mkPen(style.COLORS["highlight"], width=2.5))
         self._zw = self.plot.plot(pen=pg.mkPen(style.COLORS["frame_x"], width=3))
@@ -121,11 +125,7 @@ class QtComplexPanel(QWidget):
     def _on_slider(self, value: int) -> None:
         if self._writing:
             return
-        c = self.document.complex()
-        m = c.modulus if c.modulus > 0 else 1.0
-        a = math.radians(value)
-        re, im = m * math.cos(a), m * math.sin(a)
-        text = f"{_short(re)} {'-' if im < 0 else '+'} {_short(abs(im))}i"
+        text = polar_text(self.document.content.w, self.document.complex().modulus, value)
         if not self.angle_slider.isSliderDown():
             self._slider_key = None
         elif self._slider_key is None:
@@ -171,9 +171,32 @@ class QtComplexPanel(QWidget):
         self.info.setText(complex_html(c, f))
 
 
-def _short(x: float) -> str:
-    text = f"{x:.6g}"
-    return "0" if text in ("-0", "0") else text
+_POLAR = re.compile(
+    r"^(?:(?P<m>.+?)\s*\*\s*)?\(?cos\((?P<a>-?\d+)deg\)\s*\+\s*i\s*\*\s*sin\((?P=a)deg\)\)?$"
+)
+
+
+def polar_text(current: str, modulus: float, degrees: int) -> str:
+    """w turned to ``degrees`` by the slider, keeping |w|: "sqrt(2)*(cos(45deg) + i*sin(45deg))".
+
+    The polar form keeps the length exactly, and so does its factor: the one the text already
+    has, the exact √n or whole number |w| is, or |w| to 6 digits once (a text of the
+    slider's own keeps that factor from then on, so moving the slider never drifts |w|)."""
+    found = _POLAR.match(current.strip())
+    if found:
+        factor = found.group("m")
+    elif modulus <= 0:
+        factor = None
+    elif abs(modulus - 1.0) <= 1e-12:
+        factor = None
+    elif abs(modulus - round(modulus)) <= 1e-12 * modulus:
+        factor = str(round(modulus))
+    elif abs(modulus**2 - round(modulus**2)) <= 1e-9 * modulus**2:
+        factor = f"sqrt({round(modulus**2)})"
+    else:
+        factor = f"{modulus:.6g}"
+    turn = f"cos({degrees}deg) + i*sin({degrees}deg)"
+    return turn if factor is None else f"{factor}*({turn})"
 
 
 def _cnum(z: complex, f: Fmt) -> str:

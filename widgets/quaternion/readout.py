@@ -128,14 +128,18 @@ class QtQuaternionReadout(QWidget):
             if drag.axis_index is not None:
                 rows.append(("", tr("constrained to the {axis} axis", axis="xyz"[drag.axis_index])))
             out["drag"] = head + _table(rows)
-        out["orientation"] = f"<h3>{esc(tr('Orientation (accumulated)'))}</h3>" + _table(
-            [
-                ("(w, x, y, z)", f.vec(r.orientation)),
-                ("q", f.quat(r.orientation)),
-                (tr("axis"), f.vec(r.axis)),
-                (tr("angle"), f.angle(r.angle)),
-            ]
-        )
+        still = r.angle < 1e-12
+        rows = [
+            ("(w, x, y, z)", f.vec(r.orientation)),
+            ("q", f.quat(r.orientation)),
+            (tr("axis"), tr("any (no rotation)") if still else f.vec(r.axis)),
+            (tr("angle"), f.angle(r.angle)),
+        ]
+        if r.orientation[0] < 0 and not still:
+            rows.append(
+                ("", tr("w < 0: −q is the same rotation; the axis and angle are those of −q"))
+            )
+        out["orientation"] = f"<h3>{esc(tr('Orientation (accumulated)'))}</h3>" + _table(rows)
         out["matrix"] = f"<p>{esc(tr('matrix (column vectors, P′ = R·P)'))}</p>" + f.matrix(
             r.matrix
         )
