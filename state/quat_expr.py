@@ -30,7 +30,9 @@ Where a rotation is needed (the first argument of ``rotate``, both ends of ``sle
 vector there is an error that says why (write ``Q(0, x, y, z)`` to use a vector as the half
 turn it is). Where a vector is needed (the second argument of ``rotate``) a quaternion is
 accepted when its real part is 0. ``*`` is the Hamilton product (or a scalar multiple); ``/``
-divides by a scalar only (q·r⁻¹ and r⁻¹·q differ, so ``q / r`` would be ambiguous); ``**``
+divides by a scalar, or by a quaternion that commutes with the dividend (its vector part
+parallel, as for complex numbers: ``(1 + 3i) / (2 + i)``); otherwise q·r⁻¹ and r⁻¹·q differ
+and ``q / r`` would be ambiguous; ``**``
 takes a whole exponent for a quaternion (``q ** -1`` is ``inv(q)``). A number right before
 ``pi``, ``i``, ``j`` or ``k`` multiplies it (``2pi``, ``3i``); other products need ``*``.
 
@@ -69,6 +71,7 @@ __all__ = [
     "Note",
     "Result",
     "evaluate",
+    "locate",
 ]
 
 #: How far |q| may be from 1 for the result to count as a unit quaternion (a rotation).
@@ -670,7 +673,7 @@ class _Evaluator:
 
     def finite(self, val: _Val, node: _Node) -> _Val:
         if not np.all(np.isfinite(val.q)):
-            op = node.name or self.parser.text[node.col - 1]
+            op = self.op_name(node)
             template = (
                 "the value at '{op}' is not a number (NaN)"
                 if np.any(np.isnan(val.q))
@@ -678,6 +681,20 @@ class _Evaluator:
             )
             raise NotationError.build(node.col, template, op=op)
         return _Val(val.kind, val.q + 0.0)
+
+    def op_name(self, node: _Node) -> str:
+        return node.name or self.parser.text[node.col - 1]
+
+    def not_vanished(self, val: _Val, node: _Node) -> _Val:
+        """``val``, which cannot be 0 (a product, quotient or power of non-zero quaternions, an
+        inverse, a direction): all zeros means the numbers were too small to compute with."""
+        if not np.any(val.q):
+            raise NotationError.build(
+                node.col,
+                "the value at '{op}' is too small to compute with (it underflows to 0)",
+                op=self.op_name(node),
+            )
+        return val
 
     def value(self, node: _Node) -> _Val:
         op = node.op
@@ -693,7 +710,12 @@ class _Evaluator:
             return _Val(v.kind, -v.q)
         if op in ("add", "sub", "mul", "div", "pow"):
             a, b = (self.value(x) for x in node.args)
-            return self.finite(getattr(self, "_" + op)(a, b, node), node)
+            out = self.finite(getattr(self, "_" + op)(a, b, node), node)
+            # Quaternions have no zero divisors: a product, quotient or power of non-zero
+            # values is never 0 unless it underflowed.
+            if op in ("mul", "div", "pow") and np.any(a.q) and np.any(b.q):
+                self.not_vanished(out, node)
+            return out
         if op == "call":
             try:
                 out = getattr(self, "_call_" + node.name)(node)
@@ -701,7 +723,10 @@ class _Evaluator:
                 raise NotationError.build(
                     node.col, "{name}: {error}", name=node.name, error=e.reason
                 ) from None
-            return self.finite(out, node)
+            out = self.finite(out, node)
+            if node.name in ("inv", "normalize"):
+                self.not_vanished(out, node)
+            return out
         raise AssertionError(op)
 
     # -- operators --
@@ -725,11 +750,17 @@ class _Evaluator:
     @staticmethod
     def _div(a: _Val, b: _Val, node) -> _Val:
         if b.kind != "scalar":
-            raise NotationError.build(
-                node.col,
-                "dividing by a quaternion is ambiguous (q·r⁻¹ and r⁻¹·q differ); write "
-                "q * inv(r) or inv(r) * q",
-            )
+            if not _commute(a.q, b.q):
+                raise NotationError.build(
+                    node.col,
+                    "dividing by a quaternion is ambiguous (q·r⁻¹ and r⁻¹·q differ); write "
+                    "q * inv(r) or inv(r) * q",
+                )
+            if not np.any(b.q):
+                raise NotationError.build(node.col, "division by zero")
+            # q and r commute (complex numbers do, and a number with anything): q·r⁻¹ and
+            # r⁻¹·q are the same quotient.
+            return _Val("quaternion", _qmul(a.q, quaternion.inverse(b.q)))
         if b.q[0] == 0:
             raise NotationError.build(node.col, "division by zero")
         return _Val(a.kind, a.q / b.q[0])
@@ -925,8 +956,8 @@ class _Evaluator:
                 norm=_short(math.sqrt(n2)),
                 scale=_short(n2),
             )
-        out = _qmul(_qmul(q, v), quaternion.conjugate(q))
-        return _Val("vector", np.array([0.0, *out[1:]]))
+        out = _Val("vector", np.array([0.0, *_qmul(_qmul(q, v), quaternion.conjugate(q))[1:]]))
+        return self.not_vanished(out, node) if np.any(v) else out
 
     def _interpolation(self, node: _Node):
         fn = node.name
@@ -1017,6 +1048,13 @@ class _Evaluator:
     _call_sqrt = _call_sin = _call_cos = _call_tan = _number_function
 
 
+def _commute(a: np.ndarray, b: np.ndarray) -> bool:
+    """q·r = r·q: their vector parts are parallel (or one is 0), as for complex numbers."""
+    va, vb = a[1:], b[1:]
+    size = float(np.linalg.norm(va)) * float(np.linalg.norm(vb))
+    return float(np.linalg.norm(np.cross(va, vb))) <= 1e-12 * size
+
+
 def _sum_kind(a: _Val, b: _Val) -> str:
     if a.kind == b.kind:
         return a.kind
@@ -1049,6 +1087,35 @@ def _check_names(names: Mapping[str, object] | None) -> dict[str, _Val]:
             raise ValueError(f"{name!r} is not finite")
         out[name] = val
     return out
+
+
+def locate(
+    text: str,
+    predicate,
+    angle_unit: str = "deg",
+    names: Mapping[str, object] | None = None,
+) -> int | None:
+    """The column of the innermost, leftmost part of ``text`` whose value (w, x, y, z)
+    ``predicate`` holds for, or None: where to point at a value that is wrong as a whole
+    ("2 + 3j" has a j part: column 4, the j). ``text`` must be valid (see :func:`evaluate`)."""
+    values = _check_names(names)
+    parser = _Parser(text.translate(_ALIASES), values)
+    tree = parser.whole()
+    ev = _Evaluator(parser, angle_unit, values)
+
+    def holds(node: _Node) -> bool:
+        if node.op == "seq":
+            return False
+        with np.errstate(all="ignore"):
+            return bool(predicate(ev.value(node).q))
+
+    def find(node: _Node) -> int:
+        for child in node.args:
+            if isinstance(child, _Node) and holds(child):
+                return find(child)
+        return node.col
+
+    return find(tree) if holds(tree) else None
 
 
 def evaluate(

@@ -22,7 +22,7 @@ import numpy as np
 from state.events import Signal
 from state.i18n import NC_, tr_ctx
 from state.notation import NotationError
-from state.quat_expr import evaluate
+from state.quat_expr import evaluate, locate
 from state.undo import SetValueCommand, UndoStack
 from transforms import quaternion as Q
 
@@ -60,6 +60,9 @@ FILE_KEYS = ("object", "orientation", *TEXT_FIELDS, "t", "shortest")
 # The interpolation parameter may extrapolate, within reason (the view keeps the objects).
 T_RANGE = (-10.0, 10.0)
 _PURE_TOL = 1e-12
+#: The largest size (and the inverse of the smallest, but 0) of q, r, v, z and w: the
+#: calculator's products of three of them stay finite and its inverses non-zero.
+SIZE_LIMIT = 1e100
 
 
 @dataclass(frozen=True)
@@ -127,6 +130,8 @@ def evaluate_field(
     result = evaluate(text, angle_unit, names=names)
     value = result.quaternion
     kind = FIELD_KINDS[name]
+    if kind != "rotation":
+        _within_reach(name, value)
     if kind == "quaternion":
         return value
     if kind == "vector":
@@ -140,8 +145,9 @@ def evaluate_field(
         return value[1:] + 0.0
     if kind == "complex":
         if value[2] != 0.0 or value[3] != 0.0:
+            column = locate(text, lambda q: q[2] != 0.0 or q[3] != 0.0, angle_unit, names)
             raise NotationError.build(
-                1,
+                column or 1,
                 "{field} is a complex number a + bi, so it has no j or k part; got {value}",
                 field=name,
                 value=_value_text(value),
@@ -171,6 +177,31 @@ def evaluate_field(
             field=_field_word(name),
         )
     return Q.normalize(value)
+
+
+def _within_reach(name: str, value: np.ndarray) -> None:
+    """The calculator squares, multiplies and inverts what it is given (|q|², q·q*, q·v·q*,
+    q⁻¹ = q*/|q|²): a value beyond ``SIZE_LIMIT`` (or, not 0, below its inverse) would show
+    ∞ or 0 there, so it is refused, as ``quat`` refuses a result that overflows."""
+    size = Q.norm(value)
+    if size > SIZE_LIMIT:
+        raise NotationError.build(
+            1,
+            "{field} is too large for the calculator (|{field}| = {value}): its square and its "
+            "products would overflow; keep it below {limit}",
+            field=name,
+            value=f"{size:.3g}",
+            limit=f"{SIZE_LIMIT:g}",
+        )
+    if 0.0 < size < 1.0 / SIZE_LIMIT:
+        raise NotationError.build(
+            1,
+            "{field} is too small for the calculator (|{field}| = {value}): its square would "
+            "underflow to 0 and its inverse overflow; keep it above {limit} (or exactly 0)",
+            field=name,
+            value=f"{size:.3g}",
+            limit=f"{1.0 / SIZE_LIMIT:g}",
+        )
 
 
 def _field_word(name: str) -> str:
@@ -300,6 +331,12 @@ class QuaternionDocument:
             raise ValueError(f"unknown field {name!r}; the fields are {', '.join(TEXT_FIELDS)}")
         new = dataclasses.replace(self.content, **{name: text.strip()})
         self.set_content(new, tr_ctx("undo", _LABELS[name]), merge_key)
+
+    def check_text(self, name: str, text: str) -> None:
+        """Raise what :meth:`set_text` would raise for ``text``, and change nothing."""
+        if name not in TEXT_FIELDS:
+            raise ValueError(f"unknown field {name!r}; the fields are {', '.join(TEXT_FIELDS)}")
+        self.check(dataclasses.replace(self.content, **{name: text.strip()}))
 
     def set_object(self, name: str) -> None:
         self.set_content(

@@ -134,6 +134,78 @@ def test_a_closed_mouse_loop_brings_the_arcball_back_and_not_the_trackball(lab, 
     assert lab.session.trackball_difference() == 0
 
 
+def test_a_drag_in_comparison_mode_never_grows_the_window(qtbot):
+    # QA: 1024×680, comparison on, a small closed loop: mid-drag the readout's labels asked
+    # for more height, the window grew to 1385×811, the view grew under the mouse and the
+    # loop ended 2° off. Nothing in the lab may grow its window; a drag keeps its geometry.
+    needs_gl()
+    win = app.build_main_window(["--lab", "quaternion"])
+    qtbot.addWidget(win)
+    win.resize(1024, 680)
+    win.show()
+    qtbot.waitExposed(win)
+    lab = win.current_lab
+    lab.compare_box.setChecked(True)
+    qtbot.wait(50)
+    size, view = win.size(), lab.arcball_view
+    view_size = view.size()
+    w, h = view.width(), view.height()
+    cx, cy, r = w // 2, h // 2, min(w, h) / 2
+    loop = [
+        (int(cx + 0.3 * r * math.cos(a)), int(cy + 0.3 * r * math.sin(a)))
+        for a in np.linspace(0, 2 * math.pi, 40)
+    ]
+    loop[-1] = loop[0]
+    QTest.mousePress(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(*loop[0])
+    )
+    for p in loop[1:]:
+        QTest.mouseMove(view, QPoint(*p))
+        qtbot.wait(15)  # the readout refreshes at most ten times a second: let it
+        assert win.size() == size and view.size() == view_size
+    QTest.mouseRelease(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(*loop[-1])
+    )
+    qtbot.wait(50)
+    assert win.size() == size and view.size() == view_size
+    np.testing.assert_allclose(lab.document.orientation, [1, 0, 0, 0], atol=1e-12)
+    # The readout's whole text is still there, in a scroll area of its own.
+    assert "away from the arcball" in lab.readout.text()
+    assert lab.readout.minimumSizeHint().height() < 200
+    for other in win.labs.values():
+        other.undo_stack.set_clean()
+
+
+def test_a_resize_during_a_drag_ends_the_drag_where_it_got_to(lab, qtbot):
+    # QA: resized mid-drag, the drag kept its sphere while its dots and arc were drawn on the
+    # new circle, ~160 px from the cursor. The drag ends on the resize instead.
+    view, doc = lab.arcball_view, lab.document
+    w, h = view.width(), view.height()
+    cx, cy = w // 2, h // 2
+    QTest.mousePress(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(cx, cy)
+    )
+    QTest.mouseMove(view, QPoint(cx + 30, cy))
+    QTest.mouseMove(view, QPoint(cx + 60, cy))
+    assert lab.session.dragging
+    reached = doc.orientation
+    lab.resize(1200, 760)
+    qtbot.waitUntil(lambda: view.width() != w or view.height() != h)
+    qtbot.wait(30)
+    assert not lab.session.dragging and lab.session.drag is None
+    assert tuple(lab.session.size) == (view.width(), view.height())
+    np.testing.assert_array_equal(doc.orientation, reached)
+    assert len(doc.undo_stack) == 1
+    # The button is still down: moving on turns nothing, releasing adds nothing.
+    QTest.mouseMove(view, QPoint(cx + 90, cy + 20))
+    QTest.mouseRelease(
+        view, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, QPoint(cx + 90, cy + 20)
+    )
+    np.testing.assert_array_equal(doc.orientation, reached)
+    assert len(doc.undo_stack) == 1
+    assert "Drag in the circle" in lab.readout.text()
+
+
 def test_a_shift_drag_turns_about_one_axis_and_shows_its_circle(lab, qtbot):
     view = lab.arcball_view
     w, h = view.width(), view.height()
@@ -152,6 +224,45 @@ def test_a_shift_drag_turns_about_one_axis_and_shows_its_circle(lab, qtbot):
     red = (strip[..., 0] > 180) & (strip[..., 1] < 80) & (strip[..., 2] < 80)
     orange = (strip[..., 0] > 230) & (abs(strip[..., 1] - 127) < 30) & (strip[..., 2] < 60)
     assert red.sum() > 10 and orange.sum() > 10
+
+
+def test_the_arcball_shows_a_focus_frame_and_drops_the_circles_when_left(lab, qtbot):
+    # QA: no focus frame when tabbed into; after Shift+Tab the constraint circles stayed
+    # until the mouse moved.
+    from PySide6.QtGui import QPalette
+
+    view = lab.arcball_view
+    lab.activateWindow()
+    qtbot.waitUntil(lab.isActiveWindow)
+    lab.compare_box.setFocus()
+    qtbot.wait(30)
+    plain = grab(view)
+    view.setFocus(Qt.FocusReason.TabFocusReason)
+    qtbot.waitUntil(view.hasFocus)
+    qtbot.wait(30)
+    framed = grab(view)
+    h, w = framed.shape[:2]
+    hl = view.palette().color(QPalette.ColorRole.Highlight)
+    want = np.array([hl.red(), hl.green(), hl.blue()])
+    for y, x in ((h // 2, 1), (1, w // 2), (h // 2, w - 2), (h - 2, w // 2)):
+        assert np.abs(framed[y, x] - want).max() < 40, (y, x, framed[y, x], want)
+        assert np.abs(plain[y, x] - want).max() >= 40
+    # Shift held over the view draws the three constraint circles...
+    QTest.keyPress(view, Qt.Key.Key_Shift, Qt.KeyboardModifier.ShiftModifier)
+    qtbot.wait(30)
+    circles = grab(view)
+    assert np.abs(circles - framed).sum() > 1000
+    # ...and Shift+Tab takes the focus away with Shift still down: the circles go with it.
+    lab.compare_box.setFocus(Qt.FocusReason.BacktabFocusReason)
+    qtbot.waitUntil(lambda: not view.hasFocus())
+    qtbot.wait(30)
+    after = grab(view)
+    assert np.abs(after - plain).max(axis=2).mean() < 1.0
+    QTest.keyRelease(lab.compare_box, Qt.Key.Key_Shift)
+    # A click focuses it without the frame: the mouse is already there.
+    view.setFocus(Qt.FocusReason.MouseFocusReason)
+    qtbot.wait(30)
+    assert np.abs(grab(view) - plain).max(axis=2).mean() < 1.0
 
 
 def test_keys_turn_by_15_degrees_home_resets_escape_cancels(lab, qtbot):
@@ -224,12 +335,44 @@ def test_a_bad_expression_shows_its_column_and_keeps_the_last_good_state(lab, qt
     assert field.error.isVisibleTo(lab) and "column 7" in field.error.text()
     assert field.caret.text().endswith("      ^")
     QTest.keyClicks(field, ", 3, 4)")
+    assert lab.document.content == good  # right, but not applied before Enter
+    assert field.problem is None and "Enter applies it" in field.error.text()
+    QTest.keyClick(field, Qt.Key.Key_Return)
     assert not field.error.isVisibleTo(lab)
     np.testing.assert_array_equal(lab.document.values()["q"], [1, 2, 3, 4])
     assert "q·q* = |q|² = 30, not 1" in lab.calculator.output.text()
     assert lab.document.undo_stack.undo_label == "Edit q" and len(lab.undo_stack) == 1
     lab.undo_stack.undo()
     assert field.text() == good.q
+
+
+def test_a_half_typed_prefix_that_parses_never_becomes_the_state(lab, qtbot):
+    # QA: typing conj(q)/norm(q)^2 showed an error, but the calculator showed (and a lesson
+    # graded) conj(q)/norm(q), the last prefix that parsed.
+    lab.tabs.setCurrentWidget(lab.calculator)
+    field, doc = lab.calculator.fields["r"], lab.document
+    good = doc.content.r
+    shown = lab.calculator.output.text()
+    field.setFocus()
+    field.selectAll()
+    QTest.keyClicks(field, "conj(q)/norm(q)^2")
+    assert doc.content.r == good and len(doc.undo_stack) == 0
+    assert lab.calculator.output.text() == shown
+    assert field.problem is not None and "**" in field.error.text()
+    QTest.keyClick(field, Qt.Key.Key_Return)  # Enter on a wrong text applies nothing
+    assert doc.content.r == good and field.problem is not None
+    field.setText("conj(q)/norm(q)")  # a right text, not applied yet...
+    field.textEdited.emit(field.text())
+    assert doc.content.r == good
+    QTest.keyClick(field, Qt.Key.Key_Escape)  # ...and Esc goes back
+    assert field.text() == good and not field.error.isVisibleTo(lab)
+    field.selectAll()
+    QTest.keyClicks(field, "conj(q)/norm(q)**2")
+    QTest.keyClick(field, Qt.Key.Key_Return)
+    assert doc.content.r == "conj(q)/norm(q)**2" and len(doc.undo_stack) == 1
+    np.testing.assert_allclose(doc.values()["r"], Q.inverse(doc.values()["q"]), atol=1e-12)
+    doc.undo_stack.undo()
+    assert field.text() == good
 
 
 def test_the_calculator_shows_q_minus_q_and_the_slides_matrix_on_the_objects(lab, qtbot):
@@ -256,10 +399,62 @@ def test_the_calculator_shows_q_minus_q_and_the_slides_matrix_on_the_objects(lab
     assert np.sign(c0[0] - ref[0]) != np.sign(c2[0] - ref[0])  # turned the other way
 
 
+def test_the_calculators_objects_are_large_and_clear_in_the_dark_theme(lab, qtbot):
+    # QA: in the dark theme the calculator's three airplanes were tiny (a row across a view
+    # taller than wide) and dark on dark.
+    from widgets import style
+
+    lab.tabs.setCurrentWidget(lab.calculator)
+    lab.document.set_text("q", "R(30, 0, 0, 1)")  # seen from above: the whole airplane
+    objects = lab.calculator.objects
+    lab.calculator.splitter.setSizes([580, 440])
+    qtbot.wait(100)
+    assert 1.2 * objects.width() < objects.height() < 1.6 * objects.width()
+    from PySide6.QtGui import QColor, QPalette
+
+    pal = QPalette(objects.palette())
+    pal.setColor(QPalette.ColorRole.Window, QColor(30, 30, 34))
+    pal.setColor(QPalette.ColorRole.WindowText, QColor(230, 230, 235))
+    objects.setPalette(pal)
+    assert style.is_dark(objects.palette())
+    qtbot.wait(100)
+    img = grab(objects)
+    background = img[2, 2].astype(int)
+    drawn = np.abs(img - background).sum(axis=2) > 60
+    ys, xs = np.nonzero(drawn)
+    # Three airplanes one under the other: in a view taller than wide a row would leave
+    # them a third of its width each.
+    assert objects.vertical
+    fy, fx = np.nonzero(drawn[: img.shape[0] // 3])
+    assert fx.max() - fx.min() > 0.22 * img.shape[1]
+    # ...and they stand out from the dark background (the plain colours, shaded, did not).
+    lum = img[drawn].mean(axis=1).mean()
+    assert lum - background.mean() > 70, (lum, background)
+
+
 def test_a_zero_q_says_it_is_no_rotation(lab):
     lab.document.set_text("q", "Q(0, 0, 0, 0)")
     text = lab.calculator.output.text()
     assert "the zero quaternion has no inverse" in text and "no rotation" in text
+    # QA: it said "rotations about one axis commute" and left "q and −q" empty.
+    assert "commute" not in text
+    section = text.split("q and −q are the same rotation")[1].split("<h3")[0]
+    assert "the zero quaternion is no rotation" in section
+
+
+def test_negative_w_and_the_identity_are_said_as_they_are(lab, qtbot):
+    # QA: for w < 0 the axis of −q was shown without a word; the identity had axis (1, 0, 0)
+    # where quat says "any".
+    doc = lab.document
+    assert "any (no rotation)" in lab.readout.text()
+    doc.set_orientation(-Q.from_axis_angle((0, 0, 1), math.radians(40)))
+    assert "axis and angle are those of −q" in lab.readout.text()
+    doc.set_orientation(Q.from_axis_angle((0, 0, 1), math.radians(40)))
+    assert "those of −q" not in lab.readout.text()
+    doc.set_text("q", "-R(40, 0, 0, 1)")
+    assert "axis and angle are those of −q" in lab.calculator.output.text()
+    doc.set_text("q", "Q(1, 0, 0, 0)")
+    assert "no rotation (any axis)" in lab.calculator.output.text()
 
 
 # ---- interpolation, complex numbers, operation counts ---------------------------------------
@@ -311,6 +506,51 @@ def test_play_animates_without_undo_steps(lab, qtbot):
     assert panel.shown_t == lab.document.content.t
 
 
+def test_pause_keeps_the_frame_it_stopped_at_everywhere(lab, qtbot):
+    # QA: after Play and Pause the slider stayed at ≈0.94 while the objects, the t box and
+    # the plot's marker jumped back to the document's 0.5.
+    lab.tabs.setCurrentWidget(lab.slerp_panel)
+    panel = lab.slerp_panel
+    steps = len(lab.undo_stack)
+    panel.play.click()
+    assert panel.play.isChecked()
+    qtbot.waitUntil(lambda: abs(panel.shown_t - 0.5) > 0.15, timeout=3000)
+    panel.play.click()
+    assert not panel.play.isChecked() and not panel.timer.isActive()
+    t = lab.document.content.t
+    assert abs(t - 0.5) > 0.1 and t == round(t, 3)
+    assert len(lab.undo_stack) == steps + 1 and lab.undo_stack.undo_label == "Change t"
+    assert panel.shown_t == t and panel.spin.value() == t
+    assert panel.slider.value() == round(t * 1000)
+    assert panel._marker.value() == t
+    interp = lab.document.interpolation()
+    np.testing.assert_allclose(
+        panel.objects.matrix(0)[:3, :3], interp.matrices(t)["slerp"], atol=1e-12
+    )
+    lab.undo_stack.undo()
+    assert lab.document.content.t == 0.5 and panel.slider.value() == 500
+
+
+def test_the_t_box_takes_what_is_typed(lab, qtbot):
+    # QA: every keystroke rewrote the box ("0" → "0.000"), so nothing could be typed.
+    lab.tabs.setCurrentWidget(lab.slerp_panel)
+    panel = lab.slerp_panel
+    box = panel.spin.lineEdit()
+    panel.spin.setFocus()
+    box.selectAll()
+    QTest.keyClicks(panel.spin, "0")
+    assert box.text() == "0"
+    QTest.keyClicks(panel.spin, ".25")
+    assert box.text() == "0.25"
+    QTest.keyClick(panel.spin, Qt.Key.Key_Return)
+    assert lab.document.content.t == 0.25
+    assert len(lab.undo_stack) == 1
+    assert panel.slider.value() == 250 and panel.shown_t == 0.25
+    # The slider writes t, and the box follows it (it is not the one being typed in).
+    panel.slider.setValue(700)
+    assert lab.document.content.t == 0.7 and panel.spin.value() == 0.7
+
+
 def test_complex_numbers_and_the_angle_slider(lab, qtbot):
     lab.tabs.setCurrentWidget(lab.complex_panel)
     panel = lab.complex_panel
@@ -327,6 +567,47 @@ def test_complex_numbers_and_the_angle_slider(lab, qtbot):
     assert "no j or k part" in field.error.text()
 
 
+def test_complex_division_is_allowed_and_a_j_is_marked_where_it_is(lab, qtbot):
+    # QA: w = (1+3i)/(2+i) was refused ("dividing by a quaternion is ambiguous"), but
+    # complex division commutes; 2+3j was reported at column 1, not at the j.
+    lab.tabs.setCurrentWidget(lab.complex_panel)
+    panel = lab.complex_panel
+    field = panel.fields["w"]
+    field.setFocus()
+    field.selectAll()
+    QTest.keyClicks(field, "(1+3i)/(2+i)")
+    QTest.keyClick(field, Qt.Key.Key_Return)
+    assert field.problem is None
+    np.testing.assert_allclose(lab.document.values()["w"], [1, 1], atol=1e-15)
+    z = panel.fields["z"]
+    z.setFocus()
+    z.selectAll()
+    QTest.keyClicks(z, "2+3j")
+    assert z.problem is not None and z.problem.column == 4
+    assert z.caret.text().splitlines()[1] == "   ^"
+
+
+def test_the_angle_slider_writes_w_in_polar_form_and_keeps_its_length(lab, qtbot):
+    # QA: the slider wrote "0.0246815 + 1.414i" (mixed precision) and |w| drifted.
+    lab.tabs.setCurrentWidget(lab.complex_panel)
+    panel, doc = lab.complex_panel, lab.document
+    for degrees in (90, 89, 37, -120, 180, 3):
+        panel.angle_slider.setValue(degrees)
+        assert doc.content.w == f"sqrt(2)*(cos({degrees}deg) + i*sin({degrees}deg))"
+        assert panel.fields["w"].text() == doc.content.w
+        assert abs(complex(*doc.values()["w"])) == pytest.approx(math.sqrt(2), rel=1e-15)
+    doc.set_text("w", "0.3 + 0.1i")
+    for degrees in (10, 170, -30):
+        panel.angle_slider.setValue(degrees)
+    assert doc.content.w == "0.316228*(cos(-30deg) + i*sin(-30deg))"
+    # Large values: the axes show their numbers, not "1e+273" beside "(x1e+27)".
+    doc.set_text("z", "1e99")
+    qtbot.wait(30)
+    for side in ("bottom", "left"):
+        axis = panel.plot.getAxis(side)
+        assert axis.autoSIPrefixScale == 1.0 and "x1e" not in axis.labelString()
+
+
 def test_the_operation_counts_are_the_measured_table(lab):
     table = lab.opcount.table
     rows = operation_table()
@@ -336,6 +617,43 @@ def test_the_operation_counts_are_the_measured_table(lab):
         assert table.item(i, 2).text() == str(row.adds)
     via = next(i for i, r in enumerate(rows) if r.key == "rotate_via_matrix")
     assert table.item(via, 3).text() == "21 / 18"
+
+
+def test_operation_count_rows_are_as_tall_as_their_text(qtbot, tmp_path):
+    # QA: the rows were 3–5 times taller than their text (sized before the columns settled).
+    needs_gl()
+    from PySide6.QtCore import QRect
+
+    from widgets.lessons.player import install_lesson_player
+
+    win = app.build_main_window(["--lab", "quaternion"])
+    qtbot.addWidget(win)
+    install_lesson_player(win, restore=False, show=True, progress_dir=tmp_path / "p")
+    win.resize(1024, 680)
+    win.show()
+    qtbot.waitExposed(win)
+    qtbot.wait(300)  # the window settles with another tab current; then the table is shown
+    lab = win.current_lab
+    lab.tabs.setCurrentWidget(lab.opcount)
+    table = lab.opcount.table
+    fm = table.fontMetrics()
+
+    def rows_fit():
+        for i in range(table.rowCount()):
+            need = 0
+            for j in range(table.columnCount()):
+                box = QRect(0, 0, table.columnWidth(j) - 8, 10000)
+                flags = int(Qt.TextFlag.TextWordWrap)
+                need = max(need, fm.boundingRect(box, flags, table.item(i, j).text()).height())
+            assert table.rowHeight(i) <= need + 12, (i, table.rowHeight(i), need)
+
+    qtbot.wait(300)
+    rows_fit()
+    win.lesson_dock.toggleViewAction().trigger()  # the columns widen
+    qtbot.wait(200)
+    rows_fit()
+    for other in win.labs.values():
+        other.undo_stack.set_clean()
 
 
 # ---- the lab contract -----------------------------------------------------------------------
@@ -350,6 +668,45 @@ def test_panels_a_step_shows_and_the_tab_it_opens(lab):
     assert not lab.readout.isVisibleTo(lab)
     lab.set_visible_panels(lab.info.panels)
     assert set(lab.visible_panels()) == set(lab.info.panels)
+
+
+def test_hiding_the_readout_never_shows_the_arcball_page_behind_another_tab(lab, qtbot):
+    # QA: on the Calculator tab, a step showing only the interpolation hid the readout, and
+    # hiding it walked up to the arcball page and showed it over the other tabs.
+    lab.tabs.setCurrentWidget(lab.calculator)
+    qtbot.wait(20)
+    lab.set_visible_panels(("slerp",))
+    qtbot.wait(20)
+    assert lab.tabs.currentWidget() is lab.slerp_panel
+    for page in (lab.arcball_page, lab.calculator, lab.complex_panel, lab.opcount):
+        assert not page.isVisible(), page.objectName()
+    assert not lab.object_box.isVisible() and not lab.arcball_view.isVisible()
+    lab.set_visible_panels(("calculator", "readout"))
+    qtbot.wait(20)
+    assert lab.calculator.isVisible() and not lab.arcball_page.isVisible()
+    lab.set_visible_panels(lab.info.panels)
+    lab.tabs.setCurrentWidget(lab.opcount)
+    qtbot.wait(20)
+    assert lab.opcount.isVisible() and not lab.arcball_page.isVisible()
+    lab.tabs.setCurrentWidget(lab.arcball_page)
+    qtbot.wait(20)
+    assert lab.readout.isVisible() and lab.arcball_view.isVisible()
+
+
+def test_a_readout_shown_again_with_the_trackball_is_not_collapsed(lab, qtbot):
+    # QA (arcball step 6, after step 5): the step without the readout, then one with the
+    # readout and the comparison; the splitter gave the readout the width it had while
+    # hidden, 0, so it was "shown" and could not be seen.
+    lab.set_visible_panels(("arcball",))
+    lab.document.update_settings(compare_trackball=True)
+    lab.set_visible_panels(("arcball", "readout"))
+    qtbot.wait(50)
+    assert lab.readout.isVisible()
+    assert lab.arcball_splitter.sizes()[2] >= lab.readout.minimumWidth() > 0
+    box = lab.readout.geometry()
+    assert box.left() > lab.trackball_view.geometry().right()
+    assert box.right() < lab.arcball_splitter.width() and box.top() >= 0
+    assert lab.trackball_view.width() > 100 and lab.arcball_view.width() > 100
 
 
 def test_copy_the_matrix_and_the_view_settings(lab, qtbot):
@@ -438,9 +795,40 @@ def test_a_bad_quat_option_is_a_clear_message():
     with pytest.raises(ValueError, match="column 7"):
         info.apply_cli(doc, Args())
     Args.quat = "Q(0, 0, 0, 0)"
-    with pytest.raises(ValueError, match="no rotation"):
+    with pytest.raises(ValueError, match="no rotation") as bad:
         info.apply_cli(doc, Args())
-    assert doc.content.orientation == QuaternionContent().orientation
+    # QA: the message ended in "got shape ()", and q had changed although --quat failed.
+    assert "shape" not in str(bad.value) and "zero quaternion is no rotation" in str(bad.value)
+    assert doc.content == QuaternionContent() and len(doc.undo_stack) == 0
+
+
+def test_a_lesson_that_moves_to_another_lab_leaves_every_tab_behind(qtbot, tmp_path):
+    # QA: "Quaternions: why…" step 1 (the interpolation only), Previous (a gimbal step),
+    # View → Lessons off, Ctrl+3: only the Interpolation tab was left, for good.
+    needs_gl()
+    from widgets.lessons.player import install_lesson_player
+
+    win = app.build_main_window([])
+    qtbot.addWidget(win)
+    player = install_lesson_player(win, restore=False, show=True, progress_dir=tmp_path / "p")
+    lab = win.lab("quaternion")
+    player.open_step("quaternion-algebra", 1)
+    assert win.current_lab is lab and set(lab.visible_panels()) < set(lab.info.panels)
+    assert player.previous_step()
+    assert win.current_lab.lab_id != "quaternion"
+    assert set(lab.visible_panels()) == set(lab.info.panels)
+    win.lesson_dock.toggleViewAction().trigger()
+    win.show_lab("quaternion")
+    assert set(lab.visible_panels()) == set(lab.info.panels)
+    assert all(lab.tabs.isTabVisible(i) for i in range(lab.tabs.count()))
+    # File → New after a lesson step shows everything too.
+    win.lesson_dock.toggleViewAction().trigger()
+    player.open_step("quaternion-algebra", 1)
+    assert set(lab.visible_panels()) < set(lab.info.panels)
+    lab.reset_document()
+    assert set(lab.visible_panels()) == set(lab.info.panels)
+    for other in win.labs.values():
+        other.undo_stack.set_clean()
 
 
 def test_switching_the_language_rebuilds_the_lab_on_the_same_document(qtbot):
