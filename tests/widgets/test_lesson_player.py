@@ -6,6 +6,7 @@ solved by its solution, through the same live check the student sees.
 """
 
 import argparse
+import html
 import shutil
 from pathlib import Path
 
@@ -1026,3 +1027,28 @@ def test_czech_questions_and_notes_read_well(qtbot, tmp_path, monkeypatch):
     window.new_document()
     assert asked[-1] == "Uložit změny v souboru mine.tlab před založením nového dokumentu?"
     wb.undo_stack.set_clean()
+
+
+def test_a_step_shows_its_goal_and_no_verdict_until_the_student_acts(player):
+    # QA: "… is not right yet" stood in the box as soon as a step opened, before any attempt.
+    lesson, step = next(
+        (le, s) for le, s in EXERCISES if le.id == COMPOSING and s.exercise.goal.kinds is not None
+    )
+    player.open_step(lesson.id, step.index)
+    lab = player.window_.current_lab
+    before = player.status.text()
+    assert "Goal:" in before and not player.is_solved
+    assert player.result is not None and player.result.message("en") not in before
+    lab.workbench.set_stack_text("S(2, 2)")  # an attempt: now the verdict says what is wrong
+    after = player.status.text()
+    assert player.result.message("en").split("<")[0][:20] in html.unescape(after)
+    # Reset step starts afresh: the goal only again.
+    player.reset_step()
+    assert player.result is not None and player.result.message("en") not in player.status.text()
+
+
+def test_a_typed_step_asks_for_its_answer_by_name(player):
+    lesson, step = next((le, s) for le, s in TYPED)
+    player.open_step(lesson.id, step.index)
+    names = ", ".join(step.exercise.answer.labels)
+    assert f"Type the answer ({names}) and press Enter." in html.unescape(player.status.text())

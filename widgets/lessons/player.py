@@ -150,6 +150,7 @@ class QtLessonPlayer(QWidget):
         self._clean_work: str | None = None
         self._shown = True  # the dock is shown (a hidden player leaves the lab alone)
         self._applying = False
+        self._pristine = True  # nothing done in the open step yet: show its goal, no verdict
         self._syncing_tree = False
         self._credit_blocked = False  # the stack came from "Show solution"
         self._items: dict[tuple, QTreeWidgetItem] = {}
@@ -457,6 +458,9 @@ class QtLessonPlayer(QWidget):
                 self._attach(lab)
             finally:
                 self._applying = False
+            # A verdict before the student has done anything reads as a reproach: until the
+            # first edit the box shows the goal only (work brought back is the student's).
+            self._pristine = not (work and step.exercise is not None)
         self.progress.set_position(lesson.id, number)
         if step.exercise is None:
             self.progress.mark_completed(lesson.id, number)
@@ -574,6 +578,7 @@ class QtLessonPlayer(QWidget):
             return
         if self.step.exercise.typed or not self._attached:
             return  # a typed answer is checked on Enter; a detached exercise judges nothing
+        self._pristine = False
         self._refresh_exercise()
         self._work_timer.start()
 
@@ -762,6 +767,7 @@ class QtLessonPlayer(QWidget):
         """Enter or Check in the answer field."""
         if self.step is None or self.step.exercise is None or not self.step.exercise.typed:
             return None
+        self._pristine = False
         self._refresh_exercise()
         self._flush_work()
         self._save_work()
@@ -777,7 +783,7 @@ class QtLessonPlayer(QWidget):
         if ex.typed:
             names = ", ".join(ex.answer.labels)
             return f"<b>{html.escape(tr('Goal:'))}</b> " + html.escape(
-                tr("Type {names} and press Enter.", names=names)
+                tr("Type the answer ({names}) and press Enter.", names=names)
             )
         if self._lab is not None:
             return self._lab.goal_html(step, self.lang)
@@ -848,6 +854,9 @@ class QtLessonPlayer(QWidget):
                     tr("Solved with the shown solution. Reset the step to try it yourself.")
                 )
             self._set_status("solved", f"{head}<br>{goal}{extra}")
+            return
+        if self._pristine and not self._credit_blocked:
+            self._set_status("open", f"{goal}{extra}")
             return
         feedback = html.escape(self.result.message(self.lang))
         solution = ""
@@ -986,6 +995,7 @@ class QtLessonPlayer(QWidget):
                 self._attach(lab)
             finally:
                 self._applying = False
+        self._pristine = not (saved and restore_work)
         if saved and restore_work and step.exercise is not None and step.exercise.typed:
             self.answer_edit.setText(saved)
         if restore_work:
