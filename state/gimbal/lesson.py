@@ -104,6 +104,7 @@ class GimbalGoal:
     lock: bool
     new_triple: bool
     lock_tolerance: float
+    show_target: bool = True  # the see-through airplane at the orientation
 
 
 def _settings_of(state: GimbalStepState, base: GimbalSettings | None) -> GimbalSettings:
@@ -285,6 +286,12 @@ class GimbalLessonKind(LessonKind):
 
     def goal_text(self, step: Step, lang: str) -> str:
         return goal_text(step.exercise.goal, lang)
+
+    def target(self, step: Step) -> tuple[float, float, float, float] | None:
+        """The orientation (w, x, y, z) the see-through airplane shows: the goal's, for an
+        exercise that asks to reach one; None for a typed answer, a goal without an
+        orientation, or one that asks the student to work the orientation out."""
+        return goal_target(step)
 
     # -- the document --
 
@@ -498,6 +505,16 @@ def goal_text(goal: GimbalGoal, lang: str) -> str:
         )
     head = "Cíl: " if cs else "Goal: "
     return head + "; ".join(parts)
+
+
+def goal_target(step: Step) -> tuple[float, float, float, float] | None:
+    ex = step.exercise
+    if ex is None or ex.typed or ex.goal is None:
+        return None
+    goal: GimbalGoal = ex.goal
+    if goal.orientation is None or not goal.show_target:
+        return None
+    return goal.orientation
 
 
 def goal_pose(goal: GimbalGoal, sequence: str) -> Pose | None:

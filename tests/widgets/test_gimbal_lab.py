@@ -286,3 +286,44 @@ def test_the_combos_show_their_whole_text_and_the_product_needs_no_scroll_bar(qt
             widget.close()
         finally:
             i18n.set_language("en")
+
+
+def test_the_lesson_player_draws_the_target_airplane_of_each_orientation_goal(qtbot, tmp_path):
+    # The player asks the lesson kind for the step's target and hands it to the lab: the
+    # see-through airplane must stay after the step opens (a regression hid it at once).
+    import app
+    from state.gimbal.scene import orientation_matrix
+    from state.lessons import SHIPPED_LESSONS_DIR, load_lesson
+    from widgets.lessons.player import install_lesson_player
+
+    window = app.build_main_window([])
+    qtbot.addWidget(window)
+    player = install_lesson_player(window, show=True, progress_dir=tmp_path / "progress")
+    window.show()
+    try:
+        for lesson_id, with_target in (
+            ("euler-angles", {2, 5, 7, 8}),
+            ("gimbal-lock", {5, 6}),
+        ):
+            les = load_lesson(SHIPPED_LESSONS_DIR / f"{lesson_id}.toml")
+            for step in les.steps:
+                player.open_step(lesson_id, step.index)
+                lab = window.current_lab
+                assert lab.lab_id == "gimbal"
+                target = lab.lesson_kind.target(step)
+                assert (target is not None) == (step.index in with_target), (lesson_id, step)
+                if lab.gl is None:
+                    continue
+                assert lab.gl.target.visible() == (target is not None), (lesson_id, step.index)
+                if target is not None:
+                    np.testing.assert_allclose(
+                        lab.gl.target.matrix(), orientation_matrix(target), atol=1e-6
+                    )
+                    player.reset_step()
+                    assert lab.gl.target.visible()
+        window.new_document()  # the student's own document: no target
+        if window.current_lab.gl is not None:
+            assert not window.current_lab.gl.target.visible()
+    finally:
+        for lab in window.labs.values():
+            lab.undo_stack.set_clean()

@@ -131,16 +131,16 @@ class QtGimbalLab(QtLab):
 
     def apply_step(self, step, *, label=None) -> None:
         super().apply_step(step, label=label)
-        self.show_target(step)
+        # A picture of the step (``screenshot``) shows its target too; the player calls
+        # show_target itself whenever the exercise opens or lets go.
+        self.show_target(self.lesson_kind.target(step))
 
-    def show_target(self, step) -> None:
-        """The see-through airplane at the orientation an exercise asks for (else hidden)."""
+    def show_target(self, target) -> None:
+        """The see-through airplane at ``target`` (the lesson kind's ``target(step)``: an
+        orientation (w, x, y, z)), or none (None)."""
         if self.gl is None:
             return
-        ex = getattr(step, "exercise", None)
-        goal = getattr(ex, "goal", None) if ex is not None and not ex.typed else None
-        q = getattr(goal, "orientation", None)
-        self.gl.set_target(None if q is None else target_matrix(q))
+        self.gl.set_target(None if target is None else target_matrix(target))
 
     def reset_document(self) -> None:
         super().reset_document()
