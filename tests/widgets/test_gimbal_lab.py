@@ -327,3 +327,52 @@ def test_the_lesson_player_draws_the_target_airplane_of_each_orientation_goal(qt
     finally:
         for lab in window.labs.values():
             lab.undo_stack.set_clean()
+
+
+@pytest.mark.parametrize("lang", ["en", "cs"])
+def test_the_lock_text_scrolls_inside_its_panel_and_never_grows_the_window(qtbot, lang):
+    import app
+    from state import i18n
+
+    i18n.set_language(lang)
+    try:
+        info = lab_info("gimbal")
+        widget = info.widget_class()(info)
+        qtbot.addWidget(widget)
+        widget.show()
+        widget.side.setCurrentWidget(widget.lock_panel)
+        for size in ((1280, 800), (1024, 680)):
+            widget.resize(*size)
+            for text in ("E(ZYX, 40, 30, 10)", "E(ZYX, 40, 89.5, 10)", "E(ZYX, 40, 90, 10)"):
+                widget.document.set_euler_text(text)
+                QApplication.processEvents()
+                assert widget.minimumSizeHint().height() <= 620, (size, text)
+                assert widget.size().toTuple() == size, text
+        # At lock, 1024×680: every paragraph gets the lines it needs (none drawn over the
+        # next), and the lost direction is there to scroll to.
+        panel = widget.lock_panel
+        labels = [panel.distance, panel.explain, panel.rates, panel.exact]
+        assert all(label.isVisibleTo(panel) for label in labels)
+        for a, b in zip(labels, labels[1:]):
+            assert a.height() >= a.heightForWidth(a.width()) - 1
+            assert a.geometry().bottom() < b.geometry().top()
+        panel.scroll.ensureWidgetVisible(panel.explain)
+        assert i18n.tr("Lost direction (magenta arrow) {vector}: no small change of the three "
+                       "angles rotates the airplane about this axis.", vector="")[:8] in \
+            panel.explain.text()  # fmt: skip
+
+        # The main window keeps its size when the lock text appears.
+        window = app.build_main_window(["--lab", "gimbal"])
+        qtbot.addWidget(window)
+        window.show()
+        window.resize(1280, 770)
+        QApplication.processEvents()
+        lab = window.current_lab
+        lab.side.setCurrentWidget(lab.lock_panel)
+        before = window.size().toTuple()
+        lab.document.set_euler_text("E(ZYX, 40, 90, 10)")
+        QApplication.processEvents()
+        assert window.size().toTuple() == before
+        lab.undo_stack.set_clean()
+    finally:
+        i18n.set_language("en")

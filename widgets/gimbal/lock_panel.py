@@ -12,9 +12,10 @@ import pyqtgraph as pg
 from PySide6.QtCore import QEvent, Qt
 from PySide6.QtWidgets import (
     QDoubleSpinBox,
+    QFrame,
     QHBoxLayout,
     QLabel,
-    QSizePolicy,
+    QScrollArea,
     QVBoxLayout,
     QWidget,
 )
@@ -74,6 +75,17 @@ class QtLockIndicator(QWidget):
         row.addStretch(1)
         layout.addLayout(row)
 
+        # What follows may need more lines than the side has (at lock, in Czech, in a small
+        # window): it scrolls inside the panel instead of making the window taller.
+        self.scroll = QScrollArea()
+        self.scroll.setObjectName("lockScroll")
+        self.scroll.setWidgetResizable(True)
+        self.scroll.setFrameShape(QFrame.Shape.NoFrame)
+        self.scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        body = QWidget()
+        body.setObjectName("lockBody")
+        inner = QVBoxLayout(body)
+        inner.setContentsMargins(0, 0, 0, 0)
         self.distance = QLabel()
         self.distance.setObjectName("lockDistance")
         self.explain = QLabel()
@@ -85,8 +97,7 @@ class QtLockIndicator(QWidget):
         for label in (self.distance, self.explain, self.rates, self.exact):
             label.setWordWrap(True)
             label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-            label.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Minimum)
-            layout.addWidget(label)
+            inner.addWidget(label)
 
         self.plot = pg.PlotWidget()
         self.plot.setObjectName("lockRatePlot")
@@ -101,8 +112,10 @@ class QtLockIndicator(QWidget):
         self.curve = self.plot.plot([], [], pen=pg.mkPen(style.COLORS["highlight"], width=2))
         self.marker = pg.ScatterPlotItem(size=10, brush=pg.mkBrush(style.COLORS["error"]))
         self.plot.addItem(self.marker)
-        layout.addWidget(self.plot)
-        layout.addStretch(1)
+        inner.addWidget(self.plot)
+        inner.addStretch(1)
+        self.scroll.setWidget(body)
+        layout.addWidget(self.scroll, 1)
         self._curve_seq = None
         self._dirty = True
         plot_theme.apply(self.plot, [self.plot.getPlotItem()], self.palette())
