@@ -13,11 +13,14 @@ A step's state::
 A goal (only the keys given are checked)::
 
     [steps.exercise.goal]
-    orientation = "E(xyz, 10, 20, 30)"  # or [w, x, y, z]: whatever angles reach it
+    orientation = "E(xyz, 10, 20, 30)"  # or [w, x, y, z], or a product of rotations
+                                        # ("Rz(60) Ry(30) Rx(45)"): whatever angles reach it
     tolerance_deg = 1                   # how close the orientation must be (default 1°)
     sequence = "ZYX"                    # the gimbal the student must use
     lock = true                         # the rings must be in lock (within lock_tolerance)
     new_triple = true                   # not the step's own angles (a second solution)
+    show_target = false                 # no see-through airplane: the student works the
+                                        # orientation out (default true)
 
 The solution is written as an E block: ``solution = "E(ZYX, 30, 20, 10)"``.
 """
@@ -42,6 +45,7 @@ from state.gimbal.document import (
 from state.lessons.kinds import LessonKind
 from state.lessons.model import CheckResult, GoalDetail, Step, message, solved_message
 from state.lessons.reader import Invalid, Reader, type_name
+from state.notation import NotationError, parse_stack
 from transforms import euler, gimbal
 from transforms import quaternion as Q
 
@@ -55,7 +59,7 @@ STATE_KEYS = (
     "spin_axis",
     "panels",
 )
-GOAL_KEYS = ("orientation", "tolerance_deg", "sequence", "lock", "new_triple")
+GOAL_KEYS = ("orientation", "tolerance_deg", "sequence", "lock", "new_triple", "show_target")
 FEEDBACK_KEYS = (
     "solved",
     "not_yet",
@@ -240,8 +244,8 @@ class GimbalLessonKind(LessonKind):
                 except GimbalError as exc:
                     r.error(step, f"{key}.sequence", exc.en)
         flags = {}
-        for name in ("lock", "new_triple"):
-            flags[name] = False
+        for name in ("lock", "new_triple", "show_target"):
+            flags[name] = name == "show_target"
             if name in raw:
                 try:
                     flags[name] = r.boolean(raw[name], step, f"{key}.{name}")
@@ -253,6 +257,12 @@ class GimbalLessonKind(LessonKind):
                 key,
                 "the goal checks nothing; give `orientation` (an E block or [w, x, y, z]) "
                 "and/or `lock = true`",
+            )
+        if "show_target" in raw and "orientation" not in raw:
+            r.error(
+                step,
+                f"{key}.show_target",
+                "there is no target to show without `orientation`",
             )
         if flags["new_triple"] and "orientation" not in raw:
             r.error(
@@ -270,6 +280,7 @@ class GimbalLessonKind(LessonKind):
             lock=flags["lock"],
             new_triple=flags["new_triple"],
             lock_tolerance=state.lock_tolerance,
+            show_target=flags["show_target"],
         )
 
     def read_solution(self, value, state, r: Reader, step: int):
@@ -349,9 +360,11 @@ def _read_euler(r: Reader, value, step, key) -> tuple[str, tuple[float, float, f
 
 def _read_orientation(r: Reader, value, step, key):
     if isinstance(value, str):
-        seq, angles = _read_euler(r, value, step, key)
-        q = Q.from_matrix(euler.euler_to_matrix(seq, angles))
-        return tuple(q.tolist()), value
+        if _one_e_block(value):
+            seq, angles = _read_euler(r, value, step, key)
+            q = Q.from_matrix(euler.euler_to_matrix(seq, angles))
+            return tuple(q.tolist()), value
+        return _read_product(r, value, step, key), value
     if isinstance(value, list):
         q = r.coords(value, step, key, 4, "a unit quaternion [w, x, y, z]")
         n = math.sqrt(sum(c * c for c in q))
@@ -361,9 +374,43 @@ def _read_orientation(r: Reader, value, step, key):
     raise r.error(
         step,
         key,
-        f'must be an E block such as "E(xyz, 10, 20, 30)" or a quaternion [w, x, y, z], '
-        f"got {type_name(value)}",
+        f'must be an E block such as "E(xyz, 10, 20, 30)", a product of rotations such as '
+        f'"Rz(60) Ry(30) Rx(45)" or a quaternion [w, x, y, z], got {type_name(value)}',
     )
+
+
+def _one_e_block(text: str) -> bool:
+    try:
+        blocks = parse_stack(text, dim=3, angle_unit="deg").blocks
+    except NotationError:
+        return text.strip().startswith("E(")  # its message comes from the E reader
+    return len(blocks) == 1 and blocks[0].kind == "E"
+
+
+def _read_product(r: Reader, text: str, step, key) -> tuple[float, float, float, float]:
+    """A product of 3D rotations in the stack notation, as a unit quaternion."""
+    try:
+        m = parse_stack(text, dim=3, angle_unit="deg").matrix
+    except NotationError as exc:
+        raise r.error(
+            step,
+            key,
+            f'{exc.localized("en")} in {text!r}; write an E block such as "E(ZYX, 30, 20, 10)" '
+            'or a product of rotations such as "Rz(60) Ry(30) Rx(45)"',
+        ) from None
+    R = m[:3, :3]
+    rotation = (
+        np.allclose(m[:3, 3], 0.0, atol=1e-9)
+        and np.allclose(m[3], (0.0, 0.0, 0.0, 1.0), atol=1e-9)
+        and np.allclose(R.T @ R, np.eye(3), atol=1e-9)
+        and np.linalg.det(R) > 0
+    )
+    if not rotation:
+        raise r.error(
+            step, key, f"{text!r} is not a rotation (it moves, scales or mirrors); the airplane "
+            "can only be turned",
+        )  # fmt: skip
+    return tuple(Q.from_matrix(R).tolist())
 
 
 def _angle_gap(a, b) -> float:

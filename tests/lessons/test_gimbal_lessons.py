@@ -72,8 +72,11 @@ def test_the_issue_s_worked_answers_by_scipy():
         * Rotation.from_euler("x", 45, degrees=True)
     )
     np.testing.assert_allclose(p.as_euler("ZYX", degrees=True), [60, 30, 45], atol=1e-12)
-    step = next(s for s in lesson("euler-angles").exercises if s.exercise.typed)
-    assert step.exercise.answer.values == ((60.0,), (30.0,), (45.0,))
+    step = lesson("euler-angles").step(3)
+    w, x, y, z = step.exercise.goal.orientation
+    assert (Rotation.from_quat([x, y, z, w]).inv() * p).magnitude() < 1e-9
+    assert step.exercise.solution_work.sequence == "ZYX"
+    np.testing.assert_allclose(np.degrees(step.exercise.solution_work.angles), [60, 30, 45])
     nose = next(s for s in lesson("euler-angles").exercises if s.exercise.answer and
                 s.exercise.answer.kind == "points")  # fmt: skip
     r = Rotation.from_euler("x", 90, degrees=True) * Rotation.from_euler("z", 90, degrees=True)
@@ -158,3 +161,40 @@ def test_the_target_quaternion_is_the_solution_s_orientation():
     work = step.exercise.solution_work
     r = Q.from_matrix(Rotation.from_euler(work.sequence, work.angles).as_matrix())
     assert math.degrees(G.geodesic_angle(q, r)) < 0.05
+
+
+def test_angles_from_a_product_accept_every_triple_of_that_rotation():
+    # Rz(60°)·Ry(30°)·Rx(45°) has a second ZYX triple (α + 180°, 180° − β, γ + 180°) and
+    # any angle may be off by whole turns: the same rotation, by scipy, is the same answer.
+    step = lesson("euler-angles").step(3)
+    assert step.title("en") == "Angles from a product"
+    p = Rotation.from_euler("ZYX", [60, 30, 45], degrees=True)
+    for angles in ([60, 30, 45], [-120, 150, -135], [420, 30, 45], [60, 30, -315]):
+        assert (Rotation.from_euler("ZYX", angles, degrees=True).inv() * p).magnitude() < 1e-9
+        text = "E(ZYX, {}, {}, {})".format(*angles)
+        assert check_step(step, text).solved, text
+    assert check_step(step, "E(ZYX, 45, 30, 60)").key == "wrong_order"
+    assert not check_step(step, "E(ZYX, 60, 30, 40)").solved
+    # The student reads the angles off the product: no see-through airplane shows them.
+    assert step.kind.target(step) is None
+    assert "Rz(60) Ry(30) Rx(45)" in step.kind.goal_text(step, "en")
+    # The other exercises that name an orientation do draw it.
+    reach = lesson("euler-angles").step(2)
+    assert reach.kind.target(reach) == reach.exercise.goal.orientation
+
+
+def test_an_orientation_goal_may_be_a_product_of_rotations_but_only_of_rotations(tmp_path):
+    from state.lessons import LessonError
+
+    text = (SHIPPED_LESSONS_DIR / "euler-angles.toml").read_text(encoding="utf-8")
+    path = tmp_path / "euler-angles.toml"
+    for bad, words in (
+        ("T(1, 2, 3) Rx(45)", "is not a rotation"),
+        ("S(2, 1, 1)", "is not a rotation"),
+        ("Rz(60) Ry(", "Rz(60) Ry(30) Rx(45)"),
+    ):
+        path.write_text(text.replace('"Rz(60) Ry(30) Rx(45)"', repr(bad), 1), encoding="utf-8")
+        with pytest.raises(LessonError) as info:
+            load_lesson(path)
+        assert any("exercise.goal.orientation" in str(p) and words in str(p)
+                   for p in info.value.problems), bad  # fmt: skip
