@@ -13,7 +13,7 @@ import numpy as np
 from state.camera import Camera
 from state.gimbal.document import Derived
 from state.gimbal.scene import ring_points_world
-from transforms import homogeneous
+from transforms import gimbal, homogeneous
 from transforms import quaternion as Q
 from transforms.arcball import arc_quaternion, map_to_sphere
 
@@ -22,6 +22,8 @@ PICK_PIXELS = 9.0
 #: The airplane is picked within this fraction of its drawn half-length from its centre.
 AIRPLANE_PICK = 0.7
 _AIRPLANE_HALF = 0.8
+#: A plain drag of the middle angle's slider lands on the lock within this many degrees.
+SNAP_DEG = 2.0
 # Below this |cos| between the view ray and a ring's axis the ring is seen nearly edge-on,
 # and the point under the mouse is taken on the plane facing the camera instead.
 _EDGE_ON = 0.25
@@ -122,3 +124,14 @@ class ObjectDrag:
         c = self._camera
         d_world = Q.qmul(Q.qmul(c, d_view), Q.conjugate(c))
         return Q.normalize(Q.qmul(d_world, self._start))
+
+
+def snap_to_lock(sequence: str, index: int, value: float, within_deg: float = SNAP_DEG) -> float:
+    """``value`` (radians) of written angle ``index`` put on the lock pole (±90° Tait–Bryan,
+    0° or 180° proper) when it is the middle angle and within ``within_deg`` of it, else
+    ``value`` unchanged: a plain slider drag can land on lock however coarse its pixels."""
+    if index != 1:
+        return value
+    pole = gimbal.lock_pole(sequence, (0.0, value, 0.0))
+    off = math.remainder(value - pole, 2.0 * math.pi)
+    return value - off if abs(off) <= math.radians(within_deg) else value

@@ -376,3 +376,53 @@ def test_the_lock_text_scrolls_inside_its_panel_and_never_grows_the_window(qtbot
         lab.undo_stack.set_clean()
     finally:
         i18n.set_language("en")
+
+
+def _slider_x(slider, degrees):
+    from PySide6.QtWidgets import QStyle, QStyleOptionSlider
+
+    opt = QStyleOptionSlider()
+    slider.initStyleOption(opt)
+    groove = slider.style().subControlRect(
+        QStyle.ComplexControl.CC_Slider, opt, QStyle.SubControl.SC_SliderGroove, slider
+    )
+    handle = slider.style().subControlRect(
+        QStyle.ComplexControl.CC_Slider, opt, QStyle.SubControl.SC_SliderHandle, slider
+    )
+    span = groove.width() - handle.width()
+    pos = QStyle.sliderPositionFromValue(
+        slider.minimum(), slider.maximum(), round(degrees * 10), span
+    )
+    return groove.x() + handle.width() // 2 + pos
+
+
+def test_a_plain_drag_of_the_beta_slider_reaches_lock(lab, qtbot):
+    # gimbal-lock step 2 asks for lock within 1°: a plain mouse drag must get there, not
+    # only Shift or typing. The slider is wide enough to aim and snaps onto the lock.
+    doc = lab.document
+    doc.set_euler_text("E(ZYX, 20, 10, 30)")
+    doc.undo_stack.clear()
+    slider = lab.controls.sliders[1]
+    QApplication.processEvents()
+    per_px = 360.0 / slider.width()
+    assert per_px < 2.5, slider.width()
+    y = slider.height() // 2
+    start = QPoint(_slider_x(slider, 10), y)
+    QTest.mousePress(slider, Qt.MouseButton.LeftButton, pos=start)
+    assert slider.isSliderDown()
+    end = _slider_x(slider, 90) + 1  # where the pointer happens to stop, a pixel off
+    for x in range(start.x(), end + 1, 3):
+        QTest.mouseMove(slider, QPoint(x, y))
+    QTest.mouseMove(slider, QPoint(end, y))
+    QTest.mouseRelease(slider, Qt.MouseButton.LeftButton, pos=QPoint(end, y))
+    assert math.degrees(doc.angles[1]) == pytest.approx(90.0, abs=1e-9)
+    assert doc.derived().locked and len(doc.undo_stack) == 1
+    assert slider.value() == 900 and lab.controls.fields[1].text() == "90.0°"
+    # The outer and inner angles never snap, and nor does a fine (Shift) drag.
+    from state.gimbal.interaction import snap_to_lock
+
+    assert snap_to_lock("ZYX", 0, deg(89)) == deg(89)
+    assert snap_to_lock("ZYX", 1, deg(-88.5)) == pytest.approx(deg(-90))
+    assert snap_to_lock("ZXZ", 1, deg(179)) == pytest.approx(deg(180))
+    assert snap_to_lock("zxz", 1, deg(-1.5)) == pytest.approx(0.0)
+    assert snap_to_lock("ZYX", 1, deg(85)) == deg(85)

@@ -25,6 +25,7 @@ from PySide6.QtWidgets import (
 
 from state import i18n
 from state.gimbal.document import Gimbal, GimbalError
+from state.gimbal.interaction import SNAP_DEG, snap_to_lock
 from state.i18n import N_, tr
 from transforms import euler
 from widgets import style
@@ -89,13 +90,16 @@ class QtFineSlider(QSlider):
     def __init__(self, parent=None):
         super().__init__(Qt.Orientation.Horizontal, parent)
         self._anchor: tuple[float, int] | None = None
+        self.fine = False  # Shift held during the drag (no snapping then)
 
     def mousePressEvent(self, ev):  # noqa: N802
+        self.fine = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
         super().mousePressEvent(ev)
         self._anchor = (ev.position().x(), self.sliderPosition())
 
     def mouseMoveEvent(self, ev):  # noqa: N802
         fine = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        self.fine = fine
         if fine and self.isSliderDown() and self._anchor is not None:
             x0, v0 = self._anchor
             units_per_px = (self.maximum() - self.minimum()) / max(self.width(), 1)
@@ -108,6 +112,7 @@ class QtFineSlider(QSlider):
     def mouseReleaseEvent(self, ev):  # noqa: N802
         self._anchor = None
         super().mouseReleaseEvent(ev)
+        self.fine = False
 
 
 class QtAngleField(QLineEdit):
@@ -179,14 +184,17 @@ class QtAngleControls(QWidget):
             top.addWidget(combo, row, 1, Qt.AlignmentFlag.AlignLeft)
         outer.addLayout(top)
 
+        # Each angle: its label on a line of its own (the whole width, so it is never cut),
+        # then its field and a slider as wide as the column allows (a narrow one moves
+        # several degrees a pixel).
         grid = QGridLayout()
-        grid.setColumnStretch(2, 1)
+        grid.setColumnStretch(1, 1)
+        grid.setVerticalSpacing(2)
         self.labels, self.fields, self.sliders = [], [], []
         for i in range(3):
             label = QLabel()
             label.setObjectName(f"eulerAngle{i}Label")
             label.setWordWrap(True)
-            label.setMinimumWidth(130)
             field = QtAngleField()
             field.setObjectName(f"eulerAngle{i}")
             field.setAccessibleName(GREEK[i])
@@ -206,12 +214,19 @@ class QtAngleControls(QWidget):
             slider.setRange(-180 * SLIDER_SCALE, 180 * SLIDER_SCALE)
             slider.setSingleStep(SLIDER_SCALE)
             slider.setPageStep(10 * SLIDER_SCALE)
-            slider.setToolTip(tr("Drag to turn the ring; hold Shift for fine control"))
+            slider.setToolTip(
+                tr("Drag to turn the ring; hold Shift for fine control")
+                if i != 1
+                else tr(
+                    "Drag to turn the ring; near the lock it snaps onto it, hold Shift for "
+                    "fine control"
+                )
+            )
             slider.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
-            slider.setMinimumWidth(80)
-            grid.addWidget(label, i, 0)
-            grid.addWidget(field, i, 1)
-            grid.addWidget(slider, i, 2)
+            slider.setMinimumWidth(120)
+            grid.addWidget(label, 2 * i, 0, 1, 2)
+            grid.addWidget(field, 2 * i + 1, 0)
+            grid.addWidget(slider, 2 * i + 1, 1)
             self.labels.append(label)
             self.fields.append(field)
             self.sliders.append(slider)
@@ -219,7 +234,7 @@ class QtAngleControls(QWidget):
             field.stepped.connect(lambda deg, i=i: self._on_step(i, deg))
             slider.sliderPressed.connect(self._on_slider_press)
             slider.valueChanged.connect(lambda v, i=i: self._on_slider(i, v))
-            slider.sliderReleased.connect(self.doc.end_drag)
+            slider.sliderReleased.connect(self._on_slider_release)
         outer.addLayout(grid)
 
         text_row = QHBoxLayout()
@@ -350,11 +365,22 @@ class QtAngleControls(QWidget):
 
     def _on_slider(self, i: int, value: int) -> None:
         slider = self.sliders[i]
-        key = ("slider", i, self._drag_serial) if slider.isSliderDown() else ("slider keys", i)
+        down = slider.isSliderDown()
+        key = ("slider", i, self._drag_serial) if down else ("slider keys", i)
+        angle = math.radians(value / SLIDER_SCALE)
+        if down and not slider.fine:
+            # Within two degrees, or a pixel and a half where the slider is coarser.
+            per_pixel = 360.0 / max(slider.width(), 1)
+            within = max(SNAP_DEG, 1.5 * per_pixel)
+            angle = snap_to_lock(self.doc.sequence, i, angle, within)
         current = math.degrees(math.remainder(self.doc.angles[i], 2 * math.pi))
-        if round(current * SLIDER_SCALE) == value:
+        if round(current * SLIDER_SCALE) == round(math.degrees(angle) * SLIDER_SCALE):
             return
-        self.doc.set_angle(i, math.radians(value / SLIDER_SCALE), merge_key=key)
+        self.doc.set_angle(i, angle, merge_key=key)
+
+    def _on_slider_release(self) -> None:
+        self.doc.end_drag()
+        self.refresh()  # a snapped drag: the handle goes where the angle is
 
     def _on_text(self) -> None:
         text = self.text.text()
