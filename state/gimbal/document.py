@@ -17,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import re
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -57,6 +58,9 @@ UNDO_LABELS = (
 DEFAULT_PATH_START = (-30.0, 45.0, 20.0)  # ZYX degrees
 DEFAULT_PATH_END = (150.0, 50.0, -160.0)
 DEFAULT_SPIN_AXIS = (0.0, 1.0, 0.2)
+#: Angles beyond this many degrees either way are refused: 1e20 rad leaves no digit of the
+#: turn it names (the rotation would be float noise) and its label would cross the view.
+MAX_ANGLE_DEG = 36000.0
 
 
 class GimbalError(ValueError):
@@ -89,6 +93,27 @@ def _deg_text(x: float) -> str:
     r = round(d, 6)
     text = f"{r:.6f}".rstrip("0").rstrip(".")
     return "0" if text in ("-0", "") else text
+
+
+def number_text(x: float, decimals: int = 1, lang: str | None = None) -> str:
+    """``x`` with ``decimals`` decimals as the lab shows numbers: a real minus sign, never
+    "−0.0", and the decimal comma in Czech (``lang``; default the interface language)."""
+    text = f"{x:.{decimals}f}"
+    if float(text) == 0.0:
+        text = text.lstrip("-")
+    if (lang or i18n.language()) == "cs":
+        text = text.replace(".", ",")
+    return text.replace("-", "−")
+
+
+def degrees_text(x: float, decimals: int = 1, lang: str | None = None) -> str:
+    """An angle (radians) as the lab shows it in degrees, without the degree sign."""
+    return number_text(math.degrees(x), decimals, lang)
+
+
+def list_separator(lang: str | None = None) -> str:
+    """Between numbers of a list: "; " in Czech (where the comma is the decimal one)."""
+    return "; " if (lang or i18n.language()) == "cs" else ", "
 
 
 def euler_text(seq: str, angles) -> str:
@@ -133,24 +158,38 @@ def _raise(template, **fields):
     raise _both(template, **fields)
 
 
-def check_angles(angles) -> tuple[float, float, float]:
-    """Three finite floats (radians), or GimbalError naming the bad one."""
+def check_angles(angles, first: int = 1) -> tuple[float, float, float]:
+    """Three finite floats (radians) of at most MAX_ANGLE_DEG, or GimbalError naming the bad
+    one (counted from ``first``)."""
     try:
         values = [float(a) for a in angles]
     except (TypeError, ValueError):
         raise GimbalError("the Euler angles must be three numbers") from None
     if len(values) != 3:
         raise GimbalError(f"the Euler angles must be three numbers, got {len(values)}")
-    for i, v in enumerate(values, 1):
-        if not math.isfinite(v):
-            raise _both(
-                N_(
-                    "angle {n} is not a finite number (NaN or infinite); "
-                    "the angles stay as they were"
-                ),
-                n=i,
-            )
+    for i, v in enumerate(values, first):
+        check_angle(v, i)
     return tuple(v + 0.0 for v in values)
+
+
+def check_angle(value: float, n: int) -> float:
+    """One angle (radians) as check_angles takes it; ``n`` names it in the message."""
+    if not math.isfinite(value):
+        raise _both(
+            N_("angle {n} is not a finite number (NaN or infinite); the angles stay as they were"),
+            n=n,
+        )
+    if abs(value) > math.radians(MAX_ANGLE_DEG):
+        raise _both(
+            N_(
+                "angle {n} is {value}°; an angle may be at most {limit}° either way (100 turns); "
+                "the angles stay as they were"
+            ),
+            n=n,
+            value=f"{math.degrees(value):.10g}".replace("e+", "e"),
+            limit=f"{MAX_ANGLE_DEG:.0f}",
+        )
+    return value
 
 
 def parse_euler(text: str, angle_unit: str = "deg") -> tuple[str, tuple[float, float, float]]:
@@ -168,7 +207,11 @@ def parse_euler(text: str, angle_unit: str = "deg") -> tuple[str, tuple[float, f
 
 
 def parse_angle(text: str, index: int, angle_unit: str = "deg") -> float:
-    """One angle typed in a field: an expression ("90/2", "pi/4", "45deg")."""
+    """One angle typed in a field: an expression ("90/2", "pi/4", "45deg"); in Czech with
+    the decimal comma too ("80,5": one angle has no other use for a comma)."""
+    text = str(text)
+    if i18n.language() == "cs":
+        text = re.sub(r"(?<=\d),(?=\d)", ".", text)
     try:
         value = evaluate_expression(str(text), angle=True, angle_unit=angle_unit)
     except NotationError as exc:
@@ -178,7 +221,7 @@ def parse_angle(text: str, index: int, angle_unit: str = "deg") -> float:
                 for lang in ("en", "cs")
             )
         ) from None
-    return check_angles([value, 0.0, 0.0])[0]
+    return check_angle(value, index + 1)
 
 
 @dataclass(frozen=True)
@@ -240,6 +283,8 @@ class GimbalSettings:
             v = getattr(self, name)
             if len(v) != 3 or not all(isinstance(c, (int, float)) and math.isfinite(c) for c in v):
                 problems.append(f"{name} must be three finite numbers")
+            elif name != "spin_axis" and any(abs(c) > MAX_ANGLE_DEG for c in v):
+                problems.append(f"{name} must be angles of at most {MAX_ANGLE_DEG:g}° either way")
         if not problems and math.hypot(*self.spin_axis) < 1e-9:
             problems.append("spin_axis must not be the zero vector")
         if problems:
@@ -433,14 +478,9 @@ class Gimbal:
         """Written angle ``index`` (0, 1, 2) to ``value`` radians; the label names its ring."""
         if index not in (0, 1, 2):
             raise GimbalError(f"there are angles 0, 1 and 2, not {index!r}")
-        if not isinstance(value, (int, float)) or not math.isfinite(value):
-            raise _both(
-                N_(
-                    "angle {n} is not a finite number (NaN or infinite); "
-                    "the angles stay as they were"
-                ),
-                n=index + 1,
-            )
+        if not isinstance(value, (int, float)):
+            raise GimbalError(f"angle {index + 1} must be a number, not {value!r}")
+        check_angle(float(value), index + 1)
         angles = list(self.pose.angles)
         angles[index] = float(value)
         ring = self.ring_of_angle(index)

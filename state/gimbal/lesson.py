@@ -40,6 +40,8 @@ from state.gimbal.document import (
     Pose,
     check_sequence,
     euler_text,
+    list_separator,
+    number_text,
     parse_euler,
 )
 from state.lessons.kinds import LessonKind
@@ -484,8 +486,7 @@ def check_work(step: Step, work: GimbalWork) -> CheckResult:
 
 
 def _num(x: float, lang: str) -> str:
-    text = f"{x:.1f}"
-    return text.replace(".", ",") if lang == "cs" else text
+    return number_text(x, 1, lang)
 
 
 def _orientation_feedback(work: GimbalWork, goal: GimbalGoal, miss: float):
@@ -528,8 +529,10 @@ def goal_text(goal: GimbalGoal, lang: str) -> str:
     cs = lang == "cs"
     parts = []
     if goal.orientation is not None:
-        what = (
-            goal.orientation_text or "q = (" + ", ".join(f"{c:.4f}" for c in goal.orientation) + ")"
+        what = goal.orientation_text or (
+            "q = ("
+            + list_separator(lang).join(number_text(c, 4, lang) for c in goal.orientation)
+            + ")"
         )
         tol = _num(goal.tolerance_deg, lang)
         parts.append(

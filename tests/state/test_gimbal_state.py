@@ -104,6 +104,59 @@ def test_nan_and_infinite_angles_keep_the_last_good_pose(bad):
     assert len(g.undo_stack) == 1
 
 
+@pytest.mark.parametrize("bad", ["1e300", "1e20", "-36001", "1e6"])
+def test_huge_angles_are_refused_everywhere_with_the_last_good_pose_kept(bad, tmp_path):
+    from state import files
+    from state.gimbal.document import MAX_ANGLE_DEG, GimbalSettings
+    from state.lessons import SHIPPED_LESSONS_DIR, LessonError, load_lesson
+
+    assert MAX_ANGLE_DEG == 36000
+    g = Gimbal()
+    g.set_angles(deg([10, 20, 30]))
+    good = g.pose
+    with pytest.raises(GimbalError, match=r"angle 2 is .*°; an angle may be at most 36000°"):
+        g.set_angle_text(1, bad)
+    with pytest.raises(GimbalError, match="angle 1 is"):
+        g.set_angle(0, math.radians(float(bad)))
+    with pytest.raises(GimbalError, match="angle 3 is"):
+        g.set_euler_text(f"E(ZYX, 1, 2, {bad})")
+    with pytest.raises(GimbalError, match="angle 2 is"):
+        g.set_angles([0.0, math.radians(float(bad)), 0.0])
+    i18n.set_language("cs")
+    try:
+        with pytest.raises(GimbalError, match="úhel 2 je"):
+            g.set_angle_text(1, bad)
+    finally:
+        i18n.set_language("en")
+    # The command line, a .tlab file and an autosave (what a restored session reads).
+    with pytest.raises(ValueError, match=r"^bad --euler .*angle 1 is"):
+        apply_euler(g, argparse.Namespace(euler=f"E(ZYX, {bad}, 0, 0)"))
+    path = tmp_path / "big.tlab"
+    document = {"sequence": "ZYX", "angles_deg": [0, float(bad), 0]}
+    path.write_text(
+        json.dumps({"format": "transformlab", "version": 2, "lab": "gimbal", "document": document})
+    )
+    with pytest.raises(ValueError, match="'angles_deg': angle 2 is"):
+        files.open_document(path, "gimbal", g)
+    files.write_autosave(tmp_path, {"gimbal": {"file": json.loads(path.read_text())}})
+    ((entry, _where),) = files.autosave_entries(files.read_autosave(tmp_path)).values()
+    with pytest.raises(ValueError, match="angle 2 is"):
+        files.load_document(g, entry["document"], undoable=False)
+    assert g.pose == good and len(g.undo_stack) == 1
+    # Settings kept in QSettings (the plotted path's ends) and lesson files.
+    with pytest.raises(ValueError, match="path_start"):
+        GimbalSettings(path_start=(float(bad), 0.0, 0.0)).validated()
+    text = (SHIPPED_LESSONS_DIR / "gimbal-lock.toml").read_text(encoding="utf-8")
+    lesson = tmp_path / "gimbal-lock.toml"
+    bad_text = text.replace('euler = "E(ZYX, 20, 10, 30)"', f'euler = "E(ZYX, 20, {bad}, 30)"')
+    lesson.write_text(bad_text, encoding="utf-8")
+    with pytest.raises(LessonError, match="state.euler: angle 2 is"):
+        load_lesson(lesson)
+    # Up to the limit it is a pose like any other.
+    g.set_angle_text(0, "36000")
+    assert math.degrees(g.angles[0]) == 36000
+
+
 def test_unknown_sequences_are_refused_with_a_suggestion_in_both_languages():
     g = Gimbal()
     with pytest.raises(GimbalError) as info:

@@ -426,3 +426,99 @@ def test_a_plain_drag_of_the_beta_slider_reaches_lock(lab, qtbot):
     assert snap_to_lock("ZXZ", 1, deg(179)) == pytest.approx(deg(180))
     assert snap_to_lock("zxz", 1, deg(-1.5)) == pytest.approx(0.0)
     assert snap_to_lock("ZYX", 1, deg(85)) == deg(85)
+
+
+def test_the_names_table_shows_the_other_solution_whole_and_never_minus_zero(lab):
+    doc = lab.document
+    doc.set_euler_text("E(ZYX, -160, 30, -0.01)")
+    lab.side.setCurrentWidget(lab.table)
+    QApplication.processEvents()
+    table = lab.table.view
+    table.horizontalScrollBar().setValue(table.horizontalScrollBar().maximum())
+    QApplication.processEvents()
+    fm = table.fontMetrics()
+    texts = [table.item(r, c).text() for r in range(24) for c in range(table.columnCount())]
+    assert "−0.0" not in texts and not any(t.startswith("−0.0,") for t in texts)
+    assert table.wordWrap() is False and table.textElideMode() == Qt.TextElideMode.ElideNone
+    column = 6
+    for r in range(24):
+        text = table.item(r, column).text()
+        assert fm.horizontalAdvance(text) < table.columnWidth(column), text
+    # Scrolled fully right, the whole column is in the viewport.
+    right = table.columnViewportPosition(column) + table.columnWidth(column)
+    assert table.columnViewportPosition(column) >= 0 and right <= table.viewport().width()
+    row = [table.item(r, 0).text() for r in range(24)].index("ZYX")
+    assert table.item(row, 4).text() == "0.0"
+
+
+def test_angle_rows_and_the_euler_field_show_their_whole_text_and_errors_stay_visible(qtbot):
+    from state import i18n
+
+    for lang in ("en", "cs"):
+        i18n.set_language(lang)
+        try:
+            info = lab_info("gimbal")
+            widget = info.widget_class()(info)
+            qtbot.addWidget(widget)
+            widget.resize(1024, 680)
+            widget.show()
+            qtbot.waitExposed(widget)
+            controls = widget.controls
+            widget.document.set_euler_text("E(zyz, -123.456, 150.5, -99.25)")
+            QApplication.processEvents()
+            for label in controls.labels:  # "inner ring" was cut in half
+                assert label.height() >= label.heightForWidth(label.width()), label.text()
+                assert label.width() >= 200
+            # The Euler field starts at its beginning: the sequence is what it names first.
+            field = controls.text
+            assert field.cursorPosition() == 0
+            assert field.cursorRect().left() < field.width() // 2
+            # A bad angle: the field stays red and the message stays under it after Tab.
+            angle = controls.fields[1]
+            widget.activateWindow()
+            qtbot.waitActive(widget)
+            angle.setFocus()
+            qtbot.waitUntil(angle.hasFocus)
+            angle.setText("1e300")
+            QTest.keyClick(angle, Qt.Key.Key_Tab)
+            qtbot.waitUntil(lambda angle=angle: not angle.hasFocus())
+            assert controls.error.isVisibleTo(controls)
+            assert "36000" in controls.error.text()
+            assert math.degrees(widget.document.angles[1]) == pytest.approx(150.5)
+            angle.setText("20")
+            angle.editingFinished.emit()
+            assert not controls.error.isVisibleTo(controls)
+            widget.document.undo_stack.set_clean()
+            widget.close()
+        finally:
+            i18n.set_language("en")
+
+
+def test_czech_writes_and_reads_the_decimal_comma(qtbot):
+    from state import i18n
+    from state.lessons import SHIPPED_LESSONS_DIR, load_lesson
+
+    i18n.set_language("cs")
+    try:
+        info = lab_info("gimbal")
+        widget = info.widget_class()(info)
+        qtbot.addWidget(widget)
+        widget.resize(1024, 680)
+        widget.show()
+        field = widget.controls.fields[1]
+        field.setText("80,5")
+        field.editingFinished.emit()
+        assert math.degrees(widget.document.angles[1]) == pytest.approx(80.5)
+        assert field.text() == "80,5°" and not widget.controls.error.isVisibleTo(widget)
+        field.setText("80,5°")  # its own text again: nothing changes, nothing is wrong
+        field.editingFinished.emit()
+        assert not widget.controls.error.isVisibleTo(widget)
+        assert widget.lock_panel.tolerance.text() == "1,00°"
+        assert "9,50°" in widget.lock_panel.distance.text()
+        les = load_lesson(SHIPPED_LESSONS_DIR / "euler-angles.toml")
+        goal = les.step(2).kind.goal_text(les.step(2), "cs")
+        assert "q = (0,4367; 0,2727; 0,1369; 0,8463)" in goal and "3,0°" in goal
+        assert "0.4367" in les.step(2).kind.goal_text(les.step(2), "en")
+        widget.document.undo_stack.set_clean()
+    finally:
+        i18n.set_language("en")

@@ -24,7 +24,7 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
-from state.gimbal.document import Gimbal, GimbalError
+from state.gimbal.document import Gimbal, GimbalError, degrees_text
 from state.gimbal.interaction import SNAP_DEG, snap_to_lock
 from state.i18n import N_, tr
 from transforms import euler
@@ -36,10 +36,6 @@ RING_WORDS = (N_("outer"), N_("middle"), N_("inner"))
 AIRCRAFT = {"Z": N_("yaw"), "Y": N_("pitch"), "X": N_("roll")}
 SLIDER_SCALE = 10  # slider units per degree
 STEP_DEG = 1.0
-
-
-def _deg(x: float, decimals: int) -> str:
-    return f"{math.degrees(x):.{decimals}f}"
 
 
 def factor_name(axis: str, angle_index: int) -> str:
@@ -247,6 +243,15 @@ class QtAngleControls(QWidget):
         text_row.addWidget(self.text, 1)
         outer.addLayout(text_row)
         self.text.editingFinished.connect(self._on_text)
+        # What was wrong with the last input, under the fields, until it is corrected: a
+        # tooltip or the status bar alone is gone once the focus moves on.
+        self.error = QLabel()
+        self.error.setObjectName("eulerError")
+        self.error.setWordWrap(True)
+        self.error.setStyleSheet(f"color: {style.COLORS['error']};")
+        self.error.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.error.hide()
+        outer.addWidget(self.error)
 
         self.factors = QLabel()
         self.factors.setObjectName("eulerFactors")
@@ -268,9 +273,12 @@ class QtAngleControls(QWidget):
         self.refresh()
 
     def resizeEvent(self, ev):  # noqa: N802
+        super().resizeEvent(ev)
+        self._fit_height()
+
+    def _fit_height(self) -> None:
         # Word-wrapped labels need more lines when the column is narrow (and in Czech): ask
         # the splitter for the height the text takes at this width, so nothing is cut off.
-        super().resizeEvent(ev)
         height = self.layout().totalHeightForWidth(self.width())
         if height > 0 and height != self.minimumHeight():
             self.setMinimumHeight(height)
@@ -305,7 +313,7 @@ class QtAngleControls(QWidget):
         for i in range(3):
             value = doc.angles[i]
             field = self.fields[i]
-            shown = _deg(value, decimals).replace("-", "−") + "°"
+            shown = degrees_text(value, decimals) + "°"
             if field.text() != shown:
                 field.setText(shown)
             self._clear_error(field)
@@ -318,6 +326,8 @@ class QtAngleControls(QWidget):
         text = doc.pose.text()
         if self.text.text() != text:
             self.text.setText(text)
+            if not self.text.hasFocus():
+                self.text.setCursorPosition(0)  # the sequence's name in view, not the end
         self._clear_error(self.text)
 
     def _on_pose_change(self, old, new) -> None:
@@ -332,7 +342,8 @@ class QtAngleControls(QWidget):
     def _error(self, widget: QWidget, exc: GimbalError) -> None:
         widget.setStyleSheet(f"border: 2px solid {style.COLORS['error']};")
         widget.setToolTip(str(exc))
-        self._errors[widget] = True
+        self._errors[widget] = str(exc)
+        self._show_errors()
         self.status.emit(str(exc))
 
     def _clear_error(self, widget: QWidget) -> None:
@@ -340,13 +351,22 @@ class QtAngleControls(QWidget):
             del self._errors[widget]
             widget.setStyleSheet("")
             widget.setToolTip(self._tooltips[widget])
+            self._show_errors()
+
+    def _show_errors(self) -> None:
+        text = "\n".join(self._errors.values())
+        if text != self.error.text() or bool(text) != self.error.isVisibleTo(self):
+            self.error.setText(text)
+            self.error.setVisible(bool(text))
+            self._fit_height()
 
     def _on_field(self, i: int) -> None:
         field = self.fields[i]
+        shown = degrees_text(self.doc.angles[i], self.doc.settings.decimals)
+        if field.text().strip() in (shown + "°", shown):
+            self._clear_error(field)
+            return  # left as shown: the exact angle stays (not its rounded text)
         text = field.text().replace("−", "-").replace("°", "deg").strip()
-        shown = _deg(self.doc.angles[i], self.doc.settings.decimals)
-        if text in (shown + "deg", shown):
-            return
         try:
             self.doc.set_angle_text(i, text)
         except GimbalError as exc:

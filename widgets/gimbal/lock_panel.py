@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QEvent, Qt
+from PySide6.QtCore import QEvent, QLocale, Qt
 from PySide6.QtWidgets import (
     QDoubleSpinBox,
     QFrame,
@@ -21,7 +21,7 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
-from state.gimbal.document import Gimbal
+from state.gimbal.document import Gimbal, list_separator, number_text
 from state.i18n import tr
 from transforms import euler
 from transforms.gimbal import rate_curve
@@ -33,13 +33,11 @@ RATE_CAP = 40.0
 
 
 def _num(x: float, decimals: int = 1) -> str:
-    text = f"{x:.{decimals}f}".replace("-", "−")
-    return text.replace(".", ",") if i18n.language() == "cs" else text
+    return number_text(x, decimals)
 
 
 def _vector(v) -> str:
-    sep = "; " if i18n.language() == "cs" else ", "
-    return "(" + sep.join(_num(c, 2) for c in v) + ")"
+    return "(" + list_separator().join(_num(c, 2) for c in v) + ")"
 
 
 class QtLockIndicator(QWidget):
@@ -66,6 +64,10 @@ class QtLockIndicator(QWidget):
         self.tolerance.setDecimals(2)
         self.tolerance.setSingleStep(0.5)
         self.tolerance.setSuffix("°")
+        # Its number as the panel's text writes them: 1,00° in Czech, 1.00° in English.
+        self.tolerance.setLocale(
+            QLocale(QLocale.Language.Czech if i18n.language() == "cs" else QLocale.Language.English)
+        )
         self.tolerance.setToolTip(
             tr("How close to the pole the middle angle must be to count as gimbal lock")
         )

@@ -8,8 +8,6 @@ pay for them).
 
 from __future__ import annotations
 
-import math
-
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QColor, QFont
 from PySide6.QtWidgets import (
@@ -22,7 +20,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from state.gimbal.document import Gimbal, euler_text
+from state.gimbal.document import Gimbal, degrees_text, euler_text, list_separator
 from state.i18n import N_, tr
 from widgets import style
 from widgets.common.binding import subscribe
@@ -32,7 +30,7 @@ OTHER_COLUMN = 6
 
 
 def _deg(x: float) -> str:
-    return f"{math.degrees(x):.1f}".replace("-", "−")
+    return degrees_text(x, 1)
 
 
 class QtEulerTable(QWidget):
@@ -60,9 +58,15 @@ class QtEulerTable(QWidget):
         self.view.setEditTriggers(QAbstractItemView.EditTrigger.NoEditTriggers)
         self.view.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
         self.view.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+        # Every column as wide as its widest text, on one line: a stretched last column got
+        # only what was left of the width and elided the other solution ("−160.0, 150.0, …")
+        # however far it was scrolled.
         header = self.view.horizontalHeader()
         header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
-        header.setStretchLastSection(True)
+        header.setStretchLastSection(False)
+        self.view.setWordWrap(False)
+        self.view.setTextElideMode(Qt.TextElideMode.ElideNone)
+        self.view.verticalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         for r in range(24):
             for c in range(len(COLUMNS)):
                 item = QTableWidgetItem()
@@ -110,7 +114,7 @@ class QtEulerTable(QWidget):
                 tr("intrinsic") if row.sequence.isupper() else tr("extrinsic"),
                 *(_deg(a) for a in row.angles),
                 tr("exact") if row.exactly_locked else (tr("near") if row.near else ""),
-                ", ".join(_deg(a) for a in row.other),
+                list_separator().join(_deg(a) for a in row.other),
             ]
             for c, text in enumerate(texts):
                 item = self.view.item(r, c)

@@ -18,7 +18,7 @@ from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen
 from PySide6.QtWidgets import QVBoxLayout, QWidget
 
 from state.camera import Camera
-from state.gimbal.document import RING_RADII, RING_TUBE, Gimbal
+from state.gimbal.document import RING_RADII, RING_TUBE, Gimbal, degrees_text
 from state.gimbal.interaction import ObjectDrag, RingDrag, pick
 from state.gimbal.scene import STAND, keep_out_points, place_labels
 from state.i18n import tr
@@ -167,8 +167,7 @@ class QtGimbalGLView(QtGLView):
             decimals = settings.decimals
             for k in range(3):
                 i = d.intrinsic[1][k]
-                value = math.degrees(self.doc.angles[i])
-                text = f"{GREEK[i]} = {value:.{decimals}f}°".replace("-", "−")
+                text = f"{GREEK[i]} = {degrees_text(self.doc.angles[i], decimals)}°"
                 color = LOCK_COLOR if (locked and k != 1) else axis_color(scene.axis_letters[k])
                 labels.append((scene.ring_label_points[k], text, QColor(color).darker(115), True))
             if settings.show_axes:
