@@ -68,6 +68,16 @@ def quaternion_at(settings: GimbalSettings, t: float) -> np.ndarray:
     return Q.slerp(start, _zyx(settings.path_end), t)
 
 
+#: The airplane counts as on the path within this angle of its orientation at t (degrees).
+ON_PATH_DEG = 0.01
+
+
+def on_path(settings: GimbalSettings, t: float, q) -> bool:
+    """Whether orientation ``q`` (w, x, y, z) is the path's at ``t``: only then do the plot's
+    dots at t show the current angles."""
+    return math.degrees(gimbal.geodesic_angle(quaternion_at(settings, t), q)) <= ON_PATH_DEG
+
+
 def zyx_degrees(q) -> tuple[float, float, float]:
     """An orientation as the settings store a path's ends: E(ZYX, …) in degrees."""
     return tuple(float(v) for v in euler.matrix_to_euler("ZYX", Q.to_matrix(q)).degrees)

@@ -522,3 +522,38 @@ def test_czech_writes_and_reads_the_decimal_comma(qtbot):
         widget.document.undo_stack.set_clean()
     finally:
         i18n.set_language("en")
+
+
+def test_the_plot_uses_the_rings_colours_and_shows_the_dots_only_on_the_path(lab):
+    doc = lab.document
+    plot = lab.plot
+    lab.side.setCurrentWidget(plot)
+    frame = {a: QColor(style.COLORS[f"frame_{a}"]).name() for a in "xyz"}
+    for seq, axes in (("ZYX", "zyx"), ("zxz", "zxz"), ("YXZ", "yxz")):
+        doc.set_sequence(seq)
+        pens = [c.opts["pen"] for c in plot.angle_curves]
+        assert [p.color().name() for p in pens] == [frame[a] for a in axes], seq
+        # the same colours as the angle rows' squares
+        for i, label in enumerate(lab.controls.labels):
+            assert style.COLORS[f"frame_{axes[i]}"] in label.text()
+        assert [d.brush().color().name() for d in plot.now] == [frame[a] for a in axes]
+        dashed = pens[2].style() == Qt.PenStyle.DashLine
+        assert dashed == (axes[0] == axes[2]), seq
+    # No legend over the curves, no vertical axis titles to collide: a title above each plot.
+    assert plot.angle_plot.legend is None and plot.quat_plot.legend is None
+    assert not plot.angle_plot.getAxis("left").labelText
+    assert not plot.quat_plot.getAxis("left").labelText
+    assert "Euler angles" in plot.angle_plot.titleLabel.text
+    assert "quaternion" in plot.quat_plot.titleLabel.text
+    # The dots mark the current angles at t only while the airplane is on the path there.
+    doc.set_sequence("ZYX")
+    doc.set_euler_text("E(ZYX, 10, 20, 30)")  # not the path's start
+    assert not any(d.isVisible() for d in plot.now)
+    plot.scrub.setValue(300)
+    assert all(d.isVisible() for d in plot.now)
+    t = 300 / 1000
+    data = plot.angle_curves[1].getData()
+    k = int(np.argmin(np.abs(data[0] - t)))
+    assert plot.now[1].pos().y() == pytest.approx(data[1][k], abs=1.0)
+    doc.set_angle(0, doc.angles[0] + deg(5))
+    assert not any(d.isVisible() for d in plot.now)

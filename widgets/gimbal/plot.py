@@ -8,6 +8,7 @@ moves the airplane along the path (one undo step per drag) and Play runs it.
 
 from __future__ import annotations
 
+import html
 import math
 
 import numpy as np
@@ -28,7 +29,7 @@ from PySide6.QtWidgets import (
 )
 
 from state.gimbal.document import Gimbal, GimbalError
-from state.gimbal.paths import path_data, quaternion_at, zyx_degrees
+from state.gimbal.paths import on_path, path_data, quaternion_at, zyx_degrees
 from state.i18n import tr
 from state.notation import NotationError, evaluate_expression
 from widgets import style
@@ -36,7 +37,6 @@ from widgets.common.binding import subscribe
 from widgets.gimbal import plot_theme
 
 GREEK = ("α", "β", "γ")
-ANGLE_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
 # w in the text colour of the theme (set with the theme); x, y, z in the axes' colours.
 QUAT_COLORS = (None, style.COLORS["frame_x"], style.COLORS["frame_y"], style.COLORS["frame_z"])
 SCRUB_STEPS = 1000
@@ -86,8 +86,10 @@ class QtEulerPlot(QWidget):
         self.angle_plot = self.graphs.addPlot(row=0, col=0)
         self.quat_plot = self.graphs.addPlot(row=1, col=0)
         self.quat_plot.setXLink(self.angle_plot)
-        self.angle_plot.setLabel("left", tr("Euler angles (°)"))
-        self.quat_plot.setLabel("left", tr("quaternion"))
+        # What each plot shows and its curves' colours as a title above it: a legend inside
+        # covered the curves, and two vertical axis titles overlapped where the plots are low.
+        self.angle_plot.setLabel("bottom", "")
+        self.angle_plot.hideAxis("bottom")
         self.quat_plot.setLabel("bottom", "t")
         self.angle_plot.setYRange(-185, 185, padding=0)
         self.quat_plot.setYRange(-1.05, 1.05, padding=0)
@@ -97,8 +99,6 @@ class QtEulerPlot(QWidget):
             p.hideButtons()
             p.showGrid(x=True, y=True, alpha=0.2)
             p.setXRange(0, 1, padding=0.025)  # room for the dots at t = 0 and t = 1
-        self.angle_plot.addLegend(offset=(-4, 4), labelTextSize="8pt", colCount=3)
-        self.quat_plot.addLegend(offset=(-4, 4), labelTextSize="8pt", colCount=4)
         self.lock_region = pg.PlotDataItem(
             [],
             [],
@@ -107,10 +107,9 @@ class QtEulerPlot(QWidget):
             symbolSize=4,
             symbolBrush=pg.mkBrush(style.COLORS["highlight"]),
         )
-        self.angle_curves = [
-            self.angle_plot.plot([], [], pen=pg.mkPen(c, width=2), name=GREEK[i])
-            for i, c in enumerate(ANGLE_COLORS)
-        ]
+        # α, β, γ in the colours of their axes, as the rings and the fields show them (set per
+        # sequence in refresh).
+        self.angle_curves = [self.angle_plot.plot([], [], name=GREEK[i]) for i in range(3)]
         self.angle_plot.addItem(self.lock_region)
         self.quat_curves = [
             self.quat_plot.plot(
@@ -125,16 +124,16 @@ class QtEulerPlot(QWidget):
         self.quat_plot.addItem(self.cursors[1])
         # Where the airplane is now, one dot per angle: plain items moved by setPos, drawn in
         # pixels (a ScatterPlotItem rebuilds its points on every setData, a millisecond a
-        # slider step).
+        # slider step). Shown only while the airplane is on the path at the scrubber's t.
         self.now = []
-        for c in ANGLE_COLORS:
+        for _ in range(3):
             dot = QGraphicsEllipseItem(-4.5, -4.5, 9.0, 9.0)
-            dot.setBrush(QBrush(QColor(c)))
             dot.setPen(QPen(QColor("black"), 1.0))
             dot.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIgnoresTransformations)
             self.angle_plot.addItem(dot, ignoreBounds=True)
             dot.setZValue(20)
             self.now.append(dot)
+        self._colors_for = None
         layout.addWidget(self.graphs, 1)
 
         note = QLabel(
@@ -189,7 +188,48 @@ class QtEulerPlot(QWidget):
         ):
             plot_theme.apply(self.graphs, [self.angle_plot, self.quat_plot], self.palette())
             self.quat_curves[0].setPen(pg.mkPen(style.fg(self.palette()), width=2))
+            self._colors_for = None
+            if hasattr(self, "_data_key"):
+                self._set_colors()
         super().changeEvent(ev)
+
+    def angle_colors(self) -> list[str]:
+        """α, β, γ's colours: their axes' in the current sequence."""
+        return [style.COLORS[f"frame_{a}"] for a in self.doc.sequence.lower()]
+
+    def _set_colors(self) -> None:
+        seq = self.doc.sequence
+        if self._colors_for == seq:
+            return
+        self._colors_for = seq
+        colors = self.angle_colors()
+        for i, (curve, dot, color) in enumerate(zip(self.angle_curves, self.now, colors)):
+            # A proper Euler sequence turns α and γ about one axis: γ's curve is dashed.
+            dashed = i == 2 and seq[0].lower() == seq[2].lower()
+            style_ = Qt.PenStyle.DashLine if dashed else Qt.PenStyle.SolidLine
+            curve.setPen(pg.mkPen(color, width=2, style=style_))
+            dot.setBrush(QBrush(QColor(color)))
+        fg = style.fg(self.palette())
+        angles = "  ".join(
+            f"<span style='color:{c}'>{'┅' if i == 2 and seq[0].lower() == seq[2].lower() else '━'}"
+            f" {GREEK[i]}</span>"
+            for i, c in enumerate(colors)
+        )
+        self.angle_plot.setTitle(
+            f"<span style='color:{fg}'>{html.escape(tr('Euler angles (°)'))}:</span>  {angles}",
+            size="9pt",
+            justify="left",
+            color=fg,
+        )
+        quat = "  ".join(
+            f"<span style='color:{c or fg}'>━ {n}</span>" for n, c in zip("wxyz", QUAT_COLORS)
+        )
+        self.quat_plot.setTitle(
+            f"<span style='color:{fg}'>{html.escape(tr('quaternion'))}:</span>  {quat}",
+            size="9pt",
+            justify="left",
+            color=fg,
+        )
 
     # -- drawing --
 
@@ -215,10 +255,14 @@ class QtEulerPlot(QWidget):
             self.axis.setVisible(spin)
             self.axis.setText(", ".join(f"{c:g}" for c in s.spin_axis))
             self.axis.setStyleSheet("")
+        self._set_colors()
         for c in self.cursors:
             c.setValue(self._t)
+        here = on_path(s, self._t, self.doc.derived().quaternion)
         for dot, a in zip(self.now, self.doc.angles):
-            dot.setPos(self._t, math.degrees(math.remainder(a, 2 * math.pi)))
+            dot.setVisible(here)
+            if here:
+                dot.setPos(self._t, math.degrees(math.remainder(a, 2 * math.pi)))
 
     def _on_pose_change(self, old, new) -> None:
         self.refresh()
