@@ -61,9 +61,7 @@ CZECH_ALLOWED = {"Čeština", "čeština"}
 # title_cs, inline Czech texts): they came to main before the catalogue and move their Czech
 # into it as docs/translations.md says ("Deprecated: i18n.register"). Until then the test
 # lets them be; every other module is held to the catalogue. Remove a file once converted.
-NOT_YET_CONVERTED: set[str] = {
-    "state/gimbal/lesson.py",
-}
+NOT_YET_CONVERTED: set[str] = set()
 
 
 def converted(where: str) -> bool:

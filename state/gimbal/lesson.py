@@ -21,6 +21,8 @@ A goal (only the keys given are checked)::
     new_triple = true                   # not the step's own angles (a second solution)
     show_target = false                 # no see-through airplane: the student works the
                                         # orientation out (default true)
+    keep = ["β", "γ"]                   # these angles stay as the step set them
+    forbid = ["sequence", "other_solution"]  # controls that would skip the thinking
 
 The solution is written as an E block: ``solution = "E(ZYX, 30, 20, 10)"``.
 """
@@ -44,8 +46,17 @@ from state.gimbal.document import (
     number_text,
     parse_euler,
 )
+from state.i18n import N_, tr_lang
 from state.lessons.kinds import LessonKind
-from state.lessons.model import CheckResult, GoalDetail, Step, message, solved_message
+from state.lessons.model import (
+    CheckResult,
+    GoalDetail,
+    Message,
+    Step,
+    message,
+    solved_message,
+    translated,
+)
 from state.lessons.reader import Invalid, Reader, type_name
 from state.notation import NotationError, parse_stack
 from transforms import euler, gimbal
@@ -61,7 +72,22 @@ STATE_KEYS = (
     "spin_axis",
     "panels",
 )
-GOAL_KEYS = ("orientation", "tolerance_deg", "sequence", "lock", "new_triple", "show_target")
+GOAL_KEYS = (
+    "orientation",
+    "tolerance_deg",
+    "sequence",
+    "lock",
+    "new_triple",
+    "show_target",
+    "keep",
+    "forbid",
+)
+#: What ``forbid`` may name: ways to an answer that skip the thinking an exercise asks for.
+#: "sequence": the Sequence and Frame menus and another sequence typed or clicked (the gimbal
+#: stays the step's); "other_solution": Gimbal → Switch to the other solution and the Names
+#: table's other-solution column.
+FORBIDDEN = ("sequence", "other_solution")
+GREEK = ("α", "β", "γ")
 FEEDBACK_KEYS = (
     "solved",
     "not_yet",
@@ -71,6 +97,8 @@ FEEDBACK_KEYS = (
     "wrong_frame",
     "not_locked",
     "same_triple",
+    "wrong_combination",
+    "kept_changed",
 )
 DEFAULT_TOLERANCE_DEG = 1.0
 #: A miss within this many tolerances is "close".
@@ -111,6 +139,20 @@ class GimbalGoal:
     new_triple: bool
     lock_tolerance: float
     show_target: bool = True  # the see-through airplane at the orientation
+    pose: tuple[str, tuple[float, float, float]] | None = None  # the orientation's E block
+    keep: tuple[int, ...] = ()  # written angles (0, 1, 2) that must stay the step's
+    forbid: tuple[str, ...] = ()  # of FORBIDDEN
+
+
+@dataclass(frozen=True)
+class GimbalTarget:
+    """What the lab shows and holds while an exercise is open (``GimbalLessonKind.target``):
+    the see-through airplane's orientation (or None), the angles whose controls are held at
+    the step's values, and the controls that are off (``FORBIDDEN``)."""
+
+    orientation: tuple[float, float, float, float] | None = None
+    keep: tuple[int, ...] = ()
+    forbid: tuple[str, ...] = ()
 
 
 def _settings_of(state: GimbalStepState, base: GimbalSettings | None) -> GimbalSettings:
@@ -213,10 +255,10 @@ class GimbalLessonKind(LessonKind):
         key = "exercise.goal"
         before = len(r.errors)
         r.keys(raw, GOAL_KEYS, (), step, key, "[steps.exercise.goal]")
-        q = text = None
+        q = text = pose = None
         if "orientation" in raw:
             try:
-                q, text = _read_orientation(r, raw["orientation"], step, f"{key}.orientation")
+                q, text, pose = _read_orientation(r, raw["orientation"], step, f"{key}.orientation")
             except Invalid:
                 pass
         tol = DEFAULT_TOLERANCE_DEG
@@ -260,6 +302,21 @@ class GimbalLessonKind(LessonKind):
                 "the goal checks nothing; give `orientation` (an E block or [w, x, y, z]) "
                 "and/or `lock = true`",
             )
+        keep: tuple[int, ...] = ()
+        if "keep" in raw:
+            try:
+                names = _names(r, raw["keep"], step, f"{key}.keep", GREEK, "angle")
+                keep = tuple(sorted(GREEK.index(n) for n in names))
+                if len(keep) == 3:
+                    r.error(step, f"{key}.keep", "keeps all three angles; leave one to change")
+            except Invalid:
+                pass
+        forbid: tuple[str, ...] = ()
+        if "forbid" in raw:
+            try:
+                forbid = _names(r, raw["forbid"], step, f"{key}.forbid", FORBIDDEN, "control")
+            except Invalid:
+                pass
         if "show_target" in raw and "orientation" not in raw:
             r.error(
                 step,
@@ -283,6 +340,9 @@ class GimbalLessonKind(LessonKind):
             new_triple=flags["new_triple"],
             lock_tolerance=state.lock_tolerance,
             show_target=flags["show_target"],
+            pose=pose,
+            keep=keep,
+            forbid=forbid,
         )
 
     def read_solution(self, value, state, r: Reader, step: int):
@@ -300,10 +360,11 @@ class GimbalLessonKind(LessonKind):
     def goal_text(self, step: Step, lang: str) -> str:
         return goal_text(step.exercise.goal, lang)
 
-    def target(self, step: Step) -> tuple[float, float, float, float] | None:
-        """The orientation (w, x, y, z) the see-through airplane shows: the goal's, for an
-        exercise that asks to reach one; None for a typed answer, a goal without an
-        orientation, or one that asks the student to work the orientation out."""
+    def target(self, step: Step) -> GimbalTarget | None:
+        """What the lab shows and holds while the exercise is open: the see-through airplane
+        at the goal's orientation (not for a goal that asks the student to work it out), the
+        angles the goal keeps and the controls it forbids; None for a typed answer or a goal
+        with none of them."""
         return goal_target(step)
 
     # -- the document --
@@ -365,20 +426,41 @@ def _read_orientation(r: Reader, value, step, key):
         if _one_e_block(value):
             seq, angles = _read_euler(r, value, step, key)
             q = Q.from_matrix(euler.euler_to_matrix(seq, angles))
-            return tuple(q.tolist()), value
-        return _read_product(r, value, step, key), value
+            return tuple(q.tolist()), value, (seq, angles)
+        return _read_product(r, value, step, key), value, None
     if isinstance(value, list):
         q = r.coords(value, step, key, 4, "a unit quaternion [w, x, y, z]")
         n = math.sqrt(sum(c * c for c in q))
         if n < 1e-9:
             raise r.error(step, key, "is the zero quaternion; give a rotation as [w, x, y, z]")
-        return tuple(c / n for c in q), None
+        return tuple(c / n for c in q), None, None
     raise r.error(
         step,
         key,
         f'must be an E block such as "E(xyz, 10, 20, 30)", a product of rotations such as '
         f'"Rz(60) Ry(30) Rx(45)" or a quaternion [w, x, y, z], got {type_name(value)}',
     )
+
+
+def _names(r: Reader, value, step, key, names, what) -> tuple[str, ...]:
+    """A list of some of ``names``, each once (``what`` names one in the messages)."""
+    if not isinstance(value, list):
+        example = ", ".join(f'"{n}"' for n in names[:2])
+        raise r.error(step, key, f"must be an array such as [{example}], got {type_name(value)}")
+    out, ok = [], True
+    for i, item in enumerate(value, 1):
+        try:
+            name = r.choice(item, step, f"{key}[{i}]", tuple(names))
+        except Invalid:
+            ok = False
+            continue
+        if name in out:
+            ok = False
+            r.error(step, f"{key}[{i}]", f'"{name}" is listed twice; list each {what} once')
+        out.append(name)
+    if not ok:
+        raise Invalid()
+    return tuple(out)
 
 
 def _one_e_block(text: str) -> bool:
@@ -423,24 +505,99 @@ def _miss_deg(work_matrix: np.ndarray, q_goal) -> float:
     return math.degrees(gimbal.geodesic_angle(Q.from_matrix(work_matrix), q_goal))
 
 
+def _m(exercise, key: str, msgid: str, /, **fields) -> Message:
+    """The message for ``key`` in both languages (the author's own when the exercise has one);
+    ``msgid`` is an English literal with its Czech in the catalogue."""
+    text = translated(msgid, **fields)
+    return message(exercise, key, text.cs, text.en)
+
+
+class _Word(str):
+    """A catalogue word put into a message in the message's language."""
+
+    def localized(self, lang: str) -> str:
+        return tr_lang(lang, str(self))
+
+
+class _Number(float):
+    """A number put into a message as that language writes it (1,5 in Czech)."""
+
+    def localized(self, lang: str) -> str:
+        return number_text(float(self), 1, lang)
+
+
+FRAME_WORDS = {
+    "intrinsic": N_("intrinsic (turning axes)"),
+    "extrinsic": N_("extrinsic (fixed axes)"),
+}
+
+
+def _sequence_message(exercise, want: str, have: str) -> Message:
+    """Which menus make ``have`` into ``want``: the letters are the Sequence menu's, upper or
+    lower case is the Frame menu's."""
+    frame = _Word(FRAME_WORDS["intrinsic" if want.isupper() else "extrinsic"])
+    if want.upper() == have.upper():
+        return _m(
+            exercise,
+            "wrong_sequence",
+            N_("Use the {want} sequence: set the Frame menu to {frame}; it is {have} now."),
+            want=want,
+            have=have,
+            frame=frame,
+        )
+    if want.isupper() != have.isupper():
+        return _m(
+            exercise,
+            "wrong_sequence",
+            N_(
+                "Use the {want} sequence: {letters} in the Sequence menu and {frame} in the "
+                "Frame menu; it is {have} now."
+            ),
+            want=want,
+            have=have,
+            letters=want.upper(),
+            frame=frame,
+        )
+    return _m(
+        exercise,
+        "wrong_sequence",
+        N_("Use the {want} sequence (the Sequence menu); it is {have} now."),
+        want=want,
+        have=have,
+    )
+
+
 def check_work(step: Step, work: GimbalWork) -> CheckResult:
     ex = step.exercise
     goal: GimbalGoal = ex.goal
     details = []
     R = work.matrix()
     ok = True
-    main: tuple | None = None  # (key, cs, en) of the first unmet part
+    main: Message | None = None  # the first unmet part
     if goal.sequence is not None:
         right = work.sequence == goal.sequence
         details.append(GoalDetail("sequence", right, 0.0 if right else 1.0, 0.0))
         if not right:
             ok = False
-            main = (
-                "wrong_sequence",
-                f"Nastavte posloupnost {goal.sequence} (nabídka Posloupnost); teď je "
-                f"{work.sequence}.",
-                f"Use the {goal.sequence} sequence (the Sequence menu); it is {work.sequence} now.",
-            )
+            main = _sequence_message(ex, goal.sequence, work.sequence)
+    if goal.keep:
+        start = step.state.angles
+        moved = [
+            i
+            for i in goal.keep
+            if math.degrees(abs(math.remainder(work.angles[i] - start[i], 2 * math.pi))) > 1e-6
+        ]
+        details.append(GoalDetail("keep", not moved, float(len(moved)), 0.0))
+        if moved:
+            ok = False
+            if main is None:
+                main = _m(
+                    ex,
+                    "kept_changed",
+                    N_("Keep {names} as the step set them; change only {others}."),
+                    names=", ".join(GREEK[i] for i in goal.keep),
+                    others=", ".join(GREEK[i] for i in range(3) if i not in goal.keep),
+                )
     if goal.orientation is not None:
         miss = _miss_deg(R, goal.orientation)
         met = miss <= goal.tolerance_deg
@@ -448,7 +605,7 @@ def check_work(step: Step, work: GimbalWork) -> CheckResult:
         if not met:
             ok = False
             if main is None:
-                main = _orientation_feedback(work, goal, miss)
+                main = _orientation_feedback(ex, work, goal, miss)
         elif goal.new_triple:
             start = step.state.angles
             same = work.sequence == step.state.sequence and math.degrees(
@@ -458,12 +615,13 @@ def check_work(step: Step, work: GimbalWork) -> CheckResult:
             if same:
                 ok = False
                 if main is None:
-                    main = (
+                    main = _m(
+                        ex,
                         "same_triple",
-                        "To jsou úhly, kterými krok začal. Najděte jinou trojici pro stejné "
-                        "natočení.",
-                        "Those are the angles the step started with. Find another triple for "
-                        "the same orientation.",
+                        N_(
+                            "Those are the angles the step started with. Find another triple "
+                            "for the same orientation."
+                        ),
                     )
     if goal.lock:
         distance = math.degrees(gimbal.lock_distance(work.sequence, work.angles))
@@ -472,61 +630,93 @@ def check_work(step: Step, work: GimbalWork) -> CheckResult:
         if not met:
             ok = False
             if main is None:
-                pole = "±90°" if euler.is_tait_bryan(work.sequence) else "0° nebo 180°"
-                pole_en = "±90°" if euler.is_tait_bryan(work.sequence) else "0° or 180°"
-                main = (
+                pole = "±90°" if euler.is_tait_bryan(work.sequence) else _Word(N_("0° or 180°"))
+                main = _m(
+                    ex,
                     "not_locked",
-                    f"Prostřední úhel je {_num(distance, 'cs')}° od zámku ({pole}).",
-                    f"The middle angle is {_num(distance, 'en')}° from lock ({pole_en}).",
+                    N_("The middle angle is {distance}° from lock ({pole})."),
+                    distance=_Number(distance),
+                    pole=pole,
                 )
     if ok:
         return CheckResult(True, "solved", (solved_message(ex),), tuple(details))
-    key, cs, en = main
-    return CheckResult(False, key, (message(ex, key, cs, en),), tuple(details))
+    return CheckResult(False, main.key, (main,), tuple(details))
 
 
 def _num(x: float, lang: str) -> str:
     return number_text(x, 1, lang)
 
 
-def _orientation_feedback(work: GimbalWork, goal: GimbalGoal, miss: float):
+def _wrong_combination(work: GimbalWork, goal: GimbalGoal) -> str | None:
+    """At lock R depends on α + γ or on α − γ only: "α + γ" when the goal's pose is at a lock
+    whose R depends on α + γ and the work put the goal's α − γ there (or the other way
+    round), the classic slip of adding where the difference counts; else None."""
+    if goal.pose is None or goal.pose[0] != work.sequence:
+        return None
+    seq, angles = goal.pose
+    if gimbal.lock_distance(seq, angles) > 1e-9 or gimbal.lock_distance(seq, work.angles) > 1e-9:
+        return None
+    pole = gimbal.lock_pole(seq, angles)
+    if abs(math.remainder(gimbal.lock_pole(seq, work.angles) - pole, 2 * math.pi)) > 1e-9:
+        return None
+    sign = gimbal.lock_combination(seq, pole)  # +1: R depends on α + γ, −1: on α − γ
+    a, _, c = angles
+    wrong = a - sign * c  # the combination that does not count, the goal's value
+    x, _, z = work.angles
+    if abs(math.remainder((x + sign * z) - wrong, 2 * math.pi)) < math.radians(0.5):
+        return "α − γ" if sign < 0 else "α + γ"
+    return None
+
+
+def _orientation_feedback(ex, work: GimbalWork, goal: GimbalGoal, miss: float) -> Message:
     tol = goal.tolerance_deg
     q = goal.orientation
     reversed_angles = tuple(reversed(work.angles))
     if _miss_deg(euler.euler_to_matrix(work.sequence, reversed_angles), q) <= tol:
-        return (
+        return _m(
+            ex,
             "wrong_order",
-            "Správné úhly ve špatném pořadí: v posloupnosti "
-            f"{work.sequence} patří první úhel k ose {work.sequence[0].upper()}.",
-            f"The right angles in the wrong order: in {work.sequence} the first angle turns "
-            f"about {work.sequence[0].upper()}.",
+            N_("The right angles in the wrong order: in {seq} the first angle turns about {axis}."),
+            seq=work.sequence,
+            axis=work.sequence[0].upper(),
         )
     if _miss_deg(euler.euler_to_matrix(work.sequence.swapcase(), work.angles), q) <= tol:
-        other = "vnější (malá písmena)" if work.sequence.isupper() else "vnitřní (velká písmena)"
-        other_en = "extrinsic (lower case)" if work.sequence.isupper() else "intrinsic (upper case)"
-        return (
-            "wrong_frame",
-            f"Tyto úhly by seděly jako {other} posloupnost: záleží na tom, zda se otáčí kolem "
-            "pevných, nebo otáčených os.",
-            f"These angles would fit as an {other_en} sequence: it matters whether the turns "
-            "are about fixed or about turned axes.",
+        if work.sequence.isupper():
+            text = N_(
+                "These angles would fit as an extrinsic (lower case) sequence: it matters "
+                "whether the turns are about fixed or about turned axes."
+            )
+        else:
+            text = N_(
+                "These angles would fit as an intrinsic (upper case) sequence: it matters "
+                "whether the turns are about fixed or about turned axes."
+            )
+        return _m(ex, "wrong_frame", text)
+    counts = _wrong_combination(work, goal)
+    if counts is not None:
+        other = "α + γ" if counts == "α − γ" else "α − γ"
+        return _m(
+            ex,
+            "wrong_combination",
+            N_(
+                "At this lock R depends only on {counts}, not on {other}: keep {counts} as "
+                "it is in the goal."
+            ),
+            counts=counts,
+            other=other,
         )
     if miss <= CLOSE_FACTOR * tol:
-        return (
+        return _m(
+            ex,
             "close",
-            f"Blízko: natočení se liší o {_num(miss, 'cs')}° (stačí do {_num(tol, 'cs')}°).",
-            f"Close: the orientation is {_num(miss, 'en')}° off (within {_num(tol, 'en')}° "
-            "counts).",
+            N_("Close: the orientation is {miss}° off (within {tol}° counts)."),
+            miss=_Number(miss),
+            tol=_Number(tol),
         )
-    return (
-        "not_yet",
-        f"Natočení se zatím liší o {_num(miss, 'cs')}°.",
-        f"The orientation is still {_num(miss, 'en')}° off.",
-    )
+    return _m(ex, "not_yet", N_("The orientation is still {miss}° off."), miss=_Number(miss))
 
 
 def goal_text(goal: GimbalGoal, lang: str) -> str:
-    cs = lang == "cs"
     parts = []
     if goal.orientation is not None:
         what = goal.orientation_text or (
@@ -534,37 +724,51 @@ def goal_text(goal: GimbalGoal, lang: str) -> str:
             + list_separator(lang).join(number_text(c, 4, lang) for c in goal.orientation)
             + ")"
         )
-        tol = _num(goal.tolerance_deg, lang)
         parts.append(
-            f"natočte letadlo do {what} (s přesností {tol}°)"
-            if cs
-            else f"turn the airplane to {what} (within {tol}°)"
+            tr_lang(
+                lang,
+                "turn the airplane to {what} (within {tol}°)",
+                what=what,
+                tol=_num(goal.tolerance_deg, lang),
+            )
         )
     if goal.sequence is not None:
-        parts.append(f"na kardanu {goal.sequence}" if cs else f"on the {goal.sequence} gimbal")
+        parts.append(tr_lang(lang, "on the {seq} gimbal", seq=goal.sequence))
     if goal.new_triple:
+        parts.append(tr_lang(lang, "with angles other than the step's own"))
+    if goal.keep:
         parts.append(
-            "jinými úhly, než jakými krok začal" if cs else "with angles other than the step's own"
+            tr_lang(
+                lang,
+                "change only {others}",
+                others=", ".join(GREEK[i] for i in range(3) if i not in goal.keep),
+            )
         )
+    if "sequence" in goal.forbid:
+        parts.append(tr_lang(lang, "without switching the sequence or the frame"))
+    if "other_solution" in goal.forbid:
+        parts.append(tr_lang(lang, "without Switch to the other solution"))
     if goal.lock:
-        tol = _num(goal.lock_tolerance, lang)
         parts.append(
-            f"uveďte prstence do zámku (do {tol}°)"
-            if cs
-            else f"bring the rings into lock (within {tol}°)"
+            tr_lang(
+                lang,
+                "bring the rings into lock (within {tol}°)",
+                tol=_num(goal.lock_tolerance, lang),
+            )
         )
-    head = "Cíl: " if cs else "Goal: "
-    return head + "; ".join(parts)
+    return tr_lang(lang, "Goal: {parts}.", parts="; ".join(parts))
 
 
-def goal_target(step: Step) -> tuple[float, float, float, float] | None:
+def goal_target(step: Step) -> GimbalTarget | None:
+    """The open exercise's GimbalTarget, or None when it shows and holds nothing."""
     ex = step.exercise
     if ex is None or ex.typed or ex.goal is None:
         return None
     goal: GimbalGoal = ex.goal
-    if goal.orientation is None or not goal.show_target:
+    shown = goal.orientation if goal.show_target else None
+    if shown is None and not goal.keep and not goal.forbid:
         return None
-    return goal.orientation
+    return GimbalTarget(shown, goal.keep, goal.forbid)
 
 
 def goal_pose(goal: GimbalGoal, sequence: str) -> Pose | None:

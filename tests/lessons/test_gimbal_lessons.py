@@ -82,15 +82,16 @@ def test_the_issue_s_worked_answers_by_scipy():
     r = Rotation.from_euler("x", 90, degrees=True) * Rotation.from_euler("z", 90, degrees=True)
     np.testing.assert_allclose(r.apply([1, 0, 0]), nose.exercise.answer.values[0], atol=1e-12)
     rate = next(s for s in lesson("gimbal-lock").exercises if s.exercise.answer and
-                s.exercise.answer.labels == ("×",))  # fmt: skip
+                s.exercise.answer.labels == ("k",))  # fmt: skip
     assert rate.exercise.answer.values[0][0] == pytest.approx(
         G.rate_factor("ZYX", [0, math.radians(80), 0]), abs=1e-4
     )
-    lock = next(s for s in lesson("gimbal-lock").exercises if s.exercise.answer and
-                s.exercise.answer.labels == ("α",))  # fmt: skip
+    lock = lesson("gimbal-lock").step(4)  # at lock only the difference counts
     a = Rotation.from_euler("ZYX", [50, 90, 20], degrees=True)
-    b = Rotation.from_euler("ZYX", [lock.exercise.answer.values[0][0], 90, 0], degrees=True)
+    work = lock.exercise.solution_work
+    b = Rotation.from_euler(work.sequence, work.angles)
     assert (a.inv() * b).magnitude() < 1e-9
+    np.testing.assert_allclose(np.degrees(work.angles), [30, 90, 0])
 
 
 def test_every_step_applies_to_a_document_and_its_lab():
@@ -180,7 +181,7 @@ def test_angles_from_a_product_accept_every_triple_of_that_rotation():
     assert "Rz(60) Ry(30) Rx(45)" in step.kind.goal_text(step, "en")
     # The other exercises that name an orientation do draw it.
     reach = lesson("euler-angles").step(2)
-    assert reach.kind.target(reach) == reach.exercise.goal.orientation
+    assert reach.kind.target(reach).orientation == reach.exercise.goal.orientation
 
 
 def test_an_orientation_goal_may_be_a_product_of_rotations_but_only_of_rotations(tmp_path):
@@ -198,3 +199,44 @@ def test_an_orientation_goal_may_be_a_product_of_rotations_but_only_of_rotations
             load_lesson(path)
         assert any("exercise.goal.orientation" in str(p) and words in str(p)
                    for p in info.value.problems), bad  # fmt: skip
+
+
+def test_at_lock_the_sum_instead_of_the_difference_gets_its_own_feedback():
+    step = lesson("gimbal-lock").step(4)
+    # By scipy: at β = 90° the ZYX orientation depends on α − γ only; α + γ = 70 is another.
+    a = Rotation.from_euler("ZYX", [50, 90, 20], degrees=True)
+    wrong = Rotation.from_euler("ZYX", [70, 90, 0], degrees=True)
+    assert (a.inv() * wrong).magnitude() > 0.5
+    result = check_step(step, "E(ZYX, 70, 90, 0)")
+    assert result.key == "wrong_combination"
+    assert "not on the sum" in result.message("en") and "ne na součtu" in result.message("cs")
+    assert check_step(step, "E(ZYX, 30, 90, 0)").solved
+    assert check_step(step, "E(ZYX, 10, 90, 0)").key == "not_yet"
+    # β and γ stay as given: typing the start's own triple is not the answer.
+    assert check_step(step, "E(ZYX, 50, 90, 20)").key == "kept_changed"
+    target = step.kind.target(step)
+    assert target.orientation is None and target.keep == (1, 2)
+
+
+def test_the_shortcut_steps_hold_the_controls_that_would_think_for_the_student():
+    xyz = lesson("euler-angles").step(5)
+    assert xyz.title("en") == "Extrinsic as intrinsic"
+    assert xyz.kind.target(xyz).forbid == ("sequence",)
+    assert "without switching" in xyz.kind.goal_text(xyz, "en")
+    for index in (5, 6):  # a second triple; infinitely many triples
+        step = lesson("gimbal-lock").step(index)
+        assert step.kind.target(step).forbid == ("other_solution",)
+        assert step.kind.target(step).orientation == step.exercise.goal.orientation
+
+
+def test_typed_answers_name_what_is_typed_in_both_languages():
+    # The player's prompt is "Type {labels} and press Enter.": a label is the symbol the task
+    # defines, not a word of one language ("Type nose", "Type ×").
+    for id_ in IDS:
+        for step in lesson(id_).exercises:
+            if not step.exercise.typed:
+                continue
+            for label in step.exercise.answer.labels:
+                assert label not in ("×", "nose"), (id_, step.index)
+                for lang in LANGUAGES:
+                    assert label in step.text(lang), (id_, step.index, lang, label)

@@ -311,13 +311,14 @@ def test_the_lesson_player_draws_the_target_airplane_of_each_orientation_goal(qt
                 lab = window.current_lab
                 assert lab.lab_id == "gimbal"
                 target = lab.lesson_kind.target(step)
-                assert (target is not None) == (step.index in with_target), (lesson_id, step)
+                shown = getattr(target, "orientation", None)
+                assert (shown is not None) == (step.index in with_target), (lesson_id, step)
                 if lab.gl is None:
                     continue
-                assert lab.gl.target.visible() == (target is not None), (lesson_id, step.index)
-                if target is not None:
+                assert lab.gl.target.visible() == (shown is not None), (lesson_id, step.index)
+                if shown is not None:
                     np.testing.assert_allclose(
-                        lab.gl.target.matrix(), orientation_matrix(target), atol=1e-6
+                        lab.gl.target.matrix(), orientation_matrix(shown), atol=1e-6
                     )
                     player.reset_step()
                     assert lab.gl.target.visible()
@@ -557,3 +558,55 @@ def test_the_plot_uses_the_rings_colours_and_shows_the_dots_only_on_the_path(lab
     assert plot.now[1].pos().y() == pytest.approx(data[1][k], abs=1.0)
     doc.set_angle(0, doc.angles[0] + deg(5))
     assert not any(d.isVisible() for d in plot.now)
+
+
+def test_shortcut_steps_hold_their_controls_while_the_exercise_is_open(qtbot, tmp_path):
+    import app
+    from widgets.lessons.player import install_lesson_player
+
+    window = app.build_main_window([])
+    qtbot.addWidget(window)
+    player = install_lesson_player(window, show=True, progress_dir=tmp_path / "progress")
+    window.show()
+    try:
+        # "Extrinsic as intrinsic": typing E(xyz, 10, 20, 30) and flipping the frame would let
+        # the lab do the thinking; the gimbal stays ZYX.
+        player.open_step("euler-angles", 5)
+        lab = window.current_lab
+        controls = lab.controls
+        assert not controls.sequence.isEnabled() and not controls.frame.isEnabled()
+        controls.text.setText("E(xyz, 10, 20, 30)")
+        controls.text.editingFinished.emit()
+        assert lab.document.sequence == "ZYX" and not player.is_solved
+        assert "keeps the ZYX gimbal" in controls.error.text()
+        controls.text.setText("E(ZYX, 30, 20, 10)")
+        controls.text.editingFinished.emit()
+        assert player.is_solved
+        # "A second triple": Switch to the other solution and the table's column are off.
+        player.open_step("gimbal-lock", 5)
+        action = lab.findChild(type(lab._actions["other"]), "actionOtherSolution")
+        assert not action.isEnabled()
+        action.trigger()
+        row = [lab.table.view.item(r, 0).text() for r in range(24)].index("ZYX")
+        lab.table._on_click(row, 6)
+        assert np.allclose(np.degrees(lab.document.angles), [30, 40, 50]) and not player.is_solved
+        # "Only the difference counts": β and γ stay; only α's field and slider work.
+        player.open_step("gimbal-lock", 4)
+        assert [f.isEnabled() for f in controls.fields] == [True, False, False]
+        assert [s.isEnabled() for s in controls.sliders] == [True, False, False]
+        controls.fields[0].setText("70")
+        controls.fields[0].editingFinished.emit()
+        assert player.result.key == "wrong_combination"
+        controls.fields[0].setText("30")
+        controls.fields[0].editingFinished.emit()
+        assert player.is_solved
+        # A text step, or the student's own document: every control is free again.
+        player.open_step("gimbal-lock", 1)
+        assert controls.sequence.isEnabled() and all(f.isEnabled() for f in controls.fields)
+        assert action.isEnabled()
+        player.open_step("gimbal-lock", 5)
+        window.new_document()
+        assert action.isEnabled() and controls.sequence.isEnabled()
+    finally:
+        for lab in window.labs.values():
+            lab.undo_stack.set_clean()

@@ -24,7 +24,7 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
-from state.gimbal.document import Gimbal, GimbalError, degrees_text
+from state.gimbal.document import Gimbal, GimbalError, degrees_text, parse_euler
 from state.gimbal.interaction import SNAP_DEG, snap_to_lock
 from state.i18n import N_, tr
 from transforms import euler
@@ -148,6 +148,8 @@ class QtAngleControls(QWidget):
         self.doc = document
         self.setObjectName("eulerAngles")
         self._drag_serial = 0
+        self._keep: tuple[int, ...] = ()  # angles an exercise holds at the step's values
+        self._sequence_fixed = False  # an exercise holds the sequence
         self._shown_sequence = None
         self._errors: dict = {}  # widget → its error tooltip, while it shows an error
         outer = QVBoxLayout(self)
@@ -402,9 +404,53 @@ class QtAngleControls(QWidget):
         self.doc.end_drag()
         self.refresh()  # a snapped drag: the handle goes where the angle is
 
+    def hold(self, keep, sequence_fixed: bool) -> None:
+        """While an exercise holds them: the kept angles' fields and sliders and (with
+        ``sequence_fixed``) the sequence and frame menus are off, and the E field takes no
+        other sequence and no other value of a kept angle."""
+        self._keep, self._sequence_fixed = tuple(keep), bool(sequence_fixed)
+        self.sequence.setEnabled(not self._sequence_fixed)
+        self.frame.setEnabled(not self._sequence_fixed)
+        for i in range(3):
+            held = i in self._keep
+            self.fields[i].setEnabled(not held)
+            self.sliders[i].setEnabled(not held)
+
+    def _held_text_problem(self, text: str) -> str | None:
+        """Why the exercise does not let the E field take ``text`` (None: it may)."""
+        if not (self._keep or self._sequence_fixed):
+            return None
+        try:
+            seq, angles = parse_euler(text)
+        except GimbalError:
+            return None  # the document says what is wrong with it
+        doc = self.doc
+        if self._sequence_fixed and seq != doc.sequence:
+            return tr(
+                "This exercise keeps the {seq} gimbal: write the angles as E({seq}, …).",
+                seq=doc.sequence,
+            )
+        moved = [
+            i
+            for i in self._keep
+            if seq != doc.sequence
+            or abs(math.remainder(angles[i] - doc.angles[i], 2 * math.pi)) > 1e-9
+        ]
+        if moved:
+            return tr(
+                "This exercise keeps {names} as they are: change only {others}.",
+                names=", ".join(GREEK[i] for i in self._keep),
+                others=", ".join(GREEK[i] for i in range(3) if i not in self._keep),
+            )
+        return None
+
     def _on_text(self) -> None:
         text = self.text.text()
         if text == self.doc.pose.text():
+            return
+        problem = self._held_text_problem(text)
+        if problem is not None:
+            self._error(self.text, GimbalError(problem))
             return
         try:
             self.doc.set_euler_text(text)

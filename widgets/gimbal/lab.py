@@ -136,11 +136,23 @@ class QtGimbalLab(QtLab):
         self.show_target(self.lesson_kind.target(step))
 
     def show_target(self, target) -> None:
-        """The see-through airplane at ``target`` (the lesson kind's ``target(step)``: an
-        orientation (w, x, y, z)), or none (None)."""
-        if self.gl is None:
-            return
-        self.gl.set_target(None if target is None else target_matrix(target))
+        """What the lesson kind's ``target(step)`` gave (``state.gimbal.lesson.GimbalTarget``)
+        while an exercise is open: the see-through airplane at its orientation, and the
+        controls it holds (the kept angles' fields, sliders and rings; the sequence menus;
+        Switch to the other solution) switched off. None: no target, every control free."""
+        orientation = getattr(target, "orientation", None)
+        keep = tuple(getattr(target, "keep", ()))
+        forbid = tuple(getattr(target, "forbid", ()))
+        if self.gl is not None:
+            self.gl.set_target(None if orientation is None else target_matrix(orientation))
+            self.gl.hold(keep)
+        fixed = "sequence" in forbid
+        other = "other_solution" in forbid or bool(keep)
+        self.controls.hold(keep, fixed)
+        self.table.hold(sequence=fixed, other=other)
+        self._actions["other"].setEnabled(not other)
+        self._actions["zero"].setEnabled(not keep)
+        self._actions["lock"].setEnabled(1 not in keep)
 
     def reset_document(self) -> None:
         super().reset_document()
@@ -277,6 +289,7 @@ class QtGimbalLab(QtLab):
         lock = menu.addAction(tr("Go to gimbal lock"))
         lock.setObjectName("actionGoToLock")
         lock.triggered.connect(self._go_to_lock)
+        self._actions = {"other": other, "zero": zero, "lock": lock}
         return menu
 
     def _go_to_lock(self) -> None:

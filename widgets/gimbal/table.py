@@ -79,6 +79,7 @@ class QtEulerTable(QWidget):
         self.view.cellClicked.connect(self._on_click)
         self.view.cellActivated.connect(self._on_click)
         self._dirty = True
+        self._held = (False, False)  # (the sequence, the other solution) held by an exercise
         subscribe(
             self,
             [
@@ -134,8 +135,18 @@ class QtEulerTable(QWidget):
         self.view.selectRow(index)
         self.view.blockSignals(False)
 
+    def hold(self, *, sequence: bool, other: bool) -> None:
+        """While an exercise holds them, a click switches neither the sequence nor to the
+        other solution (the table still names the orientation)."""
+        self._held = (sequence, other)
+
     def _on_click(self, r: int, c: int) -> None:
         row = self.rows()[r]
+        sequence_held, other_held = self._held
+        if c == OTHER_COLUMN and other_held:
+            return
+        if row.sequence != self.doc.sequence and sequence_held:
+            return
         if c == OTHER_COLUMN:
             self.doc.set_pose(row.sequence, row.other, "Switch to the other solution")
         elif row.sequence != self.doc.sequence:

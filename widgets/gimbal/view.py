@@ -85,6 +85,7 @@ class QtGimbalGLView(QtGLView):
         self.doc = document
         self.setObjectName("gimbalGL")
         self._drag_tool = None
+        self._held: tuple[int, ...] = ()  # angles an exercise keeps: their rings do not turn
         self._lock_state = None
         self._labels: list = []  # (world anchor, text, colour, leader?) for the overlay
         self._label_cache = None
@@ -180,6 +181,11 @@ class QtGimbalGLView(QtGLView):
         self._labels = labels
         self._label_cache = None
         self.update()
+
+    def hold(self, angles) -> None:
+        """The written angles (0, 1, 2) an exercise keeps: dragging their rings or the
+        airplane orbits the camera instead."""
+        self._held = tuple(angles)
 
     def set_target(self, matrix) -> None:
         """Show the see-through target airplane at this 4x4 pose, or hide it (None)."""
@@ -331,6 +337,10 @@ class QtGimbalGLView(QtGLView):
             pos = ev.position()
             d = self.doc.derived()
             hit = pick(d, self.camera, *self._size(), pos.x(), pos.y())
+            if hit is not None and self._held:
+                # A kept angle's ring stays; turning the airplane would turn it too.
+                if hit[0] != "ring" or self.doc.angle_of_ring(hit[1]) in self._held:
+                    hit = None
             if hit is not None:
                 if hit[0] == "ring":
                     self._drag_tool = RingDrag(
