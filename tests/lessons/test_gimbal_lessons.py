@@ -240,3 +240,16 @@ def test_typed_answers_name_what_is_typed_in_both_languages():
                 assert label not in ("×", "nose"), (id_, step.index)
                 for lang in LANGUAGES:
                     assert label in step.text(lang), (id_, step.index, lang, label)
+
+
+def test_a_wrong_frame_of_the_right_letters_points_at_the_frame_menu():
+    step = lesson("euler-angles").step(5)  # on the ZYX gimbal
+    result = check_step(step, "E(zyx, 30, 20, 10)")
+    assert result.key == "wrong_sequence"
+    en, cs = result.message("en"), result.message("cs")
+    assert "Frame menu" in en and "intrinsic (turning axes)" in en and "Sequence menu" not in en
+    assert "Soustava" in cs and "vnitřní (otáčené osy)" in cs
+    both = check_step(step, "E(xyz, 10, 20, 30)").message("en")
+    assert "ZYX in the Sequence menu" in both and "intrinsic (turning axes) in the Frame" in both
+    letters = check_step(step, "E(ZXY, 10, 20, 30)").message("en")
+    assert "Sequence menu" in letters and "Frame" not in letters
