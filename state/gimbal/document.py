@@ -54,7 +54,8 @@ UNDO_LABELS = (
     N_("Open lesson step"),
     N_("Go to gimbal lock"),
 )
-# A slerp that passes a tenth of a degree from lock: α and γ jump by about 180° on the way.
+# A slerp right through lock (its end is E(ZYX, −30°, 130°, 20°), the other triple of which
+# this is): at β = 90° α and γ jump by exactly 180°.
 DEFAULT_PATH_START = (-30.0, 45.0, 20.0)  # ZYX degrees
 DEFAULT_PATH_END = (150.0, 50.0, -160.0)
 DEFAULT_SPIN_AXIS = (0.0, 1.0, 0.2)

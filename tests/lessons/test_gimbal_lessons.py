@@ -253,3 +253,34 @@ def test_a_wrong_frame_of_the_right_letters_points_at_the_frame_menu():
     assert "ZYX in the Sequence menu" in both and "intrinsic (turning axes) in the Frame" in both
     letters = check_step(step, "E(ZXY, 10, 20, 30)").message("en")
     assert "Sequence menu" in letters and "Frame" not in letters
+
+
+def test_the_angles_jump_step_says_what_its_slerp_does_by_scipy():
+    from scipy.spatial.transform import Slerp
+
+    step = lesson("gimbal-lock").step(7)
+    assert step.title("en") == "The angles jump"
+    s = step.state
+    ends = Rotation.from_euler("ZYX", [s.path_start, s.path_end], degrees=True)
+    turn = math.degrees((ends[0].inv() * ends[1]).magnitude())
+    t = np.linspace(0, 1, 100001)
+    e = Slerp([0, 1], ends)(t).as_euler("ZYX", degrees=True)
+    beta = np.abs(e[:, 1])
+    k = int(beta.argmax())
+    assert round(beta[k], 1) == 88.1  # "less than 2° from lock (β reaches 88.1°)"
+    assert "88.1°" in step.text("en") and "88,1°" in step.text("cs")
+    alpha = np.degrees(np.unwrap(np.radians(e[:, 0])))
+    gamma = np.degrees(np.unwrap(np.radians(e[:, 2])))
+    w = 4.5 / turn  # "while the airplane turns by less than 9°"
+    i, j = np.searchsorted(t, t[k] - w), np.searchsorted(t, t[k] + w)
+    assert abs(alpha[j] - alpha[i]) > 130 and abs(gamma[j] - gamma[i]) > 130
+    # "in all α by 180° and γ by 170°"
+    assert abs(alpha[-1] - alpha[0]) == pytest.approx(180, abs=1e-6)
+    assert abs(gamma[-1] - gamma[0]) == pytest.approx(170, abs=1e-6)
+    # The lab's own default path goes right through lock, as its comment says.
+    from state.gimbal.document import DEFAULT_PATH_END, DEFAULT_PATH_START
+
+    a = Rotation.from_euler("ZYX", DEFAULT_PATH_START, degrees=True)
+    b = Rotation.from_euler("ZYX", DEFAULT_PATH_END, degrees=True)
+    e = Slerp([0, 1], Rotation.concatenate([a, b]))(t).as_euler("ZYX", degrees=True)
+    assert 90 - np.abs(e[:, 1]).max() < 1e-3
