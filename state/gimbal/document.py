@@ -38,6 +38,8 @@ FILE_KEYS = ("sequence", "angles_deg")
 #: Outer, middle, inner ring radii (world units); the airplane (1.6 long) fits in the inner.
 RING_RADII = (1.55, 1.3, 1.05)
 RING_TUBE = 0.035
+#: A lost direction this close (cos) to a world axis's positive half is drawn the other way.
+LOST_OFF_AXIS_COS = math.cos(math.radians(25.0))
 #: Beyond this many times the object's rate the angles are said to race (about 11.5° from lock).
 NEAR_LOCK_RATE = 5.0
 RING_LABELS = (N_("Turn the outer ring"), N_("Turn the middle ring"), N_("Turn the inner ring"))
@@ -361,7 +363,11 @@ class Derived:
 
     @cached_property
     def lost_direction(self) -> np.ndarray:
-        return gimbal.lost_direction(self.pose.sequence, self.pose.angles, self.axes)
+        """The direction no small change of the angles turns about (a line: either sign is
+        it). The sign drawn is the one off the world axes' positive halves, where the view
+        draws the axes: along one, its arrow and the axis's would hide each other."""
+        v = gimbal.lost_direction(self.pose.sequence, self.pose.angles, self.axes)
+        return -v if float(np.max(v)) > LOST_OFF_AXIS_COS else v
 
     @cached_property
     def extraction(self) -> euler.EulerAngles:

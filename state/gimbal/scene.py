@@ -25,9 +25,12 @@ from transforms.meshes import arrow_matrix
 #: starts: apart from the pivots and from each other in the default view.
 LABEL_ANGLES = (50.0, 140.0, 230.0)
 #: Lengths of the three rotation-axis arrows (outer, middle, inner): different, so that at
-#: lock the inner arrow lying along the outer one is still seen as two arrows.
-AXIS_LENGTHS = (2.15, 1.85, 1.6)
+#: lock the inner arrow lying along the outer one is still seen as two arrows, and all well
+#: beyond the outer ring (radius 1.55), where they are not hidden among the rings.
+AXIS_LENGTHS = (2.15, 2.1, 1.9)
 LOST_LENGTH = 2.0
+#: The world axes' length in the view (its labels sit at 1.1 times it).
+WORLD_AXIS_LENGTH = 2.5
 #: The airplane's size in the inner ring (its mesh is 1.6 long).
 AIRPLANE_SCALE = 1.0
 #: The stand's two bearings in the outer ring's own frame: on its pivot axis (its x), which
@@ -57,6 +60,8 @@ class Scene:
     axis_label_points: tuple[np.ndarray, ...]  # at the tips of the axis arrows
     lost_label_point: np.ndarray
     stand: np.ndarray  # (4, 3) the two fixed bearings of the outer ring, as line segments
+    airplane_points: np.ndarray  # (m, 3) points of the airplane (labels keep off its wings)
+    locked: bool = False  # the lost-direction arrow is drawn
 
 
 def ring_circle(radius: float, n: int = 96) -> np.ndarray:
@@ -115,7 +120,22 @@ def build_scene(derived: Derived) -> Scene:
         axis_label_points=tips,
         lost_label_point=lost * (LOST_LENGTH + 0.16),
         stand=STAND @ rings[0][:3, :3].T,
+        airplane_points=_airplane_samples() @ (derived.matrix * AIRPLANE_SCALE).T,
+        locked=derived.locked,
     )
+
+
+@lru_cache(maxsize=1)
+def _airplane_samples() -> np.ndarray:
+    """The airplane mesh's vertices and its edges' midpoints (its own frame)."""
+    from transforms.meshes import airplane
+
+    m = airplane()
+    v = np.asarray(m.vertices, dtype=np.float64)
+    mids = v[np.asarray(m.edges, dtype=int)].mean(axis=1) if len(m.edges) else v[:0]
+    out = np.concatenate([v, mids])
+    out.flags.writeable = False
+    return out
 
 
 def ring_points_world(derived: Derived, ring: int, n: int = 96) -> np.ndarray:
@@ -124,14 +144,28 @@ def ring_points_world(derived: Derived, ring: int, n: int = 96) -> np.ndarray:
 
 
 def keep_out_points(scene: Scene, n: int = 72, arrows: bool = True) -> np.ndarray:
-    """World points (sampled) that labels must not cover: the three rings and, if shown, the
-    rotation-axis arrows."""
+    """World points (sampled) that labels must not cover: the three rings, the airplane, the
+    world axes with their heads, and, if shown, the rotation-axis arrows and at lock the
+    lost direction's."""
     parts = [_unit_circle(n) * RING_RADII[k] @ scene.rings[k][:3, :3].T for k in range(3)]
+    parts.append(scene.airplane_points)
+    parts.append(_world_axis_samples())
+    t = np.linspace(0.15, 1.0, 16)[:, None]
     if arrows:
-        t = np.linspace(0.15, 1.0, 12)[:, None]
         for k in range(3):
             parts.append(t * scene.axis_vectors[k] * AXIS_LENGTHS[k])
+    if scene.locked:
+        parts.append(t * scene.lost_vector * LOST_LENGTH)
     return np.concatenate(parts)
+
+
+@lru_cache(maxsize=1)
+def _world_axis_samples() -> np.ndarray:
+    out = np.concatenate(
+        [np.outer(np.linspace(0.3, 1.0, 24) * WORLD_AXIS_LENGTH, a) for a in np.eye(3)]
+    )
+    out.flags.writeable = False
+    return out
 
 
 def place_labels(
@@ -144,6 +178,7 @@ def place_labels(
     gap: float = 6.0,
     margin: float = 3.0,
     keep=None,
+    leaders=None,
 ) -> np.ndarray:
     """Screen boxes (n, 4: x0, y0, x1, y1) for texts of ``sizes`` (n, 2: w, h) labelling the
     points ``anchors`` (n, 2), in pixels.
@@ -156,13 +191,127 @@ def place_labels(
     Each box starts against its anchor on the side away from ``centre`` and moves outward
     along the ray from the centre through the anchor until no point of ``keep_out`` (m, 2:
     the drawn rings and arrows, sampled) lies within ``gap`` of it and it overlaps neither
-    the boxes placed before it nor ``obstacles`` (k, 4). If that ray leaves ``bounds``
-    (w, h) first, rays turned by up to ±90° are tried and the nearest free place wins. When
-    no place is free (a tiny view), the box still stays clear of the other labels.
+    the boxes placed before it, their leader lines, nor ``obstacles`` (k, 4). If that ray
+    leaves ``bounds`` (w, h) first, rays turned by up to ±90° are tried and the nearest free
+    place wins. When no place is free (a tiny view), the box still stays clear of the other
+    labels.
+
+    ``leaders`` (n, bool), optional (default all): which labels are joined to their anchor by
+    a line (any label further than LEADER_PIXELS from its anchor is too). When a label's line
+    would cross a label placed before it, the two are placed the other way round.
 
     Along one ray the places each point or box forbids form an interval of the distance, so
     the nearest free place is found exactly, without stepping.
     """
+    anchors = np.asarray(anchors, dtype=np.float64).reshape(-1, 2)
+    n = len(anchors)
+    args = (centre, keep_out, bounds, obstacles, gap, margin)
+    order = list(range(n))
+    sizes = np.asarray(sizes, dtype=np.float64).reshape(-1, 2)
+    keep = None if keep is None else np.asarray(keep, dtype=np.float64).reshape(-1, 2)
+    led = np.ones(n, dtype=bool) if leaders is None else np.asarray(leaders, dtype=bool)
+    first = None
+    for _attempt in range(3):
+        boxes = np.empty((n, 4))
+        placed = _place_in_order(
+            anchors[order],
+            sizes[order],
+            *args,
+            keep=None if keep is None else keep[order],
+            leaders=led[order],
+        )
+        boxes[order] = placed
+        crossing = _first_crossing(anchors[order], placed, led[order])
+        if crossing is None:
+            return boxes
+        first = boxes if first is None else first
+        i, j = crossing  # the label at position i crosses the one placed at j < i
+        order.insert(j, order.pop(i))
+        keep = None  # a new order: the labels find new places
+    return first
+
+
+#: A label further than this from its anchor gets a leader line (pixels).
+LEADER_PIXELS = 10.0
+
+
+def leader_end(anchor, box) -> tuple[float, float]:
+    """Where a label's leader line from ``anchor`` meets its ``box`` (x0, y0, x1, y1): on the
+    way to the box's centre, so the line follows the ray the label was pushed out along."""
+    ax, ay = float(anchor[0]), float(anchor[1])
+    dx, dy = (box[0] + box[2]) / 2 - ax, (box[1] + box[3]) / 2 - ay
+    t = 0.0
+    for d, a, lo, hi in ((dx, ax, box[0], box[2]), (dy, ay, box[1], box[3])):
+        if lo <= a <= hi:
+            continue  # already between this pair of sides
+        # The centre is between them and the anchor is not, so d is not 0.
+        t = max(t, ((lo if a < lo else hi) - a) / d)
+    t = min(t, 1.0)
+    return ax + dx * t, ay + dy * t
+
+
+def _leader_points(anchor, box, led: bool, n: int = 10) -> np.ndarray:
+    """Points along the line from ``anchor`` to ``box`` (none when it has no line)."""
+    end = leader_end(anchor, box)
+    if not led and math.hypot(end[0] - anchor[0], end[1] - anchor[1]) <= LEADER_PIXELS:
+        return np.zeros((0, 2))
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    return np.asarray(anchor, dtype=np.float64) * (1 - t) + np.asarray(end) * t
+
+
+def _ray_hits(anchor, dx, dy, length, rects) -> np.ndarray:
+    """Per ray (dx, dy from ``anchor``, up to ``length``): whether it runs through one of
+    ``rects`` (r, 4: x0, y0, x1, y1, taken a pixel smaller)."""
+    dx = np.where(np.abs(dx) < 1e-9, 1e-9, dx)[:, None]
+    dy = np.where(np.abs(dy) < 1e-9, 1e-9, dy)[:, None]
+    x0, y0 = rects[:, 0] + 1 - anchor[0], rects[:, 1] + 1 - anchor[1]
+    x1, y1 = rects[:, 2] - 1 - anchor[0], rects[:, 3] - 1 - anchor[1]
+    tx0, tx1 = x0 / dx, x1 / dx
+    ty0, ty1 = y0 / dy, y1 / dy
+    enter = np.maximum(np.minimum(tx0, tx1), np.minimum(ty0, ty1))
+    leave = np.minimum(np.maximum(tx0, tx1), np.maximum(ty0, ty1))
+    hit = (enter < leave) & (leave > 0) & (enter < np.asarray(length)[:, None])
+    return hit.any(axis=1)
+
+
+def _line_hits(line, rects) -> bool:
+    """Whether any point of ``line`` lies inside one of ``rects`` (a pixel smaller)."""
+    if not len(line) or not len(rects):
+        return False
+    r = np.asarray(rects, dtype=np.float64).reshape(-1, 4)
+    px, py = line[:, 0][:, None], line[:, 1][:, None]
+    inside = (px > r[:, 0] + 1) & (px < r[:, 2] - 1) & (py > r[:, 1] + 1) & (py < r[:, 3] - 1)
+    return bool(inside.any())
+
+
+def _first_crossing(anchors, boxes, leaders):
+    """(i, j): the first label i whose leader line runs through a box j placed before it."""
+    for i in range(1, len(boxes)):
+        line = _leader_points(anchors[i], boxes[i], leaders[i], 16)[1:-1]
+        if not len(line):
+            continue
+        for j in range(i):
+            x0, y0, x1, y1 = boxes[j]
+            inside = (line[:, 0] > x0 + 1) & (line[:, 0] < x1 - 1)
+            inside &= (line[:, 1] > y0 + 1) & (line[:, 1] < y1 - 1)
+            if inside.any():
+                return i, j
+    return None
+
+
+def _place_in_order(
+    anchors,
+    sizes,
+    centre,
+    keep_out,
+    bounds,
+    obstacles=(),
+    gap: float = 6.0,
+    margin: float = 3.0,
+    keep=None,
+    leaders=None,
+) -> np.ndarray:
+    """:func:`place_labels` for the labels in the order given."""
     anchors = np.asarray(anchors, dtype=np.float64).reshape(-1, 2)
     sizes = np.asarray(sizes, dtype=np.float64).reshape(-1, 2)
     pts = np.asarray(keep_out, dtype=np.float64).reshape(-1, 2)
@@ -171,14 +320,20 @@ def place_labels(
     placed = [tuple(map(float, r)) for r in np.asarray(obstacles, dtype=np.float64).reshape(-1, 4)]
     keep = None if keep is None else np.asarray(keep, dtype=np.float64).reshape(-1, 2)
     out = []
+    lines = [pts]  # and the leader lines placed so far: no label sits on another's line
     for i, (anchor, (w, h)) in enumerate(zip(anchors, sizes)):
         d0 = anchor - c
+        pts = np.concatenate(lines) if len(lines) > 1 else lines[0]
+        led = True if leaders is None else bool(leaders[i])
         if keep is not None and i < len(keep) and np.isfinite(keep[i]).all():
             x, y = anchor + keep[i]
-            if _still_free(x, y, w, h, anchor, d0, pts, placed, width, height, gap, margin):
-                box = (float(x), float(y), float(x + w), float(y + h))
+            box = (float(x), float(y), float(x + w), float(y + h))
+            if _still_free(
+                x, y, w, h, anchor, d0, pts, placed, width, height, gap, margin
+            ) and not (led and _line_hits(_leader_points(anchor, box, led, 16)[1:-1], placed)):
                 placed.append(box)
                 out.append(box)
+                lines.append(_leader_points(anchor, box, led))
                 continue
         base = math.atan2(d0[1], d0[0]) if math.hypot(*d0) > 1.0 else -0.25 * math.pi
         # Things to keep clear of, as centres and half sizes (the points grown by the gap);
@@ -211,6 +366,11 @@ def place_labels(
             s = _first_free(lo, hi, anchor, dx, dy, qx, qy, hx, hy)
             score = (s - reach) + 1.5 * np.abs(tried)
             score[~np.isfinite(s)] = math.inf
+            if led and len(rects):
+                # A place whose leader line would run through a label already placed is the
+                # last resort (the line would strike its text through).
+                length = np.where(np.isfinite(s), s - reach + gap, 0.0)
+                score += 1000.0 * _ray_hits(anchor, dx, dy, length, rects)
             k = int(np.argmin(score))
             if score[k] < 40:
                 break
@@ -221,6 +381,7 @@ def place_labels(
         box = (float(x), float(y), float(x + w), float(y + h))
         placed.append(box)
         out.append(box)
+        lines.append(_leader_points(anchor, box, led))
     return np.array(out, dtype=np.float64).reshape(-1, 4)
 
 

@@ -610,3 +610,61 @@ def test_shortcut_steps_hold_their_controls_while_the_exercise_is_open(qtbot, tm
     finally:
         for lab in window.labs.values():
             lab.undo_stack.set_clean()
+
+
+@pytest.mark.parametrize("size", [(1024, 680), (1100, 720), (1280, 800)])
+def test_the_view_s_labels_keep_off_each_other_the_airplane_the_banner_and_the_lines(qtbot, size):
+    needs_gl()
+    from state.gimbal.document import RING_RADII
+    from state.gimbal.scene import (
+        AXIS_LENGTHS,
+        WORLD_AXIS_LENGTH,
+        _first_crossing,
+        _leader_points,
+        keep_out_points,
+    )
+
+    info = lab_info("gimbal")
+    widget = info.widget_class()(info)
+    qtbot.addWidget(widget)
+    widget.resize(*size)
+    widget.show()
+    qtbot.waitExposed(widget)
+    view = widget.gl
+    # The middle and inner axes' arrows reach well beyond the outer ring (y′ was hidden).
+    assert min(AXIS_LENGTHS[1:]) >= RING_RADII[0] + 0.3
+    poses = ("E(xyz, 90, 90, 0)", "E(ZYX, 0, 90, 0)", "E(ZYX, 40, 90, 10)", "E(ZYX, 0, 0, 0)",
+             "E(ZYX, 30, 20, 10)", "E(zxz, 10, 0, 30)", "E(ZYX, -120, -90, 60)")  # fmt: skip
+    for text in poses:
+        widget.document.set_euler_text(text)
+        QApplication.processEvents()
+        d = widget.document.derived()
+        labels = view.label_boxes()
+        texts = [t for t, *_ in labels]
+        # The world's own x, y, z name the outer ring's axis: no second "z" beside it.
+        assert not set(texts) & {"x", "y", "z"}, (text, texts)
+        boxes = [b for _, b, _, _ in labels]
+        for i, a in enumerate(boxes):
+            assert not any(a.intersects(b) for b in boxes[:i]), (text, texts[i])
+        if d.locked:
+            assert not any(b.intersects(view._banner_rect()) for b in boxes), text
+        plane = view.project(d.scene.airplane_points)
+        world = view.project(np.eye(3) * WORLD_AXIS_LENGTH * 1.1)
+        lost = view.project(np.linspace(0.3, 1, 12)[:, None] * d.scene.lost_vector * 2.0)
+        for t, box, _, _ in labels:
+            for pts in (plane, world) + ((lost,) if d.locked and t != "lost" else ()):
+                inside = (pts[:, 0] > box.left()) & (pts[:, 0] < box.right())
+                inside &= (pts[:, 1] > box.top()) & (pts[:, 1] < box.bottom())
+                assert not inside.any(), (text, t)
+        anchors = np.array([a for _, _, a, _ in labels])
+        rects = np.array([[b.left(), b.top(), b.right(), b.bottom()] for b in boxes])
+        assert _first_crossing(anchors, rects, [led for *_, led in labels]) is None, text
+        # A leader line never strikes through another label either way round.
+        for i, (a, r) in enumerate(zip(anchors, rects)):
+            line = _leader_points(a, r, labels[i][3], 16)[1:-1]
+            for j, other in enumerate(rects):
+                if j != i and len(line):
+                    inside = (line[:, 0] > other[0] + 1) & (line[:, 0] < other[2] - 1)
+                    inside &= (line[:, 1] > other[1] + 1) & (line[:, 1] < other[3] - 1)
+                    assert not inside.any(), (text, texts[i], texts[j])
+        assert len(keep_out_points(d.scene)) > 0

@@ -20,7 +20,14 @@ from PySide6.QtWidgets import QVBoxLayout, QWidget
 from state.camera import Camera
 from state.gimbal.document import RING_RADII, RING_TUBE, Gimbal, degrees_text
 from state.gimbal.interaction import ObjectDrag, RingDrag, pick
-from state.gimbal.scene import STAND, keep_out_points, place_labels
+from state.gimbal.scene import (
+    LEADER_PIXELS,
+    STAND,
+    WORLD_AXIS_LENGTH,
+    keep_out_points,
+    leader_end,
+    place_labels,
+)
 from state.i18n import tr
 from transforms import meshes
 from widgets import style
@@ -95,11 +102,8 @@ class QtGimbalGLView(QtGLView):
         self._label_metrics = QFontMetricsF(self._label_font)
         self._label_sizes: dict[str, tuple[float, float]] = {}
         self.add_grid(8.0, 0.5)
-        self.add_axes(2.5)
-        self._world_axis_points = np.eye(3) * 2.5 * 1.1
-        self._world_axis_samples = np.concatenate(
-            [np.outer(np.linspace(0.4, 2.5, 8), a) for a in np.eye(3)]
-        )
+        self.add_axes(WORLD_AXIS_LENGTH)
+        self._world_axis_points = np.eye(3) * WORLD_AXIS_LENGTH * 1.1
         self._label_offsets = None  # each label's last place relative to its anchor
         self._label_offsets_for = None
 
@@ -114,7 +118,7 @@ class QtGimbalGLView(QtGLView):
         self.target = self.add_mesh(meshes.airplane(), (0.3, 0.55, 0.95, 0.35), edges=False)
         self.target.setVisible(False)
         self.arrows = self.add_mesh(
-            meshes.arrow(1.0, 0.012, 0.09, 0.035), (0.5, 0.5, 0.5, 1.0), edges=False
+            meshes.arrow(1.0, 0.016, 0.085, 0.045), (0.5, 0.5, 0.5, 1.0), edges=False
         )
         self.setToolTip(
             tr(
@@ -172,7 +176,9 @@ class QtGimbalGLView(QtGLView):
                 color = LOCK_COLOR if (locked and k != 1) else axis_color(scene.axis_letters[k])
                 labels.append((scene.ring_label_points[k], text, QColor(color).darker(115), True))
             if settings.show_axes:
-                for k in range(3):
+                # The outer ring turns about a world axis, which the world's own label names
+                # (a second "z" beside it was a duplicate, or covered it).
+                for k in (1, 2):
                     name = scene.axis_letters[k].lower() + PRIMES[k]
                     color = QColor(axis_color(scene.axis_letters[k]))
                     labels.append((scene.axis_label_points[k], name, color, False))
@@ -223,7 +229,6 @@ class QtGimbalGLView(QtGLView):
                         np.zeros((1, 3)),
                         self._world_axis_points,
                         world,
-                        self._world_axis_samples,
                     ]
                 ),
                 w,
@@ -238,15 +243,24 @@ class QtGimbalGLView(QtGLView):
             keep = self._label_offsets
             if keep is None or len(keep) != n or self._label_offsets_for != (w, h):
                 keep = None
+            leaders = [ring for *_, ring in self._labels]
             boxes = place_labels(
-                anchors, sizes, centre, keep_out, (w, h), obstacles, gap=6.0, keep=keep
+                anchors,
+                sizes,
+                centre,
+                keep_out,
+                (w, h),
+                obstacles,
+                gap=6.0,
+                keep=keep,
+                leaders=leaders,
             )
             self._label_offsets = boxes[:, :2] - anchors
             self._label_offsets_for = (w, h)
             for (_, text, _, ring), a, b in zip(self._labels, anchors, boxes):
                 box = QRectF(b[0], b[1], b[2] - b[0], b[3] - b[1])
-                nearest = (min(max(a[0], b[0]), b[2]), min(max(a[1], b[1]), b[3]))
-                far = math.hypot(nearest[0] - a[0], nearest[1] - a[1]) > 10.0
+                end = leader_end(a, b)
+                far = math.hypot(end[0] - a[0], end[1] - a[1]) > LEADER_PIXELS
                 out.append((text, box, a, ring or far))
         self._label_cache = (key, out)
         return out
@@ -285,10 +299,7 @@ class QtGimbalGLView(QtGLView):
             painter.drawRoundedRect(box, 4, 4)
             if leader:
                 start = QPointF(anchor[0], anchor[1])
-                end = QPointF(
-                    min(max(anchor[0], box.left()), box.right()),
-                    min(max(anchor[1], box.top()), box.bottom()),
-                )
+                end = QPointF(*leader_end(anchor, box.getCoords()))
                 painter.setPen(QPen(shown, 1.2))
                 painter.drawLine(start, end)
                 if ring:
