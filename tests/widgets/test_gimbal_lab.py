@@ -515,6 +515,11 @@ def test_czech_writes_and_reads_the_decimal_comma(qtbot):
         field.editingFinished.emit()
         assert not widget.controls.error.isVisibleTo(widget)
         assert widget.lock_panel.tolerance.text() == "1,00°"
+        from state.gimbal.document import Derived, Pose
+        from widgets.gimbal.matrix_view import _pose_figures
+
+        figures, _ = _pose_figures(Derived(Pose("ZYX", (0.0, math.radians(80.5), 0.0)), 1.0))
+        assert figures[1].sublabel.endswith("80,5°")
         assert "9,50°" in widget.lock_panel.distance.text()
         les = load_lesson(SHIPPED_LESSONS_DIR / "euler-angles.toml")
         goal = les.step(2).kind.goal_text(les.step(2), "cs")

@@ -19,7 +19,7 @@ from PySide6.QtWidgets import QApplication, QFrame, QLabel, QLayout, QVBoxLayout
 
 from state.formatting import format_matrix
 from state.gimbal import symbolic
-from state.gimbal.document import Derived, Gimbal
+from state.gimbal.document import Derived, Gimbal, degrees_text
 from state.i18n import N_, tr
 from widgets.common.binding import subscribe
 from widgets.common.matrix_panel import (
@@ -96,7 +96,7 @@ def _pose_figures(d: Derived):
             MatrixFigure(
                 format_entries(m, DECIMALS, True),
                 label=f"R{axis.lower()}({GREEK[i]})",
-                sublabel=f"{tr(RING_WORDS[ring])} · {math.degrees(d.pose.angles[i]):.1f}°",
+                sublabel=f"{tr(RING_WORDS[ring])} · {degrees_text(d.pose.angles[i], 1)}°",
             )
         )
     result = MatrixFigure(format_entries(d.matrix, DECIMALS, True), label="R", bold=True)
