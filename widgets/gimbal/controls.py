@@ -24,7 +24,8 @@ from PySide6.QtWidgets import (
 )
 
 from state import i18n
-from state.gimbal.document import Gimbal, GimbalError
+from state.gimbal.document import Gimbal, GimbalError, degrees_text, parse_euler
+from state.gimbal.interaction import SNAP_DEG, snap_to_lock
 from state.i18n import N_, tr
 from transforms import euler
 from widgets import style
@@ -35,10 +36,6 @@ RING_WORDS = (N_("outer"), N_("middle"), N_("inner"))
 AIRCRAFT = {"Z": N_("yaw"), "Y": N_("pitch"), "X": N_("roll")}
 SLIDER_SCALE = 10  # slider units per degree
 STEP_DEG = 1.0
-
-
-def _deg(x: float, decimals: int) -> str:
-    return f"{math.degrees(x):.{decimals}f}"
 
 
 def factor_name(axis: str, angle_index: int) -> str:
@@ -89,13 +86,16 @@ class QtFineSlider(QSlider):
     def __init__(self, parent=None):
         super().__init__(Qt.Orientation.Horizontal, parent)
         self._anchor: tuple[float, int] | None = None
+        self.fine = False  # Shift held during the drag (no snapping then)
 
     def mousePressEvent(self, ev):  # noqa: N802
+        self.fine = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
         super().mousePressEvent(ev)
         self._anchor = (ev.position().x(), self.sliderPosition())
 
     def mouseMoveEvent(self, ev):  # noqa: N802
         fine = bool(ev.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+        self.fine = fine
         if fine and self.isSliderDown() and self._anchor is not None:
             x0, v0 = self._anchor
             units_per_px = (self.maximum() - self.minimum()) / max(self.width(), 1)
@@ -108,6 +108,7 @@ class QtFineSlider(QSlider):
     def mouseReleaseEvent(self, ev):  # noqa: N802
         self._anchor = None
         super().mouseReleaseEvent(ev)
+        self.fine = False
 
 
 class QtAngleField(QLineEdit):
@@ -147,6 +148,8 @@ class QtAngleControls(QWidget):
         self.doc = document
         self.setObjectName("eulerAngles")
         self._drag_serial = 0
+        self._keep: tuple[int, ...] = ()  # angles an exercise holds at the step's values
+        self._sequence_fixed = False  # an exercise holds the sequence
         self._shown_sequence = None
         self._errors: dict = {}  # widget → its error tooltip, while it shows an error
         outer = QVBoxLayout(self)
@@ -179,14 +182,17 @@ class QtAngleControls(QWidget):
             top.addWidget(combo, row, 1, Qt.AlignmentFlag.AlignLeft)
         outer.addLayout(top)
 
+        # Each angle: its label on a line of its own (the whole width, so it is never cut),
+        # then its field and a slider as wide as the column allows (a narrow one moves
+        # several degrees a pixel).
         grid = QGridLayout()
-        grid.setColumnStretch(2, 1)
+        grid.setColumnStretch(1, 1)
+        grid.setVerticalSpacing(2)
         self.labels, self.fields, self.sliders = [], [], []
         for i in range(3):
             label = QLabel()
             label.setObjectName(f"eulerAngle{i}Label")
             label.setWordWrap(True)
-            label.setMinimumWidth(130)
             field = QtAngleField()
             field.setObjectName(f"eulerAngle{i}")
             field.setAccessibleName(GREEK[i])
@@ -206,12 +212,19 @@ class QtAngleControls(QWidget):
             slider.setRange(-180 * SLIDER_SCALE, 180 * SLIDER_SCALE)
             slider.setSingleStep(SLIDER_SCALE)
             slider.setPageStep(10 * SLIDER_SCALE)
-            slider.setToolTip(tr("Drag to turn the ring; hold Shift for fine control"))
+            slider.setToolTip(
+                tr("Drag to turn the ring; hold Shift for fine control")
+                if i != 1
+                else tr(
+                    "Drag to turn the ring; near the lock it snaps onto it, hold Shift for "
+                    "fine control"
+                )
+            )
             slider.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
-            slider.setMinimumWidth(80)
-            grid.addWidget(label, i, 0)
-            grid.addWidget(field, i, 1)
-            grid.addWidget(slider, i, 2)
+            slider.setMinimumWidth(120)
+            grid.addWidget(label, 2 * i, 0, 1, 2)
+            grid.addWidget(field, 2 * i + 1, 0)
+            grid.addWidget(slider, 2 * i + 1, 1)
             self.labels.append(label)
             self.fields.append(field)
             self.sliders.append(slider)
@@ -219,7 +232,7 @@ class QtAngleControls(QWidget):
             field.stepped.connect(lambda deg, i=i: self._on_step(i, deg))
             slider.sliderPressed.connect(self._on_slider_press)
             slider.valueChanged.connect(lambda v, i=i: self._on_slider(i, v))
-            slider.sliderReleased.connect(self.doc.end_drag)
+            slider.sliderReleased.connect(self._on_slider_release)
         outer.addLayout(grid)
 
         text_row = QHBoxLayout()
@@ -232,6 +245,15 @@ class QtAngleControls(QWidget):
         text_row.addWidget(self.text, 1)
         outer.addLayout(text_row)
         self.text.editingFinished.connect(self._on_text)
+        # What was wrong with the last input, under the fields, until it is corrected: a
+        # tooltip or the status bar alone is gone once the focus moves on.
+        self.error = QLabel()
+        self.error.setObjectName("eulerError")
+        self.error.setWordWrap(True)
+        self.error.setStyleSheet(f"color: {style.COLORS['error']};")
+        self.error.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.error.hide()
+        outer.addWidget(self.error)
 
         self.factors = QLabel()
         self.factors.setObjectName("eulerFactors")
@@ -253,9 +275,12 @@ class QtAngleControls(QWidget):
         self.refresh()
 
     def resizeEvent(self, ev):  # noqa: N802
+        super().resizeEvent(ev)
+        self._fit_height()
+
+    def _fit_height(self) -> None:
         # Word-wrapped labels need more lines when the column is narrow (and in Czech): ask
         # the splitter for the height the text takes at this width, so nothing is cut off.
-        super().resizeEvent(ev)
         height = self.layout().totalHeightForWidth(self.width())
         if height > 0 and height != self.minimumHeight():
             self.setMinimumHeight(height)
@@ -290,7 +315,7 @@ class QtAngleControls(QWidget):
         for i in range(3):
             value = doc.angles[i]
             field = self.fields[i]
-            shown = _deg(value, decimals).replace("-", "−") + "°"
+            shown = degrees_text(value, decimals) + "°"
             if field.text() != shown:
                 field.setText(shown)
             self._clear_error(field)
@@ -303,6 +328,8 @@ class QtAngleControls(QWidget):
         text = doc.pose.text()
         if self.text.text() != text:
             self.text.setText(text)
+            if not self.text.hasFocus():
+                self.text.setCursorPosition(0)  # the sequence's name in view, not the end
         self._clear_error(self.text)
 
     def _on_pose_change(self, old, new) -> None:
@@ -317,7 +344,8 @@ class QtAngleControls(QWidget):
     def _error(self, widget: QWidget, exc: GimbalError) -> None:
         widget.setStyleSheet(f"border: 2px solid {style.COLORS['error']};")
         widget.setToolTip(str(exc))
-        self._errors[widget] = True
+        self._errors[widget] = str(exc)
+        self._show_errors()
         self.status.emit(str(exc))
 
     def _clear_error(self, widget: QWidget) -> None:
@@ -325,13 +353,22 @@ class QtAngleControls(QWidget):
             del self._errors[widget]
             widget.setStyleSheet("")
             widget.setToolTip(self._tooltips[widget])
+            self._show_errors()
+
+    def _show_errors(self) -> None:
+        text = "\n".join(self._errors.values())
+        if text != self.error.text() or bool(text) != self.error.isVisibleTo(self):
+            self.error.setText(text)
+            self.error.setVisible(bool(text))
+            self._fit_height()
 
     def _on_field(self, i: int) -> None:
         field = self.fields[i]
+        shown = degrees_text(self.doc.angles[i], self.doc.settings.decimals)
+        if field.text().strip() in (shown + "°", shown):
+            self._clear_error(field)
+            return  # left as shown: the exact angle stays (not its rounded text)
         text = field.text().replace("−", "-").replace("°", "deg").strip()
-        shown = _deg(self.doc.angles[i], self.doc.settings.decimals)
-        if text in (shown + "deg", shown):
-            return
         try:
             self.doc.set_angle_text(i, text)
         except GimbalError as exc:
@@ -350,15 +387,70 @@ class QtAngleControls(QWidget):
 
     def _on_slider(self, i: int, value: int) -> None:
         slider = self.sliders[i]
-        key = ("slider", i, self._drag_serial) if slider.isSliderDown() else ("slider keys", i)
+        down = slider.isSliderDown()
+        key = ("slider", i, self._drag_serial) if down else ("slider keys", i)
+        angle = math.radians(value / SLIDER_SCALE)
+        if down and not slider.fine:
+            # Within two degrees, or a pixel and a half where the slider is coarser.
+            per_pixel = 360.0 / max(slider.width(), 1)
+            within = max(SNAP_DEG, 1.5 * per_pixel)
+            angle = snap_to_lock(self.doc.sequence, i, angle, within)
         current = math.degrees(math.remainder(self.doc.angles[i], 2 * math.pi))
-        if round(current * SLIDER_SCALE) == value:
+        if round(current * SLIDER_SCALE) == round(math.degrees(angle) * SLIDER_SCALE):
             return
-        self.doc.set_angle(i, math.radians(value / SLIDER_SCALE), merge_key=key)
+        self.doc.set_angle(i, angle, merge_key=key)
+
+    def _on_slider_release(self) -> None:
+        self.doc.end_drag()
+        self.refresh()  # a snapped drag: the handle goes where the angle is
+
+    def hold(self, keep, sequence_fixed: bool) -> None:
+        """While an exercise holds them: the kept angles' fields and sliders and (with
+        ``sequence_fixed``) the sequence and frame menus are off, and the E field takes no
+        other sequence and no other value of a kept angle."""
+        self._keep, self._sequence_fixed = tuple(keep), bool(sequence_fixed)
+        self.sequence.setEnabled(not self._sequence_fixed)
+        self.frame.setEnabled(not self._sequence_fixed)
+        for i in range(3):
+            held = i in self._keep
+            self.fields[i].setEnabled(not held)
+            self.sliders[i].setEnabled(not held)
+
+    def _held_text_problem(self, text: str) -> str | None:
+        """Why the exercise does not let the E field take ``text`` (None: it may)."""
+        if not (self._keep or self._sequence_fixed):
+            return None
+        try:
+            seq, angles = parse_euler(text)
+        except GimbalError:
+            return None  # the document says what is wrong with it
+        doc = self.doc
+        if self._sequence_fixed and seq != doc.sequence:
+            return tr(
+                "This exercise keeps the {seq} gimbal: write the angles as E({seq}, …).",
+                seq=doc.sequence,
+            )
+        moved = [
+            i
+            for i in self._keep
+            if seq != doc.sequence
+            or abs(math.remainder(angles[i] - doc.angles[i], 2 * math.pi)) > 1e-9
+        ]
+        if moved:
+            return tr(
+                "This exercise keeps {names} as they are: change only {others}.",
+                names=", ".join(GREEK[i] for i in self._keep),
+                others=", ".join(GREEK[i] for i in range(3) if i not in self._keep),
+            )
+        return None
 
     def _on_text(self) -> None:
         text = self.text.text()
         if text == self.doc.pose.text():
+            return
+        problem = self._held_text_problem(text)
+        if problem is not None:
+            self._error(self.text, GimbalError(problem))
             return
         try:
             self.doc.set_euler_text(text)

@@ -131,16 +131,28 @@ class QtGimbalLab(QtLab):
 
     def apply_step(self, step, *, label=None) -> None:
         super().apply_step(step, label=label)
-        self.show_target(step)
+        # A picture of the step (``screenshot``) shows its target too; the player calls
+        # show_target itself whenever the exercise opens or lets go.
+        self.show_target(self.lesson_kind.target(step))
 
-    def show_target(self, step) -> None:
-        """The see-through airplane at the orientation an exercise asks for (else hidden)."""
-        if self.gl is None:
-            return
-        ex = getattr(step, "exercise", None)
-        goal = getattr(ex, "goal", None) if ex is not None and not ex.typed else None
-        q = getattr(goal, "orientation", None)
-        self.gl.set_target(None if q is None else target_matrix(q))
+    def show_target(self, target) -> None:
+        """What the lesson kind's ``target(step)`` gave (``state.gimbal.lesson.GimbalTarget``)
+        while an exercise is open: the see-through airplane at its orientation, and the
+        controls it holds (the kept angles' fields, sliders and rings; the sequence menus;
+        Switch to the other solution) switched off. None: no target, every control free."""
+        orientation = getattr(target, "orientation", None)
+        keep = tuple(getattr(target, "keep", ()))
+        forbid = tuple(getattr(target, "forbid", ()))
+        if self.gl is not None:
+            self.gl.set_target(None if orientation is None else target_matrix(orientation))
+            self.gl.hold(keep)
+        fixed = "sequence" in forbid
+        other = "other_solution" in forbid or bool(keep)
+        self.controls.hold(keep, fixed)
+        self.table.hold(sequence=fixed, other=other)
+        self._actions["other"].setEnabled(not other)
+        self._actions["zero"].setEnabled(not keep)
+        self._actions["lock"].setEnabled(1 not in keep)
 
     def reset_document(self) -> None:
         super().reset_document()
@@ -277,6 +289,7 @@ class QtGimbalLab(QtLab):
         lock = menu.addAction(tr("Go to gimbal lock"))
         lock.setObjectName("actionGoToLock")
         lock.triggered.connect(self._go_to_lock)
+        self._actions = {"other": other, "zero": zero, "lock": lock}
         return menu
 
     def _go_to_lock(self) -> None:
