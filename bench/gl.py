@@ -30,12 +30,13 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:  # run as a script: bench.* must import
+    sys.path.insert(0, str(ROOT))
 SIZE = (800, 600)
 _MARK = "GLBENCH "
 
@@ -47,34 +48,9 @@ def figures(n: int = 100, timeout: float = 900.0) -> list[dict]:
     ``ok``; rows without a ratio are notes. The X server is started here and outlives the
     child, so Qt never sees its display vanish.
     """
-    from pyvirtualdisplay import Display
+    from bench.xvfb_child import run_child
 
-    # manage_global_env=False: this process keeps its own DISPLAY; only the child uses Xvfb.
-    display = Display(visible=False, size=(1700, 1300), color_depth=24, manage_global_env=False)
-    try:
-        display.start()
-    except Exception as exc:  # noqa: BLE001 - no Xvfb here: say so and go on
-        return [{"name": "gl", "text": f"SKIPPED: no Xvfb to run OpenGL on ({exc})"}]
-    env = dict(os.environ, QT_QPA_PLATFORM="xcb", DISPLAY=display.new_display_var)
-    try:
-        proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), "--child", "-n", str(n)],
-            cwd=ROOT,
-            env=env,
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-        )
-    except subprocess.TimeoutExpired:
-        return [{"name": "gl", "text": f"FAILED: the 3D benchmark took over {timeout:.0f} s"}]
-    finally:
-        display.stop()
-    rows = [json.loads(ln[len(_MARK) :]) for ln in proc.stdout.splitlines() if ln.startswith(_MARK)]
-    if proc.returncode != 0 or not rows:
-        err = [ln for ln in proc.stderr.splitlines() if ln.strip()]
-        last = err[-1] if err else f"exit code {proc.returncode}"
-        rows.append({"name": "gl", "text": f"FAILED: {last}"})
-    return rows
+    return run_child(__file__, "gl", _MARK, ["-n", str(n)], timeout=timeout, size=(1700, 1300))
 
 
 # ---- the child -----------------------------------------------------------------------------

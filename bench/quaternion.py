@@ -29,48 +29,25 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:  # run as a script: bench.* must import
+    sys.path.insert(0, str(ROOT))
 LAB_SIZE = (1024, 680)
 _MARK = "QBENCH "
 
 
 def figures(n: int = 100, timeout: float = 900.0) -> list[dict]:
     """Run the figures in a child process on its own Xvfb; one row per figure."""
-    from pyvirtualdisplay import Display
+    from bench.xvfb_child import run_child
 
-    display = Display(visible=False, size=(1920, 1080), color_depth=24, manage_global_env=False)
-    try:
-        display.start()
-    except Exception as exc:  # noqa: BLE001 - no Xvfb here: say so and go on
-        return [{"name": "quaternion", "text": f"SKIPPED: no Xvfb to run OpenGL on ({exc})"}]
-    env = dict(os.environ, QT_QPA_PLATFORM="xcb", DISPLAY=display.new_display_var)
-    try:
-        proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), "--child", "-n", str(n)],
-            cwd=ROOT,
-            env=env,
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-        )
-    except subprocess.TimeoutExpired:
-        return [{"name": "quaternion", "text": f"FAILED: took over {timeout:.0f} s"}]
-    finally:
-        display.stop()
-    rows = [json.loads(ln[len(_MARK) :]) for ln in proc.stdout.splitlines() if ln.startswith(_MARK)]
-    if proc.returncode != 0 or not rows:
-        err = [ln for ln in proc.stderr.splitlines() if ln.strip()]
-        rows.append(
-            {"name": "quaternion", "text": f"FAILED: {err[-1] if err else proc.returncode}"}
-        )
-    return rows
+    return run_child(
+        __file__, "quaternion", _MARK, ["-n", str(n)], timeout=timeout, size=(1920, 1080)
+    )
 
 
 def report(n: int = 100) -> list[str]:

@@ -52,39 +52,17 @@ def figures(n: int = 100, startup_runs: int = 7, timeout: float = 900.0) -> list
 
 
 def _gl_figures(n: int, timeout: float) -> list[dict]:
-    from pyvirtualdisplay import Display
+    from bench.xvfb_child import run_child
 
-    display = Display(visible=False, size=(1920, 1080), color_depth=24, manage_global_env=False)
-    try:
-        display.start()
-    except Exception as exc:  # noqa: BLE001 - no Xvfb here: say so and go on
-        return [{"name": "wb3d", "text": f"SKIPPED: no Xvfb to run OpenGL on ({exc})"}]
-    tmp = tempfile.mkdtemp(prefix="transformlab-bench3d-")
-    env = dict(
-        os.environ,
-        QT_QPA_PLATFORM="xcb",
-        DISPLAY=display.new_display_var,
-        TRANSFORMLAB_CONFIG_DIR=os.path.join(tmp, "config"),
-        TRANSFORMLAB_DATA_DIR=os.path.join(tmp, "data"),
+    return run_child(
+        __file__,
+        "wb3d",
+        _MARK,
+        ["-n", str(n)],
+        timeout=timeout,
+        size=(1920, 1080),
+        private_settings=True,
     )
-    try:
-        proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), "--child", "-n", str(n)],
-            cwd=ROOT,
-            env=env,
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-        )
-    except subprocess.TimeoutExpired:
-        return [{"name": "wb3d", "text": f"FAILED: the benchmark took over {timeout:.0f} s"}]
-    finally:
-        display.stop()
-    rows = [json.loads(ln[len(_MARK) :]) for ln in proc.stdout.splitlines() if ln.startswith(_MARK)]
-    if proc.returncode != 0 or not rows:
-        err = [ln for ln in proc.stderr.splitlines() if ln.strip()]
-        rows.append({"name": "wb3d", "text": f"FAILED: {err[-1] if err else proc.returncode}"})
-    return rows
 
 
 def _emit(row: dict) -> None:
