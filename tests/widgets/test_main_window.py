@@ -325,3 +325,31 @@ def test_the_window_fits_a_small_screen_and_reopens_where_it_was(qtbot, monkeypa
     third = app.build_main_window(["--lang", lang])
     qtbot.addWidget(third)
     assert room.contains(QRect(third.pos(), third.size()))
+
+
+@pytest.mark.parametrize("lab_id", ["workbench2d", "workbench3d", "gimbal", "quaternion"])
+def test_a_hand_edited_settings_file_never_keeps_a_lab_from_starting(window, tmp_path, lab_id):
+    # INI files give every value back as a string; a typo in one must fall back to the
+    # default and leave the others as written.
+    from PySide6.QtCore import QSettings
+
+    lab = window.lab(lab_id)
+    s = QSettings(str(tmp_path / "edited.ini"), QSettings.Format.IniFormat)
+    lab.save_settings(s)
+    s.sync()
+    settings = lab.document.settings
+    names = [n for n in vars(type(settings)).get("__dataclass_fields__", {})]
+    saved = {n: s.value(f"{lab_id}/{n}") for n in names if s.contains(f"{lab_id}/{n}")}
+    assert saved, "the lab keeps some view settings"
+    defaults = type(settings)()
+    values = lab.read_settings(s, defaults, list(saved))
+    assert values == {n: getattr(settings, n) for n in saved}  # types come back, not strings
+    first = next(iter(saved))
+    kind = type(getattr(defaults, first))
+    s.setValue(f"{lab_id}/{first}", "not a value" if kind is not str else "")
+    s.sync()
+    values = lab.read_settings(s, defaults, list(saved))
+    if kind in (int, float):
+        assert values[first] == getattr(defaults, first)
+    lab.restore_settings(s)  # and the lab still starts: no exception, a usable document
+    assert lab.document is not None

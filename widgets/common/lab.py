@@ -247,6 +247,24 @@ class QtLab(QWidget):
     def restore_settings(self, settings: QSettings) -> None:
         pass
 
+    def read_settings(self, settings: QSettings, defaults, names) -> dict:
+        """The values of ``names`` kept under this lab's id, each of its default's type (INI
+        files give strings: "true", "1.5"); an unreadable value falls back to its default, so
+        a hand-edited settings file never keeps the app from starting."""
+        values = {}
+        for name in names:
+            default = getattr(defaults, name)
+            raw = settings.value(f"{self.lab_id}/{name}", default)
+            try:
+                if isinstance(default, bool):
+                    value = raw if isinstance(raw, bool) else str(raw).lower() in ("true", "1")
+                else:
+                    value = type(default)(raw)
+            except (TypeError, ValueError):
+                value = default
+            values[name] = value
+        return values
+
     def reset_document(self) -> None:
         """File → New for this lab: a fresh document, as one undo step, with every panel
         shown (the new document is no lesson step's)."""

@@ -235,18 +235,7 @@ class QtGimbalLab(QtLab):
 
     def restore_settings(self, s: QSettings) -> None:
         defaults = GimbalSettings()
-        values = {}
-        for name in PERSISTENT:
-            default = getattr(defaults, name)
-            raw = s.value(f"{self.lab_id}/{name}", default)
-            try:
-                if isinstance(default, bool):
-                    value = raw if isinstance(raw, bool) else str(raw).lower() in ("true", "1")
-                else:
-                    value = type(default)(raw)
-            except (TypeError, ValueError):
-                value = default
-            values[name] = value
+        values = self.read_settings(s, defaults, PERSISTENT)
         try:
             start, end, axis = json.loads(s.value(f"{self.lab_id}/path_ends", "null") or "null")
             values.update(path_start=tuple(start), path_end=tuple(end), spin_axis=tuple(axis))

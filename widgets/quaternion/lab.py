@@ -285,18 +285,7 @@ class QtQuaternionLab(QtLab):
 
     def restore_settings(self, s: QSettings) -> None:
         defaults = QuaternionSettings()
-        values = {}
-        for name in PERSISTENT:
-            default = getattr(defaults, name)
-            raw = s.value(f"{self.lab_id}/{name}", default)
-            try:
-                if isinstance(default, bool):
-                    value = raw if isinstance(raw, bool) else str(raw).lower() in ("true", "1")
-                else:
-                    value = type(default)(raw)
-            except (TypeError, ValueError):
-                value = default
-            values[name] = value
+        values = self.read_settings(s, defaults, PERSISTENT)
         try:
             self.document.update_settings(**values)
         except ValueError:

@@ -296,18 +296,7 @@ class QtWorkbenchLab(QtLab):
 
     def restore_settings(self, s: QSettings) -> None:
         defaults = WorkbenchSettings()
-        values = {}
-        for name in self._persistent():
-            default = getattr(defaults, name)
-            raw = s.value(f"{self.lab_id}/{name}", default)
-            try:
-                if isinstance(default, bool):
-                    value = raw if isinstance(raw, bool) else str(raw).lower() in ("true", "1")
-                else:
-                    value = type(default)(raw)
-            except (TypeError, ValueError):
-                value = default
-            values[name] = value
+        values = self.read_settings(s, defaults, self._persistent())
         try:
             self.workbench.update_settings(**values)
         except ValueError:
