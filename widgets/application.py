@@ -237,8 +237,17 @@ def apply_command_line(window, args) -> None:
     lab_id = cli_lab(getattr(args, "lab", None), args)
     if lab_id is None:
         return
+    from state.labs import CLI_OPTIONS
+
     lab = window.show_lab(lab_id)
+    given = any(getattr(args, n, None) not in (None, "") for n in CLI_OPTIONS)
+    if not given:
+        return  # --lab alone only chooses the tab
+    # What the command line asks for is another document than the lesson step left open
+    # last time: the exercise lets go of it, as after File → Open, and does not judge it.
+    window.document_replacing.emit(lab_id)
     lab.apply_cli(args)
+    window.document_replaced.emit(lab_id, "open")
 
 
 # As widgets.lessons.player has them; not imported from there, because that import (and

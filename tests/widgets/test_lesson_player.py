@@ -1052,3 +1052,34 @@ def test_a_typed_step_asks_for_its_answer_by_name(player):
     player.open_step(lesson.id, step.index)
     names = ", ".join(step.exercise.answer.labels)
     assert f"Type the answer ({names}) and press Enter." in html.unescape(player.status.text())
+
+
+def test_a_state_on_the_command_line_is_not_judged_by_the_step_left_open(
+    qtbot, tmp_path, monkeypatch
+):
+    # QA: the app restarted on the lesson step left open last time, --euler then set the
+    # gimbal, and the exercise judged the command line's angles as the student's attempt.
+    monkeypatch.setenv("TRANSFORMLAB_DATA_DIR", str(tmp_path / "data"))
+    monkeypatch.setenv("TRANSFORMLAB_CONFIG_DIR", str(tmp_path / "config"))
+    window = app.build_main_window([])
+    qtbot.addWidget(window)
+    player = lesson_player(window)
+    lesson = player.find_lesson("euler-angles")
+    step = next(s for s in lesson.exercises if s.lab == "gimbal" and not s.exercise.typed)
+    player.open_step(lesson.id, step.index)
+    assert player._attached
+    for lab in window.labs.values():
+        lab.undo_stack.set_clean()
+    window.close()
+
+    window2 = app.build_main_window(["--euler", "E(ZYX, 40, 90, 10)"])
+    qtbot.addWidget(window2)
+    player2 = lesson_player(window2)
+    assert (player2.lesson.id, player2.step.index) == (lesson.id, step.index)
+    gimbal = window2.lab("gimbal")
+    assert window2.current_lab is gimbal
+    np.testing.assert_allclose(np.degrees(gimbal.document.angles), (40, 90, 10))
+    assert not player2._attached and player2.check() is None  # it judges nothing
+    assert "another document" in player2.status.text()
+    for lab in window2.labs.values():
+        lab.undo_stack.set_clean()
