@@ -641,7 +641,11 @@ class QtMainWindow(QMainWindow):
         if answer == QMessageBox.StandardButton.Save:
             return self.save()
         if answer == QMessageBox.StandardButton.Discard:
-            self.document_discarded.emit(lab_id)  # a lesson's copy of the work goes too
+            if action == "close":
+                # Quitting without saving: a lesson's copy of the work goes too. Opening or
+                # starting another document only lets the step's document go; the lesson
+                # keeps its work, and "Back to the step" brings it back.
+                self.document_discarded.emit(lab_id)
             return True
         return False
 

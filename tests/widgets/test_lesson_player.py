@@ -1083,3 +1083,26 @@ def test_a_state_on_the_command_line_is_not_judged_by_the_step_left_open(
     assert "another document" in player2.status.text()
     for lab in window2.labs.values():
         lab.undo_stack.set_clean()
+
+
+def test_discard_before_opening_a_file_leaves_the_lessons_work(qtbot, tmp_path, monkeypatch):
+    # QA: solve a step, Ctrl+O, answer Discard, Back to the step: the solution was gone from
+    # the progress file, though only the untitled document was let go, not the lesson's work.
+    from PySide6.QtWidgets import QMessageBox
+
+    window, player = _build(qtbot, tmp_path / "progress")
+    _answer(monkeypatch, QMessageBox.StandardButton.Discard)
+    lesson = _composing()
+    step = _rotation_about_p(lesson)
+    player.open_step(lesson.id, step.index)
+    wb = window.lab("workbench2d").document
+    wb.set_stack(step.exercise.solution_stack)
+    assert player.is_solved
+    player._flush_work()
+    solved_work = player.progress.step(lesson.id, step.index).work
+    assert solved_work
+    window.open_file(_saved_file(tmp_path))
+    assert player.progress.step(lesson.id, step.index).work == solved_work
+    assert player.back_to_step()
+    assert player.is_solved and wb.stack.to_text() == step.exercise.solution_stack.to_text()
+    window.lab("workbench2d").undo_stack.set_clean()
