@@ -91,6 +91,9 @@ def run(args: argparse.Namespace) -> int:
     from PySide6.QtWidgets import QApplication
 
     window.show()
+    # Work a crash left behind is offered back here too, as at a plain start: otherwise the
+    # first autosave of this session would find nothing unsaved and the work would be gone.
+    window.offer_recovery()
     if os.environ.get("TRANSFORMLAB_EXIT_AFTER_PAINT"):
         QTimer.singleShot(0, lambda: (window.repaint(), QApplication.quit()))
     return QApplication.instance().exec()

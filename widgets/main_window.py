@@ -665,8 +665,12 @@ class QtMainWindow(QMainWindow):
             return False
         dirty = {lab_id: lab for lab_id, lab in self.labs.items() if not lab.undo_stack.is_clean}
         if not force and not dirty:
-            # Nothing unsaved: a crash now would lose nothing, so leave nothing to restore.
-            files.clear_autosave(data_dir())
+            # Nothing unsaved: a crash now would lose nothing, so leave nothing to restore;
+            # but only our own: another instance's (running, or crashed and not yet offered
+            # back) is someone's unsaved work.
+            data = files.read_autosave(data_dir())
+            if data is not None and data.get("pid") == os.getpid():
+                files.clear_autosave(data_dir())
             self._autosave_generation = self._changes
             return False
         entries = {

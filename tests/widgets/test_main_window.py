@@ -1,5 +1,6 @@
 """The main window as a user meets it: menus, labs, undo labels, files, autosave, settings."""
 
+import json
 import os
 import signal
 import subprocess
@@ -353,3 +354,38 @@ def test_a_hand_edited_settings_file_never_keeps_a_lab_from_starting(window, tmp
         assert values[first] == getattr(defaults, first)
     lab.restore_settings(s)  # and the lab still starts: no exception, a usable document
     assert lab.document is not None
+
+
+def test_a_window_with_nothing_unsaved_leaves_another_instances_autosave(window):
+    # QA: a second window (or `lesson` after a crash) found nothing unsaved at its first
+    # autosave and deleted the autosave another instance had written: someone's work.
+    data = Path(os.environ["TRANSFORMLAB_DATA_DIR"])
+    entry = {"workbench2d": {"file": {"format": "transformlab"}, "path": None, "owner": None}}
+    files.write_autosave(data, entry)
+    raw = json.loads((data / files.AUTOSAVE_NAME).read_text(encoding="utf-8"))
+    raw["pid"] = os.getpid() + 1  # written by another process
+    (data / files.AUTOSAVE_NAME).write_text(json.dumps(raw), encoding="utf-8")
+    window.autosave(force=False)
+    window.lab("workbench2d").workbench.set_stack_text("S(2, 2)")
+    window.lab("workbench2d").undo_stack.set_clean()
+    window.autosave(force=False)
+    assert (data / files.AUTOSAVE_NAME).exists()
+    # Its own autosave, once nothing is unsaved any more, it takes away.
+    window.lab("workbench2d").workbench.set_stack_text("S(3, 3)")
+    assert window.autosave()
+    window.lab("workbench2d").undo_stack.set_clean()
+    window.lab("workbench2d").workbench.set_stack_text("S(3, 3)")
+    window.lab("workbench2d").undo_stack.set_clean()
+    window.autosave()
+    assert not (data / files.AUTOSAVE_NAME).exists()
+
+
+def test_the_lesson_command_offers_the_work_a_crash_left(qtbot, monkeypatch):
+    from cli import lesson as lesson_cli
+
+    asked = []
+    monkeypatch.setattr(mw.QtMainWindow, "offer_recovery", lambda self: asked.append(self))
+    monkeypatch.setenv("TRANSFORMLAB_EXIT_AFTER_PAINT", "1")
+    path = ROOT / "lessons" / "translation.toml"
+    assert lesson_cli.main([str(path), "--step", "1"]) == 0
+    assert len(asked) == 1
