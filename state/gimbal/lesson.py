@@ -719,11 +719,17 @@ def _orientation_feedback(ex, work: GimbalWork, goal: GimbalGoal, miss: float) -
 def goal_text(goal: GimbalGoal, lang: str) -> str:
     parts = []
     if goal.orientation is not None:
-        what = goal.orientation_text or (
-            "q = ("
-            + list_separator(lang).join(number_text(c, 4, lang) for c in goal.orientation)
-            + ")"
-        )
+        if goal.orientation_text:
+            what = goal.orientation_text
+        elif goal.show_target:
+            # Chapter 3 has not taught quaternions: the goal is the drawn airplane.
+            what = tr_lang(lang, "the orientation of the see-through airplane")
+        else:
+            what = (
+                "q = ("
+                + list_separator(lang).join(number_text(c, 4, lang) for c in goal.orientation)
+                + ")"
+            )
         parts.append(
             tr_lang(
                 lang,

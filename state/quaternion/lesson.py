@@ -846,8 +846,18 @@ def goal_text(step: Step, lang: str) -> str:
             tr_lang(lang, "A product of {names}, each once.", names=", ".join(goal.factors))
         )
     if goal.keep:
-        limits.append(tr_lang(lang, "Keep {names} as given.", names=", ".join(goal.keep)))
+        names = ", ".join(_field_title(name, lang) for name in goal.keep)
+        limits.append(tr_lang(lang, "Keep {names} as given.", names=names))
     return text + ((" " + " ".join(limits)) if limits else "")
+
+
+# The document's field names as the lab's views title them (key0 is "key 1 (t = 0)").
+_FIELD_TITLES = {"key0": N_("key 1"), "key1": N_("key 2")}
+
+
+def _field_title(name: str, lang: str) -> str:
+    title = _FIELD_TITLES.get(name)
+    return tr_lang(lang, title) if title else name
 
 
 __all__ = [

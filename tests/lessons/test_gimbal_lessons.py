@@ -284,3 +284,20 @@ def test_the_angles_jump_step_says_what_its_slerp_does_by_scipy():
     b = Rotation.from_euler("ZYX", DEFAULT_PATH_END, degrees=True)
     e = Slerp([0, 1], Rotation.concatenate([a, b]))(t).as_euler("ZYX", degrees=True)
     assert 90 - np.abs(e[:, 1]).max() < 1e-3
+
+
+def test_an_orientation_goal_is_the_drawn_airplane_not_a_quaternion():
+    # QA: euler-angles step 2 (chapter 3) gave its target as q = (0.4367, …), before
+    # quaternions are taught; the target is drawn, so the goal names the drawing.
+    lessons = [
+        load_lesson(SHIPPED_LESSONS_DIR / f"{n}.toml") for n in ("euler-angles", "gimbal-lock")
+    ]
+    for lesson in lessons:
+        for step in lesson.exercises:
+            if step.lab != "gimbal" or step.exercise.typed:
+                continue
+            for lang in LANGUAGES:
+                assert "q = (" not in step.kind.goal_text(step, lang), (lesson.id, step.index)
+    step = lessons[0].step(2)
+    assert "see-through airplane" in step.kind.goal_text(step, "en")
+    assert "průhledného letadla" in step.kind.goal_text(step, "cs")

@@ -404,3 +404,17 @@ def test_formulas_fit_the_lesson_pane(les_id):
             for block in re.findall(r"```(.*?)```", step.text(lang), re.S):
                 for line in block.splitlines():
                     assert len(line) <= 50, (les_id, step.index, lang, line)
+
+
+def test_kept_fields_are_named_as_the_lab_titles_them():
+    # QA: "Keep key0, key1 as given." where the tab says "key 1 (t = 0)" and "key 2".
+    kept = 0
+    for les in map(lesson, CHAPTER_4):
+        for step in les.exercises:
+            if step.exercise.typed or not getattr(step.exercise.goal, "keep", ()):
+                continue
+            for lang in ("en", "cs"):
+                text = step.kind.goal_text(step, lang)
+                assert "key0" not in text and "key1" not in text, (les.id, step.index, text)
+            kept += 1
+    assert kept, "some step keeps fields"
