@@ -1106,3 +1106,13 @@ def test_discard_before_opening_a_file_leaves_the_lessons_work(qtbot, tmp_path, 
     assert player.back_to_step()
     assert player.is_solved and wb.stack.to_text() == step.exercise.solution_stack.to_text()
     window.lab("workbench2d").undo_stack.set_clean()
+
+
+@pytest.mark.parametrize("lab_id", ["gimbal", "quaternion"])
+def test_every_labs_goal_line_starts_with_a_bold_goal(player, lab_id):
+    # QA: "Goal:" was bold in the workbench's dock only.
+    lesson, step = next(
+        (le, s) for le, s in ALL_EXERCISES if s.lab == lab_id and not s.exercise.typed
+    )
+    player.open_step(lesson.id, step.index)
+    assert player.status.text().lstrip().startswith("<") and "<b>Goal:</b>" in player.status.text()

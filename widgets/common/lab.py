@@ -18,7 +18,7 @@ from PySide6.QtCore import QSettings, Qt, Signal
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QMenu, QSplitter, QStackedWidget, QTabWidget, QWidget
 
-from state.i18n import tr
+from state.i18n import tr, tr_lang
 from state.labs import LabInfo
 
 if TYPE_CHECKING:  # the matrix panel is loaded with the labs that print matrices
@@ -96,8 +96,13 @@ class QtLab(QWidget):
 
     def goal_html(self, step, lang: str) -> str:
         """The exercise's goal as rich text for the player (the kind's plain goal text,
-        escaped, unless the lab words it itself)."""
-        return html.escape(self.lesson_kind.goal_text(step, lang))
+        escaped, its "Goal:" in bold as the workbench writes it, unless the lab words it
+        itself)."""
+        text = self.lesson_kind.goal_text(step, lang)
+        label = tr_lang(lang, "Goal:")
+        if text.startswith(label):
+            return f"<b>{html.escape(label)}</b>{html.escape(text[len(label) :])}"
+        return html.escape(text)
 
     # A hand-out page (``screenshot --sheet``) is built from the four methods below and
     # nothing else of the lab: its figure, the goal line, the known matrices, and the view

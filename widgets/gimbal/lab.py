@@ -8,7 +8,6 @@ This module assembles the views and offers them through the lab contract
 from __future__ import annotations
 
 import dataclasses
-import html
 import json
 
 from PySide6.QtCore import QSettings, Qt
@@ -179,9 +178,6 @@ class QtGimbalLab(QtLab):
 
     def view_actions(self) -> list[QAction]:
         return self._view_action_list
-
-    def goal_html(self, step, lang: str) -> str:
-        return html.escape(self.lesson_kind.goal_text(step, lang))
 
     def export_widget(self) -> QWidget:
         self.matrix_view.wait_symbolic()  # a picture never shows "computing…"
