@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -1031,6 +1032,7 @@ def replace_param(block: Block, param: int, text: str, angle_unit: str) -> Block
     """
     from state.notation import evaluate_expression
 
+    text = _field_decimal_comma(text)
     spec_angle = _is_angle_param(block, param)
     value = evaluate_expression(text, angle=spec_angle, angle_unit=angle_unit)
     exprs = list(block.exprs or [None] * len(block.params))
@@ -1042,6 +1044,23 @@ def replace_param(block: Block, param: int, text: str, angle_unit: str) -> Block
     new = dataclasses.replace(block, params=tuple(params), exprs=tuple(exprs))
     new = parse_block(new.to_text(), dim=block.dim, angle_unit=angle_unit)
     return new
+
+
+_DECIMAL_COMMA = re.compile(r"\s*([+\-−]?\d+),(\d+)\s*(deg|rad|°)?\s*")
+
+
+def _field_decimal_comma(text: str) -> str:
+    """A Czech number typed into a field, "0,25" or "-54,7356°", as the notation writes it.
+    A field holds one expression, so its comma can only be a decimal comma here; in stack
+    text the comma separates arguments and the notation says to write the point. Only in
+    Czech: in English "1,000" would more likely be a thousands separator than 1.0."""
+    from state import i18n
+
+    match = _DECIMAL_COMMA.fullmatch(text)
+    if match is None or i18n.language() != "cs":
+        return text
+    whole, fraction, unit = match.groups()
+    return f"{whole.replace('−', '-')}.{fraction}{unit or ''}"
 
 
 def _bare_number(text: str) -> bool:

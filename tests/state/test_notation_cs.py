@@ -395,8 +395,39 @@ def test_decimal_comma_in_a_parameter_field():
 def test_workbench_field_edit_in_czech(czech):
     wb = Workbench()
     wb.set_stack_text("Sh(1, 0)")
-    e = error_of(wb.set_block_param, 0, 0, "1,5")
-    assert str(e) == "sloupec 2: za výrazem nečekaně následuje ',' " + HINT_CS + "1.5"
+    # A field takes the Czech decimal comma (one expression: the comma can mean nothing else);
+    # stack text, where the comma separates arguments, says to write the point.
     e = error_of(wb.set_stack_text, "Sh(1,5, 0)")
     assert str(e) == "sloupec 1: Sh potřebuje 2 čísla (jen ve 2D), zadáno: 3 " + HINT_CS + "1.5"
     assert wb.stack.to_text() == "Sh(1, 0)"
+    wb.set_block_param(0, 0, "1,5")
+    assert wb.stack.to_text() == "Sh(1.5, 0)"
+    e = error_of(wb.set_block_param, 0, 0, "1,5,")
+    assert HINT_CS in str(e) or "sloupec" in str(e)
+
+
+def test_a_czech_field_takes_the_decimal_comma(czech):
+    # QA: typing sx = "0,25" in Czech was refused ("napište 0.25"), while the gimbal's fields
+    # and the typed answers take it. A field holds one expression, so its comma can only be
+    # a decimal comma; the block keeps the notation's form.
+    import math
+
+    from state.notation import parse_block
+    from state.workbench.document import replace_param
+
+    s = replace_param(parse_block("S(2, 1)"), 0, "0,25", "deg")
+    assert s.params[0] == 0.25 and s.to_text() == "S(0.25, 1)"
+    r = replace_param(parse_block("R(30deg)"), 0, "−54,7356°", "deg")
+    assert math.isclose(math.degrees(r.params[0]), -54.7356)
+    with pytest.raises(NotationError):
+        replace_param(parse_block("S(2, 1)"), 0, "1,2,3", "deg")  # not one number
+
+
+def test_an_english_field_keeps_the_point():
+    from state.notation import parse_block
+    from state.workbench.document import replace_param
+
+    i18n.set_language("en")
+    with pytest.raises(NotationError) as e:
+        replace_param(parse_block("S(2, 1)"), 0, "0,25", "deg")
+    assert "write 0.25" in str(e.value)
