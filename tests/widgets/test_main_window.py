@@ -381,11 +381,20 @@ def test_a_window_with_nothing_unsaved_leaves_another_instances_autosave(window)
 
 
 def test_the_lesson_command_offers_the_work_a_crash_left(qtbot, monkeypatch):
+    from PySide6.QtWidgets import QApplication
+
     from cli import lesson as lesson_cli
 
     asked = []
     monkeypatch.setattr(mw.QtMainWindow, "offer_recovery", lambda self: asked.append(self))
-    monkeypatch.setenv("TRANSFORMLAB_EXIT_AFTER_PAINT", "1")
+    # No event loop of its own inside the test run (and no quit queued for a later test).
+    monkeypatch.setattr(QApplication, "exec", lambda self: 0)
     path = ROOT / "lessons" / "translation.toml"
-    assert lesson_cli.main([str(path), "--step", "1"]) == 0
-    assert len(asked) == 1
+    try:
+        assert lesson_cli.main([str(path), "--step", "1"]) == 0
+        assert len(asked) == 1
+    finally:
+        for window in asked:
+            qtbot.addWidget(window)
+            for lab in window.labs.values():
+                lab.undo_stack.set_clean()
