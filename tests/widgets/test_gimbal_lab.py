@@ -523,8 +523,9 @@ def test_czech_writes_and_reads_the_decimal_comma(qtbot):
         assert "9,50°" in widget.lock_panel.distance.text()
         les = load_lesson(SHIPPED_LESSONS_DIR / "euler-angles.toml")
         goal = les.step(2).kind.goal_text(les.step(2), "cs")
-        assert "q = (0,4367; 0,2727; 0,1369; 0,8463)" in goal and "3,0°" in goal
-        assert "0.4367" in les.step(2).kind.goal_text(les.step(2), "en")
+        # The goal is the drawn airplane (no quaternion in chapter 3), its tolerance in Czech.
+        assert "průhledného letadla" in goal and "3,0°" in goal
+        assert "(within 3.0°)" in les.step(2).kind.goal_text(les.step(2), "en")
         widget.document.undo_stack.set_clean()
     finally:
         i18n.set_language("en")
